@@ -1,0 +1,276 @@
+#include "cli.hpp"
+
+#include "version.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <new>
+#include <unistd.h>
+
+namespace sj {
+
+Cli::Cli(std::string tool, std::string synopsis, std::string description)
+    : tool_(std::move(tool)), synopsis_(std::move(synopsis)), description_(std::move(description)) {
+  flag("help", "print this help and exit", 'h');
+  flag("version", "print the version and exit");
+  option("log-format", "FMT", "text", "stderr log lines as 'text' or 'jsonl'");
+  flag("progress", "show progress even when stderr is not a terminal");
+  flag("no-progress", "never show progress");
+  flag("reproducible", "leave wall-clock times out of the output file, so equal runs give equal bytes "
+                       "(also when SOURCE_DATE_EPOCH is set)");
+}
+
+Cli& Cli::option(const std::string& name, const std::string& metavar, const std::string& def, const std::string& help,
+                 char short_name) {
+  opts_.push_back({name, metavar, def, help, short_name, false, false, def});
+  return *this;
+}
+Cli& Cli::flag(const std::string& name, const std::string& help, char short_name) {
+  opts_.push_back({name, "", "", help, short_name, true, false, ""});
+  return *this;
+}
+Cli& Cli::example(const std::string& text) {
+  examples_.push_back(text);
+  return *this;
+}
+Cli& Cli::positional(const std::string& metavar, const std::string& help, bool many) {
+  positionals_.emplace_back(metavar, help);
+  many_positionals_ |= many;
+  return *this;
+}
+Cli& Cli::output_options() {
+  option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o');
+  option("format", "FMT", "auto", "output format: h5md, xyz (extended XYZ), or auto (by extension, else h5md)");
+  return *this;
+}
+
+const Cli::Opt& Cli::find(const std::string& name) const {
+  for (const Opt& o : opts_)
+    if (o.name == name) return o;
+  throw InternalError("option --" + name + " was never declared");
+}
+
+bool Cli::parse(int argc, char** argv) {
+  for (int i = 0; i < argc; ++i) command_line_ += (i ? " " : "") + std::string(argv[i]);
+  bool only_positional = false;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (only_positional || a == "-" || a.size() < 2 || a[0] != '-') {
+      args_.push_back(a);
+      continue;
+    }
+    if (a == "--") {
+      only_positional = true;
+      continue;
+    }
+    Opt* hit = nullptr;
+    std::string value;
+    bool has_value = false;
+    if (a.compare(0, 2, "--") == 0) {
+      std::string name = a.substr(2);
+      const size_t eq = name.find('=');
+      if (eq != std::string::npos) value = name.substr(eq + 1), name = name.substr(0, eq), has_value = true;
+      for (Opt& o : opts_)
+        if (o.name == name) hit = &o;
+      if (!hit) throw UsageError("unknown option '" + a + "' (see " + tool_ + " --help)");
+    } else {
+      if (a.size() != 2) {  // -o3.h5 style is not supported; keep it simple
+        for (Opt& o : opts_)
+          if (o.short_name == a[1] && !o.is_flag) hit = &o, value = a.substr(2), has_value = true;
+      } else {
+        for (Opt& o : opts_)
+          if (o.short_name == a[1]) hit = &o;
+      }
+      if (!hit) throw UsageError("unknown option '" + a + "' (see " + tool_ + " --help)");
+    }
+    if (hit->is_flag) {
+      if (has_value) throw UsageError("option --" + hit->name + " takes no value");
+      hit->given = true;
+      continue;
+    }
+    if (!has_value) {
+      if (i + 1 >= argc) throw UsageError("option --" + hit->name + " needs a value (" + hit->metavar + ")");
+      value = argv[++i];
+    }
+    hit->value = value;
+    hit->given = true;
+  }
+  if (has("help")) {
+    print_help();
+    return false;
+  }
+  if (has("version")) {
+    std::cout << tool_ << " " << version_string() << "\n";
+    return false;
+  }
+  const size_t max_pos = many_positionals_ ? (size_t)-1 : positionals_.size();
+  if (args_.size() > max_pos) throw UsageError("unexpected argument '" + args_[max_pos] + "' (see " + tool_ + " --help)");
+  const std::string lf = str("log-format");
+  if (lf != "text" && lf != "jsonl") throw UsageError("--log-format must be text or jsonl");
+  return true;
+}
+
+bool Cli::has(const std::string& name) const { return find(name).given; }
+std::string Cli::str(const std::string& name) const { return find(name).value; }
+
+double Cli::real(const std::string& name) const {
+  const std::string v = str(name);
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || end == v.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(x))
+    throw UsageError("--" + name + ": '" + v + "' is not a finite number");
+  return x;
+}
+
+long long Cli::integer(const std::string& name) const {
+  const std::string v = str(name);
+  char* end = nullptr;
+  errno = 0;
+  const long long x = std::strtoll(v.c_str(), &end, 10);
+  if (v.empty() || end == v.c_str() || *end != '\0' || errno == ERANGE)
+    throw UsageError("--" + name + ": '" + v + "' is not an integer");
+  return x;
+}
+
+double positive_real(const Cli& cli, const std::string& name) {
+  const double x = cli.real(name);
+  if (!(x > 0)) throw UsageError("--" + name + " must be positive, not " + cli.str(name));
+  return x;
+}
+long long positive_integer(const Cli& cli, const std::string& name) {
+  const long long x = cli.integer(name);
+  if (x <= 0) throw UsageError("--" + name + " must be a positive integer, not " + cli.str(name));
+  return x;
+}
+
+json Cli::effective() const {
+  json j = json::object();
+  for (const Opt& o : opts_) {
+    if (o.name == "help" || o.name == "version" || o.name == "progress" || o.name == "no-progress" ||
+        o.name == "log-format")
+      continue;  // presentation only: they do not change the data
+    if (o.is_flag)
+      j[o.name] = o.given;
+    else
+      j[o.name] = o.value;
+  }
+  j["inputs"] = args_;
+  return j;
+}
+
+void Cli::print_help() const {
+  std::cout << "Usage: " << tool_ << " " << synopsis_ << "\n\n" << description_ << "\n";
+  if (!positionals_.empty()) {
+    std::cout << "\nArguments:\n";
+    for (const auto& [m, h] : positionals_) std::printf("  %-22s %s\n", m.c_str(), h.c_str());
+  }
+  std::cout << "\nOptions:\n";
+  for (const Opt& o : opts_) {
+    std::string left = o.short_name ? std::string("-") + o.short_name + ", " : "    ";
+    left += "--" + o.name + (o.is_flag ? "" : " " + o.metavar);
+    std::string help = o.help;
+    if (!o.is_flag && !o.def.empty()) help += " [" + o.def + "]";
+    std::printf("  %-26s %s\n", left.c_str(), help.c_str());
+  }
+  std::cout << "\nExit status:\n"
+               "  0 ok; 1 could not complete as asked (no convergence, unstable request refused);\n"
+               "  2 usage error; 65 bad input data; 66 cannot open input; 70 internal error;\n"
+               "  73 cannot create output; 74 cannot write output.\n"
+               "  Errors are one line on stderr: '"
+            << tool_
+            << ": error: FILE: what'. On success the last stderr line is a JSON run summary.\n";
+  if (!examples_.empty()) {
+    std::cout << "\nExamples:\n";
+    for (const auto& e : examples_) std::cout << "  " << e << "\n";
+  }
+}
+
+// ---------------- Run ----------------
+
+Run::Run(const Cli& cli) : cli_(cli), start_(std::chrono::steady_clock::now()) {
+  progress_ = cli.has("progress") || (!cli.has("no-progress") && isatty(2));
+  jsonl_ = cli.str("log-format") == "jsonl";
+  reproducible_ = cli.has("reproducible") || std::getenv("SOURCE_DATE_EPOCH") != nullptr;
+}
+
+double Run::wall_seconds() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+json Run::record(const json& result) const {
+  json r;
+  r["tool"] = cli_.tool();
+  r["version"] = version_number();
+  r["git"] = git_revision();
+  r["command"] = cli_.command_line();
+  r["options"] = cli_.effective();
+  r["result"] = result;
+  return r;
+}
+
+void Run::stamp(ParticleData& out, const ParticleData* input, json result) const {
+  out.provenance = input ? input->provenance : json::array();
+  if (!reproducible_) result["wall_s"] = wall_seconds();
+  json r = record(result);
+  if (input) r["input"] = input->source;
+  out.provenance.push_back(r);
+}
+
+void Run::log(const std::string& msg) const {
+  if (jsonl_)
+    std::cerr << json{{"tool", cli_.tool()}, {"log", msg}}.dump() << "\n";
+  else
+    std::cerr << cli_.tool() << ": " << msg << "\n";
+}
+
+void Run::progress(const std::string& msg) const {
+  if (progress_) std::cerr << "\r" << cli_.tool() << ": " << msg << "\033[K" << std::flush;
+}
+
+void Run::summary(const json& work, const json& error, const std::string& status) const {
+  if (progress_) std::cerr << "\r\033[K";
+  json s;
+  s["tool"] = cli_.tool();
+  s["version"] = version_string();
+  s["status"] = status;
+  s["wall_s"] = wall_seconds();
+  s["work"] = work;
+  s["error"] = error;
+  std::cerr << s.dump() << "\n";
+}
+
+int run_tool(Cli& cli, int argc, char** argv, const std::function<void(Run&)>& body) {
+  // A closed pipe downstream must surface as a write error (exit 74), not SIGPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
+  const std::string& tool = cli.tool();
+  try {
+    if (!cli.parse(argc, argv)) {
+      if (std::fflush(stdout) != 0 || std::ferror(stdout)) return kExitIoErr;
+      return kExitOk;
+    }
+    Run run(cli);
+    body(run);
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      std::cerr << tool << ": error: <stdout>: write failed\n";
+      return kExitIoErr;
+    }
+    return kExitOk;
+  } catch (const Error& e) {
+    std::fflush(stdout);
+    std::cerr << tool << ": error: " << e.line() << "\n";
+    return e.code();
+  } catch (const std::bad_alloc&) {
+    std::cerr << tool << ": error: out of memory\n";
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    std::cerr << tool << ": error: internal: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}
+
+}  // namespace sj

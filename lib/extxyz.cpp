@@ -1,0 +1,212 @@
+#include "extxyz.hpp"
+
+#include "errors.hpp"
+
+#include <Eigen/QR>
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+namespace sj {
+
+namespace {
+void append_number(std::string& out, double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  out += buf;
+}
+}  // namespace
+
+std::string extxyz_text(const ParticleData& data) {
+  validate(data, data.source);
+  std::string out;
+  const size_t n = data.size();
+  for (const Frame& f : data.frames) {
+    out += std::to_string(n) + "\nLattice=\"";
+    const Mat3 e = f.box.edges();
+    for (int k = 0; k < 9; ++k) {
+      if (k) out += ' ';
+      append_number(out, e(k / 3, k % 3));
+    }
+    out += "\" Properties=species:S:1:pos:R:3:radius:R:1";
+    if (!f.velocity.empty()) out += ":vel:R:3";
+    for (const auto& s : f.scalars) out += ":" + s.first + ":R:1";
+    out += " pbc=\"T T T\" shear_strain=";
+    append_number(out, f.box.shear_strain());
+    out += " step=" + std::to_string(f.step) + " time=";
+    append_number(out, f.time);
+    out += '\n';
+    for (size_t i = 0; i < n; ++i) {
+      out += 'X';
+      for (int k = 0; k < 3; ++k) out += ' ', append_number(out, f.position[i][k]);
+      out += ' ', append_number(out, 0.5 * data.diameter[i]);
+      if (!f.velocity.empty())
+        for (int k = 0; k < 3; ++k) out += ' ', append_number(out, f.velocity[i][k]);
+      for (const auto& s : f.scalars) out += ' ', append_number(out, s.second[i]);
+      out += '\n';
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// key=value pairs of the comment line; values may be "quoted".
+std::map<std::string, std::string> parse_header(const std::string& line, const std::string& where, size_t lineno) {
+  std::map<std::string, std::string> kv;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && std::isspace((unsigned char)line[i])) ++i;
+    if (i >= line.size()) break;
+    size_t k = i;
+    while (k < line.size() && line[k] != '=' && !std::isspace((unsigned char)line[k])) ++k;
+    std::string key = line.substr(i, k - i), value;
+    if (k < line.size() && line[k] == '=') {
+      ++k;
+      if (k < line.size() && line[k] == '"') {
+        const size_t end = line.find('"', k + 1);
+        if (end == std::string::npos)
+          throw DataError(where, "line " + std::to_string(lineno) + ": unterminated quote in extended XYZ header");
+        value = line.substr(k + 1, end - k - 1);
+        k = end + 1;
+      } else {
+        size_t end = k;
+        while (end < line.size() && !std::isspace((unsigned char)line[end])) ++end;
+        value = line.substr(k, end - k);
+        k = end;
+      }
+    } else {
+      value = "T";  // a bare key is a true flag
+    }
+    for (auto& c : key) c = (char)std::tolower((unsigned char)c);
+    kv[key] = value;
+    i = k;
+  }
+  return kv;
+}
+
+double to_double(const std::string& s, const std::string& where, size_t lineno) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end == s.c_str() || *end != '\0')
+    throw DataError(where, "line " + std::to_string(lineno) + ": '" + s + "' is not a number");
+  return v;
+}
+
+struct Property {
+  std::string name;
+  char type;
+  int count;
+};
+
+// Rotates a general lattice (rows a, b, c) and the positions into restricted triclinic form.
+Box restricted_box(Mat3 rows, Positions& pos, const std::string& where) {
+  const double scale = rows.cwiseAbs().maxCoeff();
+  const bool restricted = std::abs(rows(0, 1)) <= 1e-12 * scale && std::abs(rows(0, 2)) <= 1e-12 * scale &&
+                          std::abs(rows(1, 2)) <= 1e-12 * scale;
+  if (!restricted) {
+    if (rows.determinant() <= 0) throw DataError(where, "Lattice is left-handed or degenerate");
+    Eigen::HouseholderQR<Mat3> qr(rows.transpose());
+    Mat3 q = qr.householderQ(), r = qr.matrixQR().triangularView<Eigen::Upper>();
+    for (int k = 0; k < 3; ++k)
+      if (r(k, k) < 0) r.row(k) *= -1, q.col(k) *= -1;
+    rows = r.transpose();
+    for (Vec3& p : pos) p = (p.transpose() * q).transpose();
+    rows(0, 1) = rows(0, 2) = rows(1, 2) = 0;
+  }
+  return Box::from_edges(rows, where);
+}
+
+}  // namespace
+
+ParticleData extxyz_parse(const std::string& text, const std::string& where) {
+  ParticleData data;
+  data.source = where;
+  std::istringstream in(text);
+  std::string line;
+  size_t lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank lines between frames
+    char* end = nullptr;
+    const long long n = std::strtoll(line.c_str(), &end, 10);
+    if (end == line.c_str() || std::string(end).find_first_not_of(" \t\r") != std::string::npos)
+      throw DataError(where, "line " + std::to_string(lineno) + ": expected a particle count, found '" + line + "'");
+    if (n <= 0) throw DataError(where, "line " + std::to_string(lineno) + ": particle count must be positive");
+    if (!std::getline(in, line)) throw DataError(where, "truncated: no header line after the particle count");
+    ++lineno;
+    const auto kv = parse_header(line, where, lineno);
+    auto lat = kv.find("lattice");
+    if (lat == kv.end()) throw DataError(where, "line " + std::to_string(lineno) + ": no Lattice= (a periodic box is required)");
+    std::istringstream ls(lat->second);
+    Mat3 rows;
+    for (int k = 0; k < 9; ++k) {
+      std::string tok;
+      if (!(ls >> tok)) throw DataError(where, "line " + std::to_string(lineno) + ": Lattice needs 9 numbers");
+      rows(k / 3, k % 3) = to_double(tok, where, lineno);
+    }
+    std::vector<Property> props;
+    {
+      auto pr = kv.find("properties");
+      std::string spec = pr == kv.end() ? "species:S:1:pos:R:3" : pr->second;
+      std::istringstream ps(spec);
+      std::string name, type, count;
+      while (std::getline(ps, name, ':') && std::getline(ps, type, ':') && std::getline(ps, count, ':')) {
+        for (auto& c : name) c = (char)std::tolower((unsigned char)c);
+        props.push_back({name, type.empty() ? 'R' : type[0], std::atoi(count.c_str())});
+      }
+      bool has_pos = false;
+      for (auto& p : props) has_pos |= p.name == "pos" && p.count == 3;
+      if (!has_pos) throw DataError(where, "line " + std::to_string(lineno) + ": Properties has no pos:R:3");
+    }
+    Frame f;
+    f.position.resize((size_t)n);
+    std::vector<double> diameter((size_t)n, 1.0);
+    bool has_vel = false;
+    for (auto& p : props) has_vel |= (p.name == "vel" || p.name == "velo" || p.name == "velocities") && p.count == 3;
+    if (has_vel) f.velocity.resize((size_t)n);
+    for (long long i = 0; i < n; ++i) {
+      if (!std::getline(in, line))
+        throw DataError(where, "truncated: expected " + std::to_string(n) + " particle lines, found " + std::to_string(i));
+      ++lineno;
+      std::istringstream cs(line);
+      for (const Property& p : props) {
+        for (int c = 0; c < p.count; ++c) {
+          std::string tok;
+          if (!(cs >> tok)) throw DataError(where, "line " + std::to_string(lineno) + ": too few columns");
+          if (p.type == 'S' || p.type == 'L') continue;
+          const double v = to_double(tok, where, lineno);
+          if (p.name == "pos") f.position[i][c] = v;
+          else if (p.name == "radius") diameter[i] = 2 * v;
+          else if (p.name == "diameter") diameter[i] = v;
+          else if (has_vel && (p.name == "vel" || p.name == "velo" || p.name == "velocities")) f.velocity[i][c] = v;
+          else if (p.count == 1) {
+            auto& col = f.scalars[p.name];
+            col.resize((size_t)n);
+            col[i] = v;
+          }
+        }
+      }
+    }
+    f.box = restricted_box(rows, f.position, where);
+    if (auto s = kv.find("shear_strain"); s != kv.end())
+      if (!f.box.attach_shear_strain(to_double(s->second, where, lineno)))
+        throw DataError(where, "shear_strain does not match the Lattice tilt");
+    if (auto s = kv.find("step"); s != kv.end()) f.step = (int64_t)to_double(s->second, where, lineno);
+    if (auto s = kv.find("time"); s != kv.end()) f.time = to_double(s->second, where, lineno);
+    if (data.frames.empty())
+      data.diameter = diameter;
+    else if ((size_t)n != data.size())
+      throw DataError(where, "frames have different particle counts");
+    data.frames.push_back(std::move(f));
+  }
+  if (data.frames.empty()) throw DataError(where, "empty extended XYZ input");
+  validate(data, where);
+  return data;
+}
+
+}  // namespace sj

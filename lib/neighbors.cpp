@@ -1,0 +1,147 @@
+#include "neighbors.hpp"
+
+#include "errors.hpp"
+
+#include <algorithm>
+
+namespace sj {
+
+CellGrid::CellGrid(const Box& box, double rc) : box_(box), rc_(rc), rc2_(rc * rc) {
+  if (!(rc > 0) || !std::isfinite(rc)) throw InternalError("cell grid needs a positive cutoff");
+  const Vec3 w = box.perpendicular_widths();
+  long total = 1;
+  for (int k = 0; k < 3; ++k) {
+    n_[k] = std::max(1, (int)std::floor(w[k] / rc));
+    // Keep memory linear in N even for a tiny cutoff in a huge box.
+    n_[k] = std::min(n_[k], 1024);
+    const double cell_width = w[k] / n_[k];
+    range_[k] = std::max(1, (int)std::ceil(rc / cell_width * (1 + 1e-12)));
+    total *= n_[k];
+  }
+  members_.assign((size_t)total, {});
+  stencil_.resize((size_t)total);
+  for (int z0 = 0; z0 < n_[2]; ++z0)
+    for (int y0 = 0; y0 < n_[1]; ++y0)
+      for (int x0 = 0; x0 < n_[0]; ++x0) {
+        auto& st = stencil_[(size_t)cell_index(x0, y0, z0)];
+        for (int oz = -range_[2]; oz <= range_[2]; ++oz)
+          for (int oy = -range_[1]; oy <= range_[1]; ++oy)
+            for (int ox = -range_[0]; ox <= range_[0]; ++ox) {
+              const int x = x0 + ox, y = y0 + oy, z = z0 + oz;
+              const int sx = (int)std::floor((double)x / n_[0]), sy = (int)std::floor((double)y / n_[1]),
+                        sz = (int)std::floor((double)z / n_[2]);
+              st.push_back({cell_index(x - sx * n_[0], y - sy * n_[1], z - sz * n_[2]), box.image(Int3(sx, sy, sz))});
+            }
+      }
+}
+
+void CellGrid::locate(const Vec3& r, int c[3], Int3& wrap) const {
+  const Vec3 s = box_.h_inv() * r;
+  for (int k = 0; k < 3; ++k) {
+    const double f = std::floor(s[k]);
+    wrap[k] = (int)f;
+    int ck = (int)std::floor((s[k] - f) * n_[k]);
+    c[k] = std::min(std::max(ck, 0), n_[k] - 1);
+  }
+}
+
+void CellGrid::assign(const Positions& pos) {
+  for (auto& m : members_) m.clear();
+  const size_t n = pos.size();
+  cell_of_.resize(n);
+  slot_of_.resize(n);
+  wrap_of_.resize(n);
+  wrapped_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    int c[3];
+    locate(pos[i], c, wrap_of_[i]);
+    wrapped_[i] = pos[i] - box_.image(wrap_of_[i]);
+    const int cell = cell_index(c[0], c[1], c[2]);
+    cell_of_[i] = cell;
+    slot_of_[i] = (int)members_[cell].size();
+    members_[cell].push_back((int)i);
+  }
+}
+
+void CellGrid::update(int i, const Vec3& r) {
+  int c[3];
+  locate(r, c, wrap_of_[i]);
+  wrapped_[i] = r - box_.image(wrap_of_[i]);
+  const int cell = cell_index(c[0], c[1], c[2]);
+  if (cell == cell_of_[i]) return;
+  auto& old = members_[cell_of_[i]];
+  const int last = old.back();
+  old[slot_of_[i]] = last;
+  slot_of_[last] = slot_of_[i];
+  old.pop_back();
+  cell_of_[i] = cell;
+  slot_of_[i] = (int)members_[cell].size();
+  members_[cell].push_back(i);
+}
+
+int CellGrid::add(const Vec3& r) {
+  const int i = (int)wrapped_.size();
+  int c[3];
+  Int3 w;
+  locate(r, c, w);
+  const int cell = cell_index(c[0], c[1], c[2]);
+  wrap_of_.push_back(w);
+  wrapped_.push_back(r - box_.image(w));
+  cell_of_.push_back(cell);
+  slot_of_.push_back((int)members_[cell].size());
+  members_[cell].push_back(i);
+  return i;
+}
+
+std::vector<PairImage> neighbor_pairs(const Box& box, const Positions& pos, double rc) {
+  CellGrid grid(box, rc);
+  grid.assign(pos);
+  std::vector<PairImage> out;
+  grid.for_each_pair([&](int i, int j, const Int3& s, const Vec3&, double) { out.push_back({i, j, s}); });
+  return out;
+}
+
+std::vector<PairImage> neighbor_pairs_brute(const Box& box, const Positions& pos, double rc) {
+  // Images n with |H n + d| < rc for some d inside the cell: bound |n_k| by the widths.
+  const Vec3 w = box.perpendicular_widths();
+  int m[3];
+  for (int k = 0; k < 3; ++k) m[k] = (int)std::ceil(rc / w[k]) + 1;
+  std::vector<PairImage> out;
+  const int n = (int)pos.size();
+  for (int i = 0; i < n; ++i)
+    for (int j = i; j < n; ++j)
+      for (int a = -m[0]; a <= m[0]; ++a)
+        for (int b = -m[1]; b <= m[1]; ++b)
+          for (int c = -m[2]; c <= m[2]; ++c) {
+            const Int3 s(a, b, c);
+            if (i == j && !(c > 0 || (c == 0 && (b > 0 || (b == 0 && a > 0))))) continue;
+            if ((pos[j] - pos[i] + box.image(s)).squaredNorm() < rc * rc) out.push_back({i, j, s});
+          }
+  return out;
+}
+
+void VerletList::build(const Box& box, const Positions& pos) {
+  pairs_ = neighbor_pairs(box, pos, rc_ + skin_);
+  box0_ = box;
+  frac0_.resize(pos.size());
+  for (size_t i = 0; i < pos.size(); ++i) frac0_[i] = box.fractional(pos[i]);
+  built_ = true;
+  ++builds_;
+}
+
+bool VerletList::needs_rebuild(const Box& box, const Positions& pos) const {
+  if (pos.size() != frac0_.size()) return true;
+  if (box.lx() != box0_.lx() || box.ly() != box0_.ly() || box.lz() != box0_.lz() ||
+      box.xy() != box0_.xy() || box.yz() != box0_.yz())
+    return true;
+  const double dxz = box.xz() - box0_.xz();
+  if (std::abs(dxz) > 0.25 * box.lx()) return true;  // the box flipped: new image basis
+  // Co-moving displacement u_i = H (s_i - s_i0); a listed-or-not pair's distance changes
+  // by at most |u_i| + |u_j| + |dxz| (rc + skin) / lz.
+  double umax2 = 0;
+  for (size_t i = 0; i < pos.size(); ++i)
+    umax2 = std::max(umax2, box.cartesian(box.fractional(pos[i]) - frac0_[i]).squaredNorm());
+  return 2 * std::sqrt(umax2) + std::abs(dxz) * (rc_ + skin_) / box.lz() >= skin_;
+}
+
+}  // namespace sj

@@ -1,0 +1,32 @@
+// Reading and writing particle files by path, where "-" is stdin / stdout.
+//
+// The input format is recognised by its first bytes (the HDF5 signature, or a particle
+// count for extended XYZ), never by its name, so pipes work. Output goes through a
+// temporary file beside the target that is renamed on success: a failed run leaves no
+// partial file.
+#pragma once
+#include "particles.hpp"
+
+#include <string>
+#include <vector>
+
+namespace sj {
+
+enum class Format { h5md, extxyz };
+
+// All bytes of a file or of stdin ("-"). Throws NoInputError / DataError (empty).
+std::vector<unsigned char> read_all(const std::string& path);
+// Name used in messages: the path, or "<stdin>" / "<stdout>".
+std::string display_name(const std::string& path, bool output = false);
+
+ParticleData read_particles(const std::string& path);
+
+// Format from an explicit request ("h5md", "xyz", or "auto": by extension, else h5md).
+Format output_format(const std::string& path, const std::string& requested);
+void write_particles(const std::string& path, const ParticleData& data, Format format);
+
+// Atomic write (temporary name + rename), or stdout for "-"; checks every write and
+// the final close. `binary` output is refused on a terminal.
+void write_output(const std::string& path, const void* bytes, size_t size, bool binary);
+
+}  // namespace sj

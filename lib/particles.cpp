@@ -1,0 +1,81 @@
+#include "particles.hpp"
+
+#include "errors.hpp"
+#include "neighbors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace sj {
+
+double packing_fraction(const std::vector<double>& diameter, const Box& box) {
+  double v = 0;
+  for (double d : diameter) v += M_PI / 6 * d * d * d;
+  return v / box.volume();
+}
+
+void validate(const ParticleData& data, const std::string& where) {
+  const size_t n = data.diameter.size();
+  if (n == 0) throw DataError(where, "no particles (N = 0)");
+  if (data.frames.empty()) throw DataError(where, "no frames");
+  for (size_t i = 0; i < n; ++i)
+    if (!(data.diameter[i] > 0) || !std::isfinite(data.diameter[i]))
+      throw DataError(where, "diameter of particle " + std::to_string(i) + " is not a positive number");
+  for (size_t f = 0; f < data.frames.size(); ++f) {
+    const Frame& fr = data.frames[f];
+    if (fr.position.size() != n)
+      throw DataError(where, "frame " + std::to_string(f) + " has " + std::to_string(fr.position.size()) +
+                                 " positions for " + std::to_string(n) + " particles");
+    if (!fr.velocity.empty() && fr.velocity.size() != n)
+      throw DataError(where, "frame " + std::to_string(f) + " has a velocity count that differs from N");
+    for (size_t i = 0; i < n; ++i)
+      if (!fr.position[i].allFinite())
+        throw DataError(where, "position of particle " + std::to_string(i) + " is NaN or infinite");
+    for (size_t i = 0; i < fr.velocity.size(); ++i)
+      if (!fr.velocity[i].allFinite())
+        throw DataError(where, "velocity of particle " + std::to_string(i) + " is NaN or infinite");
+    for (const auto& [name, v] : fr.scalars)
+      if (v.size() != n) throw DataError(where, "per-particle '" + name + "' has the wrong length");
+  }
+  for (const auto& p : data.contacts.pairs)
+    if (p[0] < 0 || p[1] < 0 || (size_t)p[0] >= n || (size_t)p[1] >= n)
+      throw DataError(where, "contact list names a particle that does not exist");
+  for (const auto& [name, v] : data.contacts.data)
+    if (v.size() != data.contacts.pairs.size())
+      throw DataError(where, "per-contact '" + name + "' has the wrong length");
+}
+
+namespace {
+struct ClosestPair {
+  double ratio;
+  int i, j;
+};
+ClosestPair closest_pair(const ParticleData& data, double limit) {
+  const Frame& f = data.last();
+  const double dmax = *std::max_element(data.diameter.begin(), data.diameter.end());
+  ClosestPair best{limit, -1, -1};
+  CellGrid grid(f.box, limit * dmax);
+  grid.assign(f.position);
+  grid.for_each_pair([&](int i, int j, const Int3&, const Vec3&, double r2) {
+    const double ratio = std::sqrt(r2) / (0.5 * (data.diameter[i] + data.diameter[j]));
+    if (ratio < best.ratio) best = {ratio, i, j};
+  });
+  return best;
+}
+}  // namespace
+
+double min_contact_ratio(const ParticleData& data, double limit) { return closest_pair(data, limit).ratio; }
+
+void check_no_overlaps(const ParticleData& data, const std::string& where, double rel_tol) {
+  const ClosestPair c = closest_pair(data, 1.0);
+  if (c.i >= 0 && c.ratio < 1 - rel_tol) {
+    std::ostringstream msg;
+    msg.precision(10);
+    msg << "hard spheres " << c.i << " and " << c.j << " overlap (distance " << c.ratio
+        << " of contact); not a valid hard-sphere configuration";
+    throw DataError(where, msg.str());
+  }
+}
+
+}  // namespace sj

@@ -1,0 +1,80 @@
+// The in-memory particle data every tool reads and writes, independent of file format.
+//
+// A ParticleData holds one or more frames (snapshots) of the same N spheres, the
+// per-sphere diameters, an optional contact list for the last frame, observable time
+// series, and the provenance chain: one JSON record per tool that touched the data.
+#pragma once
+#include "box.hpp"
+#include "vec.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace sj {
+
+using json = nlohmann::json;
+
+// One snapshot: box (with its exact shear strain), positions, optional velocities and
+// optional named per-particle scalars (e.g. "contacts", "free_volume").
+struct Frame {
+  int64_t step = 0;
+  double time = 0;
+  Box box;
+  Positions position;
+  Positions velocity;  // empty when the state has none (athermal states)
+  std::map<std::string, std::vector<double>> scalars;
+};
+
+// A time series recorded along a run (strain, energy, stress, residual force, ...).
+// `value` is row-major with `width` columns per entry.
+struct Series {
+  std::vector<int64_t> step;
+  std::vector<double> time;
+  std::vector<double> value;
+  int width = 1;
+  void push(int64_t s, double t, double v) { step.push_back(s), time.push_back(t), value.push_back(v); }
+  size_t size() const { return step.size(); }
+};
+
+// Contacts of the last frame: index pairs, and named per-contact arrays (force, gap...).
+struct Contacts {
+  std::vector<std::array<int, 2>> pairs;
+  std::map<std::string, std::vector<double>> data;
+  bool empty() const { return pairs.empty(); }
+};
+
+struct ParticleData {
+  std::vector<double> diameter;  // per particle; the same in every frame
+  std::vector<Frame> frames;
+  Contacts contacts;
+  std::map<std::string, Series> observables;
+  json provenance = json::array();  // oldest record first
+  std::string source;               // where it was read from ("-" for stdin); for messages
+
+  size_t size() const { return diameter.size(); }
+  Frame& last() { return frames.back(); }
+  const Frame& last() const { return frames.back(); }
+};
+
+// Sum of sphere volumes over the box volume.
+double packing_fraction(const std::vector<double>& diameter, const Box& box);
+
+// Structural checks shared by all readers: N > 0, consistent sizes, finite positions and
+// velocities, positive finite diameters. Throws DataError naming `where`.
+void validate(const ParticleData& data, const std::string& where);
+
+// Hard spheres must not overlap: throws DataError naming the first offending pair when
+// some pair is closer than (d_i + d_j)/2 * (1 - rel_tol).
+void check_no_overlaps(const ParticleData& data, const std::string& where, double rel_tol = 1e-12);
+
+// The smallest ratio r_ij / ((d_i + d_j)/2) over all pairs in the last frame (at most
+// `limit`, the search radius in units of the largest diameter; returns limit if no pair
+// is closer). Below 1 means overlaps.
+double min_contact_ratio(const ParticleData& data, double limit = 1.5);
+
+}  // namespace sj

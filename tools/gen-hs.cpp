@@ -1,0 +1,145 @@
+// gen-hs: equilibrated hard-sphere fluids by Monte Carlo, at any density from 0.05 to
+// where MC compression still works (0.60), or lower-density states by rescaling the box
+// of an existing packing (--from). The initial configurations of the paper's Methods.
+#include "cli.hpp"
+#include "hard_sphere_fluid.hpp"
+#include "particle_io.hpp"
+
+#include <cmath>
+#include <sstream>
+
+using namespace sj;
+
+namespace {
+
+json pressure_json(const FluidResult& r, double phi) {
+  if (!r.pressure) return json{{"measure", "none (no production sweeps)"}};
+  const PressureReport& p = *r.pressure;
+  json j{{"measure", "reduced pressure P/(rho kT) = 1 + 4 phi g(sigma+), block standard error"},
+         {"reduced_pressure", p.reduced_pressure},
+         {"reduced_pressure_error", p.error},
+         {"g_contact", p.g_contact},
+         {"g_contact_error", p.g_error},
+         {"samples", p.samples},
+         {"blocks", p.blocks},
+         {"carnahan_starling", carnahan_starling(phi)}};
+  return j;
+}
+
+// Decompress a packing by rescaling its box (the paper's second route).
+FluidResult from_packing(const ParticleData& in, double phi, long sweeps, long sample_every, double acceptance,
+                         uint64_t seed, const Run& run) {
+  check_no_overlaps(in, in.source);
+  const double phi0 = packing_fraction(in.diameter, in.last().box);
+  const double s = std::cbrt(phi0 / phi);
+  if (s < 1) {
+    const double m = min_contact_ratio(in, 1.5);
+    if (m * s < 1) {
+      std::ostringstream msg;
+      msg << "rescaling from phi = " << phi0 << " to " << phi << " would create overlaps (closest pair at " << m
+          << " of contact allows phi <= " << phi0 * m * m * m << "); --from only decompresses";
+      throw NotDoneError(msg.str(), in.source);
+    }
+  }
+  HardSphereMC mc(in.last().box, in.last().position, in.diameter, seed);
+  mc.rescale(s);
+  ProgressFn progress = [&](const std::string& m) { run.progress(m); };
+  return run_production(mc, sweeps > 0 ? std::min<long>(100, sweeps / 10 + 1) : 0, sweeps, sample_every,
+                        acceptance, 0.1, progress);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Cli cli("gen-hs", "[-n N] --phi PHI [options] [-o OUT]",
+          "Equilibrated hard-sphere fluid of N unit-diameter spheres by Monte Carlo: random insertion,\n"
+          "MC compression to --phi-start (0.45), equilibration, MC compression or expansion to --phi,\n"
+          "then --sweeps production sweeps that measure the pressure from the contact value of g(r).\n"
+          "With --from, rescale the box of an existing packing to a lower density instead.");
+  cli.option("number", "N", "", "number of spheres", 'n')
+      .option("phi", "PHI", "", "target packing fraction (0 < PHI <= 0.60 by MC; up to 0.64 with --from)")
+      .option("phi-start", "PHI", "0.45", "density at which the fluid is equilibrated first")
+      .option("equil-sweeps", "K", "1000", "MC sweeps at --phi-start before moving to --phi")
+      .option("sweeps", "K", "1000", "production sweeps at --phi (pressure sampled); with --from default 0")
+      .option("sample-every", "K", "1", "sweeps between pressure samples")
+      .option("acceptance", "A", "0.4", "target acceptance ratio for the step-size tuning")
+      .option("max-compress-sweeps", "K", "200000", "give up (exit 1) when MC compression needs more sweeps")
+      .option("seed", "S", "1", "random seed (recorded in the output)")
+      .option("from", "PACKING", "", "rescale the box of this packing ('-' for stdin) instead of running MC from scratch")
+      .output_options()
+      .example("gen-hs -n 2000 --phi 0.58 --seed 7 -o fluid.h5")
+      .example("gen-hs --from jammed.h5 --phi 0.61 -o start.h5")
+      .example("gen-hs -n 500 --phi 0.45 | sj-convert --format xyz > fluid.xyz");
+  return run_tool(cli, argc, argv, [&](Run& run) {
+    if (!cli.has("phi")) throw UsageError("--phi is required");
+    const double phi = positive_real(cli, "phi");
+    const long long seed = cli.integer("seed");
+    if (seed < 0) throw UsageError("--seed must be non-negative");
+    const long sample_every = (long)positive_integer(cli, "sample-every");
+    const double acceptance = positive_real(cli, "acceptance");
+    if (acceptance >= 1) throw UsageError("--acceptance must be below 1");
+    if (phi > kRandomClosePacking)
+      throw UsageError("--phi " + cli.str("phi") + " is above random close packing (0.64): no disordered packing exists");
+    const std::string out_path = cli.str("output");
+    const Format format = output_format(out_path, cli.str("format"));
+
+    ParticleData in, out;
+    FluidResult r;
+    const bool from = cli.has("from");
+    if (from) {
+      if (cli.has("number")) throw UsageError("--from takes N from the packing; drop -n");
+      const long sweeps = cli.has("sweeps") ? (long)cli.integer("sweeps") : 0;
+      if (sweeps < 0) throw UsageError("--sweeps must be non-negative");
+      in = read_particles(cli.str("from"));
+      r = from_packing(in, phi, sweeps, sample_every, acceptance, (uint64_t)seed, run);
+    } else {
+      if (!cli.has("number")) throw UsageError("-n/--number is required (or --from PACKING)");
+      FluidRequest req;
+      req.n = (long)positive_integer(cli, "number");
+      req.phi = phi;
+      req.phi_start = positive_real(cli, "phi-start");
+      req.equil_sweeps = (long)cli.integer("equil-sweeps");
+      req.sweeps = (long)cli.integer("sweeps");
+      if (req.equil_sweeps < 0 || req.sweeps < 0) throw UsageError("sweep counts must be non-negative");
+      req.sample_every = sample_every;
+      req.acceptance = acceptance;
+      req.max_compress_sweeps = (long)positive_integer(cli, "max-compress-sweeps");
+      req.seed = (uint64_t)seed;
+      if (phi > kMaxMcPhi || req.phi_start > kMaxMcPhi)
+        throw NotDoneError("MC compression of a monodisperse fluid beyond phi = 0.60 is impractically slow and "
+                           "crystallises; jam with ls-compress, then decompress: gen-hs --from PACKING --phi " +
+                           cli.str("phi"));
+      r = generate_fluid(req, [&](const std::string& m) { run.progress(m); });
+      r.compress_sweeps = r.compress_sweeps;
+    }
+
+    out.diameter = r.diameter;
+    Frame f;
+    f.box = r.box;
+    f.position = r.position;
+    f.step = r.sweeps_total;
+    out.frames.push_back(std::move(f));
+    out.source = out_path;
+    const double phi_out = packing_fraction(out.diameter, out.last().box);
+    json work{{"n", out.size()},
+              {"phi", phi_out},
+              {"sweeps", r.sweeps_total},
+              {"compress_sweeps", r.compress_sweeps},
+              {"production_sweeps", r.production_sweeps},
+              {"acceptance", r.acceptance},
+              {"step", r.step},
+              {"min_contact_ratio", r.min_contact_ratio},
+              {"seed", seed}};
+    json error = pressure_json(r, phi_out);
+    if (r.pressure) {
+      Series p;
+      p.width = 2;
+      p.step.push_back(r.sweeps_total), p.time.push_back(0);
+      p.value = {r.pressure->reduced_pressure, r.pressure->error};
+      out.observables["reduced_pressure"] = p;
+    }
+    run.stamp(out, from ? &in : nullptr, json{{"work", work}, {"error", error}});
+    write_particles(out_path, out, format);
+    run.summary(work, error);
+  });
+}

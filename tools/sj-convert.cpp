@@ -1,0 +1,64 @@
+// sj-convert: particle files between H5MD and extended XYZ (for OVITO and ASE), and a
+// quick look at what a file holds. Any tool reads either format; this one writes both.
+#include "cli.hpp"
+#include "particle_io.hpp"
+
+#include <iostream>
+
+using namespace sj;
+
+int main(int argc, char** argv) {
+  Cli cli("sj-convert", "[options] [IN] [-o OUT]",
+          "Read a particle file (H5MD or extended XYZ, recognised by its first bytes; '-' or nothing\n"
+          "for stdin) and write it as extended XYZ (default) or H5MD. Provenance is kept and this\n"
+          "conversion appended. --info prints N, packing fraction, box, strain and provenance instead.");
+  cli.positional("IN", "input particle file, '-' for stdin")
+      .output_options()
+      .option("frame", "K", "all", "write only frame K (0-based; negative counts from the end)")
+      .flag("info", "print a JSON description of the file on stdout instead of converting")
+      .example("gen-hs -n 500 --phi 0.45 | sj-convert > fluid.xyz")
+      .example("sj-convert fluid.xyz -o fluid.h5")
+      .example("sj-convert --info sheared.h5");
+  return run_tool(cli, argc, argv, [&](Run& run) {
+    ParticleData data = read_particles(cli.input());
+    if (cli.str("frame") != "all") {
+      long long k = cli.integer("frame");
+      const long long t = (long long)data.frames.size();
+      if (k < 0) k += t;
+      if (k < 0 || k >= t) throw UsageError("--frame " + cli.str("frame") + " is out of range (file has " + std::to_string(t) + " frames)");
+      Frame f = data.frames[(size_t)k];
+      data.frames = {f};
+    }
+    const Box& box = data.last().box;
+    json work{{"n", data.size()}, {"frames", data.frames.size()}, {"phi", packing_fraction(data.diameter, box)}};
+    if (cli.has("info")) {
+      json info = work;
+      info["source"] = data.source;
+      info["box"] = {{"lx", box.lx()}, {"ly", box.ly()}, {"lz", box.lz()}, {"xy", box.xy()}, {"xz", box.xz()},
+                     {"yz", box.yz()}};
+      info["shear_strain"] = box.shear_strain();
+      info["has_velocity"] = !data.last().velocity.empty();
+      json scalars = json::array();
+      for (const auto& s : data.last().scalars) scalars.push_back(s.first);
+      info["per_particle"] = scalars;
+      info["contacts"] = data.contacts.pairs.size();
+      json obs = json::array();
+      for (const auto& o : data.observables) obs.push_back(o.first);
+      info["observables"] = obs;
+      info["provenance"] = data.provenance;
+      std::cout << info.dump(1) << "\n";
+      run.summary(work, json{{"measure", "none (format conversion is exact)"}});
+      return;
+    }
+    const std::string out_path = cli.str("output");
+    const std::string requested = cli.str("format");
+    const Format format = requested == "auto" && (out_path == "-" || out_path.empty())
+                              ? Format::extxyz
+                              : output_format(out_path, requested);
+    ParticleData out = data;
+    out.source = out_path;
+    run.stamp(out, &data, json{{"work", work}});
+    write_particles(out_path, out, format);
+    run.summary(work, json{{"measure", "none (format conversion is exact: 17 significant digits)"}});
+  });
+}
