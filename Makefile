@@ -10,7 +10,7 @@ CPPFLAGS += -Ilib -Ibuild -isystem /usr/include/eigen3 -isystem /usr/include/hdf
 LDLIBS   := -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5_hl -lhdf5
 STD      := -std=c++17
 
-TOOLS    := gen-hs sj-convert
+TOOLS    := $(notdir $(basename $(wildcard tools/*.cpp)))
 LIB_SRC  := $(wildcard lib/*.cpp)
 LIB_OBJ  := $(LIB_SRC:lib/%.cpp=build/lib/%.o)
 UNIT_SRC := $(wildcard tests/unit/*.cpp)
@@ -57,7 +57,7 @@ deps:
 
 # The README's test command. Installs what is missing, builds, runs unit and tool tests.
 test: deps
-	@$(MAKE) --no-print-directory -j2 all bin/unit-tests
+	@$(MAKE) --no-print-directory -j2 WERROR=1 all bin/unit-tests
 	@bash scripts/run-tests.sh
 
 unit: bin/unit-tests
@@ -69,8 +69,9 @@ validate: all
 bench: all
 	bash bench/run-all.sh
 
-demo: all
-	bash scripts/demo.sh
+demo: deps
+	@$(MAKE) --no-print-directory -j2 all
+	@bash scripts/demo.sh
 
 format:
 	clang-format -i lib/*.hpp lib/*.cpp tools/*.cpp tests/unit/*.cpp

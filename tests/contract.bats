@@ -1,0 +1,78 @@
+#!/usr/bin/env bats
+# The command-line contract, enumerated over every tool in bin/: --help, --version,
+# unknown options, and refusal of bad input with one line, an exit code from the table,
+# and no output file.
+
+bats_require_minimum_version 1.5.0
+setup_file() {
+  load helpers
+  export FIX="$BATS_FILE_TMPDIR/fix"
+  make_fixtures "$FIX"
+}
+setup() { load helpers; }
+
+@test "every tool has --help with synopsis, options, exit status and an example" {
+  for tool in $(all_tools); do
+    run -0 --separate-stderr t "$tool" --help
+    assert_output --partial "Usage: $tool"
+    assert_output --partial "Options:"
+    assert_output --partial "Exit status:"
+    assert_output --partial "Examples:"
+  done
+}
+
+@test "every tool prints a one-line --version with its git revision" {
+  for tool in $(all_tools); do
+    run -0 --separate-stderr t "$tool" --version
+    [[ $(printf '%s\n' "$output" | wc -l) -eq 1 ]]
+    assert_output --regexp "^$tool [0-9]+\.[0-9]+\.[0-9]+ \(git [^)]+\)$"
+  done
+}
+
+@test "every tool rejects an unknown option with exit 2 and one line" {
+  for tool in $(all_tools); do
+    run -2 --separate-stderr t "$tool" --no-such-option
+    assert_one_line_error "$tool" "--no-such-option"
+  done
+}
+
+# One test per kind of bad input, each over every tool that reads particle files.
+bad_input() {  # $1 fixture name, $2 expected exit code, $3 text expected in the message
+  local in="$FIX/$1"
+  for tool in $(all_tools); do
+    local out="$BATS_TEST_TMPDIR/$tool.out.h5"
+    run --separate-stderr t $(invoke_on_input "$tool" "$in" "$out")
+    [[ $status -eq $2 ]] || { echo "$tool on $1: exit $status, expected $2; stderr: $stderr"; return 1; }
+    assert_one_line_error "$tool" "$in"
+    [[ -z $3 || $stderr == *"$3"* ]] || { echo "$tool on $1: message lacks '$3': $stderr"; return 1; }
+    assert_no_output "$out"
+  done
+}
+
+@test "missing input file: exit 66, names the file" { bad_input missing.h5 66 "No such file"; }
+@test "empty input file: exit 65" { bad_input empty.h5 65 "empty"; }
+@test "truncated HDF5 file: exit 65" { bad_input truncated.h5 65 ""; }
+@test "not a particle file: exit 65" { bad_input text.h5 65 "not an HDF5"; }
+@test "HDF5 without H5MD groups: exit 65" { bad_input nogroups.h5 65 "/particles"; }
+@test "NaN coordinates: exit 65" { bad_input nan.xyz 65 "NaN"; }
+@test "infinite coordinates: exit 65" { bad_input inf.xyz 65 "infinite"; }
+@test "negative particle count: exit 65" { bad_input negative.xyz 65 "positive"; }
+@test "truncated extended XYZ: exit 65" { bad_input short.xyz 65 "truncated"; }
+
+@test "negative control: a valid file passes the same harness (the harness can tell)" {
+  for tool in $(all_tools); do
+    local out="$BATS_TEST_TMPDIR/$tool.ok.h5"
+    run --separate-stderr t $(invoke_on_input "$tool" "$FIX/fluid.h5" "$out")
+    [[ $status -eq 0 ]] || { echo "$tool failed on a valid file: $stderr"; return 1; }
+  done
+}
+
+@test "a directory or unwritable output gives exit 73 and no partial file" {
+  run -73 --separate-stderr t sj-convert "$FIX/fluid.h5" -o /nonexistent-dir/out.xyz
+  assert_one_line_error sj-convert "/nonexistent-dir/out.xyz"
+}
+
+@test "a closed pipe downstream is a write error, not silent truncation" {
+  run --separate-stderr bash -c "gen-hs -n 2000 --phi 0.2 --equil-sweeps 0 --sweeps 0 --format xyz | head -c 10 >/dev/null; echo \${PIPESTATUS[0]}"
+  assert_output "74"
+}

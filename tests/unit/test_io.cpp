@@ -1,0 +1,111 @@
+// Particle files: H5MD and extended XYZ round trips are exact, bytes are reproducible,
+// strain survives box flips, and damaged input is refused with a DataError.
+#include "errors.hpp"
+#include "extxyz.hpp"
+#include "h5md.hpp"
+#include "particles.hpp"
+#include "random.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace sj;
+
+namespace {
+ParticleData sample(int n = 50, int frames = 2) {
+  ParticleData d;
+  d.source = "test";
+  Rng rng(7, "io");
+  d.diameter.assign(n, 1.0);
+  d.diameter[3] = 1.4;
+  for (int f = 0; f < frames; ++f) {
+    Frame fr;
+    fr.box = Box(6, 6, 6);
+    fr.box.set_shear_strain(0.3 + 0.5 * f);  // frame 1 is past a flip
+    fr.step = 10 * f;
+    fr.time = 0.5 * f;
+    for (int i = 0; i < n; ++i) {
+      fr.position.push_back(fr.box.cartesian(Vec3(rng.uniform(), rng.uniform(), rng.uniform())));
+      fr.velocity.push_back(Vec3(rng.normal(), rng.normal(), rng.normal()));
+    }
+    fr.scalars["z"] = std::vector<double>(n, 4.0 + f);
+    d.frames.push_back(fr);
+  }
+  d.contacts.pairs = {{0, 1}, {2, 5}};
+  d.contacts.data["force"] = {0.25, 1e-12};
+  Series s;
+  s.push(0, 0, 1.5), s.push(1, 0.1, -2.5);
+  d.observables["shear_stress"] = s;
+  d.provenance = json::array({json{{"tool", "test"}, {"seed", 5}}});
+  return d;
+}
+
+void expect_equal(const ParticleData& a, const ParticleData& b) {
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  EXPECT_EQ(a.diameter, b.diameter);
+  for (size_t f = 0; f < a.frames.size(); ++f) {
+    const Frame &x = a.frames[f], &y = b.frames[f];
+    EXPECT_EQ(x.step, y.step);
+    EXPECT_EQ(x.time, y.time);
+    EXPECT_EQ(x.box.shear_strain(), y.box.shear_strain());
+    EXPECT_EQ(x.box.edges(), y.box.edges());
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(x.position[i], y.position[i]);  // bit-exact
+      EXPECT_EQ(x.velocity[i], y.velocity[i]);
+    }
+    EXPECT_EQ(x.scalars, y.scalars);
+  }
+}
+}  // namespace
+
+TEST(H5md, RoundTripIsExact) {
+  const ParticleData d = sample();
+  const ParticleData back = h5md_parse(h5md_image(d), "mem");
+  expect_equal(d, back);
+  EXPECT_EQ(back.contacts.pairs, d.contacts.pairs);
+  EXPECT_EQ(back.contacts.data, d.contacts.data);
+  EXPECT_EQ(back.observables.at("shear_stress").value, d.observables.at("shear_stress").value);
+  EXPECT_EQ(back.provenance, d.provenance);
+}
+
+TEST(H5md, BytesAreReproducible) {
+  EXPECT_EQ(h5md_image(sample()), h5md_image(sample()));
+}
+
+TEST(H5md, TruncatedOrForeignBytesAreDataErrors) {
+  auto img = h5md_image(sample());
+  for (size_t cut : {img.size() / 2, (size_t)600, (size_t)64}) {
+    std::vector<unsigned char> part(img.begin(), img.begin() + (long)cut);
+    EXPECT_THROW(h5md_parse(part, "cut"), DataError) << cut;
+  }
+}
+
+TEST(Extxyz, RoundTripIsExact) {
+  ParticleData d = sample();
+  const ParticleData back = extxyz_parse(extxyz_text(d), "mem");
+  expect_equal(d, back);
+}
+
+TEST(Extxyz, GeneralLatticeIsRotatedToRestrictedForm) {
+  // A cubic box of side 2 rotated by 30 degrees about z, one sphere at its centre and
+  // one at a corner: distances must survive the rotation.
+  const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+  std::string text = "2\nLattice=\"" + std::to_string(2 * c) + " " + std::to_string(2 * s) + " 0 " +
+                     std::to_string(-2 * s) + " " + std::to_string(2 * c) + " 0 0 0 2\" Properties=species:S:1:pos:R:3\n" +
+                     "X 0 0 0\nX " + std::to_string(c - s) + " " + std::to_string(s + c) + " 1\n";
+  const ParticleData d = extxyz_parse(text, "rot");
+  const Box& b = d.last().box;
+  EXPECT_NEAR(b.lx(), 2, 1e-5);
+  EXPECT_NEAR(b.xy(), 0, 1e-5);
+  EXPECT_NEAR((d.last().position[1] - d.last().position[0]).norm(), std::sqrt(3.0), 1e-5);
+}
+
+TEST(Extxyz, BadInputIsRefused) {
+  const std::string lat = "Lattice=\"3 0 0 0 3 0 0 0 3\" Properties=species:S:1:pos:R:3\n";
+  EXPECT_THROW(extxyz_parse("3\n" + lat + "X 0 0 0\nX 1 1 1\n", "t"), DataError);        // truncated
+  EXPECT_THROW(extxyz_parse("1\n" + lat + "X nan 0 0\n", "t"), DataError);              // NaN
+  EXPECT_THROW(extxyz_parse("1\n" + lat + "X inf 0 0\n", "t"), DataError);              // infinite
+  EXPECT_THROW(extxyz_parse("-2\n" + lat, "t"), DataError);                             // negative count
+  EXPECT_THROW(extxyz_parse("1\nProperties=species:S:1:pos:R:3\nX 0 0 0\n", "t"), DataError);  // no box
+  EXPECT_THROW(extxyz_parse("1\n" + lat + "X 0 zero 0\n", "t"), DataError);
+}
