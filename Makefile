@@ -16,7 +16,7 @@ LIB_OBJ  := $(LIB_SRC:lib/%.cpp=build/lib/%.o)
 UNIT_SRC := $(wildcard tests/unit/*.cpp)
 UNIT_OBJ := $(UNIT_SRC:tests/unit/%.cpp=build/unit/%.o)
 
-.PHONY: all test unit bats deps clean format validate bench demo
+.PHONY: all test unit bats deps clean format validate bench demo study
 all: $(TOOLS:%=bin/%)
 
 # The git revision goes into one generated header, rewritten only when it changes,
@@ -80,3 +80,8 @@ clean:
 	rm -rf build bin
 
 -include $(LIB_OBJ:.o=.d) $(UNIT_OBJ:.o=.d) $(TOOLS:%=build/tools/%.d)
+
+# The study (Snakemake); default config: small, one machine.
+study: deps
+	@$(MAKE) --no-print-directory -j2 all
+	/usr/bin/snakemake -c2 --rerun-incomplete

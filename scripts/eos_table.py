@@ -1,0 +1,24 @@
+#!/usr/bin/python3
+"""Equation of state of the initial states: mean reduced pressure per density over seeds,
+its standard error, and Carnahan-Starling beside it. Run by Snakemake (rule eos_table)."""
+import csv, collections, h5py, json, math
+
+def carnahan_starling(phi):
+    return (1 + phi + phi**2 - phi**3) / (1 - phi) ** 3
+
+by_phi = collections.defaultdict(list)
+for path in snakemake.input:
+    with h5py.File(path, "r") as f:
+        prov = json.loads(f["parameters/provenance"][()])
+        phi = float(prov[-1]["result"]["work"]["phi"])
+        p, _ = f["observables/reduced_pressure/value"][-1]
+        by_phi[round(phi, 6)].append(float(p))
+
+with open(snakemake.output[0], "w", newline="") as out:
+    w = csv.writer(out)
+    w.writerow(["phi", "reduced_pressure", "error", "configurations", "carnahan_starling"])
+    for phi in sorted(by_phi):
+        ps = by_phi[phi]
+        mean = sum(ps) / len(ps)
+        err = math.sqrt(sum((x - mean) ** 2 for x in ps) / (len(ps) - 1) / len(ps)) if len(ps) > 1 else float("nan")
+        w.writerow([phi, f"{mean:.5f}", f"{err:.5f}", len(ps), f"{carnahan_starling(phi):.5f}"])
