@@ -47,6 +47,7 @@ std::pair<double, double> mean_error(const std::vector<double>& v) {
 
 RdfAccumulator::RdfAccumulator(const RdfRequest& request) : req_(request) {
   if (!(req_.dr > 0) || !(req_.r_max > req_.dr)) throw UsageError("g(r) needs 0 < dr < r_max");
+  if (!(req_.contact_window >= 0) || req_.contact_window >= 1) throw UsageError("the contact window must be in [0, 1)");
   n_lin_ = (int)std::ceil(req_.r_max / req_.dr - 1e-9);
   if (req_.log_bins) {
     if (!(req_.log_min > 0) || !(req_.log_max > req_.log_min) || req_.per_decade < 1)
@@ -65,7 +66,8 @@ void RdfAccumulator::add_frame(const Box& box, const Positions& pos, double sigm
   if (n < 2) throw DataError("", "g(r) needs at least two spheres");
   const double r_max = n_lin_ * req_.dr;
   std::vector<double> lin((size_t)n_lin_, 0.0), lg((size_t)n_log_, 0.0);
-  double inside = 0, below_log = 0;
+  double contact = 0, overlap = 0, below_log = 0;
+  const double window = req_.contact_window;
   const double inv_sigma = 1 / sigma, inv_dr = 1 / req_.dr;
   const double log_scale = req_.per_decade / std::log(10.0), log_min = req_.log_min, log_max = req_.log_max;
   CellGrid grid(box, r_max * sigma);
@@ -74,13 +76,14 @@ void RdfAccumulator::add_frame(const Box& box, const Positions& pos, double sigm
     const double r = std::sqrt(r2) * inv_sigma;
     min_ratio_ = std::min(min_ratio_, r);
     const double x = r - 1;
-    if (x <= 0) {
-      inside += 1;
+    if (x <= 0 && x > -window) {
+      contact += 1;
       return;
     }
+    if (x <= 0) overlap += 1;
     const int k = (int)(r * inv_dr);
     if (k < n_lin_) lin[(size_t)k] += 1;
-    if (n_log_ > 0 && x < log_max) {
+    if (n_log_ > 0 && x > 0 && x < log_max) {
       if (x < log_min)
         below_log += 1;
       else
@@ -102,9 +105,10 @@ void RdfAccumulator::add_frame(const Box& box, const Positions& pos, double sigm
     const double shell = 4 * M_PI / 3 * (hi * hi * hi - lo * lo * lo);
     current_.g_lin[(size_t)k] += lin[(size_t)k] / (pairs_per_volume * shell);
     cumulative += lin[(size_t)k];
-    current_.z_lin[(size_t)k] += z_per_pair * (cumulative + (hi >= 1 ? inside : 0));
+    current_.z_lin[(size_t)k] += z_per_pair * (cumulative + (hi >= 1 ? contact : 0));
   }
-  cumulative = inside + below_log;
+  // Z at the log edges: every pair closer than the edge, overlaps included.
+  cumulative = contact + overlap + below_log;
   for (int k = 0; k < n_log_; ++k) {
     const double lo = log_min * std::pow(10.0, (double)k / req_.per_decade);
     const double hi = std::min(log_max, log_min * std::pow(10.0, (double)(k + 1) / req_.per_decade));
@@ -114,7 +118,8 @@ void RdfAccumulator::add_frame(const Box& box, const Positions& pos, double sigm
     current_.z_log[(size_t)k] += z_per_pair * cumulative;
     log_pairs_[(size_t)k] += lg[(size_t)k];
   }
-  current_.z_inside += z_per_pair * inside;
+  current_.z_contact += z_per_pair * contact;
+  current_.z_overlap += z_per_pair * overlap;
   current_.z_below_log += z_per_pair * below_log;
   ++current_frames_;
   ++frames_;
@@ -125,7 +130,7 @@ void RdfAccumulator::end_sample() {
   const double w = 1.0 / current_frames_;
   for (auto* v : {&current_.g_lin, &current_.z_lin, &current_.g_log, &current_.z_log})
     for (double& x : *v) x *= w;
-  current_.z_inside *= w, current_.z_below_log *= w;
+  current_.z_contact *= w, current_.z_overlap *= w, current_.z_below_log *= w;
   samples_.push_back(std::move(current_));
   current_ = Sample();
   current_frames_ = 0;
@@ -143,13 +148,14 @@ RdfResult RdfAccumulator::result() const {
   }
   r.log_pairs = log_pairs_;
   std::vector<const std::vector<double>*> g_lin, z_lin, g_log, z_log;
-  std::vector<double> inside, below;
+  std::vector<double> contact, overlap, below;
   for (const Sample& s : samples_) {
     g_lin.push_back(&s.g_lin), z_lin.push_back(&s.z_lin), g_log.push_back(&s.g_log), z_log.push_back(&s.z_log);
-    inside.push_back(s.z_inside), below.push_back(s.z_below_log);
+    contact.push_back(s.z_contact), overlap.push_back(s.z_overlap), below.push_back(s.z_below_log);
   }
   r.g_lin = reduce(g_lin), r.z_lin = reduce(z_lin), r.g_log = reduce(g_log), r.z_log = reduce(z_log);
-  std::tie(r.z_inside, r.z_inside_error) = mean_error(inside);
+  std::tie(r.z_contact, r.z_contact_error) = mean_error(contact);
+  std::tie(r.z_overlap, r.z_overlap_error) = mean_error(overlap);
   std::tie(r.z_below_log, r.z_below_log_error) = mean_error(below);
   return r;
 }

@@ -7,10 +7,12 @@
 //     near sqrt(3) and 2 resolved with dr <= 0.02);
 //   - optional logarithmic bins in x = r/sigma - 1 from log_min to log_max (default
 //     1e-8 .. 1e-1), where jammed packings show g ~ x^(-0.4..0.5).
-// Pairs at or inside contact (r <= sigma) belong to no bin: they are counted separately
-// (a hard-sphere packing has many, at r/sigma - 1 ~ -1e-12), and the cumulative neighbour
-// number Z(r) counts them as sitting at r = sigma. Pairs with 0 < x < log_min are counted
-// separately too, and enter Z(r) at every log edge.
+// Pairs at contact, -contact_window < x <= 0, belong to no bin: they are counted
+// separately (a hard-sphere packing has many, at x ~ -1e-12 from rounding or ~ -1e-9 from
+// the protocol), and the cumulative neighbour number Z(r) counts them as sitting at
+// r = sigma. Deeper overlaps (x <= -contact_window: soft spheres, or an ideal gas) go into
+// the linear bins at their distance and are also counted. Pairs with 0 < x < log_min are
+// counted separately too, and enter Z(r) at every log edge.
 //
 // Errors: one "sample" is one file (the mean over its frames) or one frame, as the caller
 // chooses by calling end_sample(); each reported error is the standard error of the mean
@@ -32,6 +34,7 @@ struct RdfRequest {
   bool log_bins = false;
   double log_min = 1e-8, log_max = 1e-1;  // range of x = r/sigma - 1
   int per_decade = 10;
+  double contact_window = 1e-6;  // x in (-window, 0] is "at contact"
 };
 
 struct MeanError {
@@ -47,8 +50,10 @@ struct RdfResult {
   std::vector<double> log_lo, log_hi;
   MeanError g_log, z_log;
   std::vector<double> log_pairs;  // pairs counted in each log bin, over all frames (Poisson errors)
-  // Per-particle numbers of pairs at or inside contact (x <= 0), and with 0 < x < log_min.
-  double z_inside = 0, z_inside_error = 0, z_below_log = 0, z_below_log_error = 0;
+  // Per-particle numbers of pairs at contact (-window < x <= 0), overlapping deeper
+  // (x <= -window, also in the linear bins), and with 0 < x < log_min.
+  double z_contact = 0, z_contact_error = 0, z_overlap = 0, z_overlap_error = 0;
+  double z_below_log = 0, z_below_log_error = 0;
   double min_ratio = 0;  // smallest r/sigma seen (below 1 means overlaps); r_max if no pair
 };
 
@@ -70,7 +75,7 @@ class RdfAccumulator {
  private:
   struct Sample {
     std::vector<double> g_lin, z_lin, g_log, z_log;
-    double z_inside = 0, z_below_log = 0;
+    double z_contact = 0, z_overlap = 0, z_below_log = 0;
   };
   RdfRequest req_;
   int n_lin_ = 0, n_log_ = 0;

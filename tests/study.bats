@@ -27,7 +27,7 @@ setup() {
 }
 
 @test "a single target pulls only its own ancestors" {
-  run -0 /usr/bin/snakemake -n -q results/fluid/N32/phi0.30_seed1.xyz --configfile config/test.yaml
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/fluid/N32/phi0.30_seed1.xyz
   assert_output --regexp "fluid +1"
   refute_output --partial "eos_table"
 }
