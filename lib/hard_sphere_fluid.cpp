@@ -98,7 +98,9 @@ long mc_compress(HardSphereMC& mc, double phi, double acceptance, double& step, 
     step = tuned(step, acc, n, acceptance, step_cap(mc.box()));
     const double m = mc.min_contact_ratio();
     const double s_target = std::cbrt(mc.packing_fraction() / phi);
-    const double s_gap = (1 + 0.5 * (m - 1)) / m;  // the closest pair keeps half its gap
+    // The closest pair keeps half its gap. Gaps below 1e-12 are left to the next sweep:
+    // halving them would be lost in the round-off of rescaled, rewrapped coordinates.
+    const double s_gap = m - 1 > 1e-12 ? (1 + 0.5 * (m - 1)) / m : 1.0;
     const double s = std::max(s_target, s_gap);
     if (s < 1) mc.rescale(s);
     if (s == s_target) break;

@@ -64,7 +64,9 @@ void HardSphereMC::rescale(double s) {
   box_ = b;
   for (Vec3& p : pos_) p = box_.wrap(p * s);
   rebuild_grid();
-  if (min_contact_ratio() < 1.0) throw InternalError("box rescale created an overlap");
+  // Round-off of the rescaled coordinates may bring a touching pair within ~1e-15 of
+  // contact; anything deeper is a real overlap and a bug.
+  if (min_contact_ratio() < 1.0 - 1e-12) throw InternalError("box rescale created an overlap");
 }
 
 void HardSphereMC::count_near_contact(std::vector<double>& counts, double max_gap) const {

@@ -16,6 +16,7 @@ CellGrid::CellGrid(const Box& box, double rc) : box_(box), rc_(rc), rc2_(rc * rc
     n_[k] = std::min(n_[k], 1024);
     const double cell_width = w[k] / n_[k];
     range_[k] = std::max(1, (int)std::ceil(rc / cell_width * (1 + 1e-12)));
+    if (range_[k] > 100) throw UsageError("cutoff is more than 100 box widths: use fewer periodic images");
     total *= n_[k];
   }
   members_.assign((size_t)total, {});
@@ -30,7 +31,8 @@ CellGrid::CellGrid(const Box& box, double rc) : box_(box), rc_(rc), rc2_(rc * rc
               const int x = x0 + ox, y = y0 + oy, z = z0 + oz;
               const int sx = (int)std::floor((double)x / n_[0]), sy = (int)std::floor((double)y / n_[1]),
                         sz = (int)std::floor((double)z / n_[2]);
-              st.push_back({cell_index(x - sx * n_[0], y - sy * n_[1], z - sz * n_[2]), box.image(Int3(sx, sy, sz))});
+              st.push_back({cell_index(x - sx * n_[0], y - sy * n_[1], z - sz * n_[2]), (int8_t)sx, (int8_t)sy,
+                            (int8_t)sz});
             }
       }
 }

@@ -15,6 +15,7 @@
 #include "vec.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace sj {
@@ -51,9 +52,10 @@ class CellGrid {
 
   // For each cell, the cells to search and the lattice shift of each (precomputed once:
   // the inner loop of an MC move is then additions only).
+  // Kept compact (8 bytes): dilute boxes have many cells per particle.
   struct Stencil {
     int cell;
-    Vec3 shift;
+    int8_t sx, sy, sz;
   };
   std::vector<std::vector<Stencil>> stencil_;
   Box box_;
@@ -106,7 +108,7 @@ void CellGrid::for_each_near(const Vec3& r, int skip, F&& f) const {
   const Vec3 rw = r - box_.image(w);
   const int cell = cell_index(c[0], c[1], c[2]);
   for (const Stencil& s : stencil_[(size_t)cell]) {
-    const Vec3 offset = s.shift - rw;
+    const Vec3 offset = box_.image(Int3(s.sx, s.sy, s.sz)) - rw;
     for (int j : members_[(size_t)s.cell]) {
       if (j == skip) continue;
       const Vec3 d = wrapped_[(size_t)j] + offset;
