@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace sj {
@@ -157,6 +158,7 @@ ContactAnalysis analyse_contacts(const Box& box, const Positions& pos, const std
   a.rattlers = find_rattlers(n, contacts, rule);
   a.rattler_fraction = (double)a.rattlers.count / n;
   const long kept = n - a.rattlers.count;
+  a.z_non_rattler = std::numeric_limits<double>::quiet_NaN();  // undefined when all rattle
   if (kept > 0) {
     double sum = 0;
     if (rule == RattlerRule::iterative) {

@@ -71,6 +71,7 @@ struct ContactAnalysis {
   double rattler_fraction = 0;
   // Z of the non-rattlers: iterative rule, 2 x contacts among non-rattlers / their number
   // (the load-bearing network); table1 rule, the mean full Z of the non-rattlers (Table I).
+  // NaN when every sphere is a rattler.
   double z_non_rattler = 0;
   double q6 = 0;  // global Steinhardt Q6 over bonds shorter than q6_cutoff
   long q6_bonds = 0;

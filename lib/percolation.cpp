@@ -28,14 +28,21 @@ int WrappingUnionFind::find(int i) {
   return r;
 }
 
+std::vector<Int3> WrappingUnionFind::wraps(int i) {
+  const WrapBasis& b = wraps_[(size_t)find(i)];
+  return std::vector<Int3>(b.v.begin(), b.v.begin() + b.count);
+}
+
 void WrappingUnionFind::add_wrap(int root, const Int3& w) {
-  std::vector<Int3>& b = wraps_[(size_t)root];
-  if (w.isZero() || b.size() == 3) return;
+  WrapBasis& b = wraps_[(size_t)root];
+  if (w.isZero() || b.count == 3) return;
   // Independence in exact integer arithmetic.
-  const Eigen::Matrix<long long, 3, 1> v = w.cast<long long>();
-  if (b.size() == 1 && !b[0].cast<long long>().cross(v).isZero()) b.push_back(w);
-  else if (b.size() == 2 && b[0].cast<long long>().cross(b[1].cast<long long>()).dot(v) != 0) b.push_back(w);
-  else if (b.empty()) b.push_back(w);
+  using L3 = Eigen::Matrix<long long, 3, 1>;
+  const L3 v = w.cast<long long>();
+  bool independent = b.count == 0;
+  if (b.count == 1) independent = !L3(b.v[0].cast<long long>()).cross(v).isZero();
+  if (b.count == 2) independent = L3(b.v[0].cast<long long>()).cross(L3(b.v[1].cast<long long>())).dot(v) != 0;
+  if (independent) b.v[(size_t)b.count++] = w;
 }
 
 void WrappingUnionFind::unite(int i, int j, const Int3& shift) {
@@ -55,8 +62,9 @@ void WrappingUnionFind::unite(int i, int j, const Int3& shift) {
   offset_[(size_t)rj] = rel;
   size_[(size_t)ri] += size_[(size_t)rj];
   // Wrapping vectors are translation invariant: the smaller cluster's carry over.
-  for (const Int3& w : wraps_[(size_t)rj]) add_wrap(ri, w);
-  wraps_[(size_t)rj].clear();
+  const WrapBasis moved = wraps_[(size_t)rj];
+  for (int k = 0; k < moved.count; ++k) add_wrap(ri, moved.v[(size_t)k]);
+  wraps_[(size_t)rj].count = 0;
 }
 
 SelectionRule parse_selection_rule(const std::string& name) {

@@ -28,14 +28,18 @@ class WrappingUnionFind {
   int find(int i);
   int size_of(int i) { return size_[(size_t)find(i)]; }
   // Independent wrapping vectors (lattice units) of i's cluster; size() is its rank.
-  const std::vector<Int3>& wraps(int i) { return wraps_[(size_t)find(i)]; }
-  int wrap_rank(int i) { return (int)wraps(i).size(); }
+  std::vector<Int3> wraps(int i);
+  int wrap_rank(int i) { return wraps_[(size_t)find(i)].count; }
 
  private:
   void add_wrap(int root, const Int3& w);
   std::vector<int> parent_, size_;
   std::vector<Int3> offset_;  // relative to parent: u_i = p_i + H (offset_i + offset of the parent chain)
-  std::vector<std::vector<Int3>> wraps_;
+  struct WrapBasis {  // at most 3 independent vectors: no heap per sphere
+    std::array<Int3, 3> v;
+    int count = 0;
+  };
+  std::vector<WrapBasis> wraps_;
   std::vector<int> path_;
 };
 

@@ -17,6 +17,7 @@ invoke_on_input() {
   local tool=$1 in=$2 out=$3
   case $tool in
     gen-hs) echo "gen-hs --from $in --phi 0.3 -o $out" ;;
+    fabric|percolate) echo "$tool --tol 1e-5 $in -o $out" ;;  # tol has no default (issue 5)
     *) echo "$tool $in -o $out" ;;
   esac
 }

@@ -1,0 +1,108 @@
+// percolate: do the spheres selected by a contact rule form a cluster that wraps the
+// periodic box? Per configuration: wrapping directions and the largest cluster; over many
+// configurations, grouped by N: the percolation probability with its binomial error, so
+// thresholds can be read from the crossing of curves for several N (the paper's Fig. 3d,
+// SI Fig. 6).
+#include "cli.hpp"
+#include "particle_io.hpp"
+#include "percolation.hpp"
+#include "stats.hpp"
+
+#include <algorithm>
+#include <map>
+#include <sstream>
+
+using namespace sj;
+
+namespace {
+struct Group {  // configurations of one N
+  long configurations = 0, percolating = 0;
+  long unbounded[3] = {0, 0, 0};
+  std::vector<double> largest, selected, phi;
+};
+}  // namespace
+
+int main(int argc, char** argv) {
+  Cli cli("percolate", "--tol TOL [options] [FILE...] [-o OUT]",
+          "Clusters of spheres selected by --rule, joined by their contacts (r < (d_i + d_j)/2 + TOL).\n"
+          "A cluster percolates when it wraps the periodic box (a loop of bonds around it; touching\n"
+          "both faces is not enough). Rules: z6, Z >= 6; stable4, Z >= 4 with contacts not all in one\n"
+          "half space. --wrap chooses what counts: any wrapping, unbounded along Cartesian x, y or z, or\n"
+          "all (wrapping in three dimensions). Output per N: probability with binomial standard error,\n"
+          "mean largest-cluster fraction and selected fraction with standard errors.");
+  cli.positional("FILE", "particle files (H5MD or extended XYZ); '-' for stdin", true)
+      .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
+      .option("format", "FMT", "csv", "output format: csv (one row per N) or json (also per configuration)")
+      .option("tol", "TOL", "", "contact tolerance beyond contact, in length units (required)")
+      .option("rule", "RULE", "z6", "selection rule: z6 or stable4")
+      .option("wrap", "WHAT", "any", "what percolating means: any, x, y, z or all")
+      .option("frames", "WHICH", "last", "frames to use from each file: last or all")
+      .example("percolate --tol 1e-5 jammed-*.h5")
+      .example("percolate --tol 1e-5 --rule stable4 --wrap z --format json n2000-*.h5 -o perc.json");
+  return run_tool(cli, argc, argv, [&](Run& run) {
+    if (!cli.has("tol")) throw UsageError("--tol is required (the contact tolerance; see gofr --find-tol)");
+    const double tol = cli.real("tol");
+    if (tol < 0) throw UsageError("--tol must be non-negative");
+    const SelectionRule rule = parse_selection_rule(cli.str("rule"));
+    const WrapRequirement wrap = parse_wrap_requirement(cli.str("wrap"));
+    const std::string format = cli.str("format"), frames = cli.str("frames");
+    if (format != "csv" && format != "json") throw UsageError("--format must be csv or json");
+    if (frames != "all" && frames != "last") throw UsageError("--frames must be all or last");
+    std::vector<std::string> inputs = cli.args();
+    if (inputs.empty()) inputs.push_back("-");
+    if (std::count(inputs.begin(), inputs.end(), "-") > 1) throw UsageError("stdin ('-') can be read only once");
+
+    std::map<long, Group> groups;
+    json per_config = json::array();
+    for (const std::string& path : inputs) {
+      const ParticleData data = read_particles(path);
+      const int n = (int)data.size();
+      const size_t first = frames == "last" ? data.frames.size() - 1 : 0;
+      for (size_t k = first; k < data.frames.size(); ++k) {
+        const Frame& f = data.frames[k];
+        const std::vector<Contact> contacts = find_contacts(f.box, f.position, data.diameter, tol);
+        const std::vector<char> sel = select_spheres(n, contacts, rule);
+        const PercolationResult r = analyse_clusters(f.box, n, contacts, sel, wrap);
+        Group& g = groups[n];
+        ++g.configurations;
+        g.percolating += r.percolates;
+        for (int a = 0; a < 3; ++a) g.unbounded[a] += r.unbounded[(size_t)a];
+        g.largest.push_back((double)r.largest.size / n);
+        g.selected.push_back((double)r.selected / n);
+        g.phi.push_back(packing_fraction(data.diameter, f.box));
+        per_config.push_back({{"file", display_name(path)}, {"frame", k}, {"n", n}, {"phi", g.phi.back()},
+                              {"selected", r.selected}, {"clusters", r.clusters}, {"largest", r.largest.size},
+                              {"largest_wrap_rank", r.largest.wrap_rank}, {"percolates", r.percolates},
+                              {"percolating_size", r.best.size}, {"wrap_rank", r.wrap_rank},
+                              {"unbounded_xyz", {r.unbounded[0], r.unbounded[1], r.unbounded[2]}}});
+      }
+      run.progress(display_name(path));
+    }
+
+    std::ostringstream csv;
+    csv << "# " << cli.command_line() << "\n# contacts: r < (d_i + d_j)/2 + " << num(tol) << "; rule " << cli.str("rule")
+        << "; percolating: wraps (" << cli.str("wrap") << "); unbounded_* = fraction of configurations with a"
+        << " percolating cluster unbounded along that Cartesian axis\n";
+    csv << "n,configurations,percolating,probability,probability_err,largest_fraction,largest_fraction_err,"
+           "selected_fraction,selected_fraction_err,phi,unbounded_x,unbounded_y,unbounded_z\n";
+    json by_n = json::array(), error{{"measure", "binomial standard error of the probability; standard errors of means"}};
+    for (const auto& [n, g] : groups) {
+      const Estimate p = proportion(g.percolating, g.configurations), l = estimate(g.largest), s = estimate(g.selected);
+      const Estimate phi = estimate(g.phi);
+      csv << n << "," << g.configurations << "," << g.percolating << "," << num(p.mean) << "," << num(p.error) << ","
+          << num(l.mean) << "," << num(l.error) << "," << num(s.mean) << "," << num(s.error) << "," << num(phi.mean);
+      for (int a = 0; a < 3; ++a) csv << "," << num((double)g.unbounded[a] / (double)g.configurations);
+      csv << "\n";
+      by_n.push_back({{"n", n}, {"configurations", g.configurations}, {"probability", p.mean},
+                      {"probability_err", p.error}, {"largest_fraction", l.mean}, {"largest_fraction_err", l.error},
+                      {"selected_fraction", s.mean}, {"selected_fraction_err", s.error}, {"phi", phi.mean}});
+    }
+    error["by_n"] = by_n;
+    std::string text = csv.str();
+    if (format == "json")
+      text = json{{"tol", tol}, {"rule", cli.str("rule")}, {"wrap", cli.str("wrap")}, {"by_n", by_n},
+                  {"per_configuration", per_config}}.dump(1) + "\n";
+    write_output(cli.str("output"), text.data(), text.size(), false);
+    run.summary(json{{"files", inputs.size()}, {"configurations", per_config.size()}}, error);
+  });
+}
