@@ -148,6 +148,13 @@ long long positive_integer(const Cli& cli, const std::string& name) {
   return x;
 }
 
+double contact_tolerance(const Cli& cli) {
+  if (!cli.has("tol")) throw UsageError("--tol is required (the contact tolerance; see gofr --find-tol)");
+  const double tol = cli.real("tol");
+  if (tol < 0) throw UsageError("--tol must be non-negative");
+  return tol;
+}
+
 json Cli::effective() const {
   json j = json::object();
   for (const Opt& o : opts_) {

@@ -92,5 +92,8 @@ int run_tool(Cli& cli, int argc, char** argv, const std::function<void(Run&)>& b
 // Parse helpers with one-line messages naming the option.
 double positive_real(const Cli& cli, const std::string& name);
 long long positive_integer(const Cli& cli, const std::string& name);
+// The contact tolerance --tol shared by the contact analyses (fabric, percolate):
+// required, finite, non-negative.
+double contact_tolerance(const Cli& cli);
 
 }  // namespace sj

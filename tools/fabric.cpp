@@ -33,9 +33,7 @@ int main(int argc, char** argv) {
       .example("fabric --tol 1e-5 steady-*.h5")
       .example("fabric --tol 1e-5 --rattlers table1 --format json steady-*.h5 -o table1.json");
   return run_tool(cli, argc, argv, [&](Run& run) {
-    if (!cli.has("tol")) throw UsageError("--tol is required (the contact tolerance; see gofr --find-tol)");
-    const double tol = cli.real("tol");
-    if (tol < 0) throw UsageError("--tol must be non-negative");
+    const double tol = contact_tolerance(cli);
     const RattlerRule rule = parse_rattler_rule(cli.str("rattlers"));
     const double q6_cutoff = cli.has("q6-cutoff") ? positive_real(cli, "q6-cutoff") : 0;
     const std::string format = cli.str("format"), frames = cli.str("frames");

@@ -110,7 +110,6 @@ int main(int argc, char** argv) {
                            "crystallises; jam with ls-compress, then decompress: gen-hs --from PACKING --phi " +
                            cli.str("phi"));
       r = generate_fluid(req, [&](const std::string& m) { run.progress(m); });
-      r.compress_sweeps = r.compress_sweeps;
     }
 
     out.diameter = r.diameter;

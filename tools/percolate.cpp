@@ -40,9 +40,7 @@ int main(int argc, char** argv) {
       .example("percolate --tol 1e-5 jammed-*.h5")
       .example("percolate --tol 1e-5 --rule stable4 --wrap z --format json n2000-*.h5 -o perc.json");
   return run_tool(cli, argc, argv, [&](Run& run) {
-    if (!cli.has("tol")) throw UsageError("--tol is required (the contact tolerance; see gofr --find-tol)");
-    const double tol = cli.real("tol");
-    if (tol < 0) throw UsageError("--tol must be non-negative");
+    const double tol = contact_tolerance(cli);
     const SelectionRule rule = parse_selection_rule(cli.str("rule"));
     const WrapRequirement wrap = parse_wrap_requirement(cli.str("wrap"));
     const std::string format = cli.str("format"), frames = cli.str("frames");
