@@ -15,6 +15,8 @@ LIB_SRC  := $(wildcard lib/*.cpp)
 LIB_OBJ  := $(LIB_SRC:lib/%.cpp=build/lib/%.o)
 UNIT_SRC := $(wildcard tests/unit/*.cpp)
 UNIT_OBJ := $(UNIT_SRC:tests/unit/%.cpp=build/unit/%.o)
+# Microbenchmarks (bench/NAME.cpp -> bin/bench-NAME), built by `make bench` only.
+BENCH    := $(patsubst bench/%.cpp,bin/bench-%,$(wildcard bench/*.cpp))
 
 .PHONY: all test unit bats deps clean format validate bench demo study
 all: $(TOOLS:%=bin/%)
@@ -45,6 +47,14 @@ bin/%: build/tools/%.o build/libshearjam.a
 	@mkdir -p bin
 	$(CXX) $(CXXFLAGS) $< build/libshearjam.a $(LDLIBS) -o $@
 
+build/bench/%.o: bench/%.cpp
+	@mkdir -p $(dir $@)
+	$(CXX) $(STD) $(CXXFLAGS) $(WARN) $(CPPFLAGS) -MMD -MP -c $< -o $@
+
+bin/bench-%: build/bench/%.o build/libshearjam.a
+	@mkdir -p bin
+	$(CXX) $(CXXFLAGS) $< build/libshearjam.a $(LDLIBS) -o $@
+
 build/unit/%.o: tests/unit/%.cpp
 	@mkdir -p $(dir $@)
 	$(CXX) $(STD) $(CXXFLAGS) $(WARN) $(CPPFLAGS) -MMD -MP -c $< -o $@
@@ -66,7 +76,7 @@ unit: bin/unit-tests
 # Long physics runs and benchmarks: not part of `make test`.
 validate: all
 	bash bench/validate.sh
-bench: all
+bench: all $(BENCH)
 	bash bench/run-all.sh
 
 demo: deps

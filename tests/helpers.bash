@@ -8,8 +8,8 @@ REPO="$(cd "$(dirname "${BATS_TEST_FILENAME}")/.." && pwd)"
 export PATH="$REPO/bin:$PATH"
 PY=/usr/bin/python3   # Debian's python with h5py, numpy, ase
 
-# Every tool we build.
-all_tools() { for t in "$REPO"/bin/*; do n=$(basename "$t"); [[ $n == unit-tests ]] || echo "$n"; done; }
+# Every tool we build (not the test runner or the microbenchmarks).
+all_tools() { for t in "$REPO"/bin/*; do n=$(basename "$t"); [[ $n == unit-tests || $n == bench-* ]] || echo "$n"; done; }
 
 # How TOOL reads the particle file $2, writing to $3 (when it writes files).
 # Tools not listed take the input as their first argument and -o.

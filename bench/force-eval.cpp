@@ -1,0 +1,38 @@
+// Microbenchmark: one harmonic force evaluation (pair loop + list check) on a given
+// configuration, median over repeats. Usage: bin/bench-force-eval FILE [REPEATS] [SKIN]
+#include "harmonic.hpp"
+#include "particle_io.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+using namespace sj;
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: bench-force-eval FILE [REPEATS] [SKIN]\n");
+    return 2;
+  }
+  const ParticleData d = read_particles(argv[1]);
+  const int repeats = argc > 2 ? std::atoi(argv[2]) : 2000;
+  Positions x = d.last().position;
+  const double skin = argc > 3 ? std::atof(argv[3]) : 0.1;
+  HarmonicSpheres sys(d.last().box, x, d.diameter, 1, 1e-5, skin);
+  std::vector<double> f(3 * x.size());
+  sys.energy_forces(x[0].data(), f.data());  // builds the list
+  std::vector<double> t;
+  for (int r = 0; r < 15; ++r) {
+    const auto a = std::chrono::steady_clock::now();
+    for (int k = 0; k < repeats; ++k) sys.energy_forces(x[0].data(), f.data());
+    const auto b = std::chrono::steady_clock::now();
+    t.push_back(std::chrono::duration<double>(b - a).count() / repeats);
+  }
+  std::sort(t.begin(), t.end());
+  const Measures m = sys.measure(x[0].data(), 1e-5);
+  std::printf("{\"n\": %zu, \"phi\": %.4f, \"skin\": %g, \"pairs_per_particle\": %.3f, \"contacts_per_particle\": %.3f, \"force_eval_us\": %.3f, \"min_us\": %.3f}\n",
+              x.size(), packing_fraction(d.diameter, d.last().box), skin, (double)sys.listed_pairs() / x.size(), 2.0 * m.overlapping / x.size(), 1e6 * t[t.size() / 2],
+              1e6 * t[0]);
+  return 0;
+}

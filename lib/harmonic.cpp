@@ -1,0 +1,141 @@
+#include "harmonic.hpp"
+
+#include "errors.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sj {
+
+namespace {
+Positions as_positions(const double* x, size_t n) {
+  Positions p(n);
+  for (size_t i = 0; i < n; ++i) p[i] = Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+  return p;
+}
+}  // namespace
+
+HarmonicSpheres::HarmonicSpheres(const Box& box, const Positions& x, std::vector<double> diameter, double eps,
+                                 double reach, double skin)
+    : n_(x.size()),
+      box_(box),
+      diameter_(std::move(diameter)),
+      reach_(reach),
+      max_diameter_(*std::max_element(diameter_.begin(), diameter_.end())),
+      mono_(std::all_of(diameter_.begin(), diameter_.end(), [&](double d) { return d == diameter_[0]; })),
+      list_(max_diameter_ + reach, skin) {
+  law_.eps = eps;
+  if (diameter_.size() != n_) throw InternalError("HarmonicSpheres: diameters and positions differ in size");
+}
+
+void HarmonicSpheres::ensure_list(const double* x) {
+  if (stale_ || list_.needs_rebuild(x)) {
+    list_.build(box_, as_positions(x, n_));
+    stale_ = false;
+  }
+}
+
+template <bool kMono>
+double HarmonicSpheres::force_loop(const double* x, double* f) const {
+  std::fill(f, f + 3 * n_, 0.0);
+  double energy = 0;
+  const double sigma0 = diameter_[0], inv_sigma0 = 1 / sigma0, sigma0_2 = sigma0 * sigma0;
+  for (const ListedPair& p : list_.pairs()) {
+    const double* xi = x + 3 * p.i;
+    const double* xj = x + 3 * p.j;
+    const double dx = xj[0] - xi[0] + p.ox, dy = xj[1] - xi[1] + p.oy, dz = xj[2] - xi[2] + p.oz;
+    const double r2 = dx * dx + dy * dy + dz * dz;
+    double sigma = sigma0, inv_sigma = inv_sigma0, sigma2 = sigma0_2;
+    if (!kMono) {
+      sigma = 0.5 * (diameter_[(size_t)p.i] + diameter_[(size_t)p.j]);
+      inv_sigma = 1 / sigma, sigma2 = sigma * sigma;
+    }
+    if (r2 >= sigma2) continue;
+    const double k = law_.evaluate(r2, sigma, inv_sigma, energy);
+    double* fi = f + 3 * p.i;
+    double* fj = f + 3 * p.j;
+    fj[0] += k * dx, fj[1] += k * dy, fj[2] += k * dz;
+    fi[0] -= k * dx, fi[1] -= k * dy, fi[2] -= k * dz;
+  }
+  return energy;
+}
+
+double HarmonicSpheres::energy_forces(const double* x, double* f) {
+  ensure_list(x);
+  ++evaluations_;
+  return mono_ ? force_loop<true>(x, f) : force_loop<false>(x, f);
+}
+
+Measures HarmonicSpheres::measure(const double* x, double tol) {
+  if (tol > reach_) throw InternalError("contact tolerance beyond the listed reach");
+  ensure_list(x);
+  Measures m;
+  Mat3 w = Mat3::Zero();
+  double f2 = 0;
+  for (const ListedPair& p : list_.pairs()) {
+    const double* xi = x + 3 * p.i;
+    const double* xj = x + 3 * p.j;
+    const Vec3 d(xj[0] - xi[0] + p.ox, xj[1] - xi[1] + p.oy, xj[2] - xi[2] + p.oz);
+    const double r2 = d.squaredNorm();
+    const double sigma = 0.5 * (diameter_[(size_t)p.i] + diameter_[(size_t)p.j]);
+    if (r2 < (sigma + tol) * (sigma + tol)) ++m.geometric;
+    if (r2 >= sigma * sigma) continue;
+    ++m.overlapping;
+    const double k = law_.evaluate(r2, sigma, 1 / sigma, m.energy);
+    w -= k * d * d.transpose();  // v'(r)/r = -k
+    f2 += k * k * r2;
+    m.max_overlap = std::max(m.max_overlap, 1 - std::sqrt(r2) / sigma);
+  }
+  const double v = box_.volume();
+  m.stress = w / v;
+  m.pressure = -w.trace() / (3 * v);
+  m.force_scale = std::sqrt(f2);
+  return m;
+}
+
+HarmonicSpheres::ContactList HarmonicSpheres::contacts(const double* x) {
+  ensure_list(x);
+  ContactList c;
+  for (const ListedPair& p : list_.pairs()) {
+    const double* xi = x + 3 * p.i;
+    const double* xj = x + 3 * p.j;
+    const Vec3 d(xj[0] - xi[0] + p.ox, xj[1] - xi[1] + p.oy, xj[2] - xi[2] + p.oz);
+    const double sigma = 0.5 * (diameter_[(size_t)p.i] + diameter_[(size_t)p.j]), r = d.norm();
+    if (r >= sigma) continue;
+    c.pairs.push_back({p.i, p.j});
+    c.distance.push_back(r);
+    c.force.push_back(law_.eps * (1 - r / sigma) / sigma);
+  }
+  return c;
+}
+
+void HarmonicSpheres::shear_to(double gamma, Positions& x) {
+  const double dgamma = gamma - box_.shear_strain();
+  for (Vec3& r : x) r[0] += dgamma * r[2];
+  Box next = box_;
+  next.set_shear_strain(gamma);
+  // The tilt moved by dgamma lz unless it was reduced by a box length (a flip).
+  const bool flipped = std::abs(next.xz() - box_.xz() - dgamma * box_.lz()) > 0.25 * box_.lx();
+  box_ = next;
+  if (flipped) {
+    // The image basis changed. Wrap into the primary cell so that positions stay
+    // bounded over any strain (|x| < 2 L), then rebuild. Only here: wrapping at any
+    // other time would make results depend on when the list was rebuilt.
+    for (Vec3& r : x) {
+      const Vec3 s = box_.fractional(r);
+      r -= box_.image(Int3((int)std::floor(s[0]), (int)std::floor(s[1]), (int)std::floor(s[2])));
+    }
+    stale_ = true;
+  } else if (!stale_ && !list_.shear(box_, dgamma)) {
+    stale_ = true;
+  }
+}
+
+void HarmonicSpheres::scale_diameters(double factor) {
+  for (double& d : diameter_) d *= factor;
+  max_diameter_ *= factor;
+  list_ = PairList(max_diameter_ + reach_, list_.skin());
+  stale_ = true;
+}
+
+}  // namespace sj

@@ -1,0 +1,96 @@
+// Energy of soft repulsive spheres: the harmonic pair law of the paper,
+//   v(r) = (eps / 2) (1 - r / sigma_ij)^2   for r < sigma_ij = (d_i + d_j) / 2,
+// summed over a PairList. The force loop is written once here; the pair law is the small
+// evaluator HarmonicLaw (after HOOMD's Evaluator* types), so a different law is a
+// different evaluator, not an `if` in the loop.
+//
+// Stress convention. W = sum over pairs of (v'(r) / r) d d^T with d = r_j - r_i (+ image).
+// Under the affine shear d_x += dgamma d_z, dU/dgamma = W_xz, so the shear stress
+//   sigma_xz = W_xz / V = (1/V) dU/dgamma
+// is positive when shearing costs energy (positive in steady shear), and the pressure is
+//   P = -tr(W) / (3V)   (athermal: no kinetic part; positive for compressed repulsion).
+// LAMMPS's pressure tensor has the opposite sign of W: sigma_xz = -pxz (LAMMPS).
+#pragma once
+#include "box.hpp"
+#include "minimize.hpp"
+#include "pair_list.hpp"
+
+#include <array>
+#include <vector>
+
+namespace sj {
+
+struct HarmonicLaw {
+  double eps = 1;
+  // For r2 < sigma^2: adds the pair energy; returns -v'(r)/r (the force on j is +that * d).
+  double evaluate(double r2, double sigma, double inv_sigma, double& energy) const {
+    const double r = std::sqrt(r2), overlap = 1 - r * inv_sigma;
+    energy += 0.5 * eps * overlap * overlap;
+    return eps * overlap * inv_sigma / r;
+  }
+};
+
+// Everything measured on one configuration in one pass.
+struct Measures {
+  double energy = 0;      // U, total
+  double pressure = 0;    // -tr(W) / 3V
+  Mat3 stress = Mat3::Zero();  // W / V; shear stress is stress(0, 2)
+  long overlapping = 0;   // pairs with r < sigma_ij (force-bearing contacts)
+  long geometric = 0;     // pairs with r < sigma_ij + tol (the paper's contact neighbours)
+  double max_overlap = 0; // largest (sigma_ij - r) / sigma_ij
+  double force_scale = 0; // sqrt(sum of squared pair forces): sets the round-off floor
+};
+
+class HarmonicSpheres : public Objective {
+ public:
+  // `reach` is how far beyond contact pairs must be listed (>= every contact tol asked
+  // for); `skin` is the Verlet skin beyond that.
+  HarmonicSpheres(const Box& box, const Positions& x, std::vector<double> diameter, double eps, double reach,
+                  double skin);
+
+  size_t size() const override { return 3 * n_; }
+  double energy_forces(const double* x, double* f) override;
+  // Energy, pressure, stress and contact counts at x; tol is the geometric contact
+  // tolerance (<= reach).
+  Measures measure(const double* x, double tol);
+
+  // Force-bearing contacts (r < sigma_ij) at x: index pairs, centre distance and the
+  // magnitude of the normal force |v'(r)|.
+  struct ContactList {
+    std::vector<std::array<int, 2>> pairs;
+    std::vector<double> distance, force;
+  };
+  ContactList contacts(const double* x);
+
+  // Affine simple shear of box and positions: x += (gamma - gamma_old) z, tilt follows.
+  // On a box flip the positions are wrapped into the primary cell and the list rebuilt.
+  void shear_to(double gamma, Positions& x);
+  // Forget the list (rebuilt on the next evaluation).
+  void invalidate() { stale_ = true; }
+  // Scale every diameter (the contact-definition compression): the list is rebuilt.
+  void scale_diameters(double factor);
+
+  const Box& box() const { return box_; }
+  const std::vector<double>& diameter() const { return diameter_; }
+  long evaluations() const { return evaluations_; }
+  long list_builds() const { return list_.builds(); }
+  size_t listed_pairs() const { return list_.pairs().size(); }
+  double eps() const { return law_.eps; }
+
+ private:
+  void ensure_list(const double* x);
+  template <bool kMono>
+  double force_loop(const double* x, double* f) const;
+
+  size_t n_;
+  Box box_;
+  std::vector<double> diameter_;
+  HarmonicLaw law_;
+  double reach_, max_diameter_;
+  bool mono_;
+  PairList list_;
+  bool stale_ = true;
+  long evaluations_ = 0;
+};
+
+}  // namespace sj

@@ -1,0 +1,223 @@
+#include "minimize.hpp"
+
+#include "errors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace sj {
+
+Method parse_method(const std::string& name) {
+  if (name == "cg") return Method::cg;
+  if (name == "fire") return Method::fire;
+  throw UsageError("--min must be cg or fire, not '" + name + "'");
+}
+
+const char* method_name(Method m) { return m == Method::cg ? "cg" : "fire"; }
+
+namespace {
+
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  for (size_t k = 0; k < a.size(); ++k) s += a[k] * b[k];
+  return s;
+}
+
+// Largest per-particle norm of a 3N vector.
+double max_norm3(const std::vector<double>& v) {
+  double m = 0;
+  for (size_t k = 0; k < v.size(); k += 3) m = std::max(m, v[k] * v[k] + v[k + 1] * v[k + 1] + v[k + 2] * v[k + 2]);
+  return std::sqrt(m);
+}
+
+struct Evaluator {
+  Objective& obj;
+  long evaluations = 0;
+  double operator()(const double* x, std::vector<double>& f) {
+    ++evaluations;
+    return obj.energy_forces(x, f.data());
+  }
+};
+
+void finish(MinimizeResult& r, double energy, const std::vector<double>& f, long evaluations) {
+  r.energy = energy;
+  r.residual = std::sqrt(dot(f, f));
+  r.max_force = max_norm3(f);
+  r.evaluations = evaluations;
+}
+
+// ---- nonlinear conjugate gradients (Polak-Ribiere+) ----
+
+MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions& o) {
+  // Vectors: xc / f at the current point, xt / ft at the trial point of the line search
+  // (swapped on acceptance, never copied), d the search direction. The loops are fused
+  // so that an iteration makes about five passes over the 3N numbers besides the force
+  // evaluations.
+  const size_t n = obj.size();
+  Evaluator eval{obj};
+  std::vector<double> xc(x_out, x_out + n), xt(n), f(n), ft(n), d(n);
+  MinimizeResult r;
+  double energy = eval(xc.data(), f);
+  double ff = dot(f, f);
+  const double ftol2 = o.ftol * o.ftol;
+  d = f;
+  double g0 = -ff, dmax = max_norm3(d);
+  double alpha_guess = 0.1;  // harmonic contacts have unit stiffness: a ~ 1 / (contacts)
+  int failures = 0;
+  while (ff > ftol2) {
+    if (r.iterations >= o.max_iterations) {
+      r.stopped = "iteration limit";
+      break;
+    }
+    ++r.iterations;
+    if (!(g0 < 0)) {  // not a descent direction: restart along the force
+      d = f;
+      g0 = -ff, dmax = max_norm3(d);
+    }
+    // Line search for g(a) = -F(x + a d) . d = 0 along d.
+    const double alpha_cap = o.max_displacement / dmax;
+    double lo = 0, g_lo = g0, hi = -1, g_hi = 0;  // bracket: g(lo) < 0 < g(hi) once hi >= 0
+    double a = std::min(alpha_guess, alpha_cap), a_eval = a, g = 0, e_trial = energy;
+    bool accepted = false;
+    for (int ls = 0; ls < 40; ++ls) {
+      for (size_t k = 0; k < n; ++k) xt[k] = xc[k] + a * d[k];
+      e_trial = eval(xt.data(), ft);
+      a_eval = a;
+      g = -dot(ft, d);
+      if (std::abs(g) <= o.line_tol * std::abs(g0)) {
+        accepted = true;
+        break;
+      }
+      double next;
+      if (g < 0) {
+        // Still downhill: extrapolate by a secant through (lo, a), at most 4x further.
+        const double prev_a = lo, prev_g = g_lo;
+        lo = a, g_lo = g;
+        if (hi >= 0) {
+          next = lo - g_lo * (hi - lo) / (g_hi - g_lo);
+        } else {
+          next = (g > prev_g) ? a - g * (a - prev_a) / (g - prev_g) : 4 * a;
+          next = std::min(next, 4 * a);
+          if (a >= alpha_cap) {  // capped: take the capped step and go on
+            accepted = true;
+            break;
+          }
+          next = std::min(next, alpha_cap);
+        }
+      } else {
+        hi = a, g_hi = g;
+        next = lo - g_lo * (hi - lo) / (g_hi - g_lo);
+      }
+      // Keep strictly inside a bracket (secant steps can stall at an end).
+      if (hi >= 0) {
+        const double w = hi - lo;
+        next = std::min(std::max(next, lo + 0.01 * w), hi - 0.01 * w);
+      }
+      if (!(next > 0) || next == a) break;
+      a = next;
+    }
+    if (!accepted && !(std::abs(g) < std::abs(g0))) {
+      // No progress along d: restart along the force. Three times in a row means
+      // round-off has the last word.
+      d = f;
+      g0 = -ff, dmax = max_norm3(d);
+      alpha_guess = 0.1;
+      if (++failures >= 3) {
+        r.stopped = "line search made no progress (round-off floor of the forces)";
+        break;
+      }
+      continue;
+    }
+    failures = 0;
+    alpha_guess = a_eval;
+    energy = e_trial;
+    xc.swap(xt);
+    // Polak-Ribiere+: beta = max(0, F.(F - F_old) / F_old.F_old); ft is the new force.
+    double ff_new = 0, f_fold = 0;
+    for (size_t k = 0; k < n; ++k) ff_new += ft[k] * ft[k], f_fold += ft[k] * f[k];
+    const double beta = (r.iterations % (long)n == 0) ? 0.0 : std::max(0.0, (ff_new - f_fold) / ff);
+    ff = ff_new;
+    f.swap(ft);
+    g0 = 0;
+    double m2 = 0;
+    for (size_t k = 0; k < n; k += 3) {
+      double p2 = 0;
+      for (size_t c = k; c < k + 3; ++c) {
+        d[c] = f[c] + beta * d[c];
+        g0 -= f[c] * d[c];
+        p2 += d[c] * d[c];
+      }
+      m2 = std::max(m2, p2);
+    }
+    dmax = std::sqrt(m2);
+  }
+  r.converged = ff <= ftol2;
+  if (r.converged) r.stopped = "force tolerance";
+  std::copy(xc.begin(), xc.end(), x_out);
+  finish(r, energy, f, eval.evaluations);
+  return r;
+}
+
+// ---- FIRE 2.0 ----
+
+MinimizeResult minimize_fire(Objective& obj, double* x, const MinimizeOptions& o) {
+  const size_t n = obj.size();
+  Evaluator eval{obj};
+  std::vector<double> f(n), v(n, 0.0);
+  MinimizeResult r;
+  double energy = eval(x, f);
+  const double ftol2 = o.ftol * o.ftol;
+  const int n_delay = 5;
+  const double f_inc = 1.1, f_dec = 0.5, alpha_start = 0.25, f_alpha = 0.99;
+  const double dt_min = 0.02 * o.fire_dt;
+  double dt = o.fire_dt, alpha = alpha_start, ff = dot(f, f);
+  long positive = 0;
+  while (ff > ftol2) {
+    if (r.iterations >= o.max_iterations) {
+      r.stopped = "iteration limit";
+      break;
+    }
+    ++r.iterations;
+    const double power = dot(f, v);
+    if (power > 0) {
+      if (++positive > n_delay) {
+        dt = std::min(dt * f_inc, o.fire_dt_max);
+        alpha *= f_alpha;
+      }
+    } else {
+      positive = 0;
+      if (r.iterations > n_delay) {  // initial delay: no dt cut in the first steps
+        dt = std::max(dt * f_dec, dt_min);
+        alpha = alpha_start;
+      }
+      for (size_t k = 0; k < n; ++k) x[k] -= 0.5 * dt * v[k];  // half step back
+      std::fill(v.begin(), v.end(), 0.0);
+    }
+    // Semi-implicit Euler, then the FIRE mixing of v towards the force direction.
+    for (size_t k = 0; k < n; ++k) v[k] += dt * f[k];
+    const double vnorm = std::sqrt(dot(v, v)), fnorm = std::sqrt(ff);
+    if (fnorm > 0)
+      for (size_t k = 0; k < n; ++k) v[k] = (1 - alpha) * v[k] + alpha * vnorm * f[k] / fnorm;
+    // Cap the largest single move.
+    const double vmax = max_norm3(v);
+    const double scale = vmax * dt > o.max_displacement ? o.max_displacement / (vmax * dt) : 1.0;
+    for (size_t k = 0; k < n; ++k) x[k] += scale * dt * v[k];
+    energy = eval(x, f);
+    ff = dot(f, f);
+    if (!std::isfinite(ff)) throw NotDoneError("FIRE diverged (non-finite forces): lower --fire-dt");
+  }
+  r.converged = ff <= ftol2;
+  if (r.converged) r.stopped = "force tolerance";
+  finish(r, energy, f, eval.evaluations);
+  return r;
+}
+
+}  // namespace
+
+MinimizeResult minimize(Objective& objective, double* x, const MinimizeOptions& options) {
+  if (!(options.ftol > 0)) throw UsageError("the force tolerance must be positive");
+  return options.method == Method::cg ? minimize_cg(objective, x, options) : minimize_fire(objective, x, options);
+}
+
+}  // namespace sj

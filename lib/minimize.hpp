@@ -1,0 +1,51 @@
+// Energy minimisers for athermal states: FIRE 2.0 and nonlinear conjugate gradients.
+//
+// Both stop on forces, never on energy: near jamming, or after a strain step of 5e-12,
+// energies are ~1e-24 and energy differences are pure round-off. The stopping rule is
+// the 2-norm of the 3N force vector, |F|_2 <= ftol (LAMMPS's ftol, so that runs can be
+// compared at the same tolerance); the largest single-particle force is reported too.
+//
+// CG is Polak-Ribiere+ with a line search on the directional derivative only
+// (g(a) = -F(x + a d) . d = 0, secant steps with a bracket, in the spirit of LAMMPS's
+// `min_modify line forcezero`): it needs no energy differences, so it keeps working at
+// zero energy. FIRE 2.0 follows Guenole et al., Comput. Mater. Sci. 175, 109584 (2020):
+// semi-implicit Euler, initial delay, half-step back on uphill motion, unit masses.
+#pragma once
+#include <cstddef>
+#include <string>
+
+namespace sj {
+
+// Something to minimise: U(x) and F = -grad U, with x of size() = 3N doubles.
+class Objective {
+ public:
+  virtual ~Objective() = default;
+  virtual size_t size() const = 0;
+  virtual double energy_forces(const double* x, double* f) = 0;
+};
+
+enum class Method { cg, fire };
+Method parse_method(const std::string& name);  // "cg" or "fire"; UsageError otherwise
+const char* method_name(Method m);
+
+struct MinimizeOptions {
+  Method method = Method::cg;
+  double ftol = 1e-10;           // on |F|_2, the 2-norm of the 3N force vector
+  long max_iterations = 200000;  // iterations (CG line searches or FIRE steps)
+  double max_displacement = 0.1; // largest move of one particle per iteration
+  double line_tol = 0.1;         // CG: accept |g(a)| <= line_tol |g(0)|
+  double fire_dt = 0.1;          // FIRE: initial time step (unit mass, eps = sigma = 1)
+  double fire_dt_max = 1.0;      // FIRE: largest time step
+};
+
+struct MinimizeResult {
+  bool converged = false;
+  long iterations = 0, evaluations = 0;
+  double energy = 0, residual = 0, max_force = 0;  // residual = |F|_2 at the end
+  std::string stopped;                              // why it stopped
+};
+
+// Minimises in place; x holds 3N doubles.
+MinimizeResult minimize(Objective& objective, double* x, const MinimizeOptions& options);
+
+}  // namespace sj
