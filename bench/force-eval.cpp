@@ -4,11 +4,17 @@
 #include "particle_io.hpp"
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <vector>
 
 using namespace sj;
+
+static double cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -24,10 +30,11 @@ int main(int argc, char** argv) {
   sys.energy_forces(x[0].data(), f.data());  // builds the list
   std::vector<double> t;
   for (int r = 0; r < 15; ++r) {
-    const auto a = std::chrono::steady_clock::now();
+    // Thread CPU time, not wall time: these machines are shared, and a wall clock
+    // counts the time other jobs hold the core.
+    const double a = cpu_seconds();
     for (int k = 0; k < repeats; ++k) sys.energy_forces(x[0].data(), f.data());
-    const auto b = std::chrono::steady_clock::now();
-    t.push_back(std::chrono::duration<double>(b - a).count() / repeats);
+    t.push_back((cpu_seconds() - a) / repeats);
   }
   std::sort(t.begin(), t.end());
   const Measures m = sys.measure(x[0].data(), 1e-5);

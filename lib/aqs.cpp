@@ -32,7 +32,7 @@ AqsShear::AqsShear(HarmonicSpheres& system, Positions& x, const AqsOptions& opti
 
 void AqsShear::minimise_and_measure() {
   double* x = x_[0].data();
-  last_.min = minimize(system_, x, options_.min);
+  last_.min = minimize(system_, x, options_.min, work_);
   last_.after = system_.measure(x, options_.contact_tol);
   if (!last_.min.converged) {
     std::ostringstream m;

@@ -48,6 +48,7 @@ class AqsShear {
   double strain0_;
   long step_;
   AqsStep last_;
+  MinimizeWorkspace work_;
 };
 
 // Refuses what cannot be integrated as asked: a strain step below the resolution of the

@@ -37,25 +37,63 @@ void HarmonicSpheres::ensure_list(const double* x) {
 
 template <bool kMono>
 double HarmonicSpheres::force_loop(const double* x, double* f) const {
-  std::fill(f, f + 3 * n_, 0.0);
-  double energy = 0;
+  // Two passes. Most listed pairs are not in contact, and which ones are is irregular:
+  // a branch on r < sigma is mispredicted about once per contact, and the contact work
+  // (a square root and a division) would sit behind it. Pass 1 finds the overlapping
+  // pairs, appending their index without a branch; pass 2 computes their forces.
+  const std::vector<InnerPair>& inner = list_.inner();
+  const std::vector<OuterPair>& outer = list_.outer();
+  touching_.resize(inner.size() + outer.size() + 1);
+  int* hit = touching_.data();
+  size_t m = 0;
   const double sigma0 = diameter_[0], inv_sigma0 = 1 / sigma0, sigma0_2 = sigma0 * sigma0;
-  for (const ListedPair& p : list_.pairs()) {
+  auto sigma2_of = [&](int i, int j) {
+    if (kMono) return sigma0_2;
+    const double s = 0.5 * (diameter_[(size_t)i] + diameter_[(size_t)j]);
+    return s * s;
+  };
+  for (size_t k = 0; k < inner.size(); ++k) {
+    const InnerPair& p = inner[k];
+    const double* xi = x + 3 * p.i;
+    const double* xj = x + 3 * p.j;
+    const double dx = xj[0] - xi[0], dy = xj[1] - xi[1], dz = xj[2] - xi[2];
+    hit[m] = (int)k;
+    m += dx * dx + dy * dy + dz * dz < sigma2_of(p.i, p.j);
+  }
+  const size_t m_inner = m;
+  for (size_t k = 0; k < outer.size(); ++k) {
+    const OuterPair& p = outer[k];
     const double* xi = x + 3 * p.i;
     const double* xj = x + 3 * p.j;
     const double dx = xj[0] - xi[0] + p.ox, dy = xj[1] - xi[1] + p.oy, dz = xj[2] - xi[2] + p.oz;
-    const double r2 = dx * dx + dy * dy + dz * dz;
-    double sigma = sigma0, inv_sigma = inv_sigma0, sigma2 = sigma0_2;
+    hit[m] = (int)k;
+    m += dx * dx + dy * dy + dz * dz < sigma2_of(p.i, p.j);
+  }
+  std::fill(f, f + 3 * n_, 0.0);
+  double energy = 0;
+  auto pair = [&](int i, int j, double dx, double dy, double dz) {
+    double sigma = sigma0, inv_sigma = inv_sigma0;
     if (!kMono) {
-      sigma = 0.5 * (diameter_[(size_t)p.i] + diameter_[(size_t)p.j]);
-      inv_sigma = 1 / sigma, sigma2 = sigma * sigma;
+      sigma = 0.5 * (diameter_[(size_t)i] + diameter_[(size_t)j]);
+      inv_sigma = 1 / sigma;
     }
-    if (r2 >= sigma2) continue;
-    const double k = law_.evaluate(r2, sigma, inv_sigma, energy);
-    double* fi = f + 3 * p.i;
-    double* fj = f + 3 * p.j;
+    const double k = law_.evaluate(dx * dx + dy * dy + dz * dz, sigma, inv_sigma, energy);
+    double* fi = f + 3 * i;
+    double* fj = f + 3 * j;
     fj[0] += k * dx, fj[1] += k * dy, fj[2] += k * dz;
     fi[0] -= k * dx, fi[1] -= k * dy, fi[2] -= k * dz;
+  };
+  for (size_t c = 0; c < m_inner; ++c) {
+    const InnerPair& p = inner[(size_t)hit[c]];
+    const double* xi = x + 3 * p.i;
+    const double* xj = x + 3 * p.j;
+    pair(p.i, p.j, xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]);
+  }
+  for (size_t c = m_inner; c < m; ++c) {
+    const OuterPair& p = outer[(size_t)hit[c]];
+    const double* xi = x + 3 * p.i;
+    const double* xj = x + 3 * p.j;
+    pair(p.i, p.j, xj[0] - xi[0] + p.ox, xj[1] - xi[1] + p.oy, xj[2] - xi[2] + p.oz);
   }
   return energy;
 }
@@ -72,20 +110,20 @@ Measures HarmonicSpheres::measure(const double* x, double tol) {
   Measures m;
   Mat3 w = Mat3::Zero();
   double f2 = 0;
-  for (const ListedPair& p : list_.pairs()) {
-    const double* xi = x + 3 * p.i;
-    const double* xj = x + 3 * p.j;
-    const Vec3 d(xj[0] - xi[0] + p.ox, xj[1] - xi[1] + p.oy, xj[2] - xi[2] + p.oz);
+  list_.for_each([&](int i, int j, double ox, double oy, double oz) {
+    const double* xi = x + 3 * i;
+    const double* xj = x + 3 * j;
+    const Vec3 d(xj[0] - xi[0] + ox, xj[1] - xi[1] + oy, xj[2] - xi[2] + oz);
     const double r2 = d.squaredNorm();
-    const double sigma = 0.5 * (diameter_[(size_t)p.i] + diameter_[(size_t)p.j]);
+    const double sigma = 0.5 * (diameter_[(size_t)i] + diameter_[(size_t)j]);
     if (r2 < (sigma + tol) * (sigma + tol)) ++m.geometric;
-    if (r2 >= sigma * sigma) continue;
+    if (r2 >= sigma * sigma) return;
     ++m.overlapping;
     const double k = law_.evaluate(r2, sigma, 1 / sigma, m.energy);
     w -= k * d * d.transpose();  // v'(r)/r = -k
     f2 += k * k * r2;
     m.max_overlap = std::max(m.max_overlap, 1 - std::sqrt(r2) / sigma);
-  }
+  });
   const double v = box_.volume();
   m.stress = w / v;
   m.pressure = -w.trace() / (3 * v);
@@ -96,16 +134,16 @@ Measures HarmonicSpheres::measure(const double* x, double tol) {
 HarmonicSpheres::ContactList HarmonicSpheres::contacts(const double* x) {
   ensure_list(x);
   ContactList c;
-  for (const ListedPair& p : list_.pairs()) {
-    const double* xi = x + 3 * p.i;
-    const double* xj = x + 3 * p.j;
-    const Vec3 d(xj[0] - xi[0] + p.ox, xj[1] - xi[1] + p.oy, xj[2] - xi[2] + p.oz);
-    const double sigma = 0.5 * (diameter_[(size_t)p.i] + diameter_[(size_t)p.j]), r = d.norm();
-    if (r >= sigma) continue;
-    c.pairs.push_back({p.i, p.j});
+  list_.for_each([&](int i, int j, double ox, double oy, double oz) {
+    const double* xi = x + 3 * i;
+    const double* xj = x + 3 * j;
+    const Vec3 d(xj[0] - xi[0] + ox, xj[1] - xi[1] + oy, xj[2] - xi[2] + oz);
+    const double sigma = 0.5 * (diameter_[(size_t)i] + diameter_[(size_t)j]), r = d.norm();
+    if (r >= sigma) return;
+    c.pairs.push_back({i, j});
     c.distance.push_back(r);
     c.force.push_back(law_.eps * (1 - r / sigma) / sigma);
-  }
+  });
   return c;
 }
 

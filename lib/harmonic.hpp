@@ -74,7 +74,7 @@ class HarmonicSpheres : public Objective {
   const std::vector<double>& diameter() const { return diameter_; }
   long evaluations() const { return evaluations_; }
   long list_builds() const { return list_.builds(); }
-  size_t listed_pairs() const { return list_.pairs().size(); }
+  size_t listed_pairs() const { return list_.size(); }
   double eps() const { return law_.eps; }
 
  private:
@@ -91,6 +91,7 @@ class HarmonicSpheres : public Objective {
   PairList list_;
   bool stale_ = true;
   long evaluations_ = 0;
+  mutable std::vector<int> touching_;  // scratch: indices of the overlapping pairs
 };
 
 }  // namespace sj

@@ -18,11 +18,22 @@ const char* method_name(Method m) { return m == Method::cg ? "cg" : "fire"; }
 
 namespace {
 
-double dot(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0;
-  for (size_t k = 0; k < a.size(); ++k) s += a[k] * b[k];
-  return s;
+// Dot product with four partial sums: a single running sum is a chain of dependent
+// additions (4 cycles each), the slowest part of a CG iteration at N = 2000. The order of
+// summation is fixed, so results stay deterministic.
+double dot(const double* a, const double* b, size_t n) {
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  size_t k = 0;
+  for (; k + 4 <= n; k += 4) {
+    s0 += a[k] * b[k];
+    s1 += a[k + 1] * b[k + 1];
+    s2 += a[k + 2] * b[k + 2];
+    s3 += a[k + 3] * b[k + 3];
+  }
+  for (; k < n; ++k) s0 += a[k] * b[k];
+  return (s0 + s1) + (s2 + s3);
 }
+double dot(const std::vector<double>& a, const std::vector<double>& b) { return dot(a.data(), b.data(), a.size()); }
 
 // Largest per-particle norm of a 3N vector.
 double max_norm3(const std::vector<double>& v) {
@@ -49,14 +60,16 @@ void finish(MinimizeResult& r, double energy, const std::vector<double>& f, long
 
 // ---- nonlinear conjugate gradients (Polak-Ribiere+) ----
 
-MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions& o) {
+MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions& o, MinimizeWorkspace& w) {
   // Vectors: xc / f at the current point, xt / ft at the trial point of the line search
   // (swapped on acceptance, never copied), d the search direction. The loops are fused
   // so that an iteration makes about five passes over the 3N numbers besides the force
   // evaluations.
   const size_t n = obj.size();
   Evaluator eval{obj};
-  std::vector<double> xc(x_out, x_out + n), xt(n), f(n), ft(n), d(n);
+  std::vector<double>&xc = w.a, &xt = w.b, &f = w.c, &ft = w.d, &d = w.e;
+  xc.assign(x_out, x_out + n);
+  for (auto* v : {&xt, &f, &ft, &d}) v->resize(n);
   MinimizeResult r;
   double energy = eval(xc.data(), f);
   double ff = dot(f, f);
@@ -134,23 +147,13 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
     energy = e_trial;
     xc.swap(xt);
     // Polak-Ribiere+: beta = max(0, F.(F - F_old) / F_old.F_old); ft is the new force.
-    double ff_new = 0, f_fold = 0;
-    for (size_t k = 0; k < n; ++k) ff_new += ft[k] * ft[k], f_fold += ft[k] * f[k];
+    const double ff_new = dot(ft, ft), f_fold = dot(ft, f);
     const double beta = (r.iterations % (long)n == 0) ? 0.0 : std::max(0.0, (ff_new - f_fold) / ff);
     ff = ff_new;
     f.swap(ft);
-    g0 = 0;
-    double m2 = 0;
-    for (size_t k = 0; k < n; k += 3) {
-      double p2 = 0;
-      for (size_t c = k; c < k + 3; ++c) {
-        d[c] = f[c] + beta * d[c];
-        g0 -= f[c] * d[c];
-        p2 += d[c] * d[c];
-      }
-      m2 = std::max(m2, p2);
-    }
-    dmax = std::sqrt(m2);
+    for (size_t k = 0; k < n; ++k) d[k] = f[k] + beta * d[k];
+    g0 = -dot(f, d);
+    dmax = max_norm3(d);
   }
   r.converged = ff <= ftol2;
   if (r.converged) r.stopped = "force tolerance";
@@ -161,10 +164,12 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
 
 // ---- FIRE 2.0 ----
 
-MinimizeResult minimize_fire(Objective& obj, double* x, const MinimizeOptions& o) {
+MinimizeResult minimize_fire(Objective& obj, double* x, const MinimizeOptions& o, MinimizeWorkspace& w) {
   const size_t n = obj.size();
   Evaluator eval{obj};
-  std::vector<double> f(n), v(n, 0.0);
+  std::vector<double>&f = w.a, &v = w.b;
+  f.resize(n);
+  v.assign(n, 0.0);
   MinimizeResult r;
   double energy = eval(x, f);
   const double ftol2 = o.ftol * o.ftol;
@@ -215,9 +220,15 @@ MinimizeResult minimize_fire(Objective& obj, double* x, const MinimizeOptions& o
 
 }  // namespace
 
-MinimizeResult minimize(Objective& objective, double* x, const MinimizeOptions& options) {
+MinimizeResult minimize(Objective& objective, double* x, const MinimizeOptions& options, MinimizeWorkspace& work) {
   if (!(options.ftol > 0)) throw UsageError("the force tolerance must be positive");
-  return options.method == Method::cg ? minimize_cg(objective, x, options) : minimize_fire(objective, x, options);
+  return options.method == Method::cg ? minimize_cg(objective, x, options, work)
+                                      : minimize_fire(objective, x, options, work);
+}
+
+MinimizeResult minimize(Objective& objective, double* x, const MinimizeOptions& options) {
+  MinimizeWorkspace work;
+  return minimize(objective, x, options, work);
 }
 
 }  // namespace sj

@@ -13,6 +13,7 @@
 #pragma once
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace sj {
 
@@ -45,7 +46,14 @@ struct MinimizeResult {
   std::string stopped;                              // why it stopped
 };
 
+// Work vectors of the minimisers, kept between calls: AQS minimises every step, and
+// allocating and freeing 5 x 3N doubles each time costs page faults at N >= 2000.
+struct MinimizeWorkspace {
+  std::vector<double> a, b, c, d, e;
+};
+
 // Minimises in place; x holds 3N doubles.
 MinimizeResult minimize(Objective& objective, double* x, const MinimizeOptions& options);
+MinimizeResult minimize(Objective& objective, double* x, const MinimizeOptions& options, MinimizeWorkspace& work);
 
 }  // namespace sj

@@ -20,13 +20,15 @@ void PairList::build(const Box& box, const Positions& x) {
     return std::lexicographical_compare(a.shift.data(), a.shift.data() + 3, b.shift.data(), b.shift.data() + 3);
   });
   box_ = box;
-  pairs_.resize(found.size());
-  shifts_.resize(found.size());
-  for (size_t k = 0; k < found.size(); ++k) {
-    const PairImage& p = found[k];
-    const Vec3 o = box.image(p.shift);
-    pairs_[k] = {p.i, p.j, o[0], o[1], o[2]};
-    shifts_[k] = {(int8_t)p.shift[0], (int8_t)p.shift[1], (int8_t)p.shift[2]};
+  inner_.clear(), outer_.clear(), shifts_.clear();
+  for (const PairImage& p : found) {
+    if (p.shift == Int3::Zero()) {
+      inner_.push_back({p.i, p.j});
+    } else {
+      const Vec3 o = box.image(p.shift);
+      outer_.push_back({p.i, p.j, o[0], o[1], o[2]});
+      shifts_.push_back({(int8_t)p.shift[0], (int8_t)p.shift[1], (int8_t)p.shift[2]});
+    }
   }
   ref_.resize(3 * x.size());
   for (size_t i = 0; i < x.size(); ++i)
@@ -41,10 +43,10 @@ bool PairList::shear(const Box& box, double dgamma) {
       box.yz() != box_.yz() || std::abs(box.xz() - box_.xz() - dgamma * box.lz()) > 0.25 * box.lx())
     return false;
   box_ = box;
-  for (size_t k = 0; k < pairs_.size(); ++k) {
+  for (size_t k = 0; k < outer_.size(); ++k) {
     const Shift& s = shifts_[k];
     const Vec3 o = box.image(Int3(s.x, s.y, s.z));
-    pairs_[k].ox = o[0], pairs_[k].oy = o[1], pairs_[k].oz = o[2];
+    outer_[k].ox = o[0], outer_[k].oy = o[1], outer_[k].oz = o[2];
   }
   for (size_t i = 0; i < ref_.size(); i += 3) ref_[i] += dgamma * ref_[i + 2];
   strain_since_build_ += std::abs(dgamma);

@@ -19,7 +19,13 @@
 
 namespace sj {
 
-struct ListedPair {
+// Pairs whose image is the one in the same cell (most of them) need no offset: keeping
+// them apart makes the list 8 bytes a pair instead of 40, which keeps the force loop's
+// working set in cache.
+struct InnerPair {
+  int i, j;  // d = x_j - x_i
+};
+struct OuterPair {
   int i, j;
   double ox, oy, oz;  // lattice offset: d = x_j - x_i + (ox, oy, oz)
 };
@@ -35,7 +41,16 @@ class PairList {
   // True when some pair may have come within rc that is not listed.
   bool needs_rebuild(const double* x) const;
 
-  const std::vector<ListedPair>& pairs() const { return pairs_; }
+  const std::vector<InnerPair>& inner() const { return inner_; }
+  const std::vector<OuterPair>& outer() const { return outer_; }
+  size_t size() const { return inner_.size() + outer_.size(); }
+  // f(i, j, ox, oy, oz) for every listed pair: inner pairs first, then outer, each in
+  // (i, j, shift) order.
+  template <class F>
+  void for_each(F&& f) const {
+    for (const InnerPair& p : inner_) f(p.i, p.j, 0.0, 0.0, 0.0);
+    for (const OuterPair& p : outer_) f(p.i, p.j, p.ox, p.oy, p.oz);
+  }
   double cutoff() const { return rc_; }
   double skin() const { return skin_; }
   long builds() const { return builds_; }
@@ -47,8 +62,9 @@ class PairList {
   double rc_, skin_;
   long builds_ = 0;
   Box box_;
-  std::vector<ListedPair> pairs_;
-  std::vector<Shift> shifts_;
+  std::vector<InnerPair> inner_;
+  std::vector<OuterPair> outer_;
+  std::vector<Shift> shifts_;  // of the outer pairs
   std::vector<double> ref_;  // positions at the build, moved along by affine steps
   double strain_since_build_ = 0;
 };

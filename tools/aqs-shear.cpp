@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
       .option("fire-dt-max", "DT", "1", "FIRE largest time step")
       .option("tol", "TOL", "1e-5", "geometric contact tolerance: r < sigma + TOL")
       .option("eps", "EPS", "1", "harmonic energy scale")
-      .option("skin", "S", "0.1", "Verlet skin (performance only)")
+      .option("skin", "S", "0.05", "Verlet skin (performance only: results do not depend on it)")
       .option("record-every", "K", "1", "record the time series every K steps")
       .option("snapshot-every", "S", "0", "store a frame every S strain (0: only the final state)")
       .option("contacts", "TOL", "", "at the end: scale diameters by 1 + TOL, minimise, write contact forces")
