@@ -1,18 +1,37 @@
 $schema: "http://json-schema.org/draft-07/schema#"
 description: shearjam study configuration
+definitions:
+  phi_list:
+    type: array
+    minItems: 1
+    items: {type: string, pattern: "^0\\.[0-9]+$"}
 type: object
 properties:
   initial_states:
     type: object
     properties:
       n: {type: integer, minimum: 1}
-      phi:
-        type: array
-        minItems: 1
-        items: {type: string, pattern: "^0\\.[0-9]+$"}
+      phi: {$ref: "#/definitions/phi_list"}
       seeds: {type: integer, minimum: 1}
       equil_sweeps: {type: integer, minimum: 0}
       sweeps: {type: integer, minimum: 1}
     required: [n, phi, seeds, equil_sweeps, sweeps]
     additionalProperties: false
-required: [initial_states]
+  shear:
+    type: object
+    properties:
+      phi: {$ref: "#/definitions/phi_list"}
+      dgamma: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+      strain: {type: number, exclusiveMinimum: 0}
+      ftol: {type: number, exclusiveMinimum: 0}
+      snapshot_every: {type: number, exclusiveMinimum: 0}
+      snapshot_from: {type: number, minimum: 0}
+    required: [phi, dgamma, strain, ftol, snapshot_every, snapshot_from]
+    additionalProperties: false
+  analysis:
+    type: object
+    properties:
+      tol: {type: number, minimum: 0}
+    required: [tol]
+    additionalProperties: false
+required: [initial_states, shear, analysis]

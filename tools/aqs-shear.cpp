@@ -39,13 +39,13 @@ std::vector<double> row(const AqsStep& s, size_t n) {
 // Physics options: fixed for a run chain, so --resume takes them from the file.
 const std::vector<std::string> kPhysics = {"dgamma", "strain", "ftol", "min", "tol", "eps", "skin",
                                            "max-iterations", "line-tol", "fire-dt", "fire-dt-max", "record-every",
-                                           "snapshot-every", "until-steady", "steady-window", "steady-passes",
+                                           "snapshot-every", "snapshot-from", "until-steady", "steady-window", "steady-passes",
                                            "contacts"};
 
 struct Settings {
   double dgamma, strain, contacts_tol;
   long record_every;
-  double snapshot_every;
+  double snapshot_every, snapshot_from;
   bool until_steady;
   AqsOptions aqs;
   SteadyRule steady;
@@ -67,6 +67,7 @@ Settings settings(const Cli& cli, const json* stored) {
   s.skin = real("skin");
   s.record_every = (long)real("record-every");
   s.snapshot_every = real("snapshot-every");
+  s.snapshot_from = stored && !stored->contains("snapshot-from") ? 0.0 : real("snapshot-from");
   s.until_steady = stored ? (*stored)["until-steady"].get<bool>() : cli.on("until-steady");
   s.contacts_tol = text("contacts").empty() ? -1 : real("contacts");
   s.aqs.dgamma = s.dgamma;
@@ -89,7 +90,8 @@ Settings settings(const Cli& cli, const json* stored) {
   if (s.aqs.min.max_iterations < 1) throw UsageError("--max-iterations must be a positive integer");
   if (!(s.aqs.min.fire_dt > 0) || s.aqs.min.fire_dt_max < s.aqs.min.fire_dt)
     throw UsageError("FIRE needs 0 < --fire-dt <= --fire-dt-max");
-  if (!(s.snapshot_every >= 0)) throw UsageError("--snapshot-every must be >= 0");
+  if (!(s.snapshot_every >= 0) || !(s.snapshot_from >= 0))
+    throw UsageError("--snapshot-every and --snapshot-from must be >= 0");
   if (s.contacts_tol != -1 && !(s.contacts_tol >= 0 && s.contacts_tol < 0.1))
     throw UsageError("--contacts must be in [0, 0.1)");
   return s;
@@ -131,6 +133,7 @@ int main(int argc, char** argv) {
       .option("skin", "S", "0.05", "Verlet skin (performance only: results do not depend on it)")
       .option("record-every", "K", "1", "record the time series every K steps")
       .option("snapshot-every", "S", "0", "store a frame every S strain (0: only the final state)")
+      .option("snapshot-from", "S", "0", "store snapshots only from strain S of this run on (the steady part)")
       .option("contacts", "TOL", "", "at the end: scale diameters by 1 + TOL, minimise, write contact forces")
       .option("series", "CSV", "", "also write the time series as CSV to this path ('-' for stdout)")
       .option("checkpoint-every", "SEC", "300", "seconds between checkpoints written to OUT (0: none)")
@@ -254,6 +257,7 @@ int main(int argc, char** argv) {
     // ---- relax the input (soft input may overlap), then shear ----
     const long steps_total = stored ? resumed_state.value("steps_total", total_steps) : total_steps;
     if (!stored) record(aqs.relax());
+    const long step0_of_chain = 0;  // strains of --snapshot-from count from the chain's start
     long next_snapshot_step = 0;
     const long snapshot_stride =
         s.snapshot_every > 0 ? std::max(1L, (long)std::llround(s.snapshot_every / s.dgamma)) : 0;
@@ -266,7 +270,8 @@ int main(int argc, char** argv) {
       }
       record(aqs.step());
       if (snapshot_stride && aqs.steps() == next_snapshot_step) {
-        if (aqs.steps() < steps_total) base.frames.push_back(frame_now());
+        const bool steady_part = (double)(aqs.steps() - step0_of_chain) * s.dgamma >= s.snapshot_from * (1 - 1e-12);
+        if (aqs.steps() < steps_total && steady_part) base.frames.push_back(frame_now());
         next_snapshot_step += snapshot_stride;
       }
       if (g_stop_signal) break;

@@ -1,0 +1,63 @@
+# Structure of the steady states, per (N, phi) over all seeds and steady snapshots, then
+# Table I and the figures. Each analysis asks only for the states it reads.
+
+rule fabric:
+    input: steady_states
+    output: "results/analysis/N{n}/phi{phi}/fabric.json"
+    log: "logs/analysis/N{n}/phi{phi}_fabric.log"
+    benchmark: "benchmarks/analysis/N{n}/phi{phi}_fabric.tsv"
+    shell: "{BIN}/fabric --tol {TOL} --rattlers table1 --frames all --format json {input} -o {output} 2> {log}"
+
+rule gofr:
+    input: steady_states
+    output: "results/analysis/N{n}/phi{phi}/gofr.csv"
+    log: "logs/analysis/N{n}/phi{phi}_gofr.log"
+    benchmark: "benchmarks/analysis/N{n}/phi{phi}_gofr.tsv"
+    shell: "{BIN}/gofr --log-bins --frames all {input} -o {output} 2> {log}"
+
+rule percolate:
+    input: steady_states
+    output: "results/analysis/N{n}/phi{phi}/percolation.csv"
+    log: "logs/analysis/N{n}/phi{phi}_percolate.log"
+    shell: "{BIN}/percolate --tol {TOL} --frames all {input} -o {output} 2> {log}"
+
+rule table1:
+    input:
+        fabric=per_phi("results/analysis/N{n}/phi{phi}/fabric.json"),
+        paper="config/reference/table1-paper.csv",
+    output: csv="results/table1.csv", md="results/table1.md"
+    log: "logs/table1.log"
+    params: n=N, phis=SHEAR_PHIS
+    script: "../scripts/table1.py"
+
+rule figure_si1:  # SI Fig. 1: Z and shear stress along the strain, per density
+    input: expand("results/shear/N{n}/phi{phi}_seed{seed}.h5", n=N, phi=SHEAR_PHIS, seed=SEEDS)
+    output: png="results/figures/si_fig1.png", pdf="results/figures/si_fig1.pdf"
+    log: "logs/figures/si_fig1.log"
+    params: n=N, phis=SHEAR_PHIS, seeds=len(SEEDS)
+    script: "../scripts/plot_si_fig1.py"
+
+rule figure_2:  # Fig. 2 (a-c): g(r) near contact, second peak, P(Z) in steady state
+    input:
+        gofr=per_phi("results/analysis/N{n}/phi{phi}/gofr.csv"),
+        fabric=per_phi("results/analysis/N{n}/phi{phi}/fabric.json"),
+    output: png="results/figures/fig2.png", pdf="results/figures/fig2.pdf"
+    log: "logs/figures/fig2.log"
+    params: n=N, phis=SHEAR_PHIS
+    script: "../scripts/plot_fig2.py"
+
+rule figure_3a:  # Fig. 3a: Z against phi, with the frictional reference relations
+    input:
+        fabric=per_phi("results/analysis/N{n}/phi{phi}/fabric.json"),
+        paper="config/reference/table1-paper.csv",
+    output: png="results/figures/fig3a.png", pdf="results/figures/fig3a.pdf"
+    log: "logs/figures/fig3a.log"
+    params: n=N, phis=SHEAR_PHIS
+    script: "../scripts/plot_fig3a.py"
+
+rule figure_3d:  # Fig. 3d: percolation probability of Z >= 6 spheres against phi
+    input: per_phi("results/analysis/N{n}/phi{phi}/percolation.csv")
+    output: png="results/figures/fig3d.png", pdf="results/figures/fig3d.pdf"
+    log: "logs/figures/fig3d.log"
+    params: phis=SHEAR_PHIS
+    script: "../scripts/plot_fig3d.py"

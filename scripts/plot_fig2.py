@@ -1,0 +1,40 @@
+#!/usr/bin/python3
+"""Fig. 2 (a-c): steady-state structure across densities: (a) g(r) near contact against
+r - sigma on log axes (log bins), (b) the second peak of g(r), (c) the distribution P(Z)
+of contact numbers. (d), the free-volume distribution, joins with freevol."""
+import csv
+import json
+
+nan = float("nan")
+
+
+def num(x):
+    """fabric writes null where a mean or error is undefined (no non-rattlers, one sample)."""
+    return nan if x is None else x
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+fig, ax = plt.subplots(1, 3, figsize=(11, 3.4))
+for phi, gpath, fpath in zip(snakemake.params.phis, snakemake.input.gofr, snakemake.input.fabric):
+    rows = [r for r in csv.DictReader(l for l in open(gpath) if not l.startswith("#"))]
+    log = [r for r in rows if r["kind"] == "log" and float(r["g"]) > 0]
+    lin = [r for r in rows if r["kind"] == "linear"]
+    ax[0].loglog([float(r["x"]) for r in log], [float(r["g"]) for r in log], ".-", ms=3, lw=0.8, label=phi)
+    ax[1].plot([float(r["r"]) for r in lin], [float(r["g"]) for r in lin], lw=1, label=phi)
+    d = json.load(open(fpath))["mean"]
+    zs = sorted(int(k[4:-1]) for k in d if k.startswith("P(Z="))
+    ax[2].errorbar(zs, [num(d["P(Z=%d)" % z]["mean"]) for z in zs],
+                   yerr=np.nan_to_num([num(d["P(Z=%d)" % z]["stderr"]) for z in zs]),
+                   fmt="o-", ms=3, lw=0.8, label=phi)
+ax[0].set_xlabel(r"$r/\sigma - 1$"), ax[0].set_ylabel(r"$g(r)$"), ax[0].set_title("(a) near contact", fontsize=9)
+ax[1].set_xlim(1.5, 2.3), ax[1].set_ylim(0, 2.5)
+ax[1].set_xlabel(r"$r/\sigma$"), ax[1].set_ylabel(r"$g(r)$"), ax[1].set_title("(b) second peak", fontsize=9)
+ax[2].set_xlabel(r"$Z$"), ax[2].set_ylabel(r"$P(Z)$"), ax[2].set_title(r"(c) contacts, $r < \sigma + 10^{-5}$", fontsize=9)
+ax[2].legend(title=r"$\phi$", frameon=False, fontsize=8)
+fig.suptitle("Steady-state AQS packings, N = %d" % snakemake.params.n, fontsize=9)
+fig.tight_layout()
+fig.savefig(snakemake.output.png, dpi=150)
+fig.savefig(snakemake.output.pdf)

@@ -1,0 +1,41 @@
+#!/usr/bin/python3
+"""Fig. 3a: mean contact number Z (and Z without rattlers) of the steady states against
+phi, beside the paper's Table I and the frictional reference relations we can source:
+Song, Wang & Makse, Nature 453, 629 (2008), phi = Z / (Z + 2 sqrt(3)) (from RLP at Z = 4
+to RCP at Z = 6); Silbert, Soft Matter 6, 2918 (2010): only its end points (mu = 0:
+phi ~ 0.64, Z = 6; mu -> infinity: phi ~ 0.55, Z ~ 4) are drawn."""
+import csv
+import json
+
+nan = float("nan")
+
+
+def num(x):
+    """fabric writes null where a mean or error is undefined (no non-rattlers, one sample)."""
+    return nan if x is None else x
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+phi = np.array([float(p) for p in snakemake.params.phis])
+d = [json.load(open(p)) for p in snakemake.input.fabric]
+z = np.array([num(x["mean"]["Z"]["mean"]) for x in d])
+ze = np.nan_to_num([num(x["mean"]["Z"]["stderr"]) for x in d])
+znr = np.array([num(x["mean"]["Z_non_rattler"]["mean"]) for x in d])
+znre = np.nan_to_num([num(x["mean"]["Z_non_rattler"]["stderr"]) for x in d])
+paper = list(csv.DictReader(l for l in open(snakemake.input.paper) if not l.startswith("#")))
+fig, ax = plt.subplots(figsize=(4.8, 3.8))
+ax.errorbar(phi, z, yerr=ze, fmt="o", ms=4, label="Z, ours (N = %d)" % snakemake.params.n)
+ax.errorbar(phi, znr, yerr=znre, fmt="s", ms=4, label=r"$Z_{NR}$, ours")
+ax.plot([float(r["phi"]) for r in paper], [float(r["Z"]) for r in paper], "k+", label="Z, paper Table I")
+ax.plot([float(r["phi"]) for r in paper], [float(r["Z_non_rattler"]) for r in paper], "kx", label=r"$Z_{NR}$, paper")
+zz = np.linspace(4, 6, 50)
+ax.plot(zz / (zz + 2 * np.sqrt(3)), zz, "g--", lw=1, label="Song et al. 2008")
+ax.plot([0.64, 0.55], [6, 4], "rv", ms=6, label=r"Silbert 2010, $\mu = 0$ and $\mu \to \infty$")
+ax.set_xlabel(r"$\phi$"), ax.set_ylabel(r"$Z$")
+ax.legend(frameon=False, fontsize=7)
+fig.tight_layout()
+fig.savefig(snakemake.output.png, dpi=150)
+fig.savefig(snakemake.output.pdf)
