@@ -21,6 +21,13 @@ rule percolate:
     log: "logs/analysis/N{n}/phi{phi}_percolate.log"
     shell: "{BIN}/percolate --tol {TOL} --frames all {input} -o {output} 2> {log}"
 
+rule freevol:
+    input: steady_states
+    output: "results/analysis/N{n}/phi{phi}/freevol.csv"
+    log: "logs/analysis/N{n}/phi{phi}_freevol.log"
+    benchmark: "benchmarks/analysis/N{n}/phi{phi}_freevol.tsv"
+    shell: "{BIN}/freevol --frames all --format csv {input} -o {output} 2> {log}"
+
 rule table1:
     input:
         fabric=per_phi("results/analysis/N{n}/phi{phi}/fabric.json"),
@@ -37,10 +44,11 @@ rule figure_si1:  # SI Fig. 1: Z and shear stress along the strain, per density
     params: n=N, phis=SHEAR_PHIS, seeds=len(SEEDS)
     script: "../scripts/plot_si_fig1.py"
 
-rule figure_2:  # Fig. 2 (a-c): g(r) near contact, second peak, P(Z) in steady state
+rule figure_2:  # Fig. 2 (a-d): g(r) near contact, second peak, P(Z), P(v_f) in steady state
     input:
         gofr=per_phi("results/analysis/N{n}/phi{phi}/gofr.csv"),
         fabric=per_phi("results/analysis/N{n}/phi{phi}/fabric.json"),
+        freevol=per_phi("results/analysis/N{n}/phi{phi}/freevol.csv"),
     output: png="results/figures/fig2.png", pdf="results/figures/fig2.pdf"
     log: "logs/figures/fig2.log"
     params: n=N, phis=SHEAR_PHIS

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
-"""Fig. 2 (a-c): steady-state structure across densities: (a) g(r) near contact against
+"""Fig. 2 (a-d): steady-state structure across densities: (a) g(r) near contact against
 r - sigma on log axes (log bins), (b) the second peak of g(r), (c) the distribution P(Z)
-of contact numbers. (d), the free-volume distribution, joins with freevol."""
+of contact numbers, (d) the distribution of exact free volumes P(v_f) (log bins, to show
+the power-law tail; soft overlaps removed by freevol's recorded diameter shrink)."""
 import csv
 import json
 
@@ -17,8 +18,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-fig, ax = plt.subplots(1, 3, figsize=(11, 3.4))
-for phi, gpath, fpath in zip(snakemake.params.phis, snakemake.input.gofr, snakemake.input.fabric):
+fig, ax = plt.subplots(1, 4, figsize=(14, 3.4))
+for phi, gpath, fpath, vpath in zip(snakemake.params.phis, snakemake.input.gofr, snakemake.input.fabric,
+                                   snakemake.input.freevol):
     rows = [r for r in csv.DictReader(l for l in open(gpath) if not l.startswith("#"))]
     log = [r for r in rows if r["kind"] == "log" and float(r["g"]) > 0]
     lin = [r for r in rows if r["kind"] == "linear"]
@@ -29,11 +31,14 @@ for phi, gpath, fpath in zip(snakemake.params.phis, snakemake.input.gofr, snakem
     ax[2].errorbar(zs, [num(d["P(Z=%d)" % z]["mean"]) for z in zs],
                    yerr=np.nan_to_num([num(d["P(Z=%d)" % z]["stderr"]) for z in zs]),
                    fmt="o-", ms=3, lw=0.8, label=phi)
+    v = [r for r in csv.DictReader(l for l in open(vpath) if not l.startswith("#")) if float(r["density"]) > 0]
+    ax[3].loglog([float(r["v"]) for r in v], [float(r["density"]) for r in v], ".-", ms=3, lw=0.8, label=phi)
 ax[0].set_xlabel(r"$r/\sigma - 1$"), ax[0].set_ylabel(r"$g(r)$"), ax[0].set_title("(a) near contact", fontsize=9)
 ax[1].set_xlim(1.5, 2.3), ax[1].set_ylim(0, 2.5)
 ax[1].set_xlabel(r"$r/\sigma$"), ax[1].set_ylabel(r"$g(r)$"), ax[1].set_title("(b) second peak", fontsize=9)
 ax[2].set_xlabel(r"$Z$"), ax[2].set_ylabel(r"$P(Z)$"), ax[2].set_title(r"(c) contacts, $r < \sigma + 10^{-5}$", fontsize=9)
 ax[2].legend(title=r"$\phi$", frameon=False, fontsize=8)
+ax[3].set_xlabel(r"$v_f / \sigma^3$"), ax[3].set_ylabel(r"$P(v_f)$"), ax[3].set_title("(d) free volumes", fontsize=9)
 fig.suptitle("Steady-state AQS packings, N = %d" % snakemake.params.n, fontsize=9)
 fig.tight_layout()
 fig.savefig(snakemake.output.png, dpi=150)

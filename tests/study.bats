@@ -37,6 +37,7 @@ setup() {
   assert_output --regexp "fabric +2"
   refute_output --partial "gofr"
   refute_output --partial "percolate"
+  refute_output --partial "freevol"
   refute_output --partial "eos_"
 }
 
