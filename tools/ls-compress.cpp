@@ -1,0 +1,192 @@
+// ls-compress: Lubachevsky-Stillinger jamming by event-driven MD of growing hard spheres
+// (the paper's Methods, "LS procedure"), in cubic or sheared (tilted) periodic boxes, and
+// plain hard-sphere EDMD at --rate 0. Writes the final packing with its contacts (gaps).
+#include "cli.hpp"
+#include "ls_compress.hpp"
+#include "particle_io.hpp"
+
+#include <cmath>
+#include <fstream>
+
+using namespace sj;
+
+namespace {
+
+json nullable(double x) { return std::isnan(x) ? json(nullptr) : json(x); }
+
+// Contact statistics by both rattler rules: "iterative" is the load-bearing backbone (empty
+// after kinetic arrest at fast rates), "table1" the paper's Table I (Z <= 3, one pass).
+json contact_json(const LsResult& r, double tol) {
+  const ContactAnalysis& c = r.contacts;
+  const ContactAnalysis& t = r.contacts_table1;
+  return json{{"tol_relative", tol},
+              {"contacts", c.contacts},
+              {"z", c.z},
+              {"iterative", {{"rattler_fraction", c.rattler_fraction}, {"z_non_rattler", nullable(c.z_non_rattler)}}},
+              {"table1", {{"rattler_fraction", t.rattler_fraction}, {"z_non_rattler", nullable(t.z_non_rattler)}}},
+              {"q6", r.q6},
+              {"q6_bonds", r.q6_bonds},
+              {"crystallised", r.crystallised}};
+}
+
+void write_trace(const std::string& path, const LsResult& r) {
+  std::ofstream f(path);
+  if (!f) throw CantCreateError(path, "cannot create the trace file");
+  f << "cycle,collisions,time,wall_s,phi,reduced_pressure,relative_growth\n";
+  f.precision(17);
+  for (const LsTraceRow& t : r.trace)
+    f << t.cycle << "," << t.collisions << "," << t.time << "," << t.wall_s << "," << t.phi << ","
+      << t.reduced_pressure << "," << t.relative_growth << "\n";
+  if (!f) throw OutputError(path, "cannot write the trace file");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Cli cli("ls-compress", "[options] [INPUT] [-o OUT]",
+          "Lubachevsky-Stillinger jamming: event-driven MD of hard spheres whose diameters grow linearly\n"
+          "in time, in cubic or tilted periodic boxes, until the reduced pressure exceeds --max-pressure or\n"
+          "the diameters grow by less than --min-growth (relative) per collision cycle (N/2 collisions, at\n"
+          "least 50), or a requested limit (--phi, --cycles, --time, --max-collisions) is reached; the stop\n"
+          "reason, final phi, pressure, contact statistics (both rattler rules) and a crystal flag (Q6) are\n"
+          "reported. The paper's rule, 1e-10 between successive collisions, is 1e-10 N/2 per cycle.\n"
+          "Rate unit (Skoge et al. 2006): g = (dR/dt) / v_rms, R the mean radius, v_rms = sqrt(<|v|^2>)\n"
+          "held at 1 by rescaling (unit masses): d<D>/dt = 2 g and d(phi)/dt = 6 g phi / <D>.\n"
+          "Output: the final packing (diameters as grown; --unit-diameter rescales lengths so <D> = 1),\n"
+          "contacts with gap < --contact-tol * <D> and their gaps under /connectivity, and the time series\n"
+          "phi, reduced_pressure, relative_growth under /observables. --rate 0 is plain hard-sphere EDMD\n"
+          "(the equation of state from the collision virial).");
+  cli.positional("INPUT", "hard-sphere packing or fluid (H5MD or extended XYZ); '-' for stdin")
+      .option("rate", "G", "0.01", "compression rate g = (dR/dt)/v_rms (0: no growth)")
+      .option("rate-unit", "U", "vrms", "unit of --rate: vrms (dR/dt over v_rms) or thermal (over sqrt(kT/m) = v_rms/sqrt(3))")
+      .option("max-pressure", "P", "1e12", "stop when the reduced pressure P/(rho kT) of a cycle exceeds P")
+      .option("min-growth", "X", "1e-15", "stop when the diameters grow by less than X (relative) in a cycle")
+      .option("phi", "PHI", "", "stop when the packing fraction reaches PHI (compress to a density)")
+      .option("cycles", "K", "", "stop after K collision cycles (N/2 collisions each, at least 50)")
+      .option("time", "T", "", "stop at simulation time T")
+      .option("max-collisions", "K", "", "stop after K collisions")
+      .option("equil-cycles", "K", "0", "cycles left out of the mean pressure (rate 0)")
+      .option("temperature-tol", "X", "0.1", "rescale to v_rms = 1 when the kinetic energy grew by this fraction")
+      .option("shell", "D", "0", "neighbour-list shell radius in mean diameters (0: automatic)")
+      .option("contact-tol", "TOL", "1e-9", "contact gap tolerance relative to the mean diameter")
+      .flag("shrink-overlaps", "shrink the diameters by the smallest factor that removes every overlap first")
+      .flag("unit-diameter", "rescale lengths in the output so that the mean diameter is 1")
+      .flag("velocities", "write the final velocities")
+      .option("trace", "FILE", "", "CSV of the recorded cycles with wall time (for error against run time)")
+      .option("seed", "S", "1", "random seed of the initial velocities (when the input has none)")
+      .output_options()
+      .example("ls-compress fluid.h5 --rate 0.01 -o jammed.h5")
+      .example("gen-hs -n 2000 --phi 0.45 | ls-compress --rate 0.001 - -o jammed.h5")
+      .example("ls-compress --shrink-overlaps --rate 0.1 aqs-steady.h5 -o jammed.h5")
+      .example("ls-compress --rate 0 --cycles 2000 --equil-cycles 200 fluid.h5 -o md.h5");
+  return run_tool(cli, argc, argv, [&](Run& run) {
+    LsRequest req;
+    req.rate = cli.real("rate");
+    if (!(req.rate >= 0) || !std::isfinite(req.rate)) throw UsageError("--rate must be a finite number >= 0");
+    const std::string rate_unit = cli.str("rate-unit");
+    if (rate_unit == "thermal")
+      req.rate /= std::sqrt(3.0);  // dR/dt = g sqrt(kT/m), and v_rms = sqrt(3 kT/m)
+    else if (rate_unit != "vrms")
+      throw UsageError("--rate-unit must be vrms or thermal");
+    req.max_pressure = positive_real(cli, "max-pressure");
+    req.min_growth = cli.real("min-growth");
+    if (!(req.min_growth >= 0)) throw UsageError("--min-growth must be >= 0");
+    if (cli.has("phi")) req.phi_target = positive_real(cli, "phi");
+    if (req.phi_target >= 0.7405) throw UsageError("--phi must be below close packing (0.7405)");
+    if (cli.has("cycles")) req.cycles = positive_integer(cli, "cycles");
+    if (cli.has("time")) req.max_time = positive_real(cli, "time");
+    if (cli.has("max-collisions")) req.max_collisions = positive_integer(cli, "max-collisions");
+    req.equil_cycles = cli.integer("equil-cycles");
+    if (req.equil_cycles < 0) throw UsageError("--equil-cycles must be >= 0");
+    req.temperature_tol = positive_real(cli, "temperature-tol");
+    req.shell = cli.real("shell");
+    if (!(req.shell >= 0) || req.shell > 1) throw UsageError("--shell must be in [0, 1] mean diameters");
+    req.contact_tol = cli.real("contact-tol");
+    if (!(req.contact_tol >= 0) || !std::isfinite(req.contact_tol)) throw UsageError("--contact-tol must be >= 0");
+    req.shrink_overlaps = cli.on("shrink-overlaps");
+    const long long seed = cli.integer("seed");
+    if (seed < 0) throw UsageError("--seed must be non-negative");
+    req.seed = (uint64_t)seed;
+    const std::string out_path = cli.str("output");
+    const Format format = output_format(out_path, cli.str("format"));
+
+    const ParticleData in = read_particles(cli.input());
+    const Frame& f = in.last();
+    const LsResult r = ls_compress(f.box, f.position, in.diameter, f.velocity, req, in.source,
+                                   [&](const std::string& m) { run.progress(m); });
+
+    ParticleData out;
+    out.source = out_path;
+    out.diameter = r.diameter;
+    Frame fo;
+    fo.step = r.collisions;
+    fo.time = r.sim_time;
+    fo.box = r.box;
+    fo.position = r.position;
+    if (cli.on("velocities")) fo.velocity = r.velocity;
+    double length_unit = 1;
+    if (cli.on("unit-diameter")) {
+      double mean = 0;
+      for (double d : out.diameter) mean += d;
+      length_unit = mean / (double)out.diameter.size();
+      const Box& b = r.box;
+      Box scaled(b.lx() / length_unit, b.ly() / length_unit, b.lz() / length_unit, b.xy() / length_unit,
+                 b.xz() / length_unit, b.yz() / length_unit);
+      scaled.attach_shear_strain(b.shear_strain());  // tilt / lz is unchanged by the scaling
+      fo.box = scaled;
+      for (Vec3& x : fo.position) x /= length_unit;
+      for (double& d : out.diameter) d /= length_unit;
+    }
+    out.frames.push_back(std::move(fo));
+    for (const Contact& c : r.contact_list) {
+      out.contacts.pairs.push_back({c.i, c.j});
+      out.contacts.data["gap"].push_back(c.gap / length_unit);
+    }
+    out.observables["phi"] = r.phi_series;
+    out.observables["reduced_pressure"] = r.pressure_series;
+    out.observables["relative_growth"] = r.growth_series;
+
+    json work{{"n", out.size()},
+              {"collisions", r.collisions},
+              {"collisions_per_s", r.collisions_per_s},
+              {"cycles", r.cycles},
+              {"sim_time", r.sim_time},
+              {"phi_initial", r.phi_initial},
+              {"phi", r.phi},
+              {"rate_g", req.rate},
+              {"rate_g_thermal", req.rate * std::sqrt(3.0)},
+              {"dphi_dt_initial", r.dphi_dt_initial},
+              {"stop_reason", r.stop_reason},
+              {"state", r.state},
+              {"rebuilds", r.rebuilds},
+              {"relists", r.relists},
+              {"rescales", r.rescales},
+              {"stale_events", r.stale_events},
+              {"mean_neighbours", r.mean_neighbours},
+              {"input_shrink", r.input_shrink},
+              {"output_shrink", r.output_shrink},
+              {"max_displacement", r.max_displacement},
+              {"min_contact_ratio", r.min_contact_ratio},
+              {"length_unit", length_unit},
+              {"contacts", contact_json(r, req.contact_tol)},
+              {"seed", seed}};
+    json error{{"measure", req.rate > 0 ? "distance from jamming: reduced pressure and relative diameter growth "
+                                          "of the last collision cycle (P ~ 3/gap)"
+                                        : "equation of state: reduced pressure from the collision virial, block "
+                                          "standard error over cycles"},
+               {"reduced_pressure", r.reduced_pressure},
+               {"relative_growth", r.last_growth},
+               {"stop_reason", r.stop_reason}};
+    if (req.rate == 0) {
+      error["reduced_pressure_mean"] = r.pressure.mean;
+      error["reduced_pressure_error"] = nullable(r.pressure.error);
+      error["pressure_blocks"] = r.pressure.samples;
+    }
+    if (cli.has("trace")) write_trace(cli.str("trace"), r);
+    run.log("ls-compress: " + r.stop_reason + " after " + std::to_string(r.collisions) + " collisions: phi " +
+            num(r.phi) + ", P/(rho kT) " + num(r.reduced_pressure) + ", state " + r.state);
+    run.stamp(out, &in, json{{"work", work}, {"error", error}});
+    write_particles(out_path, out, format);
+    run.summary(work, error);
+  });
+}
