@@ -57,4 +57,37 @@ BondOrder global_bond_order(const Box& box, const Positions& pos, double cutoff,
   return {std::sqrt(4 * M_PI / (2 * l + 1) * total) / (double)bonds, bonds};
 }
 
+std::vector<double> local_bond_order(const Box& box, const Positions& pos, double cutoff, int l) {
+  if (l < 0 || l > 12) throw UsageError("bond order l must be in 0..12");
+  const size_t n = pos.size();
+  std::vector<std::complex<double>> sum(n * ((size_t)l + 1), 0.0);
+  std::vector<long> bonds(n, 0);
+  std::vector<double> plm;
+  CellGrid grid(box, cutoff);
+  grid.assign(pos);
+  grid.for_each_pair([&](int i, int j, const Int3&, const Vec3& d, double r2) {
+    const double r = std::sqrt(r2);
+    if (r == 0) return;
+    legendre(l, d[2] / r, plm);
+    const double phi = std::atan2(d[1], d[0]);
+    // Seen from j the bond is -d: Y_lm(-u) = (-1)^l Y_lm(u).
+    const double parity = (l % 2 == 0) ? 1.0 : -1.0;
+    for (int m = 0; m <= l; ++m) {
+      const std::complex<double> y = plm[(size_t)m] * std::polar(1.0, m * phi);
+      sum[(size_t)i * ((size_t)l + 1) + (size_t)m] += y;
+      sum[(size_t)j * ((size_t)l + 1) + (size_t)m] += parity * y;
+    }
+    ++bonds[(size_t)i], ++bonds[(size_t)j];
+  });
+  std::vector<double> q(n, std::nan(""));
+  for (size_t i = 0; i < n; ++i) {
+    if (bonds[i] == 0) continue;
+    const std::complex<double>* s = &sum[i * ((size_t)l + 1)];
+    double total = std::norm(s[0]);
+    for (int m = 1; m <= l; ++m) total += 2 * std::norm(s[m]);
+    q[i] = std::sqrt(4 * M_PI / (2 * l + 1) * total) / (double)bonds[i];
+  }
+  return q;
+}
+
 }  // namespace sj

@@ -6,6 +6,8 @@
 #include "box.hpp"
 #include "vec.hpp"
 
+#include <vector>
+
 namespace sj {
 
 struct BondOrder {
@@ -14,5 +16,11 @@ struct BondOrder {
 };
 
 BondOrder global_bond_order(const Box& box, const Positions& pos, double cutoff, int l = 6);
+
+// The per-particle (local) q_l of Steinhardt et al.: for each sphere, the same sum over
+// its own bonds only, q_l(i) = sqrt(4 pi / (2l + 1) sum_m |<Y_lm>_{bonds of i}|^2); NaN
+// for a sphere without bonds. Its average is larger than the global Q_l in a disordered
+// packing (few bonds per sphere do not average out), so it is always labelled as local.
+std::vector<double> local_bond_order(const Box& box, const Positions& pos, double cutoff, int l = 6);
 
 }  // namespace sj

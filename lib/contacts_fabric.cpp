@@ -142,7 +142,7 @@ Fabric fabric_tensor(int n, const std::vector<Contact>& contacts) {
 }
 
 ContactAnalysis analyse_contacts(const Box& box, const Positions& pos, const std::vector<double>& diameter, double tol,
-                                 RattlerRule rule, double q6_cutoff) {
+                                 RattlerRule rule, double q6_cutoff, bool local_q6) {
   ContactAnalysis a;
   const int n = (int)pos.size();
   a.n = n;
@@ -175,6 +175,13 @@ ContactAnalysis analyse_contacts(const Box& box, const Positions& pos, const std
   a.q6_cutoff = q6_cutoff > 0 ? q6_cutoff : mean_d + tol;
   const BondOrder q = global_bond_order(box, pos, a.q6_cutoff, 6);
   a.q6 = q.q, a.q6_bonds = q.bonds;
+  if (local_q6) {
+    double sum = 0;
+    long count = 0;
+    for (double qi : local_bond_order(box, pos, a.q6_cutoff, 6))
+      if (!std::isnan(qi)) sum += qi, ++count;
+    if (count > 0) a.q6_local = sum / (double)count;
+  }
   a.fabric = fabric_tensor(n, contacts);
   return a;
 }

@@ -13,6 +13,7 @@
 #include "vec.hpp"
 
 #include <string>
+#include <limits>
 #include <vector>
 
 namespace sj {
@@ -76,10 +77,12 @@ struct ContactAnalysis {
   double q6 = 0;  // global Steinhardt Q6 over bonds shorter than q6_cutoff
   long q6_bonds = 0;
   double q6_cutoff = 0;
+  double q6_local = std::numeric_limits<double>::quiet_NaN();  // mean local q6 (if asked)
   Fabric fabric;
 };
 // q6_cutoff <= 0 means "the contacts": mean diameter + tol.
+// local_q6 adds the mean of the per-sphere q6 over spheres with bonds (a second pass).
 ContactAnalysis analyse_contacts(const Box& box, const Positions& pos, const std::vector<double>& diameter, double tol,
-                                 RattlerRule rule, double q6_cutoff = 0);
+                                 RattlerRule rule, double q6_cutoff = 0, bool local_q6 = false);
 
 }  // namespace sj

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
       .option("tol", "TOL", "", "contact tolerance beyond contact, in length units (required)")
       .option("rattlers", "RULE", "iterative", "rattler rule: iterative or table1")
       .option("q6-cutoff", "R", "", "bond length for Q6 [default: the contact distance, mean diameter + TOL]")
+      .flag("q6-local", "also report Q6_local, the mean per-sphere q6 (larger than the global Q6)")
       .option("frames", "WHICH", "last", "frames to use from each file: last or all")
       .example("fabric --tol 1e-5 steady-*.h5")
       .example("fabric --tol 1e-5 --rattlers table1 --format json steady-*.h5 -o table1.json");
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
 
     // Per-sample values of every reported quantity, in report order.
     std::vector<std::string> names = {"phi", "Z", "Z_non_rattler", "rattler_fraction", "Q6", "anisotropy", "C1", "C2", "C3"};
+    const bool local_q6 = cli.on("q6-local");
     std::map<std::string, std::vector<double>> values;
     std::vector<std::vector<double>> distributions;
     Mat3 tensor_sum = Mat3::Zero();
@@ -55,16 +57,18 @@ int main(int argc, char** argv) {
       const size_t first = frames == "last" ? data.frames.size() - 1 : 0;
       for (size_t k = first; k < data.frames.size(); ++k) {
         const Frame& f = data.frames[k];
-        const ContactAnalysis a = analyse_contacts(f.box, f.position, data.diameter, tol, rule, q6_cutoff);
+        const ContactAnalysis a = analyse_contacts(f.box, f.position, data.diameter, tol, rule, q6_cutoff, local_q6);
         const double phi = packing_fraction(data.diameter, f.box);
         const double v[] = {phi, a.z, a.z_non_rattler, a.rattler_fraction, a.q6, a.fabric.anisotropy,
                             a.fabric.eigenvalues[0], a.fabric.eigenvalues[1], a.fabric.eigenvalues[2]};
-        for (size_t q = 0; q < names.size(); ++q) values[names[q]].push_back(v[q]);
+        for (size_t q = 0; q < 9; ++q) values[names[q]].push_back(v[q]);
+        if (local_q6) values["Q6_local"].push_back(a.q6_local);
         distributions.push_back(a.distribution);
         tensor_sum += a.fabric.tensor;
         particles += a.n;
         json d = json::object();
-        for (size_t q = 0; q < names.size(); ++q) d[names[q]] = v[q];
+        for (size_t q = 0; q < 9; ++q) d[names[q]] = v[q];
+        if (local_q6) d["Q6_local"] = a.q6_local;
         d["file"] = display_name(path), d["frame"] = k, d["n"] = a.n, d["contacts"] = a.contacts;
         d["rattlers"] = a.rattlers.count, d["rattler_passes"] = a.rattlers.passes, d["q6_bonds"] = a.q6_bonds;
         d["P(Z)"] = a.distribution;
@@ -72,6 +76,7 @@ int main(int argc, char** argv) {
       }
       run.progress(display_name(path));
     }
+    if (local_q6) names.insert(names.begin() + 5, "Q6_local");
     const size_t samples = distributions.size();
     size_t z_max = 0;
     for (const auto& d : distributions) z_max = std::max(z_max, d.size());

@@ -1,6 +1,7 @@
 // Physics tests of the structure analyses behind gofr, fabric and percolate: g(r) of an
 // ideal gas and of FCC, a synthetic near-contact power law, crystal Q6 and fabric,
 // rattler rules on hand-made cases, wrapping clusters, and 3D site percolation.
+#include "bond_order.hpp"
 #include "contacts_fabric.hpp"
 #include "percolation.hpp"
 #include "rdf.hpp"
@@ -576,4 +577,22 @@ TEST(Percolation, SelectionRules) {
     const std::vector<char> sel = select_spheres((int)s.pos.size(), cs, rule);
     EXPECT_EQ(std::count(sel.begin(), sel.end(), 1), (long)s.pos.size() - 6);
   }
+}
+
+TEST(Fabric, LocalQ6OfCrystalsEqualsGlobalAndDimersGiveOne) {
+  // In a perfect crystal every sphere sees the same shell: local q6 = global Q6 for each.
+  for (const auto& [l, ref] : {std::pair<Lattice, std::string>{fcc(3), "FCC ([0-9.]+)"},
+                               std::pair<Lattice, std::string>{bcc(4), "BCC with 8 neighbours ([0-9.]+)"}}) {
+    const std::vector<double> q = local_bond_order(l.box, l.pos, 1.0 + 1e-6, 6);
+    for (double qi : q) ASSERT_NEAR(qi, reference_value(ref), 1e-5);
+    const ContactAnalysis a = analyse_contacts(l.box, l.pos, l.diameter, 1e-6, RattlerRule::table1, 0, true);
+    EXPECT_NEAR(a.q6_local, a.q6, 1e-9);
+  }
+  // A sphere with a single bond: sum_m |Y_6m|^2 = 13 / 4 pi, so q6 = 1 exactly, whatever
+  // the direction; an unbonded sphere has none (NaN), and the analysis leaves it out.
+  const Lattice d = dimers({Vec3(1, 2, 3), Vec3(-2, 0.5, 1)}, {0.0, 0.0});
+  const std::vector<double> q = local_bond_order(d.box, d.pos, 1.0 + 1e-6, 6);
+  for (double qi : q) EXPECT_NEAR(qi, 1.0, 1e-12);
+  std::vector<double> far = local_bond_order(Box::cubic(10), {Vec3(1, 1, 1), Vec3(5, 5, 5)}, 1.5, 6);
+  EXPECT_TRUE(std::isnan(far[0]) && std::isnan(far[1]));
 }
