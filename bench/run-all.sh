@@ -3,3 +3,4 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 for b in bench-*.sh; do bash "$b"; echo; done
+/usr/bin/python3 bench-aqs.py
