@@ -7,7 +7,7 @@ ifdef WERROR
 WARN     += -Werror
 endif
 CPPFLAGS += -Ilib -Ibuild -isystem /usr/include/eigen3 -isystem /usr/include/hdf5/serial -DNDEBUG
-LDLIBS   := -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5_hl -lhdf5
+LDLIBS   := -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5_hl -lhdf5 -pthread
 STD      := -std=c++17
 
 TOOLS    := $(notdir $(basename $(wildcard tools/*.cpp)))

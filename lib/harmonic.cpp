@@ -25,6 +25,7 @@ HarmonicSpheres::HarmonicSpheres(const Box& box, const Positions& x, std::vector
       mono_(std::all_of(diameter_.begin(), diameter_.end(), [&](double d) { return d == diameter_[0]; })),
       list_(max_diameter_ + reach, skin) {
   law_.eps = eps;
+  scratch_.resize(1);
   if (diameter_.size() != n_) throw InternalError("HarmonicSpheres: diameters and positions differ in size");
 }
 
@@ -36,23 +37,24 @@ void HarmonicSpheres::ensure_list(const double* x) {
 }
 
 template <bool kMono>
-double HarmonicSpheres::force_loop(const double* x, double* f) const {
+double HarmonicSpheres::force_chunk(const double* x, double* f, size_t inner_begin, size_t inner_end,
+                                    size_t outer_begin, size_t outer_end, std::vector<int>& touching) const {
   // Two passes. Most listed pairs are not in contact, and which ones are is irregular:
   // a branch on r < sigma is mispredicted about once per contact, and the contact work
   // (a square root and a division) would sit behind it. Pass 1 finds the overlapping
   // pairs, appending their index without a branch; pass 2 computes their forces.
   const std::vector<InnerPair>& inner = list_.inner();
   const std::vector<OuterPair>& outer = list_.outer();
-  touching_.resize(inner.size() + outer.size() + 1);
-  int* hit = touching_.data();
+  touching.resize(inner_end - inner_begin + outer_end - outer_begin + 1);
+  int* hit = touching.data();
   size_t m = 0;
   const double sigma0 = diameter_[0], inv_sigma0 = 1 / sigma0, sigma0_2 = sigma0 * sigma0;
   auto sigma2_of = [&](int i, int j) {
     if (kMono) return sigma0_2;
-    const double s = 0.5 * (diameter_[(size_t)i] + diameter_[(size_t)j]);
-    return s * s;
+    const double sg = 0.5 * (diameter_[(size_t)i] + diameter_[(size_t)j]);
+    return sg * sg;
   };
-  for (size_t k = 0; k < inner.size(); ++k) {
+  for (size_t k = inner_begin; k < inner_end; ++k) {
     const InnerPair& p = inner[k];
     const double* xi = x + 3 * p.i;
     const double* xj = x + 3 * p.j;
@@ -61,7 +63,7 @@ double HarmonicSpheres::force_loop(const double* x, double* f) const {
     m += dx * dx + dy * dy + dz * dz < sigma2_of(p.i, p.j);
   }
   const size_t m_inner = m;
-  for (size_t k = 0; k < outer.size(); ++k) {
+  for (size_t k = outer_begin; k < outer_end; ++k) {
     const OuterPair& p = outer[k];
     const double* xi = x + 3 * p.i;
     const double* xj = x + 3 * p.j;
@@ -96,6 +98,47 @@ double HarmonicSpheres::force_loop(const double* x, double* f) const {
     pair(p.i, p.j, xj[0] - xi[0] + p.ox, xj[1] - xi[1] + p.oy, xj[2] - xi[2] + p.oz);
   }
   return energy;
+}
+
+template <bool kMono>
+double HarmonicSpheres::force_loop(const double* x, double* f) {
+  const std::vector<InnerPair>& inner = list_.inner();
+  const std::vector<OuterPair>& outer = list_.outer();
+  if (!pool_) return force_chunk<kMono>(x, f, 0, inner.size(), 0, outer.size(), scratch_[0].touching);
+  // Thread t takes the pairs whose first sphere is in its slice of indices. The lists are
+  // sorted by i, so the slices are contiguous, and they do not depend on which skin pairs
+  // happen to be listed: the result is the same whenever the list was built.
+  const int threads = pool_->threads();
+  std::vector<size_t> ib((size_t)threads + 1), ob((size_t)threads + 1);
+  for (int t = 0; t <= threads; ++t) {
+    const int first = (int)((long)n_ * t / threads);
+    ib[(size_t)t] = (size_t)(std::lower_bound(inner.begin(), inner.end(), first,
+                                              [](const InnerPair& p, int v) { return p.i < v; }) - inner.begin());
+    ob[(size_t)t] = (size_t)(std::lower_bound(outer.begin(), outer.end(), first,
+                                              [](const OuterPair& p, int v) { return p.i < v; }) - outer.begin());
+  }
+  pool_->run([&](int t) {
+    Scratch& sc = scratch_[(size_t)t];
+    double* out = t == 0 ? f : sc.force.data();
+    sc.energy = force_chunk<kMono>(x, out, ib[(size_t)t], ib[(size_t)t + 1], ob[(size_t)t], ob[(size_t)t + 1],
+                                   sc.touching);
+  });
+  double energy = scratch_[0].energy;
+  for (int t = 1; t < threads; ++t) {  // fixed order: deterministic for a given thread count
+    const double* ft = scratch_[(size_t)t].force.data();
+    for (size_t k = 0; k < 3 * n_; ++k) f[k] += ft[k];
+    energy += scratch_[(size_t)t].energy;
+  }
+  return energy;
+}
+
+void HarmonicSpheres::set_threads(int threads) {
+  pool_.reset();
+  scratch_.assign((size_t)std::max(1, threads), Scratch{});
+  if (threads > 1) {
+    for (Scratch& sc : scratch_) sc.force.resize(3 * n_);
+    pool_ = std::make_unique<WorkerPool>(threads);
+  }
 }
 
 double HarmonicSpheres::energy_forces(const double* x, double* f) {

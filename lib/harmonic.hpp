@@ -14,8 +14,10 @@
 #include "box.hpp"
 #include "minimize.hpp"
 #include "pair_list.hpp"
+#include "parallel.hpp"
 
 #include <array>
+#include <memory>
 #include <vector>
 
 namespace sj {
@@ -65,6 +67,9 @@ class HarmonicSpheres : public Objective {
   // Affine simple shear of box and positions: x += (gamma - gamma_old) z, tilt follows.
   // On a box flip the positions are wrapped into the primary cell and the list rebuilt.
   void shear_to(double gamma, Positions& x);
+  // Split force evaluations over this many threads (1: no pool). Results are identical for
+  // a given thread count, and differ in the last bits between thread counts.
+  void set_threads(int threads);
   // Forget the list (rebuilt on the next evaluation).
   void invalidate() { stale_ = true; }
   // Scale every diameter (the contact-definition compression): the list is rebuilt.
@@ -80,7 +85,10 @@ class HarmonicSpheres : public Objective {
  private:
   void ensure_list(const double* x);
   template <bool kMono>
-  double force_loop(const double* x, double* f) const;
+  double force_loop(const double* x, double* f);
+  template <bool kMono>
+  double force_chunk(const double* x, double* f, size_t inner_begin, size_t inner_end, size_t outer_begin,
+                     size_t outer_end, std::vector<int>& touching) const;
 
   size_t n_;
   Box box_;
@@ -91,7 +99,13 @@ class HarmonicSpheres : public Objective {
   PairList list_;
   bool stale_ = true;
   long evaluations_ = 0;
-  mutable std::vector<int> touching_;  // scratch: indices of the overlapping pairs
+  struct Scratch {  // per thread
+    std::vector<int> touching;  // indices of the overlapping pairs
+    std::vector<double> force;  // partial forces (threads > 0)
+    double energy = 0;
+  };
+  std::vector<Scratch> scratch_;
+  std::unique_ptr<WorkerPool> pool_;
 };
 
 }  // namespace sj

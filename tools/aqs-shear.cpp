@@ -38,7 +38,7 @@ std::vector<double> row(const AqsStep& s, size_t n) {
 
 // Physics options: fixed for a run chain, so --resume takes them from the file.
 const std::vector<std::string> kPhysics = {"dgamma", "strain", "ftol", "min", "tol", "eps", "skin",
-                                           "max-iterations", "line-tol", "fire-dt", "fire-dt-max", "record-every",
+                                           "max-iterations", "threads", "line-tol", "fire-dt", "fire-dt-max", "record-every",
                                            "snapshot-every", "snapshot-from", "until-steady", "steady-window", "steady-passes",
                                            "contacts"};
 
@@ -50,6 +50,7 @@ struct Settings {
   AqsOptions aqs;
   SteadyRule steady;
   double eps, skin;
+  int threads;
 };
 
 // Reads the settings from the command line, or (resume) from the record of the run.
@@ -65,6 +66,7 @@ Settings settings(const Cli& cli, const json* stored) {
   s.strain = real("strain");
   s.eps = real("eps");
   s.skin = real("skin");
+  s.threads = stored && !stored->contains("threads") ? 1 : (int)real("threads");
   s.record_every = (long)real("record-every");
   s.snapshot_every = real("snapshot-every");
   s.snapshot_from = stored && !stored->contains("snapshot-from") ? 0.0 : real("snapshot-from");
@@ -84,6 +86,7 @@ Settings settings(const Cli& cli, const json* stored) {
   if (!(s.aqs.min.ftol > 0)) throw UsageError("--ftol must be positive");
   if (!(s.aqs.contact_tol >= 0) || s.aqs.contact_tol > 0.1) throw UsageError("--tol must be in [0, 0.1]");
   if (!(s.eps > 0)) throw UsageError("--eps must be positive");
+  if (s.threads < 1 || s.threads > 64) throw UsageError("--threads must be in 1..64");
   if (!(s.skin > 0) || s.skin > 1) throw UsageError("--skin must be in (0, 1]");
   if (!(s.aqs.min.line_tol > 0 && s.aqs.min.line_tol < 1)) throw UsageError("--line-tol must be in (0, 1)");
   if (s.record_every < 1) throw UsageError("--record-every must be a positive integer");
@@ -130,6 +133,7 @@ int main(int argc, char** argv) {
       .option("fire-dt-max", "DT", "1", "FIRE largest time step")
       .option("tol", "TOL", "1e-5", "geometric contact tolerance: r < sigma + TOL")
       .option("eps", "EPS", "1", "harmonic energy scale")
+      .option("threads", "T", "1", "threads for force evaluations (2 pays for one long run on idle cores)")
       .option("skin", "S", "0.05", "Verlet skin (performance only: results do not depend on it)")
       .option("record-every", "K", "1", "record the time series every K steps")
       .option("snapshot-every", "S", "0", "store a frame every S strain (0: only the final state)")
@@ -184,6 +188,7 @@ int main(int argc, char** argv) {
 
     Positions x = start.position;
     HarmonicSpheres system(start.box, x, in.diameter, s.eps, s.aqs.contact_tol, s.skin);
+    system.set_threads(s.threads);
     AqsShear aqs(system, x, s.aqs, strain0, step0);
 
     // The steady-state detector sees every recorded row (also those before a resume).
@@ -299,7 +304,8 @@ int main(int argc, char** argv) {
                {"worst_step", worst_step},
                {"steady_state", steady_json}};
     json work{{"steps", aqs.steps() - step0}, {"evaluations", evaluations}, {"iterations", iterations},
-              {"list_builds", system.list_builds()}, {"n", n}, {"method", method_name(s.aqs.min.method)}};
+              {"list_builds", system.list_builds()}, {"n", n}, {"method", method_name(s.aqs.min.method)},
+              {"threads", s.threads}};
 
     if (g_stop_signal) {
       write(false, "signal", json{{"error", error}, {"work", work}});

@@ -272,3 +272,20 @@ TEST(SteadyState, DriftNeverBecomesSteadyAndConstantsAreSteadyAtOnce) {
   ASSERT_TRUE(flat.reached());
   EXPECT_DOUBLE_EQ(flat.since(), 0.0);
 }
+
+TEST(Harmonic, TwoThreadsGiveTheSameForcesAndAreDeterministic) {
+  // Threads split the pairs by the first sphere's index; the partial forces are summed in
+  // a fixed order. Forces agree with one thread to round-off, and repeat bit for bit, also
+  // after the list was rebuilt.
+  Jammed j = jammed(256, 0.66, 29);
+  HarmonicSpheres one(j.box, j.x, j.d, 1, 1e-5, 0.1), two(j.box, j.x, j.d, 1, 1e-5, 0.1);
+  two.set_threads(2);
+  std::vector<double> f1(3 * 256), f2(3 * 256), f2b(3 * 256);
+  const double e1 = one.energy_forces(data(j.x), f1.data());
+  const double e2 = two.energy_forces(data(j.x), f2.data());
+  EXPECT_NEAR(e1, e2, 1e-14 * e1);
+  for (size_t k = 0; k < f1.size(); ++k) ASSERT_NEAR(f1[k], f2[k], 1e-15);
+  two.invalidate();
+  EXPECT_EQ(two.energy_forces(data(j.x), f2b.data()), e2);
+  EXPECT_EQ(f2, f2b);
+}
