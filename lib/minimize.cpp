@@ -84,6 +84,8 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
       break;
     }
     ++r.iterations;
+    const double line_tol =
+        (o.tighten_after > 0 && r.iterations > o.tighten_after) ? std::min(o.line_tol, o.tight_line_tol) : o.line_tol;
     if (!(g0 < 0)) {  // not a descent direction: restart along the force
       d = f;
       g0 = -ff, dmax = max_norm3(d);
@@ -98,7 +100,7 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
       e_trial = eval(xt.data(), ft);
       a_eval = a;
       g = -dot(ft, d);
-      if (std::abs(g) <= o.line_tol * std::abs(g0)) {
+      if (std::abs(g) <= line_tol * std::abs(g0)) {
         accepted = true;
         break;
       }
@@ -124,8 +126,8 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
       }
       // Keep strictly inside a bracket (secant steps can stall at an end).
       if (hi >= 0) {
-        const double w = hi - lo;
-        next = std::min(std::max(next, lo + 0.01 * w), hi - 0.01 * w);
+        const double width = hi - lo;
+        next = std::min(std::max(next, lo + 0.01 * width), hi - 0.01 * width);
       }
       if (!(next > 0) || next == a) break;
       a = next;

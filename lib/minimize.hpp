@@ -35,6 +35,11 @@ struct MinimizeOptions {
   long max_iterations = 200000;  // iterations (CG line searches or FIRE steps)
   double max_displacement = 0.1; // largest move of one particle per iteration
   double line_tol = 0.1;         // CG: accept |g(a)| <= line_tol |g(0)|
+  // CG near jamming: when a minimisation is still going after this many iterations, the
+  // landscape is nearly flat in some direction and conjugacy needs exact line searches:
+  // the tolerance drops to tight_line_tol (0 keeps line_tol throughout).
+  long tighten_after = 1000;
+  double tight_line_tol = 0.01;
   double fire_dt = 0.1;          // FIRE: initial time step (unit mass, eps = sigma = 1)
   double fire_dt_max = 1.0;      // FIRE: largest time step
 };

@@ -76,6 +76,20 @@ print(same, obs)"
   assert_one_line_error aqs-shear "complete"
 }
 
+@test "aqs-shear: a step that cannot converge keeps the last converged state; --resume --max-iterations finishes it" {
+  t aqs-shear --dgamma 1e-4 --strain 1e-3 --ftol 1e-13 --reproducible "$FIX/jammed066.h5" -o full.h5 2>/dev/null
+  run -1 --separate-stderr t aqs-shear --dgamma 1e-4 --strain 1e-3 --ftol 1e-13 --max-iterations 3 --reproducible "$FIX/jammed066.h5" -o part.h5
+  assert_one_line_error aqs-shear "continue with --resume --max-iterations"
+  run -0 h5 part.h5 "s = json.loads(f['parameters/provenance'][()])[-1]['result']['state']; print(s['complete'], s['stopped'], s['steps_done'])"
+  assert_output "False minimisation failed 0"
+  run -0 t aqs-shear --resume --max-iterations 200000 --reproducible part.h5 -o part.h5
+  run -0 $PY -c "
+import h5py, numpy as np
+a, b = h5py.File('full.h5', 'r'), h5py.File('part.h5', 'r')
+print(np.array_equal(a['particles/all/position/value'][-1], b['particles/all/position/value'][-1]))"
+  assert_output "True"
+}
+
 @test "aqs-shear: strain steps below position resolution and tolerances below round-off are refused" {
   run -1 --separate-stderr t aqs-shear --dgamma 1e-17 --strain 1e-15 "$FIX/hs058.h5" -o out.h5
   assert_one_line_error aqs-shear "round-off"

@@ -36,9 +36,10 @@ std::vector<double> row(const AqsStep& s, size_t n) {
           (double)s.min.iterations, (double)s.min.evaluations};
 }
 
-// Physics options: fixed for a run chain, so --resume takes them from the file.
+// Physics options: fixed for a run chain, so --resume takes them from the file (threads and
+// line-tol too: they change the last bits). --max-iterations may be raised on resume.
 const std::vector<std::string> kPhysics = {"dgamma", "strain", "ftol", "min", "tol", "eps", "skin",
-                                           "max-iterations", "threads", "line-tol", "fire-dt", "fire-dt-max", "record-every",
+                                           "threads", "line-tol", "fire-dt", "fire-dt-max", "record-every",
                                            "snapshot-every", "snapshot-from", "until-steady", "steady-window", "steady-passes",
                                            "contacts"};
 
@@ -76,7 +77,9 @@ Settings settings(const Cli& cli, const json* stored) {
   s.aqs.contact_tol = real("tol");
   s.aqs.min.method = parse_method(text("min"));
   s.aqs.min.ftol = real("ftol");
-  s.aqs.min.max_iterations = (long)real("max-iterations");
+  // Not physics (a converged step does not depend on it): may be raised on --resume.
+  s.aqs.min.max_iterations = (long)(stored && !cli.has("max-iterations") ? real("max-iterations")
+                                                                          : cli.real("max-iterations"));
   s.aqs.min.fire_dt = real("fire-dt");
   s.aqs.min.line_tol = real("line-tol");
   s.aqs.min.fire_dt_max = real("fire-dt-max");
@@ -221,15 +224,17 @@ int main(int argc, char** argv) {
 
     // Builds the output (complete or checkpoint) and writes it atomically.
     double last_checkpoint = run.wall_seconds();
+    // The state after the last converged step: what a checkpoint holds.
+    Frame good;
     auto write = [&](bool complete, const std::string& stopped, const json& extra) {
       ParticleData out = base;
-      out.frames.push_back(frame_now());
+      out.frames.push_back(good);
       json state{{"complete", complete},
                  {"stopped", stopped},
-                 {"steps_done", aqs.steps()},
+                 {"steps_done", good.step},
                  {"steps_total", step0 == 0 && !stored ? total_steps : resumed_state.value("steps_total", total_steps)},
                  {"start_strain", strain0},
-                 {"strain", system.box().shear_strain()}};
+                 {"strain", good.box.shear_strain()}};
       json result = extra;
       result["state"] = state;
       if (stored) result["resumed_at_step"] = step0;
@@ -262,6 +267,7 @@ int main(int argc, char** argv) {
     // ---- relax the input (soft input may overlap), then shear ----
     const long steps_total = stored ? resumed_state.value("steps_total", total_steps) : total_steps;
     if (!stored) record(aqs.relax());
+    good = frame_now();
     const long step0_of_chain = 0;  // strains of --snapshot-from count from the chain's start
     long next_snapshot_step = 0;
     const long snapshot_stride =
@@ -273,7 +279,18 @@ int main(int argc, char** argv) {
         stopped = "steady state";
         break;
       }
-      record(aqs.step());
+      try {
+        record(aqs.step());
+      } catch (const NotDoneError& e) {
+        // Keep what was done: the last converged state becomes a checkpoint (marked
+        // incomplete), so a hard step near jamming does not cost the whole run.
+        if (out_path == "-") throw;
+        write(false, "minimisation failed", json{});
+        throw NotDoneError(std::string(e.what()) + "; the state after step " + std::to_string(good.step) +
+                               " is saved: continue with --resume --max-iterations N",
+                           display_name(out_path, true));
+      }
+      good = frame_now();
       if (snapshot_stride && aqs.steps() == next_snapshot_step) {
         const bool steady_part = (double)(aqs.steps() - step0_of_chain) * s.dgamma >= s.snapshot_from * (1 - 1e-12);
         if (aqs.steps() < steps_total && steady_part) base.frames.push_back(frame_now());
