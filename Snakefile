@@ -1,19 +1,28 @@
 # shearjam study workflow (Snakemake 7.21). The chain per (N, phi, seed): hard-sphere
-# initial state (gen-hs) -> athermal quasistatic shear to steady state (aqs-shear) ->
-# per-density analyses over seeds and steady snapshots (fabric, gofr, percolate) ->
-# Table I and the figures; beside it the initial states' equation of state. LS jamming,
-# free volumes and DEM join as those tools land (issue 7), into the same DAG.
+# initial state (gen-hs MC, or LS jamming + decompression above initial_states.ls_above) ->
+# athermal quasistatic shear to steady state (aqs-shear) -> per-density analyses over seeds
+# and steady snapshots (fabric, gofr, percolate, freevol) -> Table I and the figures; beside
+# it: the strain series of Fig. 1, LS jamming of the sheared states (Fig. 3c), refinement
+# with smaller strain steps (SI Fig. 2), the initial states' equation of state, and a summary
+# with the cost of the paper-size study. DEM rules join later, into the same DAG.
 #   snakemake -c2                                # default small config
 #   snakemake -c2 results/eos/eos.png            # one target pulls only its ancestors
+#   snakemake --report results/report.html       # HTML report after a run
 from snakemake.utils import validate
 
 configfile: "config/config.yaml"
 validate(config, "config/schema.yaml")
 
+report: "report/workflow.rst"
+
 include: "rules/common.smk"
 include: "rules/initial_states.smk"
 include: "rules/shear.smk"
 include: "rules/analysis.smk"
+include: "rules/strain.smk"
+include: "rules/jamming.smk"
+include: "rules/refine.smk"
+include: "rules/summary.smk"
 
 rule all:
     input:
@@ -21,7 +30,5 @@ rule all:
         "results/eos/eos.png",
         "results/table1.csv",
         "results/table1.md",
-        "results/figures/si_fig1.png",
-        "results/figures/fig2.png",
-        "results/figures/fig3a.png",
-        "results/figures/fig3d.png",
+        FIGURES,
+        "results/summary.md",

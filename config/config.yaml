@@ -2,12 +2,14 @@
 # Honest labels: every figure and table says N and the number of configurations.
 initial_states:
   n: 256
-  phi: ["0.26", "0.35", "0.45", "0.50", "0.54", "0.58"]
+  phi: ["0.26", "0.35", "0.45", "0.50", "0.54", "0.58", "0.61"]
   seeds: 3
   equil_sweeps: 1000
   sweeps: 2000
+  ls_above: 0.60          # above: LS jamming of the 0.45 fluid, then gen-hs --from (Methods)
+  ls_rate: 0.01           # ls-compress rate of that jamming
 shear:
-  phi: ["0.45", "0.50", "0.54", "0.58"]   # sheared to steady state (subset of initial_states.phi)
+  phi: ["0.45", "0.50", "0.54", "0.58", "0.61"]   # sheared to steady state (subset of initial_states.phi)
   dgamma: 5.0e-5
   strain: 2.0
   ftol: 1.0e-10
@@ -15,3 +17,15 @@ shear:
   snapshot_from: 1.0      # steady-state snapshots: strain 1.0 .. 2.0
 analysis:
   tol: 1.0e-5             # the paper's contact tolerance
+jamming:                  # Fig. 3c: LS jamming of the final sheared states at these rates
+  rates: [0.1, 0.01]
+figure1:                  # Fig. 1: along the strain at one density
+  phi: "0.58"
+  snapshot_every: 0.05
+  strains: ["0", "0.05", "0.1", "0.2", "0.4", "1.0"]
+refine:                   # SI Fig. 2: steady states continued with smaller strain steps
+  phi: ["0.58"]
+  log_min: 1.0e-10        # smallest r/sigma - 1 of the log bins of g(r)
+  steps:
+    - {dgamma: "5e-5", strain: 0.05, ftol: 1.0e-10}
+    - {dgamma: "5e-7", strain: 5.0e-4, ftol: 1.0e-12}

@@ -1,13 +1,16 @@
-# Paper-size study (N = 2000, 50 seeds). Densities above 0.60 (0.61, 0.627) need
-# ls-compress + gen-hs --from (issue 3) and join the grid when that rule lands.
+# Paper-size study (N = 2000, 50 seeds): every density of Table I; 0.61 and 0.627 by the LS
+# route (ls-compress of the 0.45 fluid, then gen-hs --from), as in Methods.
+# Run on a cluster: snakemake --profile profiles/slurm --configfile config/paper.yaml
 initial_states:
   n: 2000
-  phi: ["0.26", "0.45", "0.50", "0.54", "0.56", "0.58", "0.59"]
+  phi: ["0.26", "0.45", "0.50", "0.54", "0.56", "0.58", "0.59", "0.61", "0.627"]
   seeds: 50
   equil_sweeps: 1000
   sweeps: 4000
+  ls_above: 0.60
+  ls_rate: 0.01
 shear:
-  phi: ["0.45", "0.50", "0.54", "0.56", "0.58", "0.59"]
+  phi: ["0.45", "0.50", "0.54", "0.56", "0.58", "0.59", "0.61", "0.627"]
   dgamma: 5.0e-5
   strain: 3.0
   ftol: 1.0e-10
@@ -15,3 +18,17 @@ shear:
   snapshot_from: 1.5
 analysis:
   tol: 1.0e-5
+jamming:
+  rates: [0.1, 0.01, 0.001]
+figure1:
+  phi: "0.58"
+  snapshot_every: 0.01
+  strains: ["0", "0.05", "0.1", "0.15", "0.2", "0.3", "0.41", "1.0"]
+refine:
+  phi: ["0.54", "0.58", "0.61"]
+  log_min: 1.0e-14
+  steps:   # 2000 steps each, |F|_2 tolerance scaled with the step
+    - {dgamma: "5e-5", strain: 0.1, ftol: 1.0e-10}
+    - {dgamma: "5e-7", strain: 1.0e-3, ftol: 1.0e-12}
+    - {dgamma: "5e-9", strain: 1.0e-5, ftol: 1.0e-13}
+    - {dgamma: "5e-12", strain: 1.0e-8, ftol: 1.0e-14}

@@ -15,6 +15,9 @@ properties:
       seeds: {type: integer, minimum: 1}
       equil_sweeps: {type: integer, minimum: 0}
       sweeps: {type: integer, minimum: 1}
+      ls_above: {type: number, minimum: 0, maximum: 0.64, default: 0.60,
+                 description: "densities above it come from LS jamming + gen-hs --from"}
+      ls_rate: {type: number, exclusiveMinimum: 0, default: 0.01}
     required: [n, phi, seeds, equil_sweeps, sweeps]
     additionalProperties: false
   shear:
@@ -33,5 +36,37 @@ properties:
     properties:
       tol: {type: number, minimum: 0}
     required: [tol]
+    additionalProperties: false
+  jamming:
+    type: object
+    properties:
+      rates: {type: array, items: {type: number, exclusiveMinimum: 0}}
+    required: [rates]
+    additionalProperties: false
+  figure1:
+    type: object
+    properties:
+      phi: {type: string, pattern: "^0\\.[0-9]+$"}
+      snapshot_every: {type: number, exclusiveMinimum: 0}
+      strains: {type: array, minItems: 1, items: {type: string, pattern: "^[0-9]+(\\.[0-9]+)?$"}}
+    required: [phi, snapshot_every, strains]
+    additionalProperties: false
+  refine:
+    type: object
+    properties:
+      phi: {$ref: "#/definitions/phi_list"}
+      log_min: {type: number, exclusiveMinimum: 0}
+      steps:
+        type: array
+        minItems: 1
+        items:
+          type: object
+          properties:
+            dgamma: {type: string, pattern: "^[0-9.]+e-[0-9]+$"}
+            strain: {type: number, exclusiveMinimum: 0}
+            ftol: {type: number, exclusiveMinimum: 0}
+          required: [dgamma, strain, ftol]
+          additionalProperties: false
+    required: [phi, log_min, steps]
     additionalProperties: false
 required: [initial_states, shear, analysis]

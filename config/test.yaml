@@ -1,12 +1,14 @@
 # Tiny config for CI: runs end to end in well under two minutes.
 initial_states:
   n: 64
-  phi: ["0.30", "0.45", "0.50"]
+  phi: ["0.30", "0.45", "0.50", "0.61"]
   seeds: 2
   equil_sweeps: 300
   sweeps: 1000
+  ls_above: 0.60
+  ls_rate: 0.01
 shear:
-  phi: ["0.45", "0.50"]
+  phi: ["0.45", "0.50", "0.61"]
   dgamma: 1.0e-3
   strain: 0.2
   ftol: 1.0e-10
@@ -14,3 +16,15 @@ shear:
   snapshot_from: 0.1
 analysis:
   tol: 1.0e-5
+jamming:
+  rates: [0.1, 0.01]
+figure1:
+  phi: "0.50"
+  snapshot_every: 0.05
+  strains: ["0", "0.05", "0.1"]
+refine:
+  phi: ["0.50"]
+  log_min: 1.0e-10
+  steps:
+    - {dgamma: "1e-3", strain: 0.01, ftol: 1.0e-10}
+    - {dgamma: "1e-5", strain: 1.0e-4, ftol: 1.0e-12}

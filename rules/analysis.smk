@@ -19,6 +19,7 @@ rule percolate:
     input: steady_states
     output: "results/analysis/N{n}/phi{phi}/percolation.csv"
     log: "logs/analysis/N{n}/phi{phi}_percolate.log"
+    benchmark: "benchmarks/analysis/N{n}/phi{phi}_percolate.tsv"
     shell: "{BIN}/percolate --tol {TOL} --frames all {input} -o {output} 2> {log}"
 
 rule freevol:
@@ -32,14 +33,18 @@ rule table1:
     input:
         fabric=per_phi("results/analysis/N{n}/phi{phi}/fabric.json"),
         paper="config/reference/table1-paper.csv",
-    output: csv="results/table1.csv", md="results/table1.md"
+    output:
+        csv=report("results/table1.csv", caption="../report/table1.rst", category="Table I"),
+        md="results/table1.md",
     log: "logs/table1.log"
     params: n=N, phis=SHEAR_PHIS
     script: "../scripts/table1.py"
 
 rule figure_si1:  # SI Fig. 1: Z and shear stress along the strain, per density
     input: expand("results/shear/N{n}/phi{phi}_seed{seed}.h5", n=N, phi=SHEAR_PHIS, seed=SEEDS)
-    output: png="results/figures/si_fig1.png", pdf="results/figures/si_fig1.pdf"
+    output:
+        png=report("results/figures/si_fig1.png", caption="../report/si_fig1.rst", category="Figures"),
+        pdf="results/figures/si_fig1.pdf",
     log: "logs/figures/si_fig1.log"
     params: n=N, phis=SHEAR_PHIS, seeds=len(SEEDS)
     script: "../scripts/plot_si_fig1.py"
@@ -49,23 +54,32 @@ rule figure_2:  # Fig. 2 (a-d): g(r) near contact, second peak, P(Z), P(v_f) in 
         gofr=per_phi("results/analysis/N{n}/phi{phi}/gofr.csv"),
         fabric=per_phi("results/analysis/N{n}/phi{phi}/fabric.json"),
         freevol=per_phi("results/analysis/N{n}/phi{phi}/freevol.csv"),
-    output: png="results/figures/fig2.png", pdf="results/figures/fig2.pdf"
+        jammed_gofr=expand("results/jammed/N{n}/gofr.csv", n=N),
+        jammed_fabric=expand("results/jammed/N{n}/fabric.json", n=N),
+        jammed_freevol=expand("results/jammed/N{n}/freevol.csv", n=N),
+    output:
+        png=report("results/figures/fig2.png", caption="../report/fig2.rst", category="Figures"),
+        pdf="results/figures/fig2.pdf",
     log: "logs/figures/fig2.log"
-    params: n=N, phis=SHEAR_PHIS
+    params: n=N, phis=SHEAR_PHIS, seeds=len(SEEDS)
     script: "../scripts/plot_fig2.py"
 
 rule figure_3a:  # Fig. 3a: Z against phi, with the frictional reference relations
     input:
         fabric=per_phi("results/analysis/N{n}/phi{phi}/fabric.json"),
         paper="config/reference/table1-paper.csv",
-    output: png="results/figures/fig3a.png", pdf="results/figures/fig3a.pdf"
+    output:
+        png=report("results/figures/fig3a.png", caption="../report/fig3a.rst", category="Figures"),
+        pdf="results/figures/fig3a.pdf",
     log: "logs/figures/fig3a.log"
     params: n=N, phis=SHEAR_PHIS
     script: "../scripts/plot_fig3a.py"
 
 rule figure_3d:  # Fig. 3d: percolation probability of Z >= 6 spheres against phi
     input: per_phi("results/analysis/N{n}/phi{phi}/percolation.csv")
-    output: png="results/figures/fig3d.png", pdf="results/figures/fig3d.pdf"
+    output:
+        png=report("results/figures/fig3d.png", caption="../report/fig3d.rst", category="Figures"),
+        pdf="results/figures/fig3d.pdf",
     log: "logs/figures/fig3d.log"
     params: phis=SHEAR_PHIS
     script: "../scripts/plot_fig3d.py"

@@ -1,16 +1,42 @@
-# Hard-sphere initial states (paper, Methods): equilibrated fluid at 0.45, MC compression
-# or expansion to each density, production sweeps measuring the pressure.
+# Hard-sphere initial states (paper, Methods), two routes chosen by density:
+# (1) phi <= initial_states.ls_above: equilibrated fluid at 0.45, MC compression or expansion
+#     to phi, production sweeps measuring the pressure;
+# (2) phi > ls_above: LS jamming (ls-compress) of the fluid at 0.45, then the box of the
+#     jammed packing rescaled to phi (gen-hs --from).
+# Both write results/fluid/..., so the shear and analysis rules do not care which route ran.
+
+rule jammed:  # LS jamming of the 0.45 fluid (Methods: packings at phi_j)
+    input: "results/fluid/N{n}/phi%s_seed{seed}.h5" % LS_FROM
+    output: "results/jammed/N{n}/seed{seed}.h5"
+    log: "logs/jammed/N{n}/seed{seed}.log"
+    benchmark: "benchmarks/jammed/N{n}/seed{seed}.tsv"
+    params: rate=config["initial_states"].get("ls_rate", 0.01)
+    resources:
+        runtime=lambda wc: max(10, int(int(wc.n) / 2000 * 10)),
+        mem_mb=lambda wc: 200 + int(wc.n) // 10,
+    shell: "{BIN}/ls-compress --rate {params.rate} --unit-diameter --seed {wildcards.seed} {input} -o {output} 2> {log}"
+
+def initial_route_input(wc):
+    return ["results/jammed/N{n}/seed{seed}.h5".format(n=wc.n, seed=wc.seed)] if float(wc.phi) > LS_ABOVE else []
+
+def initial_route_command(wc, input):
+    if float(wc.phi) > LS_ABOVE:
+        return "%s/gen-hs --from %s --phi %s" % (BIN, input[0], wc.phi)
+    c = config["initial_states"]
+    return "%s/gen-hs -n %s --phi %s --seed %s --equil-sweeps %s --sweeps %s" % (
+        BIN, wc.n, wc.phi, wc.seed, c["equil_sweeps"], c["sweeps"])
 
 rule fluid:
+    input: initial_route_input
     output: "results/fluid/N{n}/phi{phi}_seed{seed}.h5"
     log: "logs/fluid/N{n}/phi{phi}_seed{seed}.log"
     benchmark: "benchmarks/fluid/N{n}/phi{phi}_seed{seed}.tsv"
-    params:
-        equil=config["initial_states"]["equil_sweeps"],
-        sweeps=config["initial_states"]["sweeps"],
-    shell:
-        "{BIN}/gen-hs -n {wildcards.n} --phi {wildcards.phi} --seed {wildcards.seed}"
-        " --equil-sweeps {params.equil} --sweeps {params.sweeps} -o {output} 2> {log}"
+    params: cmd=initial_route_command
+    resources:
+        # MC: ~(equil + sweeps) N moves; a few minutes at N = 2000 (benchmarks/fluid).
+        runtime=lambda wc: max(10, int(int(wc.n) / 2000 * 30)),
+        mem_mb=lambda wc: 200 + int(wc.n) // 10,
+    shell: "{params.cmd} -o {output} 2> {log}"
 
 rule export_xyz:
     input: "results/fluid/N{n}/phi{phi}_seed{seed}.h5"
@@ -18,14 +44,16 @@ rule export_xyz:
     log: "logs/export/N{n}/phi{phi}_seed{seed}.log"
     shell: "{BIN}/sj-convert {input} -o {output} 2> {log}"
 
-rule eos_table:
-    input: expand("results/fluid/N{n}/phi{phi}_seed{seed}.h5", n=N, phi=PHIS, seed=SEEDS)
+rule eos_table:  # the MC-route states only: the LS route has no production sweeps
+    input: expand("results/fluid/N{n}/phi{phi}_seed{seed}.h5", n=N, phi=MC_PHIS, seed=SEEDS)
     output: "results/eos/eos.csv"
     log: "logs/eos/eos_table.log"
     script: "../scripts/eos_table.py"
 
 rule eos_figure:
     input: "results/eos/eos.csv"
-    output: png="results/eos/eos.png", pdf="results/eos/eos.pdf"
+    output:
+        png=report("results/eos/eos.png", caption="../report/eos.rst", category="Initial states"),
+        pdf="results/eos/eos.pdf",
     log: "logs/eos/eos_figure.log"
     script: "../scripts/plot_eos.py"

@@ -9,8 +9,8 @@ rule shear:
     params:
         c=config["shear"],
     resources:
-        # Measured (bench/RESULTS.md): ~8 ms per step at N = 2000, phi = 0.58 on one core.
-        runtime=lambda wc: max(10, int(2 * config["shear"]["strain"] / config["shear"]["dgamma"] * 8e-3 * int(wc.n) / 2000 / 60)),
+        # From the measured per-step cost (rules/common.smk: aqs_minutes).
+        runtime=lambda wc: aqs_minutes(wc.n, wc.phi, config["shear"]["strain"] / config["shear"]["dgamma"]),
         mem_mb=lambda wc: 200 + int(wc.n) // 10,
     shell:
         "{BIN}/aqs-shear --dgamma {params.c[dgamma]} --strain {params.c[strain]} --ftol {params.c[ftol]}"

@@ -19,27 +19,33 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 fig, ax = plt.subplots(1, 4, figsize=(14, 3.4))
-for phi, gpath, fpath, vpath in zip(snakemake.params.phis, snakemake.input.gofr, snakemake.input.fabric,
-                                   snakemake.input.freevol):
+# The nearly jammed reference (the paper's thick green lines): the LS-jammed packings.
+ref = json.load(open(snakemake.input.jammed_fabric[0]))["mean"]["phi"]["mean"]
+sets = list(zip(snakemake.params.phis, snakemake.input.gofr, snakemake.input.fabric, snakemake.input.freevol))
+sets.append(("LS jammed %.3f" % ref, snakemake.input.jammed_gofr[0], snakemake.input.jammed_fabric[0],
+             snakemake.input.jammed_freevol[0]))
+for phi, gpath, fpath, vpath in sets:
+    kw = dict(color="green", lw=2.5) if phi.startswith("LS") else {}
     rows = [r for r in csv.DictReader(l for l in open(gpath) if not l.startswith("#"))]
     log = [r for r in rows if r["kind"] == "log" and float(r["g"]) > 0]
     lin = [r for r in rows if r["kind"] == "linear"]
-    ax[0].loglog([float(r["x"]) for r in log], [float(r["g"]) for r in log], ".-", ms=3, lw=0.8, label=phi)
-    ax[1].plot([float(r["r"]) for r in lin], [float(r["g"]) for r in lin], lw=1, label=phi)
+    ax[0].loglog([float(r["x"]) for r in log], [float(r["g"]) for r in log], ".-", ms=3, label=phi, **({"lw": 0.8} | kw))
+    ax[1].plot([float(r["r"]) for r in lin], [float(r["g"]) for r in lin], label=phi, **({"lw": 1} | kw))
     d = json.load(open(fpath))["mean"]
     zs = sorted(int(k[4:-1]) for k in d if k.startswith("P(Z="))
     ax[2].errorbar(zs, [num(d["P(Z=%d)" % z]["mean"]) for z in zs],
                    yerr=np.nan_to_num([num(d["P(Z=%d)" % z]["stderr"]) for z in zs]),
-                   fmt="o-", ms=3, lw=0.8, label=phi)
+                   fmt="o-", ms=3, label=phi, **({"lw": 0.8} | kw))
     v = [r for r in csv.DictReader(l for l in open(vpath) if not l.startswith("#")) if float(r["density"]) > 0]
-    ax[3].loglog([float(r["v"]) for r in v], [float(r["density"]) for r in v], ".-", ms=3, lw=0.8, label=phi)
+    ax[3].loglog([float(r["v"]) for r in v], [float(r["density"]) for r in v], ".-", ms=3, label=phi, **({"lw": 0.8} | kw))
 ax[0].set_xlabel(r"$r/\sigma - 1$"), ax[0].set_ylabel(r"$g(r)$"), ax[0].set_title("(a) near contact", fontsize=9)
 ax[1].set_xlim(1.5, 2.3), ax[1].set_ylim(0, 2.5)
 ax[1].set_xlabel(r"$r/\sigma$"), ax[1].set_ylabel(r"$g(r)$"), ax[1].set_title("(b) second peak", fontsize=9)
 ax[2].set_xlabel(r"$Z$"), ax[2].set_ylabel(r"$P(Z)$"), ax[2].set_title(r"(c) contacts, $r < \sigma + 10^{-5}$", fontsize=9)
-ax[2].legend(title=r"$\phi$", frameon=False, fontsize=8)
+ax[2].legend(title=r"$\phi$", frameon=False, fontsize=7, loc="upper left")
 ax[3].set_xlabel(r"$v_f / \sigma^3$"), ax[3].set_ylabel(r"$P(v_f)$"), ax[3].set_title("(d) free volumes", fontsize=9)
-fig.suptitle("Steady-state AQS packings, N = %d" % snakemake.params.n, fontsize=9)
+fig.suptitle("Steady-state AQS packings, N = %d, %d seeds x steady snapshots per density; green: LS jammed, %d packings"
+             % (snakemake.params.n, snakemake.params.seeds, snakemake.params.seeds), fontsize=9)
 fig.tight_layout()
 fig.savefig(snakemake.output.png, dpi=150)
 fig.savefig(snakemake.output.pdf)

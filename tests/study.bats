@@ -1,13 +1,14 @@
 #!/usr/bin/env bats
-# The Snakemake study: configs validate, dry runs build the DAG, a target pulls only its
-# ancestors, and the tiny config runs end to end with well-formed outputs.
+# The Snakemake study: configs validate, dry runs build the DAG (also through the SLURM
+# profile), a target pulls only its ancestors, the tiny config runs end to end with
+# well-formed outputs, and a rerun after a change rebuilds only what the change touched.
 bats_require_minimum_version 1.5.0
 setup() {
   load helpers
   command -v /usr/bin/snakemake >/dev/null || skip "snakemake not installed"
   W="$BATS_TEST_TMPDIR/w"
   mkdir -p "$W"
-  cp -r "$REPO/Snakefile" "$REPO/rules" "$REPO/config" "$REPO/scripts" "$W/"
+  cp -r "$REPO/Snakefile" "$REPO/rules" "$REPO/config" "$REPO/scripts" "$REPO/report" "$REPO/profiles" "$W/"
   ln -s "$REPO/bin" "$W/bin"
   cd "$W"
 }
@@ -15,8 +16,24 @@ setup() {
 @test "dry runs of the default and the paper config build the DAG" {
   run -0 /usr/bin/snakemake -n -q
   assert_output --partial "fluid"
+  assert_output --regexp "jammed +3"
   run -0 /usr/bin/snakemake -n -q --configfile config/paper.yaml
-  assert_output --regexp "fluid +350"
+  # 7 MC densities + 0.61, 0.627 by the LS route, 50 seeds each; LS jamming of the 0.45 fluids.
+  assert_output --regexp "fluid +450"
+  assert_output --regexp "jammed +50"
+  assert_output --regexp "shear +400"
+  assert_output --regexp "ls_jam +1200"      # 3 rates x 8 densities x 50 seeds
+  assert_output --regexp "refine +600"       # 4 strain steps x 3 densities x 50 seeds
+  assert_output --regexp "strain_frame +400" # 8 strains x 50 seeds
+}
+
+@test "the paper config dry-runs through the SLURM profile with per-rule resources" {
+  run -0 /usr/bin/snakemake -n --profile profiles/slurm --configfile config/paper.yaml
+  assert_output --regexp "shear +400"
+  # shear: runtime from N, phi, strain and d_gamma (rules/common.smk aqs_minutes); freevol: from the profile.
+  grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=24$"    # phi <= 0.58: 60000 steps
+  grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=96$"    # phi > 0.60
+  grep -A10 "^rule freevol:" <<<"$output" | grep -q "mem_mb=2000"
 }
 
 @test "the schema rejects a bad config with a clear message" {
@@ -24,6 +41,10 @@ setup() {
   run /usr/bin/snakemake -n --configfile bad.yaml
   [[ $status -ne 0 ]]
   assert_output --partial "minimum"
+  printf 'jamming:\n  rates: [0.1, -1]\n' > bad.yaml
+  run /usr/bin/snakemake -n --configfile bad.yaml
+  [[ $status -ne 0 ]]
+  assert_output --partial "exclusiveMinimum"
 }
 
 @test "a single target pulls only its own ancestors" {
@@ -31,14 +52,39 @@ setup() {
   assert_output --regexp "fluid +1"
   refute_output --partial "eos_table"
   refute_output --partial "shear"
+  refute_output --partial "jammed"
+  # The LS route: phi = 0.61 > ls_above needs the jammed 0.45 fluid of the same seed.
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/fluid/N64/phi0.61_seed1.h5
+  assert_output --regexp "fluid +2"
+  assert_output --regexp "jammed +1"
   # Table I needs the sheared states and fabric, not g(r), percolation or the EOS.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/table1.md
-  assert_output --regexp "shear +4"
-  assert_output --regexp "fabric +2"
+  assert_output --regexp "shear +6"
+  assert_output --regexp "fabric +3"
   refute_output --partial "gofr"
   refute_output --partial "percolate"
   refute_output --partial "freevol"
   refute_output --partial "eos_"
+  refute_output --partial "ls_jam"
+  # Fig. 3c: LS jamming of every sheared state at every rate, no analyses.
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig3c.png
+  assert_output --regexp "ls_jam +12"
+  refute_output --partial "fabric"
+  refute_output --partial "refine"
+  refute_output --partial "strain_"
+  # SI Fig. 2: refinement of the refine.phi states only.
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/si_fig2.png
+  assert_output --regexp "shear +2"
+  assert_output --regexp "refine +4"
+  assert_output --regexp "refine_gofr +2"
+  refute_output --partial "ls_jam"
+  refute_output --partial "fabric"
+  # Fig. 1: the strain series at figure1.phi, not the steady-state shear.
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig1.png
+  assert_output --regexp "strain_series +2"
+  assert_output --regexp "strain_frame +6"
+  refute_output --regexp "(^| )shear "
+  refute_output --partial "ls_jam"
 }
 
 @test "a shear density outside the initial states is refused with a clear message" {
@@ -46,37 +92,98 @@ setup() {
   run /usr/bin/snakemake -n --configfile config/test.yaml bad.yaml
   [[ $status -ne 0 ]]
   assert_output --partial "must be a subset"
+  printf 'figure1:\n  phi: "0.50"\n  snapshot_every: 0.05\n  strains: ["0.07"]\n' > bad.yaml
+  run /usr/bin/snakemake -n --configfile config/test.yaml bad.yaml
+  [[ $status -ne 0 ]]
+  assert_output --partial "not a multiple of snapshot_every"
 }
 
-@test "the tiny config runs end to end: EOS, sheared states, Table I and every figure" {
-  run -0 /usr/bin/snakemake -c2 -q --configfile config/test.yaml
+@test "every report caption exists" {
+  for c in $(grep -ho 'caption="[^"]*"' rules/*.smk | sed 's/caption="..\/\(.*\)"/\1/') report/workflow.rst; do
+    [[ -s $c ]] || { echo "missing caption $c"; return 1; }
+  done
+}
+
+@test "the tiny config runs end to end, and a rerun rebuilds only what a change touched" {
+  run -0 timeout 300 /usr/bin/snakemake -c2 -q --configfile config/test.yaml
   [[ -s results/eos/eos.csv && -s results/eos/eos.png && -s results/eos/eos.pdf ]]
-  for f in si_fig1 fig2 fig3a fig3d; do
+  for f in si_fig1 si_fig2 fig1 fig2 fig3a fig3c fig3d; do
     [[ -s results/figures/$f.png && -s results/figures/$f.pdf ]] || { echo "missing $f"; return 1; }
+    [[ $(head -c 4 results/figures/$f.png | od -An -c | tr -d ' ') == 211PNG ]] || { echo "$f.png is not a PNG"; return 1; }
+    [[ $(head -c 4 results/figures/$f.pdf) == %PDF ]] || { echo "$f.pdf is not a PDF"; return 1; }
   done
   run -0 $PY -c "
 import csv, h5py
 rows = list(csv.DictReader(open('results/table1.csv')))
-assert [r['phi'] for r in rows] == ['0.45', '0.50'], rows
+assert [r['phi'] for r in rows] == ['0.45', '0.50', '0.61'], rows
 assert all(int(r['configurations']) == 6 for r in rows), rows   # 2 seeds x 3 snapshots
 assert all(0 <= float(r['Z']) < 12 and float(r['paper_Z']) > 0 for r in rows), rows
 f = h5py.File('results/shear/N64/phi0.50_seed1.h5', 'r')
 assert abs(f['particles/all/box/shear_strain/value'][-1] - 0.2) < 1e-12
 assert len(f['observables/shear_stress_before/value']) == 201
+# The LS route: a jammed packing (unit mean diameter) decompressed to exactly 0.61.
+j = h5py.File('results/jammed/N64/seed1.h5', 'r')
+assert 0.60 < j['observables/phi/value'][-1] < 0.66
+import json, subprocess
+phi = json.loads(subprocess.run(['bin/sj-convert', '--info', 'results/fluid/N64/phi0.61_seed1.h5'], capture_output=True, text=True).stdout)['phi']
+assert abs(phi - 0.61) < 1e-9, phi
+# Fig. 3c: one row per (rate, phi), the jammed density at or above the initial one.
+c = list(csv.DictReader(open('results/fig3c.csv')))
+assert [(r['rate'], r['phi']) for r in c] == [(a, b) for a in ['0.1', '0.01'] for b in ['0.45', '0.50', '0.61']], c
+assert all(float(r['phi']) - 1e-6 <= float(r['phi_jammed']) < 0.66 and r['configurations'] == '2' for r in c), c
+# Fig. 1 frames: strain 0 is the initial state, the others the series' snapshots.
+for g in ['0.05', '0.1']:
+    s = h5py.File('results/strain/N64/phi0.50_seed1/gamma%s.h5' % g, 'r')
+    assert abs(s['particles/all/box/shear_strain/value'][-1] - float(g)) < 1e-9, g
+# SI Fig. 2: refined states went the requested extra strain; Z(r) is monotone.
+r = h5py.File('results/refine/N64/phi0.50_seed1_dg1e-5.h5', 'r')
+assert abs(r['particles/all/box/shear_strain/value'][-1] - 0.2 - 1e-4) < 1e-9
+z = [float(x['z']) for x in csv.DictReader(l for l in open('results/refine/N64/phi0.50/dg1e-5_gofr.csv') if l[0] != '#') if x['kind'] == 'log']
+assert z == sorted(z) and z[-1] > 0, z
 print('ok')"
   assert_output "ok"
   grep -q "paper" results/table1.md
+  grep -q "core-hours" results/summary.md
+  grep -q "^shear," results/benchmarks.csv
   run -0 $PY -c "
 import csv; rows = list(csv.DictReader(open('results/eos/eos.csv')))
-assert [r['configurations'] for r in rows] == ['2', '2', '2'], rows
+assert [r['configurations'] for r in rows] == ['2', '2', '2'], rows   # MC-route densities only
 for r in rows:
     p, cs = float(r['reduced_pressure']), float(r['carnahan_starling'])
     assert abs(p - cs) / cs < 0.15, (p, cs)   # 32 spheres, 2000 sweeps: a loose check
 print('ok')"
   assert_output "ok"
-  ls benchmarks/fluid/N64/*.tsv benchmarks/shear/N64/*.tsv >/dev/null
+  ls benchmarks/fluid/N64/*.tsv benchmarks/shear/N64/*.tsv benchmarks/lsjam/N64/*/*.tsv benchmarks/refine/N64/*.tsv >/dev/null
   # Nothing to do the second time.
   run -0 /usr/bin/snakemake -n -q --configfile config/test.yaml
   refute_output --partial "fluid"
   refute_output --partial "shear"
+  # Touching a file is no change (Snakemake 7.21 compares checksums): nothing to do.
+  sleep 1; touch results/fluid/N64/phi0.61_seed2.h5
+  run -0 /usr/bin/snakemake -n -q --configfile config/test.yaml
+  assert_output --partial "Nothing to be done"
+  # Change one initial state (a rewrite adds a provenance record): only its descendants are
+  # rebuilt (0.61 seed 2: neither in Fig. 1 nor in SI Fig. 2).
+  bin/sj-convert --format h5md results/fluid/N64/phi0.61_seed2.h5 -o new.h5 2>/dev/null
+  mv new.h5 results/fluid/N64/phi0.61_seed2.h5
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml
+  assert_output --regexp "shear +1"
+  assert_output --regexp "ls_jam +2"
+  assert_output --regexp "fabric +1"
+  refute_output --regexp "fluid|jammed |eos_|strain_|refine"
+  # One more compression rate: only the new LS jamming runs and Fig. 3c (and the summary).
+  run -0 /usr/bin/snakemake -c2 -q --configfile config/test.yaml   # catch up after the touch
+  printf 'jamming:\n  rates: [0.1, 0.01, 0.05]\n' > more.yaml
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml more.yaml
+  assert_output --regexp "ls_jam +6"
+  assert_output --regexp "figure_3c +1"
+  refute_output --regexp "fluid|shear|fabric|gofr|refine|strain_"
+}
+
+@test "snakemake --report builds the HTML report (needs network: Snakemake 7.21 fetches its JS and licences)" {
+  timeout 10 $PY -c "import urllib.request; urllib.request.urlopen('https://raw.githubusercontent.com', timeout=5)" 2>/dev/null \
+    || skip "offline: Snakemake 7.21's --report downloads react/vega and licence texts"
+  run -0 timeout 300 /usr/bin/snakemake -c2 -q --configfile config/test.yaml
+  run -0 /usr/bin/snakemake --report results/report.html --configfile config/test.yaml
+  [[ -s results/report.html ]]
 }

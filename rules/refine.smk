@@ -1,0 +1,33 @@
+# SI Fig. 2: the steady states continued with smaller strain steps (refine.steps: dgamma,
+# strain, ftol; |F|_2 tolerance scaled with the step), then g(r) with log bins near contact
+# and the cumulative neighbour number Z(r) (gofr's z column) per (phi, dgamma) over seeds.
+
+rule refine:
+    input: "results/shear/N{n}/phi{phi}_seed{seed}.h5"
+    output: "results/refine/N{n}/phi{phi}_seed{seed}_dg{dg}.h5"
+    log: "logs/refine/N{n}/phi{phi}_seed{seed}_dg{dg}.log"
+    benchmark: "benchmarks/refine/N{n}/phi{phi}_seed{seed}_dg{dg}.tsv"
+    params: s=lambda wc: REFINE_STEPS[wc.dg]
+    resources:
+        runtime=lambda wc: aqs_minutes(wc.n, wc.phi, REFINE_STEPS[wc.dg]["strain"] / float(wc.dg)),
+        mem_mb=lambda wc: 200 + int(wc.n) // 10,
+    shell:
+        "{BIN}/sj-convert --frame -1 --format h5md {input} 2> {log}"
+        " | {BIN}/aqs-shear --dgamma {wildcards.dg} --strain {params.s[strain]} --ftol {params.s[ftol]}"
+        " --checkpoint-every 0 - -o {output} 2>> {log}"
+
+rule refine_gofr:
+    input: lambda wc: expand("results/refine/N{n}/phi{phi}_seed{seed}_dg{dg}.h5", n=wc.n, phi=wc.phi, seed=SEEDS, dg=wc.dg)
+    output: "results/refine/N{n}/phi{phi}/dg{dg}_gofr.csv"
+    log: "logs/refine/N{n}/phi{phi}/dg{dg}_gofr.log"
+    params: log_min=REFINE["log_min"] if REFINE else 1e-8
+    shell: "{BIN}/gofr --log-bins --log-min {params.log_min} --r-max 1.5 {input} -o {output} 2> {log}"
+
+rule figure_si2:  # SI Fig. 2: g(r) near contact and Z(r) against the strain step
+    input: expand("results/refine/N{n}/phi{phi}/dg{dg}_gofr.csv", n=N, phi=REFINE_PHIS, dg=list(REFINE_STEPS)) if REFINE else []
+    output:
+        png=report("results/figures/si_fig2.png", caption="../report/si_fig2.rst", category="Figures"),
+        pdf="results/figures/si_fig2.pdf",
+    log: "logs/figures/si_fig2.log"
+    params: n=N, phis=REFINE_PHIS if REFINE else [], dgs=list(REFINE_STEPS) if REFINE else [], seeds=len(SEEDS), tol=TOL
+    script: "../scripts/plot_si2.py"

@@ -1,0 +1,246 @@
+#!/usr/bin/python3
+"""Run summary and cost estimate.
+
+1. Our Table I against the paper's (from results/table1.csv: each entry with its standard
+   error, the deviation in units of that error, and the number of configurations).
+2. The measured rule benchmarks (benchmarks/**/*.tsv: wall seconds per job) summed per rule.
+3. The estimated core-hours of a target config (config/paper.yaml) from those benchmarks.
+   Cost model, per job of the target DAG (one core per job; every rule is single-threaded):
+     fluid (MC)   t(phi) * (N'/N) * (equil'+sweeps')/(equil+sweeps)  [MC sweeps cost ~ N]
+     jammed, LS-route fluid, ls_jam   t * (N'/N)  (ls_jam: a rate not measured scales as 1/rate
+                  from the slowest measured rate)
+     shear, strain_series, refine   t_per_step(phi) * (N'/N)^1.1 * steps'   [AQS: ~112 force
+                  evaluations per step at N = 500 .. 32000 and ~N per evaluation, so ~N^1.1 from
+                  bench/RESULTS.md; a d_gamma not measured takes the per-step cost of the
+                  smallest measured one]
+     analyses     t(phi) * (N'/N) * (configurations'/configurations)
+   A density not measured takes the nearest measured one. The estimate is only as good as the
+   benchmarks: measure at a larger N for a better one (the N-scaling dominates the error).
+Run by the workflow's rule summary, or alone:
+  scripts/estimate_cost.py --benchmarks benchmarks --measured-config config/config.yaml \
+      --config config/paper.yaml [--table1 results/table1.csv] [-o summary.md] [--csv bench.csv]
+"""
+import argparse
+import collections
+import csv
+import glob
+import math
+import os
+import re
+import sys
+
+import yaml
+
+AQS_EXP = 1.1
+
+
+def read_benchmarks(root):
+    """{rule: [(path-derived keys, seconds)]} from benchmarks/<rule>/N<n>/...tsv."""
+    out = collections.defaultdict(list)
+    for path in glob.glob(os.path.join(root, "**", "*.tsv"), recursive=True):
+        rel = os.path.relpath(path, root)
+        m = re.match(r"(\w+)/N(\d+)/(.*)\.tsv$", rel)
+        if not m:
+            continue
+        group, n, rest = m.group(1), int(m.group(2)), m.group(3)
+        try:
+            rows = list(csv.DictReader(open(path), delimiter="\t"))
+            s = float(rows[-1]["s"])
+        except (KeyError, ValueError, IndexError):
+            continue
+        keys = dict(re.findall(r"(phi|seed|rate|dg|gamma)([0-9.e-]+?)(?=_|/|$)", rest))
+        if group == "analysis":
+            rule = rest.split("_")[-1]
+        elif group == "strain":
+            rule = "strain_freevol" if rest.endswith("freevol") else "strain_series"
+        elif group == "fluid" and "phi" in keys:
+            rule = "fluid"
+        else:
+            rule = group
+        out[rule].append((n, keys, s))
+    return out
+
+
+def mean(xs):
+    return sum(xs) / len(xs) if xs else float("nan")
+
+
+def nearest(d, phi):
+    """Value of dict d (keys: density strings) at the density nearest phi."""
+    k = min(d, key=lambda p: (abs(float(p) - float(phi)), -float(p)))
+    return d[k]
+
+
+def per_phi(entries, key="phi"):
+    by = collections.defaultdict(list)
+    for _, k, s in entries:
+        by[k.get(key, "?")].append(s)
+    return {p: mean(v) for p, v in by.items()}
+
+
+def estimate(bench, measured, target):
+    """Rows (rule, jobs, core-hours, how) for the target config."""
+    mi, ti = measured["initial_states"], target["initial_states"]
+    n0, n1 = mi["n"], ti["n"]
+    r = n1 / n0
+    raq = r ** AQS_EXP
+    seeds = ti["seeds"]
+    ls_above = float(ti.get("ls_above", 0.60))
+    mc = [p for p in ti["phi"] if float(p) <= ls_above]
+    ls = [p for p in ti["phi"] if float(p) > ls_above]
+    rows = []
+
+    def add(rule, jobs, seconds, how):
+        rows.append((rule, jobs, seconds / 3600.0, how))
+
+    fl = [e for e in bench.get("fluid", []) if float(e[1]["phi"]) <= float(mi.get("ls_above", 0.60))]
+    if fl and mc:
+        t = per_phi(fl)
+        sw = (ti["equil_sweeps"] + ti["sweeps"]) / (mi["equil_sweeps"] + mi["sweeps"])
+        add("fluid (MC)", len(mc) * seeds, sum(nearest(t, p) for p in mc) * seeds * r * sw, "t(phi) x N x sweeps")
+    if ls:
+        tj = mean([s for _, _, s in bench.get("jammed", [])]) if bench.get("jammed") else 1.0
+        add("jammed", seeds, tj * r * seeds, "t x N")
+        flls = [e[2] for e in bench.get("fluid", []) if float(e[1]["phi"]) > float(mi.get("ls_above", 0.60))]
+        add("fluid (LS route)", len(ls) * seeds, (mean(flls) if flls else 0.1) * r * len(ls) * seeds, "t x N")
+
+    ms, ts = measured["shear"], target["shear"]
+    steps0, steps1 = ms["strain"] / ms["dgamma"], ts["strain"] / ts["dgamma"]
+    sh = per_phi(bench.get("shear", []))
+    if sh:
+        per_step = {p: t / steps0 for p, t in sh.items()}
+        add("shear", len(ts["phi"]) * seeds, sum(nearest(per_step, p) for p in ts["phi"]) * steps1 * raq * seeds,
+            "t/step(phi) x N^%.1f x steps" % AQS_EXP)
+        if target.get("figure1") and measured.get("figure1") and bench.get("strain_series"):
+            f0, f1 = measured["figure1"], target["figure1"]
+            st0 = max(float(g) for g in f0["strains"]) / ms["dgamma"]
+            st1 = max(float(g) for g in f1["strains"]) / ts["dgamma"]
+            t = mean([s for _, _, s in bench["strain_series"]]) / st0
+            add("strain_series (Fig. 1)", seeds, t * st1 * raq * seeds, "t/step x N^%.1f x steps" % AQS_EXP)
+            fv = bench.get("strain_freevol", [])
+            if fv:
+                add("strain analyses (Fig. 1)", 3 * len(f1["strains"]),
+                    3 * mean([s for _, _, s in fv]) * r * seeds / mi["seeds"] * len(f1["strains"]),
+                    "t x N x configurations (freevol; fabric, gofr alike)")
+        if target.get("refine") and bench.get("refine"):
+            by_dg = collections.defaultdict(list)
+            msteps = {str(s["dgamma"]): s["strain"] / float(s["dgamma"]) for s in measured.get("refine", {}).get("steps", [])}
+            for _, k, s in bench["refine"]:
+                if k.get("dg") in msteps:
+                    by_dg[k["dg"]].append(s / msteps[k["dg"]])
+            if by_dg:
+                smallest = min(by_dg, key=float)
+                tot = 0.0
+                for s in target["refine"]["steps"]:
+                    dg = str(s["dgamma"])
+                    tps = mean(by_dg[dg]) if dg in by_dg else mean(by_dg[smallest])
+                    tot += tps * s["strain"] / float(dg) * raq * seeds * len(target["refine"]["phi"])
+                add("refine (SI Fig. 2)", len(target["refine"]["steps"]) * len(target["refine"]["phi"]) * seeds, tot,
+                    "t/step(d_gamma) x N^%.1f x steps" % AQS_EXP)
+    if target.get("jamming") and bench.get("lsjam"):
+        by_rate = collections.defaultdict(list)
+        for _, k, s in bench["lsjam"]:
+            by_rate[k.get("rate")].append(s)
+        tot = 0.0
+        for rate in target["jamming"]["rates"]:
+            k = str(rate)
+            if k in by_rate:
+                t = mean(by_rate[k])
+            else:
+                slow = min(by_rate, key=float)
+                t = mean(by_rate[slow]) * float(slow) / float(rate)
+            tot += t * r * seeds * len(ts["phi"])
+        add("ls_jam (Fig. 3c)", len(target["jamming"]["rates"]) * len(ts["phi"]) * seeds, tot, "t(rate) x N")
+    frames0 = ms["strain"] - ms["snapshot_from"]
+    frames1 = ts["strain"] - ts["snapshot_from"]
+    conf = (seeds * (frames1 / ts["snapshot_every"] + 1)) / (mi["seeds"] * (frames0 / ms["snapshot_every"] + 1))
+    for rule in ["fabric", "gofr", "percolate", "freevol"]:
+        t = per_phi(bench.get(rule, []))
+        if t:
+            add(rule, len(ts["phi"]), sum(nearest(t, p) for p in ts["phi"]) * r * conf, "t(phi) x N x configurations")
+    return rows
+
+
+def table1_section(path):
+    rows = list(csv.DictReader(open(path)))
+    out = ["## Table I: ours against the paper's", "",
+           "Ours: N = %s, mean +- standard error over the configurations (seeds x steady snapshots, "
+           "correlated along the strain, so the errors are optimistic); paper: N = 2000, 50-70 configurations. "
+           "dev = (ours - paper) / error." % (rows[0]["n"] if rows else "?"), "",
+           "| phi | configs | <Z> | paper | dev | Q6 | paper | rattlers | paper | dev | <Z_NR> | paper | dev |",
+           "|---|---:|---|---:|---:|---|---:|---|---:|---:|---|---:|---:|"]
+    worst = []
+    for r in rows:
+        cells = [r["phi"], r["configurations"]]
+        for q in ["Z", "Q6", "rattler_fraction", "Z_non_rattler"]:
+            v, e, p = float(r[q]), float(r[q + "_err"]), float(r["paper_" + q])
+            cells += ["%.3f +- %.3f" % (v, e), "%.3f" % p]
+            if q != "Q6":
+                d = (v - p) / e if e > 0 else float("nan")
+                cells.append("%+.1f" % d)
+                if not math.isnan(d):
+                    worst.append((abs(d), q, r["phi"], v - p))
+        out.append("| " + " | ".join(cells) + " |")
+    out.append("")
+    if worst:
+        worst.sort(reverse=True)
+        d, q, phi, diff = worst[0]
+        out.append("Largest deviation: %s at phi = %s, %+.3f (%.1f standard errors). Q6 is not compared in units "
+                   "of the error: at small N it is dominated by the N^-1/2 noise floor of a disordered packing." % (q, phi, diff, d))
+        out.append("")
+    return out
+
+
+def main(a, measured):
+    bench = read_benchmarks(a.benchmarks)
+    target = yaml.safe_load(open(a.config))
+    lines = ["# Study summary", ""]
+    if a.table1:
+        lines += table1_section(a.table1)
+    lines += ["## Measured rule benchmarks (this run)", "",
+              "N = %s, %s seeds; wall seconds per job from Snakemake's benchmark: files (two jobs at a time on "
+              "two cores, which may be shared: under contention the walls, and the estimate below, run high)." % (
+                  measured["initial_states"]["n"], measured["initial_states"]["seeds"]), "",
+              "| rule | jobs | total s | mean s | max s |", "|---|---:|---:|---:|---:|"]
+    rows = []
+    for rule in sorted(bench):
+        ss = [s for _, _, s in bench[rule]]
+        rows.append({"rule": rule, "jobs": len(ss), "total_s": sum(ss), "mean_s": mean(ss), "max_s": max(ss)})
+        lines.append("| %s | %d | %.1f | %.2f | %.2f |" % (rule, len(ss), sum(ss), mean(ss), max(ss)))
+    total = sum(r["total_s"] for r in rows)
+    lines += ["", "Total: %.1f core-seconds (%.3f core-hours)." % (total, total / 3600), ""]
+    est = estimate(bench, measured, target)
+    lines += ["## Estimated cost of %s" % a.config, "",
+              "N = %d, %d seeds; one core per job. Model (scripts/estimate_cost.py docstring): scaled from the "
+              "benchmarks above." % (target["initial_states"]["n"], target["initial_states"]["seeds"]), "",
+              "| rule | jobs | core-hours | scaling |", "|---|---:|---:|---|"]
+    for rule, jobs, ch, how in est:
+        lines.append("| %s | %d | %.1f | %s |" % (rule, jobs, ch, how))
+    tot = sum(e[2] for e in est)
+    longest = [e for e in est if e[0] == "shear"]
+    lines += ["", "**Total: about %.0f core-hours**%s" % (
+        tot, "; the shear jobs dominate (%.0f core-hours, %.1f h per job on one core)." % (
+            longest[0][2], longest[0][2] / max(1, longest[0][1])) if longest else "."), ""]
+    text = "\n".join(lines) + "\n"
+    (open(a.output, "w") if a.output != "-" else sys.stdout).write(text)
+    if a.csv:
+        with open(a.csv, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=["rule", "jobs", "total_s", "mean_s", "max_s"])
+            w.writeheader()
+            w.writerows(rows)
+
+
+if __name__ == "__main__" and "snakemake" not in globals():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--benchmarks", default="benchmarks")
+    ap.add_argument("--measured-config", default="config/config.yaml", help="config the benchmarks were measured with")
+    ap.add_argument("--config", default="config/paper.yaml", help="config to estimate")
+    ap.add_argument("--table1", help="results/table1.csv of the run")
+    ap.add_argument("--csv", help="also write the benchmark table as CSV")
+    ap.add_argument("-o", "--output", default="-")
+    a = ap.parse_args()
+    main(a, yaml.safe_load(open(a.measured_config)))
+elif "snakemake" in globals():
+    a = argparse.Namespace(benchmarks="benchmarks", config=snakemake.input.paper_config, table1=snakemake.input.table,
+                           csv=snakemake.output.bench, output=snakemake.output.md)
+    main(a, snakemake.config)
