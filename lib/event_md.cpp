@@ -5,16 +5,49 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace sj {
 
 namespace {
 enum Horizon { kNone = 0, kListsExpire, kScaleStop, kTimeStop, kSelfContact };
 
-// The exact lattice vector H n nearest to a Cartesian vector that should be one.
-Vec3 lattice_vector(const Box& box, const Vec3& approx) {
+// The integer n of the lattice vector H n nearest to a Cartesian vector that should be one.
+Int3 lattice_index(const Box& box, const Vec3& approx) {
   const Vec3 s = box.fractional(approx);
-  return box.image(Int3((int)std::lround(s[0]), (int)std::lround(s[1]), (int)std::lround(s[2])));
+  return Int3((int)std::lround(s[0]), (int)std::lround(s[1]), (int)std::lround(s[2]));
+}
+
+// x ? a : b without a branch (the compiler makes the ternary a jump, mispredicted half
+// the time when x is a coin toss, as for collision candidates).
+inline double select(bool x, double a, double b) {
+  uint64_t ua, ub;
+  std::memcpy(&ua, &a, 8);
+  std::memcpy(&ub, &b, 8);
+  const uint64_t m = -(uint64_t)x;
+  const uint64_t r = (ua & m) | (ub & ~m);
+  double out;
+  std::memcpy(&out, &r, 8);
+  return out;
+}
+
+// collision_time() for pairs touching by round-off, out of line: keeps the hot loop short.
+[[gnu::noinline]] double touching_time(const Vec3& dr, const Vec3& dv, double sigma, double a) {
+  return collision_time(dr, dv, sigma, a);
+}
+
+// Morton (Z-order) key of a cell: the bits of x, y, z interleaved (10 bits each), so
+// cells close in space are mostly close in the key at every scale.
+uint32_t morton_key(uint32_t x, uint32_t y, uint32_t z) {
+  auto spread = [](uint32_t v) {  // bit k of v to bit 3k
+    v &= 0x3ff;
+    v = (v | (v << 16)) & 0x030000ff;
+    v = (v | (v << 8)) & 0x0300f00f;
+    v = (v | (v << 4)) & 0x030c30c3;
+    v = (v | (v << 2)) & 0x09249249;
+    return v;
+  };
+  return spread(x) | (spread(y) << 1) | (spread(z) << 2);
 }
 
 // Length of the shortest non-zero lattice vector (a sphere meets its own image there).
@@ -39,8 +72,10 @@ EventMD::EventMD(const Box& box, const Positions& position, const std::vector<do
   if (!(opt_.rate >= 0) || !std::isfinite(opt_.rate)) throw UsageError("the growth rate must be finite and >= 0");
   d0_mean_ = 0;
   d0_max_ = 0;
-  for (double d : d0_) d0_mean_ += d, d0_max_ = std::max(d0_max_, d);
+  for (double d : d0_) d0_mean_ += d, d0_max_ = std::max(d0_max_, d), d0_cube_sum_ += d * d * d;
   d0_mean_ /= n_;
+  id_.resize((size_t)n_);
+  for (int i = 0; i < n_; ++i) id_[(size_t)i] = i;
   monodisperse_ = std::all_of(d0_.begin(), d0_.end(), [&](double d) { return d == d0_[0]; });
   k_ = 2 * opt_.rate / d0_mean_;  // d<D>/dt = 2 g v_rms with v_rms = 1
 
@@ -48,7 +83,8 @@ EventMD::EventMD(const Box& box, const Positions& position, const std::vector<do
   centre_.resize((size_t)n_);
   moved_.assign((size_t)n_, Vec3::Zero());
   event_.resize((size_t)n_);
-  nb_.resize((size_t)n_);
+  nbn_.assign((size_t)n_, 0);
+  shift_lookup_.assign((size_t)((2 * kShiftRange + 1) * (2 * kShiftRange + 1) * (2 * kShiftRange + 1)), -1);
   queue_.resize(n_);
   Vec3 total = Vec3::Zero();
   for (int i = 0; i < n_; ++i) {
@@ -134,24 +170,104 @@ void EventMD::rebuild() {
     const Vec3 s = box_.fractional(p.r);
     p.r -= box_.image(Int3((int)std::floor(s[0]), (int)std::floor(s[1]), (int)std::floor(s[2])));
   }
+  sort_spatially();
   delta_ = shell_radius(recent_pressure_);
   // Lists stay valid while the diameters grow by the relative margin delta / D.
   s_list_ = k_ > 0 ? s_base_ * (1 + delta_ / (d0_mean_ * s_base_)) : s_base_;
   grid_ = std::make_unique<CellGrid>(box_, d0_max_ * s_list_ + 2 * delta_);
-  for (int i = 0; i < n_; ++i) centre_[(size_t)i] = sp_[(size_t)i].r, nb_[(size_t)i].clear();
+  for (int i = 0; i < n_; ++i) centre_[(size_t)i] = sp_[(size_t)i].r;
   grid_->assign(centre_);
+  shift_.clear();
+  shift_key_.clear();
+  std::fill(shift_lookup_.begin(), shift_lookup_.end(), -1);
+  shift_index(Int3::Zero());  // index 0: no shift
+  // Pairs first, then the lists laid out with room for the relists to come.
+  struct Pair {
+    int i, j, shift_ij, shift_ji;
+  };
+  std::vector<Pair> pairs;
+  std::vector<int> count((size_t)n_, 0);
   grid_->for_each_pair([&](int i, int j, const Int3& shift, const Vec3&, double r2) {
     if (i == j) return;  // own images: the self-contact scale, not a collision partner
     const double sigma0 = 0.5 * (d0_[(size_t)i] + d0_[(size_t)j]);
     const double cut = sigma0 * s_list_ + 2 * delta_;
     if (r2 >= cut * cut) return;
-    const Vec3 s = box_.image(shift);
-    nb_[(size_t)i].push_back({s, j});
-    nb_[(size_t)j].push_back({-s, i});
+    pairs.push_back({i, j, shift_index(shift), shift_index(Int3(-shift))});
+    ++count[(size_t)i], ++count[(size_t)j];
   });
+  const int most = n_ > 0 ? *std::max_element(count.begin(), count.end()) : 0;
+  cap_ = 0;
+  nbr_.clear();
+  std::fill(nbn_.begin(), nbn_.end(), 0);
+  set_capacity(most + most / 2 + 2);
+  for (const Pair& q : pairs) add_neighbour(q.i, q.j, q.shift_ij), add_neighbour(q.j, q.i, q.shift_ji);
   ++rebuilds_;
   update_horizon();
   predict_all();
+}
+
+void EventMD::sort_spatially() {
+  // Cells of about one mean diameter in fractional coordinates (any tilt), visited in
+  // Morton order; within a cell the current order is kept (stable sort: deterministic).
+  const Vec3 w = box_.perpendicular_widths();
+  const double cell = d0_mean_ * s_base_;
+  int m[3];
+  for (int a = 0; a < 3; ++a) m[a] = std::clamp((int)(w[a] / cell), 1, 1024);
+  std::vector<uint32_t> key((size_t)n_);
+  for (int i = 0; i < n_; ++i) {
+    const Vec3 f = box_.fractional(sp_[(size_t)i].r);
+    uint32_t c[3];
+    for (int a = 0; a < 3; ++a) c[a] = (uint32_t)std::clamp((int)(f[a] * m[a]), 0, m[a] - 1);
+    key[(size_t)i] = morton_key(c[0], c[1], c[2]);
+  }
+  std::vector<int> order((size_t)n_);
+  for (int i = 0; i < n_; ++i) order[(size_t)i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[(size_t)a] < key[(size_t)b]; });
+  auto permute = [&](auto& v) {
+    std::remove_reference_t<decltype(v)> out(v.size());
+    for (size_t k = 0; k < order.size(); ++k) out[k] = v[(size_t)order[k]];
+    v.swap(out);
+  };
+  permute(sp_);
+  permute(d0_);
+  permute(moved_);
+  permute(id_);
+  // Events, lists, cell grid and queue are all rebuilt by the caller.
+}
+
+int EventMD::shift_index(const Int3& n) {
+  const int R = kShiftRange, w = 2 * R + 1;
+  int* slot = nullptr;
+  if (n.cwiseAbs().maxCoeff() <= R) {
+    slot = &shift_lookup_[(size_t)(((n[2] + R) * w + n[1] + R) * w + n[0] + R)];
+    if (*slot >= 0) return *slot;
+  } else {  // large shifts (tiny or very tilted boxes): a linear search of the few in use
+    for (size_t k = 0; k < shift_key_.size(); ++k)
+      if (shift_key_[k] == n) return (int)k;
+  }
+  shift_key_.push_back(n);
+  shift_.push_back(box_.image(n));
+  if (slot) *slot = (int)shift_.size() - 1;
+  return (int)shift_.size() - 1;
+}
+
+void EventMD::set_capacity(int cap) {
+  std::vector<Neighbour> grown((size_t)n_ * (size_t)cap);
+  if (cap_ > 0)
+    for (int i = 0; i < n_; ++i) std::copy(list_begin(i), list_end(i), grown.begin() + (ptrdiff_t)i * cap);
+  nbr_.swap(grown);
+  cap_ = cap;
+}
+
+void EventMD::add_neighbour(int i, int j, int shift) {
+  if (nbn_[(size_t)i] == cap_) set_capacity(2 * cap_);  // rare: a crowded relist
+  nbr_[(size_t)i * (size_t)cap_ + (size_t)nbn_[(size_t)i]++] = {j, shift};
+}
+
+void EventMD::remove_neighbour(int i, int j) {  // every image of j, order kept
+  Neighbour* b = &nbr_[(size_t)i * (size_t)cap_];
+  Neighbour* e = std::remove_if(b, b + nbn_[(size_t)i], [&](const Neighbour& x) { return x.j == j; });
+  nbn_[(size_t)i] = (int)(e - b);
 }
 
 void EventMD::relist(int i) {
@@ -164,11 +280,8 @@ void EventMD::relist(int i) {
   const Vec3 s = box_.fractional(p.r);
   const Int3 cell((int)std::floor(s[0]), (int)std::floor(s[1]), (int)std::floor(s[2]));
   if (cell != Int3::Zero()) p.r -= box_.image(cell), ++p.count;
-  for (const Neighbour& e : nb_[(size_t)i]) {
-    auto& list = nb_[(size_t)e.j];
-    list.erase(std::remove_if(list.begin(), list.end(), [&](const Neighbour& x) { return x.j == i; }), list.end());
-  }
-  nb_[(size_t)i].clear();
+  for (const Neighbour* e = list_begin(i); e != list_end(i); ++e) remove_neighbour(e->j, i);
+  nbn_[(size_t)i] = 0;
   centre_[(size_t)i] = p.r;
   grid_->update(i, p.r);
   grid_->for_each_near(p.r, i, [&](int j, const Vec3& d, double r2) {
@@ -176,9 +289,9 @@ void EventMD::relist(int i) {
     const double cut = sigma0 * s_list_ + 2 * delta_;
     if (r2 >= cut * cut) return;
     // d is the image of j's centre seen from p.r; the same shift applies to j's position.
-    const Vec3 shift = lattice_vector(box_, p.r + d - centre_[(size_t)j]);
-    nb_[(size_t)i].push_back({shift, j});
-    nb_[(size_t)j].push_back({-shift, i});
+    const Int3 shift = lattice_index(box_, p.r + d - centre_[(size_t)j]);
+    add_neighbour(i, j, shift_index(shift));
+    add_neighbour(j, i, shift_index(Int3(-shift)));
   });
   ++relists_;
   predict(i);
@@ -197,47 +310,60 @@ void EventMD::rescale_velocities() {
 
 double EventMD::predict_time(int i, Event& ev) const {
   const Sphere& p = sp_[(size_t)i];
-  double best = shell_exit_time(p.r - centre_[(size_t)i], p.v, delta_);
+  const double exit = shell_exit_time(p.r - centre_[(size_t)i], p.v, delta_);
+  const int chosen = monodisperse_ ? earliest_collision<true>(i, exit) : earliest_collision<false>(i, exit);
+  ev.partner = -1;
+  if (chosen < 0) return exit;
+  const Neighbour& e = list_begin(i)[chosen];
+  ev.partner = e.j;
+  ev.shift = e.shift;
+  ev.partner_count = sp_[(size_t)e.j].count;
+  return pair_time_;
+}
+
+// The list entry of sphere i's earliest collision if before `best` (its time in
+// pair_time_), else -1. Monodisperse: the contact distance and its growth are the same for
+// every pair, so they are computed once per sphere rather than once per candidate.
+template <bool kMono>
+int EventMD::earliest_collision(int i, double best) const {
+  const Sphere& p = sp_[(size_t)i];
   const double s_now = scale_at(t_);
-  const auto& list = nb_[(size_t)i];
+  const Neighbour* list = list_begin(i);
+  const size_t len = (size_t)nbn_[(size_t)i];
   const double d0_i = d0_[(size_t)i];
+  const double sigma_i = d0_i * s_now, a_i = d0_i * k_;
+  const double sa_i = sigma_i * a_i, aa_i = a_i * a_i, ss_i = sigma_i * sigma_i;
   int chosen = -1;
   // collision_time() written out without unpredictable branches: most candidates are
   // decided by comparisons that go either way at random, so every candidate's root is
   // computed and the non-events masked out (sqrt and division pipeline well; mispredicted
   // branches do not).
-  for (size_t k = 0; k < list.size(); ++k) {
+  for (size_t k = 0; k < len; ++k) {
     const Neighbour& e = list[k];
     const Sphere& q = sp_[(size_t)e.j];
     const double dt = t_ - q.t;
-    const Vec3 dr = q.r + q.v * dt + e.shift - p.r;
+    const Vec3 dr = q.r + q.v * dt + shift_[(size_t)e.shift] - p.r;
     const Vec3 dv = q.v - p.v;
-    const double sigma0 = monodisperse_ ? d0_i : 0.5 * (d0_i + d0_[(size_t)e.j]);
-    const double sigma = sigma0 * s_now, a = sigma0 * k_;
-    const double b = dr.dot(dv) - sigma * a;
-    const double A = dv.squaredNorm() - a * a;
-    const double C = dr.squaredNorm() - sigma * sigma;
-    double tc;
-    if (C > 0) {
-      const double D = b * b - A * C;
-      const double root = C / (-b + std::sqrt(std::fabs(D)));
-      const bool event = (b < 0 || A < 0) & (D >= 0);
-      tc = event ? root : kNoEvent;
-    } else {
-      tc = collision_time(dr, dv, sigma, a);  // touching by round-off: rare
+    double sigma = sigma_i, a = a_i, sa = sa_i, aa = aa_i, ss = ss_i;
+    if (!kMono) {
+      const double sigma0 = 0.5 * (d0_i + d0_[(size_t)e.j]);
+      sigma = sigma0 * s_now, a = sigma0 * k_;
+      sa = sigma * a, aa = a * a, ss = sigma * sigma;
     }
+    const double b = dr.dot(dv) - sa;
+    const double A = dv.squaredNorm() - aa;
+    const double C = dr.squaredNorm() - ss;
+    const double D = b * b - A * C;
+    const double root = C / (-b + std::sqrt(std::fabs(D)));
+    const bool event = ((b < 0) | (A < 0)) & (D >= 0);
+    double tc = select(event, root, kNoEvent);
+    if (__builtin_expect(!(C > 0), 0)) tc = touching_time(dr, dv, sigma, a);  // by round-off: rare
     const bool better = tc < best;
     best = better ? tc : best;
     chosen = better ? (int)k : chosen;
   }
-  ev.partner = -1;
-  if (chosen >= 0) {
-    const Neighbour& e = list[(size_t)chosen];
-    ev.partner = e.j;
-    ev.shift = e.shift;
-    ev.partner_count = sp_[(size_t)e.j].count;
-  }
-  return best;
+  pair_time_ = best;
+  return chosen;
 }
 
 void EventMD::predict_all() {
@@ -253,7 +379,7 @@ double EventMD::collide(int i) {
   Sphere& q = sp_[(size_t)j];
   advance(p, i);
   advance(q, j);
-  const Vec3 dr = q.r + ev.shift - p.r;
+  const Vec3 dr = q.r + shift_[(size_t)ev.shift] - p.r;
   const double r = dr.norm();
   const Vec3 n = dr / r;
   const double sigma0 = 0.5 * (d0_[(size_t)i] + d0_[(size_t)j]);
@@ -268,7 +394,7 @@ double EventMD::collide(int i) {
   ++p.count;
   ++q.count;
   ++collisions_;
-  if (on_collision) on_collision({total_time(), i, j, impulse});
+  if (on_collision) on_collision({total_time(), id_[(size_t)i], id_[(size_t)j], impulse});
   predict(i);
   predict(j);
   return r * impulse;
@@ -333,29 +459,27 @@ Positions EventMD::positions() const {
     const Sphere& p = sp_[(size_t)i];
     const Vec3 r = p.r + p.v * (t_ - p.t);
     const Vec3 s = box_.fractional(r);
-    out[(size_t)i] = r - box_.image(Int3((int)std::floor(s[0]), (int)std::floor(s[1]), (int)std::floor(s[2])));
+    out[(size_t)id_[(size_t)i]] = r - box_.image(Int3((int)std::floor(s[0]), (int)std::floor(s[1]), (int)std::floor(s[2])));
   }
   return out;
 }
 
 Positions EventMD::velocities() const {
   Positions out((size_t)n_);
-  for (int i = 0; i < n_; ++i) out[(size_t)i] = sp_[(size_t)i].v;
+  for (int i = 0; i < n_; ++i) out[(size_t)id_[(size_t)i]] = sp_[(size_t)i].v;
   return out;
 }
 
 std::vector<double> EventMD::diameters() const {
-  std::vector<double> d(d0_);
+  std::vector<double> d((size_t)n_);
   const double s = scale();
-  for (double& x : d) x *= s;
+  for (int i = 0; i < n_; ++i) d[(size_t)id_[(size_t)i]] = d0_[(size_t)i] * s;
   return d;
 }
 
 double EventMD::packing_fraction() const {
-  double v = 0;
-  for (double d : d0_) v += d * d * d;
-  const double s = scale();
-  return M_PI / 6 * v * s * s * s / box_.volume();
+  const double s = scale();  // the sum of d0^3 in input order, so phi does not depend on the sorting
+  return M_PI / 6 * d0_cube_sum_ * s * s * s / box_.volume();
 }
 
 double EventMD::kinetic_energy() const {
@@ -385,10 +509,10 @@ double EventMD::min_contact_ratio() const {
   for (int i = 0; i < n_; ++i) {
     const Sphere& p = sp_[(size_t)i];
     const Vec3 ri = p.r + p.v * (t_ - p.t);
-    for (const Neighbour& e : nb_[(size_t)i]) {
-      const Sphere& q = sp_[(size_t)e.j];
-      const Vec3 d = q.r + q.v * (t_ - q.t) + e.shift - ri;
-      best = std::min(best, d.norm() / (0.5 * (d0_[(size_t)i] + d0_[(size_t)e.j]) * s));
+    for (const Neighbour* e = list_begin(i); e != list_end(i); ++e) {
+      const Sphere& q = sp_[(size_t)e->j];
+      const Vec3 d = q.r + q.v * (t_ - q.t) + shift_[(size_t)e->shift] - ri;
+      best = std::min(best, d.norm() / (0.5 * (d0_[(size_t)i] + d0_[(size_t)e->j]) * s));
     }
   }
   return best;
@@ -396,7 +520,7 @@ double EventMD::min_contact_ratio() const {
 
 double EventMD::mean_neighbours() const {
   size_t total = 0;
-  for (const auto& l : nb_) total += l.size();
+  for (int c : nbn_) total += (size_t)c;
   return (double)total / n_;
 }
 

@@ -31,6 +31,12 @@
 // triclinic at any tilt, and small boxes (N = 2, 4, ...) with several
 // images of one neighbour work too.
 //
+// Memory layout (the cost is cache misses beyond N ~ 4000): at every rebuild the spheres
+// are renumbered in Morton order of cells of one diameter, so a sphere's neighbours, their
+// lists and their queue leaves sit near it; outputs and collision records are mapped back
+// to the input order. Lists are one flat array (fixed stride per sphere) of 8-byte
+// entries, the image shift an index into a small table of lattice vectors.
+//
 // Round-off near jamming: gaps are ~3/P of a diameter (1e-12 at P = 1e12) and a pair
 // predicted at contact may be found a few ulps inside it. Such a pair is treated as
 // touching (colliding now if it approaches, re-colliding when the growth catches up if it
@@ -180,18 +186,20 @@ class EventMD {
     Vec3 v;
     uint32_t count;  // collisions so far (stale-event test)
   };
+  // A listed neighbour: 8 bytes, so a typical list (~8 entries) is one cache line. The
+  // lattice image shift is an index into shift_ (a few dozen distinct vectors, hot in L1)
+  // rather than the vector itself: d = r_j - r_i + shift_[shift].
   struct Neighbour {
-    Vec3 shift;  // Cartesian image shift: d = r_j - r_i + shift
     int j;
+    int shift;
   };
   // The pending event of one sphere: collision with (partner, shift), or leaving its
   // shell (partner -1).
   struct Event {
-    Vec3 shift;
     int partner;
     uint32_t partner_count;  // the partner's counter when predicted
+    int shift;
   };
-
   double scale_at(double t) const { return s_base_ + k_ * t; }
   void advance(Sphere& p, int i) {  // bring sphere i to the current time
     const double dt = t_ - p.t;
@@ -202,8 +210,18 @@ class EventMD {
   void synchronise();  // every sphere to t_, then the time origin moved to t_
   void rebuild();      // wrap, new cell grid and neighbour lists, every event re-predicted
   void relist(int i);  // sphere i left its shell: new centre, new list (local)
+  void sort_spatially();  // renumber the spheres in Morton order of their cells
+  int shift_index(const Int3& n);  // index of the lattice shift H n in shift_ (added if new)
+  void add_neighbour(int i, int j, int shift);
+  void remove_neighbour(int i, int j);
+  void set_capacity(int cap);  // re-lay the lists at `cap` entries per sphere
+  const Neighbour* list_begin(int i) const { return &nbr_[(size_t)i * (size_t)cap_]; }
+  const Neighbour* list_end(int i) const { return list_begin(i) + nbn_[(size_t)i]; }
   void rescale_velocities();
   double predict_time(int i, Event& ev) const;  // sphere i must be at t_
+  template <bool kMono>
+  int earliest_collision(int i, double best) const;
+  mutable double pair_time_ = 0;  // earliest_collision()'s time (a second return value)
   void predict(int i) {
     Event& ev = event_[(size_t)i];
     queue_.set(i, t_ + predict_time(i, ev));
@@ -217,14 +235,29 @@ class EventMD {
   int n_;
   Box box_;
   EventMDOptions opt_;
-  std::vector<double> d0_;  // initial diameters
-  double d0_mean_ = 1, d0_max_ = 1;
+  // Spheres are stored in spatial (Morton) order, renumbered at every rebuild so that a
+  // sphere's neighbours, their lists and their queue leaves sit near it in memory: in
+  // input order they are scattered, and beyond N ~ 4000 every neighbour was a cache miss.
+  // id_[k] is the input index of the sphere in slot k; everything public (positions,
+  // diameters, collision records) is reported in input order.
+  std::vector<int> id_;
+  std::vector<double> d0_;  // initial diameters (slot order)
+  double d0_mean_ = 1, d0_max_ = 1, d0_cube_sum_ = 0;
   bool monodisperse_ = true;
   std::vector<Sphere> sp_;
   Positions centre_, moved_;
   std::vector<Event> event_;
   EventQueue queue_;
-  std::vector<std::vector<Neighbour>> nb_;
+  // Neighbour lists, flat: sphere i's list is nbr_[i cap_ .. i cap_ + nbn_[i]) (no pointer
+  // chase, and lists of nearby spheres are adjacent); cap_ grows when a relist needs it.
+  std::vector<Neighbour> nbr_;
+  std::vector<int> nbn_;
+  int cap_ = 0;
+  // The lattice shifts in use since the last rebuild, and a direct index for small ones.
+  Positions shift_;
+  std::vector<Int3> shift_key_;
+  static constexpr int kShiftRange = 3;  // components in [-3, 3] are indexed directly
+  std::vector<int> shift_lookup_;
   std::unique_ptr<CellGrid> grid_;  // of the shell centres
 
   double t_ = 0, t_offset_ = 0;  // time since the last synchronisation, and before it

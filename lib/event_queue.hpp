@@ -30,14 +30,20 @@ class EventQueue {
   }
 
   // Set particle i's pending event time (kNever: none) and repair the path to the root.
+  // The winner on the path is carried in registers: each level reads only the sibling
+  // and the parent (the same result as re-deciding every node with earlier()).
   void set(int i, double t) {
     int p = leaves_ + i;
-    node_[(size_t)p].time = t;
-    for (p >>= 1; p >= 1; p >>= 1) {
-      const Node m = earlier(2 * p);
-      Node& here = node_[(size_t)p];
-      if (here.time == m.time && here.who == m.who) break;  // unchanged: so is every node above
-      here = m;
+    Node cur{t, i};
+    node_[(size_t)p] = cur;
+    for (; p > 1; p >>= 1) {
+      const Node& sib = node_[(size_t)(p ^ 1)];
+      // Ties go to the left child, as in earlier(): p even is a left child.
+      const bool sib_wins = (p & 1) ? !(cur.time < sib.time) : sib.time < cur.time;
+      if (sib_wins) cur = sib;
+      Node& parent = node_[(size_t)(p >> 1)];
+      if (parent.time == cur.time && parent.who == cur.who) break;  // unchanged: so is every node above
+      parent = cur;
     }
   }
   // Set every time at once and rebuild the whole tree in O(N).

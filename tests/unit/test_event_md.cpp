@@ -195,6 +195,37 @@ TEST(EventMD, MomentumAndEnergyConservation) {
   }
 }
 
+// Spheres are renumbered internally (spatial sorting at every list rebuild): whatever
+// comes out must still be in the input order.
+TEST(EventMD, OutputsStayInInputOrderDespiteSpatialSorting) {
+  const FluidResult f = fluid(500, 0.3, 11);
+  std::vector<double> d(f.diameter);
+  for (size_t i = 0; i < d.size(); ++i) d[i] *= 1 - 0.2 * (double)(i % 7) / 7;  // polydisperse: order visible
+  Positions v(f.position.size());
+  for (size_t i = 0; i < v.size(); ++i) v[i] = Vec3((double)i, -(double)i, 0.5 * (double)i);
+  EventMD md(f.box, f.position, d, v, no_rescale(0), 1);
+  const Positions p = md.positions(), w = md.velocities();
+  const std::vector<double> d_out = md.diameters();
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& x : v) mean += x;
+  mean /= (double)v.size();
+  double vscale = 0;
+  for (const Vec3& x : v) vscale += (x - mean).squaredNorm();
+  vscale = std::sqrt(v.size() / vscale);
+  for (size_t i = 0; i < d.size(); ++i) {
+    ASSERT_EQ(d_out[i], d[i]);
+    ASSERT_LT(f.box.minimum_image(p[i] - f.position[i]).norm(), 1e-12);
+    ASSERT_LT((w[i] - (v[i] - mean) * vscale).norm(), 1e-12);
+  }
+  // And collision records name input indices: sphere i's partner is a true neighbour.
+  md.on_collision = [&](const CollisionRecord& c) {
+    const Positions now = md.positions();
+    const double r = f.box.minimum_image(now[(size_t)c.j] - now[(size_t)c.i]).norm();
+    EXPECT_NEAR(r, 0.5 * (d[(size_t)c.i] + d[(size_t)c.j]), 1e-9);
+  };
+  md.run(50);
+}
+
 TEST(EventMD, CarnahanStarlingPressureAtZeroGrowth) {
   // Collision virial at phi = 0.45, N = 500: CS 9.3847; finite-N effects are far below
   // the error bar here.
