@@ -3,7 +3,8 @@
 # athermal quasistatic shear to steady state (aqs-shear) -> per-density analyses over seeds
 # and steady snapshots (fabric, gofr, percolate, freevol) -> Table I and the figures; beside
 # it: the strain series of Fig. 1, LS jamming of the sheared states (Fig. 3c), refinement
-# with smaller strain steps (SI Fig. 2), the initial states' equation of state, and a summary
+# with smaller strain steps (SI Fig. 2), percolation at several N (Fig. 3d, SI Fig. 6), contact
+# forces of refined steady states (Fig. 3b), the initial states' equation of state, and a summary
 # with the cost of the paper-size study. DEM rules join later, into the same DAG.
 #   snakemake -c2                                # default small config
 #   snakemake -c2 results/eos/eos.png            # one target pulls only its ancestors
@@ -22,6 +23,7 @@ include: "rules/analysis.smk"
 include: "rules/strain.smk"
 include: "rules/jamming.smk"
 include: "rules/refine.smk"
+include: "rules/forces.smk"
 include: "rules/summary.smk"
 
 rule all:

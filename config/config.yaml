@@ -29,3 +29,10 @@ refine:                   # SI Fig. 2: steady states continued with smaller stra
   steps:
     - {dgamma: "5e-5", strain: 0.05, ftol: 1.0e-10}
     - {dgamma: "5e-7", strain: 5.0e-4, ftol: 1.0e-12}
+percolation:              # Fig. 3d, SI Fig. 6: one curve per N (same shear recipe and seeds)
+  sizes: [128, 256]
+forces:                   # Fig. 3b: steady states refined with a small strain step, then forces
+  phi: ["0.50", "0.54", "0.58", "0.61"]
+  dgamma: "5e-7"          # CHEAP STAND-IN for the paper's 5e-12 (config/paper.yaml); = a refine step
+  strain: 5.0e-4
+  ftol: 1.0e-12

@@ -32,3 +32,10 @@ refine:
     - {dgamma: "5e-7", strain: 1.0e-3, ftol: 1.0e-12}
     - {dgamma: "5e-9", strain: 1.0e-5, ftol: 1.0e-13}
     - {dgamma: "5e-12", strain: 1.0e-8, ftol: 1.0e-14}
+percolation:   # Fig. 3d, SI Fig. 6: N = 256, 2000, 5000 (the paper: 1000 configurations per point)
+  sizes: [256, 2000, 5000]
+forces:        # Fig. 3b: the paper's d_gamma = 5e-12 (the last refine step, reused)
+  phi: ["0.50", "0.54", "0.56", "0.58", "0.61"]
+  dgamma: "5e-12"
+  strain: 1.0e-8
+  ftol: 1.0e-14

@@ -69,4 +69,22 @@ properties:
           additionalProperties: false
     required: [phi, log_min, steps]
     additionalProperties: false
+  percolation:
+    type: object
+    description: "Fig. 3d and SI Fig. 6 at several system sizes (shear recipe and seeds as above)"
+    properties:
+      sizes: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
+      phi: {$ref: "#/definitions/phi_list"}
+    required: [sizes]
+    additionalProperties: false
+  forces:
+    type: object
+    description: "Fig. 3b: steady states at phi refined with strain step dgamma, then contact forces"
+    properties:
+      phi: {$ref: "#/definitions/phi_list"}
+      dgamma: {type: string, pattern: "^[0-9.]+e-[0-9]+$"}
+      strain: {type: number, exclusiveMinimum: 0}
+      ftol: {type: number, exclusiveMinimum: 0}
+    required: [phi, dgamma, strain, ftol]
+    additionalProperties: false
 required: [initial_states, shear, analysis]

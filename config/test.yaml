@@ -28,3 +28,10 @@ refine:
   steps:
     - {dgamma: "1e-3", strain: 0.01, ftol: 1.0e-10}
     - {dgamma: "1e-5", strain: 1.0e-4, ftol: 1.0e-12}
+percolation:
+  sizes: [32, 64]
+forces:
+  phi: ["0.50", "0.61"]
+  dgamma: "1e-5"          # = the second refine step (reused at 0.50)
+  strain: 1.0e-4
+  ftol: 1.0e-12

@@ -22,6 +22,13 @@ rule percolate:
     benchmark: "benchmarks/analysis/N{n}/phi{phi}_percolate.tsv"
     shell: "{BIN}/percolate --tol {TOL} --frames all {input} -o {output} 2> {log}"
 
+rule percolate_stable4:  # SI Fig. 6: Z >= D + 1 = 4 with contacts not all in one half space
+    input: steady_states
+    output: "results/analysis/N{n}/phi{phi}/percolation_stable4.csv"
+    log: "logs/analysis/N{n}/phi{phi}_percolate-stable4.log"
+    benchmark: "benchmarks/analysis/N{n}/phi{phi}_percolate-stable4.tsv"
+    shell: "{BIN}/percolate --tol {TOL} --rule stable4 --frames all {input} -o {output} 2> {log}"
+
 rule freevol:
     input: steady_states
     output: "results/analysis/N{n}/phi{phi}/freevol.csv"
@@ -75,11 +82,22 @@ rule figure_3a:  # Fig. 3a: Z against phi, with the frictional reference relatio
     params: n=N, phis=SHEAR_PHIS
     script: "../scripts/plot_fig3a.py"
 
-rule figure_3d:  # Fig. 3d: percolation probability of Z >= 6 spheres against phi
-    input: per_phi("results/analysis/N{n}/phi{phi}/percolation.csv")
+rule figure_3d:  # Fig. 3d: percolation probability of Z >= 6 spheres against phi, one curve per N
+    input: per_size_phi("results/analysis/N{n}/phi{phi}/percolation.csv")
     output:
         png=report("results/figures/fig3d.png", caption="../report/fig3d.rst", category="Figures"),
         pdf="results/figures/fig3d.pdf",
+        csv="results/fig3d.csv",
     log: "logs/figures/fig3d.log"
-    params: phis=SHEAR_PHIS
+    params: phis=[p for _ in PERC_SIZES for p in PERC_PHIS], rule="z6", panel="Fig. 3d"
+    script: "../scripts/plot_fig3d.py"
+
+rule figure_si6:  # SI Fig. 6: the same for the stable4 rule (Z >= 4, contacts not in one half space)
+    input: per_size_phi("results/analysis/N{n}/phi{phi}/percolation_stable4.csv")
+    output:
+        png=report("results/figures/si_fig6.png", caption="../report/si_fig6.rst", category="Figures"),
+        pdf="results/figures/si_fig6.pdf",
+        csv="results/si_fig6.csv",
+    log: "logs/figures/si_fig6.log"
+    params: phis=[p for _ in PERC_SIZES for p in PERC_PHIS], rule="stable4", panel="SI Fig. 6"
     script: "../scripts/plot_fig3d.py"

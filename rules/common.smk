@@ -62,6 +62,34 @@ if REFINE:
     REFINE_STEPS = {str(s["dgamma"]): s for s in REFINE["steps"]}
     if not set(REFINE_PHIS) <= set(SHEAR_PHIS):
         raise ValueError("config: refine.phi %s must be a subset of shear.phi %s" % (REFINE_PHIS, SHEAR_PHIS))
+else:
+    REFINE_PHIS, REFINE_STEPS = [], {}
+# Strain steps the refine rule knows: SI Fig. 2's and that of Fig. 3b (one d_gamma, one recipe).
+AQS_STEPS = dict(REFINE_STEPS)
+
+# Fig. 3d and SI Fig. 6: percolation at several system sizes (same shear recipe and seeds; the
+# rules are generic in {n}). Table I and the other figures stay at initial_states.n only.
+PERC = config.get("percolation") or {}
+PERC_SIZES = [int(s) for s in PERC.get("sizes", [N])]
+PERC_PHIS = [fmt_phi(p) for p in PERC.get("phi", SHEAR_PHIS)]
+
+def per_size_phi(pattern):
+    """Every (N in percolation.sizes, phi in percolation.phi), N outer (the order of the params)."""
+    return expand(pattern, n=PERC_SIZES, phi=PERC_PHIS)
+
+# Fig. 3b: contact forces of steady states refined with a small strain step (forces.dgamma),
+# then the paper's contact definition (aqs-shear --strain 0 --contacts TOL).
+FORCES = config.get("forces")
+if FORCES:
+    FORCES_PHIS = [fmt_phi(p) for p in FORCES["phi"]]
+    FORCES_DG = str(FORCES["dgamma"])
+    if not set(FORCES_PHIS) <= set(SHEAR_PHIS):
+        raise ValueError("config: forces.phi %s must be a subset of shear.phi %s" % (FORCES_PHIS, SHEAR_PHIS))
+    _fs = {"dgamma": FORCES_DG, "strain": FORCES["strain"], "ftol": FORCES["ftol"]}
+    if FORCES_DG in AQS_STEPS and (AQS_STEPS[FORCES_DG]["strain"], AQS_STEPS[FORCES_DG]["ftol"]) != (_fs["strain"], _fs["ftol"]):
+        raise ValueError("config: forces.dgamma %s is also a refine step, with another strain or ftol (%s against %s)"
+                         % (FORCES_DG, AQS_STEPS[FORCES_DG], _fs))
+    AQS_STEPS[FORCES_DG] = _fs
 
 def aqs_minutes(n, phi, steps):
     """SLURM runtime (minutes) of an AQS run: 8 ms per step at N = 2000, phi <= 0.58 (bench/RESULTS.md:

@@ -1,5 +1,6 @@
 # SI Fig. 2: the steady states continued with smaller strain steps (refine.steps: dgamma,
-# strain, ftol; |F|_2 tolerance scaled with the step), then g(r) with log bins near contact
+# strain, ftol; |F|_2 tolerance scaled with the step; the rule also makes the refined states
+# of Fig. 3b, forces.dgamma: the same file when that step is also a refine step), then g(r) with log bins near contact
 # and the cumulative neighbour number Z(r) (gofr's z column) per (phi, dgamma) over seeds.
 
 rule refine:
@@ -7,9 +8,9 @@ rule refine:
     output: "results/refine/N{n}/phi{phi}_seed{seed}_dg{dg}.h5"
     log: "logs/refine/N{n}/phi{phi}_seed{seed}_dg{dg}.log"
     benchmark: "benchmarks/refine/N{n}/phi{phi}_seed{seed}_dg{dg}.tsv"
-    params: s=lambda wc: REFINE_STEPS[wc.dg]
+    params: s=lambda wc: AQS_STEPS[wc.dg]
     resources:
-        runtime=lambda wc: aqs_minutes(wc.n, wc.phi, REFINE_STEPS[wc.dg]["strain"] / float(wc.dg)),
+        runtime=lambda wc: aqs_minutes(wc.n, wc.phi, AQS_STEPS[wc.dg]["strain"] / float(wc.dg)),
         mem_mb=lambda wc: 200 + int(wc.n) // 10,
     shell:
         "{BIN}/sj-convert --frame -1 --format h5md {input} 2> {log}"

@@ -78,10 +78,13 @@ def per_phi(entries, key="phi"):
     return {p: mean(v) for p, v in by.items()}
 
 
-def estimate(bench, measured, target):
-    """Rows (rule, jobs, core-hours, how) for the target config."""
+def estimate(bench_all, measured, target):
+    """Rows (rule, jobs, core-hours, how) for the target config: the main study at
+    initial_states.n, then the extra sizes of percolation.sizes (Fig. 3d, SI Fig. 6) and the
+    contact forces of Fig. 3b. Only the benchmarks at the measured initial_states.n are used."""
     mi, ti = measured["initial_states"], target["initial_states"]
     n0, n1 = mi["n"], ti["n"]
+    bench = {k: [e for e in v if e[0] == n0] for k, v in bench_all.items()}
     r = n1 / n0
     raq = r ** AQS_EXP
     seeds = ti["seeds"]
@@ -154,10 +157,45 @@ def estimate(bench, measured, target):
     frames0 = ms["strain"] - ms["snapshot_from"]
     frames1 = ts["strain"] - ts["snapshot_from"]
     conf = (seeds * (frames1 / ts["snapshot_every"] + 1)) / (mi["seeds"] * (frames0 / ms["snapshot_every"] + 1))
-    for rule in ["fabric", "gofr", "percolate", "freevol"]:
+    for rule in ["fabric", "gofr", "percolate", "percolate-stable4", "freevol"]:
         t = per_phi(bench.get(rule, []))
         if t:
             add(rule, len(ts["phi"]), sum(nearest(t, p) for p in ts["phi"]) * r * conf, "t(phi) x N x configurations")
+    # Fig. 3d, SI Fig. 6: the other sizes, each a fluid + shear + two percolate runs per (phi, seed).
+    pphi = (target.get("percolation") or {}).get("phi", ts["phi"])
+    fl_mc = per_phi(fl) if fl else {}
+    per_step = {p: t / steps0 for p, t in sh.items()} if sh else {}
+    for size in (target.get("percolation") or {}).get("sizes", []):
+        if size == n1 or not per_step:
+            continue
+        rs = size / n0
+        t = sum(nearest(per_step, p) for p in pphi) * steps1 * rs ** AQS_EXP * seeds
+        if fl_mc:
+            sw = (ti["equil_sweeps"] + ti["sweeps"]) / (mi["equil_sweeps"] + mi["sweeps"])
+            t += sum(nearest(fl_mc, p) for p in pphi) * seeds * rs * sw
+        for rule in ["percolate", "percolate-stable4"]:
+            tp = per_phi(bench.get(rule, []))
+            if tp:
+                t += sum(nearest(tp, p) for p in pphi) * rs * conf
+        add("Fig. 3d/SI Fig. 6 at N = %d" % size, len(pphi) * seeds * 2 + 2 * len(pphi), t,
+            "fluid, shear, percolate as above at N = %d" % size)
+    fo = target.get("forces")
+    if fo and bench.get("refine"):
+        done = set(target.get("refine", {}).get("phi", [])) if str(fo["dgamma"]) in \
+            [str(x["dgamma"]) for x in target.get("refine", {}).get("steps", [])] else set()
+        new = [p for p in fo["phi"] if p not in done]
+        msteps = {str(x["dgamma"]): x["strain"] / float(x["dgamma"]) for x in measured.get("refine", {}).get("steps", [])}
+        if measured.get("forces"):
+            msteps[str(measured["forces"]["dgamma"])] = measured["forces"]["strain"] / float(measured["forces"]["dgamma"])
+        tps = [s / msteps[k["dg"]] for _, k, s in bench["refine"] if k.get("dg") in msteps]
+        if tps:
+            mdg = min(msteps, key=float)
+            tps_small = [s / msteps[k["dg"]] for _, k, s in bench["refine"] if k.get("dg") == mdg] or tps
+            t = mean(tps_small) * fo["strain"] / float(fo["dgamma"]) * raq * seeds * len(new)
+            tc = mean([s for _, _, s in bench.get("contacts", [])]) if bench.get("contacts") else 1.0
+            t += tc * r * seeds * len(fo["phi"])
+            add("refine + contacts (Fig. 3b)", seeds * (len(new) + len(fo["phi"])), t,
+                "t/step(smallest d_gamma) x N^%.1f x steps; contacts t x N" % AQS_EXP)
     return rows
 
 

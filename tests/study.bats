@@ -16,20 +16,33 @@ setup() {
 @test "dry runs of the default and the paper config build the DAG" {
   run -0 /usr/bin/snakemake -n -q
   assert_output --partial "fluid"
-  assert_output --regexp "jammed +3"
+  # N = 256 and, for Fig. 3d / SI Fig. 6 only, N = 128 (percolation.sizes).
+  assert_output --regexp "jammed +6"
+  assert_output --regexp "shear +30"
+  assert_output --regexp "percolate +10"
+  assert_output --regexp "percolate_stable4 +10"
+  assert_output --regexp "fabric +5"          # Table I and Figs. 2, 3a: N = 256 only
+  assert_output --regexp "refine +15"         # SI Fig. 2: 2 steps x 3 seeds; Fig. 3b: 3 more densities x 3
+  assert_output --regexp "contacts +12"       # Fig. 3b: 4 densities x 3 seeds
   run -0 /usr/bin/snakemake -n -q --configfile config/paper.yaml
-  # 7 MC densities + 0.61, 0.627 by the LS route, 50 seeds each; LS jamming of the 0.45 fluids.
-  assert_output --regexp "fluid +450"
-  assert_output --regexp "jammed +50"
-  assert_output --regexp "shear +400"
-  assert_output --regexp "ls_jam +1200"      # 3 rates x 8 densities x 50 seeds
-  assert_output --regexp "refine +600"       # 4 strain steps x 3 densities x 50 seeds
+  # N = 2000: 7 MC densities + 0.61, 0.627 by the LS route, 50 seeds each; N = 256 and 5000
+  # (Fig. 3d): the 8 shear densities each; LS jamming of the 0.45 fluids at every N.
+  assert_output --regexp "fluid +1250"
+  assert_output --regexp "jammed +150"
+  assert_output --regexp "shear +1200"
+  assert_output --regexp "fabric +8"
+  assert_output --regexp "percolate +24"     # 3 sizes x 8 densities
+  assert_output --regexp "percolate_stable4 +24"
+  assert_output --regexp "ls_jam +1200"      # 3 rates x 8 densities x 50 seeds (N = 2000 only)
+  # 4 strain steps x 3 densities x 50 seeds; Fig. 3b reuses d_gamma = 5e-12 there, adds 0.50, 0.56.
+  assert_output --regexp "refine +700"
+  assert_output --regexp "contacts +250"     # Fig. 3b: 5 densities x 50 seeds
   assert_output --regexp "strain_frame +400" # 8 strains x 50 seeds
 }
 
 @test "the paper config dry-runs through the SLURM profile with per-rule resources" {
   run -0 /usr/bin/snakemake -n --profile profiles/slurm --configfile config/paper.yaml
-  assert_output --regexp "shear +400"
+  assert_output --regexp "shear +1200"
   # shear: runtime from N, phi, strain and d_gamma (rules/common.smk aqs_minutes); freevol: from the profile.
   grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=24$"    # phi <= 0.58: 60000 steps
   grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=96$"    # phi > 0.60
@@ -79,6 +92,28 @@ setup() {
   assert_output --regexp "refine_gofr +2"
   refute_output --partial "ls_jam"
   refute_output --partial "fabric"
+  # Fig. 2 (like Table I and the other figures): initial_states.n only, not percolation.sizes.
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig2.png
+  assert_output --regexp "shear +6"
+  refute_output --partial "percolate"
+  # Fig. 3d: every size of percolation.sizes (N = 32, 64) x shear density x seed, the z6 rule.
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig3d.png
+  assert_output --regexp "shear +12"
+  assert_output --regexp "jammed +4"
+  assert_output --regexp "percolate +6"
+  refute_output --partial "stable4"
+  refute_output --regexp "fabric|refine|ls_jam|contacts"
+  # SI Fig. 6: the same states, the stable4 rule.
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/si_fig6.png
+  assert_output --regexp "shear +12"
+  assert_output --regexp "percolate_stable4 +6"
+  refute_output --regexp "percolate +[0-9]"
+  # Fig. 3b: forces.phi states refined at forces.dgamma, then contact forces; N = 64 only.
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig3b.png
+  assert_output --regexp "shear +4"
+  assert_output --regexp "refine +4"
+  assert_output --regexp "contacts +4"
+  refute_output --regexp "fabric|percolate|ls_jam|refine_gofr|strain_"
   # Fig. 1: the strain series at figure1.phi, not the steady-state shear.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig1.png
   assert_output --regexp "strain_series +2"
@@ -96,6 +131,11 @@ setup() {
   run /usr/bin/snakemake -n --configfile config/test.yaml bad.yaml
   [[ $status -ne 0 ]]
   assert_output --partial "not a multiple of snapshot_every"
+  # Fig. 3b's strain step, when also a refine step, must be the same recipe (one file per d_gamma).
+  printf 'forces:\n  phi: ["0.50"]\n  dgamma: "1e-5"\n  strain: 1.0\n  ftol: 1.0e-12\n' > bad.yaml
+  run /usr/bin/snakemake -n --configfile config/test.yaml bad.yaml
+  [[ $status -ne 0 ]]
+  assert_output --partial "is also a refine step"
 }
 
 @test "every report caption exists" {
@@ -107,7 +147,7 @@ setup() {
 @test "the tiny config runs end to end, and a rerun rebuilds only what a change touched" {
   run -0 timeout 300 /usr/bin/snakemake -c2 -q --configfile config/test.yaml
   [[ -s results/eos/eos.csv && -s results/eos/eos.png && -s results/eos/eos.pdf ]]
-  for f in si_fig1 si_fig2 fig1 fig2 fig3a fig3c fig3d; do
+  for f in si_fig1 si_fig2 si_fig6 fig1 fig2 fig3a fig3b fig3c fig3d; do
     [[ -s results/figures/$f.png && -s results/figures/$f.pdf ]] || { echo "missing $f"; return 1; }
     [[ $(head -c 4 results/figures/$f.png | od -An -c | tr -d ' ') == 211PNG ]] || { echo "$f.png is not a PNG"; return 1; }
     [[ $(head -c 4 results/figures/$f.pdf) == %PDF ]] || { echo "$f.pdf is not a PDF"; return 1; }
@@ -140,6 +180,23 @@ r = h5py.File('results/refine/N64/phi0.50_seed1_dg1e-5.h5', 'r')
 assert abs(r['particles/all/box/shear_strain/value'][-1] - 0.2 - 1e-4) < 1e-9
 z = [float(x['z']) for x in csv.DictReader(l for l in open('results/refine/N64/phi0.50/dg1e-5_gofr.csv') if l[0] != '#') if x['kind'] == 'log']
 assert z == sorted(z) and z[-1] > 0, z
+# Table I stays at initial_states.n; Fig. 3d and SI Fig. 6 have one curve per percolation size.
+assert all(r['n'] == '64' for r in rows), rows
+for name, rule in [('fig3d', 'z6'), ('si_fig6', 'stable4')]:
+    p = list(csv.DictReader(open('results/%s.csv' % name)))
+    assert [(r['n'], r['phi']) for r in p] == [(n, x) for n in ['32', '64'] for x in ['0.45', '0.5', '0.61']], p
+    assert all(r['rule'] == rule and r['configurations'] == '6' and 0 <= float(r['probability']) <= 1 for r in p), p
+# Fig. 3b: refined at forces.dgamma, contact forces all positive at 0.61, P(f/<f>) normalised.
+import numpy as np
+c = h5py.File('results/forces/N64/phi0.61_seed1_dg1e-5.h5', 'r')
+f = c['connectivity/contact_data/force'][...]
+assert len(f) > 0 and (f > 0).all() and len(c['connectivity/contacts']) == len(f), f
+h = list(csv.DictReader(open('results/fig3b.csv')))
+assert sorted(set(r['phi'] for r in h)) == ['0.50', '0.61'] and all(r['configurations'] == '2' for r in h)
+for kind in ['log', 'linear']:
+    b = [r for r in h if r['phi'] == '0.61' and r['kind'] == kind]
+    s = sum(float(r['P']) * (float(r['f_hi']) - float(r['f_lo'])) for r in b)
+    assert int(b[0]['contacts']) > 0 and 0.9 < s <= 1 + 1e-6, (kind, s)
 print('ok')"
   assert_output "ok"
   grep -q "paper" results/table1.md
@@ -170,7 +227,9 @@ print('ok')"
   assert_output --regexp "shear +1"
   assert_output --regexp "ls_jam +2"
   assert_output --regexp "fabric +1"
-  refute_output --regexp "fluid|jammed |eos_|strain_|refine"
+  assert_output --regexp "refine +1"       # Fig. 3b's refinement at 0.61 (forces.phi)
+  assert_output --regexp "contacts +1"
+  refute_output --regexp "fluid|jammed |eos_|strain_|refine_gofr"
   # One more compression rate: only the new LS jamming runs and Fig. 3c (and the summary).
   run -0 /usr/bin/snakemake -c2 -q --configfile config/test.yaml   # catch up after the touch
   printf 'jamming:\n  rates: [0.1, 0.01, 0.05]\n' > more.yaml

@@ -1,0 +1,30 @@
+# Fig. 3b: distribution of contact forces P(f/<f>) in steady state at forces.phi. The steady
+# states are refined with the strain step forces.dgamma (rule refine, rules/refine.smk: the
+# paper's 5e-12 in config/paper.yaml, a cheaper step in the default config), then the paper's
+# contact definition: diameters scaled by 1 + analysis.tol, minimised, contact forces written
+# (aqs-shear --strain 0 --contacts TOL: /connectivity/contact_data/force).
+
+rule contacts:
+    input: "results/refine/N{n}/phi{phi}_seed{seed}_dg{dg}.h5"
+    output: "results/forces/N{n}/phi{phi}_seed{seed}_dg{dg}.h5"
+    log: "logs/forces/N{n}/phi{phi}_seed{seed}_dg{dg}.log"
+    benchmark: "benchmarks/contacts/N{n}/phi{phi}_seed{seed}_dg{dg}.tsv"
+    params: ftol=lambda wc: AQS_STEPS[wc.dg]["ftol"]
+    resources:
+        runtime=lambda wc: max(10, int(int(wc.n) / 2000 * 10)),
+        mem_mb=lambda wc: 200 + int(wc.n) // 10,
+    shell:
+        "{BIN}/aqs-shear --strain 0 --contacts {TOL} --ftol {params.ftol} --checkpoint-every 0"
+        " {input} -o {output} 2> {log}"
+
+rule figure_3b:  # Fig. 3b: P(f/<f>) per density, log-log and linear panels
+    input: expand("results/forces/N{n}/phi{phi}_seed{seed}_dg{dg}.h5", n=N, phi=FORCES_PHIS, seed=SEEDS, dg=FORCES_DG) if FORCES else []
+    output:
+        png=report("results/figures/fig3b.png", caption="../report/fig3b.rst", category="Figures"),
+        pdf="results/figures/fig3b.pdf",
+        csv="results/fig3b.csv",
+    log: "logs/figures/fig3b.log"
+    params:
+        n=N, phis=FORCES_PHIS if FORCES else [], seeds=len(SEEDS), tol=TOL,
+        dgamma=FORCES_DG if FORCES else "", paper_dgamma="5e-12",
+    script: "../scripts/plot_fig3b.py"
