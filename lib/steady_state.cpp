@@ -23,7 +23,10 @@ Estimate block_estimate(const std::vector<double>& samples, int blocks) {
 bool windows_agree(const SteadyWindow& a, const SteadyWindow& b, double sigmas) {
   for (size_t q = 0; q < a.values.size(); ++q) {
     const Estimate &x = a.values[q], &y = b.values[q];
-    const double err = std::sqrt(x.error * x.error + y.error * y.error);
+    // The noise of the steady state is the smaller of the two errors: a window that still
+    // holds a transient has a large block spread, and using it would let a relaxing
+    // window "agree" with anything.
+    const double err = std::sqrt(2.0) * std::min(x.error, y.error);
     const double floor = 1e-12 * std::max(1.0, std::max(std::abs(x.mean), std::abs(y.mean)));
     if (!(std::abs(x.mean - y.mean) <= sigmas * err + floor)) return false;
   }

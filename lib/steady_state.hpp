@@ -5,7 +5,9 @@
 // quantity (contact number and shear stress) and its standard error are computed from
 // `blocks` block averages (blocks absorb the correlation along the strain). Two
 // neighbouring windows agree when, for every quantity,
-//   |mean_k - mean_{k-1}| <= sigmas * sqrt(err_k^2 + err_{k-1}^2)  (+ a 1e-12 floor).
+//   |mean_k - mean_{k-1}| <= sigmas * sqrt(2) * min(err_k, err_{k-1})  (+ a 1e-12 floor),
+// the smaller error standing for the steady-state noise (a window with a transient in it
+// has a large block spread, which must not make it agree with its neighbour).
 // The steady state is reached when `passes` consecutive comparisons agree; it is said to
 // start at the beginning of the first window of that run of agreements. A relaxation
 // still in progress shows as a systematic difference between windows and fails the test;

@@ -137,10 +137,10 @@ print(np.median(d['evaluations']) < 20, d['evaluations'].mean() < 25, d['contact
   assert_output "True True True"
 }
 
-@test "aqs-shear: --until-steady stops at a detected steady state at phi = 0.26 (Z = 0 exactly)" {
+@test "aqs-shear: --until-steady stops at a detected steady state (phi = 0.26), before the strain limit" {
   run -0 --separate-stderr t aqs-shear --until-steady --steady-window 0.05 --dgamma 1e-3 --strain 5 "$FIX/hs026.h5" -o out.h5
   [ "$(summary_field "d['error']['steady_state']['reached']")" = True ]
-  run -0 h5 out.h5 "print(json.loads(f['parameters/provenance'][()])[-1]['result']['state']['stopped'], f['particles/all/box/shear_strain/value'][-1] < 1)"
+  run -0 h5 out.h5 "print(json.loads(f['parameters/provenance'][()])[-1]['result']['state']['stopped'], f['particles/all/box/shear_strain/value'][-1] < 5)"
   assert_output "steady state True"
 }
 

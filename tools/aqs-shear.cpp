@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
           "recorded before minimisation (as in the paper) and after. Contacts: r < sigma (force-bearing)\n"
           "and r < sigma + --tol (geometric). --until-steady stops at the steady state: windows of\n"
           "--steady-window strain, means of Z_geometric and stress-before from 10 block averages;\n"
-          "--steady-passes consecutive window pairs agreeing within 3 combined standard errors.\n"
+          "--steady-passes consecutive window pairs agreeing within 3 sqrt(2) x the smaller standard error.\n"
           "--contacts TOL ends with the paper's contact definition: diameters scaled by (1 + TOL),\n"
           "minimised, and the contact list with forces written. Checkpoints go to OUT every\n"
           "--checkpoint-every seconds and on SIGTERM/SIGINT; --resume continues from OUT's state and\n"

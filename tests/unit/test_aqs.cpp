@@ -289,3 +289,13 @@ TEST(Harmonic, TwoThreadsGiveTheSameForcesAndAreDeterministic) {
   EXPECT_EQ(two.energy_forces(data(j.x), f2b.data()), e2);
   EXPECT_EQ(f2, f2b);
 }
+
+TEST(SteadyState, AWindowHoldingATransientDoesNotAgreeWithThePlateau) {
+  // Window 1 holds a fast relaxation (large block spread), window 2 the plateau: their
+  // means differ by far more than the plateau's noise, so they must not agree, however
+  // large window 1's own error is.
+  SteadyWindow relaxing{0, 0.25, {Estimate{3.0, 0.5, 100}}}, plateau{0.25, 0.5, {Estimate{4.5, 0.01, 100}}};
+  EXPECT_FALSE(windows_agree(relaxing, plateau, 3));
+  SteadyWindow plateau2{0.5, 0.75, {Estimate{4.52, 0.012, 100}}};
+  EXPECT_TRUE(windows_agree(plateau, plateau2, 3));
+}
