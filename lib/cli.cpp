@@ -2,6 +2,7 @@
 
 #include "version.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -146,6 +147,19 @@ long long positive_integer(const Cli& cli, const std::string& name) {
   const long long x = cli.integer(name);
   if (x <= 0) throw UsageError("--" + name + " must be a positive integer, not " + cli.str(name));
   return x;
+}
+
+std::vector<std::string> input_files(const Cli& cli) {
+  std::vector<std::string> inputs = cli.args();
+  if (inputs.empty()) inputs.push_back("-");
+  if (std::count(inputs.begin(), inputs.end(), "-") > 1) throw UsageError("stdin ('-') can be read only once");
+  return inputs;
+}
+
+bool use_all_frames(const Cli& cli) {
+  const std::string frames = cli.str("frames");
+  if (frames != "all" && frames != "last") throw UsageError("--frames must be all or last");
+  return frames == "all";
 }
 
 double contact_tolerance(const Cli& cli) {

@@ -95,5 +95,10 @@ long long positive_integer(const Cli& cli, const std::string& name);
 // The contact tolerance --tol shared by the contact analyses (fabric, percolate):
 // required, finite, non-negative.
 double contact_tolerance(const Cli& cli);
+// The input files of the analyses: the positional arguments, or "-" when there are none;
+// stdin may appear once.
+std::vector<std::string> input_files(const Cli& cli);
+// --frames: true for "all", false for "last"; UsageError otherwise.
+bool use_all_frames(const Cli& cli);
 
 }  // namespace sj

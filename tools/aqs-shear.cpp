@@ -28,6 +28,10 @@ const std::vector<std::string> kColumns = {
     "contact_number", "contact_number_geometric", "max_overlap", "residual_force", "max_force", "iterations",
     "evaluations"};
 
+size_t column(const std::string& name) {
+  return (size_t)(std::find(kColumns.begin(), kColumns.end(), name) - kColumns.begin());
+}
+
 std::vector<double> row(const AqsStep& s, size_t n) {
   const double per = 1.0 / (double)n;
   return {s.before.stress(0, 2), s.after.stress(0, 2), s.before.pressure, s.after.pressure,
@@ -189,6 +193,7 @@ int main(int argc, char** argv) {
     if (std::abs((double)total_steps * s.dgamma - s.strain) > 1e-9 * std::max(s.strain, s.dgamma))
       run.log("--strain is not a whole number of steps; shearing " + num((double)total_steps * s.dgamma));
 
+    const long steps_total = stored ? resumed_state.value("steps_total", total_steps) : total_steps;
     Positions x = start.position;
     HarmonicSpheres system(start.box, x, in.diameter, s.eps, s.aqs.contact_tol, s.skin);
     system.set_threads(s.threads);
@@ -196,7 +201,8 @@ int main(int argc, char** argv) {
 
     // The steady-state detector sees every recorded row (also those before a resume).
     SteadyStateDetector steady(s.steady, {"contact_number_geometric", "shear_stress_before"}, strain0);
-    auto feed = [&](double strain, const std::vector<double>& r) { steady.add(strain, {r[7], r[0]}); };
+    const size_t z_col = column("contact_number_geometric"), stress_col = column("shear_stress_before");
+    auto feed = [&](double strain, const std::vector<double>& r) { steady.add(strain, {r[z_col], r[stress_col]}); };
     if (stored && base.observables.count(kColumns[0])) {
       const Series& z = base.observables.at("contact_number_geometric");
       const Series& sb = base.observables.at("shear_stress_before");
@@ -232,7 +238,7 @@ int main(int argc, char** argv) {
       json state{{"complete", complete},
                  {"stopped", stopped},
                  {"steps_done", good.step},
-                 {"steps_total", step0 == 0 && !stored ? total_steps : resumed_state.value("steps_total", total_steps)},
+                 {"steps_total", steps_total},
                  {"start_strain", strain0},
                  {"strain", good.box.shear_strain()}};
       json result = extra;
@@ -265,10 +271,8 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_stop_signal);
 
     // ---- relax the input (soft input may overlap), then shear ----
-    const long steps_total = stored ? resumed_state.value("steps_total", total_steps) : total_steps;
     if (!stored) record(aqs.relax());
     good = frame_now();
-    const long step0_of_chain = 0;  // strains of --snapshot-from count from the chain's start
     long next_snapshot_step = 0;
     const long snapshot_stride =
         s.snapshot_every > 0 ? std::max(1L, (long)std::llround(s.snapshot_every / s.dgamma)) : 0;
@@ -292,7 +296,7 @@ int main(int argc, char** argv) {
       }
       good = frame_now();
       if (snapshot_stride && aqs.steps() == next_snapshot_step) {
-        const bool steady_part = (double)(aqs.steps() - step0_of_chain) * s.dgamma >= s.snapshot_from * (1 - 1e-12);
+        const bool steady_part = (double)aqs.steps() * s.dgamma >= s.snapshot_from * (1 - 1e-12);
         if (aqs.steps() < steps_total && steady_part) base.frames.push_back(frame_now());
         next_snapshot_step += snapshot_stride;
       }

@@ -37,12 +37,10 @@ int main(int argc, char** argv) {
     const double tol = contact_tolerance(cli);
     const RattlerRule rule = parse_rattler_rule(cli.str("rattlers"));
     const double q6_cutoff = cli.has("q6-cutoff") ? positive_real(cli, "q6-cutoff") : 0;
-    const std::string format = cli.str("format"), frames = cli.str("frames");
+    const std::string format = cli.str("format");
     if (format != "csv" && format != "json") throw UsageError("--format must be csv or json");
-    if (frames != "all" && frames != "last") throw UsageError("--frames must be all or last");
-    std::vector<std::string> inputs = cli.args();
-    if (inputs.empty()) inputs.push_back("-");
-    if (std::count(inputs.begin(), inputs.end(), "-") > 1) throw UsageError("stdin ('-') can be read only once");
+    const bool all_frames = use_all_frames(cli);
+    const std::vector<std::string> inputs = input_files(cli);
 
     // Per-sample values of every reported quantity, in report order.
     std::vector<std::string> names = {"phi", "Z", "Z_non_rattler", "rattler_fraction", "Q6", "anisotropy", "C1", "C2", "C3"};
@@ -54,7 +52,7 @@ int main(int argc, char** argv) {
     long particles = 0;
     for (const std::string& path : inputs) {
       const ParticleData data = read_particles(path);
-      const size_t first = frames == "last" ? data.frames.size() - 1 : 0;
+      const size_t first = all_frames ? 0 : data.frames.size() - 1;
       for (size_t k = first; k < data.frames.size(); ++k) {
         const Frame& f = data.frames[k];
         const ContactAnalysis a = analyse_contacts(f.box, f.position, data.diameter, tol, rule, q6_cutoff, local_q6);

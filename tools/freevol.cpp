@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
       .example("freevol --format json steady-*.h5 -o pvf.json")
       .example("gen-hs -n 500 --phi 0.5 | freevol - -o with-free-volumes.h5");
   return run_tool(cli, argc, argv, [&](Run& run) {
-    const std::string out_path = cli.str("output"), frames = cli.str("frames"), overlaps = cli.str("overlaps");
+    const std::string out_path = cli.str("output"), overlaps = cli.str("overlaps");
     std::string format = cli.str("format");
     if (format == "auto")
       format = ends_with(out_path, ".h5") || ends_with(out_path, ".h5md") ? "h5md"
@@ -84,12 +84,10 @@ int main(int argc, char** argv) {
                : ends_with(out_path, ".json") ? "json" : "csv";
     if (format != "csv" && format != "json" && format != "h5md" && format != "xyz")
       throw UsageError("--format must be csv, json, h5md, xyz or auto");
-    if (frames != "all" && frames != "last") throw UsageError("--frames must be all or last");
+    const bool all_frames = use_all_frames(cli);
     if (overlaps != "shrink" && overlaps != "refuse") throw UsageError("--overlaps must be shrink or refuse");
     const bool particle_out = format == "h5md" || format == "xyz";
-    std::vector<std::string> inputs = cli.args();
-    if (inputs.empty()) inputs.push_back("-");
-    if (std::count(inputs.begin(), inputs.end(), "-") > 1) throw UsageError("stdin ('-') can be read only once");
+    const std::vector<std::string> inputs = input_files(cli);
     if (particle_out && inputs.size() != 1) throw UsageError("a particle-file output takes exactly one input");
     FreeVolumeRequest req;
     if (cli.has("max-extent")) req.max_extent = positive_real(cli, "max-extent");
@@ -116,7 +114,7 @@ int main(int argc, char** argv) {
       }();
       const double d_lo = *std::min_element(data.diameter.begin(), data.diameter.end());
       const double d_hi = *std::max_element(data.diameter.begin(), data.diameter.end());
-      const size_t first = frames == "last" ? data.frames.size() - 1 : 0;
+      const size_t first = all_frames ? 0 : data.frames.size() - 1;
       for (size_t k = 0; k < data.frames.size(); ++k) {
         Frame& f = data.frames[k];
         std::vector<double> vf((size_t)n, NAN), sf((size_t)n, NAN);

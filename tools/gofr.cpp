@@ -78,9 +78,9 @@ int main(int argc, char** argv) {
       .example("gofr --log-bins --find-tol sheared-*.h5 -o gofr.csv")
       .example("gen-hs -n 500 --phi 0.45 | gofr --r-max 2.5");
   return run_tool(cli, argc, argv, [&](Run& run) {
-    const std::string format = cli.str("format"), frames = cli.str("frames");
+    const std::string format = cli.str("format");
     if (format != "csv" && format != "json") throw UsageError("--format must be csv or json");
-    if (frames != "all" && frames != "last") throw UsageError("--frames must be all or last");
+    const bool all_frames = use_all_frames(cli);
     if (cli.has("find-tol") && !cli.has("log-bins")) throw UsageError("--find-tol needs --log-bins");
     RdfRequest req;
     req.r_max = positive_real(cli, "r-max"), req.dr = positive_real(cli, "dr");
@@ -88,9 +88,7 @@ int main(int argc, char** argv) {
     req.log_min = positive_real(cli, "log-min"), req.log_max = positive_real(cli, "log-max");
     req.per_decade = (int)positive_integer(cli, "per-decade");
     req.contact_window = cli.real("contact-window");
-    std::vector<std::string> inputs = cli.args();
-    if (inputs.empty()) inputs.push_back("-");
-    if (std::count(inputs.begin(), inputs.end(), "-") > 1) throw UsageError("stdin ('-') can be read only once");
+    const std::vector<std::string> inputs = input_files(cli);
     std::string over = cli.str("errors-over");
     if (over == "auto") over = inputs.size() > 1 ? "files" : "frames";
     if (over != "files" && over != "frames") throw UsageError("--errors-over must be files, frames or auto");
@@ -100,7 +98,7 @@ int main(int argc, char** argv) {
     for (size_t f = 0; f < inputs.size(); ++f) {
       const ParticleData data = read_particles(inputs[f]);
       const double sigma = monodisperse_sigma(data);
-      const size_t first = frames == "last" ? data.frames.size() - 1 : 0;
+      const size_t first = all_frames ? 0 : data.frames.size() - 1;
       for (size_t k = first; k < data.frames.size(); ++k) {
         try {
           acc.add_frame(data.frames[k].box, data.frames[k].position, sigma);

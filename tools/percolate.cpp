@@ -43,19 +43,17 @@ int main(int argc, char** argv) {
     const double tol = contact_tolerance(cli);
     const SelectionRule rule = parse_selection_rule(cli.str("rule"));
     const WrapRequirement wrap = parse_wrap_requirement(cli.str("wrap"));
-    const std::string format = cli.str("format"), frames = cli.str("frames");
+    const std::string format = cli.str("format");
     if (format != "csv" && format != "json") throw UsageError("--format must be csv or json");
-    if (frames != "all" && frames != "last") throw UsageError("--frames must be all or last");
-    std::vector<std::string> inputs = cli.args();
-    if (inputs.empty()) inputs.push_back("-");
-    if (std::count(inputs.begin(), inputs.end(), "-") > 1) throw UsageError("stdin ('-') can be read only once");
+    const bool all_frames = use_all_frames(cli);
+    const std::vector<std::string> inputs = input_files(cli);
 
     std::map<long, Group> groups;
     json per_config = json::array();
     for (const std::string& path : inputs) {
       const ParticleData data = read_particles(path);
       const int n = (int)data.size();
-      const size_t first = frames == "last" ? data.frames.size() - 1 : 0;
+      const size_t first = all_frames ? 0 : data.frames.size() - 1;
       for (size_t k = first; k < data.frames.size(); ++k) {
         const Frame& f = data.frames[k];
         const std::vector<Contact> contacts = find_contacts(f.box, f.position, data.diameter, tol);
