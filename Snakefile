@@ -32,5 +32,6 @@ rule all:
         "results/eos/eos.png",
         "results/table1.csv",
         "results/table1.md",
+        "results/grid.csv",
         FIGURES,
         "results/summary.md",

@@ -15,6 +15,7 @@ shear:
   ftol: 1.0e-10
   snapshot_every: 0.1
   snapshot_from: 1.0      # steady-state snapshots: strain 1.0 .. 2.0
+points: config/points.tsv   # extra grid points (TSV: n, phi, dgamma, seeds, mu, damping) -> results/grid.csv
 analysis:
   tol: 1.0e-5             # the paper's contact tolerance
 jamming:                  # Fig. 3c: LS jamming of the final sheared states at these rates

@@ -16,6 +16,7 @@ shear:
   ftol: 1.0e-10
   snapshot_every: 0.1
   snapshot_from: 1.5
+points: config/points-paper.tsv   # extra grid points (d_gamma dependence at 0.58) -> results/grid.csv
 analysis:
   tol: 1.0e-5
 jamming:

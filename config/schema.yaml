@@ -87,4 +87,7 @@ properties:
       ftol: {type: number, exclusiveMinimum: 0}
     required: [phi, dgamma, strain, ftol]
     additionalProperties: false
+  points:
+    type: string
+    description: "TSV table of extra grid points (columns n, phi, dgamma, seeds; mu, damping reserved for DEM), sheared with the recipe of shear"
 required: [initial_states, shear, analysis]

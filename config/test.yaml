@@ -14,6 +14,7 @@ shear:
   ftol: 1.0e-10
   snapshot_every: 0.05
   snapshot_from: 0.1
+points: config/test-points.tsv   # extra grid points (TSV: n, phi, dgamma, seeds, mu, damping) -> results/grid.csv
 analysis:
   tol: 1.0e-5
 jamming:

@@ -1,44 +1,44 @@
-# Structure of the steady states, per (N, phi) over all seeds and steady snapshots, then
-# Table I and the figures. Each analysis asks only for the states it reads.
+# Structure of the steady states, per grid point (rules/common.smk: POINT) over all seeds and
+# steady snapshots, then Table I, the figures and the grid table. Each analysis asks only for the states it reads.
 
 rule fabric:
     input: steady_states
-    output: "results/analysis/N{n}/phi{phi}/fabric.json"
-    log: "logs/analysis/N{n}/phi{phi}_fabric.log"
-    benchmark: "benchmarks/analysis/N{n}/phi{phi}_fabric.tsv"
+    output: "results/analysis/%s/fabric.json" % POINT
+    log: "logs/analysis/%s/fabric.log" % POINT
+    benchmark: "benchmarks/analysis/%s/fabric.tsv" % POINT
     shell: "{BIN}/fabric --tol {TOL} --rattlers table1 --frames all --format json {input} -o {output} 2> {log}"
 
 rule gofr:
     input: steady_states
-    output: "results/analysis/N{n}/phi{phi}/gofr.csv"
-    log: "logs/analysis/N{n}/phi{phi}_gofr.log"
-    benchmark: "benchmarks/analysis/N{n}/phi{phi}_gofr.tsv"
+    output: "results/analysis/%s/gofr.csv" % POINT
+    log: "logs/analysis/%s/gofr.log" % POINT
+    benchmark: "benchmarks/analysis/%s/gofr.tsv" % POINT
     shell: "{BIN}/gofr --log-bins --frames all {input} -o {output} 2> {log}"
 
 rule percolate:
     input: steady_states
-    output: "results/analysis/N{n}/phi{phi}/percolation.csv"
-    log: "logs/analysis/N{n}/phi{phi}_percolate.log"
-    benchmark: "benchmarks/analysis/N{n}/phi{phi}_percolate.tsv"
+    output: "results/analysis/%s/percolation.csv" % POINT
+    log: "logs/analysis/%s/percolate.log" % POINT
+    benchmark: "benchmarks/analysis/%s/percolate.tsv" % POINT
     shell: "{BIN}/percolate --tol {TOL} --frames all {input} -o {output} 2> {log}"
 
 rule percolate_stable4:  # SI Fig. 6: Z >= D + 1 = 4 with contacts not all in one half space
     input: steady_states
-    output: "results/analysis/N{n}/phi{phi}/percolation_stable4.csv"
-    log: "logs/analysis/N{n}/phi{phi}_percolate-stable4.log"
-    benchmark: "benchmarks/analysis/N{n}/phi{phi}_percolate-stable4.tsv"
+    output: "results/analysis/%s/percolation_stable4.csv" % POINT
+    log: "logs/analysis/%s/percolate-stable4.log" % POINT
+    benchmark: "benchmarks/analysis/%s/percolate-stable4.tsv" % POINT
     shell: "{BIN}/percolate --tol {TOL} --rule stable4 --frames all {input} -o {output} 2> {log}"
 
 rule freevol:
     input: steady_states
-    output: "results/analysis/N{n}/phi{phi}/freevol.csv"
-    log: "logs/analysis/N{n}/phi{phi}_freevol.log"
-    benchmark: "benchmarks/analysis/N{n}/phi{phi}_freevol.tsv"
+    output: "results/analysis/%s/freevol.csv" % POINT
+    log: "logs/analysis/%s/freevol.log" % POINT
+    benchmark: "benchmarks/analysis/%s/freevol.tsv" % POINT
     shell: "{BIN}/freevol --frames all --format csv {input} -o {output} 2> {log}"
 
 rule table1:
     input:
-        fabric=per_phi("results/analysis/N{n}/phi{phi}/fabric.json"),
+        fabric=per_phi("fabric.json"),
         paper="config/reference/table1-paper.csv",
     output:
         csv=report("results/table1.csv", caption="../report/table1.rst", category="Table I"),
@@ -48,7 +48,7 @@ rule table1:
     script: "../scripts/table1.py"
 
 rule figure_si1:  # SI Fig. 1: Z and shear stress along the strain, per density
-    input: expand("results/shear/N{n}/phi{phi}_seed{seed}.h5", n=N, phi=SHEAR_PHIS, seed=SEEDS)
+    input: [state_of(N, p, s) for p in SHEAR_PHIS for s in SEEDS]
     output:
         png=report("results/figures/si_fig1.png", caption="../report/si_fig1.rst", category="Figures"),
         pdf="results/figures/si_fig1.pdf",
@@ -58,9 +58,9 @@ rule figure_si1:  # SI Fig. 1: Z and shear stress along the strain, per density
 
 rule figure_2:  # Fig. 2 (a-d): g(r) near contact, second peak, P(Z), P(v_f) in steady state
     input:
-        gofr=per_phi("results/analysis/N{n}/phi{phi}/gofr.csv"),
-        fabric=per_phi("results/analysis/N{n}/phi{phi}/fabric.json"),
-        freevol=per_phi("results/analysis/N{n}/phi{phi}/freevol.csv"),
+        gofr=per_phi("gofr.csv"),
+        fabric=per_phi("fabric.json"),
+        freevol=per_phi("freevol.csv"),
         jammed_gofr=expand("results/jammed/N{n}/gofr.csv", n=N),
         jammed_fabric=expand("results/jammed/N{n}/fabric.json", n=N),
         jammed_freevol=expand("results/jammed/N{n}/freevol.csv", n=N),
@@ -73,7 +73,7 @@ rule figure_2:  # Fig. 2 (a-d): g(r) near contact, second peak, P(Z), P(v_f) in 
 
 rule figure_3a:  # Fig. 3a: Z against phi, with the frictional reference relations
     input:
-        fabric=per_phi("results/analysis/N{n}/phi{phi}/fabric.json"),
+        fabric=per_phi("fabric.json"),
         paper="config/reference/table1-paper.csv",
     output:
         png=report("results/figures/fig3a.png", caption="../report/fig3a.rst", category="Figures"),
@@ -83,7 +83,7 @@ rule figure_3a:  # Fig. 3a: Z against phi, with the frictional reference relatio
     script: "../scripts/plot_fig3a.py"
 
 rule figure_3d:  # Fig. 3d: percolation probability of Z >= 6 spheres against phi, one curve per N
-    input: per_size_phi("results/analysis/N{n}/phi{phi}/percolation.csv")
+    input: per_size_phi("percolation.csv")
     output:
         png=report("results/figures/fig3d.png", caption="../report/fig3d.rst", category="Figures"),
         pdf="results/figures/fig3d.pdf",
@@ -93,7 +93,7 @@ rule figure_3d:  # Fig. 3d: percolation probability of Z >= 6 spheres against ph
     script: "../scripts/plot_fig3d.py"
 
 rule figure_si6:  # SI Fig. 6: the same for the stable4 rule (Z >= 4, contacts not in one half space)
-    input: per_size_phi("results/analysis/N{n}/phi{phi}/percolation_stable4.csv")
+    input: per_size_phi("percolation_stable4.csv")
     output:
         png=report("results/figures/si_fig6.png", caption="../report/si_fig6.rst", category="Figures"),
         pdf="results/figures/si_fig6.pdf",
@@ -101,3 +101,10 @@ rule figure_si6:  # SI Fig. 6: the same for the stable4 rule (Z >= 4, contacts n
     log: "logs/figures/si_fig6.log"
     params: phis=[p for _ in PERC_SIZES for p in PERC_PHIS], rule="stable4", panel="SI Fig. 6"
     script: "../scripts/plot_fig3d.py"
+
+rule grid_table:  # every grid point (Table I's, Fig. 3d's, config `points`): structure per point
+    input: ["results/analysis/%s/fabric.json" % p for p in POINTS.instance_patterns]
+    output: report("results/grid.csv", caption="../report/grid.rst", category="Table I")
+    log: "logs/grid_table.log"
+    params: points=POINTS.dataframe.to_dict("records")
+    script: "../scripts/grid_table.py"

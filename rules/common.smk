@@ -1,4 +1,7 @@
-# Shared helpers: the parameter grid and tool paths.
+# Shared helpers: the parameter grid (a Paramspace table) and tool paths.
+import pandas as pd
+from snakemake.utils import Paramspace
+
 BIN = "bin"
 
 # Wildcards never span a directory or swallow a suffix: "phi0.58/gamma0.1" is not a phi.
@@ -8,11 +11,25 @@ wildcard_constraints:
     phi=r"0\.\d+",
     gamma=r"\d+(\.\d+)?",
     rate=r"[0-9.e-]+",
-    dg=r"[0-9.e-]+",
+    dg=r"[0-9.]+e-?\d+",
+    dgamma=r"[0-9.]+e-?\d+",
+    mu=r"[0-9.e+-]+",
+    damping=r"[0-9.e+-]+",
 
+# One spelling per number in paths, so "5e-05" and "5.0e-5" are one grid point, not two.
 def fmt_phi(phi):
-    # Densities as written in paths: keep the config's spelling ("0.60", not "0.6").
-    return str(phi)
+    """Densities as written in paths: at least two decimals ("0.50", "0.61", "0.627")."""
+    s = ("%.6f" % float(phi)).rstrip("0")
+    return s + "0" * max(0, 4 - len(s))
+
+def fmt_step(x):
+    """Strain steps: shortest mantissa, plain exponent ("5e-5", "2.5e-5", "1e-12")."""
+    m, e = ("%.12e" % float(x)).split("e")
+    return "%se%d" % (m.rstrip("0").rstrip("."), int(e))
+
+def fmt_coef(x):
+    """Friction and damping coefficients ("0", "0.5", "100")."""
+    return "%g" % float(x)
 
 PHIS = [fmt_phi(p) for p in config["initial_states"]["phi"]]
 SEEDS = list(range(1, config["initial_states"]["seeds"] + 1))
@@ -28,13 +45,6 @@ LS_ABOVE = float(config["initial_states"].get("ls_above", 0.60))
 LS_FROM = "0.45"
 MC_PHIS = [p for p in PHIS if float(p) <= LS_ABOVE]
 LS_PHIS = [p for p in PHIS if float(p) > LS_ABOVE]
-
-def steady_states(wildcards):
-    """Every seed's sheared state at one (N, phi): the inputs of the per-density analyses."""
-    return expand("results/shear/N{n}/phi{phi}_seed{seed}.h5", n=wildcards.n, phi=wildcards.phi, seed=SEEDS)
-
-def per_phi(pattern):
-    return expand(pattern, n=N, phi=SHEAR_PHIS)
 
 # Fig. 3c: LS jamming of the sheared states at several compression rates.
 JAM_RATES = [str(r) for r in config.get("jamming", {}).get("rates", [])]
@@ -59,7 +69,7 @@ def strain_frame_index(gamma):
 REFINE = config.get("refine")
 if REFINE:
     REFINE_PHIS = [fmt_phi(p) for p in REFINE["phi"]]
-    REFINE_STEPS = {str(s["dgamma"]): s for s in REFINE["steps"]}
+    REFINE_STEPS = {fmt_step(s["dgamma"]): s for s in REFINE["steps"]}
     if not set(REFINE_PHIS) <= set(SHEAR_PHIS):
         raise ValueError("config: refine.phi %s must be a subset of shear.phi %s" % (REFINE_PHIS, SHEAR_PHIS))
 else:
@@ -73,16 +83,12 @@ PERC = config.get("percolation") or {}
 PERC_SIZES = [int(s) for s in PERC.get("sizes", [N])]
 PERC_PHIS = [fmt_phi(p) for p in PERC.get("phi", SHEAR_PHIS)]
 
-def per_size_phi(pattern):
-    """Every (N in percolation.sizes, phi in percolation.phi), N outer (the order of the params)."""
-    return expand(pattern, n=PERC_SIZES, phi=PERC_PHIS)
-
 # Fig. 3b: contact forces of steady states refined with a small strain step (forces.dgamma),
 # then the paper's contact definition (aqs-shear --strain 0 --contacts TOL).
 FORCES = config.get("forces")
 if FORCES:
     FORCES_PHIS = [fmt_phi(p) for p in FORCES["phi"]]
-    FORCES_DG = str(FORCES["dgamma"])
+    FORCES_DG = fmt_step(FORCES["dgamma"])
     if not set(FORCES_PHIS) <= set(SHEAR_PHIS):
         raise ValueError("config: forces.phi %s must be a subset of shear.phi %s" % (FORCES_PHIS, SHEAR_PHIS))
     _fs = {"dgamma": FORCES_DG, "strain": FORCES["strain"], "ftol": FORCES["ftol"]}
@@ -90,6 +96,85 @@ if FORCES:
         raise ValueError("config: forces.dgamma %s is also a refine step, with another strain or ftol (%s against %s)"
                          % (FORCES_DG, AQS_STEPS[FORCES_DG], _fs))
     AQS_STEPS[FORCES_DG] = _fs
+
+# The steady-state grid: one row per sheared state, over system size, density, strain step,
+# friction coefficient, damping and seed (a snakemake.utils.Paramspace). Its rows are
+#   - Table I and the figures: initial_states.n x shear.phi at shear.dgamma,
+#   - Fig. 3d / SI Fig. 6: percolation.sizes x percolation.phi at shear.dgamma,
+#   - any extra points of the TSV table `points` (columns n, phi, dgamma, seeds, and mu,
+#     damping), each over seeds 1..seeds; their analyses are in results/grid.csv,
+# all with the shear recipe of `shear` (strain, ftol, snapshots). mu = damping = 0 is the
+# frictionless quasistatic limit (aqs-shear); the DEM stage (dem-friction) will add rows with
+# mu > 0 or damping > 0 to the same table, and a rule of its own for them.
+# A steady state is results/shear/n~256/phi~0.58/dgamma~5e-5/mu~0/damping~0/seed~1.h5; what
+# is made from it (LS jamming, refinement, contact forces) hangs below that path, and the
+# per-point analyses over seeds are results/analysis/n~.../damping~0/<analysis>.
+GRID_KEYS = ["n", "phi", "dgamma", "mu", "damping"]
+DGAMMA = fmt_step(config["shear"]["dgamma"])
+
+def _grid_rows(ns, phis, dgamma, seeds, mu=0, damping=0):
+    return [dict(n=str(int(n)), phi=fmt_phi(p), dgamma=fmt_step(dgamma), mu=fmt_coef(mu),
+                 damping=fmt_coef(damping), seed=str(s)) for n in ns for p in phis for s in seeds]
+
+def _points_table(path):
+    """Extra grid points from a TSV table; a bad row is a one-line error naming the file."""
+    try:
+        t = pd.read_csv(path, sep="\t", dtype=str, comment="#").fillna("0")
+    except (OSError, ValueError) as e:
+        raise ValueError("config points: %s: %s" % (path, e))
+    missing = {"n", "phi", "dgamma", "seeds"} - set(t.columns)
+    if missing:
+        raise ValueError("config points: %s: missing columns %s" % (path, sorted(missing)))
+    rows = []
+    for i, r in enumerate(t.to_dict("records"), start=1):
+        try:
+            n, phi, dg, k = int(r["n"]), float(r["phi"]), float(r["dgamma"]), int(r["seeds"])
+            mu, damping = float(r.get("mu", 0)), float(r.get("damping", 0))
+        except ValueError as e:
+            raise ValueError("config points: %s row %d: %s" % (path, i, e))
+        if n < 1 or k < 1 or not 0 < phi < 0.74048 or not 0 < dg <= 0.1:
+            raise ValueError("config points: %s row %d: need n >= 1, seeds >= 1, 0 < phi < 0.7405, 0 < dgamma <= 0.1" % (path, i))
+        if mu != 0 or damping != 0:
+            raise ValueError("config points: %s row %d: mu = %g, damping = %g need the DEM stage (dem-friction), "
+                             "which this workflow does not have yet" % (path, i, mu, damping))
+        rows += _grid_rows([n], [phi], dg, range(1, k + 1), mu, damping)
+    return rows
+
+_rows = _grid_rows([N], SHEAR_PHIS, DGAMMA, SEEDS) + _grid_rows(PERC_SIZES, PERC_PHIS, DGAMMA, SEEDS)
+POINTS_TABLE = config.get("points")
+if POINTS_TABLE:
+    _rows += _points_table(POINTS_TABLE)
+GRID = Paramspace(pd.DataFrame(_rows, columns=GRID_KEYS + ["seed"]).drop_duplicates().reset_index(drop=True),
+                  filename_params=["seed"])
+POINTS = Paramspace(GRID.dataframe[GRID_KEYS].drop_duplicates().reset_index(drop=True))
+STATE = GRID.wildcard_pattern    # n~{n}/phi~{phi}/dgamma~{dgamma}/mu~{mu}/damping~{damping}/seed~{seed}
+POINT = POINTS.wildcard_pattern  # n~{n}/phi~{phi}/dgamma~{dgamma}/mu~{mu}/damping~{damping}
+
+def point_of(n, phi, dgamma=DGAMMA, mu=0, damping=0):
+    """The grid point's directory, e.g. n~256/phi~0.58/dgamma~5e-5/mu~0/damping~0."""
+    return POINT.format(n=n, phi=fmt_phi(phi), dgamma=fmt_step(dgamma), mu=fmt_coef(mu), damping=fmt_coef(damping))
+
+def point_seeds(wc):
+    """The seeds of the grid at the point named by wildcards wc."""
+    d = GRID.dataframe
+    sel = (d.n == wc.n) & (d.phi == wc.phi) & (d.dgamma == wc.dgamma) & (d.mu == wc.mu) & (d.damping == wc.damping)
+    return list(d[sel].seed)
+
+def steady_states(wc):
+    """Every seed's sheared state at one grid point: the inputs of the per-point analyses."""
+    return ["results/shear/%s/seed~%s.h5" % (POINT.format(**dict(wc.items())), s) for s in point_seeds(wc)]
+
+def per_phi(name):
+    """One analysis file per shear.phi at the main point (initial_states.n, shear.dgamma)."""
+    return ["results/analysis/%s/%s" % (point_of(N, p), name) for p in SHEAR_PHIS]
+
+def per_size_phi(name):
+    """Every (N in percolation.sizes, phi in percolation.phi), N outer (the order of the params)."""
+    return ["results/analysis/%s/%s" % (point_of(n, p), name) for n in PERC_SIZES for p in PERC_PHIS]
+
+def state_of(n, phi, seed, under="results/shear", leaf=""):
+    """A steady state at the main strain step, or what hangs below it (leaf, e.g. "/rate~0.1")."""
+    return "%s/%s/seed~%s%s.h5" % (under, point_of(n, phi), seed, leaf)
 
 def aqs_minutes(n, phi, steps):
     """SLURM runtime (minutes) of an AQS run: 8 ms per step at N = 2000, phi <= 0.58 (bench/RESULTS.md:

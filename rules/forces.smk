@@ -5,10 +5,10 @@
 # (aqs-shear --strain 0 --contacts TOL: /connectivity/contact_data/force).
 
 rule contacts:
-    input: "results/refine/N{n}/phi{phi}_seed{seed}_dg{dg}.h5"
-    output: "results/forces/N{n}/phi{phi}_seed{seed}_dg{dg}.h5"
-    log: "logs/forces/N{n}/phi{phi}_seed{seed}_dg{dg}.log"
-    benchmark: "benchmarks/contacts/N{n}/phi{phi}_seed{seed}_dg{dg}.tsv"
+    input: "results/refine/%s/dg~{dg}.h5" % STATE
+    output: "results/forces/%s/dg~{dg}.h5" % STATE
+    log: "logs/forces/%s/dg~{dg}.log" % STATE
+    benchmark: "benchmarks/contacts/%s/dg~{dg}.tsv" % STATE
     params: ftol=lambda wc: AQS_STEPS[wc.dg]["ftol"]
     resources:
         runtime=lambda wc: max(10, int(int(wc.n) / 2000 * 10)),
@@ -18,7 +18,7 @@ rule contacts:
         " {input} -o {output} 2> {log}"
 
 rule figure_3b:  # Fig. 3b: P(f/<f>) per density, log-log and linear panels
-    input: expand("results/forces/N{n}/phi{phi}_seed{seed}_dg{dg}.h5", n=N, phi=FORCES_PHIS, seed=SEEDS, dg=FORCES_DG) if FORCES else []
+    input: [state_of(N, p, s, "results/forces", "/dg~" + FORCES_DG) for p in FORCES_PHIS for s in SEEDS] if FORCES else []
     output:
         png=report("results/figures/fig3b.png", caption="../report/fig3b.rst", category="Figures"),
         pdf="results/figures/fig3b.pdf",

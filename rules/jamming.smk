@@ -1,12 +1,13 @@
 # Fig. 3c: LS jamming of the sheared steady states (Methods: the small overlaps removed by
 # shrinking the diameters by the smallest factor that does it, ~1e-9 or less, then LS
-# growth at rate G) at each compression rate of jamming.rates, per seed.
+# growth at rate G) at each compression rate of jamming.rates, per seed. Generic over the
+# grid: results/lsjam/<state>/rate~G.h5 for any steady state.
 
 rule ls_jam:
-    input: "results/shear/N{n}/phi{phi}_seed{seed}.h5"
-    output: "results/lsjam/N{n}/rate{rate}/phi{phi}_seed{seed}.h5"
-    log: "logs/lsjam/N{n}/rate{rate}/phi{phi}_seed{seed}.log"
-    benchmark: "benchmarks/lsjam/N{n}/rate{rate}/phi{phi}_seed{seed}.tsv"
+    input: "results/shear/%s.h5" % STATE
+    output: "results/lsjam/%s/rate~{rate}.h5" % STATE
+    log: "logs/lsjam/%s/rate~{rate}.log" % STATE
+    benchmark: "benchmarks/lsjam/%s/rate~{rate}.tsv" % STATE
     resources:
         # Slow rates cost ~1/rate collision cycles: seconds at N = 256, rate 0.01.
         runtime=lambda wc: max(10, int(int(wc.n) / 2000 * 0.2 / float(wc.rate))),
@@ -16,7 +17,7 @@ rule ls_jam:
         " | {BIN}/ls-compress --shrink-overlaps --rate {wildcards.rate} --seed {wildcards.seed} - -o {output} 2>> {log}"
 
 rule figure_3c:  # jammed density against the initial (sheared) density, one curve per rate
-    input: expand("results/lsjam/N{n}/rate{rate}/phi{phi}_seed{seed}.h5", n=N, rate=JAM_RATES, phi=SHEAR_PHIS, seed=SEEDS)
+    input: [state_of(N, p, s, "results/lsjam", "/rate~" + r) for r in JAM_RATES for p in SHEAR_PHIS for s in SEEDS]
     output:
         png=report("results/figures/fig3c.png", caption="../report/fig3c.rst", category="Figures"),
         pdf="results/figures/fig3c.pdf",

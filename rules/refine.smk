@@ -4,10 +4,10 @@
 # and the cumulative neighbour number Z(r) (gofr's z column) per (phi, dgamma) over seeds.
 
 rule refine:
-    input: "results/shear/N{n}/phi{phi}_seed{seed}.h5"
-    output: "results/refine/N{n}/phi{phi}_seed{seed}_dg{dg}.h5"
-    log: "logs/refine/N{n}/phi{phi}_seed{seed}_dg{dg}.log"
-    benchmark: "benchmarks/refine/N{n}/phi{phi}_seed{seed}_dg{dg}.tsv"
+    input: "results/shear/%s.h5" % STATE
+    output: "results/refine/%s/dg~{dg}.h5" % STATE
+    log: "logs/refine/%s/dg~{dg}.log" % STATE
+    benchmark: "benchmarks/refine/%s/dg~{dg}.tsv" % STATE
     params: s=lambda wc: AQS_STEPS[wc.dg]
     resources:
         runtime=lambda wc: aqs_minutes(wc.n, wc.phi, AQS_STEPS[wc.dg]["strain"] / float(wc.dg)),
@@ -18,14 +18,14 @@ rule refine:
         " --checkpoint-every 0 - -o {output} 2>> {log}"
 
 rule refine_gofr:
-    input: lambda wc: expand("results/refine/N{n}/phi{phi}_seed{seed}_dg{dg}.h5", n=wc.n, phi=wc.phi, seed=SEEDS, dg=wc.dg)
-    output: "results/refine/N{n}/phi{phi}/dg{dg}_gofr.csv"
-    log: "logs/refine/N{n}/phi{phi}/dg{dg}_gofr.log"
+    input: lambda wc: ["results/refine/%s/seed~%s/dg~%s.h5" % (POINT.format(**dict(wc.items())), s, wc.dg) for s in point_seeds(wc)]
+    output: "results/refine/%s/dg~{dg}_gofr.csv" % POINT
+    log: "logs/refine/%s/dg~{dg}_gofr.log" % POINT
     params: log_min=REFINE["log_min"] if REFINE else 1e-8
     shell: "{BIN}/gofr --log-bins --log-min {params.log_min} --r-max 1.5 {input} -o {output} 2> {log}"
 
 rule figure_si2:  # SI Fig. 2: g(r) near contact and Z(r) against the strain step
-    input: expand("results/refine/N{n}/phi{phi}/dg{dg}_gofr.csv", n=N, phi=REFINE_PHIS, dg=list(REFINE_STEPS)) if REFINE else []
+    input: ["results/refine/%s/dg~%s_gofr.csv" % (point_of(N, p), dg) for p in REFINE_PHIS for dg in REFINE_STEPS]
     output:
         png=report("results/figures/si_fig2.png", caption="../report/si_fig2.rst", category="Figures"),
         pdf="results/figures/si_fig2.pdf",

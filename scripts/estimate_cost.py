@@ -35,30 +35,48 @@ AQS_EXP = 1.1
 
 
 def read_benchmarks(root):
-    """{rule: [(path-derived keys, seconds)]} from benchmarks/<rule>/N<n>/...tsv."""
+    """{rule: [(n, path-derived keys, seconds)]} from benchmarks/<rule>/...tsv. Two path styles:
+    grid states and points (n~256/phi~0.58/.../seed~1[/rate~0.1|/dg~1e-5][/fabric]) and the
+    initial states' (N256/phi0.58_seed1)."""
     out = collections.defaultdict(list)
     for path in glob.glob(os.path.join(root, "**", "*.tsv"), recursive=True):
         rel = os.path.relpath(path, root)
-        m = re.match(r"(\w+)/N(\d+)/(.*)\.tsv$", rel)
+        m = re.match(r"(\w+)/(?:N(\d+)|n~(\d+))/(.*)\.tsv$", rel)
         if not m:
             continue
-        group, n, rest = m.group(1), int(m.group(2)), m.group(3)
+        group, n, rest = m.group(1), int(m.group(2) or m.group(3)), m.group(4)
         try:
             rows = list(csv.DictReader(open(path), delimiter="\t"))
             s = float(rows[-1]["s"])
         except (KeyError, ValueError, IndexError):
             continue
-        keys = dict(re.findall(r"(phi|seed|rate|dg|gamma)([0-9.e-]+?)(?=_|/|$)", rest))
+        if "~" in rest:
+            keys = dict(re.findall(r"(\w+)~([^/_]+)", rest))
+        else:
+            keys = dict(re.findall(r"(phi|seed|rate|dg|gamma)([0-9.e-]+?)(?=_|/|$)", rest))
         if group == "analysis":
-            rule = rest.split("_")[-1]
+            rule = os.path.basename(rest) if "~" in rest else rest.split("_")[-1]
         elif group == "strain":
             rule = "strain_freevol" if rest.endswith("freevol") else "strain_series"
         elif group == "fluid" and "phi" in keys:
             rule = "fluid"
         else:
             rule = group
+        if "dg" in keys:
+            keys["dg"] = canon(keys["dg"])
+        if group == "shear" and keys.get("dgamma") and measured_dgamma is not None \
+                and canon(keys["dgamma"]) != canon(measured_dgamma):
+            rule = "shear (points)"   # extra grid points at another strain step: not the main recipe
         out[rule].append((n, keys, s))
     return out
+
+
+def canon(x):
+    """One spelling per strain step ("5e-05", "5e-5" and "5.0e-5" are one)."""
+    return "%.12g" % float(x)
+
+
+measured_dgamma = None
 
 
 def mean(xs):
@@ -127,7 +145,7 @@ def estimate(bench_all, measured, target):
                     "t x N x configurations (freevol; fabric, gofr alike)")
         if target.get("refine") and bench.get("refine"):
             by_dg = collections.defaultdict(list)
-            msteps = {str(s["dgamma"]): s["strain"] / float(s["dgamma"]) for s in measured.get("refine", {}).get("steps", [])}
+            msteps = {canon(s["dgamma"]): s["strain"] / float(s["dgamma"]) for s in measured.get("refine", {}).get("steps", [])}
             for _, k, s in bench["refine"]:
                 if k.get("dg") in msteps:
                     by_dg[k["dg"]].append(s / msteps[k["dg"]])
@@ -179,14 +197,31 @@ def estimate(bench_all, measured, target):
                 t += sum(nearest(tp, p) for p in pphi) * rs * conf
         add("Fig. 3d/SI Fig. 6 at N = %d" % size, len(pphi) * seeds * 2 + 2 * len(pphi), t,
             "fluid, shear, percolate as above at N = %d" % size)
+    # Extra grid points (the config's `points` table): fluid (where no other row has made it)
+    # and shear at the row's strain step, as above; a fabric per point is negligible.
+    pts = target.get("points")
+    if pts and per_step and os.path.exists(pts):
+        have = {(n1, float(p)) for p in ts["phi"]} | {(int(z), float(p)) for z in
+                                                       (target.get("percolation") or {}).get("sizes", []) for p in pphi}
+        jobs, t = 0, 0.0
+        for row in csv.DictReader((l for l in open(pts) if not l.startswith("#")), delimiter="\t"):
+            n, phi, k = int(row["n"]), float(row["phi"]), int(row["seeds"])
+            rs = n / n0
+            t += nearest(per_step, phi) * ts["strain"] / float(row["dgamma"]) * rs ** AQS_EXP * k
+            jobs += k
+            if (n, phi) not in have and fl_mc:
+                sw = (ti["equil_sweeps"] + ti["sweeps"]) / (mi["equil_sweeps"] + mi["sweeps"])
+                t += nearest(fl_mc, phi) * k * rs * sw
+                jobs += k
+        add("extra grid points (%s)" % pts, jobs, t, "t/step(phi) x N^%.1f x steps at each row's d_gamma" % AQS_EXP)
     fo = target.get("forces")
     if fo and bench.get("refine"):
-        done = set(target.get("refine", {}).get("phi", [])) if str(fo["dgamma"]) in \
-            [str(x["dgamma"]) for x in target.get("refine", {}).get("steps", [])] else set()
+        done = set(target.get("refine", {}).get("phi", [])) if canon(fo["dgamma"]) in \
+            [canon(x["dgamma"]) for x in target.get("refine", {}).get("steps", [])] else set()
         new = [p for p in fo["phi"] if p not in done]
-        msteps = {str(x["dgamma"]): x["strain"] / float(x["dgamma"]) for x in measured.get("refine", {}).get("steps", [])}
+        msteps = {canon(x["dgamma"]): x["strain"] / float(x["dgamma"]) for x in measured.get("refine", {}).get("steps", [])}
         if measured.get("forces"):
-            msteps[str(measured["forces"]["dgamma"])] = measured["forces"]["strain"] / float(measured["forces"]["dgamma"])
+            msteps[canon(measured["forces"]["dgamma"])] = measured["forces"]["strain"] / float(measured["forces"]["dgamma"])
         tps = [s / msteps[k["dg"]] for _, k, s in bench["refine"] if k.get("dg") in msteps]
         if tps:
             mdg = min(msteps, key=float)
@@ -230,6 +265,8 @@ def table1_section(path):
 
 
 def main(a, measured):
+    global measured_dgamma
+    measured_dgamma = measured["shear"]["dgamma"]
     bench = read_benchmarks(a.benchmarks)
     target = yaml.safe_load(open(a.config))
     lines = ["# Study summary", ""]

@@ -18,10 +18,10 @@ setup() {
   assert_output --partial "fluid"
   # N = 256 and, for Fig. 3d / SI Fig. 6 only, N = 128 (percolation.sizes).
   assert_output --regexp "jammed +6"
-  assert_output --regexp "shear +30"
+  assert_output --regexp "shear +36"         # 5 x 3 x 2 sizes + config/points.tsv: 2 x 3
   assert_output --regexp "percolate +10"
   assert_output --regexp "percolate_stable4 +10"
-  assert_output --regexp "fabric +5"          # Table I and Figs. 2, 3a: N = 256 only
+  assert_output --regexp "fabric +12"         # 5 densities x N = 256, 128 (results/grid.csv), 2 extra points
   assert_output --regexp "refine +15"         # SI Fig. 2: 2 steps x 3 seeds; Fig. 3b: 3 more densities x 3
   assert_output --regexp "contacts +12"       # Fig. 3b: 4 densities x 3 seeds
   run -0 /usr/bin/snakemake -n -q --configfile config/paper.yaml
@@ -29,8 +29,8 @@ setup() {
   # (Fig. 3d): the 8 shear densities each; LS jamming of the 0.45 fluids at every N.
   assert_output --regexp "fluid +1250"
   assert_output --regexp "jammed +150"
-  assert_output --regexp "shear +1200"
-  assert_output --regexp "fabric +8"
+  assert_output --regexp "shear +1230"       # + config/points-paper.tsv: 3 x 10
+  assert_output --regexp "fabric +27"        # 8 densities x 3 sizes + 3 points
   assert_output --regexp "percolate +24"     # 3 sizes x 8 densities
   assert_output --regexp "percolate_stable4 +24"
   assert_output --regexp "ls_jam +1200"      # 3 rates x 8 densities x 50 seeds (N = 2000 only)
@@ -42,7 +42,7 @@ setup() {
 
 @test "the paper config dry-runs through the SLURM profile with per-rule resources" {
   run -0 /usr/bin/snakemake -n --profile profiles/slurm --configfile config/paper.yaml
-  assert_output --regexp "shear +1200"
+  assert_output --regexp "shear +1230"
   # shear: runtime from N, phi, strain and d_gamma (rules/common.smk aqs_minutes); freevol: from the profile.
   grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=24$"    # phi <= 0.58: 60000 steps
   grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=96$"    # phi > 0.60
@@ -58,6 +58,25 @@ setup() {
   run /usr/bin/snakemake -n --configfile bad.yaml
   [[ $status -ne 0 ]]
   assert_output --partial "exclusiveMinimum"
+}
+
+@test "the points table: a bad row and a frictional row are refused, naming the file and row" {
+  printf 'n\tphi\tdgamma\tseeds\n64\t0.50\t1e-3\t-2\n' > bad.tsv
+  run /usr/bin/snakemake -n --configfile config/test.yaml --config points=bad.tsv
+  [[ $status -ne 0 ]]
+  assert_output --partial "bad.tsv row 1: need n >= 1, seeds >= 1"
+  printf 'n\tphi\tdgamma\tseeds\tmu\tdamping\n64\t0.50\t1e-3\t2\t0.1\t0\n' > bad.tsv
+  run /usr/bin/snakemake -n --configfile config/test.yaml --config points=bad.tsv
+  [[ $status -ne 0 ]]
+  assert_output --partial "mu = 0.1, damping = 0 need the DEM stage"
+  printf 'n\tphi\tseeds\n64\t0.50\t2\n' > bad.tsv
+  run /usr/bin/snakemake -n --configfile config/test.yaml --config points=bad.tsv
+  [[ $status -ne 0 ]]
+  assert_output --partial "missing columns ['dgamma']"
+  # One spelling per number: 1.0e-3 and 0.5 name the main grid's point, so no job is added.
+  printf 'n\tphi\tdgamma\tseeds\n64\t0.5\t1.0e-3\t2\n' > same.tsv
+  run -0 /usr/bin/snakemake -n -q --configfile config/test.yaml --config points=same.tsv
+  assert_output --regexp "shear +12"
 }
 
 @test "a single target pulls only its own ancestors" {
@@ -158,7 +177,7 @@ rows = list(csv.DictReader(open('results/table1.csv')))
 assert [r['phi'] for r in rows] == ['0.45', '0.50', '0.61'], rows
 assert all(int(r['configurations']) == 6 for r in rows), rows   # 2 seeds x 3 snapshots
 assert all(0 <= float(r['Z']) < 12 and float(r['paper_Z']) > 0 for r in rows), rows
-f = h5py.File('results/shear/N64/phi0.50_seed1.h5', 'r')
+f = h5py.File('results/shear/n~64/phi~0.50/dgamma~1e-3/mu~0/damping~0/seed~1.h5', 'r')
 assert abs(f['particles/all/box/shear_strain/value'][-1] - 0.2) < 1e-12
 assert len(f['observables/shear_stress_before/value']) == 201
 # The LS route: a jammed packing (unit mean diameter) decompressed to exactly 0.61.
@@ -167,6 +186,14 @@ assert 0.60 < j['observables/phi/value'][-1] < 0.66
 import json, subprocess
 phi = json.loads(subprocess.run(['bin/sj-convert', '--info', 'results/fluid/N64/phi0.61_seed1.h5'], capture_output=True, text=True).stdout)['phi']
 assert abs(phi - 0.61) < 1e-9, phi
+# The grid table: every point once, the extra point of config/test-points.tsv sheared at its own step.
+g = list(csv.DictReader(open('results/grid.csv')))
+keys = [(r['n'], r['phi'], r['dgamma']) for r in g]
+assert len(keys) == len(set(keys)) == 7 and ('64', '0.50', '2e-3') in keys, keys
+assert [r['configurations'] for r in g if r['dgamma'] == '2e-3'] == ['3'], g   # 1 seed x 3 snapshots
+e = h5py.File('results/shear/n~64/phi~0.50/dgamma~2e-3/mu~0/damping~0/seed~1.h5', 'r')
+assert len(e['observables/shear_stress_before/value']) == 101   # 0.2 / 2e-3 steps + the start
+assert all(r['mu'] == '0' and r['damping'] == '0' for r in g)
 # Fig. 3c: one row per (rate, phi), the jammed density at or above the initial one.
 c = list(csv.DictReader(open('results/fig3c.csv')))
 assert [(r['rate'], r['phi']) for r in c] == [(a, b) for a in ['0.1', '0.01'] for b in ['0.45', '0.50', '0.61']], c
@@ -176,9 +203,9 @@ for g in ['0.05', '0.1']:
     s = h5py.File('results/strain/N64/phi0.50_seed1/gamma%s.h5' % g, 'r')
     assert abs(s['particles/all/box/shear_strain/value'][-1] - float(g)) < 1e-9, g
 # SI Fig. 2: refined states went the requested extra strain; Z(r) is monotone.
-r = h5py.File('results/refine/N64/phi0.50_seed1_dg1e-5.h5', 'r')
+r = h5py.File('results/refine/n~64/phi~0.50/dgamma~1e-3/mu~0/damping~0/seed~1/dg~1e-5.h5', 'r')
 assert abs(r['particles/all/box/shear_strain/value'][-1] - 0.2 - 1e-4) < 1e-9
-z = [float(x['z']) for x in csv.DictReader(l for l in open('results/refine/N64/phi0.50/dg1e-5_gofr.csv') if l[0] != '#') if x['kind'] == 'log']
+z = [float(x['z']) for x in csv.DictReader(l for l in open('results/refine/n~64/phi~0.50/dgamma~1e-3/mu~0/damping~0/dg~1e-5_gofr.csv') if l[0] != '#') if x['kind'] == 'log']
 assert z == sorted(z) and z[-1] > 0, z
 # Table I stays at initial_states.n; Fig. 3d and SI Fig. 6 have one curve per percolation size.
 assert all(r['n'] == '64' for r in rows), rows
@@ -188,7 +215,7 @@ for name, rule in [('fig3d', 'z6'), ('si_fig6', 'stable4')]:
     assert all(r['rule'] == rule and r['configurations'] == '6' and 0 <= float(r['probability']) <= 1 for r in p), p
 # Fig. 3b: refined at forces.dgamma, contact forces all positive at 0.61, P(f/<f>) normalised.
 import numpy as np
-c = h5py.File('results/forces/N64/phi0.61_seed1_dg1e-5.h5', 'r')
+c = h5py.File('results/forces/n~64/phi~0.61/dgamma~1e-3/mu~0/damping~0/seed~1/dg~1e-5.h5', 'r')
 f = c['connectivity/contact_data/force'][...]
 assert len(f) > 0 and (f > 0).all() and len(c['connectivity/contacts']) == len(f), f
 h = list(csv.DictReader(open('results/fig3b.csv')))
@@ -210,7 +237,7 @@ for r in rows:
     assert abs(p - cs) / cs < 0.15, (p, cs)   # 32 spheres, 2000 sweeps: a loose check
 print('ok')"
   assert_output "ok"
-  ls benchmarks/fluid/N64/*.tsv benchmarks/shear/N64/*.tsv benchmarks/lsjam/N64/*/*.tsv benchmarks/refine/N64/*.tsv >/dev/null
+  ls benchmarks/fluid/N64/*.tsv benchmarks/shear/n~64/phi~*/dgamma~*/mu~0/damping~0/seed~*.tsv benchmarks/lsjam/n~64/*/*/*/*/*/rate~*.tsv benchmarks/refine/n~64/*/*/*/*/*/dg~*.tsv >/dev/null
   # Nothing to do the second time.
   run -0 /usr/bin/snakemake -n -q --configfile config/test.yaml
   refute_output --partial "fluid"

@@ -1,0 +1,36 @@
+#!/usr/bin/python3
+"""The grid table: one row per grid point (system size, density, strain step, friction,
+damping; rules/common.smk GRID) with the steady-state structure from fabric over its seeds
+and snapshots: <Z>, Q6, rattler fraction and <Z_NR>, each with its standard error, the
+measured density and the number of configurations. Table I is the slice at
+initial_states.n and shear.dgamma; this table also holds Fig. 3d's other sizes and the
+extra points of the config's `points` table."""
+import csv
+import json
+
+nan = float("nan")
+
+
+def num(x):
+    return nan if x is None else x
+
+
+quantities = ["phi", "Z", "Q6", "rattler_fraction", "Z_non_rattler"]
+keys = ["n", "phi", "dgamma", "mu", "damping"]
+rows = []
+for point, path in zip(snakemake.params.points, snakemake.input):
+    d = json.load(open(path))
+    row = {k: point[k] for k in keys}
+    row["configurations"] = d["samples"]
+    for q in quantities:
+        name = "phi_measured" if q == "phi" else q
+        row[name] = num(d["mean"][q]["mean"])
+        row[name + "_err"] = num(d["mean"][q]["stderr"])
+    rows.append(row)
+rows.sort(key=lambda r: (float(r["mu"]), float(r["damping"]), int(r["n"]), float(r["dgamma"]), float(r["phi"])))
+fields = keys + ["configurations"] + [k for q in quantities for k in
+                                      (("phi_measured", "phi_measured_err") if q == "phi" else (q, q + "_err"))]
+with open(snakemake.output[0], "w", newline="") as f:
+    w = csv.DictWriter(f, fieldnames=fields)
+    w.writeheader()
+    w.writerows(rows)
