@@ -8,7 +8,8 @@
 # with the cost of the paper-size study. DEM rules join later, into the same DAG.
 #   snakemake -c2                                # default small config
 #   snakemake -c2 results/eos/eos.png            # one target pulls only its ancestors
-#   snakemake --report results/report.html       # HTML report after a run
+#   results/report.html                          # offline HTML report (rule report_html)
+#   snakemake --report results/snakemake-report.html   # Snakemake's own (needs network)
 from snakemake.utils import validate
 
 configfile: "config/config.yaml"
@@ -35,3 +36,4 @@ rule all:
         "results/grid.csv",
         FIGURES,
         "results/summary.md",
+        "results/report.html",

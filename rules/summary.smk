@@ -17,3 +17,16 @@ rule summary:
         bench=report("results/benchmarks.csv", caption="../report/benchmarks.rst", category="Summary"),
     log: "logs/summary.log"
     script: "../scripts/estimate_cost.py"
+
+# The offline HTML report (scripts/make_report.py): every figure with its caption, Table I,
+# the grid table, the summary and the configuration in one self-contained file. Debian's
+# Snakemake 7.21 `--report` downloads its JavaScript, so it is the online alternative only.
+rule report_html:
+    input:
+        figures=FIGURES + ["results/eos/eos.png"],
+        table1="results/table1.md",
+        grid="results/grid.csv",
+        summary="results/summary.md",
+    output: "results/report.html"
+    log: "logs/report_html.log"
+    script: "../scripts/make_report.py"

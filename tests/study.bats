@@ -227,6 +227,10 @@ for kind in ['log', 'linear']:
 print('ok')"
   assert_output "ok"
   grep -q "paper" results/table1.md
+  # The offline report: every figure embedded (9 + the EOS), Table I, the grid; nothing fetched.
+  [[ $(grep -o "data:image/png;base64," results/report.html | wc -l) -eq 10 ]]
+  grep -q "id='table1'" results/report.html && grep -q "id='grid'" results/report.html
+  if grep -Eq "(src|href)=['\"]https?:" results/report.html; then echo "report fetches a resource"; return 1; fi
   grep -q "core-hours" results/summary.md
   grep -q "^shear," results/benchmarks.csv
   run -0 $PY -c "
@@ -270,6 +274,6 @@ print('ok')"
   timeout 10 $PY -c "import urllib.request; urllib.request.urlopen('https://raw.githubusercontent.com', timeout=5)" 2>/dev/null \
     || skip "offline: Snakemake 7.21's --report downloads react/vega and licence texts"
   run -0 timeout 300 /usr/bin/snakemake -c2 -q --configfile config/test.yaml
-  run -0 /usr/bin/snakemake --report results/report.html --configfile config/test.yaml
-  [[ -s results/report.html ]]
+  run -0 /usr/bin/snakemake --report results/snakemake-report.html --configfile config/test.yaml
+  [[ -s results/snakemake-report.html ]]
 }
