@@ -143,12 +143,28 @@ def _points_table(path):
 _rows = _grid_rows([N], SHEAR_PHIS, DGAMMA, SEEDS) + _grid_rows(PERC_SIZES, PERC_PHIS, DGAMMA, SEEDS)
 POINTS_TABLE = config.get("points")
 if POINTS_TABLE:
-    _rows += _points_table(POINTS_TABLE)
+    # A row at a point of the main grid may not change its seeds: Table I and the figures
+    # would then average over different seed sets. Raise initial_states.seeds instead.
+    _main = {tuple(r[k] for k in GRID_KEYS) for r in _rows}
+    for r in _points_table(POINTS_TABLE):
+        if tuple(r[k] for k in GRID_KEYS) in _main:
+            if int(r["seed"]) > len(SEEDS):
+                raise ValueError("config points: %s: n = %s, phi = %s, dgamma = %s is a point of the main grid; "
+                                 "its seeds come from initial_states.seeds (%d), not the table"
+                                 % (POINTS_TABLE, r["n"], r["phi"], r["dgamma"], len(SEEDS)))
+            continue
+        _rows.append(r)
 GRID = Paramspace(pd.DataFrame(_rows, columns=GRID_KEYS + ["seed"]).drop_duplicates().reset_index(drop=True),
                   filename_params=["seed"])
 POINTS = Paramspace(GRID.dataframe[GRID_KEYS].drop_duplicates().reset_index(drop=True))
 STATE = GRID.wildcard_pattern    # n~{n}/phi~{phi}/dgamma~{dgamma}/mu~{mu}/damping~{damping}/seed~{seed}
 POINT = POINTS.wildcard_pattern  # n~{n}/phi~{phi}/dgamma~{dgamma}/mu~{mu}/damping~{damping}
+
+# Only the grid's own spellings match: "dgamma~5.0e-5" or "dg~5e-07" is no job (Snakemake
+# says it has no rule for that file) rather than a duplicate run of the same state.
+wildcard_constraints:
+    dgamma="|".join(sorted(set(GRID.dataframe.dgamma))).replace(".", r"\."),
+    dg="|".join(sorted(AQS_STEPS)).replace(".", r"\.") or "none",
 
 def point_of(n, phi, dgamma=DGAMMA, mu=0, damping=0):
     """The grid point's directory, e.g. n~256/phi~0.58/dgamma~5e-5/mu~0/damping~0."""
@@ -158,6 +174,9 @@ def point_seeds(wc):
     """The seeds of the grid at the point named by wildcards wc."""
     d = GRID.dataframe
     sel = (d.n == wc.n) & (d.phi == wc.phi) & (d.dgamma == wc.dgamma) & (d.mu == wc.mu) & (d.damping == wc.damping)
+    if not sel.any():
+        raise ValueError("%s is not a point of the grid (rules/common.smk GRID; spell it as point_of does, "
+                         "e.g. %s)" % (POINT.format(**dict(wc.items())), point_of(N, SHEAR_PHIS[0])))
     return list(d[sel].seed)
 
 def steady_states(wc):

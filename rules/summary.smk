@@ -1,3 +1,5 @@
+import glob
+
 # The run's summary: our Table I against the paper's, the measured rule benchmarks, and the
 # estimated cost of config/paper.yaml from them (scripts/estimate_cost.py, also usable alone).
 # It runs last (its inputs are every figure), so the benchmarks of the whole run are read.
@@ -12,6 +14,7 @@ rule summary:
         figures=FIGURES,
         eos="results/eos/eos.png",
         paper_config="config/paper.yaml",
+        states=["results/shear/%s.h5" % s for s in GRID.instance_patterns],
     output:
         md=report("results/summary.md", caption="../report/summary.rst", category="Summary"),
         bench=report("results/benchmarks.csv", caption="../report/benchmarks.rst", category="Summary"),
@@ -27,6 +30,7 @@ rule report_html:
         table1="results/table1.md",
         grid="results/grid.csv",
         summary="results/summary.md",
+        captions=glob.glob("report/*.rst"),
     output: "results/report.html"
     log: "logs/report_html.log"
     script: "../scripts/make_report.py"

@@ -3,6 +3,7 @@
 
 1. Our Table I against the paper's (from results/table1.csv: each entry with its standard
    error, the deviation in units of that error, and the number of configurations).
+   Then whether the analysed part of each shear run is steady (its two halves compared).
 2. The measured rule benchmarks (benchmarks/**/*.tsv: wall seconds per job) summed per rule.
 3. The estimated core-hours of a target config (config/paper.yaml) from those benchmarks.
    Cost model, per job of the target DAG (one core per job; every rule is single-threaded):
@@ -52,6 +53,8 @@ def read_benchmarks(root):
             continue
         if "~" in rest:
             keys = dict(re.findall(r"(\w+)~([^/_]+)", rest))
+        elif group in GRID_GROUPS:
+            continue   # a stale file of the layout before the grid: its job is the grid-layout one
         else:
             keys = dict(re.findall(r"(phi|seed|rate|dg|gamma)([0-9.e-]+?)(?=_|/|$)", rest))
         if group == "analysis":
@@ -69,6 +72,9 @@ def read_benchmarks(root):
             rule = "shear (points)"   # extra grid points at another strain step: not the main recipe
         out[rule].append((n, keys, s))
     return out
+
+
+GRID_GROUPS = {"shear", "analysis", "lsjam", "refine", "contacts"}   # benchmark dirs in the grid layout
 
 
 def canon(x):
@@ -153,7 +159,7 @@ def estimate(bench_all, measured, target):
                 smallest = min(by_dg, key=float)
                 tot = 0.0
                 for s in target["refine"]["steps"]:
-                    dg = str(s["dgamma"])
+                    dg = canon(s["dgamma"])
                     tps = mean(by_dg[dg]) if dg in by_dg else mean(by_dg[smallest])
                     tot += tps * s["strain"] / float(dg) * raq * seeds * len(target["refine"]["phi"])
                 add("refine (SI Fig. 2)", len(target["refine"]["steps"]) * len(target["refine"]["phi"]) * seeds, tot,
@@ -200,18 +206,28 @@ def estimate(bench_all, measured, target):
     # Extra grid points (the config's `points` table): fluid (where no other row has made it)
     # and shear at the row's strain step, as above; a fabric per point is negligible.
     pts = target.get("points")
+    if pts and per_step and not os.path.exists(pts):
+        print("estimate_cost: warning: points table %s not found (relative to %s): extra points not costed"
+              % (pts, os.getcwd()), file=sys.stderr)
     if pts and per_step and os.path.exists(pts):
-        have = {(n1, float(p)) for p in ts["phi"]} | {(int(z), float(p)) for z in
+        # Rows at a point of the main or percolation grid add no job (the workflow refuses extra
+        # seeds there); an initial state is made once per (N, phi) for the most seeds asked.
+        main_pts = {(n1, float(p), canon(ts["dgamma"])) for p in ts["phi"]} | \
+            {(int(z), float(p), canon(ts["dgamma"])) for z in (target.get("percolation") or {}).get("sizes", []) for p in pphi}
+        have = {(n1, float(p)) for p in ti["phi"]} | {(int(z), float(p)) for z in
                                                        (target.get("percolation") or {}).get("sizes", []) for p in pphi}
-        jobs, t = 0, 0.0
+        jobs, t, fluids = 0, 0.0, {}
         for row in csv.DictReader((l for l in open(pts) if not l.startswith("#")), delimiter="\t"):
             n, phi, k = int(row["n"]), float(row["phi"]), int(row["seeds"])
-            rs = n / n0
-            t += nearest(per_step, phi) * ts["strain"] / float(row["dgamma"]) * rs ** AQS_EXP * k
+            if (n, phi, canon(row["dgamma"])) in main_pts:
+                continue
+            t += nearest(per_step, phi) * ts["strain"] / float(row["dgamma"]) * (n / n0) ** AQS_EXP * k
             jobs += k
-            if (n, phi) not in have and fl_mc:
-                sw = (ti["equil_sweeps"] + ti["sweeps"]) / (mi["equil_sweeps"] + mi["sweeps"])
-                t += nearest(fl_mc, phi) * k * rs * sw
+            fluids[(n, phi)] = max(k if (n, phi) not in have else max(0, k - seeds), fluids.get((n, phi), 0))
+        sw = (ti["equil_sweeps"] + ti["sweeps"]) / (mi["equil_sweeps"] + mi["sweeps"])
+        for (n, phi), k in fluids.items():   # MC-route cost also above ls_above (LS route: cheaper)
+            if fl_mc and k:
+                t += nearest(fl_mc, phi) * k * (n / n0) * sw
                 jobs += k
         add("extra grid points (%s)" % pts, jobs, t, "t/step(phi) x N^%.1f x steps at each row's d_gamma" % AQS_EXP)
     fo = target.get("forces")
@@ -264,6 +280,64 @@ def table1_section(path):
     return out
 
 
+def block_mean(x, blocks=10):
+    """Mean and standard error from `blocks` contiguous block means (correlated series)."""
+    k = len(x) // blocks
+    if k == 0:
+        return float("nan"), float("nan")
+    b = [sum(x[i * k:(i + 1) * k]) / k for i in range(blocks)]
+    m = sum(b) / blocks
+    return m, math.sqrt(sum((v - m) ** 2 for v in b) / (blocks - 1) / blocks)
+
+
+def steady_section(states, since):
+    """Is the analysed part of each shear run (strain >= since) steady? Per grid point: how many
+    runs the tool's own steady-state rule accepted (aqs-shear provenance), and the drift of
+    Z_geometric and of the stress before minimisation between the two halves of the analysed
+    window, in units of the combined block error, pooled over seeds."""
+    import json
+    import h5py
+    by_point = collections.OrderedDict()
+    for path in states:
+        point = os.path.dirname(path).split("results/shear/")[-1]
+        with h5py.File(path, "r") as f:
+            prov = json.loads(f["parameters/provenance"][()])
+            rec = [r for r in prov if r.get("tool") == "aqs-shear"][-1]
+            reached = rec["result"]["error"]["steady_state"]["reached"]
+            out = {"reached": reached}
+            for q in ["contact_number_geometric", "shear_stress_before"]:
+                t = f["observables/%s/time" % q][...]
+                v = f["observables/%s/value" % q][...]
+                w = v[t >= since - 1e-12]
+                h = len(w) // 2
+                out[q] = (block_mean(list(w[:h])), block_mean(list(w[h:])))
+        by_point.setdefault(point, []).append(out)
+    lines = ["## Steady state of the sheared states", "",
+             "Analysed window: strain >= %g. 'rule': runs that aqs-shear's steady-state rule accepted (windows of "
+             "0.25 strain agreeing within 3 sqrt(2) x the smaller block error, twice in a row). Halves: means over "
+             "seeds of the first and second half of the window; drift = (second - first) / combined error." % since, "",
+             "| point | runs | rule | Z_geom first | Z_geom second | drift | stress first | stress second | drift |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    worst = 0.0
+    for point, runs in by_point.items():
+        cells = [point.replace("/mu~0/damping~0", ""), str(len(runs)), str(sum(r["reached"] for r in runs))]
+        for q, f in [("contact_number_geometric", "%.3f"), ("shear_stress_before", "%.3e")]:
+            a = [r[q][0] for r in runs]
+            b = [r[q][1] for r in runs]
+            ma, mb = mean([x[0] for x in a]), mean([x[0] for x in b])
+            ea = math.sqrt(sum(x[1] ** 2 for x in a)) / len(a)
+            eb = math.sqrt(sum(x[1] ** 2 for x in b)) / len(b)
+            e = math.hypot(ea, eb)
+            d = (mb - ma) / e if e > 0 else float("nan")
+            if not math.isnan(d):
+                worst = max(worst, abs(d))
+            cells += [f % ma, f % mb, "%+.1f" % d]
+        lines.append("| " + " | ".join(cells) + " |")
+    lines += ["", "Largest drift: %.1f combined errors (|drift| > 3 means the window is not yet steady, or the "
+              "block errors underestimate correlations)." % worst, ""]
+    return lines
+
+
 def main(a, measured):
     global measured_dgamma
     measured_dgamma = measured["shear"]["dgamma"]
@@ -272,6 +346,8 @@ def main(a, measured):
     lines = ["# Study summary", ""]
     if a.table1:
         lines += table1_section(a.table1)
+    if getattr(a, "states", None):
+        lines += steady_section(a.states, measured["shear"]["snapshot_from"])
     lines += ["## Measured rule benchmarks (this run)", "",
               "N = %s, %s seeds; wall seconds per job from Snakemake's benchmark: files (two jobs at a time on "
               "two cores, which may be shared: under contention the walls, and the estimate below, run high)." % (
@@ -317,5 +393,5 @@ if __name__ == "__main__" and "snakemake" not in globals():
     main(a, yaml.safe_load(open(a.measured_config)))
 elif "snakemake" in globals():
     a = argparse.Namespace(benchmarks="benchmarks", config=snakemake.input.paper_config, table1=snakemake.input.table,
-                           csv=snakemake.output.bench, output=snakemake.output.md)
+                           csv=snakemake.output.bench, output=snakemake.output.md, states=list(snakemake.input.states))
     main(a, snakemake.config)

@@ -20,9 +20,14 @@ import sys
 import yaml
 
 
-def rst_to_html(text):
-    """Captions are reStructuredText (as for snakemake --report); Jinja fields are dropped."""
-    text = re.sub(r"\{\{.*?\}\}", "", text)
+def rst_to_html(text, config=None):
+    """Captions are reStructuredText with Jinja fields (as for snakemake --report), filled in
+    from the run's config."""
+    try:
+        import jinja2
+        text = jinja2.Template(text).render(snakemake=type("S", (), {"config": config or {}}))
+    except ImportError:
+        text = re.sub(r"\{\{.*?\}\}", "?", text, flags=re.S)
     try:
         from docutils.core import publish_parts
         return publish_parts(text, writer_name="html", settings_overrides={"report_level": 5})["fragment"]
@@ -63,7 +68,7 @@ def md_to_html(text):
         m = re.match(r"^(#+)\s+(.*)", line)
         if m:
             flush()
-            k = min(len(m.group(1)) + 1, 6)   # the page has its own <h1>
+            k = min(len(m.group(1)) + 2, 6)   # below the page's <h1> and its section <h2>
             out.append("<h%d>%s</h%d>" % (k, inline_md(m.group(2)), k))
         elif not line.strip():
             flush()
@@ -83,12 +88,15 @@ def fmt_cell(v):
     return "%.4g" % x
 
 
-def csv_to_html(path):
+def csv_to_html(path, verbatim=("n", "phi", "dgamma", "mu", "damping", "configurations")):
+    """Measured columns to 4 significant digits; the grid's key columns as spelled in paths."""
     rows = list(csv.reader(l for l in open(path) if not l.startswith("#")))
     if not rows:
         return "<p>(empty)</p>"
     head = "<tr>%s</tr>" % "".join("<th>%s</th>" % html.escape(c) for c in rows[0])
-    body = "".join("<tr>%s</tr>" % "".join("<td>%s</td>" % fmt_cell(c) for c in r) for r in rows[1:])
+    keep = [c in verbatim for c in rows[0]]
+    body = "".join("<tr>%s</tr>" % "".join("<td>%s</td>" % (html.escape(c) if k else fmt_cell(c))
+                                           for c, k in zip(r, keep)) for r in rows[1:])
     return "<table>%s%s</table>" % (head, body)
 
 
@@ -122,7 +130,7 @@ def build(figures, captions, table1_md, grid_csv, summary_md, config, output, ro
                  "<a href='#summary'>Summary, benchmarks, cost</a><a href='#config'>Configuration</a></nav>")
     wf = os.path.join(root, "report", "workflow.rst")
     if os.path.exists(wf):
-        parts.append(rst_to_html(open(wf).read()))
+        parts.append(rst_to_html(open(wf).read(), config))
     parts.append("<h2 id='figures'>Figures</h2>")
     for png in figures:
         name = os.path.splitext(os.path.basename(png))[0]

@@ -73,10 +73,44 @@ setup() {
   run /usr/bin/snakemake -n --configfile config/test.yaml --config points=bad.tsv
   [[ $status -ne 0 ]]
   assert_output --partial "missing columns ['dgamma']"
+  # A main-grid point takes its seeds from initial_states.seeds, not from the table.
+  printf 'n\tphi\tdgamma\tseeds\n64\t0.50\t1e-3\t5\n' > bad.tsv
+  run /usr/bin/snakemake -n --configfile config/test.yaml --config points=bad.tsv
+  [[ $status -ne 0 ]]
+  assert_output --partial "is a point of the main grid; its seeds come from initial_states.seeds (2)"
   # One spelling per number: 1.0e-3 and 0.5 name the main grid's point, so no job is added.
   printf 'n\tphi\tdgamma\tseeds\n64\t0.5\t1.0e-3\t2\n' > same.tsv
   run -0 /usr/bin/snakemake -n -q --configfile config/test.yaml --config points=same.tsv
   assert_output --regexp "shear +12"
+}
+
+@test "the cost estimate reads benchmarks of both path layouts and attributes them to the right rule" {
+  G=n~256/phi~0.58/dgamma~5e-5/mu~0/damping~0
+  mk() { mkdir -p "$(dirname "b/$1")"; printf 's\th:m:s\n%s\t0:00:01\n' "$2" > "b/$1"; }
+  mk fluid/N256/phi0.58_seed1.tsv 2.0
+  mk jammed/N256/seed1.tsv 3.0
+  mk shear/$G/seed~1.tsv 10.0
+  mk shear/n~256/phi~0.58/dgamma~1e-4/mu~0/damping~0/seed~1.tsv 5.0   # an extra point's step
+  mk shear/N256/phi0.58_seed1.tsv 99.0                                 # stale pre-grid layout: ignored
+  mk lsjam/$G/seed~1/rate~0.01.tsv 4.0
+  mk refine/$G/seed~1/dg~5e-7.tsv 6.0
+  mk contacts/$G/seed~1/dg~5e-7.tsv 0.5
+  mk analysis/$G/percolate-stable4.tsv 0.25
+  mk strain/N256/phi0.58_seed1_series.tsv 7.0
+  run -0 $PY -c "
+import sys; sys.path.insert(0, 'scripts')
+import estimate_cost as e
+e.measured_dgamma = 5e-05
+b = e.read_benchmarks('b')
+got = {r: sorted((n, k.get('phi'), k.get('rate'), k.get('dg'), s) for n, k, s in v) for r, v in b.items()}
+want = {'fluid': [(256, '0.58', None, None, 2.0)], 'jammed': [(256, None, None, None, 3.0)],
+        'shear': [(256, '0.58', None, None, 10.0)], 'shear (points)': [(256, '0.58', None, None, 5.0)],
+        'lsjam': [(256, '0.58', '0.01', None, 4.0)], 'refine': [(256, '0.58', None, '5e-07', 6.0)],
+        'contacts': [(256, '0.58', None, '5e-07', 0.5)], 'percolate-stable4': [(256, '0.58', None, None, 0.25)],
+        'strain_series': [(256, '0.58', None, None, 7.0)]}
+assert got == want, got
+print('ok')"
+  assert_output "ok"
 }
 
 @test "a single target pulls only its own ancestors" {
@@ -229,7 +263,10 @@ print('ok')"
   grep -q "paper" results/table1.md
   # The offline report: every figure embedded (9 + the EOS), Table I, the grid; nothing fetched.
   [[ $(grep -o "data:image/png;base64," results/report.html | wc -l) -eq 10 ]]
-  grep -q "id='table1'" results/report.html && grep -q "id='grid'" results/report.html
+  grep -q "<td>0.61</td><td>6</td>" results/report.html                # a Table I row: phi, configurations
+  grep -q "<td>64</td><td>0.50</td><td>2e-3</td>" results/report.html   # the extra grid point, spelled as in its path
+  grep -q "Configuration: N = 64," results/report.html                   # the caption's fields filled in
+  grep -q "Steady state of the sheared states" results/summary.md
   if grep -Eq "(src|href)=['\"]https?:" results/report.html; then echo "report fetches a resource"; return 1; fi
   grep -q "core-hours" results/summary.md
   grep -q "^shear," results/benchmarks.csv
