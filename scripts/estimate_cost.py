@@ -368,10 +368,10 @@ def main(a, measured):
     for rule, jobs, ch, how in est:
         lines.append("| %s | %d | %.1f | %s |" % (rule, jobs, ch, how))
     tot = sum(e[2] for e in est)
-    longest = [e for e in est if e[0] == "shear"]
+    big = max(est, key=lambda e: e[2]) if est else None
     lines += ["", "**Total: about %.0f core-hours**%s" % (
-        tot, "; the shear jobs dominate (%.0f core-hours, %.1f h per job on one core)." % (
-            longest[0][2], longest[0][2] / max(1, longest[0][1])) if longest else "."), ""]
+        tot, "; the largest item is %s (%.0f core-hours, %.2f h per job on one core)." % (
+            big[0], big[2], big[2] / max(1, big[1])) if big else "."), ""]
     text = "\n".join(lines) + "\n"
     (open(a.output, "w") if a.output != "-" else sys.stdout).write(text)
     if a.csv:
