@@ -253,9 +253,10 @@ def estimate(bench_all, measured, target):
 def table1_section(path):
     rows = list(csv.DictReader(open(path)))
     out = ["## Table I: ours against the paper's", "",
-           "Ours: N = %s, mean +- standard error over the configurations (seeds x steady snapshots, "
-           "correlated along the strain, so the errors are optimistic); paper: N = 2000, 50-70 configurations. "
-           "dev = (ours - paper) / error." % (rows[0]["n"] if rows else "?"), "",
+           "Ours: N = %s, %s seeds; mean over the configurations (seeds x steady snapshots) +- the larger of the "
+           "standard error over all configurations (optimistic: snapshots of one run are correlated) and that of "
+           "the seed means (independent, few); paper: N = 2000, 50-70 configurations. dev = (ours - paper) / error."
+           % (rows[0]["n"] if rows else "?", rows[0].get("seeds", "?") if rows else "?"), "",
            "| phi | configs | <Z> | paper | dev | Q6 | paper | rattlers | paper | dev | <Z_NR> | paper | dev |",
            "|---|---:|---|---:|---:|---|---:|---|---:|---:|---|---:|---:|"]
     worst = []

@@ -14,20 +14,41 @@ def num(x):
     return nan if x is None else x
 
 
+def seed_error(per_file, q):
+    """Standard error from the per-file (per-seed) means: the seeds are independent, the
+    snapshots of one run are not (correlated along the strain), so with several seeds this is
+    the honest error; nan with fewer than two files."""
+    by = {}
+    for r in per_file:
+        if r.get(q) is not None:
+            by.setdefault(r["file"], []).append(r[q])
+    m = [sum(v) / len(v) for v in by.values()]
+    if len(m) < 2:
+        return nan
+    mu = sum(m) / len(m)
+    return (sum((x - mu) ** 2 for x in m) / (len(m) - 1) / len(m)) ** 0.5
+
+
 paper = {r["phi"]: r for r in csv.DictReader(l for l in open(snakemake.input.paper) if not l.startswith("#"))}
 keys = [("Z", "Z"), ("Q6", "Q6"), ("rattler_fraction", "rattler_fraction"), ("Z_non_rattler", "Z_non_rattler")]
 rows = []
 for phi, path in zip(snakemake.params.phis, snakemake.input.fabric):
     d = json.load(open(path))
-    row = {"phi": phi, "n": snakemake.params.n, "configurations": d["samples"]}
+    row = {"phi": phi, "n": snakemake.params.n, "configurations": d["samples"],
+           "seeds": len({r["file"] for r in d.get("per_file", [])})}
     for ours, theirs in keys:
         row[ours] = num(d["mean"][ours]["mean"])
-        row[ours + "_err"] = num(d["mean"][ours]["stderr"])
+        pooled, seeds = num(d["mean"][ours]["stderr"]), seed_error(d.get("per_file", []), ours)
+        row[ours + "_err_pooled"], row[ours + "_err_seeds"] = pooled, seeds
+        # The error quoted: the larger of the two (pooled snapshots underestimate it when the
+        # snapshots are correlated; the seed estimate is noisy with few seeds).
+        row[ours + "_err"] = max(pooled, seeds) if seeds == seeds else pooled
         p = paper.get(phi) or paper.get(phi.rstrip("0"))
         row["paper_" + ours] = float(p[theirs]) if p else float("nan")
     rows.append(row)
 
-fields = ["phi", "n", "configurations"] + [k for o, _ in keys for k in (o, o + "_err", "paper_" + o)]
+fields = ["phi", "n", "configurations", "seeds"] + [k for o, _ in keys for k in
+                                                   (o, o + "_err", o + "_err_pooled", o + "_err_seeds", "paper_" + o)]
 with open(snakemake.output.csv, "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=fields)
     w.writeheader()
@@ -37,8 +58,9 @@ with open(snakemake.output.csv, "w", newline="") as f:
 with open(snakemake.output.md, "w") as f:
     f.write("# Table I: steady-state sheared packings (ours: N = %s; paper: N = 2000, 50-70 configurations)\n\n"
             % snakemake.params.n)
-    f.write("Contacts: r < sigma + 1e-5; rattlers: Z <= 3 (one pass). Ours: mean +- standard error over the\n"
-            "configurations (seeds x steady-state snapshots, which are correlated along the strain).\n\n")
+    f.write("Contacts: r < sigma + 1e-5; rattlers: Z <= 3 (one pass). Ours: mean over the configurations (seeds x\n"
+            "steady-state snapshots) +- the larger of two standard errors: over all configurations (optimistic: the\n"
+            "snapshots of one run are correlated along the strain) and over the seed means (independent, but few).\n\n")
     f.write("| phi | configs | <Z> | paper | Q6 | paper | rattlers | paper | <Z_NR> | paper |\n")
     f.write("|---|---:|---|---:|---|---:|---|---:|---|---:|\n")
     for r in rows:

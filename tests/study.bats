@@ -211,6 +211,8 @@ rows = list(csv.DictReader(open('results/table1.csv')))
 assert [r['phi'] for r in rows] == ['0.45', '0.50', '0.61'], rows
 assert all(int(r['configurations']) == 6 for r in rows), rows   # 2 seeds x 3 snapshots
 assert all(0 <= float(r['Z']) < 12 and float(r['paper_Z']) > 0 for r in rows), rows
+# The quoted error is the larger of the pooled and the between-seed standard errors.
+assert all(r['seeds'] == '2' and float(r['Z_err']) == max(float(r['Z_err_pooled']), float(r['Z_err_seeds'])) for r in rows), rows
 f = h5py.File('results/shear/n~64/phi~0.50/dgamma~1e-3/mu~0/damping~0/seed~1.h5', 'r')
 assert abs(f['particles/all/box/shear_strain/value'][-1] - 0.2) < 1e-12
 assert len(f['observables/shear_stress_before/value']) == 201
