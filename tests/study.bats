@@ -60,24 +60,21 @@ setup() {
   assert_output --partial "exclusiveMinimum"
 }
 
+# A points table (printf format, then its arguments) must be refused with the message $1.
+refuse_points() {
+  local msg=$1; shift
+  printf "$@" > bad.tsv
+  run /usr/bin/snakemake -n --configfile config/test.yaml --config points=bad.tsv
+  [[ $status -ne 0 ]] || { echo "accepted: $(cat bad.tsv)"; return 1; }
+  assert_output --partial "$msg"
+}
+
 @test "the points table: a bad row and a frictional row are refused, naming the file and row" {
-  printf 'n\tphi\tdgamma\tseeds\n64\t0.50\t1e-3\t-2\n' > bad.tsv
-  run /usr/bin/snakemake -n --configfile config/test.yaml --config points=bad.tsv
-  [[ $status -ne 0 ]]
-  assert_output --partial "bad.tsv row 1: need n >= 1, seeds >= 1"
-  printf 'n\tphi\tdgamma\tseeds\tmu\tdamping\n64\t0.50\t1e-3\t2\t0.1\t0\n' > bad.tsv
-  run /usr/bin/snakemake -n --configfile config/test.yaml --config points=bad.tsv
-  [[ $status -ne 0 ]]
-  assert_output --partial "mu = 0.1, damping = 0 need the DEM stage"
-  printf 'n\tphi\tseeds\n64\t0.50\t2\n' > bad.tsv
-  run /usr/bin/snakemake -n --configfile config/test.yaml --config points=bad.tsv
-  [[ $status -ne 0 ]]
-  assert_output --partial "missing columns ['dgamma']"
+  refuse_points "bad.tsv row 1: need n >= 1, seeds >= 1" 'n\tphi\tdgamma\tseeds\n64\t0.50\t1e-3\t-2\n'
+  refuse_points "mu = 0.1, damping = 0 need the DEM stage" 'n\tphi\tdgamma\tseeds\tmu\tdamping\n64\t0.50\t1e-3\t2\t0.1\t0\n'
+  refuse_points "missing columns ['dgamma']" 'n\tphi\tseeds\n64\t0.50\t2\n'
   # A main-grid point takes its seeds from initial_states.seeds, not from the table.
-  printf 'n\tphi\tdgamma\tseeds\n64\t0.50\t1e-3\t5\n' > bad.tsv
-  run /usr/bin/snakemake -n --configfile config/test.yaml --config points=bad.tsv
-  [[ $status -ne 0 ]]
-  assert_output --partial "is a point of the main grid; its seeds come from initial_states.seeds (2)"
+  refuse_points "is a point of the main grid; its seeds come from initial_states.seeds (2)" 'n\tphi\tdgamma\tseeds\n64\t0.50\t1e-3\t5\n'
   # One spelling per number: 1.0e-3 and 0.5 name the main grid's point, so no job is added.
   printf 'n\tphi\tdgamma\tseeds\n64\t0.5\t1.0e-3\t2\n' > same.tsv
   run -0 /usr/bin/snakemake -n -q --configfile config/test.yaml --config points=same.tsv
