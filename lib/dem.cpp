@@ -1,0 +1,418 @@
+#include "dem.hpp"
+
+#include "errors.hpp"
+#include "neighbors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace sj {
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+bool pair_less(int ai, int aj, const Int3& as, int bi, int bj, const Int3& bs) {
+  if (ai != bi) return ai < bi;
+  if (aj != bj) return aj < bj;
+  return std::lexicographical_compare(as.data(), as.data() + 3, bs.data(), bs.data() + 3);
+}
+
+// Spectral radius of the integrator's one-step map for x'' = -w^2 x - c x'. The state is
+// (x, v, a): the force of a step was computed with the predicted velocity, not with v.
+double spectral_radius(double w2, double c, double h) {
+  Eigen::Matrix3d m;
+  for (int col = 0; col < 3; ++col) {
+    const double x = col == 0, v = col == 1, a = col == 2;
+    const double vh = v + 0.5 * h * a, x1 = x + h * vh, vp = vh + 0.5 * h * a;
+    const double a1 = -w2 * x1 - c * vp;
+    m(0, col) = x1, m(1, col) = vh + 0.5 * h * a1, m(2, col) = a1;
+  }
+  return m.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+}  // namespace
+
+void check_params(const DemParams& p) {
+  auto need = [](double v, bool ok, const std::string& what) {
+    if (!std::isfinite(v) || !ok) throw UsageError(what + " (got " + fmt(v) + ")");
+  };
+  need(p.kn, p.kn > 0, "--kn must be positive and finite");
+  need(p.kt, p.kt >= 0, "--kt must be >= 0 and finite");
+  need(p.zeta_n, p.zeta_n >= 0, "--zeta-n must be >= 0 and finite");
+  need(p.zeta_t, p.zeta_t >= 0, "--zeta-t must be >= 0 and finite");
+  need(p.mu, p.mu >= 0, "--mu must be >= 0 and finite");
+  need(p.eta, p.eta >= 0, "--eta must be >= 0 and finite");
+  need(p.mass, p.mass > 0, "the sphere mass must be positive and finite");
+}
+
+double stability_bound(double omega, double rate) {
+  const double w2 = omega * omega, top = std::max(omega, rate);
+  if (!(top > 0)) return std::numeric_limits<double>::infinity();
+  const double hmax = 4 / top;
+  const int grid = 4000;
+  double lo = 0, hi = 0;
+  for (int k = 1; k <= grid; ++k) {
+    const double h = hmax * k / grid;
+    if (spectral_radius(w2, rate, h) > 1 + 1e-12) {
+      lo = hmax * (k - 1) / grid, hi = h;
+      break;
+    }
+    lo = h;
+  }
+  if (hi == 0) return hmax;  // not reached for the modes of this model
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (spectral_radius(w2, rate, mid) > 1 + 1e-12 ? hi : lo) = mid;
+  }
+  return lo;
+}
+
+TimeScales time_scales(const DemParams& p, int z_max) {
+  TimeScales ts;
+  const double solvent = p.eta / p.mass;
+  auto add = [&](const std::string& part, double omega, double rate) {
+    ts.parts.push_back({part, omega, rate, stability_bound(omega, rate), omega > 0 ? M_PI / omega : 0});
+  };
+  add("normal contact", std::sqrt(p.kn / p.m_eff()), p.zeta_n + solvent);
+  // Tangential relative motion of the contact points: 1/m_t = 2/m + 2 R^2/I = 7/m.
+  if (p.tangential()) add("tangential contact with rotation", std::sqrt(7 * p.kt / p.mass), 3.5 * p.zeta_t + solvent);
+  if (p.eta > 0) add("solvent", 0, solvent);
+  ts.bound = std::numeric_limits<double>::infinity();
+  ts.default_dt = std::numeric_limits<double>::infinity();
+  for (const TimeScale& t : ts.parts) {
+    if (t.bound < ts.bound) ts.bound = t.bound, ts.limiting = t.part;
+    if (t.omega > 0) ts.default_dt = std::min(ts.default_dt, t.contact_time / 50);
+    if (t.rate > 0) ts.default_dt = std::min(ts.default_dt, 0.1 / t.rate);
+  }
+  if (z_max > 0) {
+    const bool rot = p.tangential();
+    const double g = rot ? 2 * (1 + std::sqrt(2.5)) * std::sqrt(2.5) / p.mass : 2 / p.mass;
+    const double k = rot ? std::max(p.kn, p.kt) : p.kn;
+    const double c = p.m_eff() * (rot ? std::max(p.zeta_n, p.zeta_t) : p.zeta_n);
+    const double omega = std::sqrt(z_max * g * k), rate = z_max * g * c + solvent;
+    ts.parts.push_back({"contact network (z_max = " + std::to_string(z_max) + ")", omega, rate,
+                        stability_bound(omega, rate), M_PI / omega});
+    ts.network_bound = ts.parts.back().bound;
+    ts.default_dt = std::min(ts.default_dt, ts.network_bound);
+  }
+  return ts;
+}
+
+int max_coordination(const Box& box, const Positions& x, const std::vector<double>& diameter) {
+  const double dmax = *std::max_element(diameter.begin(), diameter.end());
+  std::vector<int> z(x.size(), 0);
+  for (const PairImage& q : neighbor_pairs(box, x, dmax)) {
+    const double sigma = 0.5 * (diameter[(size_t)q.i] + diameter[(size_t)q.j]);
+    if (q.i != q.j && (x[(size_t)q.j] - x[(size_t)q.i] + box.image(q.shift)).squaredNorm() < sigma * sigma)
+      ++z[(size_t)q.i], ++z[(size_t)q.j];
+  }
+  return z.empty() ? 0 : *std::max_element(z.begin(), z.end());
+}
+
+DemSystem::DemSystem(const Box& box, Positions x, std::vector<double> diameter, const DemParams& params, double dt,
+                     double skin)
+    : box_(box), x_(std::move(x)), diameter_(std::move(diameter)), p_(params), dt_(dt), skin_(skin) {
+  check_params(p_);
+  const size_t n = x_.size();
+  if (n == 0 || diameter_.size() != n) throw InternalError("DemSystem: diameters and positions differ in size");
+  if (!(dt_ > 0) || !std::isfinite(dt_)) throw InternalError("DemSystem: the time step must be positive");
+  rc_ = *std::max_element(diameter_.begin(), diameter_.end());
+  if (box_.perpendicular_widths().minCoeff() <= rc_)
+    throw DataError("", "the box is narrower than a sphere diameter (a sphere would touch its own image)");
+  inv_inertia_.resize(n);
+  for (size_t i = 0; i < n; ++i) inv_inertia_[i] = 10 / (p_.mass * diameter_[i] * diameter_[i]);
+  const Positions zero(n, Vec3::Zero());
+  v_ = w_ = f_ = torque_ = vp_ = wp_ = fd_ = td_ = fs_ = fd_old_ = td_old_ = fs_old_ = zero;
+  build_list();
+  set_velocities(zero);
+}
+
+void DemSystem::set_velocities(const Positions& v, const Positions& omega) {
+  const size_t n = x_.size();
+  if (v.size() != n || (!omega.empty() && omega.size() != n))
+    throw InternalError("DemSystem: velocities do not match the particles");
+  v_ = vp_ = v;
+  w_ = wp_ = omega.empty() || !p_.tangential() ? Positions(n, Vec3::Zero()) : omega;
+  for (Vec3& s : spring_) s.setZero();
+  work_ = DemWork{};
+  evaluate(false);
+  const DemMeasures m = measure();
+  e0_ = m.energy();
+  max_balance_ = max_balance_time_ = 0;
+}
+
+void DemSystem::build_list() {
+  std::vector<PairImage> found = neighbor_pairs(box_, x_, rc_ + skin_);
+  found.erase(std::remove_if(found.begin(), found.end(), [](const PairImage& q) { return q.i == q.j; }), found.end());
+  std::sort(found.begin(), found.end(),
+            [](const PairImage& a, const PairImage& b) { return pair_less(a.i, a.j, a.shift, b.i, b.j, b.shift); });
+  std::vector<Pair> next;
+  next.reserve(found.size());
+  for (const PairImage& q : found) next.push_back({q.i, q.j, q.shift, box_.image(q.shift)});
+  // Carry the per-pair state over (both lists sorted). A pair that left the list was not in
+  // contact (it moved beyond the skin), so its spring was already zero.
+  std::vector<Vec3> spring(p_.history() ? next.size() : 0, Vec3::Zero());
+  std::vector<int> initial(next.size(), -1);
+  size_t a = 0;
+  for (size_t b = 0; b < next.size(); ++b) {
+    while (a < pairs_.size() &&
+           pair_less(pairs_[a].i, pairs_[a].j, pairs_[a].shift, next[b].i, next[b].j, next[b].shift))
+      ++a;
+    if (a < pairs_.size() && pairs_[a].i == next[b].i && pairs_[a].j == next[b].j && pairs_[a].shift == next[b].shift) {
+      if (!spring.empty() && !spring_.empty()) spring[b] = spring_[a];
+      if (!initial_id_.empty()) initial[b] = initial_id_[a];
+    }
+  }
+  pairs_ = std::move(next);
+  spring_ = std::move(spring);
+  initial_id_ = std::move(initial);
+  x_ref_ = x_;
+  ++builds_;
+}
+
+void DemSystem::maybe_rebuild() {
+  double umax2 = 0;
+  for (size_t i = 0; i < x_.size(); ++i) umax2 = std::max(umax2, (x_[i] - x_ref_[i]).squaredNorm());
+  // Two spheres each moved less than skin/2: no unlisted pair can have come within rc.
+  if (4 * umax2 >= skin_ * skin_) build_list();
+}
+
+template <bool kTangential, bool kHistory>
+void DemSystem::pair_loop(bool advance_springs) {
+  const double kn = p_.kn, kt = p_.kt, mu = p_.mu, h = dt_;
+  const double cn = p_.m_eff() * p_.zeta_n, ct = p_.m_eff() * p_.zeta_t;
+  for (size_t k = 0; k < pairs_.size(); ++k) {
+    const Pair& q = pairs_[k];
+    const size_t i = (size_t)q.i, j = (size_t)q.j;
+    const Vec3 d = x_[j] - x_[i] + q.offset;
+    const double sigma = 0.5 * (diameter_[i] + diameter_[j]), r2 = d.squaredNorm();
+    if (r2 >= sigma * sigma) {  // open: the contact ends, and the energy of its spring is lost
+      if (kHistory && spring_[k] != Vec3::Zero()) {
+        slip_loss_ += 0.5 * kt * spring_[k].squaredNorm();
+        spring_[k].setZero();
+      }
+      const int id = initial_id_[k];
+      if (id >= 0 && initial_alive_flag_[(size_t)id]) initial_alive_flag_[(size_t)id] = 0, --initial_alive_;
+      continue;
+    }
+    const double r = std::sqrt(r2), delta = sigma - r;
+    const Vec3 n = d / r;
+    const double ri = 0.5 * diameter_[i], rj = 0.5 * diameter_[j];
+    Vec3 vrel = vp_[i] - vp_[j];
+    if (kTangential) vrel += (ri * wp_[i] + rj * wp_[j]).cross(n);
+    const double vn = vrel.dot(n);  // d(delta)/dt
+    double fn = kn * delta + cn * vn;
+    if (p_.clip_normal && fn < 0) fn = 0;
+    u_normal_ += 0.5 * kn * delta * delta;
+    Vec3 fi = -fn * n;
+    Vec3 fdi = -(fn - kn * delta) * n;  // the non-spring part: dashpot (and the clip)
+    Vec3 ft = Vec3::Zero(), s = Vec3::Zero();
+    bool slide = false;
+    if (kTangential) {
+      const Vec3 vt = vrel - vn * n;
+      Vec3 s_start = Vec3::Zero(), ds = Vec3::Zero();
+      if (kHistory) {
+        s = spring_[k];
+        if (advance_springs) {
+          // Rigid rotation into the current tangent plane (length kept: no energy change),
+          // then the tangential displacement of this step, from the half-step velocities.
+          const double s2 = s.squaredNorm();
+          if (s2 > 0) {
+            s -= s.dot(n) * n;
+            const double p2 = s.squaredNorm();
+            s = p2 > 0 ? Vec3(s * std::sqrt(s2 / p2)) : Vec3::Zero();
+          }
+          const Vec3 vh = v_[i] - v_[j] + (ri * w_[i] + rj * w_[j]).cross(n);
+          s_start = s;
+          ds = h * (vh - vh.dot(n) * n);
+          s += ds;
+        }
+        ft = -kt * s - ct * vt;
+      } else {
+        ft = -ct * vt;
+      }
+      const double limit = mu * std::abs(fn), f2 = ft.squaredNorm();
+      if (f2 > limit * limit) {
+        slide = true;
+        ft *= limit / std::sqrt(f2);
+        // The spring is rescaled to the Coulomb limit (kt |s| <= mu |F_n|); below the limit
+        // (the dashpot made the excess) it is kept. Dissipated by sliding: the work done on
+        // the spring over the step, kt (s_start + s_end)/2 . ds (the trapezoid that Verlet's
+        // kinetic energy registers), minus the change of its energy (zero for a stuck step).
+        const double s2 = kHistory ? s.squaredNorm() : 0, smax = limit / kt;
+        if (kHistory && s2 > smax * smax) {
+          s *= smax / std::sqrt(s2);
+          slip_loss_ += kt * (0.5 * (s_start + s).dot(ds) - 0.5 * (s.squaredNorm() - s_start.squaredNorm()));
+        }
+      }
+      Vec3 fdt = ft;  // the non-spring part of the tangential force
+      if (kHistory) {
+        spring_[k] = s;
+        u_tangential_ += 0.5 * kt * s.squaredNorm();
+        fdt += kt * s;
+      }
+      fi += ft;
+      fdi += fdt;
+      const Vec3 nxf = n.cross(ft), nxfd = n.cross(fdt);
+      torque_[i] += ri * nxf;
+      torque_[j] += rj * nxf;
+      td_[i] += ri * nxfd;
+      td_[j] += rj * nxfd;
+    }
+    f_[i] += fi;
+    f_[j] -= fi;
+    fd_[i] += fdi;
+    fd_[j] -= fdi;
+    virial_ += fi * d.transpose();
+    sliding_ += slide;
+    contacts_.push_back({q.i, q.j, q.shift, delta, fn, ft, s, slide});
+  }
+  if (kHistory) peak_springs_ = std::max(peak_springs_, (long)contacts_.size());
+}
+
+void DemSystem::evaluate(bool advance_springs) {
+  const size_t n = x_.size();
+  u_normal_ = u_tangential_ = slip_loss_ = 0;
+  virial_.setZero();
+  sliding_ = 0;
+  contacts_.clear();
+  for (size_t i = 0; i < n; ++i) {
+    fs_[i] = -p_.eta * vp_[i];
+    f_[i] = fs_[i];
+    fd_[i].setZero();
+    torque_[i].setZero();
+    td_[i].setZero();
+  }
+  if (!p_.tangential())
+    pair_loop<false, false>(advance_springs);
+  else if (!p_.history())
+    pair_loop<true, false>(advance_springs);
+  else
+    pair_loop<true, true>(advance_springs);
+}
+
+void DemSystem::step() {
+  const size_t n = x_.size();
+  const double h = dt_, half = 0.5 * dt_, inv_m = 1 / p_.mass;
+  const bool rotation = p_.tangential();
+  v_old_ = v_, w_old_ = w_;
+  fd_.swap(fd_old_), td_.swap(td_old_), fs_.swap(fs_old_);
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3 a = f_[i] * inv_m;
+    v_[i] += half * a;
+    x_[i] += h * v_[i];
+    vp_[i] = v_[i] + half * a;
+    if (rotation) {
+      const Vec3 alpha = torque_[i] * inv_inertia_[i];
+      w_[i] += half * alpha;
+      wp_[i] = w_[i] + half * alpha;
+    }
+  }
+  maybe_rebuild();
+  evaluate(true);
+  // Velocity Verlet changes the kinetic energy by exactly (dt/2) sum (F(t) + F(t+dt)).vbar,
+  // vbar the mean of the velocities at both ends (the same for torques): the part of that
+  // done by the dashpots, the clip and the solvent is the work they dissipated.
+  double damping = 0, solvent = 0;
+  for (size_t i = 0; i < n; ++i) {
+    v_[i] += half * inv_m * f_[i];
+    const Vec3 vbar = 0.5 * (v_old_[i] + v_[i]);
+    damping -= (fd_old_[i] + fd_[i]).dot(vbar);
+    solvent -= (fs_old_[i] + fs_[i]).dot(vbar);
+    if (rotation) {
+      w_[i] += half * inv_inertia_[i] * torque_[i];
+      damping -= (td_old_[i] + td_[i]).dot(0.5 * (w_old_[i] + w_[i]));
+    }
+  }
+  work_.damping += half * damping;
+  work_.solvent += half * solvent;
+  work_.sliding += slip_loss_;
+  ++steps_;
+  track_balance();
+}
+
+void DemSystem::track_balance() {
+  double ke = 0, rot = 0;
+  for (size_t i = 0; i < x_.size(); ++i) ke += v_[i].squaredNorm(), rot += w_[i].squaredNorm() / inv_inertia_[i];
+  const double e = 0.5 * p_.mass * ke + 0.5 * rot + u_normal_ + u_tangential_;
+  const double err = std::abs(e + work_.total() - e0_);
+  if (!std::isfinite(err))
+    throw NotDoneError("the dynamics became unstable at t = " + fmt(time()) +
+                       " (non-finite energy): lower the time step");
+  if (e0_ > 0 && err > 10 * e0_)
+    throw NotDoneError("the energy balance is off by more than 10 E(0) at t = " + fmt(time()) +
+                       ": unstable (many-body modes are stiffer than a binary contact), lower the time step");
+  if (err > max_balance_) max_balance_ = err, max_balance_time_ = time();
+}
+
+DemMeasures DemSystem::measure() const {
+  DemMeasures m;
+  const double vol = box_.volume();
+  for (size_t i = 0; i < x_.size(); ++i) {
+    m.kinetic += 0.5 * p_.mass * v_[i].squaredNorm();
+    m.rotational += 0.5 * w_[i].squaredNorm() / inv_inertia_[i];
+    m.stress_kinetic -= p_.mass * v_[i] * v_[i].transpose();
+  }
+  m.stress_kinetic /= vol;
+  m.stress_contact = virial_ / vol;
+  m.pressure = -(m.stress_contact + m.stress_kinetic).trace() / 3;
+  m.normal_spring = u_normal_;
+  m.tangential_spring = u_tangential_;
+  m.contacts = (long)contacts_.size();
+  m.sliding = sliding_;
+  return m;
+}
+
+Vec3 DemSystem::momentum() const {
+  Vec3 p = Vec3::Zero();
+  for (const Vec3& v : v_) p += p_.mass * v;
+  return p;
+}
+
+void DemSystem::mark_initial_contacts() {
+  initial_id_.assign(pairs_.size(), -1);
+  initial_alive_flag_.clear();
+  for (size_t k = 0; k < pairs_.size(); ++k) {
+    const Pair& q = pairs_[k];
+    const double sigma = 0.5 * (diameter_[(size_t)q.i] + diameter_[(size_t)q.j]);
+    if ((x_[(size_t)q.j] - x_[(size_t)q.i] + q.offset).squaredNorm() < sigma * sigma) {
+      initial_id_[k] = (int)initial_alive_flag_.size();
+      initial_alive_flag_.push_back(1);
+    }
+  }
+  initial_total_ = initial_alive_ = (long)initial_alive_flag_.size();
+}
+
+DemStart prepare_start(const Box& box, const Positions& x, const std::vector<double>& diameter, double compress,
+                       double dgamma) {
+  DemStart st{box, x, diameter};
+  for (double& d : st.diameter) d *= 1 + compress;
+  for (Vec3& r : st.x) r[0] += dgamma * r[2];
+  st.box.set_shear_strain(box.shear_strain() + dgamma);
+  return st;
+}
+
+Verdict jamming_verdict(const std::vector<double>& time, const std::vector<double>& stress,
+                        const std::vector<double>& z) {
+  Verdict v;
+  const size_t rows = time.size();
+  if (rows == 0) return v;
+  const size_t from = std::min(rows - 1, (size_t)std::floor(0.9 * (double)rows));
+  double s = 0, zz = 0;
+  for (size_t k = from; k < rows; ++k) s += stress[k], zz += z[k];
+  v.stress0 = stress[0], v.z0 = z[0], v.window_from = time[from];
+  v.stress_final = s / (double)(rows - from), v.z_final = zz / (double)(rows - from);
+  v.jammed = v.z0 > 0 && std::abs(v.stress_final) >= Verdict::kStressFraction * std::abs(v.stress0) &&
+             v.z_final >= Verdict::kZFraction * v.z0;
+  return v;
+}
+
+}  // namespace sj

@@ -1,0 +1,234 @@
+// Frictional discrete-element dynamics (DEM) of spheres: the linear spring-dashpot model of
+// the paper's SI ("Lower limit for shear jamming in the presence of friction"),
+//
+//   F_i = -(kn delta + m_eff zeta_n v_n) n  +  F_t,   F_t = -(kt s + m_eff zeta_t v_t),
+//   |F_t| <= mu |F_n| (Coulomb), optional solvent drag -eta v_i on every sphere,
+//
+// for a pair i, j with d = r_j - r_i (+ image), r = |d|, n = d / r, overlap
+// delta = (sigma_i + sigma_j)/2 - r > 0. v_rel = v_i - v_j + (R_i w_i + R_j w_j) x n is the
+// velocity of i's contact point relative to j's (R = sigma/2, the lever arm of LAMMPS's
+// gran/hooke/history); v_n = v_rel.n = d(delta)/dt and v_t = v_rel - v_n n. Every sphere has
+// mass m (default 1) and the solid-sphere moment of inertia I = m sigma^2 / 10, so a
+// tangential force gives the torques R_i n x F_t on i and R_j n x F_t on j.
+//
+// Choices (documented in README "dem-friction"):
+//  - The normal force is clipped at zero (no attraction from the dashpot as the spheres part,
+//    Schwager & Poeschel 2007); DemParams::clip_normal = false gives the paper's equation
+//    literally (and LAMMPS's gran/hooke/history).
+//  - Cundall-Strack tangential spring s per contact: created at zero when the contact forms,
+//    rotated rigidly into the current tangent plane every step (its length kept), advanced by
+//    the half-step tangential velocity (as positions are), deleted when the contact opens.
+//    Sliding (|F_t| > mu |F_n|): F_t is scaled to the Coulomb limit mu |F_n| (its direction
+//    kept) and the spring rescaled to that limit, kt |s| <= mu |F_n| (without tangential
+//    damping this is LAMMPS's gran/hooke/history rule; with it, LAMMPS instead resets s to
+//    -(F_t + m_eff zeta_t v_t)/kt, which can store energy taken from the dashpot). The spring
+//    energy lost at a rescale, and all of it when the contact opens, is dissipated work.
+//  - Leave out what is not needed: mu = 0 (or kt = zeta_t = 0) has no tangential force, no
+//    torques, no rotation; kt = 0 has no spring storage (a tangential dashpot only). The three
+//    cases are separate instantiations of one pair loop, not branches in it.
+//
+// Integrator: velocity Verlet (kick, drift, force, kick) for positions and angular velocities;
+// velocity-dependent forces use the predicted velocity v(t) + dt a(t), second order like the
+// rest. Dissipated work W is accumulated from its own definitions, never as "what the energy
+// lost": the work the dashpots, the clip and the solvent did on the integrated trajectory
+// (Verlet's exact kinetic-energy identity, split by force), plus the spring energy lost at
+// each Coulomb rescale and when a contact with a spring opens. E(t) + W(t) - E(0) is then the
+// integration error of the springs (pure energy drift when nothing dissipates), second order
+// in dt without sliding (~1.3 with many sliding contacts: bench/bench-dem.sh). The box is
+// fixed during the run (Lees-Edwards at a fixed tilt: images do not stream), so periodic
+// images move with their particles.
+#pragma once
+#include "box.hpp"
+#include "vec.hpp"
+
+#include <string>
+#include <vector>
+
+namespace sj {
+
+struct DemParams {
+  double kn = 2, kt = 2;          // normal and tangential spring constants
+  double zeta_n = 0, zeta_t = 0;  // normal and tangential damping rates (times m_eff: forces)
+  double mu = 0;                  // Coulomb friction coefficient
+  double eta = 0;                 // solvent drag coefficient: F = -eta v
+  double mass = 1;                // of every sphere
+  bool clip_normal = true;        // no attraction: F_n = max(0, kn delta + m_eff zeta_n v_n)
+
+  // The parts the model has.
+  bool tangential() const { return mu > 0 && (kt > 0 || zeta_t > 0); }
+  bool history() const { return tangential() && kt > 0; }
+  double m_eff() const { return 0.5 * mass; }
+};
+
+// Throws UsageError naming the option when a parameter is impossible (negative, NaN, kn = 0).
+void check_params(const DemParams& p);
+
+// The explicit stability bound of the integrator for one linear mode x'' = -w^2 x - c x':
+// the largest dt at which the spectral radius of its one-step map stays <= 1 (2/w without
+// damping; 1/c without a spring, since the predicted velocity halves explicit Euler's 2/c;
+// less for both: 1.24/w at c = w/2). Infinity when w = c = 0.
+double stability_bound(double omega, double rate);
+
+// The stiff parts of the model. First as binary modes (what --dt is checked against): the
+// normal contact (omega^2 = kn / m_eff, rate zeta_n + eta/m), the tangential contact with
+// rotation (effective mass m/7 for solid spheres with lever arm sigma/2: omega^2 = 7 kt / m,
+// rate 3.5 zeta_t + eta/m), the solvent (rate eta/m). Then, when z_max > 0, the contact
+// network as a whole: a block-Gershgorin bound on the mass-weighted stiffness and damping
+// matrices of spheres with at most z_max contacts (per contact the relative contact velocity
+// has blocks of norm 1/sqrt(m) for translation and R/sqrt(I) = sqrt(2.5/m) for rotation, so
+// lambda <= z_max g max(k, c), g = 2/m without rotation, 2 (1 + sqrt 2.5) sqrt 2.5 / m =
+// 8.16/m with it). The network is what makes zeta_n = 30 with friction stiff: ~20 times a
+// binary contact.
+struct TimeScale {
+  std::string part;
+  double omega, rate, bound, contact_time;  // contact_time = pi / omega (0 without a spring)
+};
+struct TimeScales {
+  std::vector<TimeScale> parts;  // binary parts, then the network (if any)
+  double bound;                  // smallest bound of the binary parts: above it even an
+                                 // isolated contact is unstable (refused)
+  std::string limiting;          // its part
+  double network_bound = 0;      // stability bound of the network estimate (0: none)
+  // The default step: 1/50 of the shortest binary contact time pi/omega, 1/10 of the
+  // shortest binary damping time 1/rate, and the network bound (a Gershgorin bound is already
+  // an upper bound on the stiffest mode: 5-10x below where a zeta_n = 30 packing goes unstable).
+  double default_dt;
+};
+TimeScales time_scales(const DemParams& p, int z_max = 0);
+// Most contacts (overlapping pairs) of any sphere.
+int max_coordination(const Box& box, const Positions& x, const std::vector<double>& diameter);
+
+// One contact of the current state (after a step).
+struct DemContact {
+  int i, j;
+  Int3 shift;             // image of j
+  double overlap;         // delta
+  double normal_force;    // F_n (>= 0 when clipped)
+  Vec3 tangential_force;  // on i
+  Vec3 spring;            // s (zero without history)
+  bool sliding;           // at the Coulomb limit this step
+};
+
+// Dissipated work, accumulated (totals, not per particle).
+struct DemWork {
+  double damping = 0;  // normal and tangential dashpots, and the clip of the normal force
+  double sliding = 0;  // spring energy lost at Coulomb rescales and when contacts open
+  double solvent = 0;
+  double total() const { return damping + sliding + solvent; }
+};
+
+// What the state holds now (totals).
+struct DemMeasures {
+  double kinetic = 0, rotational = 0, normal_spring = 0, tangential_spring = 0;
+  double energy() const { return kinetic + rotational + normal_spring + tangential_spring; }
+  // Stress in the convention of harmonic.hpp: S = (1/V) sum over contacts F_i d^T (F_i the
+  // force on i), so S(0,2) = (1/V) dU/dgamma, positive in steady shear; kinetic part
+  // -(1/V) sum m v v^T. Pressure = -tr(S_contact + S_kinetic) / 3.
+  Mat3 stress_contact = Mat3::Zero(), stress_kinetic = Mat3::Zero();
+  double pressure = 0;
+  long contacts = 0, sliding = 0;
+};
+
+class DemSystem {
+ public:
+  // Spheres at rest at x; forces are evaluated at once. Throws DataError when a sphere could
+  // touch its own periodic image (a box narrower than the largest diameter).
+  DemSystem(const Box& box, Positions x, std::vector<double> diameter, const DemParams& params, double dt,
+            double skin = 0.1);
+  // Sets velocities (and angular velocities; empty: zero), clears the tangential springs and
+  // the dissipated work, re-evaluates forces and restarts the energy balance from here.
+  void set_velocities(const Positions& v, const Positions& omega = {});
+
+  void step();  // one time step; throws NotDoneError when the dynamics blow up
+
+  const Positions& positions() const { return x_; }
+  const Positions& velocities() const { return v_; }
+  const Positions& angular_velocities() const { return w_; }  // all zero without friction
+  const Box& box() const { return box_; }
+  const std::vector<double>& diameter() const { return diameter_; }
+  const DemParams& params() const { return p_; }
+  double dt() const { return dt_; }
+  long steps() const { return steps_; }
+  double time() const { return (double)steps_ * dt_; }
+
+  DemMeasures measure() const;
+  const DemWork& dissipated() const { return work_; }
+  const std::vector<DemContact>& contacts() const { return contacts_; }
+  Vec3 momentum() const;
+
+  // Energy balance: the energy at the start, and max_t |E(t) + W(t) - E(0)| (absolute) with
+  // the time it occurred (checked every step).
+  double initial_energy() const { return e0_; }
+  double max_balance_error() const { return max_balance_; }
+  double max_balance_time() const { return max_balance_time_; }
+
+  // The contacts of the current state become "initial"; surviving() counts those that have
+  // stayed closed at every step since.
+  void mark_initial_contacts();
+  long initial_contacts() const { return initial_total_; }
+  long surviving() const { return initial_alive_; }
+
+  long list_builds() const { return builds_; }
+  size_t spring_slots() const { return spring_.size(); }  // storage (0 without history)
+  long peak_springs() const { return peak_springs_; }     // most contacts holding a spring at once
+
+ private:
+  struct Pair {
+    int i, j;
+    Int3 shift;
+    Vec3 offset;
+  };
+  void build_list();
+  void maybe_rebuild();
+  void evaluate(bool advance_springs);
+  template <bool kTangential, bool kHistory>
+  void pair_loop(bool advance_springs);
+  void track_balance();
+
+  Box box_;
+  Positions x_, v_, w_, f_, torque_, vp_, wp_, x_ref_, v_old_, w_old_;
+  Positions fd_, td_, fs_, fd_old_, td_old_, fs_old_;  // dissipative forces, torques, solvent
+  std::vector<double> diameter_, inv_inertia_;
+  DemParams p_;
+  double dt_, skin_, rc_;
+  long steps_ = 0, builds_ = 0;
+  std::vector<Pair> pairs_;
+  std::vector<Vec3> spring_;     // per listed pair, only with history
+  std::vector<int> initial_id_;  // per listed pair: index into initial_open_, or -1
+  std::vector<char> initial_alive_flag_;
+  long initial_total_ = 0, initial_alive_ = 0, peak_springs_ = 0;
+  std::vector<DemContact> contacts_;
+  // From the last force evaluation.
+  double u_normal_ = 0, u_tangential_ = 0, slip_loss_ = 0;
+  Mat3 virial_ = Mat3::Zero();
+  long sliding_ = 0;
+  DemWork work_;
+  double e0_ = 0, max_balance_ = 0, max_balance_time_ = 0;
+};
+
+// The paper's start (SI): diameters scaled by (1 + compress), so every geometric neighbour
+// within sigma + compress touches, then the affine strain step x += dgamma z with the box
+// tilt following (Lees-Edwards; the strain is kept exact, the tilt reduced). The box then
+// stays fixed.
+struct DemStart {
+  Box box;
+  Positions x;
+  std::vector<double> diameter;
+};
+DemStart prepare_start(const Box& box, const Positions& x, const std::vector<double>& diameter, double compress,
+                       double dgamma);
+
+// Jammed or not, from the recorded contact shear stress and contact number: over the final
+// tenth of the run (at least the last row), jammed iff the start had contacts, the mean
+// contact shear stress keeps at least kStressFraction of its initial magnitude and the mean
+// Z at least kZFraction of the initial Z (the paper's SI Figs. 3-5: stress and Z either decay
+// to zero or stay near their initial values).
+struct Verdict {
+  static constexpr double kStressFraction = 0.1, kZFraction = 0.5;
+  bool jammed = false;
+  double stress0 = 0, stress_final = 0, z0 = 0, z_final = 0, window_from = 0;
+};
+Verdict jamming_verdict(const std::vector<double>& time, const std::vector<double>& stress,
+                        const std::vector<double>& z);
+
+}  // namespace sj

@@ -1,0 +1,160 @@
+#!/usr/bin/env bats
+# dem-friction from the command line: the pipe from aqs-shear with provenance and the
+# summary's error measure, the paper's two outcomes (a compressed jammed packing keeps its
+# stress and contacts under friction; a dilute sheared state at phi = 0.45 loses them for
+# any mu), no tangential history without friction, overdamped and mu = 100 runs, the
+# refusal of a time step above the stability bound, and bad values.
+
+bats_require_minimum_version 1.5.0
+setup_file() {
+  load helpers
+  export FIX="$BATS_FILE_TMPDIR/fix"
+  mkdir -p "$FIX"
+  # A jammed soft-sphere packing (as in aqs-shear.bats): random centres at phi = 0.66, minimised.
+  $PY - "$FIX/random066.xyz" <<'EOF'
+import sys, numpy as np
+n, phi = 128, 0.66
+L = (n * np.pi / 6 / phi) ** (1 / 3)
+x = np.random.default_rng(7).uniform(0, L, (n, 3))
+with open(sys.argv[1], "w") as f:
+    f.write("%d\nLattice=\"%r 0 0 0 %r 0 0 0 %r\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T T\"\n" % (n, L, L, L))
+    for r in x: f.write("X %r %r %r 0.5\n" % tuple(r))
+EOF
+  aqs-shear --strain 0 --ftol 1e-13 --reproducible "$FIX/random066.xyz" -o "$FIX/jammed066.h5" 2>/dev/null
+  # A dilute sheared state: hard-sphere fluid at 0.45, AQS to strain 0.3 (Z ~ 1.5 at tol 1e-5).
+  gen-hs -n 128 --phi 0.45 --equil-sweeps 100 --sweeps 20 --seed 5 --reproducible -o "$FIX/hs045.h5" 2>/dev/null
+  aqs-shear --dgamma 1e-4 --strain 0.3 --reproducible "$FIX/hs045.h5" -o "$FIX/sheared045.h5" 2>/dev/null
+}
+
+setup() {
+  load helpers
+  cd "$BATS_TEST_TMPDIR"
+}
+
+h5() { $PY -c "import h5py, numpy as np, json, sys; f = h5py.File('$1', 'r'); $2"; }
+
+@test "dem-friction: aqs-shear | dem-friction pipe; provenance, frames, velocities, series, summary" {
+  run -0 --separate-stderr bash -c "aqs-shear --strain 0 --contacts 1e-5 '$FIX/jammed066.h5' 2>/dev/null | dem-friction --time 5 - -o out.h5 --series rows.csv"
+  [ "$(summary_field "d['tool']")" = dem-friction ]
+  run -0 $PY -c "import json,sys; d = json.loads('''$(printf '%s\n' "$stderr" | tail -n 1)'''); e = d['error']; print(e['energy_balance'] < 1e-6, e['dt'] <= e['stability_bound'], d['wall_s'] > 0, d['work']['verdict'])"
+  assert_output "True True True jammed"
+  run -0 h5 out.h5 "
+p = json.loads(f['parameters/provenance'][()])
+a = f['particles/all']
+print([r['tool'] for r in p], 'wall_s' in p[-1]['result'], p[-1]['result']['error']['energy_balance'] < 1e-6)
+print(a['position/value'].shape[0], a['velocity/value'].shape == a['position/value'].shape, 'angular_velocity_z' in a)
+t = f['observables/energy/time'][:]
+print(len(t), t[0], t[-1], f['observables/surviving_contacts/value'][0])"
+  assert_line --index 0 "['aqs-shear', 'aqs-shear', 'dem-friction'] True True"
+  assert_line --index 1 "2 True True"
+  assert_line --index 2 "11 0.0 5.0 1.0"
+  # The CSV holds the same rows.
+  run -0 $PY -c "import numpy as np; d = np.genfromtxt('rows.csv', delimiter=',', names=True, skip_header=1); print(len(d), d['time'][-1])"
+  assert_output "11 5.0"
+}
+
+@test "dem-friction: a compressed jammed packing (phi = 0.66) keeps its stress and contacts for any mu" {
+  for args in "--mu 0.01" "--mu 1" "--mu 100" "--mu 1 --zeta-n 3"; do
+    run -0 --separate-stderr t dem-friction $args --time 20 "$FIX/jammed066.h5" -o out.h5
+    [ "$(summary_field "d['work']['verdict']")" = jammed ] || { echo "$args: $stderr"; return 1; }
+    run -0 $PY -c "import json; d = json.loads('''$(printf '%s\n' "$stderr" | tail -n 1)'''); c = d['work']['criterion']; print(c['z_initial'] > 6, c['z_final'] > 0.95 * c['z_initial'], abs(c['shear_stress_final']) > 0.5 * abs(c['shear_stress_initial']))"
+    assert_output "True True True"
+  done
+}
+
+@test "dem-friction: a dilute sheared state (phi = 0.45) loses every contact and its stress for any mu" {
+  for mu in 0.01 1 100; do
+    run -0 --separate-stderr t dem-friction --mu $mu --time 20 "$FIX/sheared045.h5" -o out.h5
+    [ "$(summary_field "d['work']['verdict']")" = unjammed ]
+    run -0 $PY -c "import json; d = json.loads('''$(printf '%s\n' "$stderr" | tail -n 1)'''); w = d['work']; c = w['criterion']; print(c['z_initial'] > 0.5, c['z_final'], abs(c['shear_stress_initial']) > 0, c['shear_stress_final'], w['surviving_contacts'])"
+    assert_output "True 0.0 True 0.0 0"
+  done
+}
+
+@test "dem-friction: mu = 0 keeps no tangential history and no rotation; mu > 0 does" {
+  run -0 --separate-stderr t dem-friction --mu 0 --time 5 "$FIX/jammed066.h5" -o frictionless.h5
+  [ "$(summary_field "d['work']['tangential_springs']")" = 0 ]
+  [ "$(summary_field "d['work']['rotation']")" = False ]
+  run -0 h5 frictionless.h5 "print('angular_velocity_x' in f['particles/all'], float(np.abs(f['observables/rotational_energy/value'][:]).max()))"
+  assert_output "False 0.0"
+  run -0 --separate-stderr t dem-friction --mu 1 --time 5 "$FIX/jammed066.h5" -o friction.h5
+  run -0 $PY -c "print($(summary_field "d['work']['tangential_springs']") > 300)"
+  assert_output "True"
+}
+
+@test "dem-friction: overdamped contacts (zeta_n = 30) and mu = 100 run stably at the default step" {
+  run -0 --separate-stderr t dem-friction --mu 1 --zeta-n 30 --time 5 "$FIX/jammed066.h5" -o od.h5
+  run -0 $PY -c "import json; d = json.loads('''$(printf '%s\n' "$stderr" | tail -n 1)'''); print(d['error']['energy_balance'] < 1e-8, d['work']['dissipated']['damping'] > 0)"
+  assert_output "True True"
+  run -0 --separate-stderr t dem-friction --mu 100 --strain-step 1e-3 --time 10 "$FIX/jammed066.h5" -o hi.h5
+  run -0 $PY -c "import json; d = json.loads('''$(printf '%s\n' "$stderr" | tail -n 1)'''); print(d['error']['energy_balance'] < 1e-6, d['work']['verdict'])"
+  assert_output "True jammed"
+}
+
+@test "dem-friction: a time step above the stability bound is refused, naming the bound; no output" {
+  run -1 --separate-stderr t dem-friction --zeta-n 30 --dt 0.05 "$FIX/jammed066.h5" -o out.h5
+  assert_one_line_error dem-friction "stability bound"
+  [[ $stderr == *"tangential contact with rotation"* ]]
+  assert_no_output out.h5
+  run -1 --separate-stderr t dem-friction --mu 0 --dt 1.5 "$FIX/jammed066.h5" -o out.h5
+  assert_one_line_error dem-friction "above the explicit stability bound 1 of the normal contact"
+  assert_no_output out.h5
+}
+
+@test "dem-friction: bad values and bad input give one line naming the option or file, no output" {
+  for bad in "--mu -1" "--kn 0" "--kn -2" "--time -1" "--zeta-n -3" "--eta -1" "--dt 0" "--compress 0.5" "--strain-step 1" "--mu nan"; do
+    run -2 --separate-stderr t dem-friction $bad "$FIX/jammed066.h5" -o out.h5
+    assert_one_line_error dem-friction "${bad%% *}"
+    assert_no_output out.h5
+  done
+  make_fixtures "$BATS_TEST_TMPDIR/zoo"
+  run -65 --separate-stderr t dem-friction "$BATS_TEST_TMPDIR/zoo/nan.xyz" -o out.h5
+  assert_one_line_error dem-friction "nan.xyz"
+  assert_no_output out.h5
+}
+
+@test "dem-friction: LAMMPS gran/hooke/history oracle (30 frictional spheres, tilted box, from rest)" {
+  [[ -x /usr/bin/lmp ]] || skip "LAMMPS (/usr/bin/lmp) is not installed"
+  # The same model with zeta = 0 (where the Coulomb rules coincide): random overlapping
+  # centres at phi = 0.5 in a box of tilt xz = 0.3 L, mu = 0.5, dt = 0.002, t = 2. Final
+  # velocities and angular velocities agree to ~1e-5 of their largest value (the difference
+  # is first order in dt: LAMMPS projects the spring into the tangent plane, we rotate it).
+  run -0 $PY - <<'EOF'
+import subprocess, numpy as np, h5py
+n, phi, tilt, steps, dt = 30, 0.5, 0.3, 1000, 0.002
+L = (n * np.pi / 6 / phi) ** (1 / 3)
+x = np.random.default_rng(3).uniform(0, 1, (n, 3)) @ np.array([[L, 0, tilt * L], [0, L, 0], [0, 0, L]]).T
+with open("start.xyz", "w") as f:
+    f.write("%d\nLattice=\"%r 0 0 0 %r 0 %r 0 %r\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T T\"\n" % (n, L, L, tilt * L, L))
+    for r in x: f.write("X %r %r %r 0.5\n" % tuple(r))
+with open("data.lmp", "w") as f:
+    f.write("oracle\n\n%d atoms\n1 atom types\n0 %r xlo xhi\n0 %r ylo yhi\n0 %r zlo zhi\n0 %r 0 xy xz yz\n\nAtoms\n\n" % (n, L, L, L, tilt * L))
+    for i, r in enumerate(x): f.write("%d 1 1.0 %r %r %r %r\n" % (i + 1, 6 / np.pi, *r))   # mass 1
+with open("in.lmp", "w") as f:
+    f.write(f"""units lj
+atom_style sphere
+boundary p p p
+comm_modify vel yes
+read_data data.lmp
+pair_style gran/hooke/history 2.0 2.0 0.0 0.0 0.5 0
+pair_coeff * *
+neighbor 0.3 bin
+neigh_modify delay 0 every 1 check yes
+fix 1 all nve/sphere
+timestep {dt}
+run {steps}
+write_dump all custom final.txt id vx vy vz omegax omegay omegaz modify sort id format float %.17g
+""")
+subprocess.run(["timeout", "60", "/usr/bin/lmp", "-in", "in.lmp", "-log", "none", "-screen", "none"], check=True)
+subprocess.run(["timeout", "60", "dem-friction", "--mu", "0.5", "--compress", "0", "--strain-step", "0", "--dt", str(dt),
+                "--time", str(steps * dt), "start.xyz", "-o", "dem.h5"], check=True, stderr=subprocess.DEVNULL)
+lam = np.loadtxt("final.txt", skiprows=9)
+a = h5py.File("dem.h5", "r")["particles/all"]
+v = a["velocity/value"][-1]
+w = np.stack([a["angular_velocity_" + c + "/value"][-1] for c in "xyz"], axis=1)
+dv = np.abs(v - lam[:, 1:4]).max() / np.abs(lam[:, 1:4]).max()
+dw = np.abs(w - lam[:, 4:7]).max() / np.abs(lam[:, 4:7]).max()
+print(dv < 1e-4, dw < 1e-4, np.abs(lam[:, 4:7]).max() > 0.1, dv, dw)
+EOF
+  assert_output --partial "True True True"
+}
