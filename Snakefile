@@ -4,8 +4,9 @@
 # and steady snapshots (fabric, gofr, percolate, freevol) -> Table I and the figures; beside
 # it: the strain series of Fig. 1, LS jamming of the sheared states (Fig. 3c), refinement
 # with smaller strain steps (SI Fig. 2), percolation at several N (Fig. 3d, SI Fig. 6), contact
-# forces of refined steady states (Fig. 3b), the initial states' equation of state, and a summary
-# with the cost of the paper-size study. DEM rules join later, into the same DAG.
+# forces of refined steady states (Fig. 3b), frictional DEM of the steady states (Fig. 4, SI
+# Figs. 3-5: grid rows with mu > 0), the initial states' equation of state, and a summary with
+# the cost of the paper-size study.
 #   snakemake -c2                                # default small config
 #   snakemake -c2 results/eos/eos.png            # one target pulls only its ancestors
 #   results/report.html                          # offline HTML report (rule report_html)
@@ -25,6 +26,7 @@ include: "rules/strain.smk"
 include: "rules/jamming.smk"
 include: "rules/refine.smk"
 include: "rules/forces.smk"
+include: "rules/dem.smk"
 include: "rules/summary.smk"
 
 rule all:

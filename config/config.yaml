@@ -15,6 +15,18 @@ shear:
   ftol: 1.0e-10
   snapshot_every: 0.1
   snapshot_from: 1.0      # steady-state snapshots: strain 1.0 .. 2.0
+dem:                      # Fig. 4, SI Figs. 3-5: steady states under friction (dem-friction)
+  phi: ["0.54", "0.58", "0.61"]
+  mu: [0.1, 1, 10, 100]
+  damping: [0, 3]         # zeta_n (zeta_t = zeta_n / 2)
+  seeds: 3
+  strain_step: 5.0e-5     # Delta gamma before the dynamics (the paper's)
+  time: 200
+  record_every: 1
+  series:                 # SI Fig. 3 is at 0.627 in the paper; 0.61 is the densest state here
+    - {name: si_fig3, phi: "0.61", damping: 0}
+    - {name: si_fig4, phi: "0.58", damping: 0}
+    - {name: si_fig5, phi: "0.58", damping: 3}
 points: config/points.tsv   # extra grid points (TSV: n, phi, dgamma, seeds, mu, damping) -> results/grid.csv
 analysis:
   tol: 1.0e-5             # the paper's contact tolerance

@@ -16,6 +16,18 @@ shear:
   ftol: 1.0e-10
   snapshot_every: 0.1
   snapshot_from: 1.5
+dem:           # Fig. 4, SI Figs. 3-5: mu from 0.01 to 100 in factors of 10, zeta_n = 0, 3, 30; 10 configurations
+  phi: ["0.54", "0.56", "0.58", "0.59", "0.61", "0.627"]
+  mu: [0.01, 0.1, 1, 10, 100]
+  damping: [0, 3, 30]
+  seeds: 10
+  strain_step: 5.0e-5
+  time: 1000
+  record_every: 1
+  series:
+    - {name: si_fig3, phi: "0.627", damping: 0}
+    - {name: si_fig4, phi: "0.58", damping: 0}
+    - {name: si_fig5, phi: "0.58", damping: 3}
 points: config/points-paper.tsv   # extra grid points (d_gamma dependence at 0.58) -> results/grid.csv
 analysis:
   tol: 1.0e-5

@@ -87,6 +87,30 @@ properties:
       ftol: {type: number, exclusiveMinimum: 0}
     required: [phi, dgamma, strain, ftol]
     additionalProperties: false
+  dem:
+    type: object
+    description: "Fig. 4, SI Figs. 3-5: the steady states at phi under friction mu and normal damping (dem-friction)"
+    properties:
+      phi: {$ref: "#/definitions/phi_list"}
+      mu: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+      damping: {type: array, minItems: 1, items: {type: number, minimum: 0}}
+      seeds: {type: integer, minimum: 1}
+      strain_step: {type: number, minimum: 0}
+      time: {type: number, exclusiveMinimum: 0}
+      record_every: {type: number, exclusiveMinimum: 0}
+      series:
+        type: array
+        description: "SI Figs. 3-5: stress and Z against time for every mu at one (phi, damping) each"
+        items:
+          type: object
+          properties:
+            name: {type: string, pattern: "^[a-z0-9_]+$"}
+            phi: {type: string, pattern: "^0\\.[0-9]+$"}
+            damping: {type: number, minimum: 0}
+          required: [name, phi, damping]
+          additionalProperties: false
+    required: [phi, mu, damping, strain_step, time, record_every]
+    additionalProperties: false
   points:
     type: string
     description: "TSV table of extra grid points (columns n, phi, dgamma, seeds; mu, damping reserved for DEM), sheared with the recipe of shear"

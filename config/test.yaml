@@ -14,6 +14,16 @@ shear:
   ftol: 1.0e-10
   snapshot_every: 0.05
   snapshot_from: 0.1
+dem:
+  phi: ["0.50", "0.61"]
+  mu: [1]
+  damping: [0, 3]
+  seeds: 1
+  strain_step: 5.0e-5
+  time: 20
+  record_every: 1
+  series:
+    - {name: si_fig3, phi: "0.61", damping: 0}
 points: config/test-points.tsv   # extra grid points (TSV: n, phi, dgamma, seeds, mu, damping) -> results/grid.csv
 analysis:
   tol: 1.0e-5

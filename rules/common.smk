@@ -103,9 +103,11 @@ if FORCES:
 #   - Fig. 3d / SI Fig. 6: percolation.sizes x percolation.phi at shear.dgamma,
 #   - any extra points of the TSV table `points` (columns n, phi, dgamma, seeds, and mu,
 #     damping), each over seeds 1..seeds; their analyses are in results/grid.csv,
+#   - Fig. 4 / SI Figs. 3-5 (config `dem`): initial_states.n x dem.phi x dem.mu x dem.damping
+#     at shear.dgamma over the first dem.seeds seeds,
 # all with the shear recipe of `shear` (strain, ftol, snapshots). mu = damping = 0 is the
-# frictionless quasistatic limit (aqs-shear); the DEM stage (dem-friction) will add rows with
-# mu > 0 or damping > 0 to the same table, and a rule of its own for them.
+# frictionless quasistatic limit (rule shear, aqs-shear); a row with mu > 0 is that steady
+# state under friction mu and normal damping zeta_n = damping (rule dem, dem-friction).
 # A steady state is results/shear/n~256/phi~0.58/dgamma~5e-5/mu~0/damping~0/seed~1.h5; what
 # is made from it (LS jamming, refinement, contact forces) hangs below that path, and the
 # per-point analyses over seeds are results/analysis/n~.../damping~0/<analysis>.
@@ -134,13 +136,30 @@ def _points_table(path):
             raise ValueError("config points: %s row %d: %s" % (path, i, e))
         if n < 1 or k < 1 or not 0 < phi < 0.74048 or not 0 < dg <= 0.1:
             raise ValueError("config points: %s row %d: need n >= 1, seeds >= 1, 0 < phi < 0.7405, 0 < dgamma <= 0.1" % (path, i))
-        if mu != 0 or damping != 0:
-            raise ValueError("config points: %s row %d: mu = %g, damping = %g need the DEM stage (dem-friction), "
-                             "which this workflow does not have yet" % (path, i, mu, damping))
+        if mu < 0 or damping < 0 or (mu == 0 and damping != 0):
+            raise ValueError("config points: %s row %d: mu = %g, damping = %g: need mu = damping = 0 (AQS) or "
+                             "mu > 0, damping >= 0 (DEM)" % (path, i, mu, damping))
         rows += _grid_rows([n], [phi], dg, range(1, k + 1), mu, damping)
     return rows
 
 _rows = _grid_rows([N], SHEAR_PHIS, DGAMMA, SEEDS) + _grid_rows(PERC_SIZES, PERC_PHIS, DGAMMA, SEEDS)
+# Fig. 4, SI Figs. 3-5: the frictional DEM rows, from the main grid's steady states.
+DEM = config.get("dem")
+if DEM:
+    DEM_PHIS = [fmt_phi(p) for p in DEM["phi"]]
+    DEM_MUS = [fmt_coef(m) for m in DEM["mu"]]
+    DEM_DAMPINGS = [fmt_coef(z) for z in DEM["damping"]]
+    DEM_SEEDS = SEEDS[:DEM.get("seeds", len(SEEDS))]
+    if not set(DEM_PHIS) <= set(SHEAR_PHIS):
+        raise ValueError("config: dem.phi %s must be a subset of shear.phi %s" % (DEM_PHIS, SHEAR_PHIS))
+    for m in DEM["mu"]:
+        if not float(m) > 0:
+            raise ValueError("config: dem.mu: %s is not > 0 (mu = 0 is the frictionless AQS state itself)" % m)
+    for m in DEM["mu"]:
+        for z in DEM["damping"]:
+            _rows += _grid_rows([N], DEM_PHIS, DGAMMA, DEM_SEEDS, m, z)
+else:
+    DEM_PHIS, DEM_MUS, DEM_DAMPINGS, DEM_SEEDS = [], [], [], []
 POINTS_TABLE = config.get("points")
 if POINTS_TABLE:
     # A row at a point of the main grid may not change its seeds: Table I and the figures

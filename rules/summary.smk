@@ -6,7 +6,7 @@ import glob
 
 FIGURES = ["results/figures/%s.png" % f for f in ["si_fig1", "fig2", "fig3a", "fig3d", "si_fig6"]
            + (["fig3c"] if JAM_RATES else []) + (["fig1"] if FIG1 else []) + (["si_fig2"] if REFINE else [])
-           + (["fig3b"] if FORCES else [])]
+           + (["fig3b"] if FORCES else []) + (["fig4"] + sorted(DEM_SERIES) if DEM else [])]
 
 rule summary:
     input:
@@ -14,7 +14,7 @@ rule summary:
         figures=FIGURES,
         eos="results/eos/eos.png",
         paper_config="config/paper.yaml",
-        states=["results/shear/%s.h5" % s for s in GRID.instance_patterns],
+        states=["results/shear/%s.h5" % s for s, mu in zip(GRID.instance_patterns, GRID.dataframe.mu) if mu == "0"],  # AQS runs
     output:
         md=report("results/summary.md", caption="../report/summary.rst", category="Summary"),
         bench=report("results/benchmarks.csv", caption="../report/benchmarks.rst", category="Summary"),

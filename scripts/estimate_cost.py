@@ -15,6 +15,7 @@
                   bench/RESULTS.md; a d_gamma not measured takes the per-step cost of the
                   smallest measured one]
      analyses     t(phi) * (N'/N) * (configurations'/configurations)
+     dem          t * (N'/N) * (time'/time)   [DEM: steps ~ time, each ~N]
    A density not measured takes the nearest measured one. The estimate is only as good as the
    benchmarks: measure at a larger N for a better one (the N-scaling dominates the error).
 Run by the workflow's rule summary, or alone:
@@ -74,7 +75,7 @@ def read_benchmarks(root):
     return out
 
 
-GRID_GROUPS = {"shear", "analysis", "lsjam", "refine", "contacts"}   # benchmark dirs in the grid layout
+GRID_GROUPS = {"shear", "analysis", "lsjam", "refine", "contacts", "dem"}   # benchmark dirs in the grid layout
 
 
 def canon(x):
@@ -230,6 +231,12 @@ def estimate(bench_all, measured, target):
                 t += nearest(fl_mc, phi) * k * (n / n0) * sw
                 jobs += k
         add("extra grid points (%s)" % pts, jobs, t, "t/step(phi) x N^%.1f x steps at each row's d_gamma" % AQS_EXP)
+    # Fig. 4: DEM jobs, t x N x time (steps ~ time / dt, dt fixed by the contact constants).
+    dm, dt_ = measured.get("dem"), target.get("dem")
+    if dm and dt_ and bench.get("dem"):
+        t = mean([s for _, _, s in bench["dem"]])
+        jobs = len(dt_["phi"]) * len(dt_["mu"]) * len(dt_["damping"]) * min(dt_.get("seeds", seeds), seeds)
+        add("dem (Fig. 4)", jobs, t * r * dt_["time"] / dm["time"] * jobs, "t x N x time")
     fo = target.get("forces")
     if fo and bench.get("refine"):
         done = set(target.get("refine", {}).get("phi", [])) if canon(fo["dgamma"]) in \

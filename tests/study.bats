@@ -21,7 +21,8 @@ setup() {
   assert_output --regexp "shear +36"         # 5 x 3 x 2 sizes + config/points.tsv: 2 x 3
   assert_output --regexp "percolate +10"
   assert_output --regexp "percolate_stable4 +10"
-  assert_output --regexp "fabric +12"         # 5 densities x N = 256, 128 (results/grid.csv), 2 extra points
+  assert_output --regexp "fabric +36"         # 5 densities x N = 256, 128, 2 extra points, 24 DEM points
+  assert_output --regexp "dem +72"            # Fig. 4: 3 densities x 4 mu x 2 dampings x 3 seeds
   assert_output --regexp "refine +15"         # SI Fig. 2: 2 steps x 3 seeds; Fig. 3b: 3 more densities x 3
   assert_output --regexp "contacts +12"       # Fig. 3b: 4 densities x 3 seeds
   run -0 /usr/bin/snakemake -n -q --configfile config/paper.yaml
@@ -30,7 +31,8 @@ setup() {
   assert_output --regexp "fluid +1250"
   assert_output --regexp "jammed +150"
   assert_output --regexp "shear +1230"       # + config/points-paper.tsv: 3 x 10
-  assert_output --regexp "fabric +27"        # 8 densities x 3 sizes + 3 points
+  assert_output --regexp "fabric +117"       # 8 densities x 3 sizes + 3 points + 6 x 5 x 3 DEM points
+  assert_output --regexp "dem +900"          # Fig. 4: 6 densities x 5 mu x 3 dampings x 10 seeds
   assert_output --regexp "percolate +24"     # 3 sizes x 8 densities
   assert_output --regexp "percolate_stable4 +24"
   assert_output --regexp "ls_jam +1200"      # 3 rates x 8 densities x 50 seeds (N = 2000 only)
@@ -69,15 +71,20 @@ refuse_points() {
   assert_output --partial "$msg"
 }
 
-@test "the points table: a bad row and a frictional row are refused, naming the file and row" {
+@test "the points table: bad rows are refused naming the file and row; a frictional row is a DEM job" {
   refuse_points "bad.tsv row 1: need n >= 1, seeds >= 1" 'n\tphi\tdgamma\tseeds\n64\t0.50\t1e-3\t-2\n'
-  refuse_points "mu = 0.1, damping = 0 need the DEM stage" 'n\tphi\tdgamma\tseeds\tmu\tdamping\n64\t0.50\t1e-3\t2\t0.1\t0\n'
+  refuse_points "mu = 0, damping = 3: need mu = damping = 0 (AQS) or mu > 0" 'n\tphi\tdgamma\tseeds\tmu\tdamping\n64\t0.50\t1e-3\t2\t0\t3\n'
   refuse_points "missing columns ['dgamma']" 'n\tphi\tseeds\n64\t0.50\t2\n'
   # A main-grid point takes its seeds from initial_states.seeds, not from the table.
   refuse_points "is a point of the main grid; its seeds come from initial_states.seeds (2)" 'n\tphi\tdgamma\tseeds\n64\t0.50\t1e-3\t5\n'
   # One spelling per number: 1.0e-3 and 0.5 name the main grid's point, so no job is added.
   printf 'n\tphi\tdgamma\tseeds\n64\t0.5\t1.0e-3\t2\n' > same.tsv
   run -0 /usr/bin/snakemake -n -q --configfile config/test.yaml --config points=same.tsv
+  assert_output --regexp "shear +12"
+  # A frictional row is a DEM job on the frictionless steady state of its (n, phi, dgamma, seed).
+  printf 'n\tphi\tdgamma\tseeds\tmu\tdamping\n64\t0.45\t1e-3\t1\t0.5\t30\n' > dem.tsv
+  run -0 /usr/bin/snakemake -n -q --configfile config/test.yaml --config points=dem.tsv
+  assert_output --regexp "dem +5"
   assert_output --regexp "shear +12"
 }
 
@@ -158,6 +165,15 @@ print('ok')"
   assert_output --regexp "shear +12"
   assert_output --regexp "percolate_stable4 +6"
   refute_output --regexp "percolate +[0-9]"
+  # Fig. 4: the DEM runs (dem.phi x mu x damping x seeds) on their frictionless steady states only.
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig4.png
+  assert_output --regexp "dem +4"
+  assert_output --regexp "shear +2"              # 0.50 and 0.61, seed 1
+  refute_output --regexp "fabric|gofr|percolate|refine|ls_jam|contacts|strain_"
+  # SI Fig. 3 (dem.series): one density and damping, every mu.
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/si_fig3.png
+  assert_output --regexp "dem +1"
+  assert_output --regexp "shear +1"
   # Fig. 3b: forces.phi states refined at forces.dgamma, then contact forces; N = 64 only.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig3b.png
   assert_output --regexp "shear +4"
@@ -197,7 +213,7 @@ print('ok')"
 @test "the tiny config runs end to end, and a rerun rebuilds only what a change touched" {
   run -0 timeout 300 /usr/bin/snakemake -c2 -q --configfile config/test.yaml
   [[ -s results/eos/eos.csv && -s results/eos/eos.png && -s results/eos/eos.pdf ]]
-  for f in si_fig1 si_fig2 si_fig6 fig1 fig2 fig3a fig3b fig3c fig3d; do
+  for f in si_fig1 si_fig2 si_fig3 si_fig6 fig1 fig2 fig3a fig3b fig3c fig3d fig4; do
     [[ -s results/figures/$f.png && -s results/figures/$f.pdf ]] || { echo "missing $f"; return 1; }
     [[ $(head -c 4 results/figures/$f.png | od -An -c | tr -d ' ') == 211PNG ]] || { echo "$f.png is not a PNG"; return 1; }
     [[ $(head -c 4 results/figures/$f.pdf) == %PDF ]] || { echo "$f.pdf is not a PDF"; return 1; }
@@ -221,12 +237,24 @@ phi = json.loads(subprocess.run(['bin/sj-convert', '--info', 'results/fluid/N64/
 assert abs(phi - 0.61) < 1e-9, phi
 # The grid table: every point once, the extra point of config/test-points.tsv sheared at its own step.
 g = list(csv.DictReader(open('results/grid.csv')))
-keys = [(r['n'], r['phi'], r['dgamma']) for r in g]
-assert len(keys) == len(set(keys)) == 7 and ('64', '0.50', '2e-3') in keys, keys
+keys = [(r['n'], r['phi'], r['dgamma'], r['mu'], r['damping']) for r in g]
+assert len(keys) == len(set(keys)) == 11 and ('64', '0.50', '2e-3', '0', '0') in keys, keys
 assert [r['configurations'] for r in g if r['dgamma'] == '2e-3'] == ['3'], g   # 1 seed x 3 snapshots
+# The DEM rows (dem: 0.50, 0.61 x mu 1 x damping 0, 3, one seed): one final state each.
+assert sorted(k[1:] for k in keys if k[3] != '0') == [(p, '1e-3', '1', z) for p in ['0.50', '0.61'] for z in ['0', '3']], keys
+assert all(r['configurations'] == '1' for r in g if r['mu'] != '0'), g
 e = h5py.File('results/shear/n~64/phi~0.50/dgamma~2e-3/mu~0/damping~0/seed~1.h5', 'r')
 assert len(e['observables/shear_stress_before/value']) == 101   # 0.2 / 2e-3 steps + the start
-assert all(r['mu'] == '0' and r['damping'] == '0' for r in g)
+# Fig. 4: one row per (phi, damping, mu); the dilute state loses its contacts under friction
+# (the paper: no frictional jamming below ~0.55), and no run gains contacts it did not have.
+d = list(csv.DictReader(open('results/fig4.csv')))
+assert [(r['phi'], r['damping'], r['mu']) for r in d] == [(p, z, '1') for p in ['0.50', '0.61'] for z in ['0', '3']], d
+assert all(r['seeds'] == '1' and float(r['jammed_fraction']) in (0.0, 1.0) for r in d), d
+assert all(float(r['jammed_fraction']) == 0 and float(r['z_final']) < 0.5 for r in d if r['phi'] == '0.50'), d
+dem = h5py.File('results/shear/n~64/phi~0.61/dgamma~1e-3/mu~1/damping~3/seed~1.h5', 'r')
+rec = [r for r in json.loads(dem['parameters/provenance'][()]) if r.get('tool') == 'dem-friction'][-1]
+assert rec['options']['mu'] == '1' and rec['options']['zeta-n'] == '3', rec['options']
+assert rec['result']['work']['verdict'] in ('jammed', 'unjammed') and rec['result']['error']['energy_balance'] < 1e-2, rec
 # Fig. 3c: one row per (rate, phi), the jammed density at or above the initial one.
 c = list(csv.DictReader(open('results/fig3c.csv')))
 assert [(r['rate'], r['phi']) for r in c] == [(a, b) for a in ['0.1', '0.01'] for b in ['0.45', '0.50', '0.61']], c
@@ -260,8 +288,8 @@ for kind in ['log', 'linear']:
 print('ok')"
   assert_output "ok"
   grep -q "paper" results/table1.md
-  # The offline report: every figure embedded (9 + the EOS), Table I, the grid; nothing fetched.
-  [[ $(grep -o "data:image/png;base64," results/report.html | wc -l) -eq 10 ]]
+  # The offline report: every figure embedded (11 + the EOS), Table I, the grid; nothing fetched.
+  [[ $(grep -o "data:image/png;base64," results/report.html | wc -l) -eq 12 ]]
   grep -q "<td>0.61</td><td>6</td>" results/report.html                # a Table I row: phi, configurations
   grep -q "<td>64</td><td>0.50</td><td>2e-3</td>" results/report.html   # the extra grid point, spelled as in its path
   grep -q "Configuration: N = 64," results/report.html                   # the caption's fields filled in

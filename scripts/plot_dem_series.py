@@ -1,0 +1,32 @@
+#!/usr/bin/python3
+"""SI Figs. 3-5: contact shear stress and Z against time after the strain step, one curve per
+friction coefficient (mean over seeds), at one density and normal damping (dem.series)."""
+import h5py
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+P = snakemake.params
+paths = iter(snakemake.input)   # order: mu, seed (one phi, one damping)
+fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+for mu in P.mus:
+    series = []
+    for _ in range(P.seeds):
+        with h5py.File(next(paths), "r") as f:
+            series.append({k: (f["observables/%s/time" % k][...], f["observables/%s/value" % k][...])
+                           for k in ["shear_stress_contact", "contact_number"]})
+    t = series[0]["contact_number"][0]
+    for a, k in zip(ax, ["shear_stress_contact", "contact_number"]):
+        a.plot(t, np.mean([s[k][1] for s in series], axis=0), label=r"$\mu = %s$" % mu)
+ax[0].set_ylabel(r"$\sigma_{xz}$ (contacts)"), ax[1].set_ylabel(r"$Z$")
+for a in ax:
+    a.set_xlabel("time")
+    a.set_xscale("symlog", linthresh=1)
+ax[0].set_yscale("symlog", linthresh=1e-8)
+ax[1].legend(frameon=False, fontsize=8)
+fig.suptitle(r"DEM after a strain step: $\phi = %s$, $\zeta_n = %s$, N = %s, %d seeds" % (P.phi, P.damping, P.n, P.seeds),
+             fontsize=10)
+fig.tight_layout()
+fig.savefig(snakemake.output.png, dpi=150)
+fig.savefig(snakemake.output.pdf)

@@ -1,0 +1,106 @@
+#!/usr/bin/python3
+"""Fig. 4 (a-c): frictional DEM of the sheared steady states (dem-friction, rules/dem.smk).
+(a) threshold friction coefficient mu_c against phi, one curve per normal damping zeta_n:
+    the smallest mu of dem.mu at which at least half of the seeds are jammed (the tool's
+    verdict: the contact shear stress and Z stay finite over the last tenth of the run);
+    a density jammed at no mu of the list is drawn as an open triangle above the largest mu.
+(b) fraction of the initial contacts that survive against time, zeta_n = the first damping,
+    at mu_c (or the largest mu where there is none, as the paper's mu = 10 at 0.55, 0.58).
+(c) Z of the initial (compressed, strained) and of the final state against phi, at the same mu.
+The table behind it: results/fig4.csv (one row per phi, damping, mu)."""
+import csv
+import json
+
+import h5py
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+P = snakemake.params
+paths = iter(snakemake.input)   # order: phi, mu, damping, seed (rules/dem.smk dem_states)
+
+
+def read(path):
+    with h5py.File(path, "r") as f:
+        prov = json.loads(f["parameters/provenance"][()])
+        rec = [r for r in prov if r.get("tool") == "dem-friction"][-1]
+        obs = {k: (f["observables/%s/time" % k][...], f["observables/%s/value" % k][...])
+               for k in ["contact_number", "surviving_contacts", "shear_stress_contact"]}
+    return rec["result"]["work"]["verdict"] == "jammed", obs
+
+
+runs = {}
+for phi in P.phis:
+    for mu in P.mus:
+        for z in P.dampings:
+            runs[(phi, mu, z)] = [read(next(paths)) for _ in range(P.seeds)]
+
+rows = []
+for (phi, mu, z), rs in runs.items():
+    zc = [o["contact_number"][1] for _, o in rs]
+    st = [o["shear_stress_contact"][1] for _, o in rs]
+    rows.append({"phi": phi, "damping": z, "mu": mu, "seeds": len(rs),
+                 "jammed_fraction": sum(j for j, _ in rs) / len(rs),
+                 "z_initial": np.mean([c[0] for c in zc]), "z_final": np.mean([c[-1] for c in zc]),
+                 "stress_initial": np.mean([s[0] for s in st]), "stress_final": np.mean([s[-1] for s in st]),
+                 "surviving_final": np.mean([o["surviving_contacts"][1][-1] for _, o in rs])})
+with open(snakemake.output.csv, "w", newline="") as f:
+    w = csv.DictWriter(f, fieldnames=list(rows[0]))
+    w.writeheader()
+    w.writerows(rows)
+
+
+def threshold(phi, z):
+    """Smallest mu of the list with at least half the seeds jammed (None: none)."""
+    for mu in sorted(P.mus, key=float):
+        rs = runs[(phi, mu, z)]
+        if sum(j for j, _ in rs) >= 0.5 * len(rs):
+            return mu
+    return None
+
+
+fig, ax = plt.subplots(1, 3, figsize=(13, 4))
+phis = [float(p) for p in P.phis]
+top = max(float(m) for m in P.mus)
+for k, z in enumerate(P.dampings):
+    th = [threshold(p, z) for p in P.phis]
+    x = [f for f, t in zip(phis, th) if t is not None]
+    y = [float(t) for t in th if t is not None]
+    line, = ax[0].plot(x, y, "o-", label=r"$\zeta_n = %s$" % z)
+    none = [f for f, t in zip(phis, th) if t is None]   # offset per damping so none hides another
+    ax[0].plot(none, [2 * top * 1.25 ** k] * len(none), "^", mfc="none", color=line.get_color())
+ax[0].axhline(top, color="0.7", lw=0.5, ls=":")
+ax[0].set_yscale("log")
+ax[0].set_ylim(min(float(m) for m in P.mus) / 3, 4 * top * 1.25 ** len(P.dampings))
+ax[0].set_xlabel(r"$\phi$"), ax[0].set_ylabel(r"$\mu_c$")
+ax[0].set_title(r"(a) threshold $\mu$ (open: unjammed at every $\mu \leq %g$)" % top, fontsize=9)
+ax[0].legend(frameon=False, fontsize=8)
+
+z0 = P.dampings[0]
+for phi in P.phis:
+    mu = threshold(phi, z0) or max(P.mus, key=float)
+    rs = runs[(phi, mu, z0)]
+    t = rs[0][1]["surviving_contacts"][0]
+    s = np.mean([o["surviving_contacts"][1] for _, o in rs], axis=0)
+    ax[1].plot(t, s, label=r"$\phi = %s$, $\mu = %s$" % (phi, mu))
+ax[1].set_xscale("symlog", linthresh=1)
+ax[1].set_xlabel("time"), ax[1].set_ylabel("surviving fraction of initial contacts")
+ax[1].set_title(r"(b) $\zeta_n = %s$" % z0, fontsize=9)
+ax[1].legend(frameon=False, fontsize=7)
+
+for z in P.dampings:
+    zi, zf = [], []
+    for phi in P.phis:
+        mu = threshold(phi, z) or max(P.mus, key=float)
+        r = [x for x in rows if x["phi"] == phi and x["damping"] == z and x["mu"] == mu][0]
+        zi.append(r["z_initial"]), zf.append(r["z_final"])
+    line, = ax[2].plot(phis, zf, "o-", label=r"final, $\zeta_n = %s$" % z)
+ax[2].plot(phis, zi, "ks--", mfc="none", label="initial")
+ax[2].set_xlabel(r"$\phi$"), ax[2].set_ylabel(r"$Z$")
+ax[2].set_title(r"(c) $Z$ at $\mu_c$ (or the largest $\mu$)", fontsize=9)
+ax[2].legend(frameon=False, fontsize=7)
+fig.suptitle("Frictional DEM of sheared steady states, N = %s, %d seeds per point" % (P.n, P.seeds), fontsize=10)
+fig.tight_layout()
+fig.savefig(snakemake.output.png, dpi=150)
+fig.savefig(snakemake.output.pdf)
