@@ -347,9 +347,11 @@ void DemSystem::track_balance() {
   if (!std::isfinite(err))
     throw NotDoneError("the dynamics became unstable at t = " + fmt(time()) +
                        " (non-finite energy): lower the time step");
-  if (e0_ > 0 && err > 10 * e0_)
-    throw NotDoneError("the energy balance is off by more than 10 E(0) at t = " + fmt(time()) +
-                       ": unstable (many-body modes are stiffer than a binary contact), lower the time step");
+  if (e0_ > 0 && err > balance_limit_ * e0_)
+    throw NotDoneError("the energy balance is off by " + fmt(err / e0_) + " E(0) at t = " + fmt(time()) +
+                       " (limit --max-balance-error " + fmt(balance_limit_) +
+                       "): the step is too large for this packing (many-body modes are stiffer than a binary "
+                       "contact), lower --dt");
   if (err > max_balance_) max_balance_ = err, max_balance_time_ = time();
 }
 
@@ -401,16 +403,20 @@ DemStart prepare_start(const Box& box, const Positions& x, const std::vector<dou
 }
 
 Verdict jamming_verdict(const std::vector<double>& time, const std::vector<double>& stress,
-                        const std::vector<double>& z) {
+                        const std::vector<double>& pressure, const std::vector<double>& z) {
   Verdict v;
   const size_t rows = time.size();
-  if (rows == 0) return v;
-  const size_t from = std::min(rows - 1, (size_t)std::floor(0.9 * (double)rows));
-  double s = 0, zz = 0;
-  for (size_t k = from; k < rows; ++k) s += stress[k], zz += z[k];
-  v.stress0 = stress[0], v.z0 = z[0], v.window_from = time[from];
-  v.stress_final = s / (double)(rows - from), v.z_final = zz / (double)(rows - from);
-  v.jammed = v.z0 > 0 && std::abs(v.stress_final) >= Verdict::kStressFraction * std::abs(v.stress0) &&
+  if (rows < 2) return v;  // nothing after the start: not shown to be jammed
+  const size_t from = std::min(rows - 1, std::max((size_t)1, (size_t)std::floor(0.9 * (double)rows)));
+  const bool by_pressure = std::abs(stress[0]) < Verdict::kNegligible * std::abs(pressure[0]);
+  const std::vector<double>& s = by_pressure ? pressure : stress;
+  double sum = 0, zz = 0;
+  for (size_t k = from; k < rows; ++k) sum += s[k], zz += z[k];
+  v.by = by_pressure ? "pressure" : "shear stress";
+  v.stress0 = s[0], v.z0 = z[0], v.window_from = time[from];
+  v.stress_final = sum / (double)(rows - from), v.z_final = zz / (double)(rows - from);
+  const double sign = v.stress0 < 0 ? -1 : 1;
+  v.jammed = v.z0 > 0 && v.stress0 != 0 && sign * v.stress_final >= Verdict::kStressFraction * std::abs(v.stress0) &&
              v.z_final >= Verdict::kZFraction * v.z0;
   return v;
 }

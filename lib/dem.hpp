@@ -161,6 +161,9 @@ class DemSystem {
   double initial_energy() const { return e0_; }
   double max_balance_error() const { return max_balance_; }
   double max_balance_time() const { return max_balance_time_; }
+  // step() throws NotDoneError once |E + W - E(0)| exceeds this fraction of E(0): an unstable
+  // many-body mode pumps energy in faster than the dashpots' bookkeeping can hide it.
+  void set_balance_limit(double relative) { balance_limit_ = relative; }
 
   // The contacts of the current state become "initial"; surviving() counts those that have
   // stayed closed at every step since.
@@ -203,7 +206,7 @@ class DemSystem {
   Mat3 virial_ = Mat3::Zero();
   long sliding_ = 0;
   DemWork work_;
-  double e0_ = 0, max_balance_ = 0, max_balance_time_ = 0;
+  double e0_ = 0, max_balance_ = 0, max_balance_time_ = 0, balance_limit_ = 1e-2;
 };
 
 // The paper's start (SI): diameters scaled by (1 + compress), so every geometric neighbour
@@ -223,12 +226,18 @@ DemStart prepare_start(const Box& box, const Positions& x, const std::vector<dou
 // contact shear stress keeps at least kStressFraction of its initial magnitude and the mean
 // Z at least kZFraction of the initial Z (the paper's SI Figs. 3-5: stress and Z either decay
 // to zero or stay near their initial values).
+// Jammed iff over the last tenth of the rows the mean Z keeps >= kZFraction of the initial Z
+// and the mean contact shear stress keeps >= kStressFraction of the initial one *with its
+// sign* (a stress that flips is not kept). When the initial shear stress is negligible
+// against the initial pressure (|s0| < kNegligible p0, e.g. --strain-step 0) the pressure
+// takes its place in that test.
 struct Verdict {
-  static constexpr double kStressFraction = 0.1, kZFraction = 0.5;
+  static constexpr double kStressFraction = 0.1, kZFraction = 0.5, kNegligible = 1e-3;
   bool jammed = false;
+  std::string by = "shear stress";  // or "pressure"
   double stress0 = 0, stress_final = 0, z0 = 0, z_final = 0, window_from = 0;
 };
 Verdict jamming_verdict(const std::vector<double>& time, const std::vector<double>& stress,
-                        const std::vector<double>& z);
+                        const std::vector<double>& pressure, const std::vector<double>& z);
 
 }  // namespace sj

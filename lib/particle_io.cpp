@@ -94,6 +94,17 @@ void write_fully(int fd, const void* bytes, size_t size, const std::string& name
 }
 }  // namespace
 
+void write_particles_with_text(const std::string& path, const ParticleData& data, Format format,
+                               const std::string& text_path, const std::string& text) {
+  write_output(text_path, text.data(), text.size(), false);
+  try {
+    write_particles(path, data, format);
+  } catch (...) {
+    if (text_path != "-" && !text_path.empty()) ::unlink(text_path.c_str());
+    throw;
+  }
+}
+
 void write_output(const std::string& path, const void* bytes, size_t size, bool binary) {
   if (path == "-" || path.empty()) {
     if (binary && isatty(1))

@@ -29,4 +29,10 @@ void write_particles(const std::string& path, const ParticleData& data, Format f
 // the final close. `binary` output is refused on a terminal.
 void write_output(const std::string& path, const void* bytes, size_t size, bool binary);
 
+// A particle file and a side text file (a CSV series) as one unit: the text first, then the
+// particles; when the particles cannot be written the text is removed again, so an error
+// leaves neither file (a text sent to stdout cannot be taken back).
+void write_particles_with_text(const std::string& path, const ParticleData& data, Format format,
+                               const std::string& text_path, const std::string& text);
+
 }  // namespace sj

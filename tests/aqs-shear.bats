@@ -46,6 +46,11 @@ h5() { $PY -c "import h5py, numpy as np, json, sys; f = h5py.File('$1', 'r'); $2
   # CSV: header + 201 rows; the residual never exceeds ftol.
   run -0 $PY -c "import numpy as np; d = np.genfromtxt('s.csv', delimiter=',', names=True, skip_header=1); print(len(d), bool((d['residual_force'] <= 1e-10).all()), bool((d['contact_number_geometric'] >= d['contact_number']).all()))"
   assert_output "201 True True"
+  # The file and its series are one output: if either cannot be written, neither is left.
+  run -73 --separate-stderr t aqs-shear --dgamma 1e-3 --strain 0.01 "$FIX/hs058.h5" -o out2.h5 --series /nonexistent/s.csv
+  [[ ! -e out2.h5 ]]
+  run -73 --separate-stderr t aqs-shear --dgamma 1e-3 --strain 0.01 "$FIX/hs058.h5" -o /nonexistent/o.h5 --series s2.csv
+  [[ ! -e s2.csv ]]
 }
 
 @test "aqs-shear: SIGTERM leaves a checkpoint; --resume gives the same bits as an uninterrupted run" {

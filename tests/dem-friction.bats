@@ -57,7 +57,7 @@ print(len(t), t[0], t[-1], f['observables/surviving_contacts/value'][0])"
   for args in "--mu 0.01" "--mu 1" "--mu 100" "--mu 1 --zeta-n 3"; do
     run -0 --separate-stderr t dem-friction $args --time 20 "$FIX/jammed066.h5" -o out.h5
     [ "$(summary_field "d['work']['verdict']")" = jammed ] || { echo "$args: $stderr"; return 1; }
-    run -0 $PY -c "import json; d = json.loads('''$(printf '%s\n' "$stderr" | tail -n 1)'''); c = d['work']['criterion']; print(c['z_initial'] > 6, c['z_final'] > 0.95 * c['z_initial'], abs(c['shear_stress_final']) > 0.5 * abs(c['shear_stress_initial']))"
+    run -0 $PY -c "import json; d = json.loads('''$(printf '%s\n' "$stderr" | tail -n 1)'''); c = d['work']['criterion']; print(c['z_initial'] > 6, c['z_final'] > 0.95 * c['z_initial'], abs(c['stress_final']) > 0.5 * abs(c['stress_initial']))"
     assert_output "True True True"
   done
 }
@@ -66,7 +66,7 @@ print(len(t), t[0], t[-1], f['observables/surviving_contacts/value'][0])"
   for mu in 0.01 1 100; do
     run -0 --separate-stderr t dem-friction --mu $mu --time 20 "$FIX/sheared045.h5" -o out.h5
     [ "$(summary_field "d['work']['verdict']")" = unjammed ]
-    run -0 $PY -c "import json; d = json.loads('''$(printf '%s\n' "$stderr" | tail -n 1)'''); w = d['work']; c = w['criterion']; print(c['z_initial'] > 0.5, c['z_final'], abs(c['shear_stress_initial']) > 0, c['shear_stress_final'], w['surviving_contacts'])"
+    run -0 $PY -c "import json; d = json.loads('''$(printf '%s\n' "$stderr" | tail -n 1)'''); w = d['work']; c = w['criterion']; print(c['z_initial'] > 0.5, c['z_final'], abs(c['stress_initial']) > 0, c['stress_final'], w['surviving_contacts'])"
     assert_output "True 0.0 True 0.0 0"
   done
 }
@@ -107,10 +107,38 @@ print(len(t), t[0], t[-1], f['observables/surviving_contacts/value'][0])"
     assert_one_line_error dem-friction "${bad%% *}"
     assert_no_output out.h5
   done
+  # The file and its series are one output: if either cannot be written, neither is left.
+  run -73 --separate-stderr t dem-friction --time 5 "$FIX/jammed066.h5" -o out.h5 --series /nonexistent/s.csv
+  assert_no_output out.h5
+  run -73 --separate-stderr t dem-friction --time 5 "$FIX/jammed066.h5" -o /nonexistent/o.h5 --series s.csv
+  [[ ! -e s.csv ]]
+  # The verdict reads the last tenth of the rows: a run shorter than 10 rows is refused.
+  run -2 --separate-stderr t dem-friction --time 1 --record-every 0.5 "$FIX/jammed066.h5" -o out.h5
+  assert_one_line_error dem-friction "--time must span at least 10 --record-every intervals"
+  assert_no_output out.h5
   make_fixtures "$BATS_TEST_TMPDIR/zoo"
   run -65 --separate-stderr t dem-friction "$BATS_TEST_TMPDIR/zoo/nan.xyz" -o out.h5
   assert_one_line_error dem-friction "nan.xyz"
   assert_no_output out.h5
+}
+
+@test "dem-friction: tangential springs survive neighbour-list rebuilds (the skin changes nothing)" {
+  # A violent start (random overlaps) with friction and damping rebuilds the list often at a
+  # small skin and rarely at a large one; springs keyed by (i, j, image) make them identical.
+  for s in 0.02 0.5; do
+    run -0 --separate-stderr t dem-friction --mu 0.5 --zeta-n 3 --compress 0 --strain-step 0 --time 5 --record-every 0.25 \
+      --skin $s "$FIX/random066.xyz" -o "s$s.h5" --series "s$s.csv"
+  done
+  run -0 $PY -c "
+import json, numpy as np
+a, b = (np.genfromtxt(f, delimiter=',', names=True, skip_header=1) for f in ['s0.02.csv', 's0.5.csv'])
+print(bool((a == b).all()), len(a))"
+  assert_output "True 21"
+  run -0 $PY -c "
+import h5py, json
+l = [json.loads(h5py.File(f, 'r')['parameters/provenance'][()])[-1]['result']['work']['list_builds'] for f in ['s0.02.h5', 's0.5.h5']]
+print(l[0] > 3 * l[1], l)"
+  assert_output --partial "True"
 }
 
 @test "dem-friction: LAMMPS gran/hooke/history oracle (30 frictional spheres, tilted box, from rest)" {
@@ -147,7 +175,7 @@ write_dump all custom final.txt id vx vy vz omegax omegay omegaz modify sort id 
 """)
 subprocess.run(["timeout", "60", "/usr/bin/lmp", "-in", "in.lmp", "-log", "none", "-screen", "none"], check=True)
 subprocess.run(["timeout", "60", "dem-friction", "--mu", "0.5", "--compress", "0", "--strain-step", "0", "--dt", str(dt),
-                "--time", str(steps * dt), "start.xyz", "-o", "dem.h5"], check=True, stderr=subprocess.DEVNULL)
+                "--time", str(steps * dt), "--record-every", "0.1", "start.xyz", "-o", "dem.h5"], check=True, stderr=subprocess.DEVNULL)
 lam = np.loadtxt("final.txt", skiprows=9)
 a = h5py.File("dem.h5", "r")["particles/all"]
 v = a["velocity/value"][-1]

@@ -250,7 +250,6 @@ int main(int argc, char** argv) {
         json& rec = out.provenance.back();
         for (const std::string& k : kPhysics) rec["options"][k] = (*stored)[k];
       }
-      write_particles(out_path, out, format);
       if (cli.has("series") && complete) {
         std::ostringstream csv;
         csv << "# " << cli.command_line() << "\nstep,strain";
@@ -262,8 +261,9 @@ int main(int argc, char** argv) {
           for (const auto& c : kColumns) csv << "," << num(out.observables[c].value[k]);
           csv << "\n";
         }
-        const std::string text = csv.str();
-        write_output(cli.str("series"), text.data(), text.size(), false);
+        write_particles_with_text(out_path, out, format, cli.str("series"), csv.str());
+      } else {
+        write_particles(out_path, out, format);
       }
     };
 

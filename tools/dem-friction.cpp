@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
           "m_eff = 1/2. mu = 0 has no tangential force, springs or rotation. Records stress (contact and\n"
           "kinetic), pressure, Z, energies, dissipated work and the surviving fraction of the initial contacts\n"
           "every --record-every; verdict jammed iff over the last tenth of the run the contact shear stress keeps\n"
-          ">= 0.1 of its initial magnitude and Z >= 0.5 of the initial Z. Error measure: the energy balance\n"
+          ">= 0.1 of its initial value with its sign (the pressure when the initial shear stress is < 1e-3 of\n"
+          "the pressure) and Z >= 0.5 of the initial Z; --time must span >= 10 rows. Error measure: the energy balance\n"
           "max_t |E(t) + W(t) - E(0)| / E(0). --dt defaults to 1/50 of the binary contact time pi/omega, 1/10 of\n"
           "the damping time, and the contact network's stability bound; a --dt above the binary stability\n"
           "bound is refused.");
@@ -87,6 +88,8 @@ int main(int argc, char** argv) {
       .option("dt", "DT", "", "time step (default: see above; refused above the stability bound)")
       .option("record-every", "T", "0.5", "time between recorded rows")
       .option("skin", "S", "0.1", "neighbour-list skin (performance only)")
+      .option("max-balance-error", "E", "1e-2",
+              "stop (exit 1, no output) once |E + W - E(0)| > E x E(0): the step is unstable for this packing")
       .option("series", "CSV", "", "also write the recorded rows as CSV to this path ('-' for stdout)")
       .example("aqs-shear --strain 0 --contacts 1e-5 steady.h5 | dem-friction --mu 10 --zeta-n 3 - -o dem.h5")
       .example("dem-friction --mu 0.1 --time 50 --series rows.csv steady.h5 -o dem.h5");
@@ -105,6 +108,11 @@ int main(int argc, char** argv) {
     if (!(record_every > 0)) throw UsageError("--record-every must be positive");
     if (!(skin > 0 && skin <= 1)) throw UsageError("--skin must be in (0, 1]");
     if (cli.has("dt") && !(cli.real("dt") > 0)) throw UsageError("--dt must be positive");
+    const double balance_limit = cli.real("max-balance-error");
+    if (!(balance_limit > 0)) throw UsageError("--max-balance-error must be positive");
+    // The verdict averages the last tenth of the rows: it needs rows to average.
+    if (duration < 10 * record_every)
+      throw UsageError("--time must span at least 10 --record-every intervals (the verdict reads the last tenth)");
 
     const std::string out_path = cli.str("output");
     const ParticleData in = read_particles(cli.input());
@@ -118,6 +126,9 @@ int main(int argc, char** argv) {
     if (dt_asked > ts.bound)
       throw NotDoneError("--dt " + num(dt_asked) + " is above the explicit stability bound " + num(ts.bound) +
                          " of the " + ts.limiting + " (default here: " + num(ts.default_dt) + ")");
+    if (dt_asked > ts.network_bound)
+      run.log("warning: --dt " + num(dt_asked) + " is above the contact-network bound " + num(ts.network_bound) +
+              " (z_max = " + std::to_string(z_max) + "); the energy-balance limit stops the run if it is unstable");
     const long steps = (long)std::ceil(duration / dt_asked - 1e-9);
     const double dt = steps > 0 ? duration / (double)steps : dt_asked;  // whole steps to --time
     const long stride = std::max(1L, std::lround(record_every / dt));
@@ -130,6 +141,7 @@ int main(int argc, char** argv) {
       }
     };
     DemSystem sys = make_system();
+    sys.set_balance_limit(balance_limit);
     sys.mark_initial_contacts();
     ParticleData out = in;
     out.diameter = st.diameter;
@@ -158,7 +170,8 @@ int main(int argc, char** argv) {
     }
 
     const Series& t = out.observables.at("shear_stress_contact");
-    const Verdict v = jamming_verdict(t.time, t.value, out.observables.at("contact_number").value);
+    const Verdict v = jamming_verdict(t.time, t.value, out.observables.at("pressure").value,
+                                      out.observables.at("contact_number").value);
     const DemWork& w = sys.dissipated();
     json parts = json::array();
     for (const TimeScale& s : ts.parts)
@@ -185,14 +198,14 @@ int main(int argc, char** argv) {
               {"verdict", v.jammed ? "jammed" : "unjammed"},
               {"criterion",
                {{"window_from", v.window_from},
-                {"shear_stress_initial", v.stress0},
-                {"shear_stress_final", v.stress_final},
+                {"stress_by", v.by},
+                {"stress_initial", v.stress0},
+                {"stress_final", v.stress_final},
                 {"stress_fraction", Verdict::kStressFraction},
                 {"z_initial", v.z0},
                 {"z_final", v.z_final},
                 {"z_fraction", Verdict::kZFraction}}}};
     run.stamp(out, &in, json{{"work", work}, {"error", error}});
-    write_particles(out_path, out, format);
     if (cli.has("series")) {
       std::ostringstream csv;
       csv << "# " << cli.command_line() << "\nstep,time";
@@ -203,8 +216,9 @@ int main(int argc, char** argv) {
         for (const auto& c : kColumns) csv << "," << num(out.observables[c].value[k]);
         csv << "\n";
       }
-      const std::string text = csv.str();
-      write_output(cli.str("series"), text.data(), text.size(), false);
+      write_particles_with_text(out_path, out, format, cli.str("series"), csv.str());
+    } else {
+      write_particles(out_path, out, format);
     }
     run.summary(work, error);
   });

@@ -264,6 +264,7 @@ TEST(Dem, TheStabilityBoundIsWhereABinaryContactGoesUnstable) {
   const double bound = stability_bound(std::sqrt(2 * p.kn / p.m_eff()), 2 * p.zeta_n);
   auto late_motion = [&](double dt) {
     DemSystem s(Box(1.9, 20, 20), {Vec3(0.5, 10, 10), Vec3(1.42, 10, 10)}, {1.0, 1.0}, p, dt);
+    s.set_balance_limit(10);  // this test is about stability, not accuracy, near the bound
     double ke = 0;
     for (int k = 0; k < 10000; ++k) {
       s.step();
@@ -324,4 +325,30 @@ TEST(Dem, ContactShearStressIsDUdGammaOverVAcrossLeesEdwardsImages) {
     ASSERT_GT(std::abs(dudg), 1e-2);
     EXPECT_NEAR(s.measure().stress_contact(0, 2) * st.box.volume(), dudg, 1e-6 * std::abs(dudg));
   }
+}
+
+// The verdict: a stress that keeps its sign and size is jammed; one that flips sign, one that
+// decays, a run with nothing after the start, and lost contacts are not; a negligible initial
+// shear stress hands the stress test to the pressure.
+TEST(Dem, VerdictNeedsTheStressKeptWithItsSignAndTheContacts) {
+  const std::vector<double> t = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+  const std::vector<double> p(11, 1.0), z(11, 4.0);
+  auto flat = [](double v0, double v) {
+    std::vector<double> s(11, v);
+    s[0] = v0;
+    return s;
+  };
+  EXPECT_TRUE(jamming_verdict(t, flat(1e-2, 0.5e-2), p, z).jammed);
+  EXPECT_TRUE(jamming_verdict(t, flat(-1e-2, -0.5e-2), p, z).jammed);    // negative, kept
+  EXPECT_FALSE(jamming_verdict(t, flat(1e-2, -0.5e-2), p, z).jammed);    // flipped
+  EXPECT_FALSE(jamming_verdict(t, flat(1e-2, 0.05e-2), p, z).jammed);    // decayed below 0.1
+  std::vector<double> z_lost = z;
+  z_lost[9] = z_lost[10] = 0;  // the window: the last tenth of the rows, 9 and 10
+  EXPECT_FALSE(jamming_verdict(t, flat(1e-2, 0.5e-2), p, z_lost).jammed);  // Z 4 -> 0 in the window
+  EXPECT_FALSE(jamming_verdict({0}, {1e-2}, {1.0}, {4.0}).jammed);       // only the start
+  // Initial shear stress 1e-6 of the pressure: judged by the pressure.
+  const Verdict kept = jamming_verdict(t, flat(1e-6, 0), p, z);
+  EXPECT_TRUE(kept.jammed);
+  EXPECT_EQ(kept.by, "pressure");
+  EXPECT_FALSE(jamming_verdict(t, flat(1e-6, 0), flat(1.0, 0.01), z).jammed);  // pressure lost
 }
