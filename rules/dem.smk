@@ -37,8 +37,12 @@ def dem_states(mus=None, dampings=None, phis=None):
             for p in (phis or DEM_PHIS) for m in (mus or DEM_MUS) for z in (dampings or DEM_DAMPINGS)
             for s in DEM_SEEDS]
 
-rule figure_4:  # Fig. 4 (a-c): threshold mu against phi per damping; surviving contacts; Z before/after
-    input: dem_states()
+rule figure_4:  # Fig. 4 (a-d): threshold mu against phi per damping; surviving contacts; Z before/after; anisotropy
+    input:
+        dem=dem_states(),
+        ss_fabric=["results/analysis/%s/fabric.json" % point_of(N, p) for p in DEM_PHIS],
+        sj_fabric=["results/analysis/%s/fabric.json" % point_of(N, p, DGAMMA, m, z)
+                   for p in DEM_PHIS for m in DEM_MUS for z in DEM_DAMPINGS],
     output:
         png=report("results/figures/fig4.png", caption="../report/fig4.rst", category="Figures"),
         pdf="results/figures/fig4.pdf",

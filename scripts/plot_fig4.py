@@ -7,6 +7,8 @@
 (b) fraction of the initial contacts that survive against time, zeta_n = the first damping,
     at mu_c (or the largest mu where there is none, as the paper's mu = 10 at 0.55, 0.58).
 (c) Z of the initial (compressed, strained) and of the final state against phi, at the same mu.
+(d) fabric anisotropy (fabric: from the eigenvalues of the contact fabric tensor) of the
+    frictionless steady states (SS) and of the final states at mu_c where they are jammed (SJ).
 The table behind it: results/fig4.csv (one row per phi, damping, mu)."""
 import csv
 import json
@@ -18,7 +20,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 P = snakemake.params
-paths = iter(snakemake.input)   # order: phi, mu, damping, seed (rules/dem.smk dem_states)
+paths = iter(snakemake.input.dem)   # order: phi, mu, damping, seed (rules/dem.smk dem_states)
 
 
 def read(path):
@@ -60,7 +62,7 @@ def threshold(phi, z):
     return None
 
 
-fig, ax = plt.subplots(1, 3, figsize=(13, 4))
+fig, ax = plt.subplots(1, 4, figsize=(17, 4))
 phis = [float(p) for p in P.phis]
 top = max(float(m) for m in P.mus)
 for k, z in enumerate(P.dampings):
@@ -100,6 +102,26 @@ ax[2].plot(phis, zi, "ks--", mfc="none", label="initial")
 ax[2].set_xlabel(r"$\phi$"), ax[2].set_ylabel(r"$Z$")
 ax[2].set_title(r"(c) $Z$ at $\mu_c$ (or the largest $\mu$)", fontsize=9)
 ax[2].legend(frameon=False, fontsize=7)
+def anisotropy(path):
+    a = json.load(open(path))["mean"]["anisotropy"]
+    return a["mean"], a["stderr"] or 0.0
+
+
+ss = [anisotropy(p) for p in snakemake.input.ss_fabric]
+ax[3].errorbar(phis, [a for a, _ in ss], [e for _, e in ss], fmt="ks-", mfc="none", capsize=2, label="SS (frictionless)")
+sj_paths = iter(snakemake.input.sj_fabric)   # order: phi, mu, damping
+sj = {(phi, mu, z): next(sj_paths) for phi in P.phis for mu in P.mus for z in P.dampings}
+for z in P.dampings:
+    x, y, e = [], [], []
+    for f, phi in zip(phis, P.phis):
+        mu = threshold(phi, z)
+        if mu is not None:
+            a, s = anisotropy(sj[(phi, mu, z)])
+            x.append(f), y.append(a), e.append(s)
+    ax[3].errorbar(x, y, e, fmt="o", capsize=2, label=r"SJ, $\zeta_n = %s$" % z)
+ax[3].set_xlabel(r"$\phi$"), ax[3].set_ylabel("fabric anisotropy")
+ax[3].set_title("(d) steady (SS) and shear-jammed (SJ) states", fontsize=9)
+ax[3].legend(frameon=False, fontsize=7)
 fig.suptitle("Frictional DEM of sheared steady states, N = %s, %d seeds per point" % (P.n, P.seeds), fontsize=10)
 fig.tight_layout()
 fig.savefig(snakemake.output.png, dpi=150)

@@ -168,8 +168,9 @@ print('ok')"
   # Fig. 4: the DEM runs (dem.phi x mu x damping x seeds) on their frictionless steady states only.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig4.png
   assert_output --regexp "dem +4"
-  assert_output --regexp "shear +2"              # 0.50 and 0.61, seed 1
-  refute_output --regexp "fabric|gofr|percolate|refine|ls_jam|contacts|strain_"
+  assert_output --regexp "shear +4"              # 0.50 and 0.61, seeds 1 (DEM) and 2 (SS anisotropy)
+  assert_output --regexp "fabric +6"             # (d): 2 frictionless points + 4 DEM points
+  refute_output --regexp "gofr|percolate|refine|ls_jam|contacts|strain_"
   # SI Fig. 3 (dem.series): one density and damping, every mu.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/si_fig3.png
   assert_output --regexp "dem +1"
