@@ -231,12 +231,24 @@ def estimate(bench_all, measured, target):
                 t += nearest(fl_mc, phi) * k * (n / n0) * sw
                 jobs += k
         add("extra grid points (%s)" % pts, jobs, t, "t/step(phi) x N^%.1f x steps at each row's d_gamma" % AQS_EXP)
-    # Fig. 4: DEM jobs, t x N x time (steps ~ time / dt, dt fixed by the contact constants).
+    # Fig. 4: DEM jobs, t x N x time (steps ~ time / dt). The default step shrinks with the
+    # damping: per unit time ~(2.5 + 2 zeta_n) at N = 2000 (README, dem-friction: 2.5 s, 6 s and
+    # 62 s per 100 time units at zeta_n = 0, 3, 30), so a damping not measured is scaled from
+    # the nearest measured one by that law.
     dm, dt_ = measured.get("dem"), target.get("dem")
     if dm and dt_ and bench.get("dem"):
-        t = mean([s for _, _, s in bench["dem"]])
+        by_z = collections.defaultdict(list)
+        for _, k, s in bench["dem"]:
+            by_z[float(k.get("damping", 0))].append(s)
+        law = lambda z: 2.5 + 2 * z
+        per_job = 0.0
+        for z in dt_["damping"]:
+            near = min(by_z, key=lambda m: abs(m - float(z)))
+            per_job += mean(by_z[near]) * law(float(z)) / law(near)
+        per_job /= len(dt_["damping"])
         jobs = len(dt_["phi"]) * len(dt_["mu"]) * len(dt_["damping"]) * min(dt_.get("seeds", seeds), seeds)
-        add("dem (Fig. 4)", jobs, t * r * dt_["time"] / dm["time"] * jobs, "t x N x time")
+        add("dem (Fig. 4)", jobs, per_job * r * dt_["time"] / dm["time"] * jobs,
+            "t(zeta_n) x N x time; zeta_n not measured: x (2.5 + 2 zeta_n)")
     fo = target.get("forces")
     if fo and bench.get("refine"):
         done = set(target.get("refine", {}).get("phi", [])) if canon(fo["dgamma"]) in \
