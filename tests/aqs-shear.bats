@@ -11,15 +11,7 @@ setup_file() {
   gen-hs -n 128 --phi 0.58 --equil-sweeps 100 --sweeps 50 --seed 3 --reproducible -o "$FIX/hs058.h5" 2>/dev/null
   gen-hs -n 64 --phi 0.26 --equil-sweeps 50 --sweeps 20 --seed 4 --reproducible -o "$FIX/hs026.h5" 2>/dev/null
   # A jammed soft-sphere packing: random centres at phi = 0.66, minimised (step 0 only).
-  $PY - "$FIX/random066.xyz" <<'EOF'
-import sys, numpy as np
-n, phi = 128, 0.66
-L = (n * np.pi / 6 / phi) ** (1 / 3)
-x = np.random.default_rng(7).uniform(0, L, (n, 3))
-with open(sys.argv[1], "w") as f:
-    f.write("%d\nLattice=\"%r 0 0 0 %r 0 0 0 %r\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T T\"\n" % (n, L, L, L))
-    for r in x: f.write("X %r %r %r 0.5\n" % tuple(r))
-EOF
+  random_centres_xyz 128 0.66 7 "$FIX/random066.xyz"
   aqs-shear --strain 0 --ftol 1e-13 --reproducible "$FIX/random066.xyz" -o "$FIX/jammed066.h5" 2>/dev/null
 }
 

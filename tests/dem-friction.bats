@@ -11,15 +11,7 @@ setup_file() {
   export FIX="$BATS_FILE_TMPDIR/fix"
   mkdir -p "$FIX"
   # A jammed soft-sphere packing (as in aqs-shear.bats): random centres at phi = 0.66, minimised.
-  $PY - "$FIX/random066.xyz" <<'EOF'
-import sys, numpy as np
-n, phi = 128, 0.66
-L = (n * np.pi / 6 / phi) ** (1 / 3)
-x = np.random.default_rng(7).uniform(0, L, (n, 3))
-with open(sys.argv[1], "w") as f:
-    f.write("%d\nLattice=\"%r 0 0 0 %r 0 0 0 %r\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T T\"\n" % (n, L, L, L))
-    for r in x: f.write("X %r %r %r 0.5\n" % tuple(r))
-EOF
+  random_centres_xyz 128 0.66 7 "$FIX/random066.xyz"
   aqs-shear --strain 0 --ftol 1e-13 --reproducible "$FIX/random066.xyz" -o "$FIX/jammed066.h5" 2>/dev/null
   # A dilute sheared state: hard-sphere fluid at 0.45, AQS to strain 0.3 (Z ~ 1.5 at tol 1e-5).
   gen-hs -n 128 --phi 0.45 --equil-sweeps 100 --sweeps 20 --seed 5 --reproducible -o "$FIX/hs045.h5" 2>/dev/null

@@ -46,6 +46,20 @@ assert_no_output() {
 # The last stderr line as JSON, field $1 (a Python expression on d).
 summary_field() { printf '%s\n' "$stderr" | tail -n 1 | $PY -c "import json,sys; d=json.loads(sys.stdin.read()); print($1)"; }
 
+# N unit spheres at uniformly random (overlapping) centres in a cubic box at packing fraction
+# PHI, as extended XYZ: the start of a soft-sphere jamming by minimisation, or a violent DEM start.
+random_centres_xyz() {  # N PHI SEED FILE
+  $PY - "$@" <<'EOF'
+import sys, numpy as np
+n, phi, seed, path = int(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+L = (n * np.pi / 6 / phi) ** (1 / 3)
+x = np.random.default_rng(seed).uniform(0, L, (n, 3))
+with open(path, "w") as f:
+    f.write("%d\nLattice=\"%r 0 0 0 %r 0 0 0 %r\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T T\"\n" % (n, L, L, L))
+    for r in x: f.write("X %r %r %r 0.5\n" % tuple(r))
+EOF
+}
+
 # Small fixtures: a valid fluid (h5 and xyz) and a zoo of bad files, made once per suite.
 make_fixtures() {
   local d=$1
