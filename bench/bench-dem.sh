@@ -12,17 +12,7 @@ cd "$(dirname "$0")/.."
 export PATH="$PWD/bin:$PATH"
 N=${1:-2000}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-random_xyz() {  # N phi seed file
-  /usr/bin/python3 - "$@" <<'PY'
-import sys, numpy as np
-n, phi, seed, path = int(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
-L = (n * np.pi / 6 / phi) ** (1 / 3)
-x = np.random.default_rng(seed).uniform(0, L, (n, 3))
-with open(path, "w") as f:
-    f.write("%d\nLattice=\"%r 0 0 0 %r 0 0 0 %r\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T T\"\n" % (n, L, L, L))
-    for r in x: f.write("X %r %r %r 0.5\n" % tuple(r))
-PY
-}
+random_xyz() { /usr/bin/python3 scripts/random_centres.py "$@"; }  # N phi seed file
 row() {  # label, then the dem-friction arguments; prints one table row from the summary
   local label=$1; shift
   dem-friction "$@" -o "$tmp/out.h5" 2> "$tmp/err"

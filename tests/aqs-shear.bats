@@ -20,8 +20,6 @@ setup() {
   cd "$BATS_TEST_TMPDIR"
 }
 
-h5() { $PY -c "import h5py, numpy as np, json, sys; f = h5py.File('$1', 'r'); $2"; }
-
 @test "aqs-shear: gen-hs | aqs-shear | fabric pipe, with provenance of both tools" {
   run -0 --separate-stderr bash -c "gen-hs -n 64 --phi 0.5 --equil-sweeps 50 --sweeps 20 --seed 1 2>/dev/null | aqs-shear --strain 0.01 - | fabric --tol 1e-5 -"
   assert_output --partial "Z"

@@ -23,8 +23,6 @@ setup() {
   cd "$BATS_TEST_TMPDIR"
 }
 
-h5() { $PY -c "import h5py, numpy as np, json, sys; f = h5py.File('$1', 'r'); $2"; }
-
 @test "dem-friction: aqs-shear | dem-friction pipe; provenance, frames, velocities, series, summary" {
   run -0 --separate-stderr bash -c "aqs-shear --strain 0 --contacts 1e-5 '$FIX/jammed066.h5' 2>/dev/null | dem-friction --time 5 - -o out.h5 --series rows.csv"
   [ "$(summary_field "d['tool']")" = dem-friction ]

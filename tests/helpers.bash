@@ -48,17 +48,10 @@ summary_field() { printf '%s\n' "$stderr" | tail -n 1 | $PY -c "import json,sys;
 
 # N unit spheres at uniformly random (overlapping) centres in a cubic box at packing fraction
 # PHI, as extended XYZ: the start of a soft-sphere jamming by minimisation, or a violent DEM start.
-random_centres_xyz() {  # N PHI SEED FILE
-  $PY - "$@" <<'EOF'
-import sys, numpy as np
-n, phi, seed, path = int(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
-L = (n * np.pi / 6 / phi) ** (1 / 3)
-x = np.random.default_rng(seed).uniform(0, L, (n, 3))
-with open(path, "w") as f:
-    f.write("%d\nLattice=\"%r 0 0 0 %r 0 0 0 %r\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T T\"\n" % (n, L, L, L))
-    for r in x: f.write("X %r %r %r 0.5\n" % tuple(r))
-EOF
-}
+random_centres_xyz() { $PY "$REPO/scripts/random_centres.py" "$@"; }  # N PHI SEED FILE
+
+# h5 FILE CODE: run Python CODE with f = the open HDF5 file (h5py, numpy as np, json, sys imported).
+h5() { $PY -c "import h5py, numpy as np, json, sys; f = h5py.File('$1', 'r'); $2"; }
 
 # Small fixtures: a valid fluid (h5 and xyz) and a zoo of bad files, made once per suite.
 make_fixtures() {
