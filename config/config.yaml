@@ -27,6 +27,11 @@ dem:                      # Fig. 4, SI Figs. 3-5: steady states under friction (
     - {name: si_fig3, phi: "0.61", damping: 0}
     - {name: si_fig4, phi: "0.58", damping: 0}
     - {name: si_fig5, phi: "0.58", damping: 3}
+  modulus:                # SI Fig. 7: a jamming state over applied strain steps, per d_gamma of the grid
+    phi: "0.61"
+    mu: 10
+    damping: 3
+    strain_steps: [1.0e-6, 1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2]
 points: config/points.tsv   # extra grid points (TSV: n, phi, dgamma, seeds, mu, damping) -> results/grid.csv
 analysis:
   tol: 1.0e-5             # the paper's contact tolerance

@@ -28,6 +28,11 @@ dem:           # Fig. 4, SI Figs. 3-5: mu from 0.01 to 100 in factors of 10, zet
     - {name: si_fig3, phi: "0.627", damping: 0}
     - {name: si_fig4, phi: "0.58", damping: 0}
     - {name: si_fig5, phi: "0.58", damping: 3}
+  modulus:
+    phi: "0.61"
+    mu: 10
+    damping: 3
+    strain_steps: [1.0e-7, 1.0e-6, 1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2]
 points: config/points-paper.tsv   # extra grid points (d_gamma dependence at 0.58) -> results/grid.csv
 analysis:
   tol: 1.0e-5

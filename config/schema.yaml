@@ -109,6 +109,16 @@ properties:
             damping: {type: number, minimum: 0}
           required: [name, phi, damping]
           additionalProperties: false
+      modulus:
+        type: object
+        description: "SI Fig. 7: DEM at one (phi, mu, damping) over several applied strain steps"
+        properties:
+          phi: {type: string, pattern: "^0\\.[0-9]+$"}
+          mu: {type: number, exclusiveMinimum: 0}
+          damping: {type: number, minimum: 0}
+          strain_steps: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, maximum: 0.1}}
+        required: [phi, mu, damping, strain_steps]
+        additionalProperties: false
     required: [phi, mu, damping, strain_step, time, record_every]
     additionalProperties: false
   points:

@@ -24,6 +24,11 @@ dem:
   record_every: 1
   series:
     - {name: si_fig3, phi: "0.61", damping: 0}
+  modulus:
+    phi: "0.61"
+    mu: 1
+    damping: 3
+    strain_steps: [1.0e-5, 1.0e-3]
 points: config/test-points.tsv   # extra grid points (TSV: n, phi, dgamma, seeds, mu, damping) -> results/grid.csv
 analysis:
   tol: 1.0e-5

@@ -16,7 +16,8 @@ rule dem:
     benchmark: "benchmarks/dem/%s.tsv" % STATE
     wildcard_constraints:
         mu=DEM_MU,
-    params: c=lambda wc: config["dem"]
+    params:  # only what the run uses, so editing dem.series or dem.modulus reruns nothing here
+        c=lambda wc: {k: config["dem"][k] for k in ["strain_step", "time", "record_every"]},
     resources:
         # Measured per 100 time units at N = 2000 (README, dem-friction): 2.5 s at mu = 1, 6 s at
         # zeta_n = 3, 62 s at zeta_n = 30 (the default step shrinks with damping): ~(2.5 + 2 zeta_n) s,
@@ -70,3 +71,48 @@ rule figure_dem_series:
         n=N, mus=DEM_MUS, seeds=len(DEM_SEEDS),
         phi=lambda wc: DEM_SERIES[wc.name][0], damping=lambda wc: DEM_SERIES[wc.name][1],
     script: "../scripts/plot_dem_series.py"
+
+# SI Fig. 7: stress against the applied strain step Delta gamma of frictional states that jam
+# (dem.modulus: one phi, mu, damping; its strain steps), from the steady states of every
+# d_gamma the grid has at that phi: linear in Delta gamma once Delta gamma exceeds d_gamma,
+# a plateau set by the (1 + tol) compression below it (the SI's finite-precision argument).
+MOD = (DEM or {}).get("modulus")
+if MOD:
+    MOD_PHI, MOD_MU, MOD_Z = fmt_phi(MOD["phi"]), fmt_coef(MOD["mu"]), fmt_coef(MOD["damping"])
+    MOD_STEPS = [fmt_step(x) for x in MOD["strain_steps"]]
+    _g = GRID.dataframe
+    MOD_DGS = sorted(set(_g[(_g.n == str(N)) & (_g.phi == MOD_PHI) & (_g.mu == "0")].dgamma), key=float)
+    if not MOD_DGS:
+        raise ValueError("config: dem.modulus.phi %s has no frictionless steady state at N = %s in the grid" % (MOD_PHI, N))
+
+rule dem_step:
+    input: "results/shear/n~{n}/phi~{phi}/dgamma~{dgamma}/mu~0/damping~0/seed~{seed}.h5"
+    output: "results/dem_step/n~{n}/phi~{phi}/dgamma~{dgamma}/seed~{seed}/mu~{fmu}_damping~{fz}_dstep~{dstep}.h5"
+    log: "logs/dem_step/n~{n}/phi~{phi}/dgamma~{dgamma}/seed~{seed}/mu~{fmu}_damping~{fz}_dstep~{dstep}.log"
+    benchmark: "benchmarks/dem/n~{n}/phi~{phi}/dgamma~{dgamma}/seed~{seed}/mu~{fmu}_damping~{fz}_dstep~{dstep}.tsv"
+    wildcard_constraints:
+        fmu=r"[0-9.e+-]+", fz=r"[0-9.e+-]+", dstep=r"[0-9.]+e-?\d+",
+    params: c=lambda wc: {k: config["dem"][k] for k in ["time", "record_every"]},
+    resources:
+        runtime=lambda wc: max(10, int(3 * int(wc.n) / 2000 * config["dem"]["time"] / 100
+                                       * (2.5 + 2 * float(wc.fz)) / 60)),
+        mem_mb=lambda wc: 200 + int(wc.n) // 10,
+    shell:
+        "{BIN}/sj-convert --frame -1 --format h5md {input} 2> {log}"
+        " | {BIN}/dem-friction --mu {wildcards.fmu} --zeta-n {wildcards.fz} --compress {TOL}"
+        " --strain-step {wildcards.dstep} --time {params.c[time]} --record-every {params.c[record_every]}"
+        " - -o {output} 2>> {log}"
+
+rule figure_si7:  # SI Fig. 7: final contact shear stress against Delta gamma, one curve per d_gamma
+    input:
+        ["results/dem_step/n~%s/phi~%s/dgamma~%s/seed~%s/mu~%s_damping~%s_dstep~%s.h5" % (N, MOD_PHI, dg, s, MOD_MU, MOD_Z, x)
+         for dg in MOD_DGS for x in MOD_STEPS for s in DEM_SEEDS] if MOD else []
+    output:
+        png=report("results/figures/si_fig7.png", caption="../report/si_fig7.rst", category="Figures"),
+        pdf="results/figures/si_fig7.pdf",
+        csv="results/si_fig7.csv",
+    log: "logs/figures/si_fig7.log"
+    params:
+        n=N, phi=MOD_PHI if MOD else "", mu=MOD_MU if MOD else "", damping=MOD_Z if MOD else "",
+        dgs=MOD_DGS if MOD else [], steps=MOD_STEPS if MOD else [], seeds=len(DEM_SEEDS),
+    script: "../scripts/plot_si_fig7.py"

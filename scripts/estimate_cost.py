@@ -53,7 +53,7 @@ def read_benchmarks(root):
         except (KeyError, ValueError, IndexError):
             continue
         if "~" in rest:
-            keys = dict(re.findall(r"(\w+)~([^/_]+)", rest))
+            keys = dict(re.findall(r"([a-z]+)~([^/_]+)", rest))
         elif group in GRID_GROUPS:
             continue   # a stale file of the layout before the grid: its job is the grid-layout one
         else:
@@ -249,6 +249,19 @@ def estimate(bench_all, measured, target):
         jobs = len(dt_["phi"]) * len(dt_["mu"]) * len(dt_["damping"]) * min(dt_.get("seeds", seeds), seeds)
         add("dem (Fig. 4)", jobs, per_job * r * dt_["time"] / dm["time"] * jobs,
             "t(zeta_n) x N x time; zeta_n not measured: x (2.5 + 2 zeta_n)")
+        mod = dt_.get("modulus")
+        if mod:  # SI Fig. 7: one DEM run per applied step, per d_gamma at its phi, per seed
+            z = float(mod["damping"])
+            near = min(by_z, key=lambda m: abs(m - z))
+            dgs = {canon(ts["dgamma"])}
+            pts = target.get("points")
+            if pts and os.path.exists(pts):
+                for row in csv.DictReader((l for l in open(pts) if not l.startswith("#")), delimiter="\t"):
+                    if int(row["n"]) == n1 and float(row["phi"]) == float(mod["phi"]) and float(row.get("mu") or 0) == 0:
+                        dgs.add(canon(row["dgamma"]))
+            jobs = len(mod["strain_steps"]) * len(dgs) * min(dt_.get("seeds", seeds), seeds)
+            add("dem_step (SI Fig. 7)", jobs, mean(by_z[near]) * law(z) / law(near) * r * dt_["time"] / dm["time"] * jobs,
+                "as dem")
     fo = target.get("forces")
     if fo and bench.get("refine"):
         done = set(target.get("refine", {}).get("phi", [])) if canon(fo["dgamma"]) in \

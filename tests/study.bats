@@ -18,11 +18,12 @@ setup() {
   assert_output --partial "fluid"
   # N = 256 and, for Fig. 3d / SI Fig. 6 only, N = 128 (percolation.sizes).
   assert_output --regexp "jammed +6"
-  assert_output --regexp "shear +36"         # 5 x 3 x 2 sizes + config/points.tsv: 2 x 3
+  assert_output --regexp "shear +39"         # 5 x 3 x 2 sizes + config/points.tsv: 3 x 3
   assert_output --regexp "percolate +10"
   assert_output --regexp "percolate_stable4 +10"
-  assert_output --regexp "fabric +36"         # 5 densities x N = 256, 128, 2 extra points, 24 DEM points
+  assert_output --regexp "fabric +37"         # 5 densities x N = 256, 128, 3 extra points, 24 DEM points
   assert_output --regexp "dem +72"            # Fig. 4: 3 densities x 4 mu x 2 dampings x 3 seeds
+  assert_output --regexp "dem_step +30"       # SI Fig. 7: 5 strain steps x 2 d_gamma at 0.61 x 3 seeds
   assert_output --regexp "refine +15"         # SI Fig. 2: 2 steps x 3 seeds; Fig. 3b: 3 more densities x 3
   assert_output --regexp "contacts +12"       # Fig. 3b: 4 densities x 3 seeds
   run -0 /usr/bin/snakemake -n -q --configfile config/paper.yaml
@@ -30,8 +31,9 @@ setup() {
   # (Fig. 3d): the 8 shear densities each; LS jamming of the 0.45 fluids at every N.
   assert_output --regexp "fluid +1250"
   assert_output --regexp "jammed +150"
-  assert_output --regexp "shear +1230"       # + config/points-paper.tsv: 3 x 10
-  assert_output --regexp "fabric +117"       # 8 densities x 3 sizes + 3 points + 6 x 5 x 3 DEM points
+  assert_output --regexp "shear +1240"       # + config/points-paper.tsv: 4 x 10
+  assert_output --regexp "fabric +118"       # 8 densities x 3 sizes + 4 points + 6 x 5 x 3 DEM points
+  assert_output --regexp "dem_step +120"     # SI Fig. 7: 6 strain steps x 2 d_gamma at 0.61 x 10 seeds
   assert_output --regexp "dem +900"          # Fig. 4: 6 densities x 5 mu x 3 dampings x 10 seeds
   assert_output --regexp "percolate +24"     # 3 sizes x 8 densities
   assert_output --regexp "percolate_stable4 +24"
@@ -44,7 +46,7 @@ setup() {
 
 @test "the paper config dry-runs through the SLURM profile with per-rule resources" {
   run -0 /usr/bin/snakemake -n --profile profiles/slurm --configfile config/paper.yaml
-  assert_output --regexp "shear +1230"
+  assert_output --regexp "shear +1240"
   # shear: runtime from N, phi, strain and d_gamma (rules/common.smk aqs_minutes); freevol: from the profile.
   grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=24$"    # phi <= 0.58: 60000 steps
   grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=96$"    # phi > 0.60
@@ -214,7 +216,7 @@ print('ok')"
 @test "the tiny config runs end to end, and a rerun rebuilds only what a change touched" {
   run -0 timeout 300 /usr/bin/snakemake -c2 -q --configfile config/test.yaml
   [[ -s results/eos/eos.csv && -s results/eos/eos.png && -s results/eos/eos.pdf ]]
-  for f in si_fig1 si_fig2 si_fig3 si_fig6 fig1 fig2 fig3a fig3b fig3c fig3d fig4; do
+  for f in si_fig1 si_fig2 si_fig3 si_fig6 si_fig7 fig1 fig2 fig3a fig3b fig3c fig3d fig4; do
     [[ -s results/figures/$f.png && -s results/figures/$f.pdf ]] || { echo "missing $f"; return 1; }
     [[ $(head -c 4 results/figures/$f.png | od -An -c | tr -d ' ') == 211PNG ]] || { echo "$f.png is not a PNG"; return 1; }
     [[ $(head -c 4 results/figures/$f.pdf) == %PDF ]] || { echo "$f.pdf is not a PDF"; return 1; }
@@ -252,6 +254,10 @@ d = list(csv.DictReader(open('results/fig4.csv')))
 assert [(r['phi'], r['damping'], r['mu']) for r in d] == [(p, z, '1') for p in ['0.50', '0.61'] for z in ['0', '3']], d
 assert all(r['seeds'] == '1' and float(r['jammed_fraction']) in (0.0, 1.0) for r in d), d
 assert all(float(r['jammed_fraction']) == 0 and float(r['z_final']) < 0.5 for r in d if r['phi'] == '0.50'), d
+# SI Fig. 7: the final stress grows with the applied strain step once it exceeds d_gamma.
+m = list(csv.DictReader(open('results/si_fig7.csv')))
+assert [(r['dgamma'], r['strain_step']) for r in m] == [('1e-3', '1e-5'), ('1e-3', '1e-3')], m
+assert abs(float(m[1]['stress_final'])) > abs(float(m[0]['stress_final'])), m
 dem = h5py.File('results/shear/n~64/phi~0.61/dgamma~1e-3/mu~1/damping~3/seed~1.h5', 'r')
 rec = [r for r in json.loads(dem['parameters/provenance'][()]) if r.get('tool') == 'dem-friction'][-1]
 assert rec['options']['mu'] == '1' and rec['options']['zeta-n'] == '3', rec['options']
@@ -289,8 +295,8 @@ for kind in ['log', 'linear']:
 print('ok')"
   assert_output "ok"
   grep -q "paper" results/table1.md
-  # The offline report: every figure embedded (11 + the EOS), Table I, the grid; nothing fetched.
-  [[ $(grep -o "data:image/png;base64," results/report.html | wc -l) -eq 12 ]]
+  # The offline report: every figure embedded (12 + the EOS), Table I, the grid; nothing fetched.
+  [[ $(grep -o "data:image/png;base64," results/report.html | wc -l) -eq 13 ]]
   grep -q "<td>0.61</td><td>6</td>" results/report.html                # a Table I row: phi, configurations
   grep -q "<td>64</td><td>0.50</td><td>2e-3</td>" results/report.html   # the extra grid point, spelled as in its path
   grep -q "Configuration: N = 64," results/report.html                   # the caption's fields filled in
@@ -333,6 +339,12 @@ print('ok')"
   assert_output --regexp "ls_jam +6"
   assert_output --regexp "figure_3c +1"
   refute_output --regexp "fluid|shear|fabric|gofr|refine|strain_"
+  # One more applied strain step for SI Fig. 7: only that DEM run and the figure, no other DEM.
+  printf 'dem:\n  modulus: {phi: "0.61", mu: 1, damping: 3, strain_steps: [1.0e-5, 1.0e-3, 1.0e-2]}\n' > more.yaml
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml more.yaml
+  assert_output --regexp "dem_step +1"
+  assert_output --regexp "figure_si7 +1"
+  refute_output --regexp "dem +|fluid|shear|fabric|figure_4"
 }
 
 @test "snakemake --report builds the HTML report (needs network: Snakemake 7.21 fetches its JS and licences)" {
