@@ -3,12 +3,14 @@
 #include "errors.hpp"
 #include "extxyz.hpp"
 #include "h5md.hpp"
+#include "stats.hpp"
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sstream>
 #include <unistd.h>
 
 namespace sj {
@@ -93,6 +95,21 @@ void write_fully(int fd, const void* bytes, size_t size, const std::string& name
   }
 }
 }  // namespace
+
+std::string observables_csv(const ParticleData& data, const std::vector<std::string>& columns,
+                            const std::string& time_name, const std::string& comment) {
+  std::ostringstream csv;
+  csv << "# " << comment << "\nstep," << time_name;
+  for (const auto& c : columns) csv << "," << c;
+  csv << "\n";
+  const Series& first = data.observables.at(columns.at(0));
+  for (size_t k = 0; k < first.size(); ++k) {
+    csv << first.step[k] << "," << num(first.time[k]);
+    for (const auto& c : columns) csv << "," << num(data.observables.at(c).value[k]);
+    csv << "\n";
+  }
+  return csv.str();
+}
 
 void write_particles_with_text(const std::string& path, const ParticleData& data, Format format,
                                const std::string& text_path, const std::string& text) {

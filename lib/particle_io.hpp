@@ -29,6 +29,11 @@ void write_particles(const std::string& path, const ParticleData& data, Format f
 // the final close. `binary` output is refused on a terminal.
 void write_output(const std::string& path, const void* bytes, size_t size, bool binary);
 
+// The observables `columns` as CSV rows (step, time_name, columns...; the steps and times of the
+// first column), under a "# comment" line: the --series output of the time-stepping tools.
+std::string observables_csv(const ParticleData& data, const std::vector<std::string>& columns,
+                            const std::string& time_name, const std::string& comment);
+
 // A particle file and a side text file (a CSV series) as one unit: the text first, then the
 // particles; when the particles cannot be written the text is removed again, so an error
 // leaves neither file (a text sent to stdout cannot be taken back).

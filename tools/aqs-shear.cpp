@@ -251,17 +251,8 @@ int main(int argc, char** argv) {
         for (const std::string& k : kPhysics) rec["options"][k] = (*stored)[k];
       }
       if (cli.has("series") && complete) {
-        std::ostringstream csv;
-        csv << "# " << cli.command_line() << "\nstep,strain";
-        for (const auto& c : kColumns) csv << "," << c;
-        csv << "\n";
-        const Series& first = out.observables[kColumns[0]];
-        for (size_t k = 0; k < first.size(); ++k) {
-          csv << first.step[k] << "," << num(first.time[k]);
-          for (const auto& c : kColumns) csv << "," << num(out.observables[c].value[k]);
-          csv << "\n";
-        }
-        write_particles_with_text(out_path, out, format, cli.str("series"), csv.str());
+        write_particles_with_text(out_path, out, format, cli.str("series"),
+                                  observables_csv(out, kColumns, "strain", cli.command_line()));
       } else {
         write_particles(out_path, out, format);
       }

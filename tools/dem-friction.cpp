@@ -207,16 +207,8 @@ int main(int argc, char** argv) {
                 {"z_fraction", Verdict::kZFraction}}}};
     run.stamp(out, &in, json{{"work", work}, {"error", error}});
     if (cli.has("series")) {
-      std::ostringstream csv;
-      csv << "# " << cli.command_line() << "\nstep,time";
-      for (const auto& c : kColumns) csv << "," << c;
-      csv << "\n";
-      for (size_t k = 0; k < t.size(); ++k) {
-        csv << t.step[k] << "," << num(t.time[k]);
-        for (const auto& c : kColumns) csv << "," << num(out.observables[c].value[k]);
-        csv << "\n";
-      }
-      write_particles_with_text(out_path, out, format, cli.str("series"), csv.str());
+      write_particles_with_text(out_path, out, format, cli.str("series"),
+                                observables_csv(out, kColumns, "time", cli.command_line()));
     } else {
       write_particles(out_path, out, format);
     }
