@@ -29,6 +29,20 @@ properties:
       ftol: {type: number, exclusiveMinimum: 0}
       snapshot_every: {type: number, exclusiveMinimum: 0}
       snapshot_from: {type: number, minimum: 0}
+      continued:
+        type: array
+        description: "steady states continued with a smaller strain step (grid rows of their own dgamma)"
+        items:
+          type: object
+          properties:
+            dgamma: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+            strain: {type: number, exclusiveMinimum: 0}
+            ftol: {type: number, exclusiveMinimum: 0}
+            snapshot_every: {type: number, exclusiveMinimum: 0}
+            snapshot_from: {type: number, minimum: 0}
+            phi: {$ref: "#/definitions/phi_list"}
+          required: [dgamma, strain, ftol, snapshot_every, snapshot_from]
+          additionalProperties: false
     required: [phi, dgamma, strain, ftol, snapshot_every, snapshot_from]
     additionalProperties: false
   analysis:
@@ -96,6 +110,8 @@ properties:
       damping: {type: array, minItems: 1, items: {type: number, minimum: 0}}
       seeds: {type: integer, minimum: 1}
       strain_step: {type: number, minimum: 0}
+      dgamma: {type: number, exclusiveMinimum: 0, maximum: 0.1,
+               description: "strain step of the frictionless steady states the DEM starts from (default shear.dgamma; else a shear.continued step)"}
       time: {type: number, exclusiveMinimum: 0}
       record_every: {type: number, exclusiveMinimum: 0}
       series:

@@ -143,6 +143,20 @@ def _points_table(path):
     return rows
 
 _rows = _grid_rows([N], SHEAR_PHIS, DGAMMA, SEEDS) + _grid_rows(PERC_SIZES, PERC_PHIS, DGAMMA, SEEDS)
+# Continued steady states (shear.continued): the main steady state at N, phi, seed continued
+# with a smaller strain step for a short strain (rule shear_continue), e.g. the d_gamma = 1e-5
+# states from which the paper's Fig. 4 starts. They are grid rows like any other (their own
+# dgamma), so the per-point analyses, results/grid.csv and the DEM stage take them as well.
+CONTINUED = {}
+for _c in config["shear"].get("continued", []):
+    _dg = fmt_step(_c["dgamma"])
+    if _dg == DGAMMA:
+        raise ValueError("config: shear.continued dgamma %s is shear.dgamma itself" % _dg)
+    _phis = [fmt_phi(p) for p in _c.get("phi", SHEAR_PHIS)]
+    if not set(_phis) <= set(SHEAR_PHIS):
+        raise ValueError("config: shear.continued %s: phi %s must be a subset of shear.phi %s" % (_dg, _phis, SHEAR_PHIS))
+    CONTINUED[_dg] = dict(_c, dgamma=_dg, phi=_phis)
+    _rows += _grid_rows([N], _phis, _dg, SEEDS)
 # Fig. 4, SI Figs. 3-5: the frictional DEM rows, from the main grid's steady states.
 DEM = config.get("dem")
 if DEM:
@@ -150,16 +164,23 @@ if DEM:
     DEM_MUS = [fmt_coef(m) for m in DEM["mu"]]
     DEM_DAMPINGS = [fmt_coef(z) for z in DEM["damping"]]
     DEM_SEEDS = SEEDS[:DEM.get("seeds", len(SEEDS))]
-    if not set(DEM_PHIS) <= set(SHEAR_PHIS):
-        raise ValueError("config: dem.phi %s must be a subset of shear.phi %s" % (DEM_PHIS, SHEAR_PHIS))
+    # The frictionless steady states the DEM starts from: shear.dgamma, or a continued step.
+    DEM_DGAMMA = fmt_step(DEM.get("dgamma", DGAMMA))
+    _dem_from = SHEAR_PHIS if DEM_DGAMMA == DGAMMA else CONTINUED.get(DEM_DGAMMA, {}).get("phi", [])
+    if not _dem_from:
+        raise ValueError("config: dem.dgamma %s is neither shear.dgamma %s nor a shear.continued step %s"
+                         % (DEM_DGAMMA, DGAMMA, sorted(CONTINUED)))
+    if not set(DEM_PHIS) <= set(_dem_from):
+        raise ValueError("config: dem.phi %s must be densities with steady states at d_gamma = %s %s"
+                         % (DEM_PHIS, DEM_DGAMMA, _dem_from))
     for m in DEM["mu"]:
         if not float(m) > 0:
             raise ValueError("config: dem.mu: %s is not > 0 (mu = 0 is the frictionless AQS state itself)" % m)
     for m in DEM["mu"]:
         for z in DEM["damping"]:
-            _rows += _grid_rows([N], DEM_PHIS, DGAMMA, DEM_SEEDS, m, z)
+            _rows += _grid_rows([N], DEM_PHIS, DEM_DGAMMA, DEM_SEEDS, m, z)
 else:
-    DEM_PHIS, DEM_MUS, DEM_DAMPINGS, DEM_SEEDS = [], [], [], []
+    DEM_PHIS, DEM_MUS, DEM_DAMPINGS, DEM_SEEDS, DEM_DGAMMA = [], [], [], [], DGAMMA
 POINTS_TABLE = config.get("points")
 if POINTS_TABLE:
     # A row at a point of the main grid may not change its seeds: Table I and the figures

@@ -34,15 +34,15 @@ rule dem:
 def dem_states(mus=None, dampings=None, phis=None):
     """DEM results at initial_states.n over dem.phi x dem.mu x dem.damping x dem seeds, in
     that order (the order plot_fig4.py reads them in)."""
-    return ["results/shear/%s/seed~%s.h5" % (point_of(N, p, DGAMMA, m, z), s)
+    return ["results/shear/%s/seed~%s.h5" % (point_of(N, p, DEM_DGAMMA, m, z), s)
             for p in (phis or DEM_PHIS) for m in (mus or DEM_MUS) for z in (dampings or DEM_DAMPINGS)
             for s in DEM_SEEDS]
 
 rule figure_4:  # Fig. 4 (a-d): threshold mu against phi per damping; surviving contacts; Z before/after; anisotropy
     input:
         dem=dem_states(),
-        ss_fabric=["results/analysis/%s/fabric.json" % point_of(N, p) for p in DEM_PHIS],
-        sj_fabric=["results/analysis/%s/fabric.json" % point_of(N, p, DGAMMA, m, z)
+        ss_fabric=["results/analysis/%s/fabric.json" % point_of(N, p, DEM_DGAMMA) for p in DEM_PHIS],
+        sj_fabric=["results/analysis/%s/fabric.json" % point_of(N, p, DEM_DGAMMA, m, z)
                    for p in DEM_PHIS for m in DEM_MUS for z in DEM_DAMPINGS],
     output:
         png=report("results/figures/fig4.png", caption="../report/fig4.rst", category="Figures"),

@@ -5,6 +5,11 @@ the number of configurations behind it, beside the paper's values (N = 2000, 50-
 configurations)."""
 import csv
 import json
+import os
+import sys
+
+sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
+from fabric_stats import pooled_error, seed_error  # noqa: E402
 
 nan = float("nan")
 
@@ -12,21 +17,6 @@ nan = float("nan")
 def num(x):
     """fabric writes null where a mean or error is undefined (no non-rattlers, one sample)."""
     return nan if x is None else x
-
-
-def seed_error(per_file, q):
-    """Standard error from the per-file (per-seed) means: the seeds are independent, the
-    snapshots of one run are not (correlated along the strain), so with several seeds this is
-    the honest error; nan with fewer than two files."""
-    by = {}
-    for r in per_file:
-        if r.get(q) is not None:
-            by.setdefault(r["file"], []).append(r[q])
-    m = [sum(v) / len(v) for v in by.values()]
-    if len(m) < 2:
-        return nan
-    mu = sum(m) / len(m)
-    return (sum((x - mu) ** 2 for x in m) / (len(m) - 1) / len(m)) ** 0.5
 
 
 paper = {r["phi"]: r for r in csv.DictReader(l for l in open(snakemake.input.paper) if not l.startswith("#"))}
@@ -38,7 +28,7 @@ for phi, path in zip(snakemake.params.phis, snakemake.input.fabric):
            "seeds": len({r["file"] for r in d.get("per_file", [])})}
     for ours, theirs in keys:
         row[ours] = num(d["mean"][ours]["mean"])
-        pooled, seeds = num(d["mean"][ours]["stderr"]), seed_error(d.get("per_file", []), ours)
+        pooled, seeds = pooled_error(d, ours), seed_error(d.get("per_file", []), ours)
         row[ours + "_err_pooled"], row[ours + "_err_seeds"] = pooled, seeds
         # The error quoted: the larger of the two (pooled snapshots underestimate it when the
         # snapshots are correlated; the seed estimate is noisy with few seeds).

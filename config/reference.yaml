@@ -1,0 +1,65 @@
+# Reference study at the paper's size, sized to run to completion on one 2-core machine over
+# several sessions (issue 16): N = 2000, every density of Table I (and 0.55 for Fig. 4),
+# 5 independent seeds x 11 steady-state snapshots = 55 configurations per density.
+#   snakemake -c2 --configfile config/reference.yaml --rerun-triggers mtime
+# (scripts/run-reference.sh does exactly that and copies the small results to validation/n2000/).
+# The paper (Methods) averages over 50-70 configurations, Fig. 4 over 10.
+initial_states:
+  n: 2000
+  phi: ["0.45", "0.50", "0.54", "0.55", "0.56", "0.58", "0.59", "0.61", "0.627"]
+  seeds: 5
+  equil_sweeps: 1000
+  sweeps: 4000
+  ls_above: 0.60          # 0.61 and 0.627: LS jamming of the 0.45 fluid, then gen-hs --from
+  ls_rate: 0.01
+shear:
+  phi: ["0.45", "0.50", "0.54", "0.55", "0.56", "0.58", "0.59", "0.61", "0.627"]
+  dgamma: 5.0e-5          # the paper's
+  strain: 2.0
+  ftol: 1.0e-10
+  snapshot_every: 0.1
+  snapshot_from: 1.0      # 11 snapshots per run, strain 1.0 .. 2.0
+  continued:              # the same states continued at d_gamma = 1e-5 (Fig. 4 (c)'s caption; Z vs d_gamma)
+    - {dgamma: 1.0e-5, strain: 0.2, ftol: 1.0e-10, snapshot_every: 0.02, snapshot_from: 0.1}
+dem:                      # Fig. 4: mu from 0.01 to 100 in factors of 10, zeta_n = 0, 3, 30
+  phi: ["0.55", "0.58", "0.59", "0.61", "0.627"]
+  mu: [0.01, 0.1, 1, 10, 100]
+  damping: [0, 3, 30]
+  seeds: 3
+  dgamma: 1.0e-5          # DEM from the continued d_gamma = 1e-5 states (Fig. 4 caption)
+  strain_step: 5.0e-5
+  time: 200
+  record_every: 1
+  series:
+    - {name: si_fig3, phi: "0.627", damping: 0}
+    - {name: si_fig4, phi: "0.58", damping: 0}
+    - {name: si_fig5, phi: "0.58", damping: 3}
+  modulus:
+    phi: "0.61"
+    mu: 10
+    damping: 3
+    strain_steps: [1.0e-6, 1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2]
+points: config/points-reference.tsv
+analysis:
+  tol: 1.0e-5
+jamming:
+  rates: [0.1, 0.01]
+figure1:
+  phi: "0.58"
+  snapshot_every: 0.01
+  strains: ["0", "0.05", "0.1", "0.15", "0.2", "0.3", "0.41", "1.0"]
+refine:                   # SI Fig. 2 and the Z offset experiments: d_gamma down to the paper's 5e-12
+  phi: ["0.58"]
+  log_min: 1.0e-14
+  steps:
+    - {dgamma: "5e-7", strain: 1.0e-3, ftol: 1.0e-12}
+    - {dgamma: "5e-9", strain: 1.0e-5, ftol: 1.0e-13}
+    - {dgamma: "5e-12", strain: 1.0e-8, ftol: 1.0e-14}
+percolation:              # Fig. 3d, SI Fig. 6: three sizes around the crossing near 0.585
+  sizes: [500, 1000, 2000]
+  phi: ["0.54", "0.56", "0.58", "0.59", "0.61"]
+forces:                   # Fig. 3b: the paper's d_gamma = 5e-12 (the last refine step)
+  phi: ["0.58"]
+  dgamma: "5e-12"
+  strain: 1.0e-8
+  ftol: 1.0e-14

@@ -1,0 +1,201 @@
+#!/usr/bin/python3
+"""Collect the small results of the reference study (config/reference.yaml) into a directory
+that is committed (validation/n2000/), from whatever has finished so far:
+
+  table1.csv            Table I at N = 2000, d_gamma = 5e-5 (columns of issue 16), one row per
+                        density whose fabric analysis exists
+  table1_dg1e-5.csv     the same for the states continued at d_gamma = 1e-5 (shear.continued)
+  thresholds.csv        quantity, paper, ours, ours_err, verdict: the Z = 4 crossing, the
+                        Z >= 6 percolation threshold from the crossing of the largest and
+                        smallest N, the D + 1 = 4 one, and the threshold mu per (phi, damping)
+  grid.csv, summary.md, fig*.csv, figures/*.png   copies of the workflow's outputs
+  cost.csv              wall seconds per rule from benchmarks/ (core-hours: one core per job)
+
+Usage: collect_reference.py RESULTS_DIR OUT_DIR  (run from the repository root)."""
+import csv
+import glob
+import json
+import math
+import os
+import random
+import re
+import shutil
+import sys
+
+sys.path.insert(0, os.path.dirname(__file__))
+from fabric_stats import quoted_error  # noqa: E402
+
+RES, OUT = sys.argv[1], sys.argv[2]
+N, DGAMMA, DG_CONT = "2000", "5e-5", "1e-5"
+TOL = 1e-5
+PAPER_T1 = {r["phi"]: r for r in csv.DictReader(l for l in open("config/reference/table1-paper.csv")
+                                                  if not l.startswith("#"))}
+os.makedirs(os.path.join(OUT, "figures"), exist_ok=True)
+
+
+def point(n, phi, dg, mu="0", damping="0"):
+    return "n~%s/phi~%s/dgamma~%s/mu~%s/damping~%s" % (n, phi, dg, mu, damping)
+
+
+def densities(n, dg):
+    return sorted((re.search(r"phi~([0-9.]+)", p).group(1) for p in
+                   glob.glob(os.path.join(RES, "analysis", point(n, "*", dg), "fabric.json"))), key=float)
+
+
+def table1(dg, path):
+    names = [("Z", "Z"), ("Q6", "Q6"), ("rattler_fraction", "rattler_fraction"), ("Z_NR", "Z_non_rattler")]
+    rows = []
+    for phi in densities(N, dg):
+        d = json.load(open(os.path.join(RES, "analysis", point(N, phi, dg), "fabric.json")))
+        row = {"phi": phi, "n": N, "configs": d["samples"],
+               "seeds": len({r["file"] for r in d.get("per_file", [])}), "tol": TOL}
+        for ours, key in names:
+            m = d["mean"][key]["mean"]
+            row[ours] = float("nan") if m is None else m
+            row[ours + "_err"] = quoted_error(d, key)
+        rows.append(row)
+    cols = ["phi", "n", "configs", "seeds", "tol"] + [k for o, _ in names for k in (o, o + "_err")]
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=cols)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("%.6g" % v if isinstance(v, float) else v) for k, v in r.items()})
+    return rows
+
+
+def crossing(xs, ys, errs, level, draws=2000):
+    """phi where y(phi) (piecewise linear through the points) first crosses `level`, and its
+    standard error from resampling every y within its error (normal), None if it does not cross."""
+    def cross(yv):
+        for i in range(len(xs) - 1):
+            a, b = yv[i] - level, yv[i + 1] - level
+            if a != b and a * b <= 0 and not (a == 0 and i > 0):
+                return xs[i] + (xs[i + 1] - xs[i]) * a / (a - b)
+        return None
+    x0 = cross(ys)
+    if x0 is None:
+        return None, None
+    rng = random.Random(1)
+    got = [c for c in (cross([y + rng.gauss(0, e) for y, e in zip(ys, errs)]) for _ in range(draws)) if c is not None]
+    if len(got) < 2:
+        return x0, float("nan")
+    m = sum(got) / len(got)
+    return x0, math.sqrt(sum((g - m) ** 2 for g in got) / (len(got) - 1))
+
+
+def verdict(paper, ours, err, k=3):
+    if ours is None:
+        return "not measured"
+    if paper is None:
+        return "no paper value"
+    if not err == err or err == 0:
+        return "no error estimate"
+    dev = (ours - paper) / err
+    return "agrees within %d errors (%+.1f)" % (k, dev) if abs(dev) <= k else "disagrees (%+.1f errors)" % dev
+
+
+def percolation_curves(rule):
+    """{n: [(phi, probability, error)]} from the per-point percolation tables at d_gamma = 5e-5."""
+    name = "percolation.csv" if rule == "z6" else "percolation_stable4.csv"
+    curves = {}
+    for path in glob.glob(os.path.join(RES, "analysis", point("*", "*", DGAMMA), name)):
+        n, phi = re.search(r"n~(\d+)/phi~([0-9.]+)", path).groups()
+        for r in csv.DictReader(l for l in open(path) if not l.startswith("#")):
+            curves.setdefault(int(n), []).append((float(phi), float(r["probability"]), float(r["probability_err"])))
+    return {n: sorted(v) for n, v in curves.items()}
+
+
+def percolation_threshold(rule):
+    c = percolation_curves(rule)
+    if len(c) < 2:
+        return None, None
+    a, b = c[min(c)], c[max(c)]
+    common = sorted(set(p for p, _, _ in a) & set(p for p, _, _ in b))
+    pa, pb = {p: (y, e) for p, y, e in a}, {p: (y, e) for p, y, e in b}
+    diff = [pa[p][0] - pb[p][0] for p in common]
+    errs = [math.hypot(pa[p][1], pb[p][1]) or 1e-3 for p in common]
+    return crossing(common, diff, errs, 0.0)
+
+
+def dem_thresholds():
+    """Threshold mu per (phi, damping): the smallest mu at which at least half the seeds are
+    jammed (the rule of plot_fig4.py), from the DEM states' recorded verdicts."""
+    try:
+        import h5py
+    except ImportError:
+        return []
+    runs = {}
+    for path in glob.glob(os.path.join(RES, "shear", point(N, "*", DG_CONT, "*", "*"), "seed~*.h5")):
+        phi, mu, z = re.search(r"phi~([0-9.]+)/dgamma~[^/]+/mu~([^/]+)/damping~([^/]+)/", path).groups()
+        if mu == "0":
+            continue
+        with h5py.File(path, "r") as f:
+            prov = json.loads(f["parameters/provenance"][()])
+        rec = [r for r in prov if r.get("tool") == "dem-friction"][-1]
+        runs.setdefault((phi, z), {}).setdefault(mu, []).append(rec["result"]["work"]["verdict"] == "jammed")
+    rows = []
+    for (phi, z), by_mu in sorted(runs.items(), key=lambda kv: (float(kv[0][1]), float(kv[0][0]))):
+        mus = sorted(by_mu, key=float)
+        jam = [m for m in mus if sum(by_mu[m]) >= 0.5 * len(by_mu[m])]
+        rows.append({"quantity": "threshold mu, phi = %s, zeta_n = %s" % (phi, z), "paper": "",
+                     "ours": jam[0] if jam else ">%s" % mus[-1], "ours_err": "",
+                     "verdict": "bracket %s (mu tried: %s; seeds jammed: %s)" % (
+                         "(%s, %s]" % (mus[mus.index(jam[0]) - 1] if mus.index(jam[0]) else "0", jam[0]) if jam else "none",
+                         " ".join(mus), " ".join("%d/%d" % (sum(by_mu[m]), len(by_mu[m])) for m in mus))})
+    return rows
+
+
+def main():
+    t1 = table1(DGAMMA, os.path.join(OUT, "table1.csv"))
+    table1(DG_CONT, os.path.join(OUT, "table1_dg1e-5.csv"))
+    rows = []
+    ok = [r for r in t1 if r["Z"] == r["Z"]]
+    if len(ok) >= 2:
+        x, e = crossing([float(r["phi"]) for r in ok], [r["Z"] for r in ok], [r["Z_err"] for r in ok], 4.0)
+        rows.append({"quantity": "phi where <Z> = 4 (isostatic for infinite friction)", "paper": 0.55,
+                     "ours": x, "ours_err": e, "verdict": verdict(0.55, x, e)})
+        for r in t1:
+            p = PAPER_T1.get(r["phi"])
+            if p:
+                rows.append({"quantity": "<Z> at phi = %s" % r["phi"], "paper": float(p["Z"]), "ours": r["Z"],
+                             "ours_err": r["Z_err"], "verdict": verdict(float(p["Z"]), r["Z"], r["Z_err"])})
+    for rule, paper, label in [("z6", 0.585, "Z >= 6"), ("stable4", 0.53, "D + 1 = 4 (not in a half space)")]:
+        x, e = percolation_threshold(rule)
+        rows.append({"quantity": "percolation threshold of %s spheres (crossing of the smallest and largest N)" % label,
+                     "paper": paper, "ours": x, "ours_err": e, "verdict": verdict(paper, x, e)})
+    rows += dem_thresholds()
+    with open(os.path.join(OUT, "thresholds.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=["quantity", "paper", "ours", "ours_err", "verdict"])
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("%.5g" % v if isinstance(v, float) else ("" if v is None else v)) for k, v in r.items()})
+    for name in ["grid.csv", "summary.md", "table1.md", "fig3b.csv", "fig3c.csv", "fig4.csv", "si_fig7.csv"]:
+        if os.path.exists(os.path.join(RES, name)):
+            shutil.copy(os.path.join(RES, name), os.path.join(OUT, name))
+    for png in glob.glob(os.path.join(RES, "figures", "*.png")) + glob.glob(os.path.join(RES, "figures", "*.csv")):
+        shutil.copy(png, os.path.join(OUT, "figures", os.path.basename(png)))
+    cost = {}
+    for path in glob.glob("benchmarks/**/*.tsv", recursive=True):
+        if "n~2000" not in path and "N2000" not in path and "n~500" not in path and "n~1000" not in path \
+                and "N500" not in path and "N1000" not in path:
+            continue
+        try:
+            s = float(list(csv.DictReader(open(path), delimiter="\t"))[-1]["s"])
+        except (KeyError, ValueError, IndexError):
+            continue
+        rule = path.split(os.sep)[1]
+        c = cost.setdefault(rule, [0, 0.0])
+        c[0] += 1
+        c[1] += s
+    with open(os.path.join(OUT, "cost.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["rule", "jobs", "seconds", "core_hours"])
+        for rule, (k, s) in sorted(cost.items(), key=lambda kv: -kv[1][1]):
+            w.writerow([rule, k, "%.0f" % s, "%.2f" % (s / 3600)])
+        tot = sum(s for _, s in cost.values())
+        w.writerow(["total", sum(k for k, _ in cost.values()), "%.0f" % tot, "%.2f" % (tot / 3600)])
+    print("collect_reference: %d Table I rows, %d threshold rows, %.1f core-hours of finished jobs -> %s"
+          % (len(t1), len(rows), sum(s for _, s in cost.values()) / 3600, OUT), file=sys.stderr)
+
+
+main()

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The reference study at the paper's size (config/reference.yaml, issue 16), run to completion
+# on one machine over several sessions: Snakemake resumes where it stopped. Outputs that
+# exist are never remade because a rule's code or a tool changed (--rerun-triggers mtime):
+# rerunning a finished state is hours of work, and each file records the tool version,
+# parameters and seed that made it.
+#   scripts/run-reference.sh                  # everything (cores: $CORES, default 2)
+#   scripts/run-reference.sh TARGET...        # only these targets and their ancestors
+#   scripts/run-reference.sh --collect        # copy the small results to validation/n2000/
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cores=${CORES:-2}
+if [[ "${1:-}" == "--collect" ]]; then
+  exec /usr/bin/python3 scripts/collect_reference.py results validation/n2000
+fi
+bash scripts/install-deps.sh
+make --no-print-directory -j"$cores" all
+# Each invocation appends start, end, cores, commit and exit code to logs/reference-runs.tsv
+# (the wall time of the study is the sum of these; collect_reference.py reports it).
+mkdir -p logs
+start=$(date +%s) rc=0
+trap 'printf "%s\t%s\t%s\t%s\t%s\n" "$start" "$(date +%s)" "$cores" "$(git rev-parse --short=12 HEAD)" "$rc" >> logs/reference-runs.tsv' EXIT
+/usr/bin/snakemake -c"$cores" --configfile config/reference.yaml --rerun-triggers mtime \
+  --rerun-incomplete --keep-going "$@" || rc=$?
+echo "run-reference: this invocation took $(( $(date +%s) - start )) s (exit $rc)" >&2
+exit $rc
