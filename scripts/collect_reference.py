@@ -168,7 +168,7 @@ def main():
         w = csv.DictWriter(f, fieldnames=["quantity", "paper", "ours", "ours_err", "verdict"])
         w.writeheader()
         for r in rows:
-            w.writerow({k: ("%.5g" % v if isinstance(v, float) else ("" if v is None else v)) for k, v in r.items()})
+            w.writerow({k: ("%.6g" % v if isinstance(v, float) else ("" if v is None else v)) for k, v in r.items()})
     for name in ["grid.csv", "summary.md", "table1.md", "fig3b.csv", "fig3c.csv", "fig4.csv", "si_fig7.csv"]:
         if os.path.exists(os.path.join(RES, name)):
             shutil.copy(os.path.join(RES, name), os.path.join(OUT, name))

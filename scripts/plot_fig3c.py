@@ -5,20 +5,27 @@ Each point: the final frame of a sheared state, overlaps removed by the smallest
 shrink (ls-compress --shrink-overlaps), then LS growth at the rate until jammed (Methods).
 Also writes the table behind the figure (CSV)."""
 import csv
+import os
+import sys
+
 import h5py
 import numpy as np
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-rates, phis, seeds = snakemake.params.rates, snakemake.params.phis, snakemake.params.seeds
-paths = iter(snakemake.input)
+sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
+from grid_paths import by_point  # noqa: E402
+
+sys.stderr = open(snakemake.log[0], "w")
+rates, phis = snakemake.params.rates, snakemake.params.phis
+states = by_point(snakemake.input, "rate", "phi")   # each file's (rate, phi) from its path
 table = []
-for rate in rates:           # the order of the rule's expand(): rate, phi, seed
+for rate in rates:
     for phi in phis:
         vals = []
-        for _ in seeds:
-            with h5py.File(next(paths), "r") as f:
+        for path in states.get((rate, phi), []):
+            with h5py.File(path, "r") as f:
                 vals.append(float(f["observables/phi/value"][-1]))
         v = np.array(vals)
         err = v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else float("nan")
@@ -39,7 +46,7 @@ for rate in rates:
 lo, hi = min(float(p) for p in phis), max(float(p) for p in phis)
 ax.plot([lo, hi], [lo, hi], "k:", lw=0.8, label=r"$\phi_J = \phi$")
 ax.set_xlabel(r"$\phi$ (sheared steady state)"), ax.set_ylabel(r"$\phi_J$ (LS jammed)")
-ax.set_title("N = %d, %d configurations per point" % (snakemake.params.n, len(seeds)), fontsize=9)
+ax.set_title("N = %d, %s configurations per point" % (snakemake.params.n, "/".join(sorted({str(r["configurations"]) for r in table}))), fontsize=9)
 ax.legend(frameon=False, fontsize=8)
 fig.tight_layout()
 fig.savefig(snakemake.output.png, dpi=150)

@@ -6,16 +6,24 @@ in one half space. Where the curves of the smallest and largest N cross (linear
 interpolation of their difference), a dotted line marks the threshold estimate. Also writes
 the table behind the figure (output.csv: n, phi, probability, error, configurations)."""
 import csv
+import os
+import sys
 from collections import defaultdict
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
+from grid_paths import point_of_path  # noqa: E402
+
 RULE = {"z6": r"$Z \geq 6$", "stable4": r"$Z \geq 4$, not in a half space"}[snakemake.params.rule]
+sys.stderr = open(snakemake.log[0], "w")
 curves = defaultdict(list)
-for phi, path in zip(snakemake.params.phis, snakemake.input):
+for path in snakemake.input:   # each table's (n, phi) from its path: the input order does not matter
+    pt = point_of_path(path)
     for r in csv.DictReader(l for l in open(path) if not l.startswith("#")):
-        curves[int(r["n"])].append((float(phi), float(r["probability"]), float(r["probability_err"]), int(r["configurations"])))
+        curves[int(pt["n"])].append((float(pt["phi"]), float(r["probability"]), float(r["probability_err"]),
+                                     int(r["configurations"])))
 with open(snakemake.output.csv, "w") as f:
     w = csv.writer(f)
     w.writerow(["rule", "n", "phi", "probability", "probability_err", "configurations"])

@@ -12,6 +12,8 @@
 The table behind it: results/fig4.csv (one row per phi, damping, mu)."""
 import csv
 import json
+import os
+import sys
 
 import h5py
 import matplotlib
@@ -19,8 +21,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
+from grid_paths import by_point, point_of_path  # noqa: E402
+
+sys.stderr = open(snakemake.log[0], "w")
 P = snakemake.params
-paths = iter(snakemake.input.dem)   # order: phi, mu, damping, seed (rules/dem.smk dem_states)
+dem_paths = by_point(snakemake.input.dem, "phi", "mu", "damping")   # each run's point from its path
 
 
 def read(path):
@@ -36,7 +42,7 @@ runs = {}
 for phi in P.phis:
     for mu in P.mus:
         for z in P.dampings:
-            runs[(phi, mu, z)] = [read(next(paths)) for _ in range(P.seeds)]
+            runs[(phi, mu, z)] = [read(p) for p in dem_paths[(phi, mu, z)]]
 
 rows = []
 for (phi, mu, z), rs in runs.items():
@@ -107,10 +113,10 @@ def anisotropy(path):
     return a["mean"], a["stderr"] or 0.0
 
 
-ss = [anisotropy(p) for p in snakemake.input.ss_fabric]
+ss_paths = {point_of_path(p)["phi"]: p for p in snakemake.input.ss_fabric}
+ss = [anisotropy(ss_paths[phi]) for phi in P.phis]
 ax[3].errorbar(phis, [a for a, _ in ss], [e for _, e in ss], fmt="ks-", mfc="none", capsize=2, label="SS (frictionless)")
-sj_paths = iter(snakemake.input.sj_fabric)   # order: phi, mu, damping
-sj = {(phi, mu, z): next(sj_paths) for phi in P.phis for mu in P.mus for z in P.dampings}
+sj = {k: v[0] for k, v in by_point(snakemake.input.sj_fabric, "phi", "mu", "damping").items()}
 for z in P.dampings:
     x, y, e = [], [], []
     for f, phi in zip(phis, P.phis):

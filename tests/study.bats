@@ -44,6 +44,31 @@ setup() {
   assert_output --regexp "strain_frame +400" # 8 strains x 50 seeds
 }
 
+@test "the reference config: states continued at 1e-5 from the 5e-5 ones, DEM from the continued states" {
+  run -0 /usr/bin/snakemake -n -q --configfile config/reference.yaml
+  assert_output --regexp "shear_continue +45"   # 9 densities x 5 seeds, continued at d_gamma = 1e-5
+  assert_output --regexp "dem +225"             # 5 densities x 5 mu x 3 dampings x 3 seeds
+  # A DEM run starts from the continued state, which starts from the 5e-5 steady state.
+  local dem=results/shear/n~2000/phi~0.58/dgamma~1e-5/mu~10/damping~3/seed~2.h5
+  run -0 /usr/bin/snakemake -n -p --configfile config/reference.yaml -- "$dem"
+  assert_output --partial "rule shear_continue:"
+  assert_output --regexp "aqs-shear --dgamma 1e-5 --strain 0.2 .*--snapshot-every 0.02 --snapshot-from 0.1"
+  assert_output --partial "sj-convert --frame -1 --format h5md results/shear/n~2000/phi~0.58/dgamma~5e-5/mu~0/damping~0/seed~2.h5"
+  assert_output --partial "sj-convert --frame -1 --format h5md results/shear/n~2000/phi~0.58/dgamma~1e-5/mu~0/damping~0/seed~2.h5"
+  # The continued step is never sheared from the fluid (rule shear does not take it).
+  run -0 /usr/bin/snakemake -n -p --configfile config/reference.yaml -- results/shear/n~2000/phi~0.45/dgamma~1e-5/mu~0/damping~0/seed~1.h5
+  assert_output --regexp "shear_continue +1"
+  assert_output --regexp "shear +1"             # only the 5e-5 state it continues
+}
+
+@test "a DEM strain step that is not a steady state of the grid is refused naming it" {
+  cat > "$BATS_TEST_TMPDIR/c.yaml" <<'YAML'
+dem: {phi: ["0.58"], mu: [1], damping: [0], seeds: 1, dgamma: 2.0e-6, strain_step: 5.0e-5, time: 10, record_every: 1}
+YAML
+  run -1 /usr/bin/snakemake -n -q --configfile config/test.yaml "$BATS_TEST_TMPDIR/c.yaml"
+  assert_output --partial "dem.dgamma 2e-6 is neither shear.dgamma"
+}
+
 @test "the paper config dry-runs through the SLURM profile with per-rule resources" {
   run -0 /usr/bin/snakemake -n --profile profiles/slurm --configfile config/paper.yaml
   assert_output --regexp "shear +1240"

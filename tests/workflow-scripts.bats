@@ -1,0 +1,64 @@
+#!/usr/bin/env bats
+# The workflow's Python helpers: figure scripts select their inputs by the grid point of each
+# path (scripts/grid_paths.py), so the order of a rule's inputs cannot mislabel a figure; the
+# reference collection (scripts/collect_reference.py) computes its thresholds correctly.
+load helpers
+
+@test "grid_paths reads every grid key from the path spellings of rules/common.smk" {
+  run -0 $PY - <<'PY'
+import sys; sys.path.insert(0, "scripts")
+from grid_paths import point_of_path, by_point
+p = point_of_path("results/shear/n~2000/phi~0.627/dgamma~2.5e-5/mu~0.01/damping~30/seed~12/rate~0.1.h5")
+assert p == dict(n="2000", phi="0.627", dgamma="2.5e-5", mu="0.01", damping="30", seed="12", rate="0.1"), p
+p = point_of_path("results/dem_step/n~64/phi~0.61/dgamma~1e-3/seed~1/mu~1_damping~3_dstep~1e-5.h5")
+assert (p["mu"], p["damping"], p["dstep"]) == ("1", "3", "1e-5"), p
+p = point_of_path("results/refine/n~256/phi~0.58/dgamma~5e-5/mu~0/damping~0/dg~5e-7_gofr.csv")
+assert p["dg"] == "5e-7" and p["phi"] == "0.58", p
+# Inputs in any order land on the same keys.
+paths = ["a/n~1/phi~0.5%d/seed~%d.h5" % (k, s) for k in range(3) for s in range(2)]
+assert by_point(paths, "phi") == by_point(paths[::-1][::-1], "phi")
+g = by_point(reversed(paths), "phi")
+assert sorted(g) == [("0.50",), ("0.51",), ("0.52",)] and all(len(v) == 2 for v in g.values()), g
+print("ok")
+PY
+  assert_output "ok"
+}
+
+@test "collect_reference: Z = 4 crossing and the percolation crossing of the smallest and largest N" {
+  cd "$BATS_TEST_TMPDIR"
+  mkdir -p config/reference
+  cp "$REPO/config/reference/table1-paper.csv" config/reference/
+  # Z(phi) linear through 3.5 at 0.50 and 4.5 at 0.60: Z = 4 at 0.55 exactly.
+  for p in 0.50 0.60; do
+    d=res/analysis/n~2000/phi~$p/dgamma~5e-5/mu~0/damping~0; mkdir -p $d
+    z=$($PY -c "print(3.5 + ($p - 0.50) * 10)")
+    cat > $d/fabric.json <<JSON
+{"samples": 10, "mean": {"Z": {"mean": $z, "stderr": 0.01}, "Q6": {"mean": 0.03, "stderr": 0.001},
+ "rattler_fraction": {"mean": 0.2, "stderr": 0.01}, "Z_non_rattler": {"mean": 5, "stderr": 0.01}},
+ "per_file": []}
+JSON
+  done
+  # Percolation: N = 500 rises slowly, N = 2000 steeply; they cross where 0.2 + 2 x = 5 x, x = phi - 0.55.
+  for n in 500 2000; do for p in 0.55 0.65; do
+    d=res/analysis/n~$n/phi~$p/dgamma~5e-5/mu~0/damping~0; mkdir -p $d
+    prob=$($PY -c "x = $p - 0.55; print(0.2 + 2 * x if $n == 500 else 5 * x)")
+    printf 'n,configurations,probability,probability_err\n%s,100,%s,0.01\n' $n $prob > $d/percolation.csv
+  done; done
+  run -0 $PY "$REPO/scripts/collect_reference.py" res out
+  run -0 $PY - <<'PY'
+import csv
+rows = {r["quantity"]: r for r in csv.DictReader(open("out/thresholds.csv"))}
+z4 = [r for q, r in rows.items() if q.startswith("phi where <Z> = 4")][0]
+assert abs(float(z4["ours"]) - 0.55) < 1e-5 and 0 < float(z4["ours_err"]) < 1e-3, z4
+assert z4["verdict"].startswith("agrees"), z4
+perc = [r for q, r in rows.items() if "Z >= 6" in q][0]
+x = 0.55 + 0.2 / 3
+assert abs(float(perc["ours"]) - x) < 1e-5, (perc, x)
+t1 = list(csv.DictReader(open("out/table1.csv")))
+assert [r["phi"] for r in t1] == ["0.50", "0.60"] and t1[0]["configs"] == "10" and float(t1[0]["tol"]) == 1e-5
+assert set(t1[0]) >= {"phi", "n", "configs", "seeds", "tol", "Z", "Z_err", "Q6", "Q6_err", "rattler_fraction",
+                      "rattler_fraction_err", "Z_NR", "Z_NR_err"}
+print("ok")
+PY
+  assert_output "ok"
+}
