@@ -13,6 +13,15 @@
 #   snakemake --report results/snakemake-report.html   # Snakemake's own (needs network)
 from snakemake.utils import validate
 
+# The tools of this checkout (make builds them into bin/) come first on every job's PATH, also
+# on a cluster node (jobs start in the working directory); Snakemake's own strict-mode prefix kept.
+shell.prefix('set -euo pipefail; export PATH="$PWD/bin:$PATH"; ')
+
+# `snakemake --lint` finds one kind of lint only, "Specify a conda environment or container for
+# each rule", and it is left on purpose: the rules run this checkout's own binaries (make) and
+# Debian's python3 packages (scripts/install-deps.sh); conda channels and container registries
+# are outside the project's dependency policy (Debian packages only). tests/study.bats checks
+# that no other lint appears.
 configfile: "config/config.yaml"
 validate(config, "config/schema.yaml")
 

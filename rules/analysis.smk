@@ -1,8 +1,3 @@
-def point_frames(wc):
-    """AQS states: every steady snapshot; a DEM state (mu > 0): its final frame only (the
-    file also holds the start)."""
-    return "all" if wc.mu == "0" else "last"
-
 # Structure of the steady states, per grid point (rules/common.smk: POINT) over all seeds and
 # steady snapshots (a DEM point: the final states), then Table I, the figures and the grid
 # table. Each analysis asks only for the states it reads.
@@ -12,8 +7,8 @@ rule fabric:
     output: "results/analysis/%s/fabric.json" % POINT
     log: "logs/analysis/%s/fabric.log" % POINT
     benchmark: "benchmarks/analysis/%s/fabric.tsv" % POINT
-    params: frames=point_frames
-    shell: "{BIN}/fabric --tol {TOL} --rattlers table1 --frames {params.frames} --format json {input} -o {output} 2> {log}"
+    params: frames=point_frames, tol=TOL
+    shell: "fabric --tol {params.tol} --rattlers table1 --frames {params.frames} --format json {input} -o {output} 2> {log}"
 
 rule gofr:
     input: steady_states
@@ -21,23 +16,23 @@ rule gofr:
     log: "logs/analysis/%s/gofr.log" % POINT
     benchmark: "benchmarks/analysis/%s/gofr.tsv" % POINT
     params: frames=point_frames
-    shell: "{BIN}/gofr --log-bins --frames {params.frames} {input} -o {output} 2> {log}"
+    shell: "gofr --log-bins --frames {params.frames} {input} -o {output} 2> {log}"
 
 rule percolate:
     input: steady_states
     output: "results/analysis/%s/percolation.csv" % POINT
     log: "logs/analysis/%s/percolate.log" % POINT
     benchmark: "benchmarks/analysis/%s/percolate.tsv" % POINT
-    params: frames=point_frames
-    shell: "{BIN}/percolate --tol {TOL} --frames {params.frames} {input} -o {output} 2> {log}"
+    params: frames=point_frames, tol=TOL
+    shell: "percolate --tol {params.tol} --frames {params.frames} {input} -o {output} 2> {log}"
 
 rule percolate_stable4:  # SI Fig. 6: Z >= D + 1 = 4 with contacts not all in one half space
     input: steady_states
     output: "results/analysis/%s/percolation_stable4.csv" % POINT
     log: "logs/analysis/%s/percolate-stable4.log" % POINT
     benchmark: "benchmarks/analysis/%s/percolate-stable4.tsv" % POINT
-    params: frames=point_frames
-    shell: "{BIN}/percolate --tol {TOL} --rule stable4 --frames {params.frames} {input} -o {output} 2> {log}"
+    params: frames=point_frames, tol=TOL
+    shell: "percolate --tol {params.tol} --rule stable4 --frames {params.frames} {input} -o {output} 2> {log}"
 
 rule freevol:
     input: steady_states
@@ -45,7 +40,7 @@ rule freevol:
     log: "logs/analysis/%s/freevol.log" % POINT
     benchmark: "benchmarks/analysis/%s/freevol.tsv" % POINT
     params: frames=point_frames
-    shell: "{BIN}/freevol --frames {params.frames} --format csv {input} -o {output} 2> {log}"
+    shell: "freevol --frames {params.frames} --format csv {input} -o {output} 2> {log}"
 
 rule table1:
     input:

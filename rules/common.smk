@@ -1,18 +1,21 @@
 # Shared helpers: the parameter grid (a Paramspace table) and tool paths.
+import os
+
 import pandas as pd
 from snakemake.utils import Paramspace
 
-BIN = "bin"
+# Every rule's shell finds the tools of this checkout first: bin/ (built by make) leads PATH
+# (Snakefile: shell.prefix), so a job on a cluster node runs the same binaries as a local one.
 
 # Wildcards never span a directory or swallow a suffix: "phi0.58/gamma0.1" is not a phi.
 wildcard_constraints:
-    n=r"\d+",
-    seed=r"\d+",
-    phi=r"0\.\d+",
-    gamma=r"\d+(\.\d+)?",
+    n=r"[0-9]+",
+    seed=r"[0-9]+",
+    phi=r"0\.[0-9]+",
+    gamma=r"[0-9]+(\.[0-9]+)?",
     rate=r"[0-9.e-]+",
-    dg=r"[0-9.]+e-?\d+",
-    dgamma=r"[0-9.]+e-?\d+",
+    dg=r"[0-9.]+e-?[0-9]+",
+    dgamma=r"[0-9.]+e-?[0-9]+",
     mu=r"[0-9.e+-]+",
     damping=r"[0-9.e+-]+",
 
@@ -20,7 +23,7 @@ wildcard_constraints:
 def fmt_phi(phi):
     """Densities as written in paths: at least two decimals ("0.50", "0.61", "0.627")."""
     s = ("%.6f" % float(phi)).rstrip("0")
-    return s + "0" * max(0, 4 - len(s))
+    return s.ljust(4, "0")
 
 def fmt_step(x):
     """Strain steps: shortest mantissa, plain exponent ("5e-5", "2.5e-5", "1e-12")."""
@@ -74,7 +77,7 @@ if REFINE:
         raise ValueError("config: refine.phi %s must be a subset of shear.phi %s" % (REFINE_PHIS, SHEAR_PHIS))
 else:
     REFINE_PHIS, REFINE_STEPS = [], {}
-# Strain steps the refine rule knows: SI Fig. 2's and that of Fig. 3b (one d_gamma, one recipe).
+# Strain steps the refinement knows (SI Fig. 2's, and the one of Fig. 3b: one d_gamma, one recipe).
 AQS_STEPS = dict(REFINE_STEPS)
 
 # Fig. 3d and SI Fig. 6: percolation at several system sizes (same shear recipe and seeds; the
@@ -231,9 +234,10 @@ def per_size_phi(name):
     """Every (N in percolation.sizes, phi in percolation.phi), N outer (the order of the params)."""
     return ["results/analysis/%s/%s" % (point_of(n, p), name) for n in PERC_SIZES for p in PERC_PHIS]
 
-def state_of(n, phi, seed, under="results/shear", leaf=""):
-    """A steady state at the main strain step, or what hangs below it (leaf, e.g. "/rate~0.1")."""
-    return "%s/%s/seed~%s%s.h5" % (under, point_of(n, phi), seed, leaf)
+def state_of(n, phi, seed, under="results/shear", leaf=None):
+    """A steady state at the main strain step, or what hangs below it (leaf, e.g. "rate~0.1")."""
+    parts = [under, point_of(n, phi), "seed~%s" % seed] + ([leaf] if leaf else [])
+    return "%s.h5" % os.path.join(*parts)
 
 def aqs_minutes(n, phi, steps):
     """SLURM runtime (minutes) of an AQS run: 8 ms per step at N = 2000, phi <= 0.58 (bench/RESULTS.md:
@@ -241,3 +245,60 @@ def aqs_minutes(n, phi, steps):
     benchmarks: phi = 0.61 costs 4x phi = 0.58 per step), and a safety factor of 3."""
     dens = 4.0 if float(phi) > 0.60 else 2.0 if float(phi) > 0.58 else 1.0
     return max(10, int(3 * steps * 8e-3 * (int(n) / 2000) ** 1.1 * dens / 60))
+
+# Functions of the rule files, kept here so that rule files hold rules only (snakemake --lint).
+
+# --- Initial states (rules/initial_states.smk): the route by density
+
+def initial_route_input(wc):
+    return ["results/jammed/N{n}/seed{seed}.h5".format(n=wc.n, seed=wc.seed)] if float(wc.phi) > LS_ABOVE else []
+
+def initial_route_command(wc, input):
+    if float(wc.phi) > LS_ABOVE:
+        return "gen-hs --from %s --phi %s" % (input[0], wc.phi)
+    c = config["initial_states"]
+    return "gen-hs -n %s --phi %s --seed %s --equil-sweeps %s --sweeps %s" % (
+        wc.n, wc.phi, wc.seed, c["equil_sweeps"], c["sweeps"])
+
+# --- Per-point analyses (rules/analysis.smk)
+
+def point_frames(wc):
+    """AQS states: every steady snapshot; a DEM state (mu > 0): its final frame only (the
+    file also holds the start)."""
+    return "all" if wc.mu == "0" else "last"
+
+# --- Fig. 1 strain series (rules/strain.smk)
+
+def strain_frame_input(wc):
+    if float(wc.gamma) == 0:
+        return "results/fluid/N{n}/phi{phi}_seed{seed}.h5".format(**wc)
+    return "results/strain/N{n}/phi{phi}_seed{seed}/series.h5".format(**wc)
+
+def strain_frames(wc):
+    return expand("results/strain/N{n}/phi{phi}_seed{seed}/gamma{gamma}.h5", n=wc.n, phi=wc.phi, seed=SEEDS, gamma=wc.gamma)
+
+def fig1_inputs(kind):
+    return expand("results/strain/N{n}/phi{phi}/gamma{gamma}/%s" % kind, n=N, phi=FIG1_PHI, gamma=FIG1_STRAINS) if FIG1 else []
+
+# --- Frictional DEM (rules/dem.smk)
+
+def dem_command(mu, damping, strain_step):
+    """dem-friction on a steady state's final frame (stdin): diameters x (1 + analysis.tol), a
+    strain step, dynamics from rest under friction mu and normal damping zeta_n = damping. It
+    holds only the config keys the run uses, so editing dem.series or dem.modulus reruns nothing."""
+    c = config["dem"]
+    return ("dem-friction --mu %s --zeta-n %s --compress %s --strain-step %s --time %s --record-every %s"
+            % (mu, damping, TOL, strain_step, c["time"], c["record_every"]))
+
+def dem_minutes(n, damping):
+    """SLURM runtime (minutes) of a DEM run. Measured per 100 time units at N = 2000 (README,
+    dem-friction): 2.5 s at mu = 1, 6 s at zeta_n = 3, 62 s at zeta_n = 30 (the default step
+    shrinks with damping): ~(2.5 + 2 zeta_n) s, ~N, safety factor 3."""
+    return max(10, int(3 * int(n) / 2000 * config["dem"]["time"] / 100 * (2.5 + 2 * float(damping)) / 60))
+
+def dem_states(mus=None, dampings=None, phis=None):
+    """DEM results at initial_states.n over dem.phi x dem.mu x dem.damping x dem seeds, in
+    that order (plot_fig4.py reads each run's point from its path)."""
+    return ["results/shear/%s/seed~%s.h5" % (point_of(N, p, DEM_DGAMMA, m, z), s)
+            for p in (phis or DEM_PHIS) for m in (mus or DEM_MUS) for z in (dampings or DEM_DAMPINGS)
+            for s in DEM_SEEDS]

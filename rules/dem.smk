@@ -6,20 +6,6 @@
 # zeta_n = damping (zeta_t = zeta_n / 2) with dem-friction. The result lives in the grid's
 # paths like any steady state, so the per-point analyses (fabric, ...) take it as well.
 
-def dem_command(mu, damping, strain_step):
-    """dem-friction on a steady state's final frame (stdin): diameters x (1 + analysis.tol), a
-    strain step, dynamics from rest under friction mu and normal damping zeta_n = damping. It
-    holds only the config keys the run uses, so editing dem.series or dem.modulus reruns nothing."""
-    c = config["dem"]
-    return ("%s/dem-friction --mu %s --zeta-n %s --compress %s --strain-step %s --time %s --record-every %s"
-            % (BIN, mu, damping, TOL, strain_step, c["time"], c["record_every"]))
-
-def dem_minutes(n, damping):
-    """SLURM runtime (minutes) of a DEM run. Measured per 100 time units at N = 2000 (README,
-    dem-friction): 2.5 s at mu = 1, 6 s at zeta_n = 3, 62 s at zeta_n = 30 (the default step
-    shrinks with damping): ~(2.5 + 2 zeta_n) s, ~N, safety factor 3."""
-    return max(10, int(3 * int(n) / 2000 * config["dem"]["time"] / 100 * (2.5 + 2 * float(damping)) / 60))
-
 # mu as fmt_coef spells a non-zero number ("0.01", "1", "100", "1e-05"), never "0".
 DEM_MU = r"0\.\d*[1-9][0-9e+-]*|[1-9][0-9.e+-]*"
 
@@ -35,14 +21,7 @@ rule dem:
         mem_mb=lambda wc: 200 + int(wc.n) // 10,
     params:  # only what the run uses, so editing dem.series or dem.modulus reruns nothing here
         cmd=lambda wc: dem_command(wc.mu, wc.damping, config["dem"]["strain_step"]),
-    shell: "{BIN}/sj-convert --frame -1 --format h5md {input} 2> {log} | {params.cmd} - -o {output} 2>> {log}"
-
-def dem_states(mus=None, dampings=None, phis=None):
-    """DEM results at initial_states.n over dem.phi x dem.mu x dem.damping x dem seeds, in
-    that order (the order plot_fig4.py reads them in)."""
-    return ["results/shear/%s/seed~%s.h5" % (point_of(N, p, DEM_DGAMMA, m, z), s)
-            for p in (phis or DEM_PHIS) for m in (mus or DEM_MUS) for z in (dampings or DEM_DAMPINGS)
-            for s in DEM_SEEDS]
+    shell: "sj-convert --frame -1 --format h5md {input} 2> {log} | {params.cmd} - -o {output} 2>> {log}"
 
 rule figure_4:  # Fig. 4 (a-d): threshold mu against phi per damping; surviving contacts; Z before/after; anisotropy
     input:
@@ -97,12 +76,12 @@ rule dem_step:
     log: "logs/dem_step/n~{n}/phi~{phi}/dgamma~{dgamma}/seed~{seed}/mu~{fmu}_damping~{fz}_dstep~{dstep}.log"
     benchmark: "benchmarks/dem/n~{n}/phi~{phi}/dgamma~{dgamma}/seed~{seed}/mu~{fmu}_damping~{fz}_dstep~{dstep}.tsv"
     wildcard_constraints:
-        fmu=r"[0-9.e+-]+", fz=r"[0-9.e+-]+", dstep=r"[0-9.]+e-?\d+",
+        fmu=r"[0-9.e+-]+", fz=r"[0-9.e+-]+", dstep=r"[0-9.]+e-?[0-9]+",
     params: cmd=lambda wc: dem_command(wc.fmu, wc.fz, wc.dstep),
     resources:
         runtime=lambda wc: dem_minutes(wc.n, wc.fz),
         mem_mb=lambda wc: 200 + int(wc.n) // 10,
-    shell: "{BIN}/sj-convert --frame -1 --format h5md {input} 2> {log} | {params.cmd} - -o {output} 2>> {log}"
+    shell: "sj-convert --frame -1 --format h5md {input} 2> {log} | {params.cmd} - -o {output} 2>> {log}"
 
 rule figure_si7:  # SI Fig. 7: final contact shear stress against Delta gamma, one curve per d_gamma
     input:

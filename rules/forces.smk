@@ -9,16 +9,16 @@ rule contacts:
     output: "results/forces/%s/dg~{dg}.h5" % STATE
     log: "logs/forces/%s/dg~{dg}.log" % STATE
     benchmark: "benchmarks/contacts/%s/dg~{dg}.tsv" % STATE
-    params: ftol=lambda wc: AQS_STEPS[wc.dg]["ftol"]
+    params: ftol=lambda wc: AQS_STEPS[wc.dg]["ftol"], tol=TOL
     resources:
         runtime=lambda wc: max(10, int(int(wc.n) / 2000 * 10)),
         mem_mb=lambda wc: 200 + int(wc.n) // 10,
     shell:
-        "{BIN}/aqs-shear --strain 0 --contacts {TOL} --ftol {params.ftol} --checkpoint-every 0"
+        "aqs-shear --strain 0 --contacts {params.tol} --ftol {params.ftol} --checkpoint-every 0"
         " {input} -o {output} 2> {log}"
 
 rule figure_3b:  # Fig. 3b: P(f/<f>) per density, log-log and linear panels
-    input: [state_of(N, p, s, "results/forces", "/dg~" + FORCES_DG) for p in FORCES_PHIS for s in SEEDS] if FORCES else []
+    input: [state_of(N, p, s, "results/forces", "dg~%s" % FORCES_DG) for p in FORCES_PHIS for s in SEEDS] if FORCES else []
     output:
         png=report("results/figures/fig3b.png", caption="../report/fig3b.rst", category="Figures"),
         pdf="results/figures/fig3b.pdf",

@@ -14,17 +14,7 @@ rule jammed:  # LS jamming of the 0.45 fluid (Methods: packings at phi_j)
     resources:
         runtime=lambda wc: max(10, int(int(wc.n) / 2000 * 10)),
         mem_mb=lambda wc: 200 + int(wc.n) // 10,
-    shell: "{BIN}/ls-compress --rate {params.rate} --unit-diameter --seed {wildcards.seed} {input} -o {output} 2> {log}"
-
-def initial_route_input(wc):
-    return ["results/jammed/N{n}/seed{seed}.h5".format(n=wc.n, seed=wc.seed)] if float(wc.phi) > LS_ABOVE else []
-
-def initial_route_command(wc, input):
-    if float(wc.phi) > LS_ABOVE:
-        return "%s/gen-hs --from %s --phi %s" % (BIN, input[0], wc.phi)
-    c = config["initial_states"]
-    return "%s/gen-hs -n %s --phi %s --seed %s --equil-sweeps %s --sweeps %s" % (
-        BIN, wc.n, wc.phi, wc.seed, c["equil_sweeps"], c["sweeps"])
+    shell: "ls-compress --rate {params.rate} --unit-diameter --seed {wildcards.seed} {input} -o {output} 2> {log}"
 
 rule fluid:
     input: initial_route_input
@@ -42,7 +32,7 @@ rule export_xyz:
     input: "results/fluid/N{n}/phi{phi}_seed{seed}.h5"
     output: "results/fluid/N{n}/phi{phi}_seed{seed}.xyz"
     log: "logs/export/N{n}/phi{phi}_seed{seed}.log"
-    shell: "{BIN}/sj-convert {input} -o {output} 2> {log}"
+    shell: "sj-convert {input} -o {output} 2> {log}"
 
 rule eos_table:  # the MC-route states only: the LS route has no production sweeps
     input: expand("results/fluid/N{n}/phi{phi}_seed{seed}.h5", n=N, phi=MC_PHIS, seed=SEEDS)

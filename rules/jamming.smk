@@ -13,11 +13,11 @@ rule ls_jam:
         runtime=lambda wc: max(10, int(int(wc.n) / 2000 * 0.2 / float(wc.rate))),
         mem_mb=lambda wc: 200 + int(wc.n) // 10,
     shell:
-        "{BIN}/sj-convert --frame -1 --format h5md {input} 2> {log}"
-        " | {BIN}/ls-compress --shrink-overlaps --rate {wildcards.rate} --seed {wildcards.seed} - -o {output} 2>> {log}"
+        "sj-convert --frame -1 --format h5md {input} 2> {log}"
+        " | ls-compress --shrink-overlaps --rate {wildcards.rate} --seed {wildcards.seed} - -o {output} 2>> {log}"
 
 rule figure_3c:  # jammed density against the initial (sheared) density, one curve per rate
-    input: [state_of(N, p, s, "results/lsjam", "/rate~" + r) for r in JAM_RATES for p in SHEAR_PHIS for s in SEEDS]
+    input: [state_of(N, p, s, "results/lsjam", "rate~%s" % r) for r in JAM_RATES for p in SHEAR_PHIS for s in SEEDS]
     output:
         png=report("results/figures/fig3c.png", caption="../report/fig3c.rst", category="Figures"),
         pdf="results/figures/fig3c.pdf",

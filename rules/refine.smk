@@ -13,8 +13,8 @@ rule refine:
         runtime=lambda wc: aqs_minutes(wc.n, wc.phi, AQS_STEPS[wc.dg]["strain"] / float(wc.dg)),
         mem_mb=lambda wc: 200 + int(wc.n) // 10,
     shell:
-        "{BIN}/sj-convert --frame -1 --format h5md {input} 2> {log}"
-        " | {BIN}/aqs-shear --dgamma {wildcards.dg} --strain {params.s[strain]} --ftol {params.s[ftol]}"
+        "sj-convert --frame -1 --format h5md {input} 2> {log}"
+        " | aqs-shear --dgamma {wildcards.dg} --strain {params.s[strain]} --ftol {params.s[ftol]}"
         " --checkpoint-every 0 - -o {output} 2>> {log}"
 
 rule refine_gofr:
@@ -22,7 +22,7 @@ rule refine_gofr:
     output: "results/refine/%s/dg~{dg}_gofr.csv" % POINT
     log: "logs/refine/%s/dg~{dg}_gofr.log" % POINT
     params: log_min=REFINE["log_min"] if REFINE else 1e-8
-    shell: "{BIN}/gofr --log-bins --log-min {params.log_min} --r-max 1.5 {input} -o {output} 2> {log}"
+    shell: "gofr --log-bins --log-min {params.log_min} --r-max 1.5 {input} -o {output} 2> {log}"
 
 rule figure_si2:  # SI Fig. 2: g(r) near contact and Z(r) against the strain step
     input: ["results/refine/%s/dg~%s_gofr.csv" % (point_of(N, p), dg) for p in REFINE_PHIS for dg in REFINE_STEPS]

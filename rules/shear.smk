@@ -21,7 +21,7 @@ rule shear:
         runtime=lambda wc: aqs_minutes(wc.n, wc.phi, config["shear"]["strain"] / float(wc.dgamma)),
         mem_mb=lambda wc: 200 + int(wc.n) // 10,
     shell:
-        "{BIN}/aqs-shear --dgamma {wildcards.dgamma} --strain {params.c[strain]} --ftol {params.c[ftol]}"
+        "aqs-shear --dgamma {wildcards.dgamma} --strain {params.c[strain]} --ftol {params.c[ftol]}"
         " --snapshot-every {params.c[snapshot_every]} --snapshot-from {params.c[snapshot_from]}"
         " --checkpoint-every 600 {input} -o {output} 2> {log}"
 
@@ -43,7 +43,7 @@ rule shear_continue:
         runtime=lambda wc: aqs_minutes(wc.n, wc.phi, CONTINUED[wc.dgamma]["strain"] / float(wc.dgamma)),
         mem_mb=lambda wc: 200 + int(wc.n) // 10,
     shell:
-        "{BIN}/sj-convert --frame -1 --format h5md {input} 2> {log}"
-        " | {BIN}/aqs-shear --dgamma {wildcards.dgamma} --strain {params.c[strain]} --ftol {params.c[ftol]}"
+        "sj-convert --frame -1 --format h5md {input} 2> {log}"
+        " | aqs-shear --dgamma {wildcards.dgamma} --strain {params.c[strain]} --ftol {params.c[ftol]}"
         " --snapshot-every {params.c[snapshot_every]} --snapshot-from {params.c[snapshot_from]}"
         " --checkpoint-every 0 - -o {output} 2>> {log}"

@@ -16,45 +16,35 @@ rule strain_series:
         runtime=lambda wc: aqs_minutes(wc.n, wc.phi, max(float(g) for g in FIG1_STRAINS) / config["shear"]["dgamma"]),
         mem_mb=lambda wc: 200 + int(wc.n) // 10,
     shell:
-        "{BIN}/aqs-shear --dgamma {params.c[dgamma]} --strain {params.strain} --ftol {params.c[ftol]}"
+        "aqs-shear --dgamma {params.c[dgamma]} --strain {params.strain} --ftol {params.c[ftol]}"
         " --snapshot-every {params.every} --snapshot-from 0 --checkpoint-every 600 {input} -o {output} 2> {log}"
-
-def strain_frame_input(wc):
-    if float(wc.gamma) == 0:
-        return "results/fluid/N{n}/phi{phi}_seed{seed}.h5".format(**wc)
-    return "results/strain/N{n}/phi{phi}_seed{seed}/series.h5".format(**wc)
 
 rule strain_frame:
     input: strain_frame_input
     output: "results/strain/N{n}/phi{phi}_seed{seed}/gamma{gamma}.h5"
     log: "logs/strain/N{n}/phi{phi}_seed{seed}_gamma{gamma}.log"
     params: frame=lambda wc: 0 if float(wc.gamma) == 0 else strain_frame_index(wc.gamma)
-    shell: "{BIN}/sj-convert --frame {params.frame} --format h5md {input} -o {output} 2> {log}"
-
-def strain_frames(wc):
-    return expand("results/strain/N{n}/phi{phi}_seed{seed}/gamma{gamma}.h5", n=wc.n, phi=wc.phi, seed=SEEDS, gamma=wc.gamma)
+    shell: "sj-convert --frame {params.frame} --format h5md {input} -o {output} 2> {log}"
 
 rule strain_fabric:
     input: strain_frames
     output: "results/strain/N{n}/phi{phi}/gamma{gamma}/fabric.json"
     log: "logs/strain/N{n}/phi{phi}/gamma{gamma}_fabric.log"
-    shell: "{BIN}/fabric --tol {TOL} --rattlers table1 --frames all --format json {input} -o {output} 2> {log}"
+    params: tol=TOL
+    shell: "fabric --tol {params.tol} --rattlers table1 --frames all --format json {input} -o {output} 2> {log}"
 
 rule strain_gofr:
     input: strain_frames
     output: "results/strain/N{n}/phi{phi}/gamma{gamma}/gofr.csv"
     log: "logs/strain/N{n}/phi{phi}/gamma{gamma}_gofr.log"
-    shell: "{BIN}/gofr --log-bins --frames all {input} -o {output} 2> {log}"
+    shell: "gofr --log-bins --frames all {input} -o {output} 2> {log}"
 
 rule strain_freevol:
     input: strain_frames
     output: "results/strain/N{n}/phi{phi}/gamma{gamma}/freevol.csv"
     log: "logs/strain/N{n}/phi{phi}/gamma{gamma}_freevol.log"
     benchmark: "benchmarks/strain/N{n}/phi{phi}/gamma{gamma}_freevol.tsv"
-    shell: "{BIN}/freevol --frames all --format csv {input} -o {output} 2> {log}"
-
-def fig1_inputs(kind):
-    return expand("results/strain/N{n}/phi{phi}/gamma{gamma}/" + kind, n=N, phi=FIG1_PHI, gamma=FIG1_STRAINS) if FIG1 else []
+    shell: "freevol --frames all --format csv {input} -o {output} 2> {log}"
 
 rule figure_1:  # Fig. 1 (a-d): g(r) near contact, second peak, P(Z), P(v_f) along the strain
     input:
@@ -77,16 +67,17 @@ rule jammed_fabric:
     input: expand("results/jammed/N{{n}}/seed{seed}.h5", seed=SEEDS)
     output: "results/jammed/N{n}/fabric.json"
     log: "logs/jammed/N{n}_fabric.log"
-    shell: "{BIN}/fabric --tol {TOL} --rattlers table1 --format json {input} -o {output} 2> {log}"
+    params: tol=TOL
+    shell: "fabric --tol {params.tol} --rattlers table1 --format json {input} -o {output} 2> {log}"
 
 rule jammed_gofr:
     input: expand("results/jammed/N{{n}}/seed{seed}.h5", seed=SEEDS)
     output: "results/jammed/N{n}/gofr.csv"
     log: "logs/jammed/N{n}_gofr.log"
-    shell: "{BIN}/gofr --log-bins {input} -o {output} 2> {log}"
+    shell: "gofr --log-bins {input} -o {output} 2> {log}"
 
 rule jammed_freevol:
     input: expand("results/jammed/N{{n}}/seed{seed}.h5", seed=SEEDS)
     output: "results/jammed/N{n}/freevol.csv"
     log: "logs/jammed/N{n}_freevol.log"
-    shell: "{BIN}/freevol --format csv {input} -o {output} 2> {log}"
+    shell: "freevol --format csv {input} -o {output} 2> {log}"

@@ -69,6 +69,19 @@ YAML
   assert_output --partial "dem.dgamma 2e-6 is neither shear.dgamma"
 }
 
+@test "snakemake --lint finds only the conda/container lint justified in the Snakefile" {
+  run /usr/bin/snakemake --lint json
+  [[ $status -le 1 ]]
+  printf '%s\n' "$output" | $PY -c '
+import json, sys
+text = sys.stdin.read()
+d = json.loads(text[text.index("{"):])
+titles = [l["title"] for k in ("snakefiles", "rules") for item in d.get(k, []) for l in item["lints"]]
+other = sorted(set(t for t in titles if "conda environment or container" not in t))
+assert titles and not other, other
+print(len(titles), "conda/container lints, nothing else")'
+}
+
 @test "the paper config dry-runs through the SLURM profile with per-rule resources" {
   run -0 /usr/bin/snakemake -n --profile profiles/slurm --configfile config/paper.yaml
   assert_output --regexp "shear +1240"
