@@ -6,7 +6,10 @@ WARN     := -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter
 ifdef WERROR
 WARN     += -Werror
 endif
-CPPFLAGS += -Ilib -Ibuild -isystem /usr/include/eigen3 -isystem /usr/include/hdf5/serial -DNDEBUG
+CPPFLAGS += -Ilib -Ibuild -isystem /usr/include/eigen3 -isystem /usr/include/hdf5/serial
+# Tools and benchmarks are built without assertions; the unit tests and the library objects
+# they link are a separate object set (build/check/) with assertions on (Eigen's included).
+RELEASE  := -DNDEBUG
 LDLIBS   := -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5_hl -lhdf5 -pthread
 STD      := -std=c++17
 
@@ -14,7 +17,8 @@ TOOLS    := $(notdir $(basename $(wildcard tools/*.cpp)))
 LIB_SRC  := $(wildcard lib/*.cpp)
 LIB_OBJ  := $(LIB_SRC:lib/%.cpp=build/lib/%.o)
 UNIT_SRC := $(wildcard tests/unit/*.cpp)
-UNIT_OBJ := $(UNIT_SRC:tests/unit/%.cpp=build/unit/%.o)
+UNIT_OBJ := $(UNIT_SRC:tests/unit/%.cpp=build/check/unit/%.o)
+CHECK_LIB_OBJ := $(LIB_SRC:lib/%.cpp=build/check/lib/%.o)
 # Microbenchmarks (bench/NAME.cpp -> bin/bench-NAME), built by `make bench` only.
 BENCH    := $(patsubst bench/%.cpp,bin/bench-%,$(wildcard bench/*.cpp))
 
@@ -30,18 +34,23 @@ build/gitrev.h: FORCE
 	@cmp -s $@.new $@ && rm $@.new || mv $@.new $@
 FORCE:
 
-build/lib/version.o: build/gitrev.h
+build/lib/version.o build/check/lib/version.o: build/gitrev.h
 
 build/lib/%.o: lib/%.cpp
 	@mkdir -p $(dir $@)
-	$(CXX) $(STD) $(CXXFLAGS) $(WARN) $(CPPFLAGS) -MMD -MP -c $< -o $@
+	$(CXX) $(STD) $(CXXFLAGS) $(WARN) $(CPPFLAGS) $(RELEASE) -MMD -MP -c $< -o $@
 
 build/tools/%.o: tools/%.cpp
 	@mkdir -p $(dir $@)
-	$(CXX) $(STD) $(CXXFLAGS) $(WARN) $(CPPFLAGS) -MMD -MP -c $< -o $@
+	$(CXX) $(STD) $(CXXFLAGS) $(WARN) $(CPPFLAGS) $(RELEASE) -MMD -MP -c $< -o $@
 
 build/libshearjam.a: $(LIB_OBJ)
 	ar rcs $@ $^
+
+# The tool and benchmark objects are built by pattern rules only, so make would treat them as
+# intermediate and delete them after linking; the next run (with the .d files now naming
+# them) would then recompile every tool (`make study` after `make test`). Keep them.
+.SECONDARY: $(TOOLS:%=build/tools/%.o) $(BENCH:bin/bench-%=build/bench/%.o)
 
 bin/%: build/tools/%.o build/libshearjam.a
 	@mkdir -p bin
@@ -49,18 +58,25 @@ bin/%: build/tools/%.o build/libshearjam.a
 
 build/bench/%.o: bench/%.cpp
 	@mkdir -p $(dir $@)
-	$(CXX) $(STD) $(CXXFLAGS) $(WARN) $(CPPFLAGS) -MMD -MP -c $< -o $@
+	$(CXX) $(STD) $(CXXFLAGS) $(WARN) $(CPPFLAGS) $(RELEASE) -MMD -MP -c $< -o $@
 
 bin/bench-%: build/bench/%.o build/libshearjam.a
 	@mkdir -p bin
 	$(CXX) $(CXXFLAGS) $< build/libshearjam.a $(LDLIBS) -o $@
 
-build/unit/%.o: tests/unit/%.cpp
+build/check/lib/%.o: lib/%.cpp
 	@mkdir -p $(dir $@)
 	$(CXX) $(STD) $(CXXFLAGS) $(WARN) $(CPPFLAGS) -MMD -MP -c $< -o $@
 
-bin/unit-tests: $(UNIT_OBJ) build/libshearjam.a
-	$(CXX) $(CXXFLAGS) $(UNIT_OBJ) build/libshearjam.a $(LDLIBS) -lgtest -lgtest_main -pthread -o $@
+build/check/unit/%.o: tests/unit/%.cpp
+	@mkdir -p $(dir $@)
+	$(CXX) $(STD) $(CXXFLAGS) $(WARN) $(CPPFLAGS) -MMD -MP -c $< -o $@
+
+build/check/libshearjam.a: $(CHECK_LIB_OBJ)
+	ar rcs $@ $^
+
+bin/unit-tests: $(UNIT_OBJ) build/check/libshearjam.a
+	$(CXX) $(CXXFLAGS) $(UNIT_OBJ) build/check/libshearjam.a $(LDLIBS) -lgtest -lgtest_main -pthread -o $@
 
 deps:
 	@bash scripts/install-deps.sh
@@ -89,7 +105,7 @@ format:
 clean:
 	rm -rf build bin
 
--include $(LIB_OBJ:.o=.d) $(UNIT_OBJ:.o=.d) $(TOOLS:%=build/tools/%.d)
+-include $(LIB_OBJ:.o=.d) $(CHECK_LIB_OBJ:.o=.d) $(UNIT_OBJ:.o=.d) $(TOOLS:%=build/tools/%.d)
 
 # The study (Snakemake); default config: small, one machine.
 study: deps
