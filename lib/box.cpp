@@ -107,4 +107,8 @@ Vec3 Box::minimum_image(const Vec3& d) const {
   return best;
 }
 
+void affine_shear(Positions& x, double dgamma) {
+  for (Vec3& r : x) r[0] += dgamma * r[2];
+}
+
 }  // namespace sj

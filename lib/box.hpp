@@ -74,4 +74,8 @@ class Box {
   Mat3 h_ = Mat3::Identity(), h_inv_ = Mat3::Identity();
 };
 
+// The affine displacement of a shear step in xz (x velocity grows with z): x += dgamma z
+// for every position, unwrapped. The box follows with set_shear_strain(strain + dgamma).
+void affine_shear(Positions& x, double dgamma);
+
 }  // namespace sj

@@ -397,7 +397,7 @@ DemStart prepare_start(const Box& box, const Positions& x, const std::vector<dou
                        double dgamma) {
   DemStart st{box, x, diameter};
   for (double& d : st.diameter) d *= 1 + compress;
-  for (Vec3& r : st.x) r[0] += dgamma * r[2];
+  affine_shear(st.x, dgamma);
   st.box.set_shear_strain(box.shear_strain() + dgamma);
   return st;
 }

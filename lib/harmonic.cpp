@@ -192,7 +192,7 @@ HarmonicSpheres::ContactList HarmonicSpheres::contacts(const double* x) {
 
 void HarmonicSpheres::shear_to(double gamma, Positions& x) {
   const double dgamma = gamma - box_.shear_strain();
-  for (Vec3& r : x) r[0] += dgamma * r[2];
+  affine_shear(x, dgamma);
   Box next = box_;
   next.set_shear_strain(gamma);
   // The tilt moved by dgamma lz unless it was reduced by a box length (a flip).
