@@ -497,6 +497,106 @@ struct FreeVolumeCalculator::Impl {
     return -1;
   }
 
+  // A stretch of the boundary of one face component between two crossings of the disc's
+  // circle: straight pieces of the face's edges, leaving the disc at `start` (Y) and
+  // entering it at `end` (X); `rep` is the position (from the face's first free vertex) of
+  // a free vertex on it, where its fan of triangles starts.
+  struct BoundaryRun {
+    explicit BoundaryRun(size_t r = 0) : rep(r) {}
+    size_t rep;
+    bool has_start = false;
+    Vec3 start = Vec3::Zero(), end = Vec3::Zero();
+    std::vector<std::pair<Vec3, Vec3>> segs;
+  };
+
+  // A face of a cell seen from its first free vertex: vertex k is the k-th after it.
+  struct FaceWalk {
+    const Cell& c;
+    const Face& f;
+    size_t first, m;
+    const Vec3& vtx(size_t k) const { return c.poly.v[(size_t)f.loop[(first + k) % m]]; }
+    bool is_free(size_t k) const { return c.inst[(size_t)f.loop[(first + k) % m]] >= 0; }
+    double pow_of(size_t k) const { return c.pow[(size_t)f.loop[(first + k) % m]]; }
+    int instance(size_t k) const { return c.inst[(size_t)f.loop[(first + k) % m]]; }
+  };
+
+  // Walks the face's edges from its first free vertex and cuts them where they cross the
+  // disc. Returns the closed runs; `open` is the run still going when the walk is back at
+  // its first vertex (it continues into the first run).
+  static std::vector<BoundaryRun> boundary_runs(const FaceWalk& w, BoundaryRun& open) {
+    std::vector<BoundaryRun> runs;
+    BoundaryRun cur(0);
+    const double s2 = w.c.s2;
+    for (size_t k = 0; k < w.m; ++k) {
+      const Vec3 &a = w.vtx(k), &b = w.vtx(k + 1);
+      const bool fa = w.is_free(k), fb = w.is_free(k + 1);
+      if (fa && fb) {
+        if (edge_dips(a, b, s2)) {
+          const Roots r = sphere_roots(a, b, s2);
+          const Vec3 x = a + r.t1 * (b - a), y = a + r.t2 * (b - a);
+          cur.segs.emplace_back(a, x), cur.end = x;
+          runs.push_back(std::move(cur));
+          cur = BoundaryRun(k + 1);
+          cur.has_start = true, cur.start = y;
+          cur.segs.emplace_back(y, b);
+        } else {
+          cur.segs.emplace_back(a, b);
+        }
+      } else if (fa) {
+        const Roots r = sphere_roots(a, b, s2);
+        const Vec3 x = a + std::clamp(r.t1, 0.0, 1.0) * (b - a);
+        cur.segs.emplace_back(a, x), cur.end = x;
+        runs.push_back(std::move(cur));
+      } else if (fb) {
+        const Roots r = sphere_roots(a, b, s2);
+        const Vec3 y = a + std::clamp(r.t2, 0.0, 1.0) * (b - a);
+        cur = BoundaryRun(k + 1);
+        cur.has_start = true, cur.start = y;
+        cur.segs.emplace_back(y, b);
+      }
+    }
+    // The walk ends at the free vertex it started from, so `cur` is an open run.
+    open = std::move(cur);
+    return runs;
+  }
+
+  // A face the circle does not cross: the whole face, minus the disc if the disc lies inside it.
+  static Integrals whole_face(const FaceWalk& w, const FacePlane& F, const std::vector<Vec3>& poly) {
+    const Vec3& q = w.vtx(0);
+    Integrals in;
+    for (size_t k = 1; k + 1 < w.m; ++k) in += triangle(q, w.pow_of(0), w.vtx(k), w.vtx(k + 1), F);
+    if (F.a2 > 0 && inside_polygon(F.p, poly, F.n)) {
+      in.vol -= -2 * kPi * F.a2 * F.a2 / 6 * (F.h + 2 * F.s) / ((F.s + F.h) * (F.s + F.h));
+      in.omega -= 2 * kPi * F.a2 / (F.s * (F.s + F.h));
+    }
+    return in;
+  }
+
+  // One face component bounded by a run and the arc of the circle that closes it: the fan
+  // of triangles from the run's free vertex, minus the circular segment of the arc.
+  static Integrals run_component(const FaceWalk& w, const FacePlane& F, const std::vector<Vec3>& poly,
+                                 const BoundaryRun& run) {
+    const Vec3& q = w.vtx(run.rep);
+    const double pq = w.pow_of(run.rep);
+    Integrals in;
+    for (const auto& [u, v] : run.segs) in += triangle(q, pq, u, v, F);
+    // Closing arc from X = end clockwise back to Y = start (the disc on the right).
+    const Vec3 xp = run.end - F.p, yp = run.start - F.p;
+    double theta = std::atan2(F.n.dot(yp.cross(xp)), yp.dot(xp));
+    if (theta < 0) theta += 2 * kPi;
+    if (theta < 1e-3 || theta > 2 * kPi - 1e-3) {
+      // Nearly coincident ends: a sliver of the disc enters the face (theta ~ 0) or a
+      // sliver leaves it (theta ~ 2 pi). The arc's far side tells which.
+      const Vec3 mid = (xp + yp).normalized();
+      const bool far_side_inside = inside_polygon(F.p - std::sqrt(F.a2) * mid, poly, F.n);
+      if (far_side_inside && theta < 1e-3) theta = 2 * kPi - theta;
+      if (!far_side_inside && theta > 2 * kPi - 1e-3) theta = 2 * kPi - theta;
+    }
+    in += triangle(q, pq, run.end, run.start, F);
+    in -= circular_segment(theta, run.end, run.start, F);
+    return in;
+  }
+
   // The face components of face f of cell c (face minus the disc), each with one of its
   // free vertices and its integrals.
   void face_pieces(int ci, const Face& f) {
@@ -509,97 +609,31 @@ struct FreeVolumeCalculator::Impl {
         break;
       }
     if (first == m) return;  // covered by the disc
-    FacePlane F{f.n, f.b, c.s, c.s2, c.s2 - f.b * f.b, f.b * f.n};
-    const auto vtx = [&](size_t k) -> const Vec3& { return c.poly.v[(size_t)f.loop[(first + k) % m]]; };
-    const auto is_free = [&](size_t k) { return c.inst[(size_t)f.loop[(first + k) % m]] >= 0; };
-    const auto pow_of = [&](size_t k) { return c.pow[(size_t)f.loop[(first + k) % m]]; };
-
-    struct Run {
-      explicit Run(size_t r = 0) : rep(r) {}
-      size_t rep;            // position (from `first`) of a free vertex in the run
-      bool has_start = false;
-      Vec3 start = Vec3::Zero(), end = Vec3::Zero();  // leaves the disc at start (Y), enters it at end (X)
-      std::vector<std::pair<Vec3, Vec3>> segs;
-    };
-    std::vector<Run> runs;
-    Run cur(0);
-    bool active = true;
-    for (size_t k = 0; k < m; ++k) {
-      const Vec3 &a = vtx(k), &b = vtx(k + 1);
-      const bool fa = is_free(k), fb = is_free(k + 1);
-      if (fa && fb) {
-        if (edge_dips(a, b, c.s2)) {
-          const Roots r = sphere_roots(a, b, c.s2);
-          const Vec3 x = a + r.t1 * (b - a), y = a + r.t2 * (b - a);
-          cur.segs.emplace_back(a, x), cur.end = x;
-          runs.push_back(std::move(cur));
-          cur = Run(k + 1);
-          cur.has_start = true, cur.start = y;
-          cur.segs.emplace_back(y, b);
-        } else {
-          cur.segs.emplace_back(a, b);
-        }
-      } else if (fa) {
-        const Roots r = sphere_roots(a, b, c.s2);
-        const Vec3 x = a + std::clamp(r.t1, 0.0, 1.0) * (b - a);
-        cur.segs.emplace_back(a, x), cur.end = x;
-        runs.push_back(std::move(cur));
-        active = false;
-      } else if (fb) {
-        const Roots r = sphere_roots(a, b, c.s2);
-        const Vec3 y = a + std::clamp(r.t2, 0.0, 1.0) * (b - a);
-        cur = Run(k + 1);
-        cur.has_start = true, cur.start = y;
-        cur.segs.emplace_back(y, b);
-        active = true;
-      }
-    }
-    (void)active;  // the walk ends at the free vertex it started from: `cur` is open
+    const FacePlane F{f.n, f.b, c.s, c.s2, c.s2 - f.b * f.b, f.b * f.n};
+    const FaceWalk w{c, f, first, m};
+    BoundaryRun open;
+    std::vector<BoundaryRun> runs = boundary_runs(w, open);
     std::vector<Vec3> poly;
-    for (size_t k = 0; k < m; ++k) poly.push_back(vtx(k));
+    for (size_t k = 0; k < m; ++k) poly.push_back(w.vtx(k));
     if (runs.empty()) {
-      // No crossing: the whole face, minus the disc if the disc lies inside it.
-      const Vec3& q = vtx(0);
-      Integrals in;
-      for (size_t k = 1; k + 1 < m; ++k) in += triangle(q, pow_of(0), vtx(k), vtx(k + 1), F);
-      if (F.a2 > 0 && inside_polygon(F.p, poly, F.n)) {
-        in.vol -= -2 * kPi * F.a2 * F.a2 / 6 * (F.h + 2 * F.s) / ((F.s + F.h) * (F.s + F.h));
-        in.omega -= 2 * kPi * F.a2 / (F.s * (F.s + F.h));
-      }
-      pieces.push_back({c.inst[(size_t)f.loop[first]], in.vol, in.omega, ci});
+      const Integrals in = whole_face(w, F, poly);
+      pieces.push_back({w.instance(0), in.vol, in.omega, ci});
       return;
     }
     // The open run at the end continues into the first one.
-    Run& r0 = runs.front();
-    cur.segs.insert(cur.segs.end(), r0.segs.begin(), r0.segs.end());
-    r0.segs = std::move(cur.segs);
-    r0.has_start = true, r0.start = cur.start;
-    for (const Run& run : runs) {
-      const Vec3& q = vtx(run.rep);
-      const double pq = pow_of(run.rep);
-      Integrals in;
-      for (const auto& [u, w] : run.segs) in += triangle(q, pq, u, w, F);
-      // Closing arc from X = end clockwise back to Y = start (the disc on the right).
-      const Vec3 xp = run.end - F.p, yp = run.start - F.p;
-      double theta = std::atan2(F.n.dot(yp.cross(xp)), yp.dot(xp));
-      if (theta < 0) theta += 2 * kPi;
-      if (theta < 1e-3 || theta > 2 * kPi - 1e-3) {
-        // Nearly coincident ends: a sliver of the disc enters the face (theta ~ 0) or a
-        // sliver leaves it (theta ~ 2 pi). The arc's far side tells which.
-        const Vec3 mid = (xp + yp).normalized();
-        const bool far_side_inside = inside_polygon(F.p - std::sqrt(F.a2) * mid, poly, F.n);
-        if (far_side_inside && theta < 1e-3) theta = 2 * kPi - theta;
-        if (!far_side_inside && theta > 2 * kPi - 1e-3) theta = 2 * kPi - theta;
-      }
-      in += triangle(q, pq, run.end, run.start, F);
-      in -= circular_segment(theta, run.end, run.start, F);
-      pieces.push_back({c.inst[(size_t)f.loop[(first + run.rep) % m]], in.vol, in.omega, ci});
+    BoundaryRun& r0 = runs.front();
+    open.segs.insert(open.segs.end(), r0.segs.begin(), r0.segs.end());
+    r0.segs = std::move(open.segs);
+    r0.has_start = true, r0.start = open.start;
+    for (const BoundaryRun& run : runs) {
+      const Integrals in = run_component(w, F, poly, run);
+      pieces.push_back({w.instance(run.rep), in.vol, in.omega, ci});
     }
   }
 
-  Outcome attempt(int i, double radius, Cavity& out) {
-    gather(i, radius);
-    if (pts.empty()) return Outcome::need_more;
+  // The generator whose power cell holds r_i (the smallest power distance); DataError when
+  // r_i lies inside an exclusion sphere.
+  int home_cell_generator(int i) const {
     int j0 = -1;
     double best = kInf;
     for (size_t k = 0; k < pts.size(); ++k) {
@@ -612,16 +646,21 @@ struct FreeVolumeCalculator::Impl {
           << scale << " (overlapping spheres: use a smaller --diameter-scale)";
       throw DataError(where, msg.str());
     }
+    return j0;
+  }
+
+  // Adds the cells the cavity reaches, from the home cell of generator j0 outwards, until
+  // no face of the cavity leads to a cell not yet built. `root` is the cavity's class of
+  // free vertices; `root` < 0 with Outcome::done is a degenerate (empty) cavity.
+  Outcome grow_cavity(int j0, double radius, int& root, Cavity& out) {
     cells.clear();
     cell_of.assign(pts.size(), -1);
     add_cell(j0, radius);
-    int root = -1;
     for (;;) {
       build_graph();
       const int start = start_instance(cells[(size_t)cell_of[(size_t)j0]]);
       if (start < 0) {
-        out = Cavity{};
-        out.cells = 1;
+        root = -1;
         return Outcome::done;
       }
       root = uf.find(start);
@@ -649,9 +688,13 @@ struct FreeVolumeCalculator::Impl {
       out.extent = reach;
       if (reach > extent) return Outcome::open;
       if (more) return Outcome::need_more;
-      if (needed.empty()) break;
+      if (needed.empty()) return Outcome::done;
       for (int k : needed) add_cell(k, radius);
     }
+  }
+
+  // Sums the face components of the cavity `root` over its cells.
+  void integrate_cavity(int root, Cavity& out) {
     pieces.clear();
     for (size_t ci = 0; ci < cells.size(); ++ci)
       for (const Face& f : cells[ci].poly.faces) face_pieces((int)ci, f);
@@ -669,6 +712,22 @@ struct FreeVolumeCalculator::Impl {
     }
     out.cells = (int)std::count(used.begin(), used.end(), 1);
     out.status = CavityStatus::closed;
+  }
+
+  // One try at the cavity of sphere i with neighbours gathered out to `radius`.
+  Outcome attempt(int i, double radius, Cavity& out) {
+    gather(i, radius);
+    if (pts.empty()) return Outcome::need_more;
+    const int j0 = home_cell_generator(i);
+    int root = -1;
+    const Outcome o = grow_cavity(j0, radius, root, out);
+    if (o != Outcome::done) return o;
+    if (root < 0) {
+      out = Cavity{};
+      out.cells = 1;
+      return Outcome::done;
+    }
+    integrate_cavity(root, out);
     return Outcome::done;
   }
 
@@ -694,7 +753,7 @@ struct FreeVolumeCalculator::Impl {
 
 FreeVolumeCalculator::FreeVolumeCalculator(const Box& box, const Positions& pos, const std::vector<double>& diameter,
                                            const FreeVolumeRequest& request, std::string where)
-    : impl_(new Impl) {
+    : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.box = box, m.pos = pos, m.diameter = diameter, m.req = request, m.where = std::move(where);
   if (pos.size() != diameter.size() || pos.empty()) throw InternalError("free volume: positions and diameters differ");
@@ -704,7 +763,7 @@ FreeVolumeCalculator::FreeVolumeCalculator(const Box& box, const Positions& pos,
   const Vec3 w = box.perpendicular_widths();
   m.extent = request.max_extent > 0 ? request.max_extent : 0.5 * w.minCoeff();
 }
-FreeVolumeCalculator::~FreeVolumeCalculator() { delete impl_; }
+FreeVolumeCalculator::~FreeVolumeCalculator() = default;
 Cavity FreeVolumeCalculator::cavity(int i) { return impl_->compute(i, 0); }
 Cavity FreeVolumeCalculator::cavity_scaled(int i, double rel) { return impl_->compute(i, rel); }
 double FreeVolumeCalculator::max_extent() const { return impl_->extent; }
@@ -725,9 +784,14 @@ double closest_pair_ratio(const Box& box, const Positions& pos, const std::vecto
   return ratio;
 }
 
-VolumeHistogram::VolumeHistogram(double v_min, double v_max, int per_decade) {
-  if (!(v_min > 0) || !(v_max > v_min) || per_decade < 1) throw UsageError("bad free-volume bin range");
-  const int bins = (int)std::ceil(std::log10(v_max / v_min) * per_decade - 1e-9);
+VolumeHistogram::VolumeHistogram(double v_min, double v_max, long per_decade) {
+  if (!(v_min > 0) || !(v_max > v_min) || per_decade < 1)
+    throw UsageError("the free-volume bins need 0 < --vf-min < --vf-max and --per-decade >= 1");
+  const double n_bins = std::ceil(std::log10(v_max / v_min) * (double)per_decade - 1e-9);
+  if (!(n_bins <= kMaxVolumeBins))
+    throw UsageError("--vf-min " + num(v_min) + " .. --vf-max " + num(v_max) + " at --per-decade " +
+                     std::to_string(per_decade) + " is " + num(n_bins) + " bins: more than " + num(kMaxVolumeBins));
+  const int bins = (int)n_bins;
   for (int k = 0; k < bins; ++k) {
     lo.push_back(v_min * std::pow(10.0, (double)k / per_decade));
     hi.push_back(v_min * std::pow(10.0, (double)(k + 1) / per_decade));
@@ -756,6 +820,93 @@ void VolumeHistogram::add_sample(const std::vector<Cavity>& cavities) {
   for (size_t k = 0; k < count.size(); ++k) count[k] /= (double)cavities.size() * (hi[k] - lo[k]);
   density.push_back(std::move(count));
   below.push_back(n_below), above.push_back(n_above);
+}
+
+std::vector<Estimate> VolumeHistogram::mean_density() const {
+  std::vector<Estimate> out;
+  for (size_t b = 0; b < lo.size(); ++b) {
+    std::vector<double> col;
+    for (const auto& s : density) col.push_back(s[b]);
+    out.push_back(estimate(col));
+  }
+  return out;
+}
+long VolumeHistogram::total_below() const { return std::accumulate(below.begin(), below.end(), 0L); }
+long VolumeHistogram::total_above() const { return std::accumulate(above.begin(), above.end(), 0L); }
+
+double frame_diameter_scale(double closest, double requested, bool refuse_overlaps, const std::string& where) {
+  if (!(closest > 0)) throw DataError(where, "two sphere centres are at the same place (distance 0)");
+  const double safe = closest >= 1 ? 1.0 : closest * (1 - kOverlapMargin);
+  if (safe < 1 && refuse_overlaps)
+    throw DataError(where, "spheres overlap (closest pair at " + num(closest) +
+                               " of contact); --overlaps shrink would scale the exclusion diameters");
+  const double scale = requested > 0 ? requested : safe;
+  if (scale >= closest)
+    throw DataError(where, "--diameter-scale " + num(scale) +
+                               " puts a sphere centre inside its neighbour's exclusion sphere (closest pair at " +
+                               num(closest) + " of contact)");
+  return scale;
+}
+
+FreeVolumeFrame analyse_free_volumes(FreeVolumeCalculator& calc, const std::vector<int>& selection, long checks,
+                                     double exclusion_diameter) {
+  FreeVolumeFrame fr;
+  double sum_v = 0, sum_s = 0, sum_ratio = 0;
+  for (int i : selection) {
+    fr.cavities.push_back(calc.cavity(i));
+    const Cavity& c = fr.cavities.back();
+    if (c.status != CavityStatus::closed) continue;
+    ++fr.closed, fr.cells += c.cells;
+    sum_v += c.volume, sum_s += c.surface;
+    if (c.volume > 0) sum_ratio += c.surface_moment / c.volume;
+  }
+  if (fr.closed) {
+    fr.mean_volume = sum_v / (double)fr.closed;
+    fr.mean_surface = sum_s / (double)fr.closed;
+    fr.mean_ratio = sum_ratio / (double)fr.closed;
+  }
+  // s_f against -dv_f/dsigma on a spread of closed cavities (step ~1e-4 of their size).
+  const long m = (long)selection.size();
+  for (long q = 0, done = 0; q < m && done < checks; ++q) {
+    const size_t pick = (size_t)((q * 7919) % m);
+    const int i = selection[pick];
+    const Cavity& c = fr.cavities[pick];
+    if (c.status != CavityStatus::closed || !(c.volume > 0)) continue;
+    // One-sided (second order) in the shrinking direction: enlarged spheres could reach
+    // the centres of the closest pairs, whose gaps in jammed packings are ~1e-12.
+    const double rel = 1e-4 * std::cbrt(c.volume) / exclusion_diameter;
+    const Cavity m1 = calc.cavity_scaled(i, -rel), m2 = calc.cavity_scaled(i, -2 * rel);
+    if (m1.status != CavityStatus::closed || m2.status != CavityStatus::closed) continue;
+    // d v / d ln(scale) = -sum_j s_j area_j
+    const double dv = (3 * c.volume - 4 * m1.volume + m2.volume) / (2 * rel);
+    fr.check_error = std::max(fr.check_error, std::abs(dv + c.surface_moment) / c.surface_moment);
+    ++done, ++fr.checked;
+  }
+  return fr;
+}
+
+std::vector<int> parse_selection(const std::string& text, int n) {
+  std::vector<int> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const size_t dash = item.find('-', 1);
+    long lo, hi;
+    try {
+      size_t used = 0;
+      lo = std::stol(item.substr(0, dash), &used);
+      hi = dash == std::string::npos ? lo : std::stol(item.substr(dash + 1));
+    } catch (const std::exception&) {
+      throw UsageError("--select takes indices and ranges like 0-9,15, not '" + text + "'");
+    }
+    if (lo < 0 || hi < lo || hi >= n)
+      throw UsageError("--select range '" + item + "' is outside the particles 0.." + std::to_string(n - 1));
+    for (long k = lo; k <= hi; ++k) out.push_back((int)k);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  if (out.empty()) throw UsageError("--select is empty");
+  return out;
 }
 
 }  // namespace sj

@@ -38,8 +38,11 @@
 // equal spheres); otherwise NotDoneError.
 #pragma once
 #include "box.hpp"
+#include "stats.hpp"
 #include "vec.hpp"
 
+#include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -85,7 +88,7 @@ class FreeVolumeCalculator {
 
  private:
   struct Impl;
-  Impl* impl_;
+  std::unique_ptr<Impl> impl_;  // unique_ptr: nothing leaks when the constructor throws
 };
 
 // The largest diameter_scale <= 1 at which no centre lies inside another's exclusion
@@ -99,12 +102,45 @@ constexpr double kOverlapMargin = 1e-9;
 // Log-binned distribution of v_f, one sample per configuration, reduced to means with
 // standard errors. Densities are per particle: P(v) = count / (N dv), so open cavities
 // (and unselected particles) are the missing probability.
+constexpr double kMaxVolumeBins = 1e6;
 struct VolumeHistogram {
-  VolumeHistogram(double v_min, double v_max, int per_decade);
+  // UsageError (naming the options, with the numbers) for more than kMaxVolumeBins bins.
+  VolumeHistogram(double v_min, double v_max, long per_decade);
   void add_sample(const std::vector<Cavity>& cavities);
   std::vector<double> lo, hi;                      // bin edges
   std::vector<std::vector<double>> density;        // per sample, per bin
   std::vector<long> below, above;                  // closed cavities outside the range, per sample
+  // Per bin: the mean density over the samples with its standard error.
+  std::vector<Estimate> mean_density() const;
+  long total_below() const;
+  long total_above() const;
 };
+
+// The exclusion-diameter scale of one frame whose closest pair sits at `closest` of contact
+// (closest_pair_ratio): `requested` when > 0, else 1 for spheres that do not overlap and
+// just below the closest pair (kOverlapMargin) for spheres that do. DataError (where) when
+// the spheres overlap and `refuse_overlaps`, or when the scale puts a centre inside its
+// neighbour's exclusion sphere.
+double frame_diameter_scale(double closest, double requested, bool refuse_overlaps, const std::string& where);
+
+// The free-volume analysis of one frame: the cavities of the selected spheres, the means
+// over the closed ones, and the error measure, s_f against -dv_f/dsigma on `checks` closed
+// cavities spread over the selection.
+struct FreeVolumeFrame {
+  std::vector<Cavity> cavities;  // in selection order
+  long closed = 0, cells = 0;    // closed cavities; power cells they touch, summed
+  double mean_volume = std::numeric_limits<double>::quiet_NaN();   // <v_f> over closed cavities
+  double mean_surface = std::numeric_limits<double>::quiet_NaN();  // <s_f>
+  double mean_ratio = std::numeric_limits<double>::quiet_NaN();    // <surface_moment / v_f>
+  double check_error = 0;        // max relative |s_f + dv_f/dsigma| / s_f (surface moments)
+  long checked = 0;
+};
+// `exclusion_diameter` is the largest exclusion diameter (scale times the largest diameter):
+// the finite-difference step is 1e-4 of the cavity size in its units.
+FreeVolumeFrame analyse_free_volumes(FreeVolumeCalculator& calc, const std::vector<int>& selection, long checks,
+                                     double exclusion_diameter);
+
+// "0-9,15" -> sorted unique indices below n (--select); UsageError otherwise.
+std::vector<int> parse_selection(const std::string& text, int n);
 
 }  // namespace sj

@@ -342,3 +342,53 @@ TEST(FreeVolHistogram, LogBinsNormalisedPerParticle) {
   EXPECT_EQ(h.below[0], 1);
   EXPECT_EQ(h.above[0], 0);
 }
+
+TEST(FreeVolFrame, FrameAnalysisMeansAndDerivativeCheck) {
+  const Config c = fluid(108, 0.48, 7);
+  FreeVolumeCalculator calc(c.box, c.pos, c.diameter, {});
+  std::vector<int> sel(108);
+  for (int i = 0; i < 108; ++i) sel[(size_t)i] = i;
+  const FreeVolumeFrame fr = analyse_free_volumes(calc, sel, 8, 1.0);
+  ASSERT_EQ(fr.cavities.size(), 108u);
+  long closed = 0;
+  double sum_v = 0;
+  for (int i = 0; i < 108; ++i) {
+    const Cavity cav = calc.cavity(i);
+    EXPECT_EQ(cav.volume, fr.cavities[(size_t)i].volume);  // the same cavities, bit for bit
+    if (cav.status == CavityStatus::closed) ++closed, sum_v += cav.volume;
+  }
+  EXPECT_EQ(fr.closed, closed);
+  EXPECT_DOUBLE_EQ(fr.mean_volume, sum_v / (double)closed);
+  EXPECT_EQ(fr.checked, 8);
+  EXPECT_GT(fr.check_error, 0);
+  EXPECT_LT(fr.check_error, 1e-5);  // s_f = -dv_f/dsigma on a fluid
+  EXPECT_EQ(analyse_free_volumes(calc, sel, 0, 1.0).checked, 0);
+}
+
+TEST(FreeVolFrame, DiameterScaleSelectionAndBins) {
+  EXPECT_EQ(frame_diameter_scale(1.2, 0, false, "f"), 1.0);
+  EXPECT_DOUBLE_EQ(frame_diameter_scale(0.9, 0, false, "f"), 0.9 * (1 - kOverlapMargin));
+  EXPECT_EQ(frame_diameter_scale(1.2, 0.5, false, "f"), 0.5);
+  EXPECT_THROW(frame_diameter_scale(0.9, 0, true, "f"), DataError);
+  EXPECT_THROW(frame_diameter_scale(1.2, 1.3, false, "f"), DataError);
+  EXPECT_EQ(parse_selection("3,0-2,2", 5), (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_THROW(parse_selection("0-5", 5), UsageError);
+  EXPECT_THROW(parse_selection("a", 5), UsageError);
+  // Bin counts that overflow (issue 12: --per-decade 1e9 crashed) are refused up front.
+  try {
+    VolumeHistogram h(1e-27, 1, 1000000000L);
+    FAIL() << "2.7e10 bins accepted";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("--per-decade 1000000000"), std::string::npos) << e.what();
+  }
+  VolumeHistogram h(1e-6, 1, 1);
+  std::vector<Cavity> a(2), b(2);
+  a[0].volume = 2e-6, a[1].volume = 2e-6, b[0].volume = 2e-6, b[1].volume = 0.5;
+  h.add_sample(a), h.add_sample(b);
+  const std::vector<Estimate> m = h.mean_density();
+  ASSERT_EQ(m.size(), 6u);
+  const double w0 = h.hi[0] - h.lo[0];
+  EXPECT_NEAR(m[0].mean * w0, 0.75, 1e-12);
+  EXPECT_NEAR(m[0].error * w0, 0.25, 1e-12);  // sqrt(((1 - .75)^2 + (.5 - .75)^2) / 1 / 2)
+  EXPECT_EQ(h.total_below() + h.total_above(), 0);
+}
