@@ -144,4 +144,13 @@ PercolationResult analyse_clusters(const Box& box, int n, const std::vector<Cont
   return r;
 }
 
+void PercolationGroup::add(const PercolationResult& r, double packing_fraction) {
+  ++configurations;
+  percolating += r.percolates;
+  for (size_t a = 0; a < 3; ++a) unbounded[a] += r.unbounded[a];
+  largest.push_back((double)r.largest.size / r.n);
+  selected.push_back((double)r.selected / r.n);
+  phi.push_back(packing_fraction);
+}
+
 }  // namespace sj

@@ -13,8 +13,10 @@
 #pragma once
 #include "box.hpp"
 #include "contacts_fabric.hpp"
+#include "stats.hpp"
 
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -79,5 +81,22 @@ PercolationResult analyse_clusters(const Box& box, int n, const std::vector<Cont
 // Cartesian axes along which a cluster with these wrapping vectors is unbounded.
 std::array<bool, 3> unbounded_axes(const Box& box, const std::vector<Int3>& wraps);
 bool meets(WrapRequirement requirement, int rank, const std::array<bool, 3>& unbounded);
+
+// Percolation over many configurations, grouped by N (thresholds are read from the
+// crossing of the probability curves of several N): counts and per-configuration
+// fractions, reduced to a probability with its binomial error and means with standard errors.
+struct PercolationGroup {
+  long configurations = 0, percolating = 0;
+  std::array<long, 3> unbounded{{0, 0, 0}};  // configurations unbounded along x, y, z
+  std::vector<double> largest, selected, phi;  // largest-cluster and selected fractions, phi
+  void add(const PercolationResult& r, double packing_fraction);
+  Estimate probability() const { return proportion(percolating, configurations); }
+  Estimate largest_fraction() const { return estimate(largest); }
+  Estimate selected_fraction() const { return estimate(selected); }
+  Estimate mean_phi() const { return estimate(phi); }
+  double unbounded_fraction(int axis) const { return (double)unbounded[(size_t)axis] / (double)configurations; }
+};
+// Groups keyed by N, in increasing N.
+using PercolationByN = std::map<long, PercolationGroup>;
 
 }  // namespace sj

@@ -5,10 +5,10 @@
 #include "contacts_fabric.hpp"
 #include "particle_io.hpp"
 #include "stats.hpp"
+#include "table.hpp"
 
 #include <algorithm>
 #include <map>
-#include <sstream>
 
 using namespace sj;
 
@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
           "none is left; Z_NR counts contacts among the rest) or table1 (Z <= 3, one pass; Z_NR is the\n"
           "mean full Z of the others, as in the paper's Table I).");
   cli.positional("FILE", "particle files (H5MD or extended XYZ); '-' for stdin", true)
+      .input_options()
       .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
       .option("format", "FMT", "csv", "output format: csv (quantity,mean,stderr,samples) or json (also per file)")
       .option("tol", "TOL", "", "contact tolerance beyond contact, in length units (required)")
@@ -37,8 +38,8 @@ int main(int argc, char** argv) {
     const double tol = contact_tolerance(cli);
     const RattlerRule rule = parse_rattler_rule(cli.str("rattlers"));
     const double q6_cutoff = cli.has("q6-cutoff") ? positive_real(cli, "q6-cutoff") : 0;
-    const std::string format = cli.str("format");
-    if (format != "csv" && format != "json") throw UsageError("--format must be csv or json");
+    const OutputFormat format = choose_output_format(cli.str("format"), cli.str("output"),
+                                                     {OutputFormat::csv, OutputFormat::json_doc}, OutputFormat::csv);
     const bool all_frames = use_all_frames(cli);
     const std::vector<std::string> inputs = input_files(cli);
 
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
     json per_file = json::array();
     long particles = 0;
     for (const std::string& path : inputs) {
-      const ParticleData data = read_particles(path);
+      const ParticleData data = read_input(cli, path);
       const size_t first = all_frames ? 0 : data.frames.size() - 1;
       for (size_t k = first; k < data.frames.size(); ++k) {
         const Frame& f = data.frames[k];
@@ -87,21 +88,20 @@ int main(int argc, char** argv) {
     const Fabric mean_fabric = fabric_of(tensor_sum / (double)samples);
 
     json summary = json::object();
-    std::ostringstream csv;
-    csv << "# " << cli.command_line() << "\n# contacts: r < (d_i + d_j)/2 + " << num(tol) << "; rattlers: "
-        << cli.str("rattlers") << "; Q6 bonds: " << (q6_cutoff > 0 ? "r < " + num(q6_cutoff) : "the contacts")
-        << "\n# principal directions of the mean fabric tensor (columns C1 C2 C3):";
+    Table table({"quantity", "mean", "stderr", "samples"});
+    std::string directions = "principal directions of the mean fabric tensor (columns C1 C2 C3):";
     for (int row = 0; row < 3; ++row)
-      for (int col = 0; col < 3; ++col) csv << " " << num(mean_fabric.directions(row, col));
-    csv << "\nquantity,mean,stderr,samples\n";
+      for (int col = 0; col < 3; ++col) directions += " " + num(mean_fabric.directions(row, col));
+    table.comment(cli.command_line())
+        .comment("contacts: r < (d_i + d_j)/2 + " + num(tol) + "; rattlers: " + cli.str("rattlers") +
+                 "; Q6 bonds: " + (q6_cutoff > 0 ? "r < " + num(q6_cutoff) : "the contacts"))
+        .comment(directions);
     for (const std::string& name : names) {
       const Estimate e = estimate(values[name]);
-      csv << name << "," << num(e.mean) << "," << num(e.error) << "," << e.samples << "\n";
+      table.row({name, e.mean, e.error, e.samples});
       summary[name] = {{"mean", e.mean}, {"stderr", e.error}};
     }
-    std::string text = csv.str();
-    if (format == "json") {
-      json j{{"samples", samples},
+    const json document{{"samples", samples},
              {"tol", tol},
              {"rattler_rule", cli.str("rattlers")},
              {"mean", summary},
@@ -112,9 +112,7 @@ int main(int argc, char** argv) {
                                                              {mean_fabric.directions(1, 0), mean_fabric.directions(1, 1), mean_fabric.directions(1, 2)},
                                                              {mean_fabric.directions(2, 0), mean_fabric.directions(2, 1), mean_fabric.directions(2, 2)}}}}},
              {"per_file", per_file}};
-      text = j.dump(1) + "\n";
-    }
-    write_output(cli.str("output"), text.data(), text.size(), false);
+    write_table(cli.str("output"), format, table, document);
     json error{{"measure", "standard error of the mean over " + std::to_string(samples) + " samples" +
                                (samples < 2 ? " (one sample: no error bar)" : "")}};
     for (const char* k : {"Z", "Z_non_rattler", "rattler_fraction", "Q6", "anisotropy"}) error[k] = summary[k];

@@ -6,9 +6,9 @@
 #include "particle_io.hpp"
 #include "rdf.hpp"
 #include "stats.hpp"
+#include "table.hpp"
 
 #include <algorithm>
-#include <sstream>
 
 using namespace sj;
 
@@ -22,24 +22,21 @@ double monodisperse_sigma(const ParticleData& d) {
   return *hi;
 }
 
-std::string to_csv(const RdfResult& r, const Cli& cli, const json& scalars) {
-  std::ostringstream out;
-  out << "# " << cli.command_line() << "\n# " << scalars.dump() << "\n";
-  out << "# r and x = r/sigma - 1 are in units of sigma; z is Z(r) at r_hi; errors are standard errors\n";
-  out << "kind,r_lo,r_hi,r,x,g,g_err,z,z_err\n";
+Table to_table(const RdfResult& r, const Cli& cli, const json& scalars) {
+  Table t({"kind", "r_lo", "r_hi", "r", "x", "g", "g_err", "z", "z_err"});
+  t.comment(cli.command_line()).comment(scalars.dump());
+  t.comment("r and x = r/sigma - 1 are in units of sigma; z is Z(r) at r_hi; errors are standard errors");
   for (size_t k = 0; k < r.lin_lo.size(); ++k) {
     const double c = 0.5 * (r.lin_lo[k] + r.lin_hi[k]);
-    out << "linear," << num(r.lin_lo[k]) << "," << num(r.lin_hi[k]) << "," << num(c) << "," << num(c - 1) << ","
-        << num(r.g_lin.mean[k]) << "," << num(r.g_lin.error[k]) << "," << num(r.z_lin.mean[k]) << ","
-        << num(r.z_lin.error[k]) << "\n";
+    t.row({"linear", r.lin_lo[k], r.lin_hi[k], c, c - 1, r.g_lin.mean[k], r.g_lin.error[k], r.z_lin.mean[k],
+           r.z_lin.error[k]});
   }
   for (size_t k = 0; k < r.log_lo.size(); ++k) {
     const double x = std::sqrt(r.log_lo[k] * r.log_hi[k]);  // geometric centre
-    out << "log," << num(1 + r.log_lo[k]) << "," << num(1 + r.log_hi[k]) << "," << num(1 + x) << "," << num(x) << ","
-        << num(r.g_log.mean[k]) << "," << num(r.g_log.error[k]) << "," << num(r.z_log.mean[k]) << ","
-        << num(r.z_log.error[k]) << "\n";
+    t.row({"log", 1 + r.log_lo[k], 1 + r.log_hi[k], 1 + x, x, r.g_log.mean[k], r.g_log.error[k], r.z_log.mean[k],
+           r.z_log.error[k]});
   }
-  return out.str();
+  return t;
 }
 
 json to_json(const RdfResult& r, const json& scalars) {
@@ -61,6 +58,7 @@ int main(int argc, char** argv) {
           "(-window < r/sigma - 1 <= 0) are counted apart from the bins and enter Z(r) at r = sigma.\n"
           "Errors are standard errors of the mean over files (several inputs) or frames (one input).");
   cli.positional("FILE", "particle files (H5MD or extended XYZ); '-' for stdin", true)
+      .input_options()
       .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
       .option("format", "FMT", "csv", "output format: csv or json")
       .option("r-max", "R", "3", "largest distance, in units of sigma")
@@ -78,15 +76,15 @@ int main(int argc, char** argv) {
       .example("gofr --log-bins --find-tol sheared-*.h5 -o gofr.csv")
       .example("gen-hs -n 500 --phi 0.45 | gofr --r-max 2.5");
   return run_tool(cli, argc, argv, [&](Run& run) {
-    const std::string format = cli.str("format");
-    if (format != "csv" && format != "json") throw UsageError("--format must be csv or json");
+    const OutputFormat format = choose_output_format(cli.str("format"), cli.str("output"),
+                                                     {OutputFormat::csv, OutputFormat::json_doc}, OutputFormat::csv);
     const bool all_frames = use_all_frames(cli);
     if (cli.has("find-tol") && !cli.has("log-bins")) throw UsageError("--find-tol needs --log-bins");
     RdfRequest req;
     req.r_max = positive_real(cli, "r-max"), req.dr = positive_real(cli, "dr");
     req.log_bins = cli.has("log-bins");
     req.log_min = positive_real(cli, "log-min"), req.log_max = positive_real(cli, "log-max");
-    req.per_decade = (int)positive_integer(cli, "per-decade");
+    req.per_decade = (long)positive_integer(cli, "per-decade");
     req.contact_window = cli.real("contact-window");
     const std::vector<std::string> inputs = input_files(cli);
     std::string over = cli.str("errors-over");
@@ -96,7 +94,7 @@ int main(int argc, char** argv) {
     RdfAccumulator acc(req);
     long particles = 0;
     for (size_t f = 0; f < inputs.size(); ++f) {
-      const ParticleData data = read_particles(inputs[f]);
+      const ParticleData data = read_input(cli, inputs[f]);
       const double sigma = monodisperse_sigma(data);
       const size_t first = all_frames ? 0 : data.frames.size() - 1;
       for (size_t k = first; k < data.frames.size(); ++k) {
@@ -134,8 +132,7 @@ int main(int argc, char** argv) {
       scalars["tol_power_law_exponent_err"] = t.fit.exponent_error;
       scalars["tol_method"] = t.method;
     }
-    const std::string text = format == "csv" ? to_csv(r, cli, scalars) : to_json(r, scalars).dump(1) + "\n";
-    write_output(cli.str("output"), text.data(), text.size(), false);
+    write_table(cli.str("output"), format, to_table(r, cli, scalars), to_json(r, scalars));
     json work{{"files", inputs.size()}, {"frames", r.frames}, {"samples", r.samples}, {"particles", particles}};
     json error = scalars;
     error["measure"] = "standard error of the mean over " + std::to_string(r.samples) + " " + over +

@@ -7,20 +7,12 @@
 #include "particle_io.hpp"
 #include "percolation.hpp"
 #include "stats.hpp"
+#include "table.hpp"
 
 #include <algorithm>
 #include <map>
-#include <sstream>
 
 using namespace sj;
-
-namespace {
-struct Group {  // configurations of one N
-  long configurations = 0, percolating = 0;
-  long unbounded[3] = {0, 0, 0};
-  std::vector<double> largest, selected, phi;
-};
-}  // namespace
 
 int main(int argc, char** argv) {
   Cli cli("percolate", "--tol TOL [options] [FILE...] [-o OUT]",
@@ -31,6 +23,7 @@ int main(int argc, char** argv) {
           "all (wrapping in three dimensions). Output per N: probability with binomial standard error,\n"
           "mean largest-cluster fraction and selected fraction with standard errors.");
   cli.positional("FILE", "particle files (H5MD or extended XYZ); '-' for stdin", true)
+      .input_options()
       .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
       .option("format", "FMT", "csv", "output format: csv (one row per N) or json (also per configuration)")
       .option("tol", "TOL", "", "contact tolerance beyond contact, in length units (required)")
@@ -43,15 +36,15 @@ int main(int argc, char** argv) {
     const double tol = contact_tolerance(cli);
     const SelectionRule rule = parse_selection_rule(cli.str("rule"));
     const WrapRequirement wrap = parse_wrap_requirement(cli.str("wrap"));
-    const std::string format = cli.str("format");
-    if (format != "csv" && format != "json") throw UsageError("--format must be csv or json");
+    const OutputFormat format = choose_output_format(cli.str("format"), cli.str("output"),
+                                                     {OutputFormat::csv, OutputFormat::json_doc}, OutputFormat::csv);
     const bool all_frames = use_all_frames(cli);
     const std::vector<std::string> inputs = input_files(cli);
 
-    std::map<long, Group> groups;
+    PercolationByN groups;
     json per_config = json::array();
     for (const std::string& path : inputs) {
-      const ParticleData data = read_particles(path);
+      const ParticleData data = read_input(cli, path);
       const int n = (int)data.size();
       const size_t first = all_frames ? 0 : data.frames.size() - 1;
       for (size_t k = first; k < data.frames.size(); ++k) {
@@ -59,13 +52,8 @@ int main(int argc, char** argv) {
         const std::vector<Contact> contacts = find_contacts(f.box, f.position, data.diameter, tol);
         const std::vector<char> sel = select_spheres(n, contacts, rule);
         const PercolationResult r = analyse_clusters(f.box, n, contacts, sel, wrap);
-        Group& g = groups[n];
-        ++g.configurations;
-        g.percolating += r.percolates;
-        for (int a = 0; a < 3; ++a) g.unbounded[a] += r.unbounded[(size_t)a];
-        g.largest.push_back((double)r.largest.size / n);
-        g.selected.push_back((double)r.selected / n);
-        g.phi.push_back(packing_fraction(data.diameter, f.box));
+        PercolationGroup& g = groups[n];
+        g.add(r, packing_fraction(data.diameter, f.box));
         per_config.push_back({{"file", display_name(path)}, {"frame", k}, {"n", n}, {"phi", g.phi.back()},
                               {"selected", r.selected}, {"clusters", r.clusters}, {"largest", r.largest.size},
                               {"largest_wrap_rank", r.largest.wrap_rank}, {"percolates", r.percolates},
@@ -75,30 +63,26 @@ int main(int argc, char** argv) {
       run.progress(display_name(path));
     }
 
-    std::ostringstream csv;
-    csv << "# " << cli.command_line() << "\n# contacts: r < (d_i + d_j)/2 + " << num(tol) << "; rule " << cli.str("rule")
-        << "; percolating: wraps (" << cli.str("wrap") << "); unbounded_* = fraction of configurations with a"
-        << " percolating cluster unbounded along that Cartesian axis\n";
-    csv << "n,configurations,percolating,probability,probability_err,largest_fraction,largest_fraction_err,"
-           "selected_fraction,selected_fraction_err,phi,unbounded_x,unbounded_y,unbounded_z\n";
+    Table table({"n", "configurations", "percolating", "probability", "probability_err", "largest_fraction",
+                 "largest_fraction_err", "selected_fraction", "selected_fraction_err", "phi", "unbounded_x",
+                 "unbounded_y", "unbounded_z"});
+    table.comment(cli.command_line());
+    table.comment("contacts: r < (d_i + d_j)/2 + " + num(tol) + "; rule " + cli.str("rule") + "; percolating: wraps (" +
+                  cli.str("wrap") + "); unbounded_* = fraction of configurations with a percolating cluster " +
+                  "unbounded along that Cartesian axis");
     json by_n = json::array(), error{{"measure", "binomial standard error of the probability; standard errors of means"}};
     for (const auto& [n, g] : groups) {
-      const Estimate p = proportion(g.percolating, g.configurations), l = estimate(g.largest), s = estimate(g.selected);
-      const Estimate phi = estimate(g.phi);
-      csv << n << "," << g.configurations << "," << g.percolating << "," << num(p.mean) << "," << num(p.error) << ","
-          << num(l.mean) << "," << num(l.error) << "," << num(s.mean) << "," << num(s.error) << "," << num(phi.mean);
-      for (int a = 0; a < 3; ++a) csv << "," << num((double)g.unbounded[a] / (double)g.configurations);
-      csv << "\n";
+      const Estimate p = g.probability(), l = g.largest_fraction(), s = g.selected_fraction(), phi = g.mean_phi();
+      table.row({n, g.configurations, g.percolating, p.mean, p.error, l.mean, l.error, s.mean, s.error, phi.mean,
+                 g.unbounded_fraction(0), g.unbounded_fraction(1), g.unbounded_fraction(2)});
       by_n.push_back({{"n", n}, {"configurations", g.configurations}, {"probability", p.mean},
                       {"probability_err", p.error}, {"largest_fraction", l.mean}, {"largest_fraction_err", l.error},
                       {"selected_fraction", s.mean}, {"selected_fraction_err", s.error}, {"phi", phi.mean}});
     }
     error["by_n"] = by_n;
-    std::string text = csv.str();
-    if (format == "json")
-      text = json{{"tol", tol}, {"rule", cli.str("rule")}, {"wrap", cli.str("wrap")}, {"by_n", by_n},
-                  {"per_configuration", per_config}}.dump(1) + "\n";
-    write_output(cli.str("output"), text.data(), text.size(), false);
+    write_table(cli.str("output"), format, table,
+                json{{"tol", tol}, {"rule", cli.str("rule")}, {"wrap", cli.str("wrap")}, {"by_n", by_n},
+                     {"per_configuration", per_config}});
     run.summary(json{{"files", inputs.size()}, {"configurations", per_config.size()}}, error);
   });
 }

@@ -1,0 +1,40 @@
+// The one table writer and the one output-format rule of the tools (lib/table).
+#include "errors.hpp"
+#include "table.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace sj;
+using json = nlohmann::json;
+
+TEST(Table, CsvHasCommentsHeaderAndRoundTripNumbers) {
+  Table t({"kind", "n", "x"});
+  t.comment("cmd line").comment("two\nlines");
+  t.row({"linear", 1000000L, 0.1}).row({"log", 3, 1.0 / 3});
+  EXPECT_EQ(t.csv(), "# cmd line\n# two\n# lines\nkind,n,x\nlinear,1000000,0.1\nlog,3,0.33333333333333331\n");
+  EXPECT_THROW(t.row({1.0}), InternalError);
+  EXPECT_EQ(table_text(OutputFormat::json_doc, t, json{{"a", 1}}), "{\n \"a\": 1\n}\n");
+  EXPECT_THROW(table_text(OutputFormat::h5md, t, json{}), InternalError);
+}
+
+TEST(Table, OneFormatRuleForEveryTool) {
+  const auto tables = {OutputFormat::csv, OutputFormat::json_doc};
+  const auto particles = {OutputFormat::h5md, OutputFormat::xyz};
+  const auto all = {OutputFormat::csv, OutputFormat::json_doc, OutputFormat::h5md, OutputFormat::xyz};
+  EXPECT_EQ(choose_output_format("auto", "x.json", all, OutputFormat::csv), OutputFormat::json_doc);
+  EXPECT_EQ(choose_output_format("auto", "x.h5md", all, OutputFormat::csv), OutputFormat::h5md);
+  EXPECT_EQ(choose_output_format("auto", "x.extxyz", all, OutputFormat::csv), OutputFormat::xyz);
+  EXPECT_EQ(choose_output_format("auto", "-", all, OutputFormat::csv), OutputFormat::csv);
+  // An extension the tool cannot write falls back to its default.
+  EXPECT_EQ(choose_output_format("auto", "x.json", particles, OutputFormat::h5md), OutputFormat::h5md);
+  EXPECT_EQ(choose_output_format("auto", "x.xyz", particles, OutputFormat::h5md), OutputFormat::xyz);
+  EXPECT_EQ(choose_output_format("h5", "x", particles, OutputFormat::h5md), OutputFormat::h5md);
+  EXPECT_EQ(choose_output_format("extxyz", "x", particles, OutputFormat::h5md), OutputFormat::xyz);
+  EXPECT_EQ(choose_output_format("json", "x.csv", tables, OutputFormat::csv), OutputFormat::json_doc);
+  try {
+    choose_output_format("h5md", "x", tables, OutputFormat::csv);
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "--format must be csv, json, or auto, not 'h5md'");
+  }
+}
