@@ -1,5 +1,6 @@
 #include "cli.hpp"
 
+#include "particle_io.hpp"
 #include "version.hpp"
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <new>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace sj {
@@ -27,12 +29,49 @@ Cli::Cli(std::string tool, std::string synopsis, std::string description)
 
 Cli& Cli::option(const std::string& name, const std::string& metavar, const std::string& def, const std::string& help,
                  char short_name) {
-  opts_.push_back({name, metavar, def, help, short_name, false, false, def});
+  declare({name, metavar, def, help, short_name, false, false, def, false, {}});
   return *this;
 }
 Cli& Cli::flag(const std::string& name, const std::string& help, char short_name) {
-  opts_.push_back({name, "", "", help, short_name, true, false, ""});
+  declare({name, "", "", help, short_name, true, false, "", false, {}});
   return *this;
+}
+// Declared at start-up, so a name or short name given twice fails every run of the tool.
+void Cli::declare(Opt o) {
+  for (const Opt& p : opts_)
+    if (p.name == o.name || std::count(p.aliases.begin(), p.aliases.end(), o.name) ||
+        (o.short_name && p.short_name == o.short_name))
+      throw InternalError("option --" + o.name + " is declared twice");
+  opts_.push_back(std::move(o));
+}
+
+Cli& Cli::physics_option(const std::string& name, const std::string& metavar, const std::string& def,
+                         const std::string& help) {
+  option(name, metavar, def, help);
+  opts_.back().physics = true;
+  return *this;
+}
+Cli& Cli::physics_flag(const std::string& name, const std::string& help) {
+  flag(name, help);
+  opts_.back().physics = true;
+  return *this;
+}
+std::vector<std::string> Cli::physics_options() const {
+  std::vector<std::string> names;
+  for (const Opt& o : opts_)
+    if (o.physics) names.push_back(o.name);
+  return names;
+}
+Cli& Cli::alias(const std::string& alias, const std::string& name) {
+  for (const Opt& o : opts_)
+    if (o.name == alias || std::count(o.aliases.begin(), o.aliases.end(), alias))
+      throw InternalError("option --" + alias + " is declared twice");
+  for (Opt& o : opts_)
+    if (o.name == name) {
+      o.aliases.push_back(alias);
+      return *this;
+    }
+  throw InternalError("alias --" + alias + " of an option --" + name + " that was never declared");
 }
 Cli& Cli::example(const std::string& text) {
   examples_.push_back(text);
@@ -46,6 +85,11 @@ Cli& Cli::positional(const std::string& metavar, const std::string& help, bool m
 Cli& Cli::output_options() {
   option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o');
   option("format", "FMT", "auto", "output format: h5md, xyz (extended XYZ), or auto (by extension, else h5md)");
+  return *this;
+}
+
+Cli& Cli::input_options() {
+  flag("allow-incomplete", "accept an unfinished state (an interrupted or unconverged run, marked incomplete)");
   return *this;
 }
 
@@ -76,7 +120,7 @@ bool Cli::parse(int argc, char** argv) {
       const size_t eq = name.find('=');
       if (eq != std::string::npos) value = name.substr(eq + 1), name = name.substr(0, eq), has_value = true;
       for (Opt& o : opts_)
-        if (o.name == name) hit = &o;
+        if (o.name == name || std::count(o.aliases.begin(), o.aliases.end(), name)) hit = &o;
       if (!hit) throw UsageError("unknown option '" + a + "' (see " + tool_ + " --help)");
     } else {
       if (a.size() != 2) {  // -o3.h5 style is not supported; keep it simple
@@ -116,6 +160,11 @@ bool Cli::parse(int argc, char** argv) {
 }
 
 bool Cli::has(const std::string& name) const { return find(name).given; }
+bool Cli::declared(const std::string& name) const {
+  for (const Opt& o : opts_)
+    if (o.name == name) return true;
+  return false;
+}
 std::string Cli::str(const std::string& name) const { return find(name).value; }
 
 double Cli::real(const std::string& name) const {
@@ -149,11 +198,63 @@ long long positive_integer(const Cli& cli, const std::string& name) {
   return x;
 }
 
+namespace {
+// Same file: same device and inode when both exist (hard links and ./a vs a included).
+bool same_file(const std::string& a, const std::string& b) {
+  struct stat sa, sb;
+  if (::stat(a.c_str(), &sa) != 0 || ::stat(b.c_str(), &sb) != 0) return a == b;
+  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+}  // namespace
+
 std::vector<std::string> input_files(const Cli& cli) {
   std::vector<std::string> inputs = cli.args();
   if (inputs.empty()) inputs.push_back("-");
   if (std::count(inputs.begin(), inputs.end(), "-") > 1) throw UsageError("stdin ('-') can be read only once");
+  for (size_t a = 0; a < inputs.size(); ++a)
+    for (size_t b = a + 1; b < inputs.size(); ++b)
+      if (inputs[a] != "-" && inputs[b] != "-" && same_file(inputs[a], inputs[b]))
+        throw UsageError("'" + inputs[b] + "' is the same file as '" + inputs[a] + "': each input is read once");
   return inputs;
+}
+
+void check_outputs(const Cli& cli) {
+  std::vector<std::pair<std::string, std::string>> outputs;  // option, path
+  for (const char* name : {"output", "series", "table", "trace"}) {
+    if (!cli.declared(name)) continue;
+    const std::string path = cli.str(name);
+    if (path.empty() || path == "-") continue;
+    outputs.emplace_back(name, path);
+  }
+  const bool may_overwrite = !cli.overwrite_flag().empty() && cli.on(cli.overwrite_flag());
+  for (size_t k = 0; k < outputs.size(); ++k) {
+    const auto& [name, path] = outputs[k];
+    struct stat in_st;
+    for (const std::string& in : cli.args())
+      if (in != "-" && ::stat(in.c_str(), &in_st) == 0 && same_file(in, path) && !(may_overwrite && name == "output"))
+        throw UsageError("--" + name + " " + path + " is also an input: refusing to overwrite it");
+    for (size_t j = 0; j < k; ++j)
+      if (same_file(outputs[j].second, path))
+        throw UsageError("--" + outputs[j].first + " and --" + name + " both name " + path);
+    struct stat st;
+    if (::stat(path.c_str(), &st) == 0) {
+      if (S_ISDIR(st.st_mode)) throw CantCreateError(path, "is a directory");
+      if (!S_ISREG(st.st_mode)) continue;  // a device or pipe: written in place
+    }
+    const size_t slash = path.rfind('/');
+    const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+    if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+      throw CantCreateError(path, "directory " + dir + " does not exist");
+    if (::access(dir.c_str(), W_OK) != 0) throw CantCreateError(path, "directory " + dir + " is not writable");
+  }
+}
+
+ParticleData read_input(const Cli& cli, const std::string& path) {
+  ParticleData data = read_particles(path);
+  const std::string why = incomplete_state(data);
+  if (!why.empty() && !cli.on("allow-incomplete"))
+    throw DataError(display_name(path), why + "; finish it (aqs-shear --resume) or pass --allow-incomplete");
+  return data;
 }
 
 bool use_all_frames(const Cli& cli) {
@@ -196,6 +297,7 @@ void Cli::print_help() const {
     left += "--" + o.name + (o.is_flag ? "" : " " + o.metavar);
     std::string help = o.help;
     if (!o.is_flag && !o.def.empty()) help += " [" + o.def + "]";
+    for (const std::string& a : o.aliases) help += " (also --" + a + ")";
     std::printf("  %-26s %s\n", left.c_str(), help.c_str());
   }
   std::cout << "\nExit status:\n"
@@ -274,6 +376,7 @@ int run_tool(Cli& cli, int argc, char** argv, const std::function<void(Run&)>& b
       if (std::fflush(stdout) != 0 || std::ferror(stdout)) return kExitIoErr;
       return kExitOk;
     }
+    check_outputs(cli);
     Run run(cli);
     body(run);
     if (std::fflush(stdout) != 0 || std::ferror(stdout)) {

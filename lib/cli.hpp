@@ -21,16 +21,36 @@ class Cli {
               char short_name = 0);
   // A boolean switch.
   Cli& flag(const std::string& name, const std::string& help, char short_name = 0);
+  // The same, marked as a physics option: one that fixes the result of a run chain, so a
+  // --resume takes it from the interrupted run and refuses it on the command line.
+  Cli& physics_option(const std::string& name, const std::string& metavar, const std::string& def,
+                      const std::string& help);
+  Cli& physics_flag(const std::string& name, const std::string& help);
+  // Names of the options marked physics, in declaration order.
+  std::vector<std::string> physics_options() const;
+  // Another spelling of a declared option (kept for scripts): --alias VALUE sets `name`.
+  // Listed in the help of `name`.
+  Cli& alias(const std::string& alias, const std::string& name);
   // Usage text extras.
   Cli& example(const std::string& text);
   Cli& positional(const std::string& metavar, const std::string& help, bool many = false);
   // The shared output options: -o, --format.
   Cli& output_options();
+  // The outputs (-o, --series, --table, --trace) are checked before the run (check_outputs):
+  // one that is also an input is refused unless this switch (e.g. aqs-shear --resume) is on.
+  Cli& output_may_overwrite_input_with(const std::string& flag) {
+    overwrite_flag_ = flag;
+    return *this;
+  }
+  const std::string& overwrite_flag() const { return overwrite_flag_; }
+  // The shared input option of every reading tool: --allow-incomplete (see read_input).
+  Cli& input_options();
 
   // Parses argv. Returns false when --help or --version was handled (exit 0).
   bool parse(int argc, char** argv);
 
   bool has(const std::string& name) const;  // given on the command line (or a switch set)
+  bool declared(const std::string& name) const;
   std::string str(const std::string& name) const;
   double real(const std::string& name) const;
   long long integer(const std::string& name) const;
@@ -51,14 +71,18 @@ class Cli {
     bool is_flag;
     bool given = false;
     std::string value;
+    bool physics = false;
+    std::vector<std::string> aliases;
   };
   const Opt& find(const std::string& name) const;
+  void declare(Opt o);
   std::string tool_, synopsis_, description_, command_line_;
   std::vector<std::string> examples_;
   std::vector<std::pair<std::string, std::string>> positionals_;
   bool many_positionals_ = false;
   std::vector<Opt> opts_;
   std::vector<std::string> args_;
+  std::string overwrite_flag_;
 };
 
 // The record of one run: provenance for the output file, logs, the closing summary.
@@ -98,6 +122,15 @@ double contact_tolerance(const Cli& cli);
 // The input files of the analyses: the positional arguments, or "-" when there are none;
 // stdin may appear once.
 std::vector<std::string> input_files(const Cli& cli);
+// Reads a particle file (read_particles) and refuses an unfinished state, one whose last
+// provenance record says its run did not complete (an interrupted or unconverged aqs-shear
+// checkpoint), with DataError naming the file, unless --allow-incomplete was given.
+ParticleData read_input(const Cli& cli, const std::string& path);
+// Checked before any work (run_tool does it): every output path given (-o, --series, --table,
+// --trace; "-" is stdout) is refused when it names an input file (UsageError: the input would
+// be destroyed) or two outputs name one file, and its directory must exist and be writable
+// (CantCreateError naming the path), so an unwritable path fails at once, not after the run.
+void check_outputs(const Cli& cli);
 // --frames: true for "all", false for "last"; UsageError otherwise.
 bool use_all_frames(const Cli& cli);
 

@@ -1,0 +1,226 @@
+#include "aqs_run.hpp"
+
+#include "errors.hpp"
+#include "stats.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace sj {
+
+namespace {
+
+// An option value as a finite number: text (as the command line gives it) or a number.
+double value_real(const json& values, const std::string& k) {
+  const json& v = values.at(k);
+  if (v.is_number()) return v.get<double>();
+  const std::string t = v.get<std::string>();
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(t.c_str(), &end);
+  if (t.empty() || end == t.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(x))
+    throw UsageError("--" + k + ": '" + t + "' is not a finite number");
+  return x;
+}
+
+// A whole number (--record-every 1.5 is not silently 1).
+long value_integer(const json& values, const std::string& k) {
+  const double x = value_real(values, k);
+  if (x != std::floor(x) || std::abs(x) > 9e15)
+    throw UsageError("--" + k + ": '" + (values.at(k).is_string() ? values.at(k).get<std::string>() : num(x)) +
+                     "' is not an integer");
+  return (long)x;
+}
+
+std::string value_text(const json& values, const std::string& k) { return values.at(k).get<std::string>(); }
+
+}  // namespace
+
+AqsRunSettings aqs_run_settings(const json& values) {
+  const auto real = [&](const char* k) { return value_real(values, k); };
+  AqsRunSettings s;
+  s.dgamma = real("dgamma");
+  s.strain = real("strain");
+  s.eps = real("eps");
+  s.skin = real("skin");
+  const auto integer = [&](const char* k) { return value_integer(values, k); };
+  s.threads = (int)std::clamp(integer("threads"), -1L, 1000L);
+  s.record_every = integer("record-every");
+  s.snapshot_every = real("snapshot-every");
+  s.snapshot_from = real("snapshot-from");
+  s.until_steady = values.at("until-steady").get<bool>();
+  s.contacts_tol = value_text(values, "contacts").empty() ? -1 : real("contacts");
+  s.aqs.dgamma = s.dgamma;
+  s.aqs.contact_tol = real("tol");
+  s.aqs.min.method = parse_method(value_text(values, "min"));
+  s.aqs.min.ftol = real("ftol");
+  s.aqs.min.max_iterations = integer("max-iterations");
+  s.aqs.min.fire_dt = real("fire-dt");
+  s.aqs.min.line_tol = real("line-tol");
+  s.aqs.min.fire_dt_max = real("fire-dt-max");
+  s.steady.window = real("steady-window");
+  s.steady.passes = (int)std::clamp(integer("steady-passes"), -1L, 1000000L);
+  if (!(s.strain >= 0) || !std::isfinite(s.strain)) throw UsageError("--strain must be >= 0 and finite");
+  if (!(s.aqs.min.ftol > 0)) throw UsageError("--ftol must be positive");
+  if (!(s.aqs.contact_tol >= 0) || s.aqs.contact_tol > 0.1) throw UsageError("--tol must be in [0, 0.1]");
+  if (!(s.eps > 0)) throw UsageError("--eps must be positive");
+  if (s.threads < 1 || s.threads > 64) throw UsageError("--threads must be in 1..64");
+  if (!(s.skin > 0) || s.skin > 1) throw UsageError("--skin must be in (0, 1]");
+  if (!(s.aqs.min.line_tol > 0 && s.aqs.min.line_tol < 1)) throw UsageError("--line-tol must be in (0, 1)");
+  if (s.record_every < 1) throw UsageError("--record-every must be a positive integer");
+  if (s.aqs.min.max_iterations < 1) throw UsageError("--max-iterations must be a positive integer");
+  if (!(s.aqs.min.fire_dt > 0) || s.aqs.min.fire_dt_max < s.aqs.min.fire_dt)
+    throw UsageError("FIRE needs 0 < --fire-dt <= --fire-dt-max");
+  if (!(s.snapshot_every >= 0) || !(s.snapshot_from >= 0))
+    throw UsageError("--snapshot-every and --snapshot-from must be >= 0");
+  if (s.contacts_tol != -1 && !(s.contacts_tol >= 0 && s.contacts_tol < 0.1))
+    throw UsageError("--contacts must be in [0, 0.1)");
+  return s;
+}
+
+long strain_steps(double strain, double dgamma) {
+  const double steps = strain / dgamma;
+  if (!(std::abs(steps) <= kMaxAqsSteps))
+    throw UsageError("--strain " + num(strain) + " / --dgamma " + num(dgamma) + " = " + num(steps) +
+                     " steps: more than " + num(kMaxAqsSteps) + " cannot be run (split the strain or take larger steps)");
+  const long k = std::llround(steps);
+  if (strain > 0 && k == 0)
+    throw UsageError("--strain " + num(strain) + " is less than half a --dgamma step (" + num(dgamma) +
+                     "): no step would be taken");
+  return k;
+}
+
+long snapshot_stride(double snapshot_every, double dgamma) {
+  if (!(snapshot_every > 0)) return 0;
+  const double r = snapshot_every / dgamma;
+  if (!(r < 2 * kMaxAqsSteps)) return (long)(2 * kMaxAqsSteps);  // beyond any run: no snapshot is due
+  return std::max(1L, (long)std::llround(r));
+}
+
+long AqsRunStart::chain_steps(const AqsRunSettings& s) const {
+  if (resumed && state.contains("steps_total")) return state["steps_total"].get<long>();
+  return strain_steps(s.strain, s.dgamma);
+}
+
+AqsRunStart aqs_run_start(const ParticleData& in, bool resume, const json& given, const std::vector<std::string>& physics,
+                          const std::function<bool(const std::string&)>& on_command_line) {
+  AqsRunStart st;
+  st.base = in;
+  st.options = given;
+  st.strain0 = in.last().box.shear_strain();
+  if (!resume) {
+    st.base.frames.clear();
+    st.base.observables.clear();
+    st.base.contacts = Contacts{};
+    return st;
+  }
+  if (in.provenance.empty() || in.provenance.back().value("tool", "") != "aqs-shear" ||
+      !in.provenance.back().contains("result") || !in.provenance.back()["result"].contains("state") ||
+      !in.provenance.back().contains("options") || !in.provenance.back()["options"].is_object())
+    throw DataError(in.source, "--resume needs an aqs-shear output (its last provenance record is not one)");
+  for (const std::string& k : physics)
+    if (on_command_line(k)) throw UsageError("--resume takes the physics options from the file; drop --" + k);
+  const json& record = in.provenance.back();
+  st.state = record["result"]["state"];
+  if (st.state.value("complete", false))
+    throw NotDoneError("the run in this file is complete: nothing to resume", in.source);
+  if (!st.state.contains("steps_done") || !st.state["steps_done"].is_number_integer() ||
+      !st.state.contains("start_strain") || !st.state["start_strain"].is_number())
+    throw DataError(in.source, "--resume: the aqs-shear state record has no steps_done / start_strain");
+  st.resumed = true;
+  st.stored_options = record["options"];
+  for (const std::string& k : physics)
+    if (st.stored_options.contains(k)) st.options[k] = st.stored_options[k];
+  if (!on_command_line("max-iterations") && st.stored_options.contains("max-iterations"))
+    st.options["max-iterations"] = st.stored_options["max-iterations"];
+  st.step0 = st.state["steps_done"].get<long>();
+  st.strain0 = st.state["start_strain"].get<double>();
+  st.base.provenance.erase(st.base.provenance.size() - 1);
+  st.base.frames.pop_back();  // the checkpoint state itself; the rest are snapshots
+  return st;
+}
+
+void restore_physics_options(json& record_options, const AqsRunStart& start, const std::vector<std::string>& physics) {
+  if (!start.resumed) return;
+  for (const std::string& k : physics)
+    if (start.stored_options.contains(k)) record_options[k] = start.stored_options[k];
+}
+
+json aqs_state(bool complete, const std::string& stopped, long steps_done, long steps_total, double start_strain,
+               double strain) {
+  return json{{"complete", complete},       {"stopped", stopped},          {"steps_done", steps_done},
+              {"steps_total", steps_total}, {"start_strain", start_strain}, {"strain", strain}};
+}
+
+const std::vector<std::string>& aqs_columns() {
+  static const std::vector<std::string> columns = {
+      "shear_stress_before", "shear_stress", "pressure_before", "pressure", "energy_before", "energy",
+      "contact_number", "contact_number_geometric", "max_overlap", "residual_force", "max_force", "iterations",
+      "evaluations"};
+  return columns;
+}
+
+size_t aqs_column(const std::string& name) {
+  const auto& c = aqs_columns();
+  const auto it = std::find(c.begin(), c.end(), name);
+  if (it == c.end()) throw InternalError("no recorded column " + name);
+  return (size_t)(it - c.begin());
+}
+
+std::vector<double> aqs_row(const AqsStep& s, size_t n) {
+  const double per = 1.0 / (double)n;
+  return {s.before.stress(0, 2), s.after.stress(0, 2), s.before.pressure, s.after.pressure,
+          s.before.energy * per, s.after.energy * per, 2.0 * (double)s.after.overlapping * per,
+          2.0 * (double)s.after.geometric * per, s.after.max_overlap, s.min.residual, s.min.max_force,
+          (double)s.min.iterations, (double)s.min.evaluations};
+}
+
+namespace {
+json estimate_json(const Estimate& e) { return json{{"mean", e.mean}, {"error", e.error}, {"samples", e.samples}}; }
+}  // namespace
+
+json steady_state_json(const SteadyStateDetector& steady) {
+  const SteadyRule& r = steady.rule();
+  json j{{"rule", {{"window", r.window}, {"blocks", r.blocks}, {"sigmas", r.sigmas}, {"passes", r.passes},
+                   {"quantities", steady.names()}}},
+         {"reached", steady.reached()}};
+  if (steady.reached()) j["since_strain"] = steady.since();
+  if (!steady.windows().empty()) {
+    const SteadyWindow& w = steady.windows().back();
+    json last{{"start", w.start}, {"end", w.end}};
+    for (size_t q = 0; q < steady.names().size(); ++q) last[steady.names()[q]] = estimate_json(w.values[q]);
+    j["last_window"] = last;
+  }
+  return j;
+}
+
+ClosingContacts closing_contacts(HarmonicSpheres& system, Positions& x, double tol, const MinimizeOptions& min,
+                                 const std::vector<double>& diameter) {
+  const size_t n = diameter.size();
+  const Measures before = system.measure(x[0].data(), std::max(tol, 0.0));
+  system.scale_diameters(1 + tol);
+  const MinimizeResult m = minimize(system, x[0].data(), min);
+  if (!m.converged) throw NotDoneError("contact minimisation did not reach --ftol: " + m.stopped);
+  const HarmonicSpheres::ContactList c = system.contacts(x[0].data());
+  ClosingContacts out;
+  out.diameter = system.diameter();
+  out.contacts.pairs = c.pairs;
+  std::vector<double> gap(c.pairs.size());
+  for (size_t k = 0; k < c.pairs.size(); ++k)
+    gap[k] = c.distance[k] - 0.5 * (diameter[(size_t)c.pairs[k][0]] + diameter[(size_t)c.pairs[k][1]]);
+  out.contacts.data["force"] = c.force;
+  out.contacts.data["distance"] = c.distance;
+  out.contacts.data["gap"] = gap;
+  out.work = {{"tol", tol},
+              {"diameter_scale", 1 + tol},
+              {"z_geometric_before", 2.0 * (double)before.geometric / n},
+              {"z_force_bearing", 2.0 * (double)c.pairs.size() / n},
+              {"residual", m.residual},
+              {"evaluations", m.evaluations}};
+  out.evaluations = m.evaluations;
+  return out;
+}
+
+}  // namespace sj

@@ -1,0 +1,94 @@
+// The bookkeeping of an aqs-shear run chain around the shearing itself (lib/aqs): the
+// settings of a run from its option values, the step counts (computed here only), where a
+// run starts (a fresh input, or the checkpoint of an interrupted output to --resume), the
+// state record every output carries so that a further --resume can continue it, the
+// recorded columns, and the closing contact analysis at diameters x (1 + tol).
+//
+// Physics options (marked where aqs-shear declares them, Cli::physics_option) fix the
+// result of a chain: --resume takes them from the interrupted run's record and refuses
+// them on the command line; every record of the chain carries them.
+#pragma once
+#include "aqs.hpp"
+#include "particles.hpp"
+#include "steady_state.hpp"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace sj {
+
+struct AqsRunSettings {
+  double dgamma = 0, strain = 0;
+  double contacts_tol = -1;  // < 0: no closing contact analysis
+  long record_every = 1;
+  double snapshot_every = 0, snapshot_from = 0;
+  bool until_steady = false;
+  AqsOptions aqs;
+  SteadyRule steady;
+  double eps = 1, skin = 0.05;
+  int threads = 1;
+};
+// From option values as Cli::effective() holds them (text for valued options, booleans for
+// switches; numbers are accepted too). UsageError naming the option when out of range.
+AqsRunSettings aqs_run_settings(const json& values);
+
+// Runs longer than this many steps are refused: at ~1 ms per step at the smallest N they
+// could not end (1e9 steps is ~12 core-days even then).
+constexpr double kMaxAqsSteps = 1e9;
+// Whole steps of `dgamma` in `strain`, llround(strain / dgamma), computed in one place.
+// UsageError (naming --strain and --dgamma, with the numbers) above kMaxAqsSteps, or when a
+// positive strain is less than half a step (0 steps would report success for nothing).
+long strain_steps(double strain, double dgamma);
+// Steps between snapshots for --snapshot-every (0: none; at least 1 otherwise).
+long snapshot_stride(double snapshot_every, double dgamma);
+
+struct AqsRunStart {
+  bool resumed = false;
+  ParticleData base;         // what this run's output continues: snapshots, observables, provenance
+  json options;              // the option values this run uses (on resume: physics from the file)
+  json stored_options;       // the interrupted run's options (null when fresh)
+  json state;                // the interrupted run's state record (null when fresh)
+  long step0 = 0;            // steps of the chain done before this run
+  double strain0 = 0;        // strain at the start of the chain
+  // Steps of the whole chain: the stored count on resume, else strain_steps().
+  long chain_steps(const AqsRunSettings& s) const;
+};
+// `given`: this run's Cli::effective(); `physics`: the names marked physics; `on_command_line`:
+// whether an option was given. Fresh: base is `in` without frames, observables and contacts.
+// Resume: `in` must be an incomplete aqs-shear output (DataError / NotDoneError otherwise);
+// a physics option on the command line is a UsageError; --max-iterations is kept unless
+// given again (a converged step does not depend on it); base drops the checkpoint frame
+// (the state to continue from, still in `in`) and the interrupted run's record.
+AqsRunStart aqs_run_start(const ParticleData& in, bool resume, const json& given, const std::vector<std::string>& physics,
+                          const std::function<bool(const std::string&)>& on_command_line);
+// The physics options of the chain into this run's provenance record (`options` of the
+// record), so that a further --resume finds them.
+void restore_physics_options(json& record_options, const AqsRunStart& start, const std::vector<std::string>& physics);
+
+// The state record of an output: complete or a checkpoint, why it stopped, steps done.
+json aqs_state(bool complete, const std::string& stopped, long steps_done, long steps_total, double start_strain,
+               double strain);
+
+// The recorded columns (H5MD observables; the "time" of each row is the strain), in order,
+// and one row of them for a step of an n-particle system.
+const std::vector<std::string>& aqs_columns();
+size_t aqs_column(const std::string& name);
+std::vector<double> aqs_row(const AqsStep& s, size_t n);
+
+// The steady-state detector's verdict and rule as a JSON record (summary and file).
+json steady_state_json(const SteadyStateDetector& steady);
+
+// The paper's contact definition at the end of a run: diameters scaled by (1 + tol),
+// minimised, the force-bearing contacts listed with force, distance and gap (distance minus
+// the unscaled contact distance of `diameter`). NotDoneError when the minimiser fails.
+struct ClosingContacts {
+  Contacts contacts;
+  std::vector<double> diameter;  // the scaled diameters
+  json work;
+  long evaluations = 0;
+};
+ClosingContacts closing_contacts(HarmonicSpheres& system, Positions& x, double tol, const MinimizeOptions& min,
+                                 const std::vector<double>& diameter);
+
+}  // namespace sj
