@@ -1,11 +1,12 @@
 // dem-friction: is a sheared state stable under friction? The paper's SI protocol: the
 // input's last frame, diameters scaled by (1 + --compress), an affine strain step
-// --strain-step, then frictional linear spring-dashpot dynamics (lib/dem.hpp) from rest at
+// --dgamma, then frictional linear spring-dashpot dynamics (lib/dem.hpp) from rest at
 // a fixed Lees-Edwards box for --time. Records stress, pressure, Z, energies, dissipated
 // work and the surviving fraction of the initial contacts; ends with a jammed / unjammed
 // verdict and the energy-balance error against wall time.
 #include "cli.hpp"
 #include "dem.hpp"
+#include "dem_run.hpp"
 #include "particle_io.hpp"
 #include "stats.hpp"
 
@@ -14,54 +15,10 @@
 
 using namespace sj;
 
-namespace {
-
-// The recorded columns (H5MD observables, "time" of each row is the DEM time). Energies and
-// dissipated work per particle; stresses in the convention of aqs-shear (positive in steady
-// shear, sigma_xz = -pxz of LAMMPS).
-const std::vector<std::string> kColumns = {"shear_stress",   "shear_stress_contact", "pressure",
-                                           "contact_number", "sliding_fraction",     "surviving_contacts",
-                                           "kinetic_energy", "rotational_energy",    "spring_energy",
-                                           "energy",         "dissipated",           "energy_balance"};
-
-std::vector<double> row(const DemSystem& s, double n) {
-  const DemMeasures m = s.measure();
-  const double e0 = s.initial_energy(), w = s.dissipated().total();
-  return {(m.stress_contact + m.stress_kinetic)(0, 2),
-          m.stress_contact(0, 2),
-          m.pressure,
-          2.0 * (double)m.contacts / n,
-          m.contacts ? (double)m.sliding / (double)m.contacts : 0.0,
-          s.initial_contacts() ? (double)s.surviving() / (double)s.initial_contacts() : 0.0,
-          m.kinetic / n,
-          m.rotational / n,
-          (m.normal_spring + m.tangential_spring) / n,
-          m.energy() / n,
-          w / n,
-          e0 > 0 ? std::abs(m.energy() + w - e0) / e0 : 0.0};
-}
-
-Frame frame_of(const DemSystem& s, bool rotation) {
-  Frame f;
-  f.step = s.steps();
-  f.time = s.time();
-  f.box = s.box();
-  for (const Vec3& r : s.positions()) f.position.push_back(s.box().wrap(r));
-  f.velocity = s.velocities();
-  if (rotation)
-    for (int a = 0; a < 3; ++a) {
-      std::vector<double>& w = f.scalars[std::string("angular_velocity_") + "xyz"[a]];
-      for (const Vec3& o : s.angular_velocities()) w.push_back(o[a]);
-    }
-  return f;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   Cli cli("dem-friction", "[options] [FILE] [-o OUT]",
           "Frictional DEM test of a sheared state (the paper's SI): diameters x (1 + --compress), an affine\n"
-          "strain step --strain-step (x += dgamma z, the box tilt follows), then Newtonian dynamics from rest\n"
+          "strain step --dgamma (x += dgamma z, the box tilt follows), then Newtonian dynamics from rest\n"
           "at the fixed box for --time. Contacts are linear spring-dashpots: F_n = kn delta + m_eff zeta_n v_n,\n"
           "clipped at 0 unless --allow-attraction; tangential F_t = -(kt s + m_eff zeta_t v_t) with a\n"
           "Cundall-Strack spring s, |F_t| <= mu F_n; solvent drag -eta v. Mass 1 per sphere, I = sigma^2/10,\n"
@@ -74,6 +31,7 @@ int main(int argc, char** argv) {
           "the damping time, and the contact network's stability bound; a --dt above the binary stability\n"
           "bound is refused.");
   cli.positional("FILE", "input particle file (H5MD or extended XYZ), last frame; '-' for stdin")
+      .input_options()
       .output_options()
       .option("mu", "MU", "1", "Coulomb friction coefficient (0: frictionless)")
       .option("kn", "K", "2", "normal spring constant")
@@ -83,7 +41,8 @@ int main(int argc, char** argv) {
       .option("eta", "ETA", "0", "solvent friction: F = -eta v on every sphere")
       .flag("allow-attraction", "do not clip the normal force at zero (the SI's equation literally, LAMMPS's hooke)")
       .option("compress", "TOL", "1e-5", "scale the diameters by 1 + TOL first (0: as they are)")
-      .option("strain-step", "DG", "5e-5", "affine shear strain step applied before the dynamics")
+      .option("dgamma", "DG", "5e-5", "affine shear strain step applied before the dynamics (as in aqs-shear)")
+      .alias("strain-step", "dgamma")
       .option("time", "T", "100", "duration of the dynamics")
       .option("dt", "DT", "", "time step (default: see above; refused above the stability bound)")
       .option("record-every", "T", "0.5", "time between recorded rows")
@@ -100,10 +59,10 @@ int main(int argc, char** argv) {
     p.zeta_t = cli.str("zeta-t").empty() ? 0.5 * p.zeta_n : cli.real("zeta-t");
     p.clip_normal = !cli.on("allow-attraction");
     check_params(p);
-    const double compress = cli.real("compress"), dgamma = cli.real("strain-step"), duration = cli.real("time");
+    const double compress = cli.real("compress"), dgamma = cli.real("dgamma"), duration = cli.real("time");
     const double record_every = cli.real("record-every"), skin = cli.real("skin");
     if (!(compress >= 0 && compress < 0.1)) throw UsageError("--compress must be in [0, 0.1)");
-    if (!(std::abs(dgamma) <= 0.1)) throw UsageError("--strain-step must be in [-0.1, 0.1]");
+    if (!(std::abs(dgamma) <= 0.1)) throw UsageError("--dgamma (--strain-step) must be in [-0.1, 0.1]");
     if (!(duration >= 0)) throw UsageError("--time must be >= 0");
     if (!(record_every > 0)) throw UsageError("--record-every must be positive");
     if (!(skin > 0 && skin <= 1)) throw UsageError("--skin must be in (0, 1]");
@@ -115,7 +74,8 @@ int main(int argc, char** argv) {
       throw UsageError("--time must span at least 10 --record-every intervals (the verdict reads the last tenth)");
 
     const std::string out_path = cli.str("output");
-    const ParticleData in = read_particles(cli.input());
+    const ParticleData in = read_input(cli, cli.input());
+    check_no_coincident(in, display_name(cli.input()));
     const Format format = output_format(out_path, cli.str("format"));
     const size_t n = in.size();
     DemStart st = prepare_start(in.last().box, in.last().position, in.diameter, compress, dgamma);
@@ -129,7 +89,11 @@ int main(int argc, char** argv) {
     if (dt_asked > ts.network_bound)
       run.log("warning: --dt " + num(dt_asked) + " is above the contact-network bound " + num(ts.network_bound) +
               " (z_max = " + std::to_string(z_max) + "); the energy-balance limit stops the run if it is unstable");
-    const long steps = (long)std::ceil(duration / dt_asked - 1e-9);
+    const double steps_needed = std::ceil(duration / dt_asked - 1e-9);
+    if (!(steps_needed <= kMaxDemSteps))
+      throw UsageError("--time " + num(duration) + " / dt " + num(dt_asked) + " = " + num(steps_needed) +
+                       " steps: more than " + num(kMaxDemSteps) + " cannot be run (shorten --time)");
+    const long steps = (long)steps_needed;
     const double dt = steps > 0 ? duration / (double)steps : dt_asked;  // whole steps to --time
     const long stride = std::max(1L, std::lround(record_every / dt));
 
@@ -147,12 +111,11 @@ int main(int argc, char** argv) {
     out.diameter = st.diameter;
     out.frames.clear();
     out.observables.clear();
-    out.contacts = Contacts{};
     const bool rotation = p.tangential();
-    out.frames.push_back(frame_of(sys, rotation));
+    out.frames.push_back(dem_frame(sys, rotation));
     auto record = [&]() {
-      const std::vector<double> r = row(sys, (double)n);
-      for (size_t c = 0; c < kColumns.size(); ++c) out.observables[kColumns[c]].push(sys.steps(), sys.time(), r[c]);
+      const std::vector<double> r = dem_row(sys, (double)n);
+      for (size_t c = 0; c < dem_columns().size(); ++c) out.observables[dem_columns()[c]].push(sys.steps(), sys.time(), r[c]);
     };
     record();
     for (long k = 1; k <= steps; ++k) {
@@ -160,55 +123,17 @@ int main(int argc, char** argv) {
       if (k % stride == 0 || k == steps) record();
       if (k % 1000 == 0) run.progress("t " + num(sys.time()) + "  Z " + num(2.0 * (double)sys.contacts().size() / n));
     }
-    out.frames.push_back(frame_of(sys, rotation));
-    for (const DemContact& c : sys.contacts()) {
-      out.contacts.pairs.push_back({c.i, c.j});
-      out.contacts.data["overlap"].push_back(c.overlap);
-      out.contacts.data["normal_force"].push_back(c.normal_force);
-      out.contacts.data["tangential_force"].push_back(c.tangential_force.norm());
-      out.contacts.data["sliding"].push_back(c.sliding);
-    }
+    out.frames.push_back(dem_frame(sys, rotation));
+    out.contacts = dem_contacts(sys);
 
     const Series& t = out.observables.at("shear_stress_contact");
     const Verdict v = jamming_verdict(t.time, t.value, out.observables.at("pressure").value,
                                       out.observables.at("contact_number").value);
-    const DemWork& w = sys.dissipated();
-    json parts = json::array();
-    for (const TimeScale& s : ts.parts)
-      parts.push_back({{"part", s.part}, {"omega", s.omega}, {"rate", s.rate}, {"stability_bound", s.bound}});
-    const double e0 = sys.initial_energy();
-    json error{{"measure", "energy balance max_t |E(t) + W(t) - E(0)| / E(0), checked every step"},
-               {"energy_balance", e0 > 0 ? sys.max_balance_error() / e0 : 0.0},
-               {"at_time", sys.max_balance_time()},
-               {"initial_energy", e0},
-               {"dt", dt},
-               {"stability_bound", ts.bound},
-               {"limiting", ts.limiting},
-               {"time_scales", parts}};
-    json work{{"n", n},
-              {"steps", steps},
-              {"time", sys.time()},
-              {"dt", dt},
-              {"list_builds", sys.list_builds()},
-              {"tangential_springs", sys.peak_springs()},
-              {"rotation", rotation},
-              {"initial_contacts", sys.initial_contacts()},
-              {"surviving_contacts", sys.surviving()},
-              {"dissipated", {{"damping", w.damping}, {"sliding", w.sliding}, {"solvent", w.solvent}}},
-              {"verdict", v.jammed ? "jammed" : "unjammed"},
-              {"criterion",
-               {{"window_from", v.window_from},
-                {"stress_by", v.by},
-                {"stress_initial", v.stress0},
-                {"stress_final", v.stress_final},
-                {"stress_fraction", Verdict::kStressFraction},
-                {"z_initial", v.z0},
-                {"z_final", v.z_final},
-                {"z_fraction", Verdict::kZFraction}}}};
+    const json error = dem_error_json(sys, dt, ts), work = dem_work_json(sys, n, steps, dt, rotation, v);
     run.stamp(out, &in, json{{"work", work}, {"error", error}});
     if (cli.has("series")) {
       write_particles_with_text(out_path, out, format, cli.str("series"),
-                                observables_csv(out, kColumns, "time", cli.command_line()));
+                                observables_csv(out, dem_columns(), "time", cli.command_line()));
     } else {
       write_particles(out_path, out, format);
     }

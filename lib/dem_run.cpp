@@ -1,0 +1,98 @@
+#include "dem_run.hpp"
+
+#include <cmath>
+
+namespace sj {
+
+const std::vector<std::string>& dem_columns() {
+  static const std::vector<std::string> columns = {
+      "shear_stress",   "shear_stress_contact", "pressure",          "contact_number",
+      "sliding_fraction", "surviving_contacts", "kinetic_energy",    "rotational_energy",
+      "spring_energy",  "energy",               "dissipated",        "energy_balance"};
+  return columns;
+}
+
+std::vector<double> dem_row(const DemSystem& s, double n) {
+  const DemMeasures m = s.measure();
+  const double e0 = s.initial_energy(), w = s.dissipated().total();
+  return {(m.stress_contact + m.stress_kinetic)(0, 2),
+          m.stress_contact(0, 2),
+          m.pressure,
+          2.0 * (double)m.contacts / n,
+          m.contacts ? (double)m.sliding / (double)m.contacts : 0.0,
+          s.initial_contacts() ? (double)s.surviving() / (double)s.initial_contacts() : 0.0,
+          m.kinetic / n,
+          m.rotational / n,
+          (m.normal_spring + m.tangential_spring) / n,
+          m.energy() / n,
+          w / n,
+          e0 > 0 ? std::abs(m.energy() + w - e0) / e0 : 0.0};
+}
+
+Frame dem_frame(const DemSystem& s, bool rotation) {
+  Frame f;
+  f.step = s.steps();
+  f.time = s.time();
+  f.box = s.box();
+  for (const Vec3& r : s.positions()) f.position.push_back(s.box().wrap(r));
+  f.velocity = s.velocities();
+  if (rotation)
+    for (int a = 0; a < 3; ++a) {
+      std::vector<double>& w = f.scalars[std::string("angular_velocity_") + "xyz"[a]];
+      for (const Vec3& o : s.angular_velocities()) w.push_back(o[a]);
+    }
+  return f;
+}
+
+Contacts dem_contacts(const DemSystem& s) {
+  Contacts out;
+  for (const DemContact& c : s.contacts()) {
+    out.pairs.push_back({c.i, c.j});
+    out.data["overlap"].push_back(c.overlap);
+    out.data["normal_force"].push_back(c.normal_force);
+    out.data["tangential_force"].push_back(c.tangential_force.norm());
+    out.data["sliding"].push_back(c.sliding);
+  }
+  return out;
+}
+
+json dem_error_json(const DemSystem& s, double dt, const TimeScales& ts) {
+  json parts = json::array();
+  for (const TimeScale& t : ts.parts)
+    parts.push_back({{"part", t.part}, {"omega", t.omega}, {"rate", t.rate}, {"stability_bound", t.bound}});
+  const double e0 = s.initial_energy();
+  return json{{"measure", "energy balance max_t |E(t) + W(t) - E(0)| / E(0), checked every step"},
+              {"energy_balance", e0 > 0 ? s.max_balance_error() / e0 : 0.0},
+              {"at_time", s.max_balance_time()},
+              {"initial_energy", e0},
+              {"dt", dt},
+              {"stability_bound", ts.bound},
+              {"limiting", ts.limiting},
+              {"time_scales", parts}};
+}
+
+json dem_work_json(const DemSystem& s, size_t n, long steps, double dt, bool rotation, const Verdict& v) {
+  const DemWork& w = s.dissipated();
+  return json{{"n", n},
+              {"steps", steps},
+              {"time", s.time()},
+              {"dt", dt},
+              {"list_builds", s.list_builds()},
+              {"tangential_springs", s.peak_springs()},
+              {"rotation", rotation},
+              {"initial_contacts", s.initial_contacts()},
+              {"surviving_contacts", s.surviving()},
+              {"dissipated", {{"damping", w.damping}, {"sliding", w.sliding}, {"solvent", w.solvent}}},
+              {"verdict", v.jammed ? "jammed" : "unjammed"},
+              {"criterion",
+               {{"window_from", v.window_from},
+                {"stress_by", v.by},
+                {"stress_initial", v.stress0},
+                {"stress_final", v.stress_final},
+                {"stress_fraction", Verdict::kStressFraction},
+                {"z_initial", v.z0},
+                {"z_final", v.z_final},
+                {"z_fraction", Verdict::kZFraction}}}};
+}
+
+}  // namespace sj

@@ -1,0 +1,33 @@
+// The records of a dem-friction run around the dynamics itself (lib/dem): the recorded
+// columns and one row of them, the frames and the final contact list of the output file,
+// and the error and work records (energy balance, time scales, verdict) of the summary.
+#pragma once
+#include "dem.hpp"
+#include "particles.hpp"
+
+#include <string>
+#include <vector>
+
+namespace sj {
+
+// Runs of more steps than this are refused up front (at ~1 ms per step for N = 128 they
+// could not end).
+constexpr double kMaxDemSteps = 1e9;
+
+// The recorded columns (H5MD observables; the "time" of each row is the DEM time). Energies
+// and dissipated work per particle; stresses in the convention of aqs-shear (positive in
+// steady shear, sigma_xz = -pxz of LAMMPS).
+const std::vector<std::string>& dem_columns();
+std::vector<double> dem_row(const DemSystem& s, double n);
+// The state now as a frame: wrapped positions, velocities and, with rotation, the angular
+// velocities as per-particle scalars angular_velocity_x/y/z.
+Frame dem_frame(const DemSystem& s, bool rotation);
+// The contacts now: pairs with overlap, normal force, |tangential force| and sliding.
+Contacts dem_contacts(const DemSystem& s);
+
+// The error record (energy balance, time step against the stability bounds) and the work
+// record (steps, dissipation, the verdict and its criterion) of a finished run.
+json dem_error_json(const DemSystem& s, double dt, const TimeScales& ts);
+json dem_work_json(const DemSystem& s, size_t n, long steps, double dt, bool rotation, const Verdict& v);
+
+}  // namespace sj
