@@ -26,8 +26,9 @@ setup() {
 @test "dem-friction: aqs-shear | dem-friction pipe; provenance, frames, velocities, series, summary" {
   run -0 --separate-stderr bash -c "aqs-shear --strain 0 --contacts 1e-5 '$FIX/jammed066.h5' 2>/dev/null | dem-friction --time 5 - -o out.h5 --series rows.csv"
   [ "$(summary_field "d['tool']")" = dem-friction ]
-  run -0 $PY -c "import json,sys; d = json.loads('''$(printf '%s\n' "$stderr" | tail -n 1)'''); e = d['error']; print(e['energy_balance'] < 1e-6, e['dt'] <= e['stability_bound'], d['wall_s'] > 0, d['work']['verdict'])"
-  assert_output "True True True jammed"
+  check --summary "$stderr" "summary['error']['energy_balance'] < 1e-6" \
+    "summary['error']['dt'] <= summary['error']['stability_bound']" "summary['wall_s'] > 0" \
+    "summary['work']['verdict'] == 'jammed'"
   run -0 h5 out.h5 "
 p = json.loads(f['parameters/provenance'][()])
 a = f['particles/all']
@@ -39,16 +40,16 @@ print(len(t), t[0], t[-1], f['observables/surviving_contacts/value'][0])"
   assert_line --index 1 "2 True True"
   assert_line --index 2 "11 0.0 5.0 1.0"
   # The CSV holds the same rows.
-  run -0 $PY -c "import numpy as np; d = np.genfromtxt('rows.csv', delimiter=',', names=True, skip_header=1); print(len(d), d['time'][-1])"
-  assert_output "11 5.0"
+  check --csv rows.csv "len(csv) == 11" "csv['time'][-1] == 5.0"
 }
 
 @test "dem-friction: a compressed jammed packing (phi = 0.66) keeps its stress and contacts for any mu" {
   for args in "--mu 0.01" "--mu 1" "--mu 100" "--mu 1 --zeta-n 3"; do
     run -0 --separate-stderr t dem-friction $args --time 20 "$FIX/jammed066.h5" -o out.h5
     [ "$(summary_field "d['work']['verdict']")" = jammed ] || { echo "$args: $stderr"; return 1; }
-    run -0 $PY -c "import json; d = json.loads('''$(printf '%s\n' "$stderr" | tail -n 1)'''); c = d['work']['criterion']; print(c['z_initial'] > 6, c['z_final'] > 0.95 * c['z_initial'], abs(c['stress_final']) > 0.5 * abs(c['stress_initial']))"
-    assert_output "True True True"
+    check --summary "$stderr" "summary['work']['criterion']['z_initial'] > 6" \
+      "summary['work']['criterion']['z_final'] > 0.95 * summary['work']['criterion']['z_initial']" \
+      "abs(summary['work']['criterion']['stress_final']) > 0.5 * abs(summary['work']['criterion']['stress_initial'])"
   done
 }
 
@@ -56,8 +57,9 @@ print(len(t), t[0], t[-1], f['observables/surviving_contacts/value'][0])"
   for mu in 0.01 1 100; do
     run -0 --separate-stderr t dem-friction --mu $mu --time 20 "$FIX/sheared045.h5" -o out.h5
     [ "$(summary_field "d['work']['verdict']")" = unjammed ]
-    run -0 $PY -c "import json; d = json.loads('''$(printf '%s\n' "$stderr" | tail -n 1)'''); w = d['work']; c = w['criterion']; print(c['z_initial'] > 0.5, c['z_final'], abs(c['stress_initial']) > 0, c['stress_final'], w['surviving_contacts'])"
-    assert_output "True 0.0 True 0.0 0"
+    check --summary "$stderr" "summary['work']['criterion']['z_initial'] > 0.5" \
+      "summary['work']['criterion']['z_final'] == 0" "abs(summary['work']['criterion']['stress_initial']) > 0" \
+      "summary['work']['criterion']['stress_final'] == 0" "summary['work']['surviving_contacts'] == 0"
   done
 }
 
@@ -68,17 +70,14 @@ print(len(t), t[0], t[-1], f['observables/surviving_contacts/value'][0])"
   run -0 h5 frictionless.h5 "print('angular_velocity_x' in f['particles/all'], float(np.abs(f['observables/rotational_energy/value'][:]).max()))"
   assert_output "False 0.0"
   run -0 --separate-stderr t dem-friction --mu 1 --time 5 "$FIX/jammed066.h5" -o friction.h5
-  run -0 $PY -c "print($(summary_field "d['work']['tangential_springs']") > 300)"
-  assert_output "True"
+  check --summary "$stderr" "summary['work']['tangential_springs'] > 300"
 }
 
 @test "dem-friction: overdamped contacts (zeta_n = 30) and mu = 100 run stably at the default step" {
   run -0 --separate-stderr t dem-friction --mu 1 --zeta-n 30 --time 5 "$FIX/jammed066.h5" -o od.h5
-  run -0 $PY -c "import json; d = json.loads('''$(printf '%s\n' "$stderr" | tail -n 1)'''); print(d['error']['energy_balance'] < 1e-8, d['work']['dissipated']['damping'] > 0)"
-  assert_output "True True"
+  check --summary "$stderr" "summary['error']['energy_balance'] < 1e-8" "summary['work']['dissipated']['damping'] > 0"
   run -0 --separate-stderr t dem-friction --mu 100 --strain-step 1e-3 --time 10 "$FIX/jammed066.h5" -o hi.h5
-  run -0 $PY -c "import json; d = json.loads('''$(printf '%s\n' "$stderr" | tail -n 1)'''); print(d['error']['energy_balance'] < 1e-6, d['work']['verdict'])"
-  assert_output "True jammed"
+  check --summary "$stderr" "summary['error']['energy_balance'] < 1e-6" "summary['work']['verdict'] == 'jammed'"
 }
 
 @test "dem-friction: a time step above the stability bound is refused, naming the bound; no output" {
@@ -124,11 +123,9 @@ import json, numpy as np
 a, b = (np.genfromtxt(f, delimiter=',', names=True, skip_header=1) for f in ['s0.02.csv', 's0.5.csv'])
 print(bool((a == b).all()), len(a))"
   assert_output "True 21"
-  run -0 $PY -c "
-import h5py, json
-l = [json.loads(h5py.File(f, 'r')['parameters/provenance'][()])[-1]['result']['work']['list_builds'] for f in ['s0.02.h5', 's0.5.h5']]
-print(l[0] > 3 * l[1], l)"
-  assert_output --partial "True"
+  builds() { h5 "$1" "print(json.loads(f['parameters/provenance'][()])[-1]['result']['work']['list_builds'])"; }
+  small=$(builds s0.02.h5) large=$(builds s0.5.h5)
+  (( small > 3 * large )) || { echo "list builds: skin 0.02 $small, skin 0.5 $large"; return 1; }
 }
 
 @test "dem-friction: LAMMPS gran/hooke/history oracle (30 frictional spheres, tilted box, from rest)" {

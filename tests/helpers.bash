@@ -51,6 +51,9 @@ summary_field() { printf '%s\n' "$stderr" | tail -n 1 | $PY -c "import json,sys;
 random_centres_xyz() { $PY "$REPO/scripts/random_centres.py" "$@"; }  # N PHI SEED FILE
 
 # h5 FILE CODE: run Python CODE with f = the open HDF5 file (h5py, numpy as np, json, sys imported).
+# Named checks of tool outputs (tests/check.py): --summary "$stderr", --h5 F, --csv F, --json F,
+# then Python expressions over summary, h5, prov, csv, js; a failure prints both sides.
+check() { $PY "$REPO/tests/check.py" "$@"; }
 h5() { $PY -c "import h5py, numpy as np, json, sys; f = h5py.File('$1', 'r'); $2"; }
 
 # Small fixtures: a valid fluid (h5 and xyz) and a zoo of bad files, made once per suite.
