@@ -3,6 +3,7 @@
 #include "bond_order.hpp"
 #include "errors.hpp"
 #include "neighbors.hpp"
+#include "stats.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -20,7 +21,15 @@ std::vector<Contact> find_contacts(const Box& box, const Positions& pos, const s
   std::vector<Contact> out;
   if (pos.empty()) return out;
   const double d_max = *std::max_element(diameter.begin(), diameter.end());
-  CellGrid grid(box, d_max + tol);
+  // Size sanity before the search: the contacts are stored, ~N^2 (4 pi / 3) rc^3 / (2 V) of
+  // them, and the image stencil grows as (rc / width)^3.
+  const double rc = d_max + tol, n = (double)pos.size();
+  const double pairs = n * n * 4 * M_PI / 3 * rc * rc * rc / (2 * box.volume());
+  if (!(pairs <= kMaxContactPairs) || !(rc <= 100 * box.perpendicular_widths().minCoeff()))
+    throw UsageError("--tol " + num(tol) + ": contacts out to d + tol = " + num(rc) + " in a box " +
+                     num(box.perpendicular_widths().minCoeff()) + " wide would be ~" + num(std::round(pairs)) +
+                     " pairs (at most " + num(kMaxContactPairs) + "): the tolerance is far beyond contact");
+  CellGrid grid(box, rc);
   grid.assign(pos);
   grid.for_each_pair([&](int i, int j, const Int3& shift, const Vec3& d, double r2) {
     const double contact = 0.5 * (diameter[(size_t)i] + diameter[(size_t)j]);

@@ -25,6 +25,8 @@ struct Contact {
   double gap;   // r - (d_i + d_j)/2; negative for overlaps
 };
 
+// More expected contact pairs than this are refused (UsageError naming --tol) before the search.
+constexpr double kMaxContactPairs = 5e7;
 // Every pair with r < (d_i + d_j)/2 + tol, each once. Throws UsageError for tol < 0.
 std::vector<Contact> find_contacts(const Box& box, const Positions& pos, const std::vector<double>& diameter,
                                    double tol);

@@ -4,8 +4,11 @@
 #include "extxyz.hpp"
 #include "h5md.hpp"
 #include "stats.hpp"
+#include "table.hpp"
 
 #include <cerrno>
+#include <csignal>
+#include <dirent.h>
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
@@ -60,15 +63,32 @@ ParticleData read_particles(const std::string& path) {
   throw DataError(name, "not an HDF5 (H5MD) or extended XYZ file");
 }
 
+std::string incomplete_state(const ParticleData& data) {
+  if (!data.provenance.is_array() || data.provenance.empty()) return "";
+  const json& last = data.provenance.back();
+  if (!last.is_object() || !last.contains("result") || !last["result"].is_object()) return "";
+  const json& result = last["result"];
+  if (!result.contains("state") || !result["state"].is_object()) return "";
+  const json& state = result["state"];
+  if (!state.contains("complete") || (state["complete"].is_boolean() && state["complete"].get<bool>())) return "";
+  const std::string tool = last.contains("tool") && last["tool"].is_string() ? last["tool"].get<std::string>() : "run";
+  std::vector<std::string> details;
+  if (state.contains("stopped") && state["stopped"].is_string())
+    details.push_back("stopped: " + state["stopped"].get<std::string>());
+  if (state.contains("steps_done") && state.contains("steps_total") && state["steps_done"].is_number_integer() &&
+      state["steps_total"].is_number_integer())
+    details.push_back("step " + std::to_string(state["steps_done"].get<long long>()) + " of " +
+                      std::to_string(state["steps_total"].get<long long>()));
+  std::string why = "an unfinished " + tool + " state (marked incomplete";
+  for (const std::string& d : details) why += "; " + d;
+  return why + ")";
+}
+
 Format output_format(const std::string& path, const std::string& requested) {
-  if (requested == "h5md" || requested == "h5") return Format::h5md;
-  if (requested == "xyz" || requested == "extxyz") return Format::extxyz;
-  if (requested != "auto") throw UsageError("--format must be h5md, xyz or auto, not '" + requested + "'");
-  auto ends = [&](const char* s) {
-    const size_t n = std::strlen(s);
-    return path.size() >= n && path.compare(path.size() - n, n, s) == 0;
-  };
-  return ends(".xyz") || ends(".extxyz") ? Format::extxyz : Format::h5md;
+  return choose_output_format(requested, path, {OutputFormat::h5md, OutputFormat::xyz}, OutputFormat::h5md) ==
+                 OutputFormat::xyz
+             ? Format::extxyz
+             : Format::h5md;
 }
 
 void write_particles(const std::string& path, const ParticleData& data, Format format) {
@@ -111,42 +131,135 @@ std::string observables_csv(const ParticleData& data, const std::vector<std::str
   return csv.str();
 }
 
-void write_particles_with_text(const std::string& path, const ParticleData& data, Format format,
-                               const std::string& text_path, const std::string& text) {
-  write_output(text_path, text.data(), text.size(), false);
+namespace {
+
+// Temporary files of this target left by a writer that was killed (SIGKILL, power loss):
+// named PATH.tmp.PID.XXXXXX, they are removed when no process PID exists any more, so they
+// cannot pile up; a live writer's are left alone.
+void remove_stale_temporaries(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash + 1);
+  const std::string prefix = (slash == std::string::npos ? path : path.substr(slash + 1)) + ".tmp.";
+  DIR* d = ::opendir(dir.c_str());
+  if (!d) return;
+  while (const dirent* e = ::readdir(d)) {
+    const std::string name = e->d_name;
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    char* end = nullptr;
+    const long pid = std::strtol(name.c_str() + prefix.size(), &end, 10);
+    if (pid <= 0 || *end != '.' || std::strlen(end) != 7) continue;
+    if (::kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to judge)
+    ::unlink((slash == std::string::npos ? name : dir + name).c_str());
+  }
+  ::closedir(d);
+}
+
+// A file written under a temporary name beside its target (same directory: the rename is
+// atomic), renamed into place by commit; removed when never committed.
+class PendingFile {
+ public:
+  PendingFile(const std::string& path, const void* bytes, size_t size)
+      : path_(path), tmp_(path + ".tmp." + std::to_string((long)::getpid()) + ".XXXXXX") {
+    remove_stale_temporaries(path);
+    const int fd = mkstemp(tmp_.data());
+    if (fd < 0) throw CantCreateError(path, std::strerror(errno));
+    try {
+      write_fully(fd, bytes, size, path);
+      if (::close(fd) != 0) throw OutputError(path, std::string("close failed: ") + std::strerror(errno));
+    } catch (...) {
+      ::close(fd);
+      ::unlink(tmp_.c_str());
+      throw;
+    }
+    ::chmod(tmp_.c_str(), 0644);
+    live_ = true;
+  }
+  PendingFile(PendingFile&& o) noexcept : path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), live_(o.live_) {
+    o.live_ = false;
+  }
+  PendingFile(const PendingFile&) = delete;
+  ~PendingFile() {
+    if (live_) ::unlink(tmp_.c_str());
+  }
+  void commit() {
+    if (std::rename(tmp_.c_str(), path_.c_str()) != 0) throw CantCreateError(path_, std::strerror(errno));
+    live_ = false;
+  }
+
+ private:
+  std::string path_, tmp_;
+  bool live_ = false;
+};
+
+bool is_stdout(const std::string& path) { return path == "-" || path.empty(); }
+
+// An existing device or pipe (/dev/null, a FIFO): written in place, never replaced by a
+// renamed temporary file.
+bool is_special(const std::string& path) {
+  struct stat st;
+  return !is_stdout(path) && ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
+}
+
+void write_special(const std::string& path, const void* bytes, size_t size) {
+  const int fd = ::open(path.c_str(), O_WRONLY);
+  if (fd < 0) throw CantCreateError(path, std::strerror(errno));
   try {
-    write_particles(path, data, format);
+    write_fully(fd, bytes, size, path);
   } catch (...) {
-    if (text_path != "-" && !text_path.empty()) ::unlink(text_path.c_str());
+    ::close(fd);
     throw;
   }
+  if (::close(fd) != 0) throw OutputError(path, std::string("close failed: ") + std::strerror(errno));
+}
+
+void check_terminal(const std::string& path, bool binary) {
+  if (is_stdout(path) && binary && isatty(1))
+    throw UsageError("refusing to write binary HDF5 to a terminal (use -o FILE, a pipe, or --format xyz)");
+}
+
+}  // namespace
+
+void write_outputs(const std::vector<OutputPart>& parts) {
+  for (const OutputPart& p : parts) check_terminal(p.path, p.binary);
+  // Every file first, under temporary names: a failure here leaves the targets as they were.
+  std::vector<PendingFile> files;
+  for (const OutputPart& p : parts)
+    if (!is_stdout(p.path) && !is_special(p.path)) files.emplace_back(p.path, p.bytes.data(), p.bytes.size());
+  // Then stdout and devices (which cannot be taken back), then the renames.
+  for (const OutputPart& p : parts)
+    if (is_stdout(p.path)) {
+      std::fflush(stdout);
+      write_fully(1, p.bytes.data(), p.bytes.size(), "<stdout>");
+    } else if (is_special(p.path)) {
+      write_special(p.path, p.bytes.data(), p.bytes.size());
+    }
+  for (PendingFile& f : files) f.commit();
+}
+
+OutputPart particles_part(const std::string& path, const ParticleData& data, Format format) {
+  if (format == Format::h5md) {
+    const auto image = h5md_image(data);
+    return OutputPart{path, std::string(image.begin(), image.end()), true};
+  }
+  return OutputPart{path, extxyz_text(data), false};
+}
+
+void write_particles_with_text(const std::string& path, const ParticleData& data, Format format,
+                               const std::string& text_path, const std::string& text) {
+  write_outputs({OutputPart{text_path, text, false}, particles_part(path, data, format)});
 }
 
 void write_output(const std::string& path, const void* bytes, size_t size, bool binary) {
-  if (path == "-" || path.empty()) {
-    if (binary && isatty(1))
-      throw UsageError("refusing to write binary HDF5 to a terminal (use -o FILE, a pipe, or --format xyz)");
+  check_terminal(path, binary);
+  if (is_stdout(path)) {
     std::fflush(stdout);
     write_fully(1, bytes, size, "<stdout>");
     return;
   }
-  std::string tmpl = path + ".tmp.XXXXXX";
-  const int fd = mkstemp(tmpl.data());
-  if (fd < 0) throw CantCreateError(path, std::strerror(errno));
-  try {
-    write_fully(fd, bytes, size, path);
-    if (::close(fd) != 0) throw OutputError(path, std::string("close failed: ") + std::strerror(errno));
-  } catch (...) {
-    ::close(fd);
-    ::unlink(tmpl.c_str());
-    throw;
-  }
-  ::chmod(tmpl.c_str(), 0644);
-  if (std::rename(tmpl.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    ::unlink(tmpl.c_str());
-    throw CantCreateError(path, std::strerror(e));
-  }
+  if (is_special(path))
+    write_special(path, bytes, size);
+  else
+    PendingFile(path, bytes, size).commit();
 }
 
 }  // namespace sj

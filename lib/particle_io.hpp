@@ -21,6 +21,11 @@ std::string display_name(const std::string& path, bool output = false);
 
 ParticleData read_particles(const std::string& path);
 
+// Why the state in `data` is unfinished ("" when it is not): its last provenance record says
+// its run is not complete (result.state.complete false: an aqs-shear checkpoint, interrupted
+// or unconverged), with what stopped it and how far it got.
+std::string incomplete_state(const ParticleData& data);
+
 // Format from an explicit request ("h5md", "xyz", or "auto": by extension, else h5md).
 Format output_format(const std::string& path, const std::string& requested);
 void write_particles(const std::string& path, const ParticleData& data, Format format);
@@ -34,9 +39,20 @@ void write_output(const std::string& path, const void* bytes, size_t size, bool 
 std::string observables_csv(const ParticleData& data, const std::vector<std::string>& columns,
                             const std::string& time_name, const std::string& comment);
 
-// A particle file and a side text file (a CSV series) as one unit: the text first, then the
-// particles; when the particles cannot be written the text is removed again, so an error
-// leaves neither file (a text sent to stdout cannot be taken back).
+// Several outputs of one run committed together (a particle file and its side tables):
+// every file is written under a temporary name beside its target, then stdout parts are
+// written, then the files are renamed into place. A failure before the renames leaves every
+// target as it was (an existing file is neither replaced nor removed).
+struct OutputPart {
+  std::string path;  // "-" for stdout
+  std::string bytes;
+  bool binary = false;  // refused on a terminal
+};
+void write_outputs(const std::vector<OutputPart>& parts);
+OutputPart particles_part(const std::string& path, const ParticleData& data, Format format);
+
+// A particle file and a side text file (a CSV series) as one unit (write_outputs): the text
+// first when both go to stdout.
 void write_particles_with_text(const std::string& path, const ParticleData& data, Format format,
                                const std::string& text_path, const std::string& text);
 

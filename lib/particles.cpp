@@ -37,6 +37,7 @@ void validate(const ParticleData& data, const std::string& where) {
         throw DataError(where, "velocity of particle " + std::to_string(i) + " is NaN or infinite");
     for (const auto& [name, v] : fr.scalars)
       if (v.size() != n) throw DataError(where, "per-particle '" + name + "' has the wrong length");
+    check_geometry(fr, data.diameter, where, f);
   }
   for (const auto& p : data.contacts.pairs)
     if (p[0] < 0 || p[1] < 0 || (size_t)p[0] >= n || (size_t)p[1] >= n)
@@ -44,6 +45,29 @@ void validate(const ParticleData& data, const std::string& where) {
   for (const auto& [name, v] : data.contacts.data)
     if (v.size() != data.contacts.pairs.size())
       throw DataError(where, "per-contact '" + name + "' has the wrong length");
+}
+
+void check_geometry(const Frame& fr, const std::vector<double>& diameter, const std::string& where, size_t index) {
+  const std::string frame = "frame " + std::to_string(index) + ": ";
+  const double d_max = *std::max_element(diameter.begin(), diameter.end());
+  const Vec3 w = fr.box.perpendicular_widths();
+  if (!(w.minCoeff() > d_max)) {
+    std::ostringstream msg;
+    msg.precision(10);
+    msg << frame << "the box is " << w.minCoeff() << " wide, not wider than the largest sphere diameter " << d_max
+        << " (a sphere would overlap its own periodic image)";
+    throw DataError(where, msg.str());
+  }
+  for (size_t i = 0; i < fr.position.size(); ++i) {
+    const Vec3 s = fr.box.fractional(fr.position[i]);
+    if (!(s.cwiseAbs().maxCoeff() <= kMaxBoxLengths)) {
+      std::ostringstream msg;
+      msg.precision(10);
+      msg << frame << "particle " << i << " is " << s.cwiseAbs().maxCoeff() << " box lengths from the box (more than "
+          << kMaxBoxLengths << ": its position has lost the digits that place it in the box)";
+      throw DataError(where, msg.str());
+    }
+  }
 }
 
 namespace {
@@ -66,6 +90,13 @@ ClosestPair closest_pair(const ParticleData& data, double limit) {
 }  // namespace
 
 double min_contact_ratio(const ParticleData& data, double limit) { return closest_pair(data, limit).ratio; }
+
+void check_no_coincident(const ParticleData& data, const std::string& where) {
+  const ClosestPair c = closest_pair(data, 1.0);
+  if (c.i >= 0 && !(c.ratio > 0))
+    throw DataError(where, "particles " + std::to_string(c.i) + " and " + std::to_string(c.j) +
+                               " are at the same place (distance 0)");
+}
 
 void check_no_overlaps(const ParticleData& data, const std::string& where, double rel_tol) {
   const ClosestPair c = closest_pair(data, 1.0);

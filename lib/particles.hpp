@@ -65,12 +65,24 @@ struct ParticleData {
 double packing_fraction(const std::vector<double>& diameter, const Box& box);
 
 // Structural checks shared by all readers: N > 0, consistent sizes, finite positions and
-// velocities, positive finite diameters. Throws DataError naming `where`.
+// velocities, positive finite diameters, and check_geometry() of every frame. Throws
+// DataError naming `where`.
 void validate(const ParticleData& data, const std::string& where);
+
+// Geometry every tool relies on, checked by validate() for every frame: the box is wider
+// than the largest diameter in every direction (no sphere overlaps its own image), and every
+// position is within kMaxBoxLengths box lengths of the box (unwrapped coordinates are fine;
+// beyond that a double no longer resolves the place in the box). DataError naming the frame.
+constexpr double kMaxBoxLengths = 1048576;  // 2^20: positions keep ~1e-10 of a box length
+void check_geometry(const Frame& frame, const std::vector<double>& diameter, const std::string& where, size_t index);
 
 // Hard spheres must not overlap: throws DataError naming the first offending pair when
 // some pair is closer than (d_i + d_j)/2 * (1 - rel_tol).
 void check_no_overlaps(const ParticleData& data, const std::string& where, double rel_tol = 1e-12);
+
+// Two centres at the same place (distance 0) make every pair law and cavity meaningless:
+// DataError naming the pair.
+void check_no_coincident(const ParticleData& data, const std::string& where);
 
 // The smallest ratio r_ij / ((d_i + d_j)/2) over all pairs in the last frame (at most
 // `limit`, the search radius in units of the largest diameter; returns limit if no pair

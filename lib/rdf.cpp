@@ -2,6 +2,7 @@
 
 #include "errors.hpp"
 #include "neighbors.hpp"
+#include "stats.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -48,13 +49,23 @@ std::pair<double, double> mean_error(const std::vector<double>& v) {
 RdfAccumulator::RdfAccumulator(const RdfRequest& request) : req_(request) {
   if (!(req_.dr > 0) || !(req_.r_max > req_.dr)) throw UsageError("g(r) needs 0 < dr < r_max");
   if (!(req_.contact_window >= 0) || req_.contact_window >= 1) throw UsageError("the contact window must be in [0, 1)");
-  n_lin_ = (int)std::ceil(req_.r_max / req_.dr - 1e-9);
+  // Bin counts are checked before any allocation: 1e7 bins (80 MB per histogram and sample)
+  // is far beyond any resolution the pair counts could fill.
+  const double lin_bins = std::ceil(req_.r_max / req_.dr - 1e-9);
+  if (!(lin_bins <= kMaxRdfBins))
+    throw UsageError("--r-max " + num(req_.r_max) + " / --dr " + num(req_.dr) + " = " + num(lin_bins) +
+                     " bins: more than " + num(kMaxRdfBins) + "; use a larger --dr");
+  n_lin_ = (int)lin_bins;
   if (req_.log_bins) {
     if (!(req_.log_min > 0) || !(req_.log_max > req_.log_min) || req_.per_decade < 1)
       throw UsageError("log bins need 0 < log_min < log_max and at least one bin per decade");
     if (1 + req_.log_max > n_lin_ * req_.dr)
       throw UsageError("log bins end at r/sigma = 1 + log_max, beyond r_max");
-    n_log_ = (int)std::ceil(req_.per_decade * std::log10(req_.log_max / req_.log_min) - 1e-9);
+    const double log_bins = std::ceil(req_.per_decade * std::log10(req_.log_max / req_.log_min) - 1e-9);
+    if (!(log_bins <= kMaxRdfBins))
+      throw UsageError("--per-decade " + num(req_.per_decade) + " over --log-min .. --log-max gives " + num(log_bins) +
+                       " log bins: more than " + num(kMaxRdfBins));
+    n_log_ = (int)log_bins;
     log_pairs_.assign((size_t)n_log_, 0.0);
   }
   min_ratio_ = n_lin_ * req_.dr;
@@ -70,6 +81,9 @@ void RdfAccumulator::add_frame(const Box& box, const Positions& pos, double sigm
   const double window = req_.contact_window;
   const double inv_sigma = 1 / sigma, inv_dr = 1 / req_.dr;
   const double log_scale = req_.per_decade / std::log(10.0), log_min = req_.log_min, log_max = req_.log_max;
+  if (!(r_max * sigma <= 100 * box.perpendicular_widths().minCoeff()))
+    throw UsageError("--r-max " + num(req_.r_max) + " sigma = " + num(r_max * sigma) + " is more than 100 box widths (" +
+                     num(box.perpendicular_widths().minCoeff()) + ")");
   CellGrid grid(box, r_max * sigma);
   grid.assign(pos);
   grid.for_each_pair([&](int, int, const Int3&, const Vec3&, double r2) {

@@ -33,9 +33,11 @@ struct RdfRequest {
   double dr = 0.01;    // linear bin width, units of sigma
   bool log_bins = false;
   double log_min = 1e-8, log_max = 1e-1;  // range of x = r/sigma - 1
-  int per_decade = 10;
+  long per_decade = 10;
   double contact_window = 1e-6;  // x in (-window, 0] is "at contact"
 };
+// More bins than this are refused (UsageError naming the options) before any allocation.
+constexpr double kMaxRdfBins = 1e7;
 
 struct MeanError {
   std::vector<double> mean, error;

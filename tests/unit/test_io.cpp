@@ -3,6 +3,7 @@
 #include "errors.hpp"
 #include "extxyz.hpp"
 #include "h5md.hpp"
+#include "particle_io.hpp"
 #include "particles.hpp"
 #include "random.hpp"
 
@@ -108,4 +109,39 @@ TEST(Extxyz, BadInputIsRefused) {
   EXPECT_THROW(extxyz_parse("-2\n" + lat, "t"), DataError);                             // negative count
   EXPECT_THROW(extxyz_parse("1\nProperties=species:S:1:pos:R:3\nX 0 0 0\n", "t"), DataError);  // no box
   EXPECT_THROW(extxyz_parse("1\n" + lat + "X 0 zero 0\n", "t"), DataError);
+}
+
+TEST(Validate, ImpossibleGeometryIsRefusedByTheSharedCheck) {
+  ParticleData d = sample(4, 1);
+  EXPECT_NO_THROW(validate(d, "f"));
+  // A box thinner than a sphere diameter (issue 12: fabric reported Z = 52 there).
+  ParticleData thin = d;
+  thin.frames[0].box = Box(6, 6, 1.3);
+  try {
+    validate(thin, "f");
+    FAIL() << "a box 1.3 wide accepted for a sphere of diameter 1.4";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("not wider than the largest sphere diameter 1.4"), std::string::npos)
+        << e.what();
+    EXPECT_EQ(e.where(), "f");
+  }
+  // A coordinate of 1e17 cannot be placed in a box of 6: refused, not relocated.
+  ParticleData far = d;
+  far.frames[0].position[2][0] = 1e17;
+  EXPECT_THROW(validate(far, "f"), DataError);
+  // Unwrapped coordinates 128 box lengths out are fine.
+  ParticleData unwrapped = d;
+  unwrapped.frames[0].position[2][0] += 128 * 6;
+  EXPECT_NO_THROW(validate(unwrapped, "f"));
+}
+
+TEST(Validate, UnfinishedStatesAreNamed) {
+  ParticleData d = sample(4, 1);
+  EXPECT_EQ(incomplete_state(d), "");
+  d.provenance.push_back(json{{"tool", "aqs-shear"},
+                              {"result", {{"state", {{"complete", false}, {"stopped", "signal"},
+                                                     {"steps_done", 10}, {"steps_total", 40}}}}}});
+  EXPECT_EQ(incomplete_state(d), "an unfinished aqs-shear state (marked incomplete; stopped: signal; step 10 of 40)");
+  d.provenance.back()["result"]["state"]["complete"] = true;
+  EXPECT_EQ(incomplete_state(d), "");
 }

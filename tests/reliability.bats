@@ -1,0 +1,177 @@
+#!/usr/bin/env bats
+# Issue 12: no silent wrong result, no crash. Extreme options are refused up front with the
+# option and the numbers; unfinished states are refused unless --allow-incomplete; side
+# outputs are committed with the main output; impossible geometry is refused by every tool
+# through one shared check; -o never overwrites an input and an unwritable -o fails before
+# the run.
+
+bats_require_minimum_version 1.5.0
+setup_file() {
+  load helpers
+  export FIX="$BATS_FILE_TMPDIR/fix"
+  make_fixtures "$FIX"
+  gen-hs -n 64 --phi 0.45 --equil-sweeps 50 --sweeps 0 --seed 5 --reproducible -o "$FIX/hs045.h5" 2>/dev/null
+  # An unfinished aqs-shear state: the first step cannot converge in 3 iterations.
+  random_centres_xyz 64 0.66 7 "$FIX/random066.xyz"
+  aqs-shear --strain 0 --ftol 1e-13 --reproducible "$FIX/random066.xyz" -o "$FIX/jammed066.h5" 2>/dev/null
+  aqs-shear --dgamma 1e-4 --strain 1e-3 --ftol 1e-13 --max-iterations 3 "$FIX/jammed066.h5" -o "$FIX/part.h5" \
+    2>/dev/null || true
+}
+setup() {
+  load helpers
+  cd "$BATS_TEST_TMPDIR"
+}
+
+@test "issue 12.1: freevol --per-decade 1e9 is refused with the bin count, not a crash" {
+  run -2 --separate-stderr t freevol --per-decade 1000000000 "$FIX/hs045.h5" -o x.csv
+  assert_one_line_error freevol "--per-decade 1000000000"
+  [[ $stderr == *"2.7e+10 bins"* ]]
+  assert_no_output x.csv
+  run -2 --separate-stderr t gofr --dr 1e-12 "$FIX/hs045.h5" -o g.csv
+  assert_one_line_error gofr "--dr 1e-12"
+  run -2 --separate-stderr t gofr --log-bins --per-decade 1000000000 "$FIX/hs045.h5" -o g.csv
+  assert_one_line_error gofr "--per-decade 1e+09"
+  assert_no_output g.csv
+}
+
+@test "issue 12.2 and 12.8: aqs-shear refuses step counts it cannot run, with the numbers" {
+  for strain in 1e15 1e12; do
+    run -2 --separate-stderr t aqs-shear --strain $strain "$FIX/jammed066.h5" -o o.h5
+    assert_one_line_error aqs-shear "--strain"
+    [[ $stderr == *"steps: more than 1e+09"* ]] || { echo "$stderr"; return 1; }
+    assert_no_output o.h5
+  done
+  run -2 --separate-stderr t aqs-shear --strain 1e-6 "$FIX/jammed066.h5" -o o.h5
+  assert_one_line_error aqs-shear "less than half a --dgamma step"
+  run -2 --separate-stderr t aqs-shear --record-every 1.5 --strain 1e-3 --dgamma 1e-4 "$FIX/jammed066.h5" -o o.h5
+  assert_one_line_error aqs-shear "--record-every: '1.5' is not an integer"
+  run -2 --separate-stderr t dem-friction --time 1e12 "$FIX/jammed066.h5" -o o.h5
+  assert_one_line_error dem-friction "--time 1e+12"
+  [[ $stderr == *"steps: more than 1e+09"* ]]
+  assert_no_output o.h5
+}
+
+@test "issue 12.3: side outputs are committed with the main output; a failure keeps existing files" {
+  run -73 --separate-stderr t freevol --table t.csv "$FIX/hs045.h5" -o nodir/x.h5
+  assert_one_line_error freevol "nodir/x.h5"
+  [[ ! -e t.csv ]]
+  # A write that fails late (a full device) leaves an existing series untouched.
+  echo "old series" > s.csv
+  run -74 --separate-stderr t aqs-shear --dgamma 1e-3 --strain 2e-3 "$FIX/jammed066.h5" -o /dev/full --series s.csv
+  [[ $(cat s.csv) == "old series" ]]
+  [[ -z $(ls s.csv.tmp.* 2>/dev/null) ]]
+  run -74 --separate-stderr t freevol --table s.csv "$FIX/hs045.h5" -o /dev/full --format h5md
+  [[ $(cat s.csv) == "old series" ]]
+  # And succeeds as one unit.
+  run -0 --separate-stderr t freevol --table t.csv "$FIX/hs045.h5" -o x.h5
+  [[ -s t.csv && -s x.h5 ]]
+  check --csv t.csv "len(csv) > 10" "np.isfinite(csv['density']).all()"
+}
+
+@test "issue 12.4: an unfinished state is refused by every reading tool unless --allow-incomplete" {
+  run -0 h5 "$FIX/part.h5" "print(json.loads(f['parameters/provenance'][()])[-1]['result']['state']['complete'])"
+  assert_output False
+  for cmd in "fabric --tol 1e-5" "percolate --tol 1e-5" "gofr" "freevol" "dem-friction --time 5" "aqs-shear --strain 0"; do
+    tool=${cmd%% *}
+    run -65 --separate-stderr t $cmd "$FIX/part.h5" -o out.h5
+    assert_one_line_error "$tool" "$FIX/part.h5: an unfinished aqs-shear state"
+    [[ $stderr == *"--allow-incomplete"* ]]
+    assert_no_output out.h5
+    run -0 --separate-stderr t $cmd --allow-incomplete "$FIX/part.h5" -o out.h5
+    rm -f out.h5
+  done
+  # Also through a pipe.
+  run -65 --separate-stderr bash -c "cat '$FIX/part.h5' | fabric --tol 1e-5 -"
+  assert_one_line_error fabric "<stdin>: an unfinished aqs-shear state"
+  # --resume is what continues it.
+  run -0 --separate-stderr t aqs-shear --resume --max-iterations 200000 "$FIX/part.h5" -o done.h5
+  check --h5 done.h5 "prov[-1]['result']['state']['complete'] == True"
+}
+
+lattice() { echo "Lattice=\"$1 0 0 0 $2 0 0 0 $3\" Properties=species:S:1:pos:R:3:radius:R:1"; }
+
+@test "issue 12.6: impossible geometry is refused by every tool through one check" {
+  # A box 0.9 wide for spheres of diameter 1 (fabric reported Z = 52 there).
+  printf '2\n%s\nX 0.1 0.1 0.1 0.5\nX 2 2 0.5 0.5\n' "$(lattice 4 4 0.9)" > thin.xyz
+  # A coordinate of 1e17 in a box of 4.
+  printf '2\n%s\nX 0.1 0.1 0.1 0.5\nX 1e17 2 2 0.5\n' "$(lattice 4 4 4)" > far.xyz
+  for tool in $(all_tools); do
+    [[ $tool == gen-hs ]] && continue  # reads a state only with --from, checked below
+    run --separate-stderr t $(invoke_on_input "$tool" thin.xyz out.h5)
+    [[ $status -eq 65 ]] || { echo "$tool thin: exit $status $stderr"; return 1; }
+    assert_one_line_error "$tool" "thin.xyz: frame 0: the box is 0.9 wide, not wider than the largest sphere diameter 1"
+    run --separate-stderr t $(invoke_on_input "$tool" far.xyz out.h5)
+    [[ $status -eq 65 ]] || { echo "$tool far: exit $status $stderr"; return 1; }
+    assert_one_line_error "$tool" "far.xyz: frame 0: particle 1 is 2.5e+16 box lengths from the box"
+    assert_no_output out.h5
+  done
+}
+
+@test "issue 12.6: unwrapped coordinates 128 box lengths out give the same answer as wrapped ones" {
+  sj-convert "$FIX/hs045.h5" -o wrapped.xyz 2>/dev/null
+  $PY - <<'PYEOF'
+import ase.io
+a = ase.io.read("wrapped.xyz")
+p = a.get_positions(); p[5] += 128 * a.cell[0]; p[9] -= 128 * a.cell[2]
+a.set_positions(p)
+ase.io.write("unwrapped.xyz", a, format="extxyz")
+PYEOF
+  run -0 --separate-stderr t fabric --tol 0.05 --format json wrapped.xyz -o w.json
+  run -0 --separate-stderr t fabric --tol 0.05 --format json unwrapped.xyz -o u.json
+  check --json w.json "js['mean']['Z']['mean'] > 0"
+  run -0 $PY -c "import json; a, b = (json.load(open(f))['mean'] for f in ['w.json', 'u.json']); print(abs(a['Z']['mean'] - b['Z']['mean']) < 1e-12, abs(a['Q6']['mean'] - b['Q6']['mean']) < 1e-9)"
+  assert_output "True True"
+}
+
+@test "issue 12.7: a tolerance far beyond contact names --tol and the numbers" {
+  run -2 --separate-stderr t fabric --tol 1e6 "$FIX/hs045.h5" -o f.csv
+  assert_one_line_error fabric "--tol 1e+06"
+  [[ $stderr == *"pairs (at most 5e+07)"* ]]
+  run -2 --separate-stderr t percolate --tol 1e6 "$FIX/hs045.h5" -o p.csv
+  assert_one_line_error percolate "--tol 1e+06"
+}
+
+@test "issue 12.9: -o equal to an input is refused and the input is kept; an unwritable -o fails first" {
+  cp "$FIX/hs045.h5" in.h5
+  sum=$(md5sum < in.h5)
+  for cmd in "fabric --tol 1e-5" "percolate --tol 1e-5" "gofr" "freevol" "sj-convert" "dem-friction --time 5"; do
+    tool=${cmd%% *}
+    run -2 --separate-stderr t $cmd in.h5 -o in.h5
+    assert_one_line_error "$tool" "--output in.h5 is also an input"
+    [[ $(md5sum < in.h5) == "$sum" ]]
+    run -2 --separate-stderr t $cmd in.h5 -o ./in.h5
+    assert_one_line_error "$tool" "is also an input"
+  done
+  run -2 --separate-stderr t freevol in.h5 --table in.h5 -o x.h5
+  assert_one_line_error freevol "--table in.h5 is also an input"
+  [[ $(md5sum < in.h5) == "$sum" ]]
+  # An unwritable output fails before the work: no summary line, one error naming the path.
+  run -73 --separate-stderr t aqs-shear --strain 0.5 --dgamma 1e-4 "$FIX/jammed066.h5" -o nodir/x.h5
+  assert_one_line_error aqs-shear "nodir/x.h5: directory nodir does not exist"
+  run -73 --separate-stderr t aqs-shear --strain 0.5 --dgamma 1e-4 "$FIX/jammed066.h5" -o o.h5 --series nodir/s.csv
+  assert_one_line_error aqs-shear "nodir/s.csv"
+}
+
+@test "issue 12.11: one file given twice is refused; coincident particles are named" {
+  run -2 --separate-stderr t fabric --tol 1e-5 "$FIX/hs045.h5" "$FIX/hs045.h5"
+  assert_one_line_error fabric "is the same file as"
+  printf '3\n%s\nX 1 1 1 0.5\nX 1 1 1 0.5\nX 2.5 2.5 2.5 0.5\n' "$(lattice 4 4 4)" > same.xyz
+  run -65 --separate-stderr t aqs-shear --strain 0 same.xyz -o o.h5
+  assert_one_line_error aqs-shear "same.xyz: particles 0 and 1 are at the same place"
+  run -65 --separate-stderr t dem-friction --time 5 same.xyz -o o.h5
+  assert_one_line_error dem-friction "are at the same place"
+  run -65 --separate-stderr t freevol same.xyz -o o.csv
+  assert_one_line_error freevol "two sphere centres are at the same place"
+  [[ $stderr != *"--diameter-scale"* ]]
+}
+
+@test "issue 12.11: temporary files of a killed writer are removed by the next write" {
+  : > out.csv.tmp.4194303.AbC123   # pid 4194303: no such process
+  sleep 1000 & live=$!
+  : > "out.csv.tmp.$live.XyZ789"     # a live writer's: left alone
+  run -0 --separate-stderr t gofr "$FIX/hs045.h5" -o out.csv
+  [[ ! -e out.csv.tmp.4194303.AbC123 ]]
+  [[ -e out.csv.tmp.$live.XyZ789 ]]
+  kill $live
+  [[ -s out.csv ]]
+}
