@@ -55,7 +55,7 @@ inline Lattice bcc(int n) {
   const double a = 2 / std::sqrt(3.0);
   return crystal({a, a, a}, {{0, 0, 0}, {0.5, 0.5, 0.5}}, n, n, n);
 }
-Lattice sc(int n) { return crystal({1, 1, 1}, {{0, 0, 0}}, n, n, n); }
+inline Lattice sc(int n) { return crystal({1, 1, 1}, {{0, 0, 0}}, n, n, n); }
 
 // Isolated dimers on a coarse cubic grid (spacing 2.5 sigma), dimer k along dirs[k] with
 // centre-to-centre distance 1 + gaps[k] <= 1.1: spheres of different dimers stay more

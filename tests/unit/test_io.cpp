@@ -112,7 +112,7 @@ TEST(Extxyz, BadInputIsRefused) {
 }
 
 TEST(Validate, ImpossibleGeometryIsRefusedByTheSharedCheck) {
-  ParticleData d = sample(4, 1);
+  ParticleData d = sample(50, 1);
   EXPECT_NO_THROW(validate(d, "f"));
   // A box thinner than a sphere diameter (issue 12: fabric reported Z = 52 there).
   ParticleData thin = d;
@@ -136,7 +136,7 @@ TEST(Validate, ImpossibleGeometryIsRefusedByTheSharedCheck) {
 }
 
 TEST(Validate, UnfinishedStatesAreNamed) {
-  ParticleData d = sample(4, 1);
+  ParticleData d = sample(50, 1);
   EXPECT_EQ(incomplete_state(d), "");
   d.provenance.push_back(json{{"tool", "aqs-shear"},
                               {"result", {{"state", {{"complete", false}, {"stopped", "signal"},

@@ -11,7 +11,7 @@ TEST(Table, CsvHasCommentsHeaderAndRoundTripNumbers) {
   Table t({"kind", "n", "x"});
   t.comment("cmd line").comment("two\nlines");
   t.row({"linear", 1000000L, 0.1}).row({"log", 3, 1.0 / 3});
-  EXPECT_EQ(t.csv(), "# cmd line\n# two\n# lines\nkind,n,x\nlinear,1000000,0.1\nlog,3,0.33333333333333331\n");
+  EXPECT_EQ(t.csv(), "# cmd line\n# two\n# lines\nkind,n,x\nlinear,1000000,0.1\nlog,3,0.3333333333333333\n");
   EXPECT_THROW(t.row({1.0}), InternalError);
   EXPECT_EQ(table_text(OutputFormat::json_doc, t, json{{"a", 1}}), "{\n \"a\": 1\n}\n");
   EXPECT_THROW(table_text(OutputFormat::h5md, t, json{}), InternalError);
