@@ -115,7 +115,7 @@ def cost_against_n():
 def window_means(path):
     import h5py
     with h5py.File(path, "r") as f:
-        o = f["observables"]
+        o = f["series"] if "series" in f else f["observables"]   # /series since 0.2
         return (float(np.mean(o["shear_stress_before/value"][1:])), float(np.mean(o["contact_number_geometric/value"][1:])))
 
 

@@ -6,8 +6,16 @@
 #include <hdf5.h>
 #include <hdf5_hl.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <map>
+
+// Jenkins' lookup3 hash, HDF5's metadata checksum: exported by libhdf5 (H5private.h), not in
+// its public headers.
+extern "C" uint32_t H5_checksum_lookup3(const void* data, size_t len, uint32_t initval);
 
 namespace sj {
 namespace {
@@ -34,28 +42,107 @@ struct Silence {  // HDF5 prints error stacks by default; we report one line our
 };
 const Silence silence_once;
 
-void check(herr_t status, const char* what) {
-  if (status < 0) throw InternalError(std::string("HDF5 failed to ") + what);
-}
 
 // ---------- writing ----------
+
+// Units. MD readers accept only physical unit names (MDAnalysis refuses a file whose position
+// or time unit it does not know), so the reduced units are written as labels: 1 sigma (the
+// unit of the diameters, the sphere diameter of the paper) as "Angstrom" and 1 tau as "ps";
+// the model is scale free, so this is one physical realisation of it, and every dataset with
+// a unit also carries `reduced_unit`, the unit it is in the model. Energies and stresses keep
+// reduced unit strings (no MD reader interprets observables). The table is by element name.
+struct Unit {
+  const char* label;    // H5MD `unit` attribute
+  const char* reduced;  // `reduced_unit` attribute
+};
+const Unit kLength{"Angstrom", "sigma"}, kTime{"ps", "tau"}, kNone{"1", "1"}, kVelocity{"Angstrom ps-1", "sigma tau-1"},
+    kRate{"ps-1", "tau-1"}, kEnergy{"epsilon", "epsilon"}, kStress{"epsilon sigma-3", "epsilon sigma-3"},
+    kForce{"epsilon sigma-1", "epsilon sigma-1"}, kVolume{"Angstrom3", "sigma3"}, kArea{"Angstrom2", "sigma2"},
+    // aqs-shear's time is the strain, a pure number; MDAnalysis refuses a time unit it does not
+    // know, so the label says ps (one unit per unit of strain) and reduced_unit says what it is.
+    kStrainAsTime{"ps", "1 (shear strain)"};
+
+const Unit* unit_of(const std::string& name) {
+  static const std::map<std::string, const Unit*> table = {
+      {"position", &kLength}, {"velocity", &kVelocity}, {"angular_velocity", &kRate}, {"diameter", &kLength},
+      {"edges", &kLength}, {"shear_strain", &kNone}, {"contacts", &kNone}, {"free_volume", &kVolume},
+      {"free_surface", &kArea}, {"shear_stress", &kStress}, {"shear_stress_before", &kStress},
+      {"shear_stress_contact", &kStress}, {"pressure", &kStress}, {"pressure_before", &kStress},
+      {"reduced_pressure", &kNone}, {"energy", &kEnergy}, {"energy_before", &kEnergy},
+      {"kinetic_energy", &kEnergy}, {"rotational_energy", &kEnergy}, {"spring_energy", &kEnergy},
+      {"dissipated", &kEnergy}, {"energy_balance", &kNone}, {"contact_number", &kNone},
+      {"contact_number_geometric", &kNone}, {"sliding_fraction", &kNone}, {"surviving_contacts", &kNone},
+      {"max_overlap", &kLength}, {"residual_force", &kForce}, {"max_force", &kForce}, {"iterations", &kNone},
+      {"evaluations", &kNone}, {"phi", &kNone}, {"relative_growth", &kNone}, {"force", &kForce},
+      {"gap", &kLength}, {"overlap", &kLength}, {"normal_force", &kForce}};
+  auto it = table.find(name);
+  return it == table.end() ? nullptr : it->second;
+}
+
+// What `time` holds depends on the tool that made the frames (the last such record in the
+// provenance chain): aqs-shear has no time, its frames and series are labelled by the strain.
+struct TimeMeaning {
+  const char* quantity;
+  const Unit* unit;
+};
+TimeMeaning time_meaning(const ParticleData& data) {
+  static const TimeMeaning strain{"xz shear strain (athermal quasistatic shear has no time: time holds the strain)",
+                                  &kStrainAsTime};
+  static const TimeMeaning md{"simulation time", &kTime};
+  static const TimeMeaning mc{"none (Monte Carlo: step counts sweeps, time is 0)", &kTime};
+  for (auto it = data.provenance.rbegin(); it != data.provenance.rend(); ++it) {
+    const std::string tool = it->is_object() ? it->value("tool", "") : "";
+    if (tool == "aqs-shear") return strain;
+    if (tool == "dem-friction" || tool == "ls-compress") return md;
+    if (tool == "gen-hs") return mc;
+  }
+  return md;
+}
+
+// The author of a file is a person: $SHEARJAM_AUTHOR, else git's user.name (and user.email),
+// else $USER, else "unknown". Looked up once per process.
+std::pair<std::string, std::string> author() {
+  static const std::pair<std::string, std::string> who = [] {
+    auto env = [](const char* k) { const char* v = std::getenv(k); return std::string(v ? v : ""); };
+    auto git = [](const char* key) {
+      std::string out;
+      if (FILE* p = popen((std::string("git config --get ") + key + " 2>/dev/null").c_str(), "r")) {
+        char buf[256];
+        while (std::fgets(buf, sizeof buf, p)) out += buf;
+        pclose(p);
+      }
+      while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+      return out;
+    };
+    std::string name = env("SHEARJAM_AUTHOR"), email = env("SHEARJAM_AUTHOR_EMAIL");
+    if (name.empty()) {
+      name = git("user.name");
+      if (email.empty()) email = git("user.email");
+    }
+    if (name.empty()) name = env("USER");
+    if (name.empty()) name = "unknown";
+    return std::make_pair(name, email);
+  }();
+  return who;
+}
 
 class Writer {
  public:
   Writer() {
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     check(H5Pset_fapl_core(fapl, 1 << 16, 0), "set the in-memory driver");
-    // Oldest compatible format: Debian's h5py, MDAnalysis and h5dump all read it.
-    file_ = H5Fcreate("shearjam-image.h5", H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    // The HDF5 1.8 file format: its metadata (superblock, object headers) carries checksums,
+    // as Fletcher32 does for the data; every HDF5 since 1.8 (h5py, MDAnalysis, h5dump) reads it.
+    check(H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18), "select the HDF5 1.8 format");
+    Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);  // the root group: no timestamps either
+    check(H5Pset_obj_track_times(fcpl, 0), "disable root group timestamps");
+    file_ = H5Fcreate("shearjam-image.h5", H5F_ACC_TRUNC, fcpl, fapl);
     if (file_ < 0) throw InternalError("HDF5 could not create an in-memory file");
     gcpl_ = H5Pcreate(H5P_GROUP_CREATE);
     check(H5Pset_obj_track_times(gcpl_, 0), "disable group timestamps");
-    dcpl_ = H5Pcreate(H5P_DATASET_CREATE);
-    check(H5Pset_obj_track_times(dcpl_, 0), "disable dataset timestamps");
   }
   ~Writer() {
     H5Pclose(gcpl_);
-    H5Pclose(dcpl_);
     if (file_ >= 0) H5Fclose(file_);
   }
 
@@ -66,30 +153,54 @@ class Writer {
     return g;
   }
 
-  void dataset(hid_t parent, const std::string& name, hid_t type, const std::vector<hsize_t>& dims,
-               const void* buf) {
+  // Every non-empty array is chunked with the Fletcher32 checksum filter, so a flipped bit in
+  // the data is a read error, not a different number. Chunks of at most ~1 MiB (whole frames
+  // when they fit). Scalars are compact: stored in their object header, which is checksummed.
+  hid_t dataset(hid_t parent, const std::string& name, hid_t type, const std::vector<hsize_t>& dims,
+                const void* buf) {
+    Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    check(H5Pset_obj_track_times(dcpl, 0), "disable dataset timestamps");
+    size_t count = 1;
+    for (hsize_t d : dims) count *= d;
+    if (dims.empty()) {
+      if (H5Tget_size(type) < 60000) check(H5Pset_layout(dcpl, H5D_COMPACT), "use a compact layout");
+    } else if (count > 0) {
+      std::vector<hsize_t> chunk = dims;
+      const size_t limit = (1u << 20) / H5Tget_size(type);
+      size_t size = count;
+      for (size_t k = 0; k < chunk.size() && size > limit; ++k) {
+        const size_t rest = size / chunk[k];  // elements per index of this dimension
+        chunk[k] = std::max<hsize_t>(1, limit / std::max<size_t>(1, rest));
+        size = rest * chunk[k];
+      }
+      check(H5Pset_chunk(dcpl, (int)chunk.size(), chunk.data()), "set the chunk shape");
+      check(H5Pset_fletcher32(dcpl), "enable the Fletcher32 checksum");
+    }
     Handle space(dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple((int)dims.size(), dims.data(), nullptr),
                  H5Sclose);
-    Handle ds(H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, dcpl_, H5P_DEFAULT), H5Dclose);
-    if (!ds.ok()) throw InternalError("HDF5 could not create dataset " + name);
-    bool empty = false;
-    for (hsize_t d : dims) empty |= d == 0;
-    if (!empty) check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf), "write a dataset");
+    hid_t ds = H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    if (ds < 0) throw InternalError("HDF5 could not create dataset " + name);
+    datasets_.emplace_back(ds);
+    if (count > 0) check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf), "write a dataset");
+    return ds;
   }
-  void doubles(hid_t parent, const std::string& name, const std::vector<hsize_t>& dims, const double* buf) {
-    dataset(parent, name, H5T_NATIVE_DOUBLE, dims, buf);
+  hid_t doubles(hid_t parent, const std::string& name, const std::vector<hsize_t>& dims, const double* buf) {
+    return dataset(parent, name, H5T_NATIVE_DOUBLE, dims, buf);
   }
 
+  // Fixed-length ASCII strings (H5MD 1.1 asks for them in its attributes).
   void string_attr(hid_t obj, const std::string& name, const std::vector<std::string>& values, bool array) {
+    size_t width = 1;
+    for (const auto& v : values) width = std::max(width, v.size() + 1);
     Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(type, H5T_VARIABLE);
-    H5Tset_cset(type, H5T_CSET_UTF8);
+    check(H5Tset_size(type, width), "size a string type");
+    check(H5Tset_strpad(type, H5T_STR_NULLTERM), "terminate a string type");
     hsize_t n = values.size();
     Handle space(array ? H5Screate_simple(1, &n, nullptr) : H5Screate(H5S_SCALAR), H5Sclose);
     Handle attr(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    std::vector<const char*> ptrs;
-    for (const auto& v : values) ptrs.push_back(v.c_str());
-    check(H5Awrite(attr, type, ptrs.data()), "write a string attribute");
+    std::vector<char> buf(width * values.size(), '\0');
+    for (size_t k = 0; k < values.size(); ++k) std::memcpy(&buf[k * width], values[k].data(), values[k].size());
+    check(H5Awrite(attr, type, buf.data()), "write a string attribute");
   }
   void int_attr(hid_t obj, const std::string& name, const std::vector<int>& values, bool array) {
     hsize_t n = values.size();
@@ -97,24 +208,60 @@ class Writer {
     Handle attr(H5Acreate2(obj, name.c_str(), H5T_NATIVE_INT, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
     check(H5Awrite(attr, H5T_NATIVE_INT, values.data()), "write an integer attribute");
   }
+  // Units are variable-length strings, unlike H5MD's units module asks: MDAnalysis compares
+  // them as Python str, and h5py reads fixed-length strings as bytes (b"ps" is not "ps").
+  void unit_attrs(hid_t obj, const Unit* u) {
+    if (!u) return;
+    variable_string_attr(obj, "unit", u->label);
+    variable_string_attr(obj, "reduced_unit", u->reduced);
+  }
+  void variable_string_attr(hid_t obj, const std::string& name, const std::string& value) {
+    Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+    check(H5Tset_size(type, H5T_VARIABLE), "size a string type");
+    check(H5Tset_cset(type, H5T_CSET_UTF8), "set UTF-8");
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle attr(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    const char* p = value.c_str();
+    check(H5Awrite(attr, type, &p), "write a string attribute");
+  }
+  // A scalar fixed-length string (h5py reads it as bytes; json.loads takes them).
   void string_dataset(hid_t parent, const std::string& name, const std::string& text) {
     Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(type, H5T_VARIABLE);
-    H5Tset_cset(type, H5T_CSET_UTF8);
-    const char* p = text.c_str();
-    dataset(parent, name, type, {}, &p);
+    check(H5Tset_size(type, text.size() + 1), "size a string type");
+    check(H5Tset_cset(type, H5T_CSET_UTF8), "set UTF-8");
+    dataset(parent, name, type, {}, text.c_str());
   }
 
-  // An H5MD time-dependent element: step, time, value.
-  void element(hid_t parent, const std::string& name, const std::vector<int64_t>& step,
-               const std::vector<double>& time, const std::vector<hsize_t>& value_dims, const double* value) {
+  // An H5MD time-dependent element: step, time, value. With `clock` (an element already
+  // written), step and time are hard links to its datasets, as H5MD 1.1 asks of box/edges.
+  hid_t element(hid_t parent, const std::string& name, const std::vector<int64_t>& step,
+                const std::vector<double>& time, const TimeMeaning& meaning, const std::vector<hsize_t>& value_dims,
+                const double* value, const Unit* unit, hid_t clock = -1) {
     hid_t g = group(parent, name);
-    dataset(g, "step", H5T_NATIVE_INT64, {step.size()}, step.data());
-    doubles(g, "time", {time.size()}, time.data());
-    doubles(g, "value", value_dims, value);
+    if (clock >= 0) {
+      check(H5Lcreate_hard(clock, "step", g, "step", H5P_DEFAULT, H5P_DEFAULT), "link step");
+      check(H5Lcreate_hard(clock, "time", g, "time", H5P_DEFAULT, H5P_DEFAULT), "link time");
+    } else {
+      dataset(g, "step", H5T_NATIVE_INT64, {step.size()}, step.data());
+      hid_t t = doubles(g, "time", {time.size()}, time.data());
+      unit_attrs(t, meaning.unit);
+      variable_string_attr(t, "quantity", meaning.quantity);
+    }
+    unit_attrs(doubles(g, "value", value_dims, value), unit);
+    return g;
+  }
+
+  void object_reference_attr(hid_t obj, const std::string& name, const std::string& target) {
+    hobj_ref_t ref;
+    check(H5Rcreate(&ref, file_, target.c_str(), H5R_OBJECT, -1), "reference " + target);
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle attr(H5Acreate2(obj, name.c_str(), H5T_STD_REF_OBJ, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    check(H5Awrite(attr, H5T_STD_REF_OBJ, &ref), "write an object reference");
   }
 
   std::vector<unsigned char> image() {
+    for (hid_t d : datasets_) H5Dclose(d);
+    datasets_.clear();
     for (auto it = open_.rbegin(); it != open_.rend(); ++it) H5Gclose(*it);
     open_.clear();
     check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush the in-memory file");
@@ -122,15 +269,44 @@ class Writer {
     if (size <= 0) throw InternalError("HDF5 returned an empty file image");
     std::vector<unsigned char> buf((size_t)size);
     if (H5Fget_file_image(file_, buf.data(), buf.size()) != size) throw InternalError("HDF5 file image is short");
+    fix_superblock_checksum(buf);
     return buf;
   }
 
   hid_t file() const { return file_; }
 
  private:
-  hid_t file_ = -1, gcpl_ = -1, dcpl_ = -1;
-  std::vector<hid_t> open_;
+  // HDF5 1.10's H5Fget_file_image clears the "open for writing" flag of a version 2 superblock
+  // in the image but leaves the checksum computed with the flag set, so no reader opens it
+  // ("incorrect metadata checksum"). Recompute it (layout: signature 8, version, offset size,
+  // length size, flags, 4 addresses, checksum).
+  static void fix_superblock_checksum(std::vector<unsigned char>& buf) {
+    if (buf.size() < 12 || (buf[8] != 2 && buf[8] != 3)) return;
+    const size_t at = 12 + 4 * (size_t)buf[9];
+    if (buf.size() < at + 4) return;
+    const uint32_t sum = H5_checksum_lookup3(buf.data(), at, 0);
+    for (int k = 0; k < 4; ++k) buf[at + k] = (unsigned char)(sum >> (8 * k));
+  }
+  void check(herr_t status, const std::string& what) const {
+    if (status < 0) throw InternalError("HDF5 failed to " + what);
+  }
+  hid_t file_ = -1, gcpl_ = -1;
+  std::vector<hid_t> open_, datasets_;
 };
+
+// The rows of `s` at the frames' steps (the last row of a step recorded twice); false when
+// some frame's step was not recorded.
+bool at_frames(const Series& s, const std::vector<int64_t>& steps, std::vector<double>& out) {
+  std::map<int64_t, size_t> row;
+  for (size_t k = 0; k < s.size(); ++k) row[s.step[k]] = k;
+  out.clear();
+  for (int64_t st : steps) {
+    auto it = row.find(st);
+    if (it == row.end()) return false;
+    out.insert(out.end(), s.value.begin() + it->second * s.width, s.value.begin() + (it->second + 1) * s.width);
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -138,14 +314,17 @@ std::vector<unsigned char> h5md_image(const ParticleData& data) {
   validate(data, data.source);
   Writer w;
   const size_t n = data.size(), t = data.frames.size();
+  const TimeMeaning meaning = time_meaning(data);
 
   hid_t h5md = w.group(w.file(), "h5md");
   w.int_attr(h5md, "version", {1, 1}, true);
   hid_t creator = w.group(h5md, "creator");
   w.string_attr(creator, "name", {"shearjam"}, false);
   w.string_attr(creator, "version", {version_string()}, false);
-  hid_t author = w.group(h5md, "author");
-  w.string_attr(author, "name", {"shearjam"}, false);
+  hid_t author_group = w.group(h5md, "author");
+  const auto [author_name, author_email] = author();
+  w.string_attr(author_group, "name", {author_name}, false);
+  if (!author_email.empty()) w.string_attr(author_group, "email", {author_email}, false);
 
   std::vector<int64_t> steps(t);
   std::vector<double> times(t);
@@ -153,6 +332,18 @@ std::vector<unsigned char> h5md_image(const ParticleData& data) {
 
   hid_t particles = w.group(w.file(), "particles");
   hid_t all = w.group(particles, "all");
+
+  auto per_particle_vectors = [&](const char* name, auto&& get) {
+    std::vector<double> buf(t * n * 3);
+    for (size_t f = 0; f < t; ++f)
+      for (size_t i = 0; i < n; ++i)
+        for (int k = 0; k < 3; ++k) buf[(f * n + i) * 3 + k] = get(data.frames[f], i, k);
+    return w.element(all, name, steps, times, meaning, {t, n, 3}, buf.data(), unit_of(name));
+  };
+  const hid_t position = per_particle_vectors("position", [](const Frame& f, size_t i, int k) { return f.position[i][k]; });
+  if (!data.frames[0].velocity.empty())
+    per_particle_vectors("velocity", [](const Frame& f, size_t i, int k) { return f.velocity[i][k]; });
+
   hid_t box = w.group(all, "box");
   w.int_attr(box, "dimension", {3}, false);
   w.string_attr(box, "boundary", {"periodic", "periodic", "periodic"}, true);
@@ -163,19 +354,21 @@ std::vector<unsigned char> h5md_image(const ParticleData& data) {
       for (int c = 0; c < 3; ++c) edges[f * 9 + r * 3 + c] = e(r, c);
     strain[f] = data.frames[f].box.shear_strain();
   }
-  w.element(box, "edges", steps, times, {t, 3, 3}, edges.data());
-  w.element(box, "shear_strain", steps, times, {t}, strain.data());
+  w.element(box, "edges", steps, times, meaning, {t, 3, 3}, edges.data(), &kLength, position);
+  w.element(box, "shear_strain", steps, times, meaning, {t}, strain.data(), &kNone, position);
 
-  auto per_particle_vectors = [&](const char* name, Positions Frame::*member) {
-    std::vector<double> buf(t * n * 3);
-    for (size_t f = 0; f < t; ++f)
-      for (size_t i = 0; i < n; ++i)
-        for (int k = 0; k < 3; ++k) buf[(f * n + i) * 3 + k] = (data.frames[f].*member)[i][k];
-    w.element(all, name, steps, times, {t, n, 3}, buf.data());
-  };
-  per_particle_vectors("position", &Frame::position);
-  if (!data.frames[0].velocity.empty()) per_particle_vectors("velocity", &Frame::velocity);
-  for (const auto& [name, first] : data.frames[0].scalars) {
+  // Angular velocity is one [N][3] element (dem-friction keeps it as three scalars in memory).
+  const char* const omega[3] = {"angular_velocity_x", "angular_velocity_y", "angular_velocity_z"};
+  const auto& first_scalars = data.frames[0].scalars;
+  const bool has_omega = first_scalars.count(omega[0]) && first_scalars.count(omega[1]) && first_scalars.count(omega[2]);
+  for (const Frame& f : data.frames)
+    for (const char* name : omega)
+      if (has_omega && !f.scalars.count(name)) throw InternalError(std::string(name) + " missing in some frames");
+  if (has_omega)
+    per_particle_vectors("angular_velocity",
+                         [&](const Frame& f, size_t i, int k) { return f.scalars.at(omega[k])[i]; });
+  for (const auto& [name, first] : first_scalars) {
+    if (has_omega && name.rfind("angular_velocity_", 0) == 0 && name.size() == 18) continue;
     std::vector<double> buf;
     buf.reserve(t * n);
     for (const Frame& f : data.frames) {
@@ -183,35 +376,48 @@ std::vector<unsigned char> h5md_image(const ParticleData& data) {
       if (it == f.scalars.end()) throw InternalError("per-particle '" + name + "' missing in some frames");
       buf.insert(buf.end(), it->second.begin(), it->second.end());
     }
-    w.element(all, name, steps, times, {t, n}, buf.data());
+    w.element(all, name, steps, times, meaning, {t, n}, buf.data(), unit_of(name), position);
   }
-  w.doubles(all, "diameter", {n}, data.diameter.data());
+  w.unit_attrs(w.doubles(all, "diameter", {n}, data.diameter.data()), &kLength);
 
   if (!data.contacts.empty()) {
     hid_t conn = w.group(w.file(), "connectivity");
     std::vector<int> pairs;
     for (const auto& p : data.contacts.pairs) pairs.push_back(p[0]), pairs.push_back(p[1]);
-    w.dataset(conn, "contacts", H5T_NATIVE_INT, {data.contacts.pairs.size(), 2}, pairs.data());
-    Handle ds(H5Dopen2(conn, "contacts", H5P_DEFAULT), H5Dclose);
-    w.string_attr(ds, "particles_group", {"/particles/all"}, false);
+    hid_t ds = w.dataset(conn, "contacts", H5T_NATIVE_INT, {data.contacts.pairs.size(), 2}, pairs.data());
+    w.object_reference_attr(ds, "particles_group", "/particles/all");
     if (!data.contacts.data.empty()) {
       hid_t cd = w.group(conn, "contact_data");
-      for (const auto& [name, v] : data.contacts.data) w.doubles(cd, name, {v.size()}, v.data());
+      for (const auto& [name, v] : data.contacts.data) w.unit_attrs(w.doubles(cd, name, {v.size()}, v.data()), unit_of(name));
     }
   }
 
-  if (!data.observables.empty()) {
-    hid_t obs = w.group(w.file(), "observables");
-    for (const auto& [name, s] : data.observables) {
-      std::vector<hsize_t> dims{s.size()};
-      if (s.width > 1) dims.push_back((hsize_t)s.width);
-      if (s.value.size() != s.size() * (size_t)s.width) throw InternalError("observable '" + name + "' is ragged");
-      w.element(obs, name, s.step, s.time, dims, s.value.data());
+  // /observables holds one row per frame (step and time are those of position), which is what
+  // MDAnalysis expects (its ts.data[name] at frame k is row k): the strain of every frame, and
+  // each recorded series at the frames' steps when every frame's step was recorded. The series
+  // at full resolution are in /series (same layout; their own step and time).
+  hid_t obs = w.group(w.file(), "observables");
+  w.element(obs, "shear_strain", steps, times, meaning, {t}, strain.data(), &kNone, position);
+  hid_t series = w.group(w.file(), "series");
+  for (const auto& [name, s] : data.observables) {
+    std::vector<hsize_t> dims{s.size()};
+    if (s.width > 1) dims.push_back((hsize_t)s.width);
+    if (s.value.size() != s.size() * (size_t)s.width) throw InternalError("observable '" + name + "' is ragged");
+    w.element(series, name, s.step, s.time, meaning, dims, s.value.data(), unit_of(name));
+    std::vector<double> rows;
+    if (name != "shear_strain" && at_frames(s, steps, rows)) {
+      std::vector<hsize_t> fdims{t};
+      if (s.width > 1) fdims.push_back((hsize_t)s.width);
+      w.element(obs, name, steps, times, meaning, fdims, rows.data(), unit_of(name), position);
     }
   }
 
   hid_t params = w.group(w.file(), "parameters");
   w.string_dataset(params, "provenance", data.provenance.dump(1));
+  // MDAnalysis builds its topology from /particles/trajectory (a fixed name in its reader):
+  // a second hard link to the same group, so `mda.Universe(file, format="H5MD")` works.
+  if (H5Lcreate_hard(all, ".", particles, "trajectory", H5P_DEFAULT, H5P_DEFAULT) < 0)
+    throw InternalError("HDF5 failed to link /particles/trajectory");
   return w.image();
 }
 
@@ -262,11 +468,25 @@ class Reader {
     for (hsize_t d : dims) count *= d;
     out.resize(count);
     if (count > 0 && H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
-      fail("cannot read dataset " + path + " (truncated file?)");
+      fail(checksum_failed() ? "dataset " + path + " fails its Fletcher32 checksum (the file is corrupt)"
+                             : "cannot read dataset " + path + " (truncated file?)");
     return dims;
   }
   std::vector<hsize_t> doubles(hid_t loc, const std::string& path, std::vector<double>& out) const {
     return read(loc, path, out, H5T_NATIVE_DOUBLE);
+  }
+
+  // Whether the error HDF5 just recorded is a failed Fletcher32 checksum.
+  static bool checksum_failed() {
+    bool found = false;
+    H5Ewalk2(
+        H5E_DEFAULT, H5E_WALK_DOWNWARD,
+        [](unsigned, const H5E_error2_t* e, void* flag) -> herr_t {
+          if (e->desc && std::strstr(e->desc, "Fletcher32")) *static_cast<bool*>(flag) = true;
+          return 0;
+        },
+        &found);
+    return found;
   }
 
   std::string string_dataset(const std::string& path) const {
@@ -401,7 +621,7 @@ ParticleData h5md_parse(const std::vector<unsigned char>& bytes, const std::stri
 
   // Per-particle scalars: any other element of shape [T,N].
   static const char* known[] = {"box", "position", "velocity", "diameter", "species", "image", "id", "mass",
-                                "force", "charge"};
+                                "force", "charge", "angular_velocity"};
   for (const std::string& name : r.children(group)) {
     bool skip = false;
     for (const char* k : known) skip |= name == k;
@@ -410,6 +630,19 @@ ParticleData h5md_parse(const std::vector<unsigned char>& bytes, const std::stri
     const auto d = r.element(group + "/" + name, v);
     if (d.size() != 2 || d[0] != t || d[1] != n) continue;
     for (size_t f = 0; f < t; ++f) data.frames[f].scalars[name].assign(v.begin() + f * n, v.begin() + (f + 1) * n);
+  }
+
+  // Angular velocity: one [T,N,3] element (files before 0.2 had three scalars, read above).
+  if (r.exists(r.file(), group + "/angular_velocity")) {
+    std::vector<double> w;
+    const auto d = r.element(group + "/angular_velocity", w);
+    if (d.size() != 3 || d[0] != t || d[1] != n || d[2] != 3) r.fail(group + "/angular_velocity is not a [T,N,3] array");
+    for (size_t f = 0; f < t; ++f)
+      for (int k = 0; k < 3; ++k) {
+        std::vector<double>& col = data.frames[f].scalars[std::string("angular_velocity_") + "xyz"[k]];
+        col.resize(n);
+        for (size_t i = 0; i < n; ++i) col[i] = w[(f * n + i) * 3 + k];
+      }
   }
 
   if (r.exists(r.file(), group + "/diameter")) {
@@ -430,9 +663,12 @@ ParticleData h5md_parse(const std::vector<unsigned char>& bytes, const std::stri
         r.doubles(r.file(), "/connectivity/contact_data/" + name, data.contacts.data[name]);
   }
 
-  if (r.exists(r.file(), "/observables"))
-    for (const std::string& name : r.children("/observables")) {
-      const std::string p = "/observables/" + name;
+  // The recorded series: /series (one row per recorded step); files before 0.2 kept them in
+  // /observables, which now holds only rows aligned with the frames (derived, not read back).
+  const std::string series_group = r.exists(r.file(), "/series") ? "/series" : "/observables";
+  if (r.exists(r.file(), series_group))
+    for (const std::string& name : r.children(series_group)) {
+      const std::string p = series_group + "/" + name;
       if (!r.is_group(r.file(), p) || !r.exists(r.file(), p + "/value")) continue;
       Series s;
       const auto d = r.doubles(r.file(), p + "/value", s.value);

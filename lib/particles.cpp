@@ -78,4 +78,21 @@ void check_no_overlaps(const ParticleData& data, const std::string& where, doubl
   }
 }
 
+StateStatus state_status(const ParticleData& data) {
+  StateStatus st;
+  if (!data.provenance.is_array()) return st;
+  for (auto it = data.provenance.rbegin(); it != data.provenance.rend(); ++it) {
+    if (!it->is_object() || !it->contains("result") || !(*it)["result"].is_object()) continue;
+    const json& result = (*it)["result"];
+    if (!result.contains("state") || !result["state"].is_object()) continue;
+    const json& state = result["state"];
+    st.tool = it->value("tool", "");
+    st.stopped = state.value("stopped", "");
+    const bool done = state.contains("complete") && state["complete"].is_boolean() && state["complete"].get<bool>();
+    st.completeness = done ? Completeness::complete : Completeness::incomplete;
+    return st;
+  }
+  return st;
+}
+
 }  // namespace sj

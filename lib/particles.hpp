@@ -55,11 +55,26 @@ struct ParticleData {
   std::map<std::string, Series> observables;
   json provenance = json::array();  // oldest record first
   std::string source;               // where it was read from ("-" for stdin); for messages
+  std::vector<std::string> notes;   // the reader's warnings (e.g. no diameters in the file), to be logged
 
   size_t size() const { return diameter.size(); }
   Frame& last() { return frames.back(); }
   const Frame& last() const { return frames.back(); }
 };
+
+// Whether the state held is finished. A tool that can stop part-way (aqs-shear: checkpoints,
+// a failed minimisation, a signal) records result.state.complete in its provenance record;
+// the latest record that has a state decides. Files whose chain has no such record (gen-hs,
+// ls-compress outputs, foreign files) are `not_recorded`. What to do with an incomplete
+// state (refuse it unless asked) is the tool's business (lib/cli).
+enum class Completeness { complete, incomplete, not_recorded };
+struct StateStatus {
+  Completeness completeness = Completeness::not_recorded;
+  std::string tool;     // the tool whose record decided ("" when not recorded)
+  std::string stopped;  // why it stopped ("strain reached", "checkpoint", "minimisation failed", ...)
+  bool complete() const { return completeness != Completeness::incomplete; }
+};
+StateStatus state_status(const ParticleData& data);
 
 // Sum of sphere volumes over the box volume.
 double packing_fraction(const std::vector<double>& diameter, const Box& box);

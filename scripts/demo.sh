@@ -27,7 +27,7 @@ sj-convert --info "$out/fluid-0.45.h5" > "$out/fluid-0.45.info.json"
 import h5py, json, sys
 f = h5py.File(sys.argv[1])
 prov = json.loads(f["parameters/provenance"][()])
-p, e = f["observables/reduced_pressure/value"][-1]
+p, e = f["series/reduced_pressure/value"][-1]
 cs = (1 + .45 + .45**2 - .45**3) / (1 - .45) ** 3
 print(f"   P/(rho kT) at phi = 0.45: {p:.3f} +- {e:.3f} (Carnahan-Starling {cs:.4f})")
 print("   provenance chain:", " -> ".join(r["tool"] for r in prov))

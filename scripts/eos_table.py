@@ -11,7 +11,8 @@ for path in snakemake.input:
     with h5py.File(path, "r") as f:
         prov = json.loads(f["parameters/provenance"][()])
         phi = float(prov[-1]["result"]["work"]["phi"])
-        p, _ = f["observables/reduced_pressure/value"][-1]
+        g = f["series"] if "series" in f else f["observables"]   # /series since 0.2
+        p, _ = g["reduced_pressure/value"][-1]
         by_phi[round(phi, 6)].append(float(p))
 
 with open(snakemake.output[0], "w", newline="") as out:

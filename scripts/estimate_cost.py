@@ -339,8 +339,9 @@ def steady_section(states, since):
             reached = rec["result"]["error"]["steady_state"]["reached"]
             out = {"reached": reached}
             for q in ["contact_number_geometric", "shear_stress_before"]:
-                t = f["observables/%s/time" % q][...]
-                v = f["observables/%s/value" % q][...]
+                g = f["series"] if "series" in f else f["observables"]   # /series since 0.2
+                t = g["%s/time" % q][...]
+                v = g["%s/value" % q][...]
                 w = v[t >= since - 1e-12]
                 h = len(w) // 2
                 out[q] = (block_mean(list(w[:h])), block_mean(list(w[h:])))

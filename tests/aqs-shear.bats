@@ -31,7 +31,7 @@ setup() {
 @test "aqs-shear: the series has one row per step, strain exact, stress and Z recorded" {
   run -0 --separate-stderr t aqs-shear --dgamma 1e-3 --strain 0.2 "$FIX/hs058.h5" -o out.h5 --series s.csv
   [ "$(summary_field "d['work']['steps']")" = 200 ]
-  run -0 h5 out.h5 "o = f['observables']; t = o['shear_stress_before/time'][:]; print(len(t), t[-1], f['particles/all/box/shear_strain/value'][-1])"
+  run -0 h5 out.h5 "o = f['series']; t = o['shear_stress_before/time'][:]; print(len(t), t[-1], f['particles/all/box/shear_strain/value'][-1])"
   assert_output "201 0.2 0.2"
   # CSV: header + 201 rows; the residual never exceeds ftol.
   run -0 $PY -c "import numpy as np; d = np.genfromtxt('s.csv', delimiter=',', names=True, skip_header=1); print(len(d), bool((d['residual_force'] <= 1e-10).all()), bool((d['contact_number_geometric'] >= d['contact_number']).all()))"
@@ -61,7 +61,7 @@ setup() {
 import h5py, numpy as np
 a, b = h5py.File('full.h5', 'r'), h5py.File('part.h5', 'r')
 same = np.array_equal(a['particles/all/position/value'][-1], b['particles/all/position/value'][-1])
-obs = all(np.array_equal(a['observables'][k]['value'][:], b['observables'][k]['value'][:]) for k in a['observables'])
+obs = all(np.array_equal(a['series'][k]['value'][:], b['series'][k]['value'][:]) for k in a['series'])
 print(same, obs)"
   assert_output "True True"
   # Physics options cannot change on resume; a complete run cannot be resumed.

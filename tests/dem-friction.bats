@@ -32,9 +32,9 @@ setup() {
 p = json.loads(f['parameters/provenance'][()])
 a = f['particles/all']
 print([r['tool'] for r in p], 'wall_s' in p[-1]['result'], p[-1]['result']['error']['energy_balance'] < 1e-6)
-print(a['position/value'].shape[0], a['velocity/value'].shape == a['position/value'].shape, 'angular_velocity_z' in a)
-t = f['observables/energy/time'][:]
-print(len(t), t[0], t[-1], f['observables/surviving_contacts/value'][0])"
+print(a['position/value'].shape[0], a['velocity/value'].shape == a['position/value'].shape, 'angular_velocity' in a)
+t = f['series/energy/time'][:]
+print(len(t), t[0], t[-1], f['series/surviving_contacts/value'][0])"
   assert_line --index 0 "['aqs-shear', 'aqs-shear', 'dem-friction'] True True"
   assert_line --index 1 "2 True True"
   assert_line --index 2 "11 0.0 5.0 1.0"
@@ -65,7 +65,7 @@ print(len(t), t[0], t[-1], f['observables/surviving_contacts/value'][0])"
   run -0 --separate-stderr t dem-friction --mu 0 --time 5 "$FIX/jammed066.h5" -o frictionless.h5
   [ "$(summary_field "d['work']['tangential_springs']")" = 0 ]
   [ "$(summary_field "d['work']['rotation']")" = False ]
-  run -0 h5 frictionless.h5 "print('angular_velocity_x' in f['particles/all'], float(np.abs(f['observables/rotational_energy/value'][:]).max()))"
+  run -0 h5 frictionless.h5 "print('angular_velocity' in f['particles/all'], float(np.abs(f['series/rotational_energy/value'][:]).max()))"
   assert_output "False 0.0"
   run -0 --separate-stderr t dem-friction --mu 1 --time 5 "$FIX/jammed066.h5" -o friction.h5
   run -0 $PY -c "print($(summary_field "d['work']['tangential_springs']") > 300)"
@@ -169,7 +169,7 @@ subprocess.run(["timeout", "60", "dem-friction", "--mu", "0.5", "--compress", "0
 lam = np.loadtxt("final.txt", skiprows=9)
 a = h5py.File("dem.h5", "r")["particles/all"]
 v = a["velocity/value"][-1]
-w = np.stack([a["angular_velocity_" + c + "/value"][-1] for c in "xyz"], axis=1)
+w = a["angular_velocity/value"][-1]
 dv = np.abs(v - lam[:, 1:4]).max() / np.abs(lam[:, 1:4]).max()
 dw = np.abs(w - lam[:, 4:7]).max() / np.abs(lam[:, 4:7]).max()
 print(dv < 1e-4, dw < 1e-4, np.abs(lam[:, 4:7]).max() > 0.1, dv, dw)

@@ -31,7 +31,7 @@ PY
 import h5py, json, numpy as np
 f = h5py.File("chain.h5", "r")
 assert list(f["h5md"].attrs["version"]) == [1, 1]
-assert f["h5md/creator"].attrs["name"] == "shearjam"
+assert f["h5md/creator"].attrs["name"] == b"shearjam"   # fixed-length ASCII (H5MD 1.1)
 edges = f["particles/all/box/edges/value"][-1]
 pos = f["particles/all/position/value"][-1]
 assert pos.shape == (80, 3) and pos.dtype == np.float64

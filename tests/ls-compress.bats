@@ -50,7 +50,7 @@ f = h5py.File('jammed.h5')
 gap = f['connectivity/contact_data/gap'][:]; pairs = f['connectivity/contacts'][:]
 dia = f['particles/all/diameter'][:]
 print(len(gap) == len(pairs) > 256, gap.min() >= 0, gap.max() < 1e-9 * dia.mean() * (1 + 1e-6),
-      np.ptp(dia) == 0, 'reduced_pressure' in f['observables'])"
+      np.ptp(dia) == 0, 'reduced_pressure' in f['series'])"
   assert_output "True True True True True"
   head -n 1 trace.csv | grep -q '^cycle,collisions,time,wall_s,phi,reduced_pressure,relative_growth$'
   [[ $(wc -l < trace.csv) -gt 10 ]]

@@ -231,10 +231,10 @@ assert all(0 <= float(r['Z']) < 12 and float(r['paper_Z']) > 0 for r in rows), r
 assert all(r['seeds'] == '2' and float(r['Z_err']) == max(float(r['Z_err_pooled']), float(r['Z_err_seeds'])) for r in rows), rows
 f = h5py.File('results/shear/n~64/phi~0.50/dgamma~1e-3/mu~0/damping~0/seed~1.h5', 'r')
 assert abs(f['particles/all/box/shear_strain/value'][-1] - 0.2) < 1e-12
-assert len(f['observables/shear_stress_before/value']) == 201
+assert len(f['series/shear_stress_before/value']) == 201
 # The LS route: a jammed packing (unit mean diameter) decompressed to exactly 0.61.
 j = h5py.File('results/jammed/N64/seed1.h5', 'r')
-assert 0.60 < j['observables/phi/value'][-1] < 0.66
+assert 0.60 < j['series/phi/value'][-1] < 0.66
 import json, subprocess
 phi = json.loads(subprocess.run(['bin/sj-convert', '--info', 'results/fluid/N64/phi0.61_seed1.h5'], capture_output=True, text=True).stdout)['phi']
 assert abs(phi - 0.61) < 1e-9, phi
@@ -247,7 +247,7 @@ assert [r['configurations'] for r in g if r['dgamma'] == '2e-3'] == ['3'], g   #
 assert sorted(k[1:] for k in keys if k[3] != '0') == [(p, '1e-3', '1', z) for p in ['0.50', '0.61'] for z in ['0', '3']], keys
 assert all(r['configurations'] == '1' for r in g if r['mu'] != '0'), g
 e = h5py.File('results/shear/n~64/phi~0.50/dgamma~2e-3/mu~0/damping~0/seed~1.h5', 'r')
-assert len(e['observables/shear_stress_before/value']) == 101   # 0.2 / 2e-3 steps + the start
+assert len(e['series/shear_stress_before/value']) == 101   # 0.2 / 2e-3 steps + the start
 # Fig. 4: one row per (phi, damping, mu); the dilute state loses its contacts under friction
 # (the paper: no frictional jamming below ~0.55), and no run gains contacts it did not have.
 d = list(csv.DictReader(open('results/fig4.csv')))
