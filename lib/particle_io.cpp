@@ -3,8 +3,10 @@
 #include "errors.hpp"
 #include "extxyz.hpp"
 #include "h5md.hpp"
+#include "lammps_io.hpp"
 #include "stats.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -48,26 +50,47 @@ std::vector<unsigned char> read_all(const std::string& path) {
 }
 
 ParticleData read_particles(const std::string& path) {
+  std::vector<std::string> notes_;
   const std::string name = display_name(path);
   const std::vector<unsigned char> bytes = read_all(path);
   static const unsigned char hdf5_signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
   if (bytes.size() >= 8 && std::memcmp(bytes.data(), hdf5_signature, 8) == 0) return h5md_parse(bytes, name);
+  const std::string head(bytes.begin(), bytes.begin() + (long)std::min<size_t>(bytes.size(), 4096));
+  auto text = [&] { return std::string(bytes.begin(), bytes.end()); };
+  if (looks_like_lammps_dump(head)) {
+    ParticleData d = lammps_dump_parse(text(), name, notes_);
+    d.notes.swap(notes_);
+    return d;
+  }
   size_t k = 0;
   while (k < bytes.size() && (bytes[k] == ' ' || bytes[k] == '\t' || bytes[k] == '\n' || bytes[k] == '\r')) ++k;
+  // Extended XYZ: the first line is the particle count alone.
+  size_t e = k;
+  while (e < bytes.size() && std::isdigit(bytes[e])) ++e;
+  while (e < bytes.size() && (bytes[e] == ' ' || bytes[e] == '\t' || bytes[e] == '\r')) ++e;
+  const bool count_line = e > k && (e == bytes.size() || bytes[e] == '\n');
+  if (!count_line && looks_like_lammps_data(head)) {
+    ParticleData d = lammps_data_parse(text(), name, notes_);
+    d.notes.swap(notes_);
+    return d;
+  }
   if (k < bytes.size() && (std::isdigit(bytes[k]) || bytes[k] == '-' || bytes[k] == '+'))
-    return extxyz_parse(std::string(bytes.begin(), bytes.end()), name);
+    return extxyz_parse(text(), name);
   if (bytes.size() < 8 && bytes[0] == 0x89) throw DataError(name, "truncated HDF5 file");
-  throw DataError(name, "not an HDF5 (H5MD) or extended XYZ file");
+  throw DataError(name, "not an HDF5 (H5MD), extended XYZ or LAMMPS data/dump file");
 }
 
 Format output_format(const std::string& path, const std::string& requested) {
   if (requested == "h5md" || requested == "h5") return Format::h5md;
   if (requested == "xyz" || requested == "extxyz") return Format::extxyz;
-  if (requested != "auto") throw UsageError("--format must be h5md, xyz or auto, not '" + requested + "'");
+  if (requested == "lammps-data" || requested == "lammps") return Format::lammps_data;
+  if (requested != "auto")
+    throw UsageError("--format must be h5md, xyz, lammps-data or auto, not '" + requested + "'");
   auto ends = [&](const char* s) {
     const size_t n = std::strlen(s);
     return path.size() >= n && path.compare(path.size() - n, n, s) == 0;
   };
+  if (ends(".data") || ends(".lmp")) return Format::lammps_data;
   return ends(".xyz") || ends(".extxyz") ? Format::extxyz : Format::h5md;
 }
 
@@ -76,7 +99,7 @@ void write_particles(const std::string& path, const ParticleData& data, Format f
     const auto image = h5md_image(data);
     write_output(path, image.data(), image.size(), true);
   } else {
-    const std::string text = extxyz_text(data);
+    const std::string text = format == Format::extxyz ? extxyz_text(data) : lammps_data_text(data);
     write_output(path, text.data(), text.size(), false);
   }
 }

@@ -1,7 +1,8 @@
 // Reading and writing particle files by path, where "-" is stdin / stdout.
 //
-// The input format is recognised by its first bytes (the HDF5 signature, or a particle
-// count for extended XYZ), never by its name, so pipes work. Output goes through a
+// The input format is recognised by its first bytes (the HDF5 signature, a particle count
+// line for extended XYZ, "ITEM:" for a LAMMPS dump, an "N atoms" header line for a LAMMPS
+// data file), never by its name, so pipes work. Output goes through a
 // temporary file beside the target that is renamed on success: a failed run leaves no
 // partial file.
 #pragma once
@@ -12,7 +13,7 @@
 
 namespace sj {
 
-enum class Format { h5md, extxyz };
+enum class Format { h5md, extxyz, lammps_data };
 
 // All bytes of a file or of stdin ("-"). Throws NoInputError / DataError (empty).
 std::vector<unsigned char> read_all(const std::string& path);
@@ -21,7 +22,8 @@ std::string display_name(const std::string& path, bool output = false);
 
 ParticleData read_particles(const std::string& path);
 
-// Format from an explicit request ("h5md", "xyz", or "auto": by extension, else h5md).
+// Format from an explicit request ("h5md", "xyz", "lammps-data", or "auto": by extension
+// (.xyz/.extxyz, .data/.lmp), else h5md).
 Format output_format(const std::string& path, const std::string& requested);
 void write_particles(const std::string& path, const ParticleData& data, Format format);
 

@@ -1,5 +1,6 @@
-// sj-convert: particle files between H5MD and extended XYZ (for OVITO and ASE), and a
-// quick look at what a file holds. Any tool reads either format; this one writes both.
+// sj-convert: particle files between H5MD, extended XYZ (for OVITO and ASE) and LAMMPS data
+// files, and a quick look at what a file holds. Every tool reads H5MD, extended XYZ and LAMMPS
+// data and dump files; this one writes H5MD, extended XYZ and LAMMPS data (atom_style sphere).
 #include "cli.hpp"
 #include "particle_io.hpp"
 
@@ -9,18 +10,25 @@ using namespace sj;
 
 int main(int argc, char** argv) {
   Cli cli("sj-convert", "[options] [IN] [-o OUT]",
-          "Read a particle file (H5MD or extended XYZ, recognised by its first bytes; '-' or nothing\n"
-          "for stdin) and write it as extended XYZ (default) or H5MD. Provenance is kept and this\n"
-          "conversion appended. --info prints N, packing fraction, box, strain and provenance instead.");
+          "Read a particle file (H5MD, extended XYZ, LAMMPS data file with atom_style sphere or atomic,\n"
+          "or LAMMPS `dump custom` with id, x y z / xu yu zu / xs ys zs and radius or diameter; recognised\n"
+          "by its first bytes; '-' or nothing for stdin) and write it as extended XYZ (default), H5MD or\n"
+          "a LAMMPS data file (--format lammps-data, or OUT ending in .data: atom_style sphere, masses 1,\n"
+          "one frame, the last unless --frame). A file without diameters gets d = 1, with a warning.\n"
+          "Provenance is kept (H5MD) and this conversion appended. --info prints N, packing fraction, box,\n"
+          "strain, whether the state is complete, and provenance instead. Formats: h5md, xyz, lammps-data.");
   cli.positional("IN", "input particle file, '-' for stdin")
       .output_options()
       .option("frame", "K", "all", "write only frame K (0-based; negative counts from the end)")
       .flag("info", "print a JSON description of the file on stdout instead of converting")
       .example("gen-hs -n 500 --phi 0.45 | sj-convert > fluid.xyz")
       .example("sj-convert fluid.xyz -o fluid.h5")
-      .example("sj-convert --info sheared.h5");
+      .example("sj-convert --info sheared.h5")
+      .example("sj-convert steady.h5 --format lammps-data -o steady.data   # then read_data in LAMMPS")
+      .example("sj-convert dump.lammpstrj -o from-lammps.h5");
   return run_tool(cli, argc, argv, [&](Run& run) {
     ParticleData data = read_particles(cli.input());
+    for (const std::string& note : data.notes) run.log("warning: " + note);
     if (cli.str("frame") != "all") {
       long long k = cli.integer("frame");
       const long long t = (long long)data.frames.size();
@@ -45,6 +53,10 @@ int main(int argc, char** argv) {
       json obs = json::array();
       for (const auto& o : data.observables) obs.push_back(o.first);
       info["observables"] = obs;
+      const StateStatus st = state_status(data);
+      info["state"] = {{"complete", st.completeness == Completeness::not_recorded ? json(nullptr) : json(st.complete())},
+                       {"recorded_by", st.tool},
+                       {"stopped", st.stopped}};
       info["provenance"] = data.provenance;
       std::cout << info.dump(1) << "\n";
       run.summary(work, json{{"measure", "none (format conversion is exact)"}});

@@ -3,10 +3,14 @@
 #include "errors.hpp"
 #include "extxyz.hpp"
 #include "h5md.hpp"
+#include "lammps_io.hpp"
 #include "particles.hpp"
 #include "random.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
 
 using namespace sj;
 
@@ -78,6 +82,92 @@ TEST(H5md, TruncatedOrForeignBytesAreDataErrors) {
     std::vector<unsigned char> part(img.begin(), img.begin() + (long)cut);
     EXPECT_THROW(h5md_parse(part, "cut"), DataError) << cut;
   }
+}
+
+TEST(H5md, AngularVelocityIsOneElementAndReadsBackAsThreeScalars) {
+  ParticleData d = sample();
+  for (Frame& f : d.frames)
+    for (const char* c : {"angular_velocity_x", "angular_velocity_y", "angular_velocity_z"})
+      f.scalars[c] = std::vector<double>(d.size(), c[17] - 'x' + 0.25 + (double)f.step);
+  expect_equal(d, h5md_parse(h5md_image(d), "mem"));
+}
+
+TEST(H5md, FlippedDataByteIsAChecksumError) {
+  // Positions are the only values of this size in the file: find a run of their bytes.
+  ParticleData d = sample(50, 1);
+  const auto img = h5md_image(d);
+  const double x = d.frames[0].position[20][1];
+  unsigned char pattern[8];
+  std::memcpy(pattern, &x, 8);
+  auto at = std::search(img.begin(), img.end(), pattern, pattern + 8);
+  ASSERT_NE(at, img.end());
+  auto bad = img;
+  bad[(size_t)(at - img.begin()) + 3] ^= 0x01;  // a change in the 6th significant digit or so
+  try {
+    h5md_parse(bad, "flip.h5");
+    FAIL() << "a flipped position byte was read without error";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("Fletcher32"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("position"), std::string::npos) << e.what();
+  }
+}
+
+TEST(H5md, CompletenessOfTheStateIsExposed) {
+  ParticleData d = sample();
+  EXPECT_EQ(state_status(d).completeness, Completeness::not_recorded);
+  d.provenance.push_back(json{{"tool", "aqs-shear"}, {"result", {{"state", {{"complete", false}, {"stopped", "checkpoint"}}}}}});
+  d.provenance.push_back(json{{"tool", "sj-convert"}, {"result", {{"work", {{"n", 50}}}}}});
+  const StateStatus st = state_status(h5md_parse(h5md_image(d), "mem"));
+  EXPECT_EQ(st.completeness, Completeness::incomplete);
+  EXPECT_FALSE(st.complete());
+  EXPECT_EQ(st.tool, "aqs-shear");
+  EXPECT_EQ(st.stopped, "checkpoint");
+  d.provenance.push_back(json{{"tool", "aqs-shear"}, {"result", {{"state", {{"complete", true}}}}}});
+  EXPECT_EQ(state_status(d).completeness, Completeness::complete);
+}
+
+TEST(Lammps, DataFileRoundTripIsExactAndKeepsTheStrain) {
+  ParticleData d = sample(50, 1);  // strain 0.3: triclinic
+  for (Vec3& r : d.frames[0].position) r = d.frames[0].box.wrap(r);
+  std::vector<std::string> notes;
+  const std::string text = lammps_data_text(d);
+  ASSERT_TRUE(looks_like_lammps_data(text));
+  const ParticleData back = lammps_data_parse(text, "mem.data", notes);
+  EXPECT_TRUE(notes.empty());
+  EXPECT_EQ(back.diameter, d.diameter);
+  EXPECT_EQ(back.last().box.edges(), d.last().box.edges());
+  EXPECT_EQ(back.last().box.shear_strain(), 0.3);
+  for (size_t i = 0; i < d.size(); ++i) {
+    EXPECT_EQ(back.last().position[i], d.last().position[i]);
+    EXPECT_EQ(back.last().velocity[i], d.last().velocity[i]);
+  }
+}
+
+TEST(Lammps, TriclinicDumpBoundsGiveTheCell) {
+  // LAMMPS writes the bounding box: xlo_bound = xlo + min(0, xy, xz, xy + xz), etc.
+  const double xlo = 0.5, lx = 5, ly = 4, lz = 3, xy = -1, xz = 1.5, yz = 0.75;
+  const double bxlo = xlo + std::min({0.0, xy, xz, xy + xz}), bxhi = xlo + lx + std::max({0.0, xy, xz, xy + xz});
+  char text[1024];
+  std::snprintf(text, sizeof text,
+                "ITEM: TIMESTEP\n7\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS xy xz yz pp pp pp\n"
+                "%.17g %.17g %.17g\n%.17g %.17g %.17g\n0 %.17g %.17g\nITEM: ATOMS id xs ys zs diameter\n"
+                "2 0.5 0.5 0.5 1.2\n1 0 0 0 1\n",
+                bxlo, bxhi, xy, 0.0 + std::min(0.0, yz), ly + std::max(0.0, yz), xz, lz, yz);
+  std::vector<std::string> notes;
+  ASSERT_TRUE(looks_like_lammps_dump(text));
+  const ParticleData d = lammps_dump_parse(text, "mem.dump", notes);
+  const Box& b = d.last().box;
+  EXPECT_DOUBLE_EQ(b.lx(), lx);
+  EXPECT_DOUBLE_EQ(b.ly(), ly);
+  EXPECT_DOUBLE_EQ(b.lz(), lz);
+  EXPECT_EQ(b.xy(), xy);
+  EXPECT_EQ(b.xz(), xz);
+  EXPECT_EQ(b.yz(), yz);
+  EXPECT_EQ(d.last().step, 7);
+  EXPECT_EQ(d.diameter, (std::vector<double>{1, 1.2}));  // sorted by id
+  // scaled (0.5, 0.5, 0.5) is the cell's centre: H (1/2, 1/2, 1/2) from our origin
+  EXPECT_NEAR((d.last().position[1] - b.cartesian(Vec3(0.5, 0.5, 0.5))).norm(), 0, 1e-12);
+  EXPECT_TRUE(notes.empty());
 }
 
 TEST(Extxyz, RoundTripIsExact) {
