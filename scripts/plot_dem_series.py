@@ -1,21 +1,26 @@
 #!/usr/bin/python3
 """SI Figs. 3-5: contact shear stress and Z against time after the strain step, one curve per
 friction coefficient (mean over seeds), at one density and normal damping (dem.series)."""
-import h5py
+import os
+import sys
+
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sjio
+
 P = snakemake.params
-paths = iter(snakemake.input)   # order: mu, seed (one phi, one damping)
 fig, ax = plt.subplots(1, 2, figsize=(10, 4))
 for mu in P.mus:
     series = []
-    for _ in range(P.seeds):
-        with h5py.File(next(paths), "r") as f:
-            series.append({k: (f["observables/%s/time" % k][...], f["observables/%s/value" % k][...])
-                           for k in ["shear_stress_contact", "contact_number"]})
+    paths = sjio.select(snakemake.input, mu=mu, phi=P.phi, damping=P.damping)   # by each path's mu~, phi~, damping~
+    assert len(paths) == P.seeds, (mu, paths)
+    for path in paths:
+        st = sjio.State(path)
+        series.append({k: st.series(k)[1:] for k in ["shear_stress_contact", "contact_number"]})
     t = series[0]["contact_number"][0]
     for a, k in zip(ax, ["shear_stress_contact", "contact_number"]):
         a.plot(t, np.mean([s[k][1] for s in series], axis=0), label=r"$\mu = %s$" % mu)

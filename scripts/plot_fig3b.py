@@ -7,14 +7,18 @@ contacts of each configuration; the histogram pools the seeds. (a) log-log with 
 bins, (b) linear; a density with fewer than MIN_CONTACTS
 force-bearing contacts is listed, not drawn. Also writes the histograms (output.csv)."""
 import csv
-import h5py
+import os
+import sys
+
 import numpy as np
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sjio
+
 phis, seeds = snakemake.params.phis, snakemake.params.seeds
-paths = iter(snakemake.input)   # expand() order: phi, then seed
 LOG_EDGES = np.logspace(-4, 1.5, 34)
 LIN_EDGES = np.linspace(0, 5, 41)
 MIN_CONTACTS = 20
@@ -29,9 +33,10 @@ rows = []
 fig, ax = plt.subplots(1, 2, figsize=(9, 3.7))
 for i, phi in enumerate(phis):
     fs, confs, contacts = [], 0, 0
-    for _ in range(seeds):
-        with h5py.File(next(paths), "r") as h:
-            f = h["connectivity/contact_data/force"][...] if "connectivity/contact_data/force" in h else np.zeros(0)
+    paths = sjio.select(snakemake.input, phi=phi)   # by the phi~ of each path, not by position
+    assert len(paths) == seeds, (phi, paths)
+    for path in paths:
+        f = sjio.State(path).contacts()[1].get("force", np.zeros(0))
         f = f[f > 0]
         confs += 1
         contacts += len(f)

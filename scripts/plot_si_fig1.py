@@ -1,23 +1,28 @@
 #!/usr/bin/python3
 """SI Fig. 1: (a) geometric contact number Z and (b) shear stress before minimisation
 against strain, per density, averaged over seeds."""
-import h5py
+import os
+import sys
+
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sjio
+
 phis, seeds = snakemake.params.phis, snakemake.params.seeds
-files = iter(snakemake.input)
 fig, (a, b) = plt.subplots(1, 2, figsize=(8, 3.4))
 for phi in phis:
     z, s = [], []
-    for _ in range(seeds):
-        with h5py.File(next(files), "r") as f:
-            o = f["observables"]
-            strain = o["contact_number_geometric/time"][:]
-            z.append(o["contact_number_geometric/value"][:])
-            s.append(o["shear_stress_before/value"][:])
+    paths = sjio.select(snakemake.input, phi=phi)   # by the phi~ of each path, not by position
+    assert len(paths) == seeds, (phi, paths)
+    for path in paths:
+        st = sjio.State(path)
+        _, strain, zv = st.series("contact_number_geometric")   # aqs-shear: time is the strain
+        z.append(zv)
+        s.append(st.series("shear_stress_before")[2])
     m = min(map(len, z))
     stride = max(1, m // 400)  # enough points to draw
     a.plot(strain[:m:stride], np.mean([x[:m] for x in z], axis=0)[::stride], lw=1, label=r"$\phi$ = " + phi)

@@ -6,26 +6,28 @@ the verdict in every seed, open: not). Once Delta gamma exceeds d_gamma the stre
 linearly (slope: a shear modulus); below, it sits on the plateau set by the (1 + tol)
 compression. Table: results/si_fig7.csv."""
 import csv
-import json
+import os
+import sys
 
-import h5py
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sjio
+
 P = snakemake.params
-paths = iter(snakemake.input)   # order: d_gamma, Delta gamma, seed
 rows = []
 fig, ax = plt.subplots(figsize=(5.5, 4.2))
 for dg in P.dgs:
     xs, ys, jam = [], [], []
     for step in P.steps:
         s, j = [], []
-        for _ in range(P.seeds):
-            with h5py.File(next(paths), "r") as f:
-                rec = [r for r in json.loads(f["parameters/provenance"][()]) if r.get("tool") == "dem-friction"][-1]
-            w = rec["result"]["work"]
+        paths = sjio.select(snakemake.input, dgamma=dg, dstep=step)   # by each path's dgamma~ and dstep~
+        assert len(paths) == P.seeds, (dg, step, paths)
+        for path in paths:
+            w = sjio.State(path).record("dem-friction")["result"]["work"]
             s.append(w["criterion"]["stress_final"])
             j.append(w["verdict"] == "jammed")
         rows.append({"dgamma": dg, "strain_step": step, "seeds": P.seeds, "stress_final": np.mean(s),
