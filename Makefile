@@ -6,8 +6,31 @@ WARN     := -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter
 ifdef WERROR
 WARN     += -Werror
 endif
-CPPFLAGS += -Ilib -Ibuild -isystem /usr/include/eigen3 -isystem /usr/include/hdf5/serial -DNDEBUG
-LDLIBS   := -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5_hl -lhdf5 -pthread
+# HDF5 (with its high-level library, which pkg-config's hdf5.pc leaves out) and Eigen, found
+# by pkg-config, else by h5cc -show, else at Debian's paths. Give HDF5_CFLAGS, HDF5_LIBS or
+# EIGEN_CFLAGS on the command line to use others (a conda or spack prefix, a cluster module).
+PKG_CONFIG ?= pkg-config
+comma := ,
+ifeq ($(origin HDF5_CFLAGS)$(origin HDF5_LIBS),undefinedundefined)
+  ifeq ($(shell $(PKG_CONFIG) --exists hdf5 2>/dev/null && echo yes),yes)
+    HDF5_CFLAGS := $(shell $(PKG_CONFIG) --cflags hdf5)
+    HDF5_LIBDIR := $(shell $(PKG_CONFIG) --libs-only-L hdf5)
+  else ifneq ($(shell command -v h5cc 2>/dev/null),)
+    HDF5_CFLAGS := $(filter -I%,$(shell h5cc -show))
+    HDF5_LIBDIR := $(filter -L%,$(shell h5cc -show))
+  else
+    HDF5_CFLAGS := -I/usr/include/hdf5/serial
+    HDF5_LIBDIR := -L/usr/lib/x86_64-linux-gnu/hdf5/serial
+  endif
+  # -rpath: tools built against a non-system HDF5 still find it when run.
+  HDF5_LIBS := $(HDF5_LIBDIR) $(patsubst -L%,-Wl$(comma)-rpath$(comma)%,$(filter-out -L/usr/lib%,$(HDF5_LIBDIR))) -lhdf5_hl -lhdf5
+endif
+EIGEN_CFLAGS ?= $(or $(shell $(PKG_CONFIG) --cflags eigen3 2>/dev/null),-I/usr/include/eigen3)
+JSON_CFLAGS ?= $(shell $(PKG_CONFIG) --cflags nlohmann_json 2>/dev/null)
+CPPFLAGS += -Ilib -Ibuild -DNDEBUG
+# Third-party headers as system headers: our warning flags are not theirs.
+CPPFLAGS += $(patsubst -I%,-isystem %,$(EIGEN_CFLAGS) $(HDF5_CFLAGS) $(JSON_CFLAGS))
+LDLIBS   := $(HDF5_LIBS) -pthread
 STD      := -std=c++17
 
 TOOLS    := $(notdir $(basename $(wildcard tools/*.cpp)))
@@ -18,7 +41,7 @@ UNIT_OBJ := $(UNIT_SRC:tests/unit/%.cpp=build/unit/%.o)
 # Microbenchmarks (bench/NAME.cpp -> bin/bench-NAME), built by `make bench` only.
 BENCH    := $(patsubst bench/%.cpp,bin/bench-%,$(wildcard bench/*.cpp))
 
-.PHONY: all test unit bats deps clean format validate bench demo study
+.PHONY: all test unit bats deps clean format validate bench demo study install uninstall
 all: $(TOOLS:%=bin/%)
 
 # The git revision goes into one generated header, rewritten only when it changes,
@@ -88,6 +111,18 @@ format:
 
 clean:
 	rm -rf build bin
+
+# make install PREFIX=DIR: the tools to DIR/bin, the Python reader sjio.py to a directory on
+# Debian's Python path for /usr/local (elsewhere: add PYDIR to PYTHONPATH). DESTDIR for packagers.
+PREFIX ?= /usr/local
+BINDIR ?= $(PREFIX)/bin
+PYDIR  ?= $(PREFIX)/lib/python3/dist-packages
+install: all
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(PYDIR)
+	install -m 755 $(TOOLS:%=bin/%) $(DESTDIR)$(BINDIR)
+	install -m 644 scripts/sjio.py $(DESTDIR)$(PYDIR)
+uninstall:
+	rm -f $(TOOLS:%=$(DESTDIR)$(BINDIR)/%) $(DESTDIR)$(PYDIR)/sjio.py
 
 -include $(LIB_OBJ:.o=.d) $(UNIT_OBJ:.o=.d) $(TOOLS:%=build/tools/%.d)
 
