@@ -249,12 +249,39 @@ void Run::log(const std::string& msg) const {
     std::cerr << cli_.tool() << ": " << msg << "\n";
 }
 
-void Run::progress(const std::string& msg) const {
-  if (progress_) std::cerr << "\r" << cli_.tool() << ": " << msg << "\033[K" << std::flush;
+namespace {
+std::string duration(double s) {
+  char buf[32];
+  const long t = std::lround(s);
+  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, t / 60 % 60);
+  else if (t >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  else std::snprintf(buf, sizeof buf, "%lds", t);
+  return buf;
+}
+}  // namespace
+
+void Run::progress(const std::string& msg, double fraction) const {
+  if (!progress_) return;
+  static const bool tty = isatty(2);
+  static double last = -1e9;
+  const double now = wall_seconds();
+  if (now - last < (tty ? 0.2 : 10.0)) return;
+  last = now;
+  std::string line = cli_.tool() + ": " + msg;
+  if (fraction >= 0 && fraction <= 1) {
+    char pct[16];
+    std::snprintf(pct, sizeof pct, "  %.1f%%", 100 * fraction);
+    line += pct;
+    if (fraction > 0) line += "  ETA " + duration(now * (1 - fraction) / fraction);
+  }
+  if (tty)
+    std::cerr << "\r" << line << "\033[K" << std::flush;
+  else
+    std::cerr << line << "\n" << std::flush;
 }
 
 void Run::summary(const json& work, const json& error, const std::string& status) const {
-  if (progress_) std::cerr << "\r\033[K";
+  if (progress_ && isatty(2)) std::cerr << "\r\033[K";  // clear the progress line (terminals only)
   json s;
   s["tool"] = cli_.tool();
   s["version"] = version_string();

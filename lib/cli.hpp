@@ -72,8 +72,11 @@ class Run {
   void stamp(ParticleData& out, const ParticleData* input, json result) const;
   // Informational line on stderr (text, or JSON lines with --log-format jsonl).
   void log(const std::string& msg) const;
-  // Progress on a terminal only (or when forced with --progress).
-  void progress(const std::string& msg) const;
+  // Progress on a terminal only (or when forced with --progress). On a terminal: one line
+  // rewritten in place, with the percentage and an ETA when `fraction` (done, 0..1) is given;
+  // elsewhere (forced into a file or pipe): plain lines, no carriage returns or escape codes,
+  // at most one every 10 s. At most 5 updates a second either way.
+  void progress(const std::string& msg, double fraction = -1) const;
   bool progress_enabled() const { return progress_; }
   double wall_seconds() const;
   // The one-line JSON summary on stderr: tool, version, status, wall_s, work, error.

@@ -296,7 +296,8 @@ int main(int argc, char** argv) {
         write(false, "checkpoint", json{});
         last_checkpoint = run.wall_seconds();
       }
-      run.progress("strain " + num(aqs.last().strain) + "  Z " + num(2.0 * (double)aqs.last().after.geometric / n));
+      run.progress("strain " + num(aqs.last().strain) + "  Z " + num(2.0 * (double)aqs.last().after.geometric / n),
+                   (double)(aqs.steps() - step0) / (double)std::max(1L, steps_total - step0));
     }
 
     json steady_json{{"rule", {{"window", s.steady.window}, {"blocks", s.steady.blocks},

@@ -158,7 +158,8 @@ int main(int argc, char** argv) {
     for (long k = 1; k <= steps; ++k) {
       sys.step();
       if (k % stride == 0 || k == steps) record();
-      if (k % 1000 == 0) run.progress("t " + num(sys.time()) + "  Z " + num(2.0 * (double)sys.contacts().size() / n));
+      if (k % 1000 == 0)
+        run.progress("t " + num(sys.time()) + "  Z " + num(2.0 * (double)sys.contacts().size() / n), (double)k / (double)steps);
     }
     out.frames.push_back(frame_of(sys, rotation));
     for (const DemContact& c : sys.contacts()) {
