@@ -18,6 +18,10 @@ validate(config, "config/schema.yaml")
 
 report: "report/workflow.rst"
 
+# Light rules (figures, tables, summaries: seconds each) run where Snakemake runs, not through
+# the cluster queue (profiles/slurm).
+localrules: all, table1, grid_table, eos_table, eos_figure, export_xyz, summary, report_html, figure_1, figure_2, figure_3a, figure_3b, figure_3c, figure_3d, figure_si1, figure_si2, figure_si6, figure_si7, figure_4, figure_dem_series
+
 include: "rules/common.smk"
 include: "rules/initial_states.smk"
 include: "rules/shear.smk"
