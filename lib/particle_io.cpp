@@ -3,9 +3,11 @@
 #include "errors.hpp"
 #include "extxyz.hpp"
 #include "h5md.hpp"
+#include "lammps_io.hpp"
 #include "stats.hpp"
 #include "table.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <dirent.h>
@@ -51,16 +53,34 @@ std::vector<unsigned char> read_all(const std::string& path) {
 }
 
 ParticleData read_particles(const std::string& path) {
+  std::vector<std::string> notes_;
   const std::string name = display_name(path);
   const std::vector<unsigned char> bytes = read_all(path);
   static const unsigned char hdf5_signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
   if (bytes.size() >= 8 && std::memcmp(bytes.data(), hdf5_signature, 8) == 0) return h5md_parse(bytes, name);
+  const std::string head(bytes.begin(), bytes.begin() + (long)std::min<size_t>(bytes.size(), 4096));
+  auto text = [&] { return std::string(bytes.begin(), bytes.end()); };
+  if (looks_like_lammps_dump(head)) {
+    ParticleData d = lammps_dump_parse(text(), name, notes_);
+    d.notes.swap(notes_);
+    return d;
+  }
   size_t k = 0;
   while (k < bytes.size() && (bytes[k] == ' ' || bytes[k] == '\t' || bytes[k] == '\n' || bytes[k] == '\r')) ++k;
+  // Extended XYZ: the first line is the particle count alone.
+  size_t e = k;
+  while (e < bytes.size() && std::isdigit(bytes[e])) ++e;
+  while (e < bytes.size() && (bytes[e] == ' ' || bytes[e] == '\t' || bytes[e] == '\r')) ++e;
+  const bool count_line = e > k && (e == bytes.size() || bytes[e] == '\n');
+  if (!count_line && looks_like_lammps_data(head)) {
+    ParticleData d = lammps_data_parse(text(), name, notes_);
+    d.notes.swap(notes_);
+    return d;
+  }
   if (k < bytes.size() && (std::isdigit(bytes[k]) || bytes[k] == '-' || bytes[k] == '+'))
-    return extxyz_parse(std::string(bytes.begin(), bytes.end()), name);
+    return extxyz_parse(text(), name);
   if (bytes.size() < 8 && bytes[0] == 0x89) throw DataError(name, "truncated HDF5 file");
-  throw DataError(name, "not an HDF5 (H5MD) or extended XYZ file");
+  throw DataError(name, "not an HDF5 (H5MD), extended XYZ or LAMMPS data/dump file");
 }
 
 std::string incomplete_state(const ParticleData& data) {
@@ -85,10 +105,12 @@ std::string incomplete_state(const ParticleData& data) {
 }
 
 Format output_format(const std::string& path, const std::string& requested) {
-  return choose_output_format(requested, path, {OutputFormat::h5md, OutputFormat::xyz}, OutputFormat::h5md) ==
-                 OutputFormat::xyz
-             ? Format::extxyz
-             : Format::h5md;
+  switch (choose_output_format(requested, path, {OutputFormat::h5md, OutputFormat::xyz, OutputFormat::lammps_data},
+                               OutputFormat::h5md)) {
+    case OutputFormat::xyz: return Format::extxyz;
+    case OutputFormat::lammps_data: return Format::lammps_data;
+    default: return Format::h5md;
+  }
 }
 
 void write_particles(const std::string& path, const ParticleData& data, Format format) {
@@ -96,7 +118,7 @@ void write_particles(const std::string& path, const ParticleData& data, Format f
     const auto image = h5md_image(data);
     write_output(path, image.data(), image.size(), true);
   } else {
-    const std::string text = extxyz_text(data);
+    const std::string text = format == Format::extxyz ? extxyz_text(data) : lammps_data_text(data);
     write_output(path, text.data(), text.size(), false);
   }
 }

@@ -20,6 +20,7 @@ const char* format_name(OutputFormat f) {
   switch (f) {
     case OutputFormat::h5md: return "h5md";
     case OutputFormat::xyz: return "xyz";
+    case OutputFormat::lammps_data: return "lammps-data";
     case OutputFormat::csv: return "csv";
     case OutputFormat::json_doc: return "json";
   }
@@ -35,6 +36,8 @@ OutputFormat choose_output_format(const std::string& requested, const std::strin
       by_name = OutputFormat::h5md;
     else if (ends_with(path, ".xyz") || ends_with(path, ".extxyz"))
       by_name = OutputFormat::xyz;
+    else if (ends_with(path, ".data") || ends_with(path, ".lmp"))
+      by_name = OutputFormat::lammps_data;
     else if (ends_with(path, ".json"))
       by_name = OutputFormat::json_doc;
     else if (ends_with(path, ".csv"))
@@ -44,7 +47,7 @@ OutputFormat choose_output_format(const std::string& requested, const std::strin
   for (OutputFormat f : allowed) {
     const std::string name = format_name(f);
     if (requested == name || (f == OutputFormat::h5md && requested == "h5") ||
-        (f == OutputFormat::xyz && requested == "extxyz"))
+        (f == OutputFormat::xyz && requested == "extxyz") || (f == OutputFormat::lammps_data && requested == "lammps"))
       return f;
   }
   std::string names;

@@ -15,7 +15,7 @@
 namespace sj {
 
 // Every kind of file a tool writes: particle files (H5MD, extended XYZ) and tables.
-enum class OutputFormat { h5md, xyz, csv, json_doc };  // json_doc: a JSON document
+enum class OutputFormat { h5md, xyz, lammps_data, csv, json_doc };  // json_doc: a JSON document
 
 // The one format rule. `requested` is a format name (h5md or h5, xyz or extxyz, csv, json)
 // or "auto"; auto goes by the extension of `path` (.h5 .h5md, .xyz .extxyz, .csv, .json)
@@ -24,7 +24,9 @@ enum class OutputFormat { h5md, xyz, csv, json_doc };  // json_doc: a JSON docum
 OutputFormat choose_output_format(const std::string& requested, const std::string& path,
                                   std::initializer_list<OutputFormat> allowed, OutputFormat fallback);
 const char* format_name(OutputFormat f);
-inline bool is_particle_format(OutputFormat f) { return f == OutputFormat::h5md || f == OutputFormat::xyz; }
+inline bool is_particle_format(OutputFormat f) {
+  return f == OutputFormat::h5md || f == OutputFormat::xyz || f == OutputFormat::lammps_data;
+}
 
 // One cell of a row: a double (shortest round-trip text), an integer, or text as it is.
 struct TableCell {
