@@ -62,6 +62,14 @@ double shortest_lattice_vector(const Box& box) {
 }
 }  // namespace
 
+RescaleSchedule parse_rescale_schedule(const std::string& name) {
+  if (name == "heating") return RescaleSchedule::heating;
+  if (name == "cycle") return RescaleSchedule::cycle;
+  throw UsageError("--rescale must be heating or cycle, not '" + name + "'");
+}
+
+const char* schedule_name(RescaleSchedule s) { return s == RescaleSchedule::cycle ? "cycle" : "heating"; }
+
 EventMD::EventMD(const Box& box, const Positions& position, const std::vector<double>& diameter,
                  const Positions& velocity, const EventMDOptions& options, uint64_t seed)
     : n_((int)position.size()), box_(box), opt_(options), d0_(diameter) {
@@ -108,6 +116,7 @@ EventMD::EventMD(const Box& box, const Positions& position, const std::vector<do
   kinetic_target_ = 0.5 * n_;
   kinetic_ = kinetic_energy();
   until_shell_check_ = std::max(1, n_ / 2);
+  until_rescale_ = std::max(1, n_ / 2);
   self_scale_ = shortest_lattice_vector(box_) / d0_max_;
   if (self_scale_ <= 1)
     throw DataError("", "the box is narrower than a sphere: spheres overlap their own periodic images");
@@ -443,7 +452,14 @@ WindowStats EventMD::run(long long collisions, double s_stop, double t_stop) {
     w.virial += virial;
     virial_sum_ += virial;
     if (--until_shell_check_ == 0) check_shell();
-    if (kinetic_ > kinetic_target_ * (1 + opt_.temperature_tol)) rescale_velocities();
+    if (opt_.rescale == RescaleSchedule::cycle) {
+      if (--until_rescale_ == 0) {
+        until_rescale_ = std::max(1, n_ / 2);
+        if (k_ > 0) rescale_velocities();
+      }
+    } else if (kinetic_ > kinetic_target_ * (1 + opt_.temperature_tol)) {
+      rescale_velocities();
+    }
   }
   s_stop_ = t_stop_ = 0;
   update_horizon();
@@ -501,6 +517,15 @@ double EventMD::max_displacement() const {
     best = std::max(best, (moved_[(size_t)i] + p.v * (t_ - p.t)).norm());
   }
   return best;
+}
+
+double EventMD::mean_square_displacement() const {
+  double sum = 0;
+  for (int i = 0; i < n_; ++i) {
+    const Sphere& p = sp_[(size_t)i];
+    sum += (moved_[(size_t)i] + p.v * (t_ - p.t)).squaredNorm();
+  }
+  return sum / n_;
 }
 
 double EventMD::min_contact_ratio() const {

@@ -54,6 +54,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace sj {
@@ -96,9 +97,20 @@ inline double shell_exit_time(const Vec3& c, const Vec3& v, double delta) {
   return (-cv + std::sqrt(cv * cv - v2 * cc)) / v2;
 }
 
+// When velocities are rescaled to v_rms = 1 during growth (at g = 0 never: energy is
+// conserved). heating: whenever the kinetic energy has grown by temperature_tol, so the
+// effective rate g / v_rms stays within about tol / 2 of g. cycle: once every N/2
+// collisions whatever the heating, as in the reference code of Skoge et al. (2006); at
+// g = 0.1 the gas heats by ~20-40 % per cycle in between, so the effective rate is lower
+// and phi_J higher (0.601 against 0.587 at N = 2000).
+enum class RescaleSchedule { heating, cycle };
+RescaleSchedule parse_rescale_schedule(const std::string& name);  // "heating" or "cycle"
+const char* schedule_name(RescaleSchedule s);
+
 struct EventMDOptions {
   double rate = 0;               // g = (dR/dt) / v_rms, R the mean radius (see above)
-  double temperature_tol = 0.1;  // rescale to v_rms = 1 when K grew by this fraction
+  RescaleSchedule rescale = RescaleSchedule::heating;
+  double temperature_tol = 0.1;  // heating: rescale to v_rms = 1 when K grew by this fraction
   // Neighbour shell radius delta in units of the mean diameter; <= 0: chosen at each
   // rebuild from the last measured pressure (about the cage size).
   double shell = 0;
@@ -159,6 +171,9 @@ class EventMD {
   // Largest displacement of any sphere since the start (accumulated v dt, so it resolves
   // displacements far below the precision of the positions themselves).
   double max_displacement() const;
+  // Mean of |displacement|^2 since the start (same accumulation): the structural
+  // relaxation of a fluid is done once it is about a diameter squared.
+  double mean_square_displacement() const;
   // Smallest r_ij / sigma_ij(t) over neighbour-list pairs (every pair that can be close).
   double min_contact_ratio() const;
   // Scale at which the spheres touch their own periodic images (the growth limit of tiny
@@ -269,6 +284,7 @@ class EventMD {
   // Pressure over the last cycle, for the shell choice.
   double virial_sum_ = 0, kinetic_sum_ = 0, recent_pressure_ = 0;
   int until_shell_check_ = 1;
+  int until_rescale_ = 1;  // collisions left before a per-cycle rescale
   // The next global event (lists expire, requested stop, self contact), relative to t_.
   double horizon_ = kNoEvent, s_stop_ = 0, t_stop_ = 0;
   int horizon_kind_ = 0;

@@ -1,13 +1,25 @@
 #include "hard_sphere_fluid.hpp"
 
+#include "bond_order.hpp"
 #include "errors.hpp"
+#include "event_md.hpp"
 #include "random.hpp"
+#include "stats.hpp"
+#include "time_series.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace sj {
+
+Compression parse_compression(const std::string& name) {
+  if (name == "md") return Compression::md;
+  if (name == "mc") return Compression::mc;
+  throw UsageError("--compress must be md or mc, not '" + name + "'");
+}
 
 double carnahan_starling(double phi) {
   return (1 + phi + phi * phi - phi * phi * phi) / std::pow(1 - phi, 3);
@@ -113,6 +125,79 @@ long mc_compress(HardSphereMC& mc, double phi, double acceptance, double& step, 
   return sweeps;
 }
 
+MdStageReport md_compress(HardSphereMC& mc, double phi, const MdCompression& opt, uint64_t seed,
+                          const ProgressFn& progress) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  MdStageReport r;
+  r.rate = opt.rate;
+  r.phi_from = mc.packing_fraction();
+  const std::vector<double>& diameter = mc.diameters();
+  const long long n = (long long)diameter.size();
+  const long long cycle = std::max<long long>(50, n / 2);
+  Box box = mc.box();
+  Positions pos = mc.positions(), vel;
+  {
+    // Growth to exactly phi: d = d0 s with s^3 = phi / phi_from.
+    EventMDOptions grow;
+    grow.rate = opt.rate;
+    EventMD md(box, pos, diameter, {}, grow, seed);
+    const double s_target = std::cbrt(phi / r.phi_from);
+    while (md.last_limit() != RunLimit::scale) {
+      const WindowStats w = md.run(cycle, s_target);
+      if (md.last_limit() == RunLimit::self_contact)
+        throw NotDoneError("the box is too small for phi = " + num(phi) + ": spheres touch their own images");
+      // Far below jamming a fluid at g <= 0.01 stays at moderate pressure; a diverging one
+      // jammed on the way (too fast a rate, or phi beyond what a fluid reaches).
+      if (md.last_limit() == RunLimit::none && w.reduced_pressure() > 1e4)
+        throw NotDoneError("event-driven compression jammed at phi = " + num(md.packing_fraction()) +
+                           " before reaching " + num(phi) + "; lower --md-rate");
+    }
+    r.compress_collisions = md.collisions();
+    const double s = md.scale();
+    pos = md.positions();
+    vel = md.velocities();
+    // Lengths over s: the diameters are the MC's again and phi is the target.
+    box = Box(box.lx() / s, box.ly() / s, box.lz() / s, box.xy() / s, box.xz() / s, box.yz() / s);
+    for (Vec3& x : pos) x /= s;
+  }
+  EventMDOptions still;  // rate 0: plain EDMD at phi
+  EventMD md(box, pos, diameter, vel, still, seed);
+  std::vector<double> z;
+  double free_time = 0;
+  for (;;) {
+    const WindowStats w = md.run(cycle);
+    z.push_back(w.reduced_pressure());
+    free_time = w.time * (double)n / (2.0 * (double)cycle);  // mean time between a sphere's collisions
+    const double per_sphere = (double)md.collisions() / (double)n;
+    if (per_sphere >= opt.min_collisions && md.mean_square_displacement() >= opt.msd) {
+      r.msd_reached = true;
+      break;
+    }
+    if (per_sphere >= opt.max_collisions) break;
+    if (progress && z.size() % 200 == 0) {
+      std::ostringstream m;
+      m << "relaxing at phi = " << phi << ": " << md.collisions() << " collisions, msd "
+        << md.mean_square_displacement() << ", P/(rho kT) " << z.back();
+      progress(m.str());
+    }
+  }
+  // End between collisions (a quarter of a free time on), not at one: no pair is left at
+  // contact, where round-off could place it a few ulps inside.
+  md.run(std::numeric_limits<long long>::max() / 4, 0, md.total_time() + 0.25 * free_time);
+  r.relax_collisions = md.collisions();
+  r.relax_time = md.total_time();
+  r.msd = md.mean_square_displacement();
+  const SeriesEstimate p = equilibrated_estimate(z);
+  r.pressure = p.blocking.mean;
+  r.pressure_error = (long)z.size() >= 2 * kMinBlocks ? p.blocking.error : NAN;
+  r.cycles = (long)z.size();
+  r.cycles_discarded = p.discarded;
+  mc.replace_configuration(box, md.positions());
+  if (mc.min_contact_ratio() < 1 - 1e-12) throw InternalError("event-driven compression left an overlap");
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return r;
+}
+
 FluidResult run_production(HardSphereMC& mc, long tune, long sweeps, long sample_every, double acceptance,
                            double step, const ProgressFn& progress) {
   const long n = (long)mc.positions().size();
@@ -122,7 +207,7 @@ FluidResult run_production(HardSphereMC& mc, long tune, long sweeps, long sample
   r.production_sweeps = sweeps;
   const auto& d = mc.diameters();
   const bool mono = std::all_of(d.begin(), d.end(), [&](double x) { return x == d[0]; });
-  ContactValueEstimator est;
+  ContactValueEstimator est(contact_fit_range(mc.packing_fraction()));
   long accepted = 0, samples = 0;
   for (long k = 1; k <= sweeps; ++k) {
     accepted += mc.sweep(step);
@@ -132,13 +217,19 @@ FluidResult run_production(HardSphereMC& mc, long tune, long sweeps, long sample
   if (sweeps > 0) r.acceptance = (double)accepted / ((double)sweeps * n);
   if (samples > 0) {
     const auto e = est.estimate();
-    r.pressure = PressureReport{e.pressure, e.pressure_error, e.g_contact, e.g_error, e.samples, e.blocks};
+    PressureReport p;
+    p.reduced_pressure = e.pressure, p.error = e.pressure_error, p.g_contact = e.g_contact, p.g_error = e.g_error;
+    p.samples = e.samples, p.discarded = e.discarded, p.naive_error = e.naive_error;
+    p.inefficiency = e.inefficiency, p.plateau = e.plateau, p.drift = e.drift;
+    p.drifting = e.drifting;
+    r.pressure = p;
   }
   r.box = mc.box();
   r.position = mc.positions();
   r.diameter = mc.diameters();
   r.sweeps_total = mc.sweeps_done();
   r.min_contact_ratio = mc.min_contact_ratio();
+  r.q6 = global_bond_order(r.box, r.position, 1.2 * *std::max_element(d.begin(), d.end())).q;
   return r;
 }
 
@@ -157,10 +248,16 @@ FluidResult generate_fluid(const FluidRequest& req, const ProgressFn& progress) 
     step = tuned(step, mc.sweep(step), req.n, req.acceptance, step_cap(mc.box()));
     if (progress && k % 200 == 0) progress("equilibrating at phi_start: sweep " + std::to_string(k));
   }
-  compress += mc_compress(mc, req.phi, req.acceptance, step, req.max_compress_sweeps, progress);
+  std::optional<MdStageReport> md;
+  // (A target equal to phi_start up to round-off is not a compression.)
+  if (req.compression == Compression::md && req.phi > mc.packing_fraction() * (1 + 1e-12))
+    md = md_compress(mc, req.phi, req.md, req.seed, progress);
+  else
+    compress += mc_compress(mc, req.phi, req.acceptance, step, req.max_compress_sweeps, progress);
   const long tune = std::min<long>(100, req.sweeps / 10 + 1);
   FluidResult r = run_production(mc, tune, req.sweeps, req.sample_every, req.acceptance, step, progress);
   r.compress_sweeps = compress;
+  r.md = md;
   return r;
 }
 

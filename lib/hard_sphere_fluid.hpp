@@ -1,13 +1,23 @@
 // The initial configurations of the paper (Methods): an equilibrated hard-sphere fluid
-// at phi_start = 0.45, then a fast MC compression (or a decompression) to the requested
+// at phi_start = 0.45, then a fast compression (or a decompression) to the requested
 // density, and a production run there that measures the pressure.
 //
-// Route: random sequential insertion at min(phi_start, 0.30) (no lattice memory), MC
-// compression to phi_start, equilibration sweeps, MC compression or expansion to the
-// target, production sweeps. Compression rescales the box after every sweep so that the
-// closest pair keeps half its gap: never an overlap, at the cost of slowing down where
-// the fluid approaches its glass/jamming densities. Above kMaxMcPhi we refuse and point
-// to ls-compress + `gen-hs --from`.
+// Route: random sequential insertion at min(phi_start, 0.30) (no lattice memory) or a
+// lattice start at phi_start, MC equilibration sweeps at phi_start, then to the target:
+//  - compression by event-driven MD (default, Compression::md): the spheres grow at the
+//    Lubachevsky-Stillinger rate g (lib/event_md) until phi is reached exactly, then plain
+//    EDMD at phi relaxes what the compression left out of equilibrium, until the spheres
+//    have moved a mean square displacement of md_msd diameters^2 (structural relaxation)
+//    and at least md_min collisions per sphere, at most md_max. Seconds at N = 2000,
+//    phi = 0.58, where MC compression takes minutes. EDMD's own collision-virial pressure
+//    is reported beside the MC one (two estimators of one equation of state);
+//  - compression by MC (Compression::mc, the paper's "fast initial compression using a
+//    Monte Carlo simulation"): the box is rescaled after every sweep so that the closest
+//    pair keeps half its gap, never an overlap, slow near the glass densities;
+//  - expansion is one box rescale either way;
+// then MC production sweeps that sample the pressure from the contact value of g(r), with
+// the initial transient detected and a blocking error (time_series.hpp). Above kMaxMcPhi
+// we refuse and point to ls-compress + `gen-hs --from`.
 #pragma once
 #include "box.hpp"
 #include "hard_sphere_mc.hpp"
@@ -15,11 +25,22 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 
 namespace sj {
 
 constexpr double kMaxMcPhi = 0.60;        // MC compression of a monodisperse fluid: up to here
 constexpr double kRandomClosePacking = 0.64;  // no disordered monodisperse packing above
+
+enum class Compression { md, mc };
+Compression parse_compression(const std::string& name);  // "md" or "mc"; UsageError otherwise
+
+struct MdCompression {
+  double rate = 1e-3;   // LS growth rate g = (dR/dt) / v_rms of the compression
+  double msd = 1.0;     // relax at phi until the mean square displacement reaches this (D^2)
+  double min_collisions = 200;   // per sphere, at least
+  double max_collisions = 20000; // per sphere, at most (then msd is reported as reached)
+};
 
 struct FluidRequest {
   long n = 0;
@@ -27,13 +48,33 @@ struct FluidRequest {
   long equil_sweeps = 1000, sweeps = 1000, sample_every = 1;
   double acceptance = 0.4;
   long max_compress_sweeps = 200000;
+  Compression compression = Compression::md;
+  MdCompression md;
   uint64_t seed = 1;
 };
 
 struct PressureReport {
   double reduced_pressure = NAN, error = NAN, g_contact = NAN, g_error = NAN;
-  long samples = 0;
-  int blocks = 0;
+  long samples = 0, discarded = 0;  // MC samples, and the initial transient dropped
+  double naive_error = NAN;         // as if the samples were independent
+  double inefficiency = NAN;        // samples per independent sample (blocking)
+  bool plateau = false;             // blocking found uncorrelated blocks
+  double drift = 0;                 // last half - first fifth of the kept samples, in errors
+  bool drifting = false;            // no start passed the drift test: not settled
+};
+
+// What the event-driven compression and relaxation did.
+struct MdStageReport {
+  double rate = 0, phi_from = 0;
+  long long compress_collisions = 0, relax_collisions = 0;
+  double relax_time = 0;  // MD time at phi (v_rms = 1, unit diameters)
+  double msd = 0;         // mean square displacement during the relaxation, in D^2
+  bool msd_reached = false;
+  // Reduced pressure from the collision virial per cycle of the relaxation, transient
+  // dropped, blocking error: an estimator independent of the MC contact value.
+  double pressure = NAN, pressure_error = NAN;
+  long cycles = 0, cycles_discarded = 0;
+  double wall_s = 0;
 };
 
 struct FluidResult {
@@ -44,7 +85,9 @@ struct FluidResult {
   double acceptance = NAN;  // during production
   double step = NAN;        // displacement half-width used in production
   std::optional<PressureReport> pressure;
+  std::optional<MdStageReport> md;
   double min_contact_ratio = NAN;
+  double q6 = NAN;  // global Q6 over bonds < 1.2 D (a random fluid ~0.02-0.05 at N = 2000, FCC 0.57)
 };
 
 using ProgressFn = std::function<void(const std::string&)>;
@@ -63,5 +106,10 @@ FluidResult run_production(HardSphereMC& mc, long tune, long sweeps, long sample
 // after max_sweeps without reaching phi. Updates `step` (tuned towards `acceptance`).
 long mc_compress(HardSphereMC& mc, double phi, double acceptance, double& step, long max_sweeps,
                  const ProgressFn& progress);
+
+// Compress to phi by LS growth, then relax there by EDMD (see above); replaces the MC
+// state's configuration (unit diameters, box scaled) and keeps its random streams.
+MdStageReport md_compress(HardSphereMC& mc, double phi, const MdCompression& opt, uint64_t seed,
+                          const ProgressFn& progress);
 
 }  // namespace sj

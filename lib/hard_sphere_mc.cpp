@@ -1,6 +1,7 @@
 #include "hard_sphere_mc.hpp"
 
 #include "errors.hpp"
+#include "time_series.hpp"
 
 #include <Eigen/Dense>
 
@@ -69,6 +70,14 @@ void HardSphereMC::rescale(double s) {
   if (min_contact_ratio() < 1.0 - 1e-12) throw InternalError("box rescale created an overlap");
 }
 
+void HardSphereMC::replace_configuration(const Box& box, Positions pos) {
+  if (pos.size() != pos_.size()) throw InternalError("replace_configuration: the number of spheres changed");
+  box_ = box;
+  pos_ = std::move(pos);
+  for (Vec3& p : pos_) p = box_.wrap(p);
+  rebuild_grid();
+}
+
 void HardSphereMC::count_near_contact(std::vector<double>& counts, double max_gap) const {
   const int bins = (int)counts.size();
   grid_->for_each_pair([&](int i, int j, const Int3&, const Vec3&, double r2) {
@@ -79,6 +88,11 @@ void HardSphereMC::count_near_contact(std::vector<double>& counts, double max_ga
 }
 
 // ---------------- contact value ----------------
+
+double contact_fit_range(double phi) {
+  auto z_cs = [](double f) { return (1 + f + f * f - f * f * f) / std::pow(1 - f, 3); };
+  return std::clamp(0.1 * (z_cs(0.45) - 1) / (z_cs(phi) - 1), 0.02, 0.1);
+}
 
 void ContactValueEstimator::add_sample(const HardSphereMC& mc) {
   const auto& d = mc.diameters();
@@ -94,54 +108,51 @@ void ContactValueEstimator::add_sample(const HardSphereMC& mc) {
   phi_ = mc.packing_fraction();
 }
 
-double ContactValueEstimator::g_contact_of(const std::vector<double>& counts, long samples) const {
-  // g in shell k: pair count / (samples * N/2 * rho * shell volume); sigma = 1.
+std::vector<double> ContactValueEstimator::contact_series() const {
+  const long samples = (long)per_sample_.size();
+  if (samples == 0) throw InternalError("no samples for the contact value");
+  // g in shell k of one sample: pair count / (N/2 * rho * shell volume); sigma = 1.
+  std::vector<double> ideal((size_t)bins_), total((size_t)bins_, 0.0);
+  for (const auto& s : per_sample_)
+    for (int k = 0; k < bins_; ++k) total[(size_t)k] += s[(size_t)k];
   Eigen::MatrixXd a(bins_, 3);
-  Eigen::VectorXd y(bins_), w(bins_);
+  Eigen::VectorXd w(bins_);
   for (int k = 0; k < bins_; ++k) {
     const double r0 = 1 + max_gap_ * k / bins_, r1 = 1 + max_gap_ * (k + 1) / bins_;
-    const double ideal = samples * 0.5 * n_ * rho_ * sigma3_ * 4 * M_PI / 3 * (r1 * r1 * r1 - r0 * r0 * r0);
+    ideal[(size_t)k] = 0.5 * n_ * rho_ * sigma3_ * 4 * M_PI / 3 * (r1 * r1 * r1 - r0 * r0 * r0);
     const double x = 0.5 * (r0 + r1) - 1;
-    y[k] = counts[(size_t)k] / ideal;
-    // Poisson weights: var(g_k) = count_k / ideal_k^2.
-    w[k] = ideal / std::sqrt(std::max(1.0, counts[(size_t)k]));
+    // Poisson weights from the total: var(g_k) = count_k / ideal_k^2 (of the total).
+    w[k] = samples * ideal[(size_t)k] / std::sqrt(std::max(1.0, total[(size_t)k]));
     a(k, 0) = 1, a(k, 1) = x, a(k, 2) = x * x;
   }
+  // g(sigma+) = L . y: the first row of the weighted least-squares solution operator.
   const Eigen::MatrixXd aw = w.asDiagonal() * a;
-  const Eigen::VectorXd yw = w.asDiagonal() * y;
-  const Eigen::Vector3d coef = aw.colPivHouseholderQr().solve(yw);
-  return coef[0];
+  const Eigen::MatrixXd solve = aw.colPivHouseholderQr().solve(Eigen::MatrixXd(w.asDiagonal()));
+  std::vector<double> g;
+  g.reserve((size_t)samples);
+  for (const auto& s : per_sample_) {
+    double v = 0;
+    for (int k = 0; k < bins_; ++k) v += solve(0, k) * s[(size_t)k] / ideal[(size_t)k];
+    g.push_back(v);
+  }
+  return g;
 }
 
 ContactValueEstimator::Estimate ContactValueEstimator::estimate() const {
-  const long samples = (long)per_sample_.size();
+  const SeriesEstimate s = equilibrated_estimate(contact_series());
   Estimate e{};
-  e.samples = samples;
-  if (samples == 0) throw InternalError("no samples for the contact value");
-  std::vector<double> total((size_t)bins_, 0.0);
-  for (const auto& s : per_sample_)
-    for (int k = 0; k < bins_; ++k) total[(size_t)k] += s[(size_t)k];
-  e.g_contact = g_contact_of(total, samples);
-  const int blocks = (int)std::min<long>(blocks_, samples / 2);
-  e.blocks = blocks;
-  if (blocks >= 2) {
-    std::vector<double> g;
-    for (int b = 0; b < blocks; ++b) {
-      const long lo = samples * b / blocks, hi = samples * (b + 1) / blocks;
-      std::vector<double> c((size_t)bins_, 0.0);
-      for (long s = lo; s < hi; ++s)
-        for (int k = 0; k < bins_; ++k) c[(size_t)k] += per_sample_[(size_t)s][(size_t)k];
-      g.push_back(g_contact_of(c, hi - lo));
-    }
-    double mean = 0, var = 0;
-    for (double x : g) mean += x / blocks;
-    for (double x : g) var += (x - mean) * (x - mean) / (blocks - 1);
-    e.g_error = std::sqrt(var / blocks);
-  } else {
-    e.g_error = NAN;
-  }
+  e.samples = (long)per_sample_.size();
+  e.discarded = s.discarded;
+  e.g_contact = s.blocking.mean;
+  e.g_error = e.samples >= 2 * kMinBlocks ? s.blocking.error : NAN;
   e.pressure = 1 + 4 * phi_ * e.g_contact;
   e.pressure_error = 4 * phi_ * e.g_error;
+  e.naive_error = 4 * phi_ * s.blocking.naive_error;
+  e.inefficiency = s.blocking.inefficiency();
+  e.block_level = s.blocking.level;
+  e.plateau = s.blocking.plateau;
+  e.drift = s.drift;
+  e.drifting = s.drifting;
   return e;
 }
 

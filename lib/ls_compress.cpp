@@ -80,6 +80,7 @@ LsResult ls_compress(const Box& box, const Positions& position, std::vector<doub
   EventMDOptions opt;
   opt.rate = req.rate;
   opt.temperature_tol = req.temperature_tol;
+  opt.rescale = req.rescale;
   opt.shell = req.shell;
   EventMD md(box, position, diameter, velocity, opt, req.seed);
   const double d_mean = md.mean_initial_diameter();
@@ -197,14 +198,24 @@ LsResult ls_compress(const Box& box, const Positions& position, std::vector<doub
   res.q6_bonds = res.contacts.q6_bonds;
   res.crystallised = res.q6 > kCrystalQ6;
   const bool diverged = res.stop_reason == "pressure" || res.stop_reason == "growth";
+  if (diverged && req.rigidity_eps > 0) {
+    if (progress) progress("rigidity test: diameters x (1 + " + num(req.rigidity_eps) + "), harmonic relaxation");
+    RigidityOptions ro;
+    ro.eps = req.rigidity_eps;
+    res.rigidity = rigidity_test(box, res.position, res.diameter, ro);
+  }
   if (res.crystallised)
     res.state = "crystallised";
-  else if (diverged && res.contacts.rattler_fraction < 1 && res.contacts.z_non_rattler >= 5.8)
+  else if (!diverged)
+    res.state = "fluid";
+  else if (!res.rigidity)
+    res.state = "diverged";  // not tested
+  else if (res.rigidity->verdict == "jammed")
     res.state = "jammed";
-  else if (diverged)
+  else if (res.rigidity->verdict == "unjammed")
     res.state = "arrested";
   else
-    res.state = "fluid";
+    res.state = "undecided";
   return res;
 }
 

@@ -26,19 +26,32 @@
 // computed (checked with min_contact_ratio of particles.hpp; output_shrink reports it).
 // Contacts: pairs with gap < contact_tol * <D>; rattlers and Z of the non-rattlers by both
 // rules of contacts_fabric.hpp (iterative: the load-bearing backbone; table1: Z <= 3, the
-// paper's Table I); global Q6 over bonds shorter than 1.2 <D>. The state is classified as
-// "crystallised" (Q6 above kCrystalQ6: FCC 0.575, HCP 0.485, glass ~0.03), "jammed"
-// (iterative backbone non-empty with Z_nr >= 5.8, close to isostatic 6), "arrested" (the pressure
-// diverged at a finite rate without an isostatic backbone: kinetic arrest, the backbone
-// may be empty), or "fluid" (stopped by a requested limit at moderate pressure).
+// paper's Table I); global Q6 over bonds shorter than 1.2 <D>.
+//
+// What the final state is: "crystallised" (Q6 above kCrystalQ6: FCC 0.575, HCP 0.485,
+// glass ~0.03); when the pressure diverged (stop "pressure" or "growth"), the rigidity test
+// of rigidity.hpp decides (diameters grown by 1 + rigidity_eps, harmonic relaxation):
+// "jammed" if a finite pressure is left, "arrested" if it relaxes to zero (the collision
+// rate diverged at a finite rate without a rigid network: kinetic arrest), "undecided" if
+// the minimiser did not converge; "fluid" when a requested limit stopped the run at
+// moderate pressure. The contact statistics at contact_tol do not decide (the iterative
+// backbone at 1e-9 is empty at every rate for N = 2000).
+//
+// Velocity rescaling (event_md.hpp): `rescale` picks the schedule. The default is Skoge
+// et al.'s once per cycle, so that a rate g means what it means in their reference code
+// and in the phi_J(g) literature (0.601 / 0.6376 / 0.647 at g = 0.1 / 0.01 / 0.001 for
+// N = 2000); "heating" (rescale when K grew by temperature_tol) keeps the effective rate
+// nearer the nominal g at fast rates and gives lower phi_J there (0.587 at g = 0.1).
 #pragma once
 #include "box.hpp"
 #include "contacts_fabric.hpp"
 #include "event_md.hpp"
 #include "particles.hpp"
+#include "rigidity.hpp"
 #include "stats.hpp"
 
 #include <functional>
+#include <optional>
 #include <string>
 
 namespace sj {
@@ -56,7 +69,9 @@ struct LsRequest {
   double max_time = 0;         // > 0: stop at this simulation time
   long long max_collisions = 0;  // > 0: stop after this many collisions
   long long equil_cycles = 0;    // pressure average (g = 0) skips these
-  double temperature_tol = 0.1;
+  RescaleSchedule rescale = RescaleSchedule::cycle;
+  double temperature_tol = 0.1;  // of the heating schedule
+  double rigidity_eps = 1e-4;    // growth of the rigidity test (0: no test)
   double shell = 0;            // neighbour shell / <D>; 0 = automatic
   double contact_tol = 1e-9;   // contact gap tolerance relative to the mean diameter
   bool shrink_overlaps = false;  // shrink diameters until the input has no overlap
@@ -90,6 +105,7 @@ struct LsResult {
   double q6 = NAN;
   long q6_bonds = 0;
   bool crystallised = false;
+  std::optional<RigidityResult> rigidity;  // when the pressure diverged and rigidity_eps > 0
   Series phi_series, pressure_series, growth_series;
   std::vector<LsTraceRow> trace;
 };

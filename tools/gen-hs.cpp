@@ -12,17 +12,44 @@ using namespace sj;
 
 namespace {
 
+json nullable(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+json md_json(const FluidResult& r) {
+  if (!r.md) return json(nullptr);
+  const MdStageReport& m = *r.md;
+  return json{{"rate_g", m.rate},
+              {"phi_from", m.phi_from},
+              {"compress_collisions", m.compress_collisions},
+              {"relax_collisions", m.relax_collisions},
+              {"relax_time", m.relax_time},
+              {"msd", m.msd},
+              {"msd_reached", m.msd_reached},
+              {"wall_s", m.wall_s}};
+}
+
 json pressure_json(const FluidResult& r, double phi) {
   if (!r.pressure) return json{{"measure", "none (no production sweeps)"}};
   const PressureReport& p = *r.pressure;
-  json j{{"measure", "reduced pressure P/(rho kT) = 1 + 4 phi g(sigma+), block standard error"},
-         {"reduced_pressure", p.reduced_pressure},
-         {"reduced_pressure_error", p.error},
-         {"g_contact", p.g_contact},
-         {"g_contact_error", p.g_error},
+  json j{{"measure", "reduced pressure P/(rho kT) = 1 + 4 phi g(sigma+) over MC samples, initial transient "
+                    "dropped, Flyvbjerg-Petersen blocking error"},
+         {"reduced_pressure", nullable(p.reduced_pressure)},
+         {"reduced_pressure_error", nullable(p.error)},
+         {"naive_error", nullable(p.naive_error)},
+         {"inefficiency", nullable(p.inefficiency)},
+         {"blocking_plateau", p.plateau},
+         {"drift_sigma", p.drift},
+         {"drifting", p.drifting},
+         {"g_contact", nullable(p.g_contact)},
+         {"g_contact_error", nullable(p.g_error)},
          {"samples", p.samples},
-         {"blocks", p.blocks},
+         {"discarded", p.discarded},
          {"carnahan_starling", carnahan_starling(phi)}};
+  if (r.md)
+    j["md"] = {{"measure", "reduced pressure from the EDMD collision virial during the relaxation at phi"},
+               {"reduced_pressure", nullable(r.md->pressure)},
+               {"reduced_pressure_error", nullable(r.md->pressure_error)},
+               {"cycles", r.md->cycles},
+               {"cycles_discarded", r.md->cycles_discarded}};
   return j;
 }
 
@@ -52,9 +79,11 @@ FluidResult from_packing(const ParticleData& in, double phi, long sweeps, long s
 
 int main(int argc, char** argv) {
   Cli cli("gen-hs", "[-n N] --phi PHI [options] [-o OUT]",
-          "Equilibrated hard-sphere fluid of N unit-diameter spheres by Monte Carlo: random insertion,\n"
-          "MC compression to --phi-start (0.45), equilibration, MC compression or expansion to --phi,\n"
-          "then --sweeps production sweeps that measure the pressure from the contact value of g(r).\n"
+          "Equilibrated hard-sphere fluid of N unit-diameter spheres: a start at --phi-start (0.45), MC\n"
+          "equilibration there, compression to --phi by event-driven LS growth and an EDMD relaxation at\n"
+          "--phi (--compress md, default; or MC compression, --compress mc), or expansion, then --sweeps\n"
+          "MC production sweeps that measure the pressure from the contact value of g(r) (initial\n"
+          "transient dropped, blocking error) beside EDMD's collision-virial pressure.\n"
           "With --from, rescale the box of an existing packing to a lower density instead.");
   cli.option("number", "N", "", "number of spheres", 'n')
       .option("phi", "PHI", "", "target packing fraction (0 < PHI <= 0.60 by MC; up to 0.64 with --from)")
@@ -63,6 +92,11 @@ int main(int argc, char** argv) {
       .option("sweeps", "K", "1000", "production sweeps at --phi (pressure sampled); with --from default 0")
       .option("sample-every", "K", "1", "sweeps between pressure samples")
       .option("acceptance", "A", "0.4", "target acceptance ratio for the step-size tuning")
+      .option("compress", "HOW", "md", "md: event-driven LS growth to --phi, then EDMD relaxation there; mc: MC compression")
+      .option("md-rate", "G", "0.001", "LS growth rate g = (dR/dt)/v_rms of the md compression")
+      .option("md-msd", "X", "1", "md: relax at --phi until the mean square displacement is X diameters^2")
+      .option("md-min-collisions", "K", "200", "md: relax at least K collisions per sphere")
+      .option("md-max-collisions", "K", "20000", "md: relax at most K collisions per sphere")
       .option("max-compress-sweeps", "K", "200000", "give up (exit 1) when MC compression needs more sweeps")
       .option("seed", "S", "1", "random seed (recorded in the output)")
       .option("from", "PACKING", "", "rescale the box of this packing ('-' for stdin) instead of running MC from scratch")
@@ -105,6 +139,15 @@ int main(int argc, char** argv) {
       req.acceptance = acceptance;
       req.max_compress_sweeps = (long)positive_integer(cli, "max-compress-sweeps");
       req.seed = (uint64_t)seed;
+      req.compression = parse_compression(cli.str("compress"));
+      req.md.rate = positive_real(cli, "md-rate");
+      if (req.md.rate > 0.1) throw UsageError("--md-rate above 0.1 jams the fluid on the way");
+      req.md.msd = cli.real("md-msd");
+      if (!(req.md.msd >= 0) || !std::isfinite(req.md.msd)) throw UsageError("--md-msd must be a finite number >= 0");
+      req.md.min_collisions = cli.real("md-min-collisions");
+      req.md.max_collisions = positive_real(cli, "md-max-collisions");
+      if (!(req.md.min_collisions >= 0) || req.md.min_collisions > req.md.max_collisions)
+        throw UsageError("--md-min-collisions must be in [0, --md-max-collisions]");
       if (phi > kMaxMcPhi || req.phi_start > kMaxMcPhi)
         throw NotDoneError("MC compression of a monodisperse fluid beyond phi = 0.60 is impractically slow and "
                            "crystallises; jam with ls-compress, then decompress: gen-hs --from PACKING --phi " +
@@ -128,6 +171,8 @@ int main(int argc, char** argv) {
               {"acceptance", r.acceptance},
               {"step", r.step},
               {"min_contact_ratio", r.min_contact_ratio},
+              {"q6", nullable(r.q6)},
+              {"md", md_json(r)},
               {"seed", seed}};
     json error = pressure_json(r, phi_out);
     if (r.pressure) {

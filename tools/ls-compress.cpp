@@ -29,6 +29,20 @@ json contact_json(const LsResult& r, double tol) {
               {"crystallised", r.crystallised}};
 }
 
+json rigidity_json(const LsResult& r) {
+  if (!r.rigidity) return json(nullptr);
+  const RigidityResult& g = *r.rigidity;
+  return json{{"eps", g.eps},
+              {"verdict", g.verdict},
+              {"pressure", g.pressure},
+              {"energy_per_sphere", g.energy_per_sphere},
+              {"residual", g.residual},
+              {"iterations", g.iterations},
+              {"force_bearing_contacts", g.force_bearing},
+              {"z_force_bearing", g.z_force_bearing},
+              {"wall_s", g.wall_s}};
+}
+
 void write_trace(const std::string& path, const LsResult& r) {
   std::ofstream f(path);
   if (!f) throw CantCreateError(path, "cannot create the trace file");
@@ -66,7 +80,9 @@ int main(int argc, char** argv) {
       .option("time", "T", "", "stop at simulation time T")
       .option("max-collisions", "K", "", "stop after K collisions")
       .option("equil-cycles", "K", "0", "cycles left out of the mean pressure (rate 0)")
-      .option("temperature-tol", "X", "0.1", "rescale to v_rms = 1 when the kinetic energy grew by this fraction")
+      .option("rescale", "HOW", "cycle", "velocity rescaling to v_rms = 1: cycle (once per N/2 collisions, Skoge et al.) or heating")
+      .option("temperature-tol", "X", "0.1", "heating: rescale when the kinetic energy grew by this fraction")
+      .option("rigidity-eps", "EPS", "1e-4", "rigidity test of a diverged state: grow by 1 + EPS, relax harmonically (0: none)")
       .option("shell", "D", "0", "neighbour-list shell radius in mean diameters (0: automatic)")
       .option("contact-tol", "TOL", "1e-9", "contact gap tolerance relative to the mean diameter")
       .flag("shrink-overlaps", "shrink the diameters by the smallest factor that removes every overlap first")
@@ -99,6 +115,9 @@ int main(int argc, char** argv) {
     req.equil_cycles = cli.integer("equil-cycles");
     if (req.equil_cycles < 0) throw UsageError("--equil-cycles must be >= 0");
     req.temperature_tol = positive_real(cli, "temperature-tol");
+    req.rescale = parse_rescale_schedule(cli.str("rescale"));
+    req.rigidity_eps = cli.real("rigidity-eps");
+    if (!(req.rigidity_eps >= 0) || !(req.rigidity_eps < 0.1)) throw UsageError("--rigidity-eps must be in [0, 0.1)");
     req.shell = cli.real("shell");
     if (!(req.shell >= 0) || req.shell > 1) throw UsageError("--shell must be in [0, 1] mean diameters");
     req.contact_tol = cli.real("contact-tol");
@@ -158,6 +177,8 @@ int main(int argc, char** argv) {
               {"dphi_dt_initial", r.dphi_dt_initial},
               {"stop_reason", r.stop_reason},
               {"state", r.state},
+              {"rescale", schedule_name(req.rescale)},
+              {"rigidity", rigidity_json(r)},
               {"rebuilds", r.rebuilds},
               {"relists", r.relists},
               {"rescales", r.rescales},

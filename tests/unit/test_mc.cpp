@@ -4,6 +4,8 @@
 #include "errors.hpp"
 #include "hard_sphere_fluid.hpp"
 #include "hard_sphere_mc.hpp"
+#include "random.hpp"
+#include "time_series.hpp"
 
 #include <gtest/gtest.h>
 
@@ -106,5 +108,93 @@ TEST(HardSphereFluid, StalledCompressionIsRefused) {
   req.equil_sweeps = 0;
   req.sweeps = 0;
   req.max_compress_sweeps = 5;
+  req.compression = Compression::mc;
   EXPECT_THROW(generate_fluid(req, nullptr), NotDoneError);
+  // Event-driven compression jams on the way at too fast a rate (g = 0.1 jams near 0.59).
+  req.compression = Compression::md;
+  req.phi = 0.60;
+  req.md.rate = 0.1;
+  EXPECT_THROW(generate_fluid(req, nullptr), NotDoneError);
+}
+
+// ---------------- correlated series: blocking error and transient detection ----------------
+
+namespace {
+// AR(1): x_t = a x_{t-1} + e_t with unit-variance noise. The variance of the mean of T
+// samples is (1 / (1 - a)^2) / T for large T; the naive estimate is var(x) / T with
+// var(x) = 1 / (1 - a^2): too small by (1 + a) / (1 - a) (19 at a = 0.9).
+std::vector<double> ar1(double a, long t, uint64_t seed, double mean = 0) {
+  Rng rng(seed, "ar1");
+  std::vector<double> x((size_t)t);
+  double v = rng.normal() / std::sqrt(1 - a * a);  // stationary from the start
+  for (long k = 0; k < t; ++k) {
+    v = a * v + rng.normal();
+    x[(size_t)k] = mean + v;
+  }
+  return x;
+}
+}  // namespace
+
+TEST(TimeSeries, BlockingErrorIsRightWhereTheNaiveErrorIsTooSmall) {
+  const double a = 0.9;
+  const long t = 1 << 14;
+  const double exact = 1 / (1 - a) / std::sqrt((double)t);  // true standard error of the mean
+  int covered = 0, naive_covered = 0;
+  const int series = 200;
+  double ratio_sum = 0;
+  for (int s = 0; s < series; ++s) {
+    const BlockingEstimate b = blocking_estimate(ar1(a, t, (uint64_t)s + 1));
+    EXPECT_TRUE(b.plateau) << s;
+    ratio_sum += b.error / exact;
+    covered += std::fabs(b.mean) < 2 * b.error;
+    naive_covered += std::fabs(b.mean) < 2 * b.naive_error;
+    EXPECT_LT(b.naive_error, 0.35 * exact) << s;  // sqrt(1 / 19) = 0.23
+  }
+  // The blocking error is the true one on average (within 10 %), and 2-error intervals
+  // cover the true mean ~95 % of the time; naive intervals about 35 %.
+  EXPECT_NEAR(ratio_sum / series, 1.0, 0.1);
+  EXPECT_GT(covered, 0.9 * series);
+  EXPECT_LT(naive_covered, 0.6 * series);
+}
+
+TEST(TimeSeries, WhiteNoiseNeedsNoBlocking) {
+  Rng rng(5, "white");
+  std::vector<double> x(10000);
+  for (double& v : x) v = rng.normal();
+  const BlockingEstimate b = blocking_estimate(x);
+  EXPECT_TRUE(b.plateau);
+  EXPECT_NEAR(b.error / b.naive_error, 1.0, 0.15);
+  EXPECT_NEAR(b.inefficiency(), 1.0, 0.3);
+}
+
+TEST(TimeSeries, ShortSeriesAreNotCalledConverged) {
+  // 64 samples of a series correlated over ~100: no level can show uncorrelated blocks.
+  const BlockingEstimate b = blocking_estimate(ar1(0.99, 64, 3));
+  EXPECT_FALSE(b.plateau);
+}
+
+TEST(TimeSeries, InitialTransientIsDroppedAndTheMeanUnbiased) {
+  // A relaxation from +3 with a decay of 300 samples on top of AR(1) noise (mean 10):
+  // the plain mean of 8000 samples is biased by ~0.11 (about 3 of its errors), the
+  // equilibrated one is not.
+  int biased = 0, unbiased = 0;
+  const int series = 40;
+  for (int s = 0; s < series; ++s) {
+    std::vector<double> x = ar1(0.5, 8000, 100 + (uint64_t)s, 10.0);
+    for (size_t k = 0; k < x.size(); ++k) x[k] += 3 * std::exp(-(double)k / 300);
+    const BlockingEstimate plain = blocking_estimate(x);
+    const SeriesEstimate e = equilibrated_estimate(x);
+    EXPECT_GE(e.discarded, 400) << s;
+    biased += std::fabs(plain.mean - 10) > 2 * plain.error;
+    unbiased += std::fabs(e.blocking.mean - 10) < 2 * e.blocking.error;
+    EXPECT_FALSE(e.drifting) << s;
+  }
+  EXPECT_GT(biased, series / 2);
+  EXPECT_GT(unbiased, 0.85 * series);
+}
+
+TEST(TimeSeries, ADriftThroughTheWholeRunIsFlagged) {
+  std::vector<double> x = ar1(0.5, 4000, 9, 0.0);
+  for (size_t k = 0; k < x.size(); ++k) x[k] += 2.0 * (double)k / (double)x.size();
+  EXPECT_TRUE(equilibrated_estimate(x).drifting);
 }
