@@ -39,7 +39,10 @@ struct MdCompression {
   double rate = 1e-3;   // LS growth rate g = (dR/dt) / v_rms of the compression
   double msd = 1.0;     // relax at phi until the mean square displacement reaches this (D^2)
   double min_collisions = 200;   // per sphere, at least
-  double max_collisions = 20000; // per sphere, at most (then msd is reported as reached)
+  // Per sphere, at most (msd_reached is then false). Near 0.58 the msd target is out of
+  // reach before the monodisperse fluid crystallises (N = 2000: Q6 0.09 after 3000
+  // collisions per sphere, 0.31 after 10000): stop at 1000.
+  double max_collisions = 1000;
 };
 
 struct FluidRequest {

@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
       .option("md-rate", "G", "0.001", "LS growth rate g = (dR/dt)/v_rms of the md compression")
       .option("md-msd", "X", "1", "md: relax at --phi until the mean square displacement is X diameters^2")
       .option("md-min-collisions", "K", "200", "md: relax at least K collisions per sphere")
-      .option("md-max-collisions", "K", "20000", "md: relax at most K collisions per sphere")
+      .option("md-max-collisions", "K", "1000", "md: relax at most K collisions per sphere")
       .option("max-compress-sweeps", "K", "200000", "give up (exit 1) when MC compression needs more sweeps")
       .option("seed", "S", "1", "random seed (recorded in the output)")
       .option("from", "PACKING", "", "rescale the box of this packing ('-' for stdin) instead of running MC from scratch")

@@ -325,3 +325,59 @@ TEST(EventMD, AlreadyAtContactAndShrinkOverlaps) {
   EXPECT_LT(s.max_displacement, 1e-6);
   EXPECT_GE(brute_min_ratio(box, s.position, s.diameter), 1.0);
 }
+
+TEST(Rigidity, ClosePackedCrystalIsJammedAFluidIsNot) {
+  // FCC at close packing (touching spheres) in a fixed periodic box cannot make room for
+  // larger spheres: the relaxed pressure stays of order eps. A fluid at phi = 0.45 has room:
+  // its overlaps relax away (pressure at the minimiser's residual, ~1e-18).
+  const int m = 3;
+  const double a = std::sqrt(2.0);  // cubic cell of FCC with nearest neighbours at 1
+  Positions fcc;
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j)
+      for (int k = 0; k < m; ++k)
+        for (const Vec3& b : {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)})
+          fcc.push_back(a * (Vec3(i, j, k) + b));
+  RigidityOptions opt;
+  opt.eps = 1e-4;
+  const RigidityResult c = rigidity_test(Box::cubic(m * a), fcc, std::vector<double>(fcc.size(), 1.0), opt);
+  EXPECT_EQ(c.verdict, "jammed");
+  EXPECT_GT(c.pressure, 0.1 * opt.eps);
+  EXPECT_EQ(c.force_bearing, 6 * (long)fcc.size());  // 12 neighbours each
+  EXPECT_NEAR(c.z_force_bearing, 12, 1e-12);
+
+  const FluidResult f = fluid(200, 0.45, 3);
+  const RigidityResult u = rigidity_test(f.box, f.position, f.diameter, opt);
+  EXPECT_EQ(u.verdict, "unjammed");
+  // Relaxed to the minimiser's tolerance: at most a few overlaps of ~1e-14 are left.
+  EXPECT_LT(u.force_bearing, 5);
+  EXPECT_LT(u.pressure, 1e-12);
+}
+
+TEST(LsCompress, RescaleSchedulesAndRigidityLabels) {
+  // cycle: exactly one rescale per N/2 collisions; heating: whenever K grew by 10 %
+  // (at g = 0.1 more often than once per cycle). Every diverged state carries a rigidity verdict
+  // and its label follows it.
+  FluidRequest fr;  // long enough MC that no memory of the start lattice is left
+  fr.n = 256;
+  fr.equil_sweeps = 1000;
+  fr.sweeps = 0;
+  fr.seed = 5;
+  const FluidResult f = generate_fluid(fr, nullptr);
+  LsRequest req;
+  req.rate = 0.1;
+  req.rescale = RescaleSchedule::cycle;
+  const LsResult c = ls_compress(f.box, f.position, f.diameter, {}, req, "test");
+  EXPECT_EQ(c.rescales, c.collisions / 128);
+  req.rescale = RescaleSchedule::heating;
+  const LsResult h = ls_compress(f.box, f.position, f.diameter, {}, req, "test");
+  EXPECT_GT(h.rescales, h.collisions / 128);  // g = 0.1 heats by more than 10 % per cycle
+  for (const LsResult* r : {&c, &h}) {
+    ASSERT_EQ(r->stop_reason, "pressure");
+    ASSERT_TRUE(r->rigidity.has_value());
+    const bool rigid = r->rigidity->pressure > kRigidPressure * r->rigidity->eps;
+    EXPECT_EQ(r->state, rigid ? "jammed" : "arrested") << r->rigidity->pressure;
+  }
+  req.rigidity_eps = 0;
+  EXPECT_EQ(ls_compress(f.box, f.position, f.diameter, {}, req, "test").state, "diverged");
+}
