@@ -122,6 +122,8 @@ SeriesEstimate equilibrated_estimate(const std::vector<double>& x) {
     if (std::fabs(s.drift) < kHeadSigma) break;
   }
   s.drifting = std::fabs(s.drift) >= kHeadSigma;
+  // One step of margin: the test has little power against the tail end of a transient.
+  if (!s.drifting && s.discarded > 0) s.discarded = std::min(t / 2, s.discarded + t / 20);
   s.blocking = blocking_estimate(std::vector<double>(x.begin() + s.discarded, x.end()));
   return s;
 }

@@ -31,6 +31,34 @@ PY
   assert_output "True True"
 }
 
+@test "issue 12: a compressed fluid's pressure is not biased by the relaxation, and its error is not naive" {
+  # N = 300 at 0.50 by event-driven compression: seeds 1-4 against Carnahan-Starling (13.0).
+  # Before: seed 1 gave 13.83 +- 0.10 (8 errors) from MC compression and block errors.
+  for s in 1 2 3 4; do
+    run -0 --separate-stderr t gen-hs -n 300 --phi 0.50 --seed $s -o f$s.h5
+    printf '%s\n' "$stderr" | tail -n 1 >> summaries
+  done
+  run -0 $PY - <<'PY'
+import json, math
+cs = 13.0
+ds = [json.loads(l) for l in open("summaries")]
+z = []
+for d in ds:
+    e, w = d["error"], d["work"]
+    z.append((e["reduced_pressure"] - cs) / e["reduced_pressure_error"])
+    # MC samples one sweep apart are correlated: the blocking error exceeds the naive one.
+    assert e["reduced_pressure_error"] > 1.3 * e["naive_error"], e
+    # EDMD's collision virial on the same run agrees with the MC contact value.
+    m = e["md"]
+    assert abs(m["reduced_pressure"] - e["reduced_pressure"]) < 4 * math.hypot(m["reduced_pressure_error"], e["reduced_pressure_error"]), e
+    assert w["md"]["msd_reached"] and w["q6"] < 0.1 and abs(w["phi"] - 0.5) < 1e-12, w
+assert all(abs(x) < 3 for x in z), z
+assert abs(sum(z)) / math.sqrt(len(z)) < 3, z  # on average within 3 errors
+print("ok")
+PY
+  assert_output ok
+}
+
 @test "no overlaps, at low and high density, checked by brute force outside our code" {
   for phi in 0.05 0.26 0.58; do
     gen-hs -n 150 --phi $phi --equil-sweeps 50 --sweeps 20 --seed 4 -o f$phi.h5 2>/dev/null
