@@ -135,3 +135,17 @@ print(abs((v ** 2).sum(1).mean() - 1) < 1e-9, np.allclose(f['particles/all/diame
   run -0 summary_field 'd["work"]["stop_reason"] == "phi-target" and abs(d["work"]["phi"] - 0.55) < 1e-9'
   assert_output True
 }
+
+@test "every diverged state carries a rigidity verdict, and the rescale schedule is recorded" {
+  for sch in cycle heating; do
+    run -0 --separate-stderr t ls-compress --rate 0.1 --rescale $sch "$D/fluid.h5" -o r.h5
+    run -0 summary_field '(lambda w, r: (w["rescale"], r["eps"], r["verdict"] == ("jammed" if r["pressure"] > 1e-3 * r["eps"] else "unjammed"), w["state"] == {"jammed": "jammed", "unjammed": "arrested"}[r["verdict"]], r["residual"] <= 1e-13))(d["work"], d["work"]["rigidity"])'
+    assert_output "('$sch', 0.0001, True, True, True)"
+  done
+  # --phi stops before divergence: no test, a fluid.
+  run -0 --separate-stderr t ls-compress --rate 0.1 --phi 0.5 "$D/fluid.h5" -o p.h5
+  run -0 summary_field '(d["work"]["rigidity"], d["work"]["state"])'
+  assert_output "(None, 'fluid')"
+  run -2 --separate-stderr ls-compress --rescale sometimes "$D/fluid.h5" -o o.h5; assert_one_line_error ls-compress "--rescale"
+  run -2 --separate-stderr ls-compress --rigidity-eps 0.5 "$D/fluid.h5" -o o.h5; assert_one_line_error ls-compress "--rigidity-eps"
+}
