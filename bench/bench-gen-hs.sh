@@ -38,3 +38,15 @@ for k in 250 500 1000 2000 4000; do
 import json,sys; d=json.loads(sys.stdin.read()); e=d['error']
 print(f\"| $k | {e['reduced_pressure']:.4f} | {e['reduced_pressure_error']:.4f} | {e['reduced_pressure']-e['carnahan_starling']:+.4f} | {d['wall_s']:.2f} |\")"
 done
+echo
+echo "## Dense starts, N = $N, default route (MC at 0.45, event-driven compression, EDMD relaxation, 1000 MC sweeps)"
+echo
+echo "| phi | wall s | user s | P (MC contact value) | blocking / naive error | discarded | P (EDMD virial) | CS | (P_MC - CS) / err | msd (D^2) | coll./sphere | Q6 |"
+echo "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+for phi in 0.45 0.50 0.54 0.58; do
+  /usr/bin/time -f %U -o "$tmp/user" gen-hs -n "$N" --phi $phi --seed 1 -o "$tmp/d.h5" 2> "$tmp/err"
+  tail -n 1 "$tmp/err" | /usr/bin/python3 -c "
+import json,sys; d=json.loads(sys.stdin.read()); e=d['error']; w=d['work']; m=w['md'] or {}; em=e.get('md') or {}
+f=lambda x: 'n/a' if x is None else f'{x:.3f}'
+print(f\"| $phi | {d['wall_s']:.1f} | {open('$tmp/user').read().strip()} | {e['reduced_pressure']:.3f} +- {e['reduced_pressure_error']:.3f} | {e['reduced_pressure_error']/e['naive_error']:.1f} | {e['discarded']} | {f(em.get('reduced_pressure'))} +- {f(em.get('reduced_pressure_error'))} | {e['carnahan_starling']:.3f} | {(e['reduced_pressure']-e['carnahan_starling'])/e['reduced_pressure_error']:+.1f} | {f(m.get('msd'))} | {m.get('relax_collisions', 0)/$N:.0f} | {w['q6']:.3f} |\")"
+done
