@@ -185,105 +185,163 @@ void DemSystem::maybe_rebuild() {
   if (4 * umax2 >= skin_ * skin_) build_list();
 }
 
+// The spring kept at its length when rotated into the new tangent plane: after removing the
+// normal part sn n from s (|s|^2 = s2), the length is restored by 1/sqrt(1 - c), c = sn^2/s2.
+// c is the squared angle the normal turned in one step (~1e-10 in a packing): the series to
+// c^3 is exact to round-off below 1e-4 and saves a square root per contact and step.
+inline double keep_length_factor(double sn, double s2) {
+  const double c = sn * sn / s2;
+  if (c < 1e-4) return 1 + c * (0.5 + c * (0.375 + c * 0.3125));
+  return 1 / std::sqrt(1 - c);
+}
+
 template <bool kTangential, bool kHistory>
 void DemSystem::pair_loop(bool advance_springs) {
   const double kn = p_.kn, kt = p_.kt, mu = p_.mu, h = dt_;
   const double cn = p_.m_eff() * p_.zeta_n, ct = p_.m_eff() * p_.zeta_t;
-  for (size_t k = 0; k < pairs_.size(); ++k) {
+  const bool clip = p_.clip_normal;
+  double u_normal = 0, u_tangential = 0, slip_loss = 0;
+  long sliding = 0;
+  // First the geometry of every listed pair: the touching ones go (in list order) to
+  // touching_, the others end their contact if they had one. No branch on "touching" that the
+  // processor must guess (about a third of the listed pairs do not touch, in no pattern).
+  const size_t np = pairs_.size();
+  if (touching_.size() < np) touching_.resize(np);
+  size_t nc = 0;
+  for (size_t k = 0; k < np; ++k) {
     const Pair& q = pairs_[k];
     const size_t i = (size_t)q.i, j = (size_t)q.j;
     const Vec3 d = x_[j] - x_[i] + q.offset;
     const double sigma = 0.5 * (diameter_[i] + diameter_[j]), r2 = d.squaredNorm();
-    if (r2 >= sigma * sigma) {  // open: the contact ends, and the energy of its spring is lost
-      if (kHistory && spring_[k] != Vec3::Zero()) {
-        slip_loss_ += 0.5 * kt * spring_[k].squaredNorm();
+    const bool touch = r2 < sigma * sigma;
+    Touching& t = touching_[nc];
+    t.k = k, t.d = d, t.r2 = r2, t.sigma = sigma;
+    nc += touch;
+    const int id = initial_id_[k];
+    const bool had = (kHistory && spring_[k] != Vec3::Zero()) | (id >= 0 && initial_alive_flag_[(size_t)id]);
+    if (!touch & had) {  // open: the contact ends, and the energy of its spring is lost
+      if (kHistory) {
+        slip_loss += 0.5 * kt * spring_[k].squaredNorm();
         spring_[k].setZero();
       }
-      const int id = initial_id_[k];
       if (id >= 0 && initial_alive_flag_[(size_t)id]) initial_alive_flag_[(size_t)id] = 0, --initial_alive_;
-      continue;
     }
-    const double r = std::sqrt(r2), delta = sigma - r;
-    const Vec3 n = d / r;
+  }
+  // Then, in two short passes whose iterations are independent (so the processor overlaps
+  // many contacts; one long pass is bound by the latency of its chain of dependent square
+  // roots, divisions and products): the contact frame and the relative velocities of every
+  // touching pair, then its forces.
+  for (size_t c = 0; c < nc; ++c) {
+    Touching& t = touching_[c];
+    const Pair& q = pairs_[t.k];
+    const size_t i = (size_t)q.i, j = (size_t)q.j;
+    const double r = std::sqrt(t.r2);
+    t.delta = t.sigma - r;
+    t.n = t.d * (1 / r);
     const double ri = 0.5 * diameter_[i], rj = 0.5 * diameter_[j];
     Vec3 vrel = vp_[i] - vp_[j];
-    if (kTangential) vrel += (ri * wp_[i] + rj * wp_[j]).cross(n);
-    const double vn = vrel.dot(n);  // d(delta)/dt
-    double fn = kn * delta + cn * vn;
-    if (p_.clip_normal && fn < 0) fn = 0;
-    u_normal_ += 0.5 * kn * delta * delta;
-    Vec3 fi = -fn * n;
-    Vec3 fdi = -(fn - kn * delta) * n;  // the non-spring part: dashpot (and the clip)
-    Vec3 ft = Vec3::Zero(), s = Vec3::Zero();
-    bool slide = false;
-    if (kTangential) {
-      const Vec3 vt = vrel - vn * n;
-      Vec3 s_start = Vec3::Zero(), ds = Vec3::Zero();
-      if (kHistory) {
-        s = spring_[k];
-        if (advance_springs) {
-          // Rigid rotation into the current tangent plane (length kept: no energy change),
-          // then the tangential displacement of this step, from the half-step velocities.
-          const double s2 = s.squaredNorm();
-          if (s2 > 0) {
-            s -= s.dot(n) * n;
-            const double p2 = s.squaredNorm();
-            s = p2 > 0 ? Vec3(s * std::sqrt(s2 / p2)) : Vec3::Zero();
-          }
-          const Vec3 vh = v_[i] - v_[j] + (ri * w_[i] + rj * w_[j]).cross(n);
-          s_start = s;
-          ds = h * (vh - vh.dot(n) * n);
-          s += ds;
-        }
-        ft = -kt * s - ct * vt;
-      } else {
-        ft = -ct * vt;
-      }
-      const double limit = mu * std::abs(fn), f2 = ft.squaredNorm();
-      if (f2 > limit * limit) {
-        slide = true;
-        ft *= limit / std::sqrt(f2);
-        // The spring is rescaled to the Coulomb limit (kt |s| <= mu |F_n|); below the limit
-        // (the dashpot made the excess) it is kept. Dissipated by sliding: the work done on
-        // the spring over the step, kt (s_start + s_end)/2 . ds (the trapezoid that Verlet's
-        // kinetic energy registers), minus the change of its energy (zero for a stuck step).
-        const double s2 = kHistory ? s.squaredNorm() : 0, smax = limit / kt;
-        if (kHistory && s2 > smax * smax) {
-          s *= smax / std::sqrt(s2);
-          slip_loss_ += kt * (0.5 * (s_start + s).dot(ds) - 0.5 * (s.squaredNorm() - s_start.squaredNorm()));
-        }
-      }
-      Vec3 fdt = ft;  // the non-spring part of the tangential force
-      if (kHistory) {
-        spring_[k] = s;
-        u_tangential_ += 0.5 * kt * s.squaredNorm();
-        fdt += kt * s;
-      }
-      fi += ft;
-      fdi += fdt;
-      const Vec3 nxf = n.cross(ft), nxfd = n.cross(fdt);
-      torque_[i] += ri * nxf;
-      torque_[j] += rj * nxf;
-      td_[i] += ri * nxfd;
-      td_[j] += rj * nxfd;
+    if (kTangential) vrel += (ri * wp_[i] + rj * wp_[j]).cross(t.n);
+    t.vn = vrel.dot(t.n);  // d(delta)/dt
+    if (kTangential) t.vt = vrel - t.vn * t.n;
+    if (kHistory && advance_springs) {  // the tangential displacement of this step, from the half-step velocities
+      const Vec3 vh = v_[i] - v_[j] + (ri * w_[i] + rj * w_[j]).cross(t.n);
+      t.ds = h * (vh - vh.dot(t.n) * t.n);
     }
-    f_[i] += fi;
-    f_[j] -= fi;
-    fd_[i] += fdi;
-    fd_[j] -= fdi;
-    virial_ += fi * d.transpose();
-    sliding_ += slide;
-    contacts_.push_back({q.i, q.j, q.shift, delta, fn, ft, s, slide});
   }
-  if (kHistory) peak_springs_ = std::max(peak_springs_, (long)contacts_.size());
+  // The forces, sorted by i as the list is: sphere i's force, torque and their dissipative
+  // parts are summed locally over the run of its pairs, then stored once.
+  size_t c = 0;
+  while (c < nc) {
+    const size_t i = (size_t)pairs_[touching_[c].k].i;
+    const double ri = 0.5 * diameter_[i];
+    Vec3 f_i = Vec3::Zero(), fd_i = Vec3::Zero(), t_i = Vec3::Zero(), td_i = Vec3::Zero();
+    for (; c < nc && (size_t)pairs_[touching_[c].k].i == i; ++c) {
+      Touching& t = touching_[c];
+      const size_t k = t.k;
+      const size_t j = (size_t)pairs_[k].j;
+      const double rj = 0.5 * diameter_[j];
+      const Vec3& n = t.n;
+      const double delta = t.delta, vn = t.vn;
+      const double fspring = kn * delta;
+      double fn = fspring + cn * vn;
+      if (clip && fn < 0) fn = 0;
+      u_normal += 0.5 * fspring * delta;
+      Vec3 fi = -fn * n;
+      Vec3 fdi = (fspring - fn) * n;  // the non-spring part: dashpot (and the clip)
+      Vec3 ft = Vec3::Zero(), s = Vec3::Zero();
+      bool slide = false;
+      if (kTangential) {
+        const Vec3& vt = t.vt;
+        Vec3 s_start = Vec3::Zero(), ds = Vec3::Zero();
+        if (kHistory) {
+          s = spring_[k];
+          if (advance_springs) {
+            // Rigid rotation into the current tangent plane (length kept: no energy change),
+            // then the tangential displacement of this step.
+            const double s2 = s.squaredNorm();
+            if (s2 > 0) {
+              const double sn = s.dot(n);
+              s = (s - sn * n) * keep_length_factor(sn, s2);
+            }
+            s_start = s;
+            ds = t.ds;
+            s += ds;
+          }
+          ft = -kt * s - ct * vt;
+        } else {
+          ft = -ct * vt;
+        }
+        const double limit = mu * std::abs(fn), f2 = ft.squaredNorm();
+        if (f2 > limit * limit) {
+          slide = true;
+          ft *= limit / std::sqrt(f2);
+          // The spring is rescaled to the Coulomb limit (kt |s| <= mu |F_n|); below the limit
+          // (the dashpot made the excess) it is kept. Dissipated by sliding: the work done on
+          // the spring over the step, kt (s_start + s_end)/2 . ds (the trapezoid that Verlet's
+          // kinetic energy registers), minus the change of its energy (zero for a stuck step).
+          const double s2 = kHistory ? s.squaredNorm() : 0, smax = limit / kt;
+          if (kHistory && s2 > smax * smax) {
+            s *= smax / std::sqrt(s2);
+            slip_loss += kt * (0.5 * (s_start + s).dot(ds) - 0.5 * (s.squaredNorm() - s_start.squaredNorm()));
+          }
+        }
+        Vec3 fdt = ft;  // the non-spring part of the tangential force
+        if (kHistory) {
+          spring_[k] = s;
+          u_tangential += 0.5 * kt * s.squaredNorm();
+          fdt += kt * s;
+        }
+        fi += ft;
+        fdi += fdt;
+        const Vec3 nxf = n.cross(ft), nxfd = n.cross(fdt);
+        t_i += ri * nxf;
+        torque_[j] += rj * nxf;
+        td_i += ri * nxfd;
+        td_[j] += rj * nxfd;
+      }
+      f_i += fi;
+      f_[j] -= fi;
+      fd_i += fdi;
+      fd_[j] -= fdi;
+      sliding += slide;
+      // Kept for measure() and contacts(), which build the stress and the contact list from
+      // it when asked (not every step).
+      t.fn = fn, t.ft = ft, t.sliding = slide;
+    }
+    f_[i] += f_i;
+    fd_[i] += fd_i;
+    if (kTangential) torque_[i] += t_i, td_[i] += td_i;
+  }
+  u_normal_ += u_normal, u_tangential_ += u_tangential, slip_loss_ += slip_loss, sliding_ += sliding;
+  touching_count_ = nc;
+  if (kHistory) peak_springs_ = std::max(peak_springs_, (long)nc);
 }
 
 void DemSystem::evaluate(bool advance_springs) {
   const size_t n = x_.size();
   u_normal_ = u_tangential_ = slip_loss_ = 0;
-  virial_.setZero();
   sliding_ = 0;
-  contacts_.clear();
+  contacts_stale_ = true;
   for (size_t i = 0; i < n; ++i) {
     fs_[i] = -p_.eta * vp_[i];
     f_[i] = fs_[i];
@@ -364,13 +422,34 @@ DemMeasures DemSystem::measure() const {
     m.stress_kinetic -= p_.mass * v_[i] * v_[i].transpose();
   }
   m.stress_kinetic /= vol;
-  m.stress_contact = virial_ / vol;
+  // The contact virial sum F_i d^T over the touching pairs of the last force evaluation.
+  Mat3 virial = Mat3::Zero();
+  for (size_t c = 0; c < touching_count_; ++c) {
+    const Touching& t = touching_[c];
+    const Vec3 f = -t.fn * t.d / std::sqrt(t.r2) + t.ft;
+    virial += f * t.d.transpose();
+  }
+  m.stress_contact = virial / vol;
   m.pressure = -(m.stress_contact + m.stress_kinetic).trace() / 3;
   m.normal_spring = u_normal_;
   m.tangential_spring = u_tangential_;
-  m.contacts = (long)contacts_.size();
+  m.contacts = (long)touching_count_;
   m.sliding = sliding_;
   return m;
+}
+
+const std::vector<DemContact>& DemSystem::contacts() const {
+  if (contacts_stale_) {
+    contacts_.clear();
+    for (size_t c = 0; c < touching_count_; ++c) {
+      const Touching& t = touching_[c];
+      const Pair& q = pairs_[t.k];
+      const Vec3 s = spring_.empty() ? Vec3::Zero() : spring_[t.k];
+      contacts_.push_back({q.i, q.j, q.shift, t.sigma - std::sqrt(t.r2), t.fn, t.ft, s, t.sliding});
+    }
+    contacts_stale_ = false;
+  }
+  return contacts_;
 }
 
 Vec3 DemSystem::momentum() const {

@@ -153,7 +153,7 @@ class DemSystem {
 
   DemMeasures measure() const;
   const DemWork& dissipated() const { return work_; }
-  const std::vector<DemContact>& contacts() const { return contacts_; }
+  const std::vector<DemContact>& contacts() const;  // built when asked
   Vec3 momentum() const;
 
   // Energy balance: the energy at the start, and max_t |E(t) + W(t) - E(0)| (absolute) with
@@ -200,10 +200,25 @@ class DemSystem {
   std::vector<int> initial_id_;  // per listed pair: index into initial_open_, or -1
   std::vector<char> initial_alive_flag_;
   long initial_total_ = 0, initial_alive_ = 0, peak_springs_ = 0;
-  std::vector<DemContact> contacts_;
+  mutable std::vector<DemContact> contacts_;  // a cache of the touching pairs
+  mutable bool contacts_stale_ = true;
+  struct Touching {  // a listed pair in contact at the last force evaluation
+    size_t k;        // index into pairs_
+    Vec3 d;          // r_j - r_i + image
+    double r2, sigma;
+    Vec3 n;          // d / |d|
+    double delta;    // overlap
+    double vn;       // normal relative velocity (predicted), d(delta)/dt
+    Vec3 vt;         // tangential relative velocity of the contact points (predicted)
+    Vec3 ds;         // tangential displacement of this step (half-step velocities)
+    double fn;       // normal force
+    Vec3 ft;         // tangential force on i
+    bool sliding;
+  };
+  std::vector<Touching> touching_;  // the first touching_count_ are this step's
+  size_t touching_count_ = 0;
   // From the last force evaluation.
   double u_normal_ = 0, u_tangential_ = 0, slip_loss_ = 0;
-  Mat3 virial_ = Mat3::Zero();
   long sliding_ = 0;
   DemWork work_;
   double e0_ = 0, max_balance_ = 0, max_balance_time_ = 0, balance_limit_ = 1e-2;
