@@ -40,6 +40,16 @@ double spectral_radius(double w2, double c, double h) {
 
 }  // namespace
 
+std::string normal_force_name(bool clip_normal) { return clip_normal ? "clipped" : "linear"; }
+
+std::string sliding_rule_name(SlidingRule r) { return r == SlidingRule::Lammps ? "lammps" : "cap"; }
+
+SlidingRule sliding_rule(const std::string& name) {
+  if (name == "cap") return SlidingRule::Cap;
+  if (name == "lammps") return SlidingRule::Lammps;
+  throw UsageError("--sliding must be cap or lammps (got '" + name + "')");
+}
+
 void check_params(const DemParams& p) {
   auto need = [](double v, bool ok, const std::string& what) {
     if (!std::isfinite(v) || !ok) throw UsageError(what + " (got " + fmt(v) + ")");
@@ -199,7 +209,7 @@ template <bool kTangential, bool kHistory>
 void DemSystem::pair_loop(bool advance_springs) {
   const double kn = p_.kn, kt = p_.kt, mu = p_.mu, h = dt_;
   const double cn = p_.m_eff() * p_.zeta_n, ct = p_.m_eff() * p_.zeta_t;
-  const bool clip = p_.clip_normal;
+  const bool clip = p_.clip_normal, lammps_rule = p_.sliding == SlidingRule::Lammps;
   double u_normal = 0, u_tangential = 0, slip_loss = 0;
   long sliding = 0;
   // First the geometry of every listed pair: the touching ones go (in list order) to
@@ -295,14 +305,29 @@ void DemSystem::pair_loop(bool advance_springs) {
         if (f2 > limit * limit) {
           slide = true;
           ft *= limit / std::sqrt(f2);
-          // The spring is rescaled to the Coulomb limit (kt |s| <= mu |F_n|); below the limit
-          // (the dashpot made the excess) it is kept. Dissipated by sliding: the work done on
-          // the spring over the step, kt (s_start + s_end)/2 . ds (the trapezoid that Verlet's
-          // kinetic energy registers), minus the change of its energy (zero for a stuck step).
-          const double s2 = kHistory ? s.squaredNorm() : 0, smax = limit / kt;
-          if (kHistory && s2 > smax * smax) {
-            s *= smax / std::sqrt(s2);
-            slip_loss += kt * (0.5 * (s_start + s).dot(ds) - 0.5 * (s.squaredNorm() - s_start.squaredNorm()));
+          // The spring after a slip (SlidingRule), then what sliding dissipated: the work done
+          // on the spring over the step, kt (s_start + s_end)/2 . ds (the trapezoid that
+          // Verlet's kinetic energy registers), minus the change of its energy (zero for a
+          // stuck step; negative when the LAMMPS rule stores energy taken from the dashpot).
+          if (kHistory) {
+            bool reset = false;
+            if (lammps_rule) {
+              // LAMMPS gran/hooke/history: the spring is set so that spring and dashpot
+              // together give the Coulomb force, -(kt s + m_eff zeta_t v_t) = F_t; a contact
+              // with no spring at all slides without a tangential force.
+              if (s == Vec3::Zero())
+                ft.setZero();
+              else
+                s = -(ft + ct * vt) / kt;
+              reset = true;
+            } else {
+              // Capped: the spring is rescaled to the Coulomb limit (kt |s| <= mu |F_n|);
+              // below the limit (the dashpot made the excess) it is kept.
+              const double s2 = s.squaredNorm(), smax = limit / kt;
+              if (s2 > smax * smax) s *= smax / std::sqrt(s2), reset = true;
+            }
+            if (reset)
+              slip_loss += kt * (0.5 * (s_start + s).dot(ds) - 0.5 * (s.squaredNorm() - s_start.squaredNorm()));
           }
         }
         Vec3 fdt = ft;  // the non-spring part of the tangential force

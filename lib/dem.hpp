@@ -11,18 +11,21 @@
 // mass m (default 1) and the solid-sphere moment of inertia I = m sigma^2 / 10, so a
 // tangential force gives the torques R_i n x F_t on i and R_j n x F_t on j.
 //
-// Choices (documented in README "dem-friction"):
-//  - The normal force is clipped at zero (no attraction from the dashpot as the spheres part,
-//    Schwager & Poeschel 2007); DemParams::clip_normal = false gives the paper's equation
-//    literally (and LAMMPS's gran/hooke/history).
+// Choices (documented in README "dem-friction"; both recorded in the tool's output):
+//  - The normal force (NormalForce, DemParams::clip_normal): "clipped" at zero (no attraction
+//    from the dashpot as the spheres part, Schwager & Poeschel 2007; the default) or "linear",
+//    the paper's SI equation literally (and LAMMPS's gran/hooke/history).
 //  - Cundall-Strack tangential spring s per contact: created at zero when the contact forms,
 //    rotated rigidly into the current tangent plane every step (its length kept), advanced by
 //    the half-step tangential velocity (as positions are), deleted when the contact opens.
 //    Sliding (|F_t| > mu |F_n|): F_t is scaled to the Coulomb limit mu |F_n| (its direction
-//    kept) and the spring rescaled to that limit, kt |s| <= mu |F_n| (without tangential
-//    damping this is LAMMPS's gran/hooke/history rule; with it, LAMMPS instead resets s to
-//    -(F_t + m_eff zeta_t v_t)/kt, which can store energy taken from the dashpot). The spring
-//    energy lost at a rescale, and all of it when the contact opens, is dissipated work.
+//    kept), and the spring follows one of two rules (SlidingRule). "cap" (the default): the
+//    spring is rescaled to kt |s| <= mu |F_n| and kept when only the dashpot made the excess.
+//    "lammps" (gran/hooke/history): the spring is reset to s = -(F_t + m_eff zeta_t v_t)/kt,
+//    so spring and dashpot together give the Coulomb force (this can store energy taken from
+//    the dashpot); a contact without a spring slides with F_t = 0. Without tangential damping
+//    the two rules are the same. The spring energy lost at a reset, and all of it when the
+//    contact opens, is dissipated work.
 //  - Leave out what is not needed: mu = 0 (or kt = zeta_t = 0) has no tangential force, no
 //    torques, no rotation; kt = 0 has no spring storage (a tangential dashpot only). The three
 //    cases are separate instantiations of one pair loop, not branches in it.
@@ -46,6 +49,8 @@
 
 namespace sj {
 
+enum class SlidingRule { Cap, Lammps };
+
 struct DemParams {
   double kn = 2, kt = 2;          // normal and tangential spring constants
   double zeta_n = 0, zeta_t = 0;  // normal and tangential damping rates (times m_eff: forces)
@@ -53,12 +58,19 @@ struct DemParams {
   double eta = 0;                 // solvent drag coefficient: F = -eta v
   double mass = 1;                // of every sphere
   bool clip_normal = true;        // no attraction: F_n = max(0, kn delta + m_eff zeta_n v_n)
+  SlidingRule sliding = SlidingRule::Cap;
 
   // The parts the model has.
   bool tangential() const { return mu > 0 && (kt > 0 || zeta_t > 0); }
   bool history() const { return tangential() && kt > 0; }
   double m_eff() const { return 0.5 * mass; }
 };
+
+// The names of the model choices as the tool takes and records them: "clipped" / "linear",
+// "cap" / "lammps"; sliding_rule throws UsageError for any other name.
+std::string normal_force_name(bool clip_normal);
+std::string sliding_rule_name(SlidingRule rule);
+SlidingRule sliding_rule(const std::string& name);
 
 // Throws UsageError naming the option when a parameter is impossible (negative, NaN, kn = 0).
 void check_params(const DemParams& p);
@@ -122,8 +134,11 @@ struct DemMeasures {
   double kinetic = 0, rotational = 0, normal_spring = 0, tangential_spring = 0;
   double energy() const { return kinetic + rotational + normal_spring + tangential_spring; }
   // Stress in the convention of harmonic.hpp: S = (1/V) sum over contacts F_i d^T (F_i the
-  // force on i), so S(0,2) = (1/V) dU/dgamma, positive in steady shear; kinetic part
-  // -(1/V) sum m v v^T. Pressure = -tr(S_contact + S_kinetic) / 3.
+  // force on i, d = r_j - r_i), so S(0,2) = (1/V) sum F_x d_z = (1/V) dU/dgamma, positive in
+  // steady shear; kinetic part -(1/V) sum m v v^T. With tangential forces S is not symmetric:
+  // S(0,2) - S(2,0) = (1/V) sum (d x F_i)_y, the contacts' total torque about y (over the lever
+  // arms). LAMMPS's -pxz is S(2,0) + S_kinetic(0,2) (its virial is sum (r_i - r_j)_x F_z).
+  // Pressure = -tr(S_contact + S_kinetic) / 3.
   Mat3 stress_contact = Mat3::Zero(), stress_kinetic = Mat3::Zero();
   double pressure = 0;
   long contacts = 0, sliding = 0;

@@ -3,7 +3,9 @@
 # summary's error measure, the paper's two outcomes (a compressed jammed packing keeps its
 # stress and contacts under friction; a dilute sheared state at phi = 0.45 loses them for
 # any mu), no tangential history without friction, overdamped and mu = 100 runs, the
-# refusal of a time step above the stability bound, and bad values.
+# refusal of a time step above the stability bound, bad values, the model choices recorded,
+# and LAMMPS gran/hooke/history as an oracle (undamped; damped with its sliding rule, and the
+# stress component that is its -pxz).
 
 bats_require_minimum_version 1.5.0
 setup_file() {
@@ -92,7 +94,7 @@ print(len(t), t[0], t[-1], f['observables/surviving_contacts/value'][0])"
 }
 
 @test "dem-friction: bad values and bad input give one line naming the option or file, no output" {
-  for bad in "--mu -1" "--kn 0" "--kn -2" "--time -1" "--zeta-n -3" "--eta -1" "--dt 0" "--compress 0.5" "--strain-step 1" "--mu nan"; do
+  for bad in "--sliding stick" "--normal-force soft" "--mu -1" "--kn 0" "--kn -2" "--time -1" "--zeta-n -3" "--eta -1" "--dt 0" "--compress 0.5" "--strain-step 1" "--mu nan"; do
     run -2 --separate-stderr t dem-friction $bad "$FIX/jammed066.h5" -o out.h5
     assert_one_line_error dem-friction "${bad%% *}"
     assert_no_output out.h5
@@ -175,4 +177,79 @@ dw = np.abs(w - lam[:, 4:7]).max() / np.abs(lam[:, 4:7]).max()
 print(dv < 1e-4, dw < 1e-4, np.abs(lam[:, 4:7]).max() > 0.1, dv, dw)
 EOF
   assert_output --partial "True True True"
+}
+
+@test "dem-friction: the model choices (normal force, sliding rule) are recorded in the summary and the file" {
+  run -0 --separate-stderr t dem-friction --time 5 "$FIX/jammed066.h5" -o default.h5
+  [ "$(summary_field "d['work']['model']['normal_force'] + ' ' + d['work']['model']['sliding']")" = "clipped cap" ]
+  run -0 --separate-stderr t dem-friction --time 5 --allow-attraction "$FIX/jammed066.h5" -o a.h5
+  [ "$(summary_field "d['work']['model']['normal_force']")" = linear ]
+  run -0 --separate-stderr t dem-friction --time 5 --normal-force linear --sliding lammps "$FIX/jammed066.h5" -o l.h5
+  [ "$(summary_field "d['work']['model']['normal_force'] + ' ' + d['work']['model']['sliding']")" = "linear lammps" ]
+  run -0 h5 l.h5 "m = json.loads(f['parameters/provenance'][()])[-1]['result']['work']['model']; print(m['normal_force'], m['sliding'])"
+  assert_output "linear lammps"
+  run -2 --separate-stderr t dem-friction --time 5 --allow-attraction --normal-force clipped "$FIX/jammed066.h5" -o c.h5
+  assert_one_line_error dem-friction "--allow-attraction contradicts"
+  assert_no_output c.h5
+}
+
+@test "dem-friction: LAMMPS oracle with damping: --sliding lammps matches gran/hooke/history, cap does not; shear_stress_zx is -pxz" {
+  [[ -x /usr/bin/lmp ]] || skip "LAMMPS (/usr/bin/lmp) is not installed"
+  # 30 spheres from random overlapping centres (phi = 0.5, tilt 0.3 L), mu = 0.5, zeta_n = 3,
+  # zeta_t = 1.5, the normal force not clipped (as LAMMPS), dt = 0.001, t = 2. With the LAMMPS
+  # rule velocities and spins agree to ~1e-3 (first order in dt: LAMMPS's dashpot uses the
+  # half-step velocity, ours the predicted one; 2.4e-3 at dt = 0.002); with the cap rule they
+  # differ by 7 % / 15 % at both dt, the sliding rule's own effect. LAMMPS's -pxz is our S_zx
+  # (4e-4), not S_xz (14 % off: the contacts' torque), and the symmetric one is their mean.
+  run -0 $PY - <<'EOF'
+import subprocess, numpy as np, h5py
+n, phi, tilt, steps, dt = 30, 0.5, 0.3, 2000, 0.001
+L = (n * np.pi / 6 / phi) ** (1 / 3)
+x = np.random.default_rng(3).uniform(0, 1, (n, 3)) @ np.array([[L, 0, tilt * L], [0, L, 0], [0, 0, L]]).T
+with open("start.xyz", "w") as f:
+    f.write("%d\nLattice=\"%r 0 0 0 %r 0 %r 0 %r\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T T\"\n" % (n, L, L, tilt * L, L))
+    for r in x: f.write("X %r %r %r 0.5\n" % tuple(r))
+with open("data.lmp", "w") as f:
+    f.write("oracle\n\n%d atoms\n1 atom types\n0 %r xlo xhi\n0 %r ylo yhi\n0 %r zlo zhi\n0 %r 0 xy xz yz\n\nAtoms\n\n" % (n, L, L, L, tilt * L))
+    for i, r in enumerate(x): f.write("%d 1 1.0 %r %r %r %r\n" % (i + 1, 6 / np.pi, *r))   # mass 1
+with open("in.lmp", "w") as f:
+    f.write(f"""units lj
+atom_style sphere
+boundary p p p
+comm_modify vel yes
+read_data data.lmp
+pair_style gran/hooke/history 2.0 2.0 3.0 1.5 0.5 1
+pair_coeff * *
+neighbor 0.3 bin
+neigh_modify delay 0 every 1 check yes
+fix 1 all nve/sphere
+timestep {dt}
+thermo_style custom step pxz
+thermo_modify format float %.17g
+thermo {steps}
+run {steps}
+write_dump all custom final.txt id vx vy vz omegax omegay omegaz modify sort id format float %.17g
+""")
+out = subprocess.run(["timeout", "60", "/usr/bin/lmp", "-in", "in.lmp", "-log", "none"], check=True, capture_output=True, text=True).stdout.splitlines()
+head = [k for k, l in enumerate(out) if l.split()[:1] == ["Step"]][0]
+minus_pxz = -float(out[head + 2].split()[1])
+lam = np.loadtxt("final.txt", skiprows=9)
+res = {}
+for rule in ["lammps", "cap"]:
+    subprocess.run(["timeout", "60", "dem-friction", "--mu", "0.5", "--zeta-n", "3", "--zeta-t", "1.5", "--normal-force", "linear",
+                    "--sliding", rule, "--compress", "0", "--strain-step", "0", "--dt", str(dt), "--time", str(steps * dt),
+                    "--record-every", "0.1", "start.xyz", "-o", rule + ".h5"], check=True, stderr=subprocess.DEVNULL)
+    f = h5py.File(rule + ".h5", "r")
+    a, o = f["particles/all"], f["observables"]
+    v = a["velocity/value"][-1]
+    w = np.stack([a["angular_velocity_" + c + "/value"][-1] for c in "xyz"], axis=1)
+    res[rule] = (np.abs(v - lam[:, 1:4]).max() / np.abs(lam[:, 1:4]).max(), np.abs(w - lam[:, 4:7]).max() / np.abs(lam[:, 4:7]).max(),
+                 o["shear_stress/value"][-1], o["shear_stress_zx/value"][-1], o["shear_stress_symmetric/value"][-1])
+dv, dw, xz, zx, sym = res["lammps"]
+print("lammps", dv < 2e-3, dw < 2e-3, res["cap"][0] > 20 * dv, res["cap"][1] > 20 * dw)
+print("stress", abs(zx - minus_pxz) < 2e-3 * abs(minus_pxz), abs(xz - minus_pxz) > 0.05 * abs(minus_pxz), abs(sym - (xz + zx) / 2) < 1e-15)
+print(res, minus_pxz)
+EOF
+  assert_line --index 0 "lammps True True True True"
+  assert_line --index 1 "stress True True True"
 }

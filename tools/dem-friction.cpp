@@ -18,17 +18,22 @@ namespace {
 
 // The recorded columns (H5MD observables, "time" of each row is the DEM time). Energies and
 // dissipated work per particle; stresses in the convention of aqs-shear (positive in steady
-// shear, sigma_xz = -pxz of LAMMPS).
-const std::vector<std::string> kColumns = {"shear_stress",   "shear_stress_contact", "pressure",
-                                           "contact_number", "sliding_fraction",     "surviving_contacts",
-                                           "kinetic_energy", "rotational_energy",    "spring_energy",
-                                           "energy",         "dissipated",           "energy_balance"};
+// shear): shear_stress = S_xz = (1/V) sum F_x d_z + kinetic, its contact part, the transposed
+// component S_zx = (1/V) sum F_z d_x + kinetic (= -pxz of LAMMPS) and the symmetric
+// (S_xz + S_zx)/2; they differ by the contacts' total torque (DemMeasures).
+const std::vector<std::string> kColumns = {
+    "shear_stress",   "shear_stress_contact", "shear_stress_zx", "shear_stress_symmetric", "pressure",
+    "contact_number", "sliding_fraction",     "surviving_contacts", "kinetic_energy",      "rotational_energy",
+    "spring_energy",  "energy",               "dissipated",         "energy_balance"};
 
 std::vector<double> row(const DemSystem& s, double n) {
   const DemMeasures m = s.measure();
   const double e0 = s.initial_energy(), w = s.dissipated().total();
-  return {(m.stress_contact + m.stress_kinetic)(0, 2),
+  const Mat3 total = m.stress_contact + m.stress_kinetic;
+  return {total(0, 2),
           m.stress_contact(0, 2),
+          total(2, 0),
+          0.5 * (total(0, 2) + total(2, 0)),
           m.pressure,
           2.0 * (double)m.contacts / n,
           m.contacts ? (double)m.sliding / (double)m.contacts : 0.0,
@@ -63,8 +68,9 @@ int main(int argc, char** argv) {
           "Frictional DEM test of a sheared state (the paper's SI): diameters x (1 + --compress), an affine\n"
           "strain step --strain-step (x += dgamma z, the box tilt follows), then Newtonian dynamics from rest\n"
           "at the fixed box for --time. Contacts are linear spring-dashpots: F_n = kn delta + m_eff zeta_n v_n,\n"
-          "clipped at 0 unless --allow-attraction; tangential F_t = -(kt s + m_eff zeta_t v_t) with a\n"
-          "Cundall-Strack spring s, |F_t| <= mu F_n; solvent drag -eta v. Mass 1 per sphere, I = sigma^2/10,\n"
+          "clipped at 0 or not (--normal-force); tangential F_t = -(kt s + m_eff zeta_t v_t) with a\n"
+          "Cundall-Strack spring s, |F_t| <= mu F_n, the spring after a slip by --sliding; solvent drag -eta v.\n"
+          "Both choices are recorded (summary and provenance: work.model). Mass 1 per sphere, I = sigma^2/10,\n"
           "m_eff = 1/2. mu = 0 has no tangential force, springs or rotation. Records stress (contact and\n"
           "kinetic), pressure, Z, energies, dissipated work and the surviving fraction of the initial contacts\n"
           "every --record-every; verdict jammed iff over the last tenth of the run the contact shear stress keeps\n"
@@ -81,7 +87,13 @@ int main(int argc, char** argv) {
       .option("zeta-n", "Z", "0", "normal damping rate (the paper: 0, 3, 30)")
       .option("zeta-t", "Z", "", "tangential damping rate (default zeta-n / 2)")
       .option("eta", "ETA", "0", "solvent friction: F = -eta v on every sphere")
-      .flag("allow-attraction", "do not clip the normal force at zero (the SI's equation literally, LAMMPS's hooke)")
+      .option("normal-force", "MODEL", "clipped",
+              "clipped: F_n = max(0, kn delta + m_eff zeta_n v_n), no attraction as spheres part; linear: not\n"
+              "clipped (the SI's equation literally, LAMMPS's gran/hooke/history)")
+      .flag("allow-attraction", "the same as --normal-force linear")
+      .option("sliding", "RULE", "cap",
+              "the spring after a slip: cap: rescaled to kt |s| <= mu F_n, kept when the dashpot alone made the\n"
+              "excess; lammps: reset to -(F_t + m_eff zeta_t v_t)/kt (gran/hooke/history). Equal without zeta_t")
       .option("compress", "TOL", "1e-5", "scale the diameters by 1 + TOL first (0: as they are)")
       .option("strain-step", "DG", "5e-5", "affine shear strain step applied before the dynamics")
       .option("time", "T", "100", "duration of the dynamics")
@@ -98,7 +110,13 @@ int main(int argc, char** argv) {
     p.mu = cli.real("mu"), p.kn = cli.real("kn"), p.kt = cli.real("kt"), p.eta = cli.real("eta");
     p.zeta_n = cli.real("zeta-n");
     p.zeta_t = cli.str("zeta-t").empty() ? 0.5 * p.zeta_n : cli.real("zeta-t");
-    p.clip_normal = !cli.on("allow-attraction");
+    const std::string normal = cli.str("normal-force");
+    if (normal != "clipped" && normal != "linear")
+      throw UsageError("--normal-force must be clipped or linear (got '" + normal + "')");
+    if (cli.on("allow-attraction") && cli.has("normal-force") && normal != "linear")
+      throw UsageError("--allow-attraction contradicts --normal-force " + normal);
+    p.clip_normal = normal == "clipped" && !cli.on("allow-attraction");
+    p.sliding = sliding_rule(cli.str("sliding"));
     check_params(p);
     const double compress = cli.real("compress"), dgamma = cli.real("strain-step"), duration = cli.real("time");
     const double record_every = cli.real("record-every"), skin = cli.real("skin");
@@ -186,6 +204,7 @@ int main(int argc, char** argv) {
                {"limiting", ts.limiting},
                {"time_scales", parts}};
     json work{{"n", n},
+              {"model", {{"normal_force", normal_force_name(p.clip_normal)}, {"sliding", sliding_rule_name(p.sliding)}}},
               {"steps", steps},
               {"time", sys.time()},
               {"dt", dt},

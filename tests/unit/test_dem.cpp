@@ -2,7 +2,7 @@
 // duration of the linear spring-dashpot, energy is conserved without damping with an error
 // falling as dt^2, Coulomb sliding sits exactly at mu F_n while a stuck contact stays below,
 // mu = 0 has no tangential force and no springs, momentum is conserved in a periodic box,
-// overdamped contacts and mu = 100 run stably, the stability bound is where a contact really
+// the LAMMPS sliding rule closes the balance too, overdamped contacts and mu = 100 run stably, the stability bound is where a contact really
 // goes unstable, and the contact shear stress is (1/V) dU/dgamma across Lees-Edwards images.
 #include "dem.hpp"
 #include "errors.hpp"
@@ -158,6 +158,38 @@ TEST(Dem, DampedEnergyBalanceIsSecondOrderToo) {
   EXPECT_LT(coarse, 5e-3);
   EXPECT_GT(coarse / fine, 3.0) << coarse << " " << fine;
   EXPECT_LT(coarse / fine, 5.0) << coarse << " " << fine;
+}
+
+// The LAMMPS sliding rule resets the spring from the dashpot's share (it can store energy the
+// dashpot took): the balance still closes, with the sliding loss booked from the same
+// definition (but converges at first order in dt), and it differs from the cap rule only
+// where zeta_t > 0.
+TEST(Dem, TheLammpsSlidingRuleKeepsTheEnergyBalanceAndEqualsCapWithoutTangentialDamping) {
+  const Packing gas = random_packing(64, 0.55, 11);
+  DemParams p;
+  p.zeta_n = 3, p.zeta_t = 1.5, p.mu = 0.5, p.sliding = SlidingRule::Lammps;
+  long slides = 0;
+  const double coarse = balance_error(gas, p, 0.02, 10, {}, &slides), fine = balance_error(gas, p, 0.01, 10);
+  EXPECT_GT(slides, 0);
+  EXPECT_LT(coarse, 5e-3);
+  // First order only (3.4e-3 -> 2.0e-3, 1.7 per halving, against ~4 for the cap rule): the reset puts the
+  // dashpot's share, taken at the predicted velocity, into the spring.
+  EXPECT_GT(coarse / fine, 1.5) << coarse << " " << fine;
+  auto final_velocities = [&](SlidingRule rule, double zeta_t) {
+    DemParams q = p;
+    q.sliding = rule, q.zeta_t = zeta_t;
+    DemSystem s(gas.box, gas.x, gas.d, q, 0.01);
+    for (int k = 0; k < 500; ++k) s.step();
+    return s.velocities();
+  };
+  double same = 0, differ = 0, scale = 0;
+  const Positions a = final_velocities(SlidingRule::Lammps, 0), b = final_velocities(SlidingRule::Cap, 0);
+  const Positions c = final_velocities(SlidingRule::Lammps, 1.5), d = final_velocities(SlidingRule::Cap, 1.5);
+  for (size_t i = 0; i < a.size(); ++i)
+    same = std::max(same, (a[i] - b[i]).norm()), differ = std::max(differ, (c[i] - d[i]).norm()),
+    scale = std::max(scale, d[i].norm());
+  EXPECT_EQ(same, 0);
+  EXPECT_GT(differ, 1e-3 * scale);
 }
 
 TEST(Dem, CoulombSlidingSitsAtMuFnAndAStuckContactStaysBelow) {
