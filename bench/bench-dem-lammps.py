@@ -1,0 +1,152 @@
+#!/usr/bin/python3
+"""dem-friction side by side with LAMMPS gran/hooke/history (issue 15, the DEM row).
+
+The same start for both: N = 2000 random centres at phi = 0.64 minimised by aqs-shear (a jammed
+soft-sphere packing, Z ~ 6.35), diameters x (1 + 1e-5) and the affine strain step 5e-5 applied
+here (the tilt follows), written once as extended XYZ (dem-friction --compress 0 --strain-step
+0) and as a LAMMPS data file (mass 1 per sphere). Then mu = 1, kn = kt = 2, zeta_n = 3,
+zeta_t = 1.5, dt = 0.01, 20,000 steps, the normal force not clipped (LAMMPS's model), the
+neighbour skin 0.1 for both. REPEATS runs of each, alternating, wall time of the whole process;
+medians and the ratio. DEM_BEFORE=path adds an older dem-friction binary to the same rounds
+(only options it knows: --allow-attraction). One more run with --sliding lammps (LAMMPS's rule)
+gives the agreement: the final -pxz of LAMMPS against our shear_stress_zx.
+
+Usage: bench/bench-dem-lammps.py        (Markdown on stdout; REPEATS=3, STEPS=20000)
+"""
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.path.join(ROOT, "bin")
+REPEATS = int(os.environ.get("REPEATS", "3"))
+STEPS = int(os.environ.get("STEPS", "20000"))
+BEFORE = os.environ.get("DEM_BEFORE", "")
+N, PHI, SEED, DT, COMPRESS, DGAMMA = 2000, 0.64, 1, 0.01, 1e-5, 5e-5
+LMP = "/usr/bin/lmp"
+
+
+def run(cmd, **kw):
+    p = subprocess.run(cmd, capture_output=True, text=True, **kw)
+    if p.returncode != 0:
+        sys.exit("bench-dem-lammps: %s failed:\n%s" % (" ".join(cmd), p.stderr[-3000:]))
+    return p
+
+
+def timed(cmd, **kw):
+    t = time.perf_counter()
+    p = run(cmd, **kw)
+    return time.perf_counter() - t, p
+
+
+def make_start(tmp):
+    """The jammed packing, then the paper's start (compress, strain step) as XYZ and LAMMPS data."""
+    run(["/usr/bin/python3", os.path.join(ROOT, "scripts", "random_centres.py"), str(N), str(PHI), str(SEED),
+         os.path.join(tmp, "random.xyz")])
+    run([os.path.join(BIN, "aqs-shear"), "--strain", "0", "--ftol", "1e-12", os.path.join(tmp, "random.xyz"),
+         "-o", os.path.join(tmp, "jammed.h5")])
+    with h5py.File(os.path.join(tmp, "jammed.h5"), "r") as f:
+        x = f["particles/all/position/value"][-1]
+        edges = np.asarray(f["particles/all/box/edges/value"][-1])
+    L = (N * np.pi / 6 / PHI) ** (1 / 3)
+    assert np.allclose(np.diag(edges) if edges.ndim == 2 else edges, L) and np.count_nonzero(edges) == 3, edges
+    x = x % L
+    d = 1 + COMPRESS
+    x[:, 0] += DGAMMA * x[:, 2]
+    tilt = DGAMMA * L
+    with open(os.path.join(tmp, "start.xyz"), "w") as f:
+        f.write("%d\nLattice=\"%r 0 0 0 %r 0 %r 0 %r\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T T\"\n"
+                % (N, L, L, tilt, L))
+        for r in x:
+            f.write("X %r %r %r %r\n" % (*r, d / 2))
+    with open(os.path.join(tmp, "data.lmp"), "w") as f:
+        f.write("bench\n\n%d atoms\n1 atom types\n0 %r xlo xhi\n0 %r ylo yhi\n0 %r zlo zhi\n0 %r 0 xy xz yz\n\nAtoms\n\n"
+                % (N, L, L, L, tilt))
+        for i, r in enumerate(x):
+            f.write("%d 1 %r %r %r %r %r\n" % (i + 1, d, 6 / (np.pi * d ** 3), *r))  # mass 1
+    with open(os.path.join(tmp, "in.lmp"), "w") as f:
+        f.write(f"""units lj
+atom_style sphere
+boundary p p p
+comm_modify vel yes
+read_data data.lmp
+pair_style gran/hooke/history 2.0 2.0 3.0 1.5 1.0 1
+pair_coeff * *
+neighbor 0.1 bin
+neigh_modify delay 0 every 1 check yes
+fix 1 all nve/sphere
+timestep {DT}
+thermo_style custom step pxz
+thermo_modify format float %.17g
+thermo {STEPS}
+run {STEPS}
+""")
+
+
+def lammps(tmp):
+    wall, p = timed([LMP, "-in", "in.lmp", "-log", "none"], cwd=tmp)
+    lines = p.stdout.splitlines()
+    head = [k for k, l in enumerate(lines) if l.split()[:1] == ["Step"]][0]
+    last = lines[head + 2].split()
+    return wall, -float(last[1])
+
+
+def dem(tmp, binary, extra):
+    cmd = [binary, "--mu", "1", "--zeta-n", "3", "--dt", str(DT), "--time", str(STEPS * DT), "--compress", "0",
+           "--strain-step", "0", "--record-every", str(STEPS * DT / 400), "--allow-attraction", *extra, "start.xyz", "-o", "dem.h5"]
+    wall, p = timed(cmd, cwd=tmp)
+    s = json.loads(p.stderr.strip().splitlines()[-1])
+    return wall, s
+
+
+def main():
+    with tempfile.TemporaryDirectory() as tmp:
+        make_start(tmp)
+        now = os.path.join(BIN, "dem-friction")
+        rows = {"LAMMPS gran/hooke/history": [], "dem-friction": []}
+        if BEFORE:
+            rows["dem-friction (before)"] = []
+        balance = {}
+        for _ in range(REPEATS):
+            rows["LAMMPS gran/hooke/history"].append(lammps(tmp)[0])
+            w, s = dem(tmp, now, [])
+            rows["dem-friction"].append(w)
+            balance["dem-friction"] = s["error"]["energy_balance"]
+            if BEFORE:
+                w, s = dem(tmp, BEFORE, [])
+                rows["dem-friction (before)"].append(w)
+                balance["dem-friction (before)"] = s["error"]["energy_balance"]
+        _, minus_pxz = lammps(tmp)
+        _, s = dem(tmp, now, ["--sliding", "lammps", "--series", "rows.csv"])
+        d = np.genfromtxt(os.path.join(tmp, "rows.csv"), delimiter=",", names=True, skip_header=1)
+        cpu = os.cpu_count()
+        model = open("/proc/cpuinfo").read().split("model name")[1].split("\n")[0].strip(": \t")
+        print("# dem-friction against LAMMPS, %s, %d cores, %s" % (time.strftime("%F %H:%M UTC", time.gmtime()), cpu, model))
+        print()
+        print("N = %d, phi = %.2f jammed (Z = %.3f), mu = 1, zeta_n = 3, zeta_t = 1.5, dt = %g, %d steps, linear normal "
+              "force, skin 0.1; wall of the whole process, %d runs each, alternating" % (N, PHI, d["contact_number"][0], DT,
+                                                                                       STEPS, REPEATS))
+        print()
+        print("| program | runs (s) | median s | steps/s | energy balance | LAMMPS / this |")
+        print("|---|---|---:|---:|---:|---:|")
+        ref = statistics.median(rows["LAMMPS gran/hooke/history"])
+        for name, ws in rows.items():
+            m = statistics.median(ws)
+            b = "%.2e" % balance[name] if name in balance else "-"
+            print("| %s | %s | %.2f | %.0f | %s | %.2f |" % (name, " ".join("%.2f" % w for w in ws), m, STEPS / m, b, ref / m))
+        print()
+        zx, xz = d["shear_stress_zx"][-1], d["shear_stress"][-1]
+        print("Agreement at t = %g (--sliding lammps): -pxz LAMMPS %.6e, shear_stress_zx %.6e (rel. diff %.1e; S_xz %.6e); "
+              "Z %.4f -> %.4f" % (STEPS * DT, minus_pxz, zx, abs(zx - minus_pxz) / abs(minus_pxz), xz,
+                                 d["contact_number"][0], d["contact_number"][-1]))
+
+
+if __name__ == "__main__":
+    main()
