@@ -111,7 +111,6 @@ TimeScales time_scales(const DemParams& p, int z_max) {
     ts.parts.push_back({"contact network (z_max = " + std::to_string(z_max) + ")", omega, rate,
                         stability_bound(omega, rate), M_PI / omega});
     ts.network_bound = ts.parts.back().bound;
-    ts.default_dt = std::min(ts.default_dt, ts.network_bound);
   }
   return ts;
 }

@@ -100,10 +100,14 @@ struct TimeScales {
   double bound;                  // smallest bound of the binary parts: above it even an
                                  // isolated contact is unstable (refused)
   std::string limiting;          // its part
-  double network_bound = 0;      // stability bound of the network estimate (0: none)
-  // The default step: 1/50 of the shortest binary contact time pi/omega, 1/10 of the
-  // shortest binary damping time 1/rate, and the network bound (a Gershgorin bound is already
-  // an upper bound on the stiffest mode: 5-10x below where a zeta_n = 30 packing goes unstable).
+  double network_bound = 0;      // stability bound of the network estimate (0: none;
+                                 // reported only, see default_dt)
+  // The default step: 1/50 of the shortest binary contact time pi/omega and 1/10 of the
+  // shortest binary damping time 1/rate. Not the network bound: a Gershgorin bound is an upper
+  // bound on the stiffest mode, and measured (bisection on dt for the energy-balance limit
+  // 1e-2 E(0) over t = 20, N = 2000 at phi = 0.64, mu = 1, bench/RESULTS.md) the packings go
+  // unstable 10-25x above it: at zeta_n = 3 at dt = 0.087 (network bound 0.0081, default
+  // 0.0168: a margin of 5.2), at zeta_n = 30 at 0.0185 (network 0.00081, default 0.0019: 9.7).
   double default_dt;
 };
 TimeScales time_scales(const DemParams& p, int z_max = 0);

@@ -76,9 +76,9 @@ int main(int argc, char** argv) {
           "every --record-every; verdict jammed iff over the last tenth of the run the contact shear stress keeps\n"
           ">= 0.1 of its initial value with its sign (the pressure when the initial shear stress is < 1e-3 of\n"
           "the pressure) and Z >= 0.5 of the initial Z; --time must span >= 10 rows. Error measure: the energy balance\n"
-          "max_t |E(t) + W(t) - E(0)| / E(0). --dt defaults to 1/50 of the binary contact time pi/omega, 1/10 of\n"
-          "the damping time, and the contact network's stability bound; a --dt above the binary stability\n"
-          "bound is refused.");
+          "max_t |E(t) + W(t) - E(0)| / E(0). --dt defaults to 1/50 of the binary contact time pi/omega and 1/10\n"
+          "of the damping time (5-10x below where a jammed packing goes unstable); a --dt above the binary\n"
+          "stability bound is refused, and a run whose energy balance exceeds --max-balance-error stops.");
   cli.positional("FILE", "input particle file (H5MD or extended XYZ), last frame; '-' for stdin")
       .output_options()
       .option("mu", "MU", "1", "Coulomb friction coefficient (0: frictionless)")
@@ -144,9 +144,6 @@ int main(int argc, char** argv) {
     if (dt_asked > ts.bound)
       throw NotDoneError("--dt " + num(dt_asked) + " is above the explicit stability bound " + num(ts.bound) +
                          " of the " + ts.limiting + " (default here: " + num(ts.default_dt) + ")");
-    if (dt_asked > ts.network_bound)
-      run.log("warning: --dt " + num(dt_asked) + " is above the contact-network bound " + num(ts.network_bound) +
-              " (z_max = " + std::to_string(z_max) + "); the energy-balance limit stops the run if it is unstable");
     const long steps = (long)std::ceil(duration / dt_asked - 1e-9);
     const double dt = steps > 0 ? duration / (double)steps : dt_asked;  // whole steps to --time
     const long stride = std::max(1L, std::lround(record_every / dt));

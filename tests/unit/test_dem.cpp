@@ -326,6 +326,26 @@ TEST(Dem, OverdampedAndHighFrictionPackingsRunStablyAtTheDefaultStep) {
   }
 }
 
+// The default step keeps a margin below where a compressed frictional packing really goes
+// unstable: three times the default still runs with a small energy-balance error (the
+// network's Gershgorin bound, which it no longer follows, lies below the default).
+TEST(Dem, ThreeTimesTheDefaultStepIsStillStableInACompressedPacking) {
+  const Packing pk = settled_packing();
+  const Positions v = random_velocities(pk.x.size(), 3, 1e-2);
+  for (double zeta : {3.0, 30.0}) {
+    DemParams p;
+    p.zeta_n = zeta, p.zeta_t = zeta / 2, p.mu = 1;
+    const TimeScales ts = time_scales(p, max_coordination(pk.box, pk.x, pk.d));
+    EXPECT_GT(ts.default_dt, ts.network_bound) << "zeta_n " << zeta;
+    EXPECT_LT(3 * ts.default_dt, ts.bound);
+    DemSystem s(pk.box, pk.x, pk.d, p, 3 * ts.default_dt);
+    s.set_velocities(v);
+    const long steps = std::lround(20 / s.dt());
+    EXPECT_NO_THROW(for (long k = 0; k < steps; ++k) s.step()) << "zeta_n " << zeta;
+    EXPECT_LT(s.max_balance_error() / s.initial_energy(), 1e-3) << "zeta_n " << zeta;
+  }
+}
+
 TEST(Dem, InitialContactsAreCountedUntilTheyOpen) {
   DemParams p;
   DemSystem s(Box::cubic(20), {Vec3(9.5, 10, 10), Vec3(10.49, 10, 10)}, {1.0, 1.0}, p, 1e-2);
