@@ -15,6 +15,7 @@ Usage: bench/bench-dem-lammps.py        (Markdown on stdout; REPEATS=3, STEPS=20
 """
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -41,9 +42,11 @@ def run(cmd, **kw):
 
 
 def timed(cmd, **kw):
-    t = time.perf_counter()
+    """Wall and CPU (user + system of the child) seconds of one run."""
+    t, r0 = time.perf_counter(), resource.getrusage(resource.RUSAGE_CHILDREN)
     p = run(cmd, **kw)
-    return time.perf_counter() - t, p
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (time.perf_counter() - t, r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime), p
 
 
 def make_start(tmp):
@@ -131,16 +134,18 @@ def main():
         print("# dem-friction against LAMMPS, %s, %d cores, %s" % (time.strftime("%F %H:%M UTC", time.gmtime()), cpu, model))
         print()
         print("N = %d, phi = %.2f jammed (Z = %.3f), mu = 1, zeta_n = 3, zeta_t = 1.5, dt = %g, %d steps, linear normal "
-              "force, skin 0.1; wall of the whole process, %d runs each, alternating" % (N, PHI, d["contact_number"][0], DT,
+              "force, skin 0.1; wall and CPU of the whole process, %d runs each, alternating" % (N, PHI, d["contact_number"][0], DT,
                                                                                        STEPS, REPEATS))
         print()
-        print("| program | runs (s) | median s | steps/s | energy balance | LAMMPS / this |")
-        print("|---|---|---:|---:|---:|---:|")
-        ref = statistics.median(rows["LAMMPS gran/hooke/history"])
+        print("| program | wall runs (s) | median wall s | median CPU s | steps/s (CPU) | energy balance | LAMMPS / this (wall) | (CPU) |")
+        print("|---|---|---:|---:|---:|---:|---:|---:|")
+        lam = rows["LAMMPS gran/hooke/history"]
+        ref_wall, ref_cpu = statistics.median([w for w, _ in lam]), statistics.median([c for _, c in lam])
         for name, ws in rows.items():
-            m = statistics.median(ws)
+            mw, mc = statistics.median([w for w, _ in ws]), statistics.median([c for _, c in ws])
             b = "%.2e" % balance[name] if name in balance else "-"
-            print("| %s | %s | %.2f | %.0f | %s | %.2f |" % (name, " ".join("%.2f" % w for w in ws), m, STEPS / m, b, ref / m))
+            print("| %s | %s | %.2f | %.2f | %.0f | %s | %.2f | %.2f |" % (name, " ".join("%.2f" % w for w, _ in ws), mw, mc,
+                                                                         STEPS / mc, b, ref_wall / mw, ref_cpu / mc))
         print()
         zx, xz = d["shear_stress_zx"][-1], d["shear_stress"][-1]
         print("Agreement at t = %g (--sliding lammps): -pxz LAMMPS %.6e, shear_stress_zx %.6e (rel. diff %.1e; S_xz %.6e); "
