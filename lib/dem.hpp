@@ -11,18 +11,21 @@
 // mass m (default 1) and the solid-sphere moment of inertia I = m sigma^2 / 10, so a
 // tangential force gives the torques R_i n x F_t on i and R_j n x F_t on j.
 //
-// Choices (documented in README "dem-friction"):
-//  - The normal force is clipped at zero (no attraction from the dashpot as the spheres part,
-//    Schwager & Poeschel 2007); DemParams::clip_normal = false gives the paper's equation
-//    literally (and LAMMPS's gran/hooke/history).
+// Choices (documented in README "dem-friction"; both recorded in the tool's output):
+//  - The normal force (NormalForce, DemParams::clip_normal): "clipped" at zero (no attraction
+//    from the dashpot as the spheres part, Schwager & Poeschel 2007; the default) or "linear",
+//    the paper's SI equation literally (and LAMMPS's gran/hooke/history).
 //  - Cundall-Strack tangential spring s per contact: created at zero when the contact forms,
 //    rotated rigidly into the current tangent plane every step (its length kept), advanced by
 //    the half-step tangential velocity (as positions are), deleted when the contact opens.
 //    Sliding (|F_t| > mu |F_n|): F_t is scaled to the Coulomb limit mu |F_n| (its direction
-//    kept) and the spring rescaled to that limit, kt |s| <= mu |F_n| (without tangential
-//    damping this is LAMMPS's gran/hooke/history rule; with it, LAMMPS instead resets s to
-//    -(F_t + m_eff zeta_t v_t)/kt, which can store energy taken from the dashpot). The spring
-//    energy lost at a rescale, and all of it when the contact opens, is dissipated work.
+//    kept), and the spring follows one of two rules (SlidingRule). "cap" (the default): the
+//    spring is rescaled to kt |s| <= mu |F_n| and kept when only the dashpot made the excess.
+//    "lammps" (gran/hooke/history): the spring is reset to s = -(F_t + m_eff zeta_t v_t)/kt,
+//    so spring and dashpot together give the Coulomb force (this can store energy taken from
+//    the dashpot); a contact without a spring slides with F_t = 0. Without tangential damping
+//    the two rules are the same. The spring energy lost at a reset, and all of it when the
+//    contact opens, is dissipated work.
 //  - Leave out what is not needed: mu = 0 (or kt = zeta_t = 0) has no tangential force, no
 //    torques, no rotation; kt = 0 has no spring storage (a tangential dashpot only). The three
 //    cases are separate instantiations of one pair loop, not branches in it.
@@ -46,6 +49,8 @@
 
 namespace sj {
 
+enum class SlidingRule { Cap, Lammps };
+
 struct DemParams {
   double kn = 2, kt = 2;          // normal and tangential spring constants
   double zeta_n = 0, zeta_t = 0;  // normal and tangential damping rates (times m_eff: forces)
@@ -53,12 +58,19 @@ struct DemParams {
   double eta = 0;                 // solvent drag coefficient: F = -eta v
   double mass = 1;                // of every sphere
   bool clip_normal = true;        // no attraction: F_n = max(0, kn delta + m_eff zeta_n v_n)
+  SlidingRule sliding = SlidingRule::Cap;
 
   // The parts the model has.
   bool tangential() const { return mu > 0 && (kt > 0 || zeta_t > 0); }
   bool history() const { return tangential() && kt > 0; }
   double m_eff() const { return 0.5 * mass; }
 };
+
+// The names of the model choices as the tool takes and records them: "clipped" / "linear",
+// "cap" / "lammps"; sliding_rule throws UsageError for any other name.
+std::string normal_force_name(bool clip_normal);
+std::string sliding_rule_name(SlidingRule rule);
+SlidingRule sliding_rule(const std::string& name);
 
 // Throws UsageError naming the option when a parameter is impossible (negative, NaN, kn = 0).
 void check_params(const DemParams& p);
@@ -88,10 +100,14 @@ struct TimeScales {
   double bound;                  // smallest bound of the binary parts: above it even an
                                  // isolated contact is unstable (refused)
   std::string limiting;          // its part
-  double network_bound = 0;      // stability bound of the network estimate (0: none)
-  // The default step: 1/50 of the shortest binary contact time pi/omega, 1/10 of the
-  // shortest binary damping time 1/rate, and the network bound (a Gershgorin bound is already
-  // an upper bound on the stiffest mode: 5-10x below where a zeta_n = 30 packing goes unstable).
+  double network_bound = 0;      // stability bound of the network estimate (0: none;
+                                 // reported only, see default_dt)
+  // The default step: 1/50 of the shortest binary contact time pi/omega and 1/10 of the
+  // shortest binary damping time 1/rate. Not the network bound: a Gershgorin bound is an upper
+  // bound on the stiffest mode, and measured (bisection on dt for the energy-balance limit
+  // 1e-2 E(0) over t = 20, N = 2000 at phi = 0.64, mu = 1, bench/RESULTS.md) the packings go
+  // unstable 10-25x above it: at zeta_n = 3 at dt = 0.087 (network bound 0.0081, default
+  // 0.0168: a margin of 5.2), at zeta_n = 30 at 0.0185 (network 0.00081, default 0.0019: 9.7).
   double default_dt;
 };
 TimeScales time_scales(const DemParams& p, int z_max = 0);
@@ -122,8 +138,11 @@ struct DemMeasures {
   double kinetic = 0, rotational = 0, normal_spring = 0, tangential_spring = 0;
   double energy() const { return kinetic + rotational + normal_spring + tangential_spring; }
   // Stress in the convention of harmonic.hpp: S = (1/V) sum over contacts F_i d^T (F_i the
-  // force on i), so S(0,2) = (1/V) dU/dgamma, positive in steady shear; kinetic part
-  // -(1/V) sum m v v^T. Pressure = -tr(S_contact + S_kinetic) / 3.
+  // force on i, d = r_j - r_i), so S(0,2) = (1/V) sum F_x d_z = (1/V) dU/dgamma, positive in
+  // steady shear; kinetic part -(1/V) sum m v v^T. With tangential forces S is not symmetric:
+  // S(0,2) - S(2,0) = (1/V) sum (d x F_i)_y, the contacts' total torque about y (over the lever
+  // arms). LAMMPS's -pxz is S(2,0) + S_kinetic(0,2) (its virial is sum (r_i - r_j)_x F_z).
+  // Pressure = -tr(S_contact + S_kinetic) / 3.
   Mat3 stress_contact = Mat3::Zero(), stress_kinetic = Mat3::Zero();
   double pressure = 0;
   long contacts = 0, sliding = 0;
@@ -153,7 +172,7 @@ class DemSystem {
 
   DemMeasures measure() const;
   const DemWork& dissipated() const { return work_; }
-  const std::vector<DemContact>& contacts() const { return contacts_; }
+  const std::vector<DemContact>& contacts() const;  // built when asked
   Vec3 momentum() const;
 
   // Energy balance: the energy at the start, and max_t |E(t) + W(t) - E(0)| (absolute) with
@@ -200,10 +219,25 @@ class DemSystem {
   std::vector<int> initial_id_;  // per listed pair: index into initial_open_, or -1
   std::vector<char> initial_alive_flag_;
   long initial_total_ = 0, initial_alive_ = 0, peak_springs_ = 0;
-  std::vector<DemContact> contacts_;
+  mutable std::vector<DemContact> contacts_;  // a cache of the touching pairs
+  mutable bool contacts_stale_ = true;
+  struct Touching {  // a listed pair in contact at the last force evaluation
+    size_t k;        // index into pairs_
+    Vec3 d;          // r_j - r_i + image
+    double r2, sigma;
+    Vec3 n;          // d / |d|
+    double delta;    // overlap
+    double vn;       // normal relative velocity (predicted), d(delta)/dt
+    Vec3 vt;         // tangential relative velocity of the contact points (predicted)
+    Vec3 ds;         // tangential displacement of this step (half-step velocities)
+    double fn;       // normal force
+    Vec3 ft;         // tangential force on i
+    bool sliding;
+  };
+  std::vector<Touching> touching_;  // the first touching_count_ are this step's
+  size_t touching_count_ = 0;
   // From the last force evaluation.
   double u_normal_ = 0, u_tangential_ = 0, slip_loss_ = 0;
-  Mat3 virial_ = Mat3::Zero();
   long sliding_ = 0;
   DemWork work_;
   double e0_ = 0, max_balance_ = 0, max_balance_time_ = 0, balance_limit_ = 1e-2;

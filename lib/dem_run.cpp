@@ -6,17 +6,20 @@ namespace sj {
 
 const std::vector<std::string>& dem_columns() {
   static const std::vector<std::string> columns = {
-      "shear_stress",   "shear_stress_contact", "pressure",          "contact_number",
-      "sliding_fraction", "surviving_contacts", "kinetic_energy",    "rotational_energy",
-      "spring_energy",  "energy",               "dissipated",        "energy_balance"};
+      "shear_stress",   "shear_stress_contact", "shear_stress_zx", "shear_stress_symmetric", "pressure",
+      "contact_number", "sliding_fraction",     "surviving_contacts", "kinetic_energy",      "rotational_energy",
+      "spring_energy",  "energy",               "dissipated",         "energy_balance"};
   return columns;
 }
 
 std::vector<double> dem_row(const DemSystem& s, double n) {
   const DemMeasures m = s.measure();
   const double e0 = s.initial_energy(), w = s.dissipated().total();
-  return {(m.stress_contact + m.stress_kinetic)(0, 2),
+  const Mat3 total = m.stress_contact + m.stress_kinetic;
+  return {total(0, 2),
           m.stress_contact(0, 2),
+          total(2, 0),
+          0.5 * (total(0, 2) + total(2, 0)),
           m.pressure,
           2.0 * (double)m.contacts / n,
           m.contacts ? (double)m.sliding / (double)m.contacts : 0.0,

@@ -16,7 +16,9 @@ constexpr double kMaxDemSteps = 1e9;
 
 // The recorded columns (H5MD observables; the "time" of each row is the DEM time). Energies
 // and dissipated work per particle; stresses in the convention of aqs-shear (positive in
-// steady shear, sigma_xz = -pxz of LAMMPS).
+// steady shear): shear_stress = S_xz = (1/V) sum F_x d_z + kinetic, its contact part, the
+// transposed component S_zx = (1/V) sum F_z d_x + kinetic (= -pxz of LAMMPS) and the
+// symmetric (S_xz + S_zx)/2; they differ by the contacts' total torque (DemMeasures).
 const std::vector<std::string>& dem_columns();
 std::vector<double> dem_row(const DemSystem& s, double n);
 // The state now as a frame: wrapped positions, velocities and, with rotation, the angular

@@ -287,7 +287,7 @@ def dem_command(mu, damping, strain_step):
     strain step, dynamics from rest under friction mu and normal damping zeta_n = damping. It
     holds only the config keys the run uses, so editing dem.series or dem.modulus reruns nothing."""
     c = config["dem"]
-    return ("dem-friction --mu %s --zeta-n %s --compress %s --strain-step %s --time %s --record-every %s"
+    return ("dem-friction --mu %s --zeta-n %s --compress %s --dgamma %s --time %s --record-every %s"
             % (mu, damping, TOL, strain_step, c["time"], c["record_every"]))
 
 def dem_minutes(n, damping):

@@ -20,16 +20,17 @@ int main(int argc, char** argv) {
           "Frictional DEM test of a sheared state (the paper's SI): diameters x (1 + --compress), an affine\n"
           "strain step --dgamma (x += dgamma z, the box tilt follows), then Newtonian dynamics from rest\n"
           "at the fixed box for --time. Contacts are linear spring-dashpots: F_n = kn delta + m_eff zeta_n v_n,\n"
-          "clipped at 0 unless --allow-attraction; tangential F_t = -(kt s + m_eff zeta_t v_t) with a\n"
-          "Cundall-Strack spring s, |F_t| <= mu F_n; solvent drag -eta v. Mass 1 per sphere, I = sigma^2/10,\n"
+          "clipped at 0 or not (--normal-force); tangential F_t = -(kt s + m_eff zeta_t v_t) with a\n"
+          "Cundall-Strack spring s, |F_t| <= mu F_n, the spring after a slip by --sliding; solvent drag -eta v.\n"
+          "Both choices are recorded (summary and provenance: work.model). Mass 1 per sphere, I = sigma^2/10,\n"
           "m_eff = 1/2. mu = 0 has no tangential force, springs or rotation. Records stress (contact and\n"
           "kinetic), pressure, Z, energies, dissipated work and the surviving fraction of the initial contacts\n"
           "every --record-every; verdict jammed iff over the last tenth of the run the contact shear stress keeps\n"
           ">= 0.1 of its initial value with its sign (the pressure when the initial shear stress is < 1e-3 of\n"
           "the pressure) and Z >= 0.5 of the initial Z; --time must span >= 10 rows. Error measure: the energy balance\n"
-          "max_t |E(t) + W(t) - E(0)| / E(0). --dt defaults to 1/50 of the binary contact time pi/omega, 1/10 of\n"
-          "the damping time, and the contact network's stability bound; a --dt above the binary stability\n"
-          "bound is refused.");
+          "max_t |E(t) + W(t) - E(0)| / E(0). --dt defaults to 1/50 of the binary contact time pi/omega and 1/10\n"
+          "of the damping time (5-10x below where a jammed packing goes unstable); a --dt above the binary\n"
+          "stability bound is refused, and a run whose energy balance exceeds --max-balance-error stops.");
   cli.positional("FILE", "input particle file (H5MD or extended XYZ), last frame; '-' for stdin")
       .input_options()
       .output_options()
@@ -39,7 +40,13 @@ int main(int argc, char** argv) {
       .option("zeta-n", "Z", "0", "normal damping rate (the paper: 0, 3, 30)")
       .option("zeta-t", "Z", "", "tangential damping rate (default zeta-n / 2)")
       .option("eta", "ETA", "0", "solvent friction: F = -eta v on every sphere")
-      .flag("allow-attraction", "do not clip the normal force at zero (the SI's equation literally, LAMMPS's hooke)")
+      .option("normal-force", "MODEL", "clipped",
+              "clipped: F_n = max(0, kn delta + m_eff zeta_n v_n), no attraction as spheres part; linear: not\n"
+              "clipped (the SI's equation literally, LAMMPS's gran/hooke/history)")
+      .flag("allow-attraction", "the same as --normal-force linear")
+      .option("sliding", "RULE", "cap",
+              "the spring after a slip: cap: rescaled to kt |s| <= mu F_n, kept when the dashpot alone made the\n"
+              "excess; lammps: reset to -(F_t + m_eff zeta_t v_t)/kt (gran/hooke/history). Equal without zeta_t")
       .option("compress", "TOL", "1e-5", "scale the diameters by 1 + TOL first (0: as they are)")
       .option("dgamma", "DG", "5e-5", "affine shear strain step applied before the dynamics (as in aqs-shear)")
       .alias("strain-step", "dgamma")
@@ -57,7 +64,13 @@ int main(int argc, char** argv) {
     p.mu = cli.real("mu"), p.kn = cli.real("kn"), p.kt = cli.real("kt"), p.eta = cli.real("eta");
     p.zeta_n = cli.real("zeta-n");
     p.zeta_t = cli.str("zeta-t").empty() ? 0.5 * p.zeta_n : cli.real("zeta-t");
-    p.clip_normal = !cli.on("allow-attraction");
+    const std::string normal = cli.str("normal-force");
+    if (normal != "clipped" && normal != "linear")
+      throw UsageError("--normal-force must be clipped or linear (got '" + normal + "')");
+    if (cli.on("allow-attraction") && cli.has("normal-force") && normal != "linear")
+      throw UsageError("--allow-attraction contradicts --normal-force " + normal);
+    p.clip_normal = normal == "clipped" && !cli.on("allow-attraction");
+    p.sliding = sliding_rule(cli.str("sliding"));
     check_params(p);
     const double compress = cli.real("compress"), dgamma = cli.real("dgamma"), duration = cli.real("time");
     const double record_every = cli.real("record-every"), skin = cli.real("skin");
@@ -86,9 +99,6 @@ int main(int argc, char** argv) {
     if (dt_asked > ts.bound)
       throw NotDoneError("--dt " + num(dt_asked) + " is above the explicit stability bound " + num(ts.bound) +
                          " of the " + ts.limiting + " (default here: " + num(ts.default_dt) + ")");
-    if (dt_asked > ts.network_bound)
-      run.log("warning: --dt " + num(dt_asked) + " is above the contact-network bound " + num(ts.network_bound) +
-              " (z_max = " + std::to_string(z_max) + "); the energy-balance limit stops the run if it is unstable");
     const double steps_needed = std::ceil(duration / dt_asked - 1e-9);
     if (!(steps_needed <= kMaxDemSteps))
       throw UsageError("--time " + num(duration) + " / dt " + num(dt_asked) + " = " + num(steps_needed) +
@@ -130,7 +140,8 @@ int main(int argc, char** argv) {
     const Series& t = out.observables.at("shear_stress_contact");
     const Verdict v = jamming_verdict(t.time, t.value, out.observables.at("pressure").value,
                                       out.observables.at("contact_number").value);
-    const json error = dem_error_json(sys, dt, ts), work = dem_work_json(sys, n, steps, dt, rotation, v);
+    json error = dem_error_json(sys, dt, ts), work = dem_work_json(sys, n, steps, dt, rotation, v);
+    work["model"] = {{"normal_force", normal_force_name(p.clip_normal)}, {"sliding", sliding_rule_name(p.sliding)}};
     run.stamp(out, &in, json{{"work", work}, {"error", error}});
     if (cli.has("series")) {
       write_particles_with_text(out_path, out, format, cli.str("series"),
