@@ -59,19 +59,100 @@ void finish(MinimizeResult& r, double energy, const std::vector<double>& f, long
 }
 
 // ---- nonlinear conjugate gradients (Polak-Ribiere+) ----
+//
+// The line search is split the way LAMMPS keeps its linemin_* apart: the bracket it keeps,
+// the choice of the next trial step, and the search loop; minimize_cg only chooses
+// directions.
+
+// The bracket of the force-only line search on g(a) = -F(x + a d) . d: g(lo) < 0 always;
+// once a trial went uphill, hi >= 0 with g(hi) > 0 and the root lies in (lo, hi).
+struct LineBracket {
+  double lo, g_lo, hi = -1, g_hi = 0;
+  bool closed() const { return hi >= 0; }
+  double secant() const { return lo - g_lo * (hi - lo) / (g_hi - g_lo); }
+};
+
+enum class LineStep { trial, accept_capped, give_up };
+
+// After the trial a (with g(a) not yet small): narrows the bracket and sets `next`, the
+// next trial step. Returns accept_capped when a downhill trial already sits at the
+// displacement cap, give_up when the steps stall.
+LineStep linemin_next(LineBracket& b, double a, double g, double alpha_cap, double& next) {
+  if (g < 0) {
+    // Still downhill: extrapolate by a secant through (lo, a), at most 4x further.
+    const double prev_a = b.lo, prev_g = b.g_lo;
+    b.lo = a, b.g_lo = g;
+    if (b.closed()) {
+      next = b.secant();
+    } else {
+      next = (g > prev_g) ? a - g * (a - prev_a) / (g - prev_g) : 4 * a;
+      next = std::min(next, 4 * a);
+      if (a >= alpha_cap) return LineStep::accept_capped;  // capped: take it and go on
+      next = std::min(next, alpha_cap);
+    }
+  } else {
+    b.hi = a, b.g_hi = g;
+    next = b.secant();
+  }
+  // Keep strictly inside a bracket (secant steps can stall at an end).
+  if (b.closed()) {
+    const double width = b.hi - b.lo;
+    next = std::min(std::max(next, b.lo + 0.01 * width), b.hi - 0.01 * width);
+  }
+  if (!(next > 0) || next == a) return LineStep::give_up;
+  return LineStep::trial;
+}
+
+// The last trial of a line search: step a and g(a) there; x_trial / f_trial hold the
+// point and its forces, energy its energy.
+struct LineResult {
+  bool accepted = false;
+  double a = 0, g = 0, energy = 0;
+};
+
+// Secant search along d from x for |g(a)| <= line_tol |g0| (at most 40 trials), starting
+// at a_start <= alpha_cap.
+LineResult linemin_secant(Evaluator& eval, const std::vector<double>& x, const std::vector<double>& d, double g0,
+                          double a_start, double alpha_cap, double line_tol, std::vector<double>& x_trial,
+                          std::vector<double>& f_trial) {
+  const size_t n = x.size();
+  LineBracket bracket{0, g0};
+  LineResult r;
+  double a = a_start;
+  for (int ls = 0; ls < 40; ++ls) {
+    for (size_t k = 0; k < n; ++k) x_trial[k] = x[k] + a * d[k];
+    r.energy = eval(x_trial.data(), f_trial);
+    r.a = a;
+    r.g = -dot(f_trial, d);
+    if (std::abs(r.g) <= line_tol * std::abs(g0)) {
+      r.accepted = true;
+      break;
+    }
+    double next;
+    const LineStep s = linemin_next(bracket, a, r.g, alpha_cap, next);
+    if (s == LineStep::accept_capped) {
+      r.accepted = true;
+      break;
+    }
+    if (s == LineStep::give_up) break;
+    a = next;
+  }
+  return r;
+}
 
 MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions& o, MinimizeWorkspace& w) {
-  // Vectors: xc / f at the current point, xt / ft at the trial point of the line search
-  // (swapped on acceptance, never copied), d the search direction. The loops are fused
-  // so that an iteration makes about five passes over the 3N numbers besides the force
-  // evaluations.
+  // Vectors: x / f at the current point, the trial point of the line search and its
+  // forces (swapped on acceptance, never copied), d the search direction. The loops are
+  // fused so that an iteration makes about five passes over the 3N numbers besides the
+  // force evaluations.
   const size_t n = obj.size();
   Evaluator eval{obj};
-  std::vector<double>&xc = w.a, &xt = w.b, &f = w.c, &ft = w.d, &d = w.e;
-  xc.assign(x_out, x_out + n);
-  for (auto* v : {&xt, &f, &ft, &d}) v->resize(n);
+  std::vector<double>&x = w.position, &x_trial = w.trial_position, &f = w.force, &f_trial = w.trial_force,
+  &d = w.direction;
+  x.assign(x_out, x_out + n);
+  for (auto* v : {&x_trial, &f, &f_trial, &d}) v->resize(n);
   MinimizeResult r;
-  double energy = eval(xc.data(), f);
+  double energy = eval(x.data(), f);
   double ff = dot(f, f);
   const double ftol2 = o.ftol * o.ftol;
   d = f;
@@ -90,49 +171,10 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
       d = f;
       g0 = -ff, dmax = max_norm3(d);
     }
-    // Line search for g(a) = -F(x + a d) . d = 0 along d.
     const double alpha_cap = o.max_displacement / dmax;
-    double lo = 0, g_lo = g0, hi = -1, g_hi = 0;  // bracket: g(lo) < 0 < g(hi) once hi >= 0
-    double a = std::min(alpha_guess, alpha_cap), a_eval = a, g = 0, e_trial = energy;
-    bool accepted = false;
-    for (int ls = 0; ls < 40; ++ls) {
-      for (size_t k = 0; k < n; ++k) xt[k] = xc[k] + a * d[k];
-      e_trial = eval(xt.data(), ft);
-      a_eval = a;
-      g = -dot(ft, d);
-      if (std::abs(g) <= line_tol * std::abs(g0)) {
-        accepted = true;
-        break;
-      }
-      double next;
-      if (g < 0) {
-        // Still downhill: extrapolate by a secant through (lo, a), at most 4x further.
-        const double prev_a = lo, prev_g = g_lo;
-        lo = a, g_lo = g;
-        if (hi >= 0) {
-          next = lo - g_lo * (hi - lo) / (g_hi - g_lo);
-        } else {
-          next = (g > prev_g) ? a - g * (a - prev_a) / (g - prev_g) : 4 * a;
-          next = std::min(next, 4 * a);
-          if (a >= alpha_cap) {  // capped: take the capped step and go on
-            accepted = true;
-            break;
-          }
-          next = std::min(next, alpha_cap);
-        }
-      } else {
-        hi = a, g_hi = g;
-        next = lo - g_lo * (hi - lo) / (g_hi - g_lo);
-      }
-      // Keep strictly inside a bracket (secant steps can stall at an end).
-      if (hi >= 0) {
-        const double width = hi - lo;
-        next = std::min(std::max(next, lo + 0.01 * width), hi - 0.01 * width);
-      }
-      if (!(next > 0) || next == a) break;
-      a = next;
-    }
-    if (!accepted && !(std::abs(g) < std::abs(g0))) {
+    const LineResult line =
+        linemin_secant(eval, x, d, g0, std::min(alpha_guess, alpha_cap), alpha_cap, line_tol, x_trial, f_trial);
+    if (!line.accepted && !(std::abs(line.g) < std::abs(g0))) {
       // No progress along d: restart along the force. Three times in a row means
       // round-off has the last word.
       d = f;
@@ -145,21 +187,21 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
       continue;
     }
     failures = 0;
-    alpha_guess = a_eval;
-    energy = e_trial;
-    xc.swap(xt);
-    // Polak-Ribiere+: beta = max(0, F.(F - F_old) / F_old.F_old); ft is the new force.
-    const double ff_new = dot(ft, ft), f_fold = dot(ft, f);
+    alpha_guess = line.a;
+    energy = line.energy;
+    x.swap(x_trial);
+    // Polak-Ribiere+: beta = max(0, F.(F - F_old) / F_old.F_old); f_trial is the new force.
+    const double ff_new = dot(f_trial, f_trial), f_fold = dot(f_trial, f);
     const double beta = (r.iterations % (long)n == 0) ? 0.0 : std::max(0.0, (ff_new - f_fold) / ff);
     ff = ff_new;
-    f.swap(ft);
+    f.swap(f_trial);
     for (size_t k = 0; k < n; ++k) d[k] = f[k] + beta * d[k];
     g0 = -dot(f, d);
     dmax = max_norm3(d);
   }
   r.converged = ff <= ftol2;
   if (r.converged) r.stopped = "force tolerance";
-  std::copy(xc.begin(), xc.end(), x_out);
+  std::copy(x.begin(), x.end(), x_out);
   finish(r, energy, f, eval.evaluations);
   return r;
 }
@@ -169,7 +211,7 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
 MinimizeResult minimize_fire(Objective& obj, double* x, const MinimizeOptions& o, MinimizeWorkspace& w) {
   const size_t n = obj.size();
   Evaluator eval{obj};
-  std::vector<double>&f = w.a, &v = w.b;
+  std::vector<double>&f = w.force, &v = w.velocity;
   f.resize(n);
   v.assign(n, 0.0);
   MinimizeResult r;

@@ -53,8 +53,12 @@ struct MinimizeResult {
 
 // Work vectors of the minimisers, kept between calls: AQS minimises every step, and
 // allocating and freeing 5 x 3N doubles each time costs page faults at N >= 2000.
+// CG uses all but velocity; FIRE uses force and velocity.
 struct MinimizeWorkspace {
-  std::vector<double> a, b, c, d, e;
+  std::vector<double> position, trial_position;  // current point and line-search trial
+  std::vector<double> force, trial_force;        // forces there
+  std::vector<double> direction;                 // CG search direction
+  std::vector<double> velocity;                  // FIRE
 };
 
 // Minimises in place; x holds 3N doubles.
