@@ -174,24 +174,6 @@ Measures HarmonicSpheres::measure(const double* x, double tol) {
   return m;
 }
 
-void HarmonicSpheres::pair_stiffness(const double* x, double gap, std::vector<PairStiffness>& out) {
-  if (gap > reach_) throw InternalError("stiffness gap beyond the listed reach");
-  ensure_list(x);
-  out.clear();
-  list_.for_each([&](int i, int j, double ox, double oy, double oz) {
-    const double* xi = x + 3 * i;
-    const double* xj = x + 3 * j;
-    const double dx = xj[0] - xi[0] + ox, dy = xj[1] - xi[1] + oy, dz = xj[2] - xi[2] + oz;
-    const double r2 = dx * dx + dy * dy + dz * dz;
-    const double sigma = 0.5 * (diameter_[(size_t)i] + diameter_[(size_t)j]);
-    if (r2 >= (sigma + gap) * (sigma + gap)) return;
-    const double r = std::sqrt(r2);
-    PairStiffness p{i, j, {dx / r, dy / r, dz / r}, 0, 0, r - sigma};
-    law_.stiffness(r, 1 / sigma, p.normal, p.tangential);
-    out.push_back(p);
-  });
-}
-
 HarmonicSpheres::ContactList HarmonicSpheres::contacts(const double* x) {
   ensure_list(x);
   ContactList c;

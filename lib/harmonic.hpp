@@ -30,11 +30,6 @@ struct HarmonicLaw {
     energy += 0.5 * eps * overlap * overlap;
     return eps * overlap * inv_sigma / r;
   }
-  // For r < sigma: v''(r) (normal stiffness) and v'(r) / r (tangential, negative).
-  void stiffness(double r, double inv_sigma, double& normal, double& tangential) const {
-    normal = eps * inv_sigma * inv_sigma;
-    tangential = -eps * (1 - r * inv_sigma) * inv_sigma / r;
-  }
 };
 
 // Everything measured on one configuration in one pass.
@@ -48,7 +43,7 @@ struct Measures {
   double force_scale = 0; // sqrt(sum of squared pair forces): sets the round-off floor
 };
 
-class HarmonicSpheres : public PairObjective {
+class HarmonicSpheres : public Objective {
  public:
   // `reach` is how far beyond contact pairs must be listed (>= every contact tol asked
   // for); `skin` is the Verlet skin beyond that.
@@ -57,8 +52,6 @@ class HarmonicSpheres : public PairObjective {
 
   size_t size() const override { return 3 * n_; }
   double energy_forces(const double* x, double* f) override;
-  // The pairs with r < sigma_ij + gap at x with their stiffnesses, in list order.
-  void pair_stiffness(const double* x, double gap, std::vector<PairStiffness>& out) override;
   // Energy, pressure, stress and contact counts at x; tol is the geometric contact
   // tolerance (<= reach).
   Measures measure(const double* x, double tol);

@@ -1,7 +1,6 @@
 #include "minimize.hpp"
 
 #include "errors.hpp"
-#include "newton.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,11 +11,10 @@ namespace sj {
 Method parse_method(const std::string& name) {
   if (name == "cg") return Method::cg;
   if (name == "fire") return Method::fire;
-  if (name == "newton") return Method::newton;
-  throw UsageError("--min must be cg, fire or newton, not '" + name + "'");
+  throw UsageError("--min must be cg or fire, not '" + name + "'");
 }
 
-const char* method_name(Method m) { return m == Method::cg ? "cg" : m == Method::fire ? "fire" : "newton"; }
+const char* method_name(Method m) { return m == Method::cg ? "cg" : "fire"; }
 
 namespace {
 
@@ -268,17 +266,8 @@ MinimizeResult minimize_fire(Objective& obj, double* x, const MinimizeOptions& o
 
 MinimizeResult minimize(Objective& objective, double* x, const MinimizeOptions& options, MinimizeWorkspace& work) {
   if (!(options.ftol > 0)) throw UsageError("the force tolerance must be positive");
-  switch (options.method) {
-    case Method::cg:
-      return minimize_cg(objective, x, options, work);
-    case Method::fire:
-      return minimize_fire(objective, x, options, work);
-    case Method::newton:
-      break;
-  }
-  auto* pairs = dynamic_cast<PairObjective*>(&objective);
-  if (!pairs) throw UsageError("--min newton needs a pair potential with a Hessian");
-  return minimize_newton(*pairs, x, options, work);
+  return options.method == Method::cg ? minimize_cg(objective, x, options, work)
+                                      : minimize_fire(objective, x, options, work);
 }
 
 MinimizeResult minimize(Objective& objective, double* x, const MinimizeOptions& options) {

@@ -12,7 +12,6 @@
 // semi-implicit Euler, initial delay, half-step back on uphill motion, unit masses.
 #pragma once
 #include <cstddef>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,29 +25,8 @@ class Objective {
   virtual double energy_forces(const double* x, double* f) = 0;
 };
 
-// One force-bearing pair's second derivative of a pair potential v(r): the Hessian block
-// of the pair is K = normal n n^T + tangential (I - n n^T), with n = d / r the unit
-// vector from i to j, normal = v''(r) and tangential = v'(r) / r (negative for a
-// compressed repulsive contact: the prestress term).
-struct PairStiffness {
-  int i, j;
-  double n[3];
-  double normal, tangential;
-  double gap;  // r - sigma_ij: negative for overlapping pairs
-};
-
-// An objective made of pair interactions that can list its contacts' stiffnesses, which
-// is what Newton's method (lib/newton.hpp) needs to build the sparse Hessian.
-class PairObjective : public Objective {
- public:
-  // Pairs with r < sigma_ij + gap (gap <= the objective's listed reach).
-  virtual void pair_stiffness(const double* x, double gap, std::vector<PairStiffness>& out) = 0;
-};
-
-// cg: nonlinear CG; fire: FIRE 2.0; newton: Newton's method on the sparse Hessian with a
-// fall-back to cg (lib/newton.hpp; needs a PairObjective).
-enum class Method { cg, fire, newton };
-Method parse_method(const std::string& name);  // "cg", "fire" or "newton"; UsageError otherwise
+enum class Method { cg, fire };
+Method parse_method(const std::string& name);  // "cg" or "fire"; UsageError otherwise
 const char* method_name(Method m);
 
 struct MinimizeOptions {
@@ -64,9 +42,6 @@ struct MinimizeOptions {
   double tight_line_tol = 0.01;
   double fire_dt = 0.1;          // FIRE: initial time step (unit mass, eps = sigma = 1)
   double fire_dt_max = 1.0;      // FIRE: largest time step
-  int newton_max_steps = 8;      // Newton: steps of one attempt
-  long newton_cg_every = 100;    // Newton: CG iterations between Newton attempts
-  int newton_attempts = 20;      // Newton: attempts before plain CG to the end
 };
 
 struct MinimizeResult {
@@ -74,11 +49,7 @@ struct MinimizeResult {
   long iterations = 0, evaluations = 0;
   double energy = 0, residual = 0, max_force = 0;  // residual = |F|_2 at the end
   std::string stopped;                              // why it stopped
-  long factorizations = 0;  // Newton: sparse Hessian factorisations
-  bool fell_back = false;   // Newton: gave up (plastic event, no rigid network) and ran CG
 };
-
-struct NewtonWorkspace;  // lib/newton.cpp
 
 // Work vectors of the minimisers, kept between calls: AQS minimises every step, and
 // allocating and freeing 5 x 3N doubles each time costs page faults at N >= 2000.
@@ -88,7 +59,6 @@ struct MinimizeWorkspace {
   std::vector<double> force, trial_force;        // forces there
   std::vector<double> direction;                 // CG search direction
   std::vector<double> velocity;                  // FIRE
-  std::shared_ptr<NewtonWorkspace> newton;       // Newton: Hessian and its factorisation
 };
 
 // Minimises in place; x holds 3N doubles.

@@ -132,8 +132,7 @@ int main(int argc, char** argv) {
       .flag("until-steady", "stop when the steady state is detected (at most --strain)")
       .option("steady-window", "W", "0.25", "strain per window of the steady-state test")
       .option("steady-passes", "K", "2", "consecutive agreeing window pairs that make a steady state")
-      .option("min", "METHOD", "cg", "minimiser: cg (Polak-Ribiere+, force-only line search), fire (FIRE 2.0) or newton\n"
-              "(sparse-Hessian Newton steps, falling back to cg on plastic events)")
+      .option("min", "METHOD", "cg", "minimiser: cg (Polak-Ribiere+, force-only line search) or fire (FIRE 2.0)")
       .option("ftol", "F", "1e-10", "force tolerance on |F|_2, the 2-norm of the 3N force vector")
       .option("max-iterations", "N", "200000", "minimiser iterations per step before giving up")
       .option("line-tol", "ETA", "0.1", "CG line search: stop when |F.d| <= ETA |F0.d|")
@@ -210,11 +209,10 @@ int main(int argc, char** argv) {
       for (size_t k = 0; k < z.size(); ++k) steady.add(z.time[k], {z.value[k], sb.value[k]});
     }
 
-    long evaluations = 0, iterations = 0, worst_step = -1, factorizations = 0, fallbacks = 0;
+    long evaluations = 0, iterations = 0, worst_step = -1;
     double worst_residual = 0;
     auto record = [&](const AqsStep& st) {
       evaluations += st.min.evaluations, iterations += st.min.iterations;
-      factorizations += st.min.factorizations, fallbacks += st.min.fell_back;
       if (st.min.residual >= worst_residual) worst_residual = st.min.residual, worst_step = st.step;
       if (st.step % s.record_every != 0) return;
       const std::vector<double> r = row(st, n);
@@ -320,7 +318,6 @@ int main(int argc, char** argv) {
     json work{{"steps", aqs.steps() - step0}, {"evaluations", evaluations}, {"iterations", iterations},
               {"list_builds", system.list_builds()}, {"n", n}, {"method", method_name(s.aqs.min.method)},
               {"threads", s.threads}};
-    if (s.aqs.min.method == Method::newton) work["newton"] = {{"factorizations", factorizations}, {"fallbacks", fallbacks}};
 
     if (g_stop_signal) {
       write(false, "signal", json{{"error", error}, {"work", work}});
