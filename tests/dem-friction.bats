@@ -173,3 +173,13 @@ print(dv < 1e-4, dw < 1e-4, np.abs(lam[:, 4:7]).max() > 0.1, dv, dw)
 EOF
   assert_output --partial "True True True"
 }
+
+@test "dem-friction: --strain-step is an alias of --dgamma (one name per concept, as in aqs-shear)" {
+  run -0 --separate-stderr t dem-friction --dgamma 1e-3 --time 5 --reproducible "$FIX/jammed066.h5" -o a.h5
+  run -0 --separate-stderr t dem-friction --strain-step 1e-3 --time 5 --reproducible "$FIX/jammed066.h5" -o b.h5
+  cmp <(h5 a.h5 "print(f['particles/all/position/value'][-1].tobytes().hex(), f['observables/shear_stress/value'][:].tobytes().hex())") \
+      <(h5 b.h5 "print(f['particles/all/position/value'][-1].tobytes().hex(), f['observables/shear_stress/value'][:].tobytes().hex())")
+  check --h5 a.h5 "prov[-1]['options']['dgamma'] == '1e-3'" "'strain-step' not in prov[-1]['options']"
+  run -0 --separate-stderr t dem-friction --help
+  assert_output --partial "(also --strain-step)"
+}
