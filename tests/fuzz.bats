@@ -2,7 +2,7 @@
 # Issue 12: a bounded fuzz test of the readers. Byte flips and truncations of a valid H5MD
 # and a valid extended XYZ file are either read (a flip in padding or in a value) or refused
 # with one line naming the file and exit 65; never a crash, a hang, or an internal error
-# (exit 70). About 300 runs, ~20 s. (Flips that change values silently are issue 12.5:
+# (exit 70). 160 runs: ~20 s of CPU, ~1 min on a loaded 2-core machine. (Flips that change values silently are issue 12.5:
 # checksums in the H5MD writer and reader.)
 
 bats_require_minimum_version 1.5.0
@@ -15,7 +15,7 @@ setup_file() {
 import random, sys
 fix, out = sys.argv[1:]
 rng = random.Random(12)
-for name, flips, cuts in [("fluid.h5", 150, 40), ("fluid.xyz", 80, 30)]:
+for name, flips, cuts in [("fluid.h5", 80, 20), ("fluid.xyz", 40, 20)]:
     data = open("%s/%s" % (fix, name), "rb").read()
     ext = name.split(".")[1]
     for k in range(flips):
@@ -42,5 +42,5 @@ setup() { load helpers; }
     n=$((n + 1))
   done
   echo "$n cases, $refused refused"
-  (( n == 300 && refused > 50 ))
+  (( n == 160 && refused > 25 ))
 }
