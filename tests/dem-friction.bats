@@ -239,7 +239,7 @@ for rule in ["lammps", "cap"]:
     f = h5py.File(rule + ".h5", "r")
     a, o = f["particles/all"], f["observables"]
     v = a["velocity/value"][-1]
-    w = np.stack([a["angular_velocity_" + c + "/value"][-1] for c in "xyz"], axis=1)
+    w = a["angular_velocity/value"][-1]   # one [N][3] element per frame (H5MD 1.1)
     res[rule] = (np.abs(v - lam[:, 1:4]).max() / np.abs(lam[:, 1:4]).max(), np.abs(w - lam[:, 4:7]).max() / np.abs(lam[:, 4:7]).max(),
                  o["shear_stress/value"][-1], o["shear_stress_zx/value"][-1], o["shear_stress_symmetric/value"][-1])
 dv, dw, xz, zx, sym = res["lammps"]
@@ -249,4 +249,14 @@ print(res, minus_pxz)
 EOF
   assert_line --index 0 "lammps True True True True"
   assert_line --index 1 "stress True True True"
+}
+
+@test "dem-friction: --strain-step is an alias of --dgamma (one name per concept, as in aqs-shear)" {
+  run -0 --separate-stderr t dem-friction --dgamma 1e-3 --time 5 --reproducible "$FIX/jammed066.h5" -o a.h5
+  run -0 --separate-stderr t dem-friction --strain-step 1e-3 --time 5 --reproducible "$FIX/jammed066.h5" -o b.h5
+  cmp <(h5 a.h5 "print(f['particles/all/position/value'][-1].tobytes().hex(), f['observables/shear_stress/value'][:].tobytes().hex())") \
+      <(h5 b.h5 "print(f['particles/all/position/value'][-1].tobytes().hex(), f['observables/shear_stress/value'][:].tobytes().hex())")
+  check --h5 a.h5 "prov[-1]['options']['dgamma'] == '1e-3'" "'strain-step' not in prov[-1]['options']"
+  run -0 --separate-stderr t dem-friction --help
+  assert_output --partial "(also --strain-step)"
 }
