@@ -110,6 +110,10 @@ properties:
       damping: {type: array, minItems: 1, items: {type: number, minimum: 0}}
       seeds: {type: integer, minimum: 1}
       strain_step: {type: number, minimum: 0}
+      normal_force: {type: string, enum: [linear, clipped], default: linear,
+                     description: "linear: the SI's equation (and LAMMPS); clipped: F_n >= 0 (dem-friction --normal-force)"}
+      sliding: {type: string, enum: [lammps, cap], default: lammps,
+                description: "the tangential spring after a slip (dem-friction --sliding)"}
       dgamma: {type: number, exclusiveMinimum: 0, maximum: 0.1,
                description: "strain step of the frictionless steady states the DEM starts from (default shear.dgamma; else a shear.continued step)"}
       time: {type: number, exclusiveMinimum: 0}

@@ -285,10 +285,15 @@ def fig1_inputs(kind):
 def dem_command(mu, damping, strain_step):
     """dem-friction on a steady state's final frame (stdin): diameters x (1 + analysis.tol), a
     strain step, dynamics from rest under friction mu and normal damping zeta_n = damping. It
-    holds only the config keys the run uses, so editing dem.series or dem.modulus reruns nothing."""
+    holds only the config keys the run uses, so editing dem.series or dem.modulus reruns nothing.
+    The contact model is the SI's equation literally (normal force not clipped at zero:
+    dem.normal_force = linear) with LAMMPS's gran/hooke/history rule for the spring after a
+    slip (dem.sliding = lammps), the code the paper's AQS ran in; both are recorded per run."""
     c = config["dem"]
     return ("dem-friction --mu %s --zeta-n %s --compress %s --dgamma %s --time %s --record-every %s"
-            % (mu, damping, TOL, strain_step, c["time"], c["record_every"]))
+            " --normal-force %s --sliding %s"
+            % (mu, damping, TOL, strain_step, c["time"], c["record_every"],
+               c.get("normal_force", "linear"), c.get("sliding", "lammps")))
 
 def dem_minutes(n, damping):
     """SLURM runtime (minutes) of a DEM run. Measured per 100 time units at N = 2000 (README,

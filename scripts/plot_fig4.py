@@ -128,7 +128,11 @@ for z in P.dampings:
 ax[3].set_xlabel(r"$\phi$"), ax[3].set_ylabel("fabric anisotropy")
 ax[3].set_title("(d) steady (SS) and shear-jammed (SJ) states", fontsize=9)
 ax[3].legend(frameon=False, fontsize=7)
-fig.suptitle("Frictional DEM of sheared steady states, N = %s, %d seeds per point" % (P.n, P.seeds), fontsize=10)
+with h5py.File(snakemake.input.dem[0], "r") as f:   # the contact model the runs used (work.model)
+    model = [r for r in json.loads(f["parameters/provenance"][()]) if r.get("tool") == "dem-friction"][-1]
+    model = model["result"]["work"].get("model", {})
+fig.suptitle("Frictional DEM of sheared steady states, N = %s, %d seeds per point; normal force %s, sliding rule %s"
+             % (P.n, P.seeds, model.get("normal_force", "?"), model.get("sliding", "?")), fontsize=10)
 fig.tight_layout()
 fig.savefig(snakemake.output.png, dpi=150)
 fig.savefig(snakemake.output.pdf)
