@@ -182,3 +182,25 @@ PY
     assert_output ok
   done
 }
+
+@test "fuzz: 60 random single-bit flips of a file never give fabric a different answer with exit 0" {
+  cp "$W/aqs.h5" flip.h5
+  ref=$(fabric --tol 1e-5 flip.h5 2>/dev/null)
+  run -0 $PY - "$W/aqs.h5" "$ref" <<'PY'
+import random, subprocess, sys
+data, ref = open(sys.argv[1], "rb").read(), sys.argv[2] + "\n"
+rng = random.Random(12)
+silent, refused = [], 0
+for k in range(60):
+    b = bytearray(data)
+    pos = rng.randrange(len(b))
+    b[pos] ^= 1 << rng.randrange(8)
+    open("flip.h5", "wb").write(b)
+    r = subprocess.run(["timeout", "20", "fabric", "--tol", "1e-5", "flip.h5"], capture_output=True, text=True)
+    if r.returncode == 0 and r.stdout != ref:
+        silent.append(pos)
+    refused += r.returncode == 65
+print(silent, refused > 0)
+PY
+  assert_output "[] True"
+}
