@@ -26,7 +26,8 @@ for rate in rates:
         vals = []
         for path in states.get((rate, phi), []):
             with h5py.File(path, "r") as f:
-                vals.append(float(f["observables/phi/value"][-1]))
+                g = f["series"] if "series" in f else f["observables"]   # /series since 0.2
+                vals.append(float(g["phi/value"][-1]))
         v = np.array(vals)
         err = v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else float("nan")
         table.append({"rate": rate, "phi": phi, "phi_jammed": v.mean(), "phi_jammed_err": err,

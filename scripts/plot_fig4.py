@@ -33,7 +33,8 @@ def read(path):
     with h5py.File(path, "r") as f:
         prov = json.loads(f["parameters/provenance"][()])
         rec = [r for r in prov if r.get("tool") == "dem-friction"][-1]
-        obs = {k: (f["observables/%s/time" % k][...], f["observables/%s/value" % k][...])
+        g = f["series"] if "series" in f else f["observables"]   # the full time series (/series since 0.2)
+        obs = {k: (g["%s/time" % k][...], g["%s/value" % k][...])
                for k in ["contact_number", "surviving_contacts", "shear_stress_contact"]}
     return rec["result"]["work"]["verdict"] == "jammed", obs
 
