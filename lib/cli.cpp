@@ -84,7 +84,7 @@ Cli& Cli::positional(const std::string& metavar, const std::string& help, bool m
 }
 Cli& Cli::output_options() {
   option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o');
-  option("format", "FMT", "auto", "output format: h5md, xyz (extended XYZ), or auto (by extension, else h5md)");
+  option("format", "FMT", "auto", "output format: h5md, xyz (extended XYZ), lammps-data (atom_style sphere), or auto (by extension: .xyz, .data/.lmp, else h5md)");
   return *this;
 }
 
