@@ -255,16 +255,13 @@ struct DemStart {
 DemStart prepare_start(const Box& box, const Positions& x, const std::vector<double>& diameter, double compress,
                        double dgamma);
 
-// Jammed or not, from the recorded contact shear stress and contact number: over the final
-// tenth of the run (at least the last row), jammed iff the start had contacts, the mean
-// contact shear stress keeps at least kStressFraction of its initial magnitude and the mean
-// Z at least kZFraction of the initial Z (the paper's SI Figs. 3-5: stress and Z either decay
-// to zero or stay near their initial values).
-// Jammed iff over the last tenth of the rows the mean Z keeps >= kZFraction of the initial Z
-// and the mean contact shear stress keeps >= kStressFraction of the initial one *with its
-// sign* (a stress that flips is not kept). When the initial shear stress is negligible
-// against the initial pressure (|s0| < kNegligible p0, e.g. --strain-step 0) the pressure
-// takes its place in that test.
+// Jammed or not, from the recorded contact shear stress and contact number (the paper's SI
+// Figs. 3-5: stress and Z either decay to zero or stay near their initial values): jammed iff
+// the start had contacts and, over the last tenth of the rows (at least the last row), the
+// mean Z keeps >= kZFraction of the initial Z and the mean contact shear stress keeps
+// >= kStressFraction of the initial one *with its sign* (a stress that flips is not kept).
+// When the initial shear stress is negligible against the initial pressure
+// (|s0| < kNegligible p0, e.g. --dgamma 0) the pressure takes its place in that test.
 struct Verdict {
   static constexpr double kStressFraction = 0.1, kZFraction = 0.5, kNegligible = 1e-3;
   bool jammed = false;
