@@ -37,11 +37,13 @@
 // moderate pressure. The contact statistics at contact_tol do not decide (the iterative
 // backbone at 1e-9 is empty at every rate for N = 2000).
 //
-// Velocity rescaling (event_md.hpp): `rescale` picks the schedule. The default is Skoge
-// et al.'s once per cycle, so that a rate g means what it means in their reference code
-// and in the phi_J(g) literature (0.601 / 0.6376 / 0.647 at g = 0.1 / 0.01 / 0.001 for
-// N = 2000); "heating" (rescale when K grew by temperature_tol) keeps the effective rate
-// nearer the nominal g at fast rates and gives lower phi_J there (0.587 at g = 0.1).
+// Velocity rescaling (event_md.hpp): `rescale` picks the schedule. The default is
+// "heating" (rescale when K grew by temperature_tol = 0.1): the effective rate stays within
+// ~5 % of g. "cycle" is Skoge et al.'s once per N/2 collisions. Measured at N = 2000 from
+// one phi = 0.45 fluid (bench/RESULTS.md): phi_J = 0.5906 (heating) / 0.5914 (cycle) at
+// g = 0.1 and 0.6367 / 0.6367 at g = 0.01, so the schedule does not explain the 0.601 of
+// Skoge's reference code at g = 0.1; and cycle rescales 5.5 times as often at g = 0.01
+// (every rescale re-predicts all N events): 2.8-3.5 s against 1.9-2.8 s of user time.
 #pragma once
 #include "box.hpp"
 #include "contacts_fabric.hpp"
@@ -69,7 +71,7 @@ struct LsRequest {
   double max_time = 0;         // > 0: stop at this simulation time
   long long max_collisions = 0;  // > 0: stop after this many collisions
   long long equil_cycles = 0;    // pressure average (g = 0) skips these
-  RescaleSchedule rescale = RescaleSchedule::cycle;
+  RescaleSchedule rescale = RescaleSchedule::heating;
   double temperature_tol = 0.1;  // of the heating schedule
   double rigidity_eps = 1e-4;    // growth of the rigidity test (0: no test)
   double shell = 0;            // neighbour shell / <D>; 0 = automatic

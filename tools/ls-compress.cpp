@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
       .option("time", "T", "", "stop at simulation time T")
       .option("max-collisions", "K", "", "stop after K collisions")
       .option("equil-cycles", "K", "0", "cycles left out of the mean pressure (rate 0)")
-      .option("rescale", "HOW", "cycle", "velocity rescaling to v_rms = 1: cycle (once per N/2 collisions, Skoge et al.) or heating")
+      .option("rescale", "HOW", "heating", "velocity rescaling to v_rms = 1: heating (when K grew by --temperature-tol) or cycle (once per N/2 collisions, Skoge et al.)")
       .option("temperature-tol", "X", "0.1", "heating: rescale when the kinetic energy grew by this fraction")
       .option("rigidity-eps", "EPS", "1e-4", "rigidity test of a diverged state: grow by 1 + EPS, relax harmonically (0: none)")
       .option("shell", "D", "0", "neighbour-list shell radius in mean diameters (0: automatic)")
