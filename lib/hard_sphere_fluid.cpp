@@ -233,6 +233,26 @@ FluidResult run_production(HardSphereMC& mc, long tune, long sweeps, long sample
   return r;
 }
 
+FluidResult decompress_packing(const ParticleData& in, double phi, long sweeps, long sample_every,
+                               double acceptance, uint64_t seed, const ProgressFn& progress) {
+  check_no_overlaps(in, in.source);
+  const double phi0 = packing_fraction(in.diameter, in.last().box);
+  const double s = std::cbrt(phi0 / phi);
+  if (s < 1) {
+    const double m = min_contact_ratio(in, 1.5);
+    if (m * s < 1) {
+      std::ostringstream msg;
+      msg << "rescaling from phi = " << phi0 << " to " << phi << " would create overlaps (closest pair at " << m
+          << " of contact allows phi <= " << phi0 * m * m * m << "); --from only decompresses";
+      throw NotDoneError(msg.str(), in.source);
+    }
+  }
+  HardSphereMC mc(in.last().box, in.last().position, in.diameter, seed);
+  mc.rescale(s);
+  return run_production(mc, sweeps > 0 ? std::min<long>(100, sweeps / 10 + 1) : 0, sweeps, sample_every,
+                        acceptance, 0.1, progress);
+}
+
 FluidResult generate_fluid(const FluidRequest& req, const ProgressFn& progress) {
   // Start on a lattice at phi_start if one fits, else by random insertion at a density
   // where that is quick, and compress by MC.

@@ -21,6 +21,7 @@
 #pragma once
 #include "box.hpp"
 #include "hard_sphere_mc.hpp"
+#include "particles.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -99,6 +100,11 @@ using ProgressFn = std::function<void(const std::string&)>;
 double carnahan_starling(double phi);
 
 FluidResult generate_fluid(const FluidRequest& req, const ProgressFn& progress);
+
+// The paper's second route: a packing's box rescaled to the lower density phi (NotDoneError
+// if that would create an overlap: only decompression), then `sweeps` MC production sweeps.
+FluidResult decompress_packing(const ParticleData& packing, double phi, long sweeps, long sample_every,
+                               double acceptance, uint64_t seed, const ProgressFn& progress);
 
 // MC at fixed density from an existing state: `tune` sweeps adapting the step, then
 // `sweeps` production sweeps sampling the pressure every `sample_every`.

@@ -98,6 +98,11 @@ BlockingEstimate blocking_estimate(const std::vector<double>& x) {
     const double noise = std::sqrt(2.0 / (double)(levels[(size_t)k].n - 1));
     if (error_at(k) > e.error * (1 + 2 * noise)) e.plateau = false, e.level = coarsest, e.error = error_at(coarsest);
   }
+  // The plateau's value: the largest error of the chosen level and the two that confirm
+  // it (a slow component, such as the end of a relaxation, shows first in the coarse
+  // levels; the white-noise test alone can stop below it).
+  if (e.plateau)
+    for (int k = e.level + 1; k <= e.level + 2; ++k) e.error = std::max(e.error, error_at(k));
   // Blocking never makes the error smaller than the naive one by more than noise; a
   // level with anticorrelated blocks is not evidence that the samples were better than
   // independent.

@@ -7,7 +7,10 @@
 // The level is chosen by Jonsson's test (Phys. Rev. E 98, 043304 (2018)): the first level
 // k at which the normalised lag-1 autocovariances of all coarser levels,
 // M_k = sum_{j >= k} n_j (gamma_j / s_j^2)^2, are consistent with white noise
-// (below the 99 % quantile of chi^2 with one degree of freedom per level). When no level
+// (below the 99 % quantile of chi^2 with one degree of freedom per level); the error is
+// the largest of that level's and the next two's (the plateau's value: a slow component
+// shows in the coarse levels first; without it a 0.45 fluid 500 sweeps from its lattice
+// start claimed +- 0.055 on a pressure 0.27 above CS, the 16-block error was 0.083). When no level
 // that has two coarser levels of at least kMinBlocks blocks above it passes, or a coarser
 // level's error is still larger beyond its noise, the series is too short for its correlation time: `plateau` is false and the
 // error is that of the coarsest level kept (a lower bound).

@@ -53,28 +53,6 @@ json pressure_json(const FluidResult& r, double phi) {
   return j;
 }
 
-// Decompress a packing by rescaling its box (the paper's second route).
-FluidResult from_packing(const ParticleData& in, double phi, long sweeps, long sample_every, double acceptance,
-                         uint64_t seed, const Run& run) {
-  check_no_overlaps(in, in.source);
-  const double phi0 = packing_fraction(in.diameter, in.last().box);
-  const double s = std::cbrt(phi0 / phi);
-  if (s < 1) {
-    const double m = min_contact_ratio(in, 1.5);
-    if (m * s < 1) {
-      std::ostringstream msg;
-      msg << "rescaling from phi = " << phi0 << " to " << phi << " would create overlaps (closest pair at " << m
-          << " of contact allows phi <= " << phi0 * m * m * m << "); --from only decompresses";
-      throw NotDoneError(msg.str(), in.source);
-    }
-  }
-  HardSphereMC mc(in.last().box, in.last().position, in.diameter, seed);
-  mc.rescale(s);
-  ProgressFn progress = [&](const std::string& m) { run.progress(m); };
-  return run_production(mc, sweeps > 0 ? std::min<long>(100, sweeps / 10 + 1) : 0, sweeps, sample_every,
-                        acceptance, 0.1, progress);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -125,7 +103,8 @@ int main(int argc, char** argv) {
       const long sweeps = cli.has("sweeps") ? (long)cli.integer("sweeps") : 0;
       if (sweeps < 0) throw UsageError("--sweeps must be non-negative");
       in = read_particles(cli.str("from"));
-      r = from_packing(in, phi, sweeps, sample_every, acceptance, (uint64_t)seed, run);
+      r = decompress_packing(in, phi, sweeps, sample_every, acceptance, (uint64_t)seed,
+                             [&](const std::string& m) { run.progress(m); });
     } else {
       if (!cli.has("number")) throw UsageError("-n/--number is required (or --from PACKING)");
       FluidRequest req;
