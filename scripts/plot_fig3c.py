@@ -8,26 +8,22 @@ import csv
 import os
 import sys
 
-import h5py
 import numpy as np
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
-from grid_paths import by_point  # noqa: E402
+import sjio  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 rates, phis = snakemake.params.rates, snakemake.params.phis
-states = by_point(snakemake.input, "rate", "phi")   # each file's (rate, phi) from its path
 table = []
 for rate in rates:
     for phi in phis:
         vals = []
-        for path in states.get((rate, phi), []):
-            with h5py.File(path, "r") as f:
-                g = f["series"] if "series" in f else f["observables"]   # /series since 0.2
-                vals.append(float(g["phi/value"][-1]))
+        for path in sjio.select(snakemake.input, rate=rate, phi=phi):   # (rate, phi) from each path
+            vals.append(float(sjio.State(path).series("phi")[2][-1]))
         v = np.array(vals)
         err = v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else float("nan")
         table.append({"rate": rate, "phi": phi, "phi_jammed": v.mean(), "phi_jammed_err": err,

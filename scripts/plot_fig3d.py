@@ -14,13 +14,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
-from grid_paths import point_of_path  # noqa: E402
+from sjio import path_parameters  # noqa: E402
 
 RULE = {"z6": r"$Z \geq 6$", "stable4": r"$Z \geq 4$, not in a half space"}[snakemake.params.rule]
 sys.stderr = open(snakemake.log[0], "w")
 curves = defaultdict(list)
 for path in snakemake.input:   # each table's (n, phi) from its path: the input order does not matter
-    pt = point_of_path(path)
+    pt = path_parameters(path)
     for r in csv.DictReader(l for l in open(path) if not l.startswith("#")):
         curves[int(pt["n"])].append((float(pt["phi"]), float(r["probability"]), float(r["probability_err"]),
                                      int(r["configurations"])))

@@ -15,35 +15,30 @@ import json
 import os
 import sys
 
-import h5py
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
 sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
-from grid_paths import by_point, point_of_path  # noqa: E402
+import sjio  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 P = snakemake.params
-dem_paths = by_point(snakemake.input.dem, "phi", "mu", "damping")   # each run's point from its path
 
 
 def read(path):
-    with h5py.File(path, "r") as f:
-        prov = json.loads(f["parameters/provenance"][()])
-        rec = [r for r in prov if r.get("tool") == "dem-friction"][-1]
-        g = f["series"] if "series" in f else f["observables"]   # the full time series (/series since 0.2)
-        obs = {k: (g["%s/time" % k][...], g["%s/value" % k][...])
-               for k in ["contact_number", "surviving_contacts", "shear_stress_contact"]}
-    return rec["result"]["work"]["verdict"] == "jammed", obs
+    s = sjio.State(path)
+    obs = {k: s.series(k)[1:] for k in ["contact_number", "surviving_contacts", "shear_stress_contact"]}
+    return s.record("dem-friction")["result"]["work"]["verdict"] == "jammed", obs
 
 
 runs = {}
 for phi in P.phis:
     for mu in P.mus:
         for z in P.dampings:
-            runs[(phi, mu, z)] = [read(p) for p in dem_paths[(phi, mu, z)]]
+            # each run's (phi, mu, damping) from its path, not its position in the list
+            runs[(phi, mu, z)] = [read(p) for p in sjio.select(snakemake.input.dem, phi=phi, mu=mu, damping=z)]
 
 rows = []
 for (phi, mu, z), rs in runs.items():
@@ -114,10 +109,10 @@ def anisotropy(path):
     return a["mean"], a["stderr"] or 0.0
 
 
-ss_paths = {point_of_path(p)["phi"]: p for p in snakemake.input.ss_fabric}
-ss = [anisotropy(ss_paths[phi]) for phi in P.phis]
+ss = [anisotropy(sjio.select(snakemake.input.ss_fabric, phi=phi)[0]) for phi in P.phis]
 ax[3].errorbar(phis, [a for a, _ in ss], [e for _, e in ss], fmt="ks-", mfc="none", capsize=2, label="SS (frictionless)")
-sj = {k: v[0] for k, v in by_point(snakemake.input.sj_fabric, "phi", "mu", "damping").items()}
+sj = {(phi, mu, z): sjio.select(snakemake.input.sj_fabric, phi=phi, mu=mu, damping=z)[0]
+      for phi in P.phis for mu in P.mus for z in P.dampings}
 for z in P.dampings:
     x, y, e = [], [], []
     for f, phi in zip(phis, P.phis):
@@ -129,9 +124,7 @@ for z in P.dampings:
 ax[3].set_xlabel(r"$\phi$"), ax[3].set_ylabel("fabric anisotropy")
 ax[3].set_title("(d) steady (SS) and shear-jammed (SJ) states", fontsize=9)
 ax[3].legend(frameon=False, fontsize=7)
-with h5py.File(snakemake.input.dem[0], "r") as f:   # the contact model the runs used (work.model)
-    model = [r for r in json.loads(f["parameters/provenance"][()]) if r.get("tool") == "dem-friction"][-1]
-    model = model["result"]["work"].get("model", {})
+model = sjio.State(snakemake.input.dem[0]).record("dem-friction")["result"]["work"].get("model", {})
 fig.suptitle("Frictional DEM of sheared steady states, N = %s, %d seeds per point; normal force %s, sliding rule %s"
              % (P.n, P.seeds, model.get("normal_force", "?"), model.get("sliding", "?")), fontsize=10)
 fig.tight_layout()

@@ -1,24 +1,24 @@
 #!/usr/bin/env bats
 # The workflow's Python helpers: figure scripts select their inputs by the grid point of each
-# path (scripts/grid_paths.py), so the order of a rule's inputs cannot mislabel a figure; the
+# path (scripts/sjio.py: select), so the order of a rule's inputs cannot mislabel a figure; the
 # reference collection (scripts/collect_reference.py) computes its thresholds correctly.
 load helpers
 
-@test "grid_paths reads every grid key from the path spellings of rules/common.smk" {
+@test "figure scripts select by the grid point of each path: the order of a rule's inputs does not matter" {
   run -0 $PY - <<'PY'
 import sys; sys.path.insert(0, "scripts")
-from grid_paths import point_of_path, by_point
-p = point_of_path("results/shear/n~2000/phi~0.627/dgamma~2.5e-5/mu~0.01/damping~30/seed~12/rate~0.1.h5")
-assert p == dict(n="2000", phi="0.627", dgamma="2.5e-5", mu="0.01", damping="30", seed="12", rate="0.1"), p
-p = point_of_path("results/dem_step/n~64/phi~0.61/dgamma~1e-3/seed~1/mu~1_damping~3_dstep~1e-5.h5")
-assert (p["mu"], p["damping"], p["dstep"]) == ("1", "3", "1e-5"), p
-p = point_of_path("results/refine/n~256/phi~0.58/dgamma~5e-5/mu~0/damping~0/dg~5e-7_gofr.csv")
-assert p["dg"] == "5e-7" and p["phi"] == "0.58", p
-# Inputs in any order land on the same keys.
-paths = ["a/n~1/phi~0.5%d/seed~%d.h5" % (k, s) for k in range(3) for s in range(2)]
-assert by_point(paths, "phi") == by_point(paths[::-1][::-1], "phi")
-g = by_point(reversed(paths), "phi")
-assert sorted(g) == [("0.50",), ("0.51",), ("0.52",)] and all(len(v) == 2 for v in g.values()), g
+import sjio
+p = sjio.path_parameters("results/shear/n~2000/phi~0.627/dgamma~2.5e-5/mu~0.01/damping~30/seed~12/rate~0.1.h5")
+assert p == dict(n=2000, phi=0.627, dgamma=2.5e-5, mu=0.01, damping=30, seed=12, rate=0.1), p
+p = sjio.path_parameters("results/dem_step/n~64/phi~0.61/dgamma~1e-3/seed~1/mu~1_damping~3_dstep~1e-5.h5")
+assert (p["mu"], p["damping"], p["dstep"]) == (1, 3, 1e-5), p
+# DEM runs listed in any order: select() by (phi, mu, damping) as the config spells them.
+paths = ["results/shear/n~64/phi~%s/dgamma~1e-3/mu~%s/damping~%s/seed~%d.h5" % (phi, mu, z, s)
+         for phi in ["0.50", "0.61"] for mu in ["0.1", "1", "10"] for z in ["0", "3"] for s in (1, 2)]
+for order in (paths, paths[::-1], sorted(paths)):
+    got = sjio.select(order, phi="0.50", mu="1", damping="3")
+    assert sorted(got) == ["results/shear/n~64/phi~0.50/dgamma~1e-3/mu~1/damping~3/seed~%d.h5" % s for s in (1, 2)], got
+    assert sjio.select(order, phi="0.61", mu="0.1", damping="0", seed=2) == ["results/shear/n~64/phi~0.61/dgamma~1e-3/mu~0.1/damping~0/seed~2.h5"]
 print("ok")
 PY
   assert_output "ok"
