@@ -99,6 +99,7 @@ build/check/libshearjam.a: $(CHECK_LIB_OBJ)
 	ar rcs $@ $^
 
 bin/unit-tests: $(UNIT_OBJ) build/check/libshearjam.a
+	@mkdir -p bin
 	$(CXX) $(CXXFLAGS) $(UNIT_OBJ) build/check/libshearjam.a $(LDLIBS) -lgtest -lgtest_main -pthread -o $@
 
 deps:
