@@ -18,6 +18,15 @@ make --no-print-directory -j"$cores" all
 # Each invocation appends start, end, cores, commit and exit code to logs/reference-runs.tsv
 # (the wall time of the study is the sum of these; collect_reference.py reports it).
 mkdir -p logs
+# A session that ended by a kill leaves Snakemake's lock behind; remove it when no Snakemake
+# of this directory is running (two at once would write the same files).
+if [[ -d .snakemake/locks ]] && [[ -n "$(ls -A .snakemake/locks)" ]]; then
+  if pgrep -f "snakemake.*--configfile config/reference.yaml" | grep -qv "^$$\$"; then
+    echo "run-reference: another reference run is active in $PWD; not starting a second" >&2
+    exit 1
+  fi
+  /usr/bin/snakemake --configfile config/reference.yaml --unlock >/dev/null
+fi
 start=$(date +%s) rc=0
 trap 'printf "%s\t%s\t%s\t%s\t%s\n" "$start" "$(date +%s)" "$cores" "$(git rev-parse --short=12 HEAD)" "$rc" >> logs/reference-runs.tsv' EXIT
 /usr/bin/snakemake -c"$cores" --configfile config/reference.yaml --rerun-triggers mtime \
