@@ -184,14 +184,29 @@ void DemSystem::build_list() {
   spring_ = std::move(spring);
   initial_id_ = std::move(initial);
   x_ref_ = x_;
+  rc_listed_ = rc_;
   ++builds_;
 }
 
 void DemSystem::maybe_rebuild() {
   double umax2 = 0;
   for (size_t i = 0; i < x_.size(); ++i) umax2 = std::max(umax2, (x_[i] - x_ref_[i]).squaredNorm());
-  // Two spheres each moved less than skin/2: no unlisted pair can have come within rc.
-  if (4 * umax2 >= skin_ * skin_) build_list();
+  // Two spheres each moved less than u and the cutoff grew by rc - rc_listed since the list was
+  // built: no unlisted pair can have come within rc while 2u + (rc - rc_listed) < skin.
+  if (2 * std::sqrt(umax2) + (rc_ - rc_listed_) >= skin_) build_list();
+}
+
+void DemSystem::grow(double factor) {
+  if (!(factor > 0) || !std::isfinite(factor)) throw InternalError("DemSystem::grow: the factor must be positive");
+  const double before = measure().energy();
+  for (double& d : diameter_) d *= factor;
+  for (double& g : inv_inertia_) g /= factor * factor;
+  rc_ *= factor;
+  if (box_.perpendicular_widths().minCoeff() <= rc_)
+    throw DataError("", "grown to a diameter wider than the box (a sphere would touch its own image)");
+  maybe_rebuild();
+  evaluate(false);
+  e0_ += measure().energy() - before;
 }
 
 // The spring kept at its length when rotated into the new tangent plane: after removing the
@@ -290,7 +305,15 @@ void DemSystem::pair_loop(bool advance_springs) {
             const double s2 = s.squaredNorm();
             if (s2 > 0) {
               const double sn = s.dot(n);
-              s = (s - sn * n) * keep_length_factor(sn, s2);
+              if (sn * sn < (1 - 1e-6) * s2) {
+                s = (s - sn * n) * keep_length_factor(sn, s2);
+              } else {
+                // A spring (almost) along the normal has no tangential direction to keep: a
+                // round-off spring of a head-on contact (|s| ~ 1e-22). It is dropped, its
+                // energy counted as lost (the balance stays closed).
+                slip_loss += 0.5 * kt * s2;
+                s.setZero();
+              }
             }
             s_start = s;
             ds = t.ds;

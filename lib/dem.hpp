@@ -160,6 +160,13 @@ class DemSystem {
 
   void step();  // one time step; throws NotDoneError when the dynamics blow up
 
+  // Scales every diameter by `factor` at the current positions (isotropic compression by
+  // growth, lib/dem_compress), the moments of inertia with them, and re-evaluates the forces.
+  // The growth does work on the springs: the energy balance E + W - E(0) moves E(0) by the
+  // energy change at fixed positions and velocities, so it stays the integration error.
+  // Throws DataError when a sphere would reach its own periodic image.
+  void grow(double factor);
+
   const Positions& positions() const { return x_; }
   const Positions& velocities() const { return v_; }
   const Positions& angular_velocities() const { return w_; }  // all zero without friction
@@ -213,6 +220,7 @@ class DemSystem {
   std::vector<double> diameter_, inv_inertia_;
   DemParams p_;
   double dt_, skin_, rc_;
+  double rc_listed_ = 0;  // rc_ when the list was built (growth eats into the skin)
   long steps_ = 0, builds_ = 0;
   std::vector<Pair> pairs_;
   std::vector<Vec3> spring_;     // per listed pair, only with history

@@ -6,6 +6,7 @@
 // verdict and the energy-balance error against wall time.
 #include "cli.hpp"
 #include "dem.hpp"
+#include "dem_options.hpp"
 #include "dem_run.hpp"
 #include "particle_io.hpp"
 #include "stats.hpp"
@@ -33,20 +34,8 @@ int main(int argc, char** argv) {
           "stability bound is refused, and a run whose energy balance exceeds --max-balance-error stops.");
   cli.positional("FILE", "input particle file (H5MD or extended XYZ), last frame; '-' for stdin")
       .input_options()
-      .output_options()
-      .option("mu", "MU", "1", "Coulomb friction coefficient (0: frictionless)")
-      .option("kn", "K", "2", "normal spring constant")
-      .option("kt", "K", "2", "tangential spring constant (0: no tangential spring)")
-      .option("zeta-n", "Z", "0", "normal damping rate (the paper: 0, 3, 30)")
-      .option("zeta-t", "Z", "", "tangential damping rate (default zeta-n / 2)")
-      .option("eta", "ETA", "0", "solvent friction: F = -eta v on every sphere")
-      .option("normal-force", "MODEL", "clipped",
-              "clipped: F_n = max(0, kn delta + m_eff zeta_n v_n), no attraction as spheres part; linear: not\n"
-              "clipped (the SI's equation literally, LAMMPS's gran/hooke/history)")
-      .flag("allow-attraction", "the same as --normal-force linear")
-      .option("sliding", "RULE", "cap",
-              "the spring after a slip: cap: rescaled to kt |s| <= mu F_n, kept when the dashpot alone made the\n"
-              "excess; lammps: reset to -(F_t + m_eff zeta_t v_t)/kt (gran/hooke/history). Equal without zeta_t")
+      .output_options();
+  dem_model_options(cli)
       .option("compress", "TOL", "1e-5", "scale the diameters by 1 + TOL first (0: as they are)")
       .option("dgamma", "DG", "5e-5", "affine shear strain step applied before the dynamics (as in aqs-shear)")
       .alias("strain-step", "dgamma")
@@ -60,18 +49,7 @@ int main(int argc, char** argv) {
       .example("aqs-shear --strain 0 --contacts 1e-5 steady.h5 | dem-friction --mu 10 --zeta-n 3 - -o dem.h5")
       .example("dem-friction --mu 0.1 --time 50 --series rows.csv steady.h5 -o dem.h5");
   return run_tool(cli, argc, argv, [&](Run& run) {
-    DemParams p;
-    p.mu = cli.real("mu"), p.kn = cli.real("kn"), p.kt = cli.real("kt"), p.eta = cli.real("eta");
-    p.zeta_n = cli.real("zeta-n");
-    p.zeta_t = cli.str("zeta-t").empty() ? 0.5 * p.zeta_n : cli.real("zeta-t");
-    const std::string normal = cli.str("normal-force");
-    if (normal != "clipped" && normal != "linear")
-      throw UsageError("--normal-force must be clipped or linear (got '" + normal + "')");
-    if (cli.on("allow-attraction") && cli.has("normal-force") && normal != "linear")
-      throw UsageError("--allow-attraction contradicts --normal-force " + normal);
-    p.clip_normal = normal == "clipped" && !cli.on("allow-attraction");
-    p.sliding = sliding_rule(cli.str("sliding"));
-    check_params(p);
+    const DemParams p = dem_model(cli);
     const double compress = cli.real("compress"), dgamma = cli.real("dgamma"), duration = cli.real("time");
     const double record_every = cli.real("record-every"), skin = cli.real("skin");
     if (!(compress >= 0 && compress < 0.1)) throw UsageError("--compress must be in [0, 0.1)");

@@ -404,3 +404,27 @@ TEST(Dem, VerdictNeedsTheStressKeptWithItsSignAndTheContacts) {
   EXPECT_EQ(kept.by, "pressure");
   EXPECT_FALSE(jamming_verdict(t, flat(1e-6, 0), flat(1.0, 0.01), z).jammed);  // pressure lost
 }
+
+// Growth (DemSystem::grow, used by lib/dem_compress): two spheres a gap apart that growth
+// pushes into contact get the overlap the factor gives (the list is rebuilt as the cutoff
+// eats into the skin), the growth work moves E(0) so the balance stays the integration error,
+// and after the pair has flown apart the energy is all kinetic and conserved.
+TEST(Dem, GrowthMakesTheContactItsFactorGivesAndKeepsTheEnergyBalance) {
+  DemParams p;
+  p.mu = 0.5;
+  const Box box = Box::cubic(20);
+  // Centres 1.3 apart: a skin of 0.1 does not list the pair at diameter 1.
+  DemSystem s(box, {Vec3(9.35, 10, 10), Vec3(10.65, 10, 10)}, {1.0, 1.0}, p, 1e-3, 0.1);
+  EXPECT_EQ(s.measure().contacts, 0);
+  for (int k = 0; k < 31; ++k) s.grow(std::pow(1.31, 1.0 / 31));  // to diameter 1.31 in 31 steps
+  ASSERT_EQ(s.measure().contacts, 1);
+  EXPECT_NEAR(s.diameter()[0], 1.31, 1e-12);
+  const double delta = 1.31 - 1.3;
+  EXPECT_NEAR(s.measure().normal_spring, 0.5 * p.kn * delta * delta, 1e-15);
+  EXPECT_NEAR(s.initial_energy(), 0.5 * p.kn * delta * delta, 1e-15);  // the growth work
+  for (int k = 0; k < 20000; ++k) s.step();
+  const DemMeasures m = s.measure();
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_NEAR(m.kinetic, s.initial_energy(), 1e-3 * s.initial_energy());  // undamped: elastic -> kinetic
+  EXPECT_LT(s.max_balance_error(), 1e-3 * s.initial_energy());
+}
