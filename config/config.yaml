@@ -23,6 +23,14 @@ dem:                      # Fig. 4, SI Figs. 3-5: steady states under friction (
   strain_step: 5.0e-5     # Delta gamma before the dynamics (the paper's)
   time: 200
   record_every: 1
+  iso:                    # Fig. 4 (d) ISO: isotropic frictional jamming by growth (dem-compress)
+    phi: "0.45"           # the fluid the growth starts from
+    mu: [0.1, 1, 10]
+    zeta_n: 3
+    eta: 0.3              # solvent drag: the packing comes to rest
+    growth_rate: 1.0e-4   # d ln(sigma)/dt
+    pressure: 1.0e-4      # growth stops there (units kn / sigma)
+    seeds: 2
   series:                 # SI Fig. 3 is at 0.627 in the paper; 0.61 is the densest state here
     - {name: si_fig3, phi: "0.61", damping: 0}
     - {name: si_fig4, phi: "0.58", damping: 0}

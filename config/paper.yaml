@@ -24,6 +24,14 @@ dem:           # Fig. 4, SI Figs. 3-5: mu from 0.01 to 100 in factors of 10, zet
   strain_step: 5.0e-5
   time: 1000
   record_every: 1
+  iso:                    # Fig. 4 (d) ISO
+    phi: "0.45"
+    mu: [0.01, 0.1, 1, 10, 100]
+    zeta_n: 3
+    eta: 0.3
+    growth_rate: 1.0e-4
+    pressure: 1.0e-4
+    seeds: 5
   series:
     - {name: si_fig3, phi: "0.627", damping: 0}
     - {name: si_fig4, phi: "0.58", damping: 0}

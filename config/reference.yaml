@@ -30,6 +30,14 @@ dem:                      # Fig. 4: mu from 0.01 to 100 in factors of 10, zeta_n
   strain_step: 5.0e-5
   time: 200
   record_every: 1
+  iso:                    # Fig. 4 (d) ISO, as in config.yaml, at N = 2000
+    phi: "0.45"
+    mu: [0.1, 1, 10, 100]
+    zeta_n: 3
+    eta: 0.3
+    growth_rate: 1.0e-4
+    pressure: 1.0e-4
+    seeds: 3
   series:
     - {name: si_fig3, phi: "0.627", damping: 0}
     - {name: si_fig4, phi: "0.58", damping: 0}

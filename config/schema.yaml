@@ -118,6 +118,19 @@ properties:
                description: "strain step of the frictionless steady states the DEM starts from (default shear.dgamma; else a shear.continued step)"}
       time: {type: number, exclusiveMinimum: 0}
       record_every: {type: number, exclusiveMinimum: 0}
+      iso:
+        type: object
+        description: "Fig. 4 (d) ISO: isotropic frictional jammed packings by growth from a fluid at phi (dem-compress), per mu"
+        properties:
+          phi: {type: string, pattern: "^0\\.[0-9]+$", description: "the fluid the growth starts from"}
+          mu: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+          zeta_n: {type: number, minimum: 0}
+          eta: {type: number, minimum: 0, description: "solvent drag: the packing comes to rest (dem-compress --eta)"}
+          growth_rate: {type: number, exclusiveMinimum: 0}
+          pressure: {type: number, exclusiveMinimum: 0}
+          seeds: {type: integer, minimum: 1}
+        required: [phi, mu, zeta_n, eta, growth_rate, pressure, seeds]
+        additionalProperties: false
       series:
         type: array
         description: "SI Figs. 3-5: stress and Z against time for every mu at one (phi, damping) each"

@@ -22,6 +22,14 @@ dem:
   strain_step: 5.0e-5
   time: 20
   record_every: 1
+  iso:
+    phi: "0.50"
+    mu: [10]
+    zeta_n: 3
+    eta: 0.3
+    growth_rate: 1.0e-3
+    pressure: 1.0e-4
+    seeds: 1
   series:
     - {name: si_fig3, phi: "0.61", damping: 0}
   modulus:

@@ -184,6 +184,16 @@ if DEM:
             _rows += _grid_rows([N], DEM_PHIS, DEM_DGAMMA, DEM_SEEDS, m, z)
 else:
     DEM_PHIS, DEM_MUS, DEM_DAMPINGS, DEM_SEEDS, DEM_DGAMMA = [], [], [], [], DGAMMA
+# Fig. 4 (d) ISO: isotropic frictional jammed packings grown from a fluid (dem.iso; rule iso).
+ISO = (DEM or {}).get("iso")
+ISO_PHI = fmt_phi(ISO["phi"]) if ISO else ""
+ISO_MUS = [fmt_coef(m) for m in ISO["mu"]] if ISO else []
+ISO_SEEDS = list(range(1, ISO["seeds"] + 1)) if ISO else []
+
+def iso_states(kind="h5"):
+    """The ISO packings at initial_states.n (kind h5) or their fabric analyses (kind fabric)."""
+    pattern = "results/iso/n~%s/mu~%s/seed~%s.h5" if kind == "h5" else "results/analysis/iso/n~%s/mu~%s/seed~%s/fabric.json"
+    return [pattern % (N, m, s) for m in ISO_MUS for s in ISO_SEEDS]
 POINTS_TABLE = config.get("points")
 if POINTS_TABLE:
     # A row at a point of the main grid may not change its seeds: Table I and the figures

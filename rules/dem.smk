@@ -23,16 +23,46 @@ rule dem:
         cmd=lambda wc: dem_command(wc.mu, wc.damping, config["dem"]["strain_step"]),
     shell: "sj-convert --frame -1 --format h5md {input} 2> {log} | {params.cmd} - -o {output} 2>> {log}"
 
+# Fig. 4 (d) ISO: isotropic frictional jamming (Silbert 2010's protocol, whose threshold
+# friction Fig. 4 (a) compares with): a fluid at dem.iso.phi grown under friction mu with
+# contact and solvent damping until it holds dem.iso.pressure at rest (dem-compress), then its
+# fabric. Not a grid row: it has no steady state, d_gamma or seed of the shear study.
+rule iso:
+    input: lambda wc: "results/fluid/N%s/phi%s_seed%s.h5" % (wc.n, ISO_PHI, wc.seed)
+    output: "results/iso/n~{n}/mu~{mu}/seed~{seed}.h5"
+    log: "logs/iso/n~{n}/mu~{mu}/seed~{seed}.log"
+    benchmark: "benchmarks/iso/n~{n}/mu~{mu}/seed~{seed}.tsv"
+    wildcard_constraints:
+        mu=DEM_MU,
+    params:
+        c=ISO,
+    resources:
+        # N = 256: 5-40 s (mu = 10 ... 0.1; bench/RESULTS.md), ~N; safety factor 10
+        runtime=lambda wc: max(10, int(10 * 40 * int(wc.n) / 256 / 60)),
+        mem_mb=lambda wc: 200 + int(wc.n) // 10,
+    shell:
+        "dem-compress --mu {wildcards.mu} --zeta-n {params.c[zeta_n]} --eta {params.c[eta]}"
+        " --growth-rate {params.c[growth_rate]} --pressure {params.c[pressure]} {input} -o {output} 2> {log}"
+
+rule iso_fabric:
+    input: "results/iso/n~{n}/mu~{mu}/seed~{seed}.h5"
+    output: "results/analysis/iso/n~{n}/mu~{mu}/seed~{seed}/fabric.json"
+    log: "logs/analysis/iso/n~{n}/mu~{mu}/seed~{seed}/fabric.log"
+    params: tol=TOL
+    shell: "fabric --tol {params.tol} --format json {input} -o {output} 2> {log}"
+
 rule figure_4:  # Fig. 4 (a-d): threshold mu against phi per damping; surviving contacts; Z before/after; anisotropy
     input:
         dem=dem_states(),
         ss_fabric=["results/analysis/%s/fabric.json" % point_of(N, p, DEM_DGAMMA) for p in DEM_PHIS],
         sj_fabric=["results/analysis/%s/fabric.json" % point_of(N, p, DEM_DGAMMA, m, z)
                    for p in DEM_PHIS for m in DEM_MUS for z in DEM_DAMPINGS],
+        iso_fabric=iso_states("fabric"),
     output:
         png=report("results/figures/fig4.png", caption="../report/fig4.rst", category="Figures"),
         pdf="results/figures/fig4.pdf",
         csv="results/fig4.csv",
+        iso_csv="results/fig4_iso.csv",
     log: "logs/figures/fig4.log"
     params: n=N, phis=DEM_PHIS, mus=DEM_MUS, dampings=DEM_DAMPINGS, seeds=len(DEM_SEEDS)
     script: "../scripts/plot_fig4.py"

@@ -8,8 +8,10 @@
     at mu_c (or the largest mu where there is none, as the paper's mu = 10 at 0.55, 0.58).
 (c) Z of the initial (compressed, strained) and of the final state against phi, at the same mu.
 (d) fabric anisotropy (fabric: from the eigenvalues of the contact fabric tensor) of the
-    frictionless steady states (SS) and of the final states at mu_c where they are jammed (SJ).
-The table behind it: results/fig4.csv (one row per phi, damping, mu)."""
+    frictionless steady states (SS), of the final states at mu_c where they are jammed (SJ), and
+    of isotropic frictional jammed packings (ISO, dem-compress: rule iso) at their phi_J per mu.
+The tables behind it: results/fig4.csv (one row per phi, damping, mu) and results/fig4_iso.csv
+(the ISO packings: phi_J and anisotropy per mu, over the seeds)."""
 import csv
 import json
 import os
@@ -121,8 +123,26 @@ for z in P.dampings:
             a, s = anisotropy(sj[(phi, mu, z)])
             x.append(f), y.append(a), e.append(s)
     ax[3].errorbar(x, y, e, fmt="o", capsize=2, label=r"SJ, $\zeta_n = %s$" % z)
+# ISO: isotropic frictional jammed packings (dem-compress), one point per mu at its phi_J,
+# mean and standard error over the seeds.
+iso, iso_rows = {}, []
+for path in snakemake.input.iso_fabric:
+    d = json.load(open(path))["mean"]
+    mu = sjio.path_parameters(path)["mu"]
+    iso.setdefault(mu, []).append((d["phi"]["mean"], d["anisotropy"]["mean"]))
+for mu in sorted(iso, key=float):
+    v = np.array(iso[mu])
+    err = v.std(axis=0, ddof=1) / np.sqrt(len(v)) if len(v) > 1 else np.zeros(2)
+    ax[3].errorbar([v[:, 0].mean()], [v[:, 1].mean()], [err[1]], [err[0]], fmt="^", capsize=2,
+                   label=r"ISO, $\mu = %g$" % mu)
+    iso_rows.append({"mu": "%g" % mu, "phi_j": v[:, 0].mean(), "phi_j_err": err[0], "anisotropy": v[:, 1].mean(),
+                     "anisotropy_err": err[1], "seeds": len(v)})
+with open(snakemake.output.iso_csv, "w", newline="") as f:
+    w = csv.DictWriter(f, fieldnames=["mu", "phi_j", "phi_j_err", "anisotropy", "anisotropy_err", "seeds"])
+    w.writeheader()
+    w.writerows(iso_rows)
 ax[3].set_xlabel(r"$\phi$"), ax[3].set_ylabel("fabric anisotropy")
-ax[3].set_title("(d) steady (SS) and shear-jammed (SJ) states", fontsize=9)
+ax[3].set_title("(d) steady (SS), shear-jammed (SJ), isotropic frictional (ISO)", fontsize=9)
 ax[3].legend(frameon=False, fontsize=7)
 model = sjio.State(snakemake.input.dem[0]).record("dem-friction")["result"]["work"].get("model", {})
 fig.suptitle("Frictional DEM of sheared steady states, N = %s, %d seeds per point; normal force %s, sliding rule %s"

@@ -210,6 +210,8 @@ print('ok')"
   assert_output --regexp "dem +4"
   assert_output --regexp "shear +4"              # 0.50 and 0.61, seeds 1 (DEM) and 2 (SS anisotropy)
   assert_output --regexp "fabric +6"             # (d): 2 frictionless points + 4 DEM points
+  assert_output --regexp "iso +1"                # (d) ISO: dem.iso.mu x seeds, grown from a fluid
+  assert_output --regexp "iso_fabric +1"
   refute_output --regexp "gofr|percolate|refine|ls_jam|contacts|strain_"
   # SI Fig. 3 (dem.series): one density and damping, every mu.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/si_fig3.png
@@ -292,6 +294,9 @@ d = list(csv.DictReader(open('results/fig4.csv')))
 assert [(r['phi'], r['damping'], r['mu']) for r in d] == [(p, z, '1') for p in ['0.50', '0.61'] for z in ['0', '3']], d
 assert all(r['seeds'] == '1' and float(r['jammed_fraction']) in (0.0, 1.0) for r in d), d
 assert all(float(r['jammed_fraction']) == 0 and float(r['z_final']) < 0.5 for r in d if r['phi'] == '0.50'), d
+# Fig. 4 (d) ISO: the mu = 10 packing of dem.iso, jammed below random close packing.
+iso = list(csv.DictReader(open('results/fig4_iso.csv')))
+assert [r['mu'] for r in iso] == ['10'] and 0.5 < float(iso[0]['phi_j']) < 0.63, iso
 # SI Fig. 7: the final stress grows with the applied strain step once it exceeds d_gamma.
 m = list(csv.DictReader(open('results/si_fig7.csv')))
 assert [(r['dgamma'], r['strain_step']) for r in m] == [('1e-3', '1e-5'), ('1e-3', '1e-3')], m
