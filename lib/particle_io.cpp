@@ -263,7 +263,7 @@ OutputPart particles_part(const std::string& path, const ParticleData& data, For
     const auto image = h5md_image(data);
     return OutputPart{path, std::string(image.begin(), image.end()), true};
   }
-  return OutputPart{path, extxyz_text(data), false};
+  return OutputPart{path, format == Format::extxyz ? extxyz_text(data) : lammps_data_text(data), false};
 }
 
 void write_particles_with_text(const std::string& path, const ParticleData& data, Format format,

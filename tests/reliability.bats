@@ -68,6 +68,31 @@ setup() {
   check --csv t.csv "len(csv) > 10" "np.isfinite(csv['density']).all()"
 }
 
+@test "issue 12.3: ls-compress --trace is committed with the packing; a write error is exit 74" {
+  jam="ls-compress --rate 0.1 --max-pressure 1e3 --reproducible $FIX/hs045.h5"
+  # A full device: exit 74 naming it, and the packing is not left either.
+  run -74 --separate-stderr t $jam -o o.h5 --trace /dev/full
+  [[ $(printf '%s\n' "$stderr" | tail -n 1) == "ls-compress: error: /dev/full: write failed"* ]]
+  [[ $stderr != *'"status"'* ]]  # no run summary
+  assert_no_output o.h5
+  # The packing fails: an existing trace is kept as it was, no temporary files.
+  echo "old trace" > t.csv
+  run -74 --separate-stderr t $jam -o /dev/full --format h5md --trace t.csv
+  [[ $(cat t.csv) == "old trace" ]]
+  [[ -z $(ls t.csv.tmp.* 2>/dev/null) ]]
+  # An uncreatable trace fails before the run: no summary, one line naming the path.
+  run -73 --separate-stderr t $jam -o o.h5 --trace nodir/t.csv
+  assert_one_line_error ls-compress "nodir/t.csv: directory nodir does not exist"
+  assert_no_output o.h5
+  # Success: both, the trace's last cycle at the packing's density (and a LAMMPS data file
+  # stays one when written with a trace).
+  run -0 --separate-stderr t $jam -o o.data --trace t.csv
+  head -n 1 o.data | grep -q "LAMMPS data file"
+  grep -q "^Atoms # sphere" o.data
+  check --summary "$stderr" --csv t.csv "csv['phi'][-1] <= summary['work']['phi'] * (1 + 1e-12)" \
+    "(np.diff(csv['phi']) > 0).all()" "csv['collisions'][-1] <= summary['work']['collisions']"
+}
+
 @test "issue 12.4: an unfinished state is refused by every reading tool unless --allow-incomplete" {
   run -0 h5 "$FIX/part.h5" "print(json.loads(f['parameters/provenance'][()])[-1]['result']['state']['complete'])"
   assert_output False

@@ -4,9 +4,9 @@
 #include "cli.hpp"
 #include "ls_compress.hpp"
 #include "particle_io.hpp"
+#include "table.hpp"
 
 #include <cmath>
-#include <fstream>
 
 using namespace sj;
 
@@ -43,15 +43,12 @@ json rigidity_json(const LsResult& r) {
               {"wall_s", g.wall_s}};
 }
 
-void write_trace(const std::string& path, const LsResult& r) {
-  std::ofstream f(path);
-  if (!f) throw CantCreateError(path, "cannot create the trace file");
-  f << "cycle,collisions,time,wall_s,phi,reduced_pressure,relative_growth\n";
-  f.precision(17);
-  for (const LsTraceRow& t : r.trace)
-    f << t.cycle << "," << t.collisions << "," << t.time << "," << t.wall_s << "," << t.phi << ","
-      << t.reduced_pressure << "," << t.relative_growth << "\n";
-  if (!f) throw OutputError(path, "cannot write the trace file");
+// The --trace table: one row per recorded collision cycle, with its wall time.
+std::string trace_csv(const LsResult& r) {
+  Table t({"cycle", "collisions", "time", "wall_s", "phi", "reduced_pressure", "relative_growth"});
+  for (const LsTraceRow& row : r.trace)
+    t.row({row.cycle, row.collisions, row.time, row.wall_s, row.phi, row.reduced_pressure, row.relative_growth});
+  return t.csv();
 }
 
 }  // namespace
@@ -203,11 +200,15 @@ int main(int argc, char** argv) {
       error["reduced_pressure_error"] = nullable(r.pressure.error);
       error["pressure_blocks"] = r.pressure.samples;
     }
-    if (cli.has("trace")) write_trace(cli.str("trace"), r);
     run.log("ls-compress: " + r.stop_reason + " after " + std::to_string(r.collisions) + " collisions: phi " +
             num(r.phi) + ", P/(rho kT) " + num(r.reduced_pressure) + ", state " + r.state);
     run.stamp(out, &in, json{{"work", work}, {"error", error}});
-    write_particles(out_path, out, format);
+    // The trace is committed with the packing (temp files + renames): a failed write of either
+    // leaves neither, and a write error is exit 74 naming the file.
+    if (cli.has("trace"))
+      write_particles_with_text(out_path, out, format, cli.str("trace"), trace_csv(r));
+    else
+      write_particles(out_path, out, format);
     run.summary(work, error);
   });
 }
