@@ -249,11 +249,15 @@ void check_outputs(const Cli& cli) {
   }
 }
 
-ParticleData read_input(const Cli& cli, const std::string& path) {
-  ParticleData data = read_particles(path);
+void refuse_incomplete(const Cli& cli, const ParticleData& data, const std::string& path) {
   const std::string why = incomplete_state(data);
   if (!why.empty() && !cli.on("allow-incomplete"))
     throw DataError(display_name(path), why + "; finish it (aqs-shear --resume) or pass --allow-incomplete");
+}
+
+ParticleData read_input(const Cli& cli, const std::string& path) {
+  ParticleData data = read_particles(path);
+  refuse_incomplete(cli, data, path);
   return data;
 }
 

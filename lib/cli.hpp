@@ -129,6 +129,9 @@ std::vector<std::string> input_files(const Cli& cli);
 // provenance record says its run did not complete (an interrupted or unconverged aqs-shear
 // checkpoint), with DataError naming the file, unless --allow-incomplete was given.
 ParticleData read_input(const Cli& cli, const std::string& path);
+// The same check on data already read from `path` (sj-convert --info describes an unfinished
+// state; its conversions refuse it).
+void refuse_incomplete(const Cli& cli, const ParticleData& data, const std::string& path);
 // Checked before any work (run_tool does it): every output path given (-o, --series, --table,
 // --trace; "-" is stdout) is refused when it names an input file (UsageError: the input would
 // be destroyed) or two outputs name one file, and its directory must exist and be writable

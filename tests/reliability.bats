@@ -113,6 +113,32 @@ setup() {
   check --h5 done.h5 "prov[-1]['result']['state']['complete'] == True"
 }
 
+@test "issue 12.4: ls-compress, sj-convert and gen-hs --from refuse an unfinished state too" {
+  for cmd in "ls-compress --shrink-overlaps --rate 0.1 --max-pressure 1e3 IN" "sj-convert IN" "gen-hs --phi 0.3 --from IN"; do
+    tool=${cmd%% *}
+    run -65 --separate-stderr t ${cmd/IN/$FIX/part.h5} -o out.h5
+    assert_one_line_error "$tool" "$FIX/part.h5: an unfinished aqs-shear state"
+    [[ $stderr == *"--allow-incomplete"* ]]
+    assert_no_output out.h5
+    run -65 --separate-stderr bash -c "cat '$FIX/part.h5' | ${cmd/IN/-} -o out.h5"
+    assert_one_line_error "$tool" "<stdin>: an unfinished aqs-shear state"
+    assert_no_output out.h5
+    run --separate-stderr t ${cmd/IN/$FIX/part.h5} --allow-incomplete -o out.h5
+    if [[ $tool == gen-hs ]]; then  # accepted as unfinished; refused as a soft packing with overlaps
+      (( status == 65 )) && [[ $stderr == *"overlap"* && $stderr != *"unfinished"* ]] || { echo "$stderr"; return 1; }
+      continue
+    fi
+    (( status == 0 )) || { echo "$cmd: exit $status: $stderr"; return 1; }
+    check --h5 out.h5 "len(h5['particles/all/diameter']) == 64"
+    rm -f out.h5
+  done
+  # --info describes it, and says it is unfinished (stdout and a warning naming the file).
+  run -0 --separate-stderr t sj-convert --info "$FIX/part.h5"
+  [[ $stderr == *"sj-convert: warning: $FIX/part.h5: an unfinished aqs-shear state"* ]]
+  run -0 $PY -c "import json, sys; s = json.loads(sys.argv[1])['state']; print(s['complete'], s['unfinished'][:29])" "$output"
+  assert_output "False an unfinished aqs-shear state"
+}
+
 lattice() { echo "Lattice=\"$1 0 0 0 $2 0 0 0 $3\" Properties=species:S:1:pos:R:3:radius:R:1"; }
 
 @test "issue 12.6: impossible geometry is refused by every tool through one check" {

@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
       .option("max-compress-sweeps", "K", "200000", "give up (exit 1) when MC compression needs more sweeps")
       .option("seed", "S", "1", "random seed (recorded in the output)")
       .option("from", "PACKING", "", "rescale the box of this packing ('-' for stdin) instead of running MC from scratch")
+      .input_options()
       .output_options()
       .example("gen-hs -n 2000 --phi 0.58 --seed 7 -o fluid.h5")
       .example("gen-hs --from jammed.h5 --phi 0.61 -o start.h5")
@@ -102,7 +103,7 @@ int main(int argc, char** argv) {
       if (cli.has("number")) throw UsageError("--from takes N from the packing; drop -n");
       const long sweeps = cli.has("sweeps") ? (long)cli.integer("sweeps") : 0;
       if (sweeps < 0) throw UsageError("--sweeps must be non-negative");
-      in = read_particles(cli.str("from"));
+      in = read_input(cli, cli.str("from"));
       r = decompress_packing(in, phi, sweeps, sample_every, acceptance, (uint64_t)seed,
                              [&](const std::string& m) { run.progress(m); });
     } else {

@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
       .flag("velocities", "write the final velocities")
       .option("trace", "FILE", "", "CSV of the recorded cycles with wall time (for error against run time)")
       .option("seed", "S", "1", "random seed of the initial velocities (when the input has none)")
+      .input_options()
       .output_options()
       .example("ls-compress fluid.h5 --rate 0.01 -o jammed.h5")
       .example("gen-hs -n 2000 --phi 0.45 | ls-compress --rate 0.001 - -o jammed.h5")
@@ -126,7 +127,7 @@ int main(int argc, char** argv) {
     const std::string out_path = cli.str("output");
     const Format format = output_format(out_path, cli.str("format"));
 
-    const ParticleData in = read_particles(cli.input());
+    const ParticleData in = read_input(cli, cli.input());
     const Frame& f = in.last();
     const LsResult r = ls_compress(f.box, f.position, in.diameter, f.velocity, req, in.source,
                                    [&](const std::string& m) { run.progress(m); });

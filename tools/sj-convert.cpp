@@ -16,8 +16,10 @@ int main(int argc, char** argv) {
           "a LAMMPS data file (--format lammps-data, or OUT ending in .data: atom_style sphere, masses 1,\n"
           "one frame, the last unless --frame). A file without diameters gets d = 1, with a warning.\n"
           "Provenance is kept (H5MD) and this conversion appended. --info prints N, packing fraction, box,\n"
-          "strain, whether the state is complete, and provenance instead. Formats: h5md, xyz, lammps-data.");
+          "strain, whether the state is complete, and provenance instead (an unfinished state is described,\n"
+          "with a warning; converting one needs --allow-incomplete). Formats: h5md, xyz, lammps-data.");
   cli.positional("IN", "input particle file, '-' for stdin")
+      .input_options()
       .output_options()
       .option("frame", "K", "all", "write only frame K (0-based; negative counts from the end)")
       .flag("info", "print a JSON description of the file on stdout instead of converting")
@@ -29,6 +31,9 @@ int main(int argc, char** argv) {
   return run_tool(cli, argc, argv, [&](Run& run) {
     ParticleData data = read_particles(cli.input());
     for (const std::string& note : data.notes) run.log("warning: " + note);
+    // --info describes an unfinished state (and says so); a conversion would pass it on.
+    const std::string unfinished = incomplete_state(data);
+    if (!cli.has("info")) refuse_incomplete(cli, data, cli.input());
     if (cli.str("frame") != "all") {
       long long k = cli.integer("frame");
       const long long t = (long long)data.frames.size();
@@ -57,6 +62,10 @@ int main(int argc, char** argv) {
       info["state"] = {{"complete", st.completeness == Completeness::not_recorded ? json(nullptr) : json(st.complete())},
                        {"recorded_by", st.tool},
                        {"stopped", st.stopped}};
+      if (!unfinished.empty()) {
+        info["state"]["unfinished"] = unfinished;
+        run.log("warning: " + display_name(cli.input()) + ": " + unfinished);
+      }
       info["provenance"] = data.provenance;
       std::cout << info.dump(1) << "\n";
       run.summary(work, json{{"measure", "none (format conversion is exact)"}});
