@@ -261,6 +261,11 @@ ParticleData read_input(const Cli& cli, const std::string& path) {
   return data;
 }
 
+double physical_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? (double)pages * (double)page : 1e300;  // unknown: no limit
+}
+
 bool use_all_frames(const Cli& cli) {
   const std::string frames = cli.str("frames");
   if (frames != "all" && frames != "last") throw UsageError("--frames must be all or last");

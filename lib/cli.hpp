@@ -137,6 +137,8 @@ void refuse_incomplete(const Cli& cli, const ParticleData& data, const std::stri
 // be destroyed) or two outputs name one file, and its directory must exist and be writable
 // (CantCreateError naming the path), so an unwritable path fails at once, not after the run.
 void check_outputs(const Cli& cli);
+// The machine's physical memory in bytes (for up-front refusals of runs that cannot fit).
+double physical_memory_bytes();
 // --frames: true for "all", false for "last"; UsageError otherwise.
 bool use_all_frames(const Cli& cli);
 

@@ -1,9 +1,11 @@
 #include "extxyz.hpp"
 
 #include "errors.hpp"
+#include "stats.hpp"
 
 #include <Eigen/QR>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -137,6 +139,7 @@ ParticleData extxyz_parse(const std::string& text, const std::string& where) {
     if (end == line.c_str() || std::string(end).find_first_not_of(" \t\r") != std::string::npos)
       throw DataError(where, "line " + std::to_string(lineno) + ": expected a particle count, found '" + line + "'");
     if (n <= 0) throw DataError(where, "line " + std::to_string(lineno) + ": particle count must be positive");
+    const size_t count_line = lineno;
     if (!std::getline(in, line)) throw DataError(where, "truncated: no header line after the particle count");
     ++lineno;
     const auto kv = parse_header(line, where, lineno);
@@ -162,6 +165,19 @@ ParticleData extxyz_parse(const std::string& text, const std::string& where) {
       bool has_pos = false;
       for (auto& p : props) has_pos |= p.name == "pos" && p.count == 3;
       if (!has_pos) throw DataError(where, "line " + std::to_string(lineno) + ": Properties has no pos:R:3");
+    }
+    // The count must fit in what is left of the text (each of the n lines has its columns, a
+    // character and a separator each): a wrong count is refused here, before any allocation.
+    {
+      long long columns = 0;
+      for (const Property& p : props) columns += std::max(1, p.count);
+      const long long at = (long long)in.tellg();
+      const long long left = at < 0 ? 0 : (long long)text.size() - at;
+      if (n > (left + 1) / (2 * columns))
+        throw DataError(where, "line " + std::to_string(count_line) + ": the particle count " + std::to_string(n) +
+                                   " cannot be right (a wrong count, or the file is truncated): " + std::to_string(n) + " lines of " + std::to_string(columns) +
+                                   " columns need at least " + num(2.0 * (double)n * (double)columns - 1) +
+                                   " bytes, and the file has " + std::to_string(left) + " left");
     }
     Frame f;
     f.position.resize((size_t)n);

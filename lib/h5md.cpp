@@ -12,6 +12,7 @@
 #include <cstring>
 #include <functional>
 #include <map>
+#include <new>
 
 // Jenkins' lookup3 hash, HDF5's metadata checksum: exported by libhdf5 (H5private.h), not in
 // its public headers.
@@ -466,7 +467,12 @@ class Reader {
     H5Sget_simple_extent_dims(space, dims.data(), nullptr);
     size_t count = 1;
     for (hsize_t d : dims) count *= d;
-    out.resize(count);
+    // A shape the memory cannot hold is a wrong header, not our failure.
+    try {
+      out.resize(count);
+    } catch (const std::bad_alloc&) {
+      fail("dataset " + path + " claims " + std::to_string(count) + " elements, more than memory can hold (a corrupt header?)");
+    }
     if (count > 0 && H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
       fail(checksum_failed() ? "dataset " + path + " fails its Fletcher32 checksum (the file is corrupt)"
                              : "cannot read dataset " + path + " (truncated file?)");

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -251,6 +252,34 @@ FluidResult decompress_packing(const ParticleData& in, double phi, long sweeps, 
   mc.rescale(s);
   return run_production(mc, sweeps > 0 ? std::min<long>(100, sweeps / 10 + 1) : 0, sweeps, sample_every,
                         acceptance, 0.1, progress);
+}
+
+FluidCost fluid_cost(const FluidRequest& req) {
+  const double n = (double)req.n;
+  const bool md = req.compression == Compression::md && req.phi > req.phi_start;
+  return FluidCost{n * (md ? kFluidBytesPerSphereMd : kFluidBytesPerSphereMc),
+                   n * ((double)req.equil_sweeps + (double)req.sweeps)};
+}
+
+namespace {
+std::string num3(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+}  // namespace
+
+void check_fluid_cost(const FluidRequest& req, double memory_bytes) {
+  const FluidCost c = fluid_cost(req);
+  const std::string n = "-n " + std::to_string(req.n);
+  if (c.bytes > memory_bytes)
+    throw UsageError(n + " needs about " + num3(c.bytes / 1e9) + " GB of memory (" +
+                     num3(c.bytes / (double)req.n) + " bytes a sphere), more than this machine's " +
+                     num3(memory_bytes / 1e9) + " GB");
+  if (c.moves > kMaxFluidMoves)
+    throw UsageError(n + " with " + std::to_string(req.equil_sweeps) + " + " + std::to_string(req.sweeps) +
+                     " sweeps is " + num3(c.moves) + " MC moves, about " + num3(c.moves * 400e-9 / 86400) +
+                     " days at 400 ns a move: more than " + num(kMaxFluidMoves) + " cannot be run (fewer spheres or sweeps)");
 }
 
 FluidResult generate_fluid(const FluidRequest& req, const ProgressFn& progress) {

@@ -94,6 +94,21 @@ struct FluidResult {
   double q6 = NAN;  // global Q6 over bonds < 1.2 D (a random fluid ~0.02-0.05 at N = 2000, FCC 0.57)
 };
 
+// What a request will cost, estimated before anything is allocated, so that gen-hs -n 1e8
+// is refused at once with the numbers instead of allocating for minutes. Memory per sphere
+// peak RSS between N = 4000 and 32000 (2026-12-15): 0.63 kB on the MC route, 1.3 kB when the
+// event-driven compression runs (its event queue and neighbour lists). Work: attempted MC
+// moves, N (equil_sweeps + sweeps), at ~400 ns each (bench/RESULTS.md).
+constexpr double kFluidBytesPerSphereMc = 650, kFluidBytesPerSphereMd = 1300;
+constexpr double kMaxFluidMoves = 1e12;  // ~4.6 days at 400 ns a move
+struct FluidCost {
+  double bytes = 0, moves = 0;
+};
+FluidCost fluid_cost(const FluidRequest& req);
+// UsageError naming -n (or the sweeps) with the estimate, when the memory exceeds
+// `memory_bytes` (the machine's) or the moves exceed kMaxFluidMoves.
+void check_fluid_cost(const FluidRequest& req, double memory_bytes);
+
 using ProgressFn = std::function<void(const std::string&)>;
 
 // Carnahan-Starling P / (rho kT) for monodisperse hard spheres.

@@ -51,6 +51,22 @@ setup() {
   assert_no_output o.h5
 }
 
+@test "issue 12.7 and 12.8: gen-hs -n beyond memory and an extxyz count beyond the file are refused at once" {
+  for n in 100000000 9223372036854775807; do
+    SECONDS=0
+    run -2 --separate-stderr t gen-hs -n $n --phi 0.5 -o o.h5
+    assert_one_line_error gen-hs "-n $n needs about"
+    [[ $stderr == *"GB of memory (1.3e+03 bytes a sphere), more than this machine's"* ]] || { echo "$stderr"; return 1; }
+    (( SECONDS < 10 ))  # refused up front, not after allocating
+    assert_no_output o.h5
+  done
+  run -2 --separate-stderr t gen-hs -n 2000 --phi 0.45 --sweeps 1000000000 -o o.h5
+  assert_one_line_error gen-hs "MC moves, about 9.26 days at 400 ns a move"
+  printf '1000000000\nLattice="4 0 0 0 4 0 0 0 4" Properties=species:S:1:pos:R:3\nX 0 0 0\n' > big.xyz
+  run -65 --separate-stderr t fabric --tol 0.05 big.xyz
+  assert_one_line_error fabric "big.xyz: line 1: the particle count 1000000000 cannot be right"
+}
+
 @test "issue 12.3: side outputs are committed with the main output; a failure keeps existing files" {
   run -73 --separate-stderr t freevol --table t.csv "$FIX/hs045.h5" -o nodir/x.h5
   assert_one_line_error freevol "nodir/x.h5"

@@ -132,6 +132,7 @@ int main(int argc, char** argv) {
         throw NotDoneError("MC compression of a monodisperse fluid beyond phi = 0.60 is impractically slow and "
                            "crystallises; jam with ls-compress, then decompress: gen-hs --from PACKING --phi " +
                            cli.str("phi"));
+      check_fluid_cost(req, physical_memory_bytes());
       r = generate_fluid(req, [&](const std::string& m) { run.progress(m); });
     }
 

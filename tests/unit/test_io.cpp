@@ -201,6 +201,21 @@ TEST(Extxyz, BadInputIsRefused) {
   EXPECT_THROW(extxyz_parse("1\n" + lat + "X 0 zero 0\n", "t"), DataError);
 }
 
+TEST(Extxyz, ACountTheFileCannotHoldIsRefusedBeforeAnyAllocation) {
+  const std::string lat = "Lattice=\"4 0 0 0 4 0 0 0 4\" Properties=species:S:1:pos:R:3\n";
+  try {
+    extxyz_parse("1000000000\n" + lat + "X 0 0 0\n", "big.xyz");  // was bad_alloc: exit 70
+    FAIL() << "a count of 1e9 in a 3-line file was accepted";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.where(), "big.xyz");
+    EXPECT_STREQ(e.what(), "line 1: the particle count 1000000000 cannot be right (a wrong count, or the file is "
+                           "truncated): 1000000000 lines of 4 columns "
+                           "need at least 7999999999 bytes, and the file has 8 left");
+  }
+  // The smallest lines that can hold the count (the last without its newline) are enough.
+  EXPECT_EQ(extxyz_parse("2\n" + lat + "X 0 0 0\nX 2 2 2", "t").size(), 2u);
+}
+
 TEST(Validate, ImpossibleGeometryIsRefusedByTheSharedCheck) {
   ParticleData d = sample(50, 1);
   EXPECT_NO_THROW(validate(d, "f"));

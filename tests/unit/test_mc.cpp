@@ -135,6 +135,36 @@ std::vector<double> ar1(double a, long t, uint64_t seed, double mean = 0) {
 }
 }  // namespace
 
+TEST(HardSphereFluid, RequestsThatCannotFitOrEndAreRefusedWithTheNumbers) {
+  FluidRequest req;
+  req.n = 2000;
+  req.phi = 0.58;
+  EXPECT_NO_THROW(check_fluid_cost(req, 8e9));  // the paper's N on an 8 GB machine
+  const FluidCost c = fluid_cost(req);
+  EXPECT_DOUBLE_EQ(c.bytes, 2000 * kFluidBytesPerSphereMd);  // phi > phi_start: the md route
+  EXPECT_DOUBLE_EQ(c.moves, 2000.0 * 2000);                 // 1000 + 1000 sweeps
+  req.n = 100000000;  // gen-hs -n 1e8 allocated for minutes
+  try {
+    check_fluid_cost(req, 23e9);
+    FAIL() << "-n 1e8 accepted on a 23 GB machine";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "-n 100000000 needs about 130 GB of memory (1.3e+03 bytes a sphere), more than this "
+                           "machine's 23 GB");
+  }
+  req.n = 9223372036854775807;
+  EXPECT_THROW(check_fluid_cost(req, 1e15), UsageError);
+  req.n = 2000;
+  req.sweeps = 1000000000;  // fits in memory, but 2e12 moves: weeks
+  try {
+    check_fluid_cost(req, 8e9);
+    FAIL() << "2e12 moves accepted";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("2e+12 MC moves, about 9.26 days"), std::string::npos) << e.what();
+  }
+  req.phi = req.phi_start = 0.45;  // no compression: the MC route's smaller footprint
+  EXPECT_DOUBLE_EQ(fluid_cost(req).bytes, 2000 * kFluidBytesPerSphereMc);
+}
+
 TEST(TimeSeries, BlockingErrorIsRightWhereTheNaiveErrorIsTooSmall) {
   const double a = 0.9;
   const long t = 1 << 14;
