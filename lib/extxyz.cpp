@@ -214,10 +214,16 @@ ParticleData extxyz_parse(const std::string& text, const std::string& where) {
         throw DataError(where, "shear_strain does not match the Lattice tilt");
     if (auto s = kv.find("step"); s != kv.end()) f.step = (int64_t)to_double(s->second, where, lineno);
     if (auto s = kv.find("time"); s != kv.end()) f.time = to_double(s->second, where, lineno);
+    // One set of particles per file: later frames are read with the first frame's diameters.
+    const std::string frame = "frame " + std::to_string(data.frames.size());
     if (data.frames.empty())
       data.diameter = diameter;
     else if ((size_t)n != data.size())
-      throw DataError(where, "frames have different particle counts");
+      throw DataError(where, frame + " (line " + std::to_string(count_line) + ") has " + std::to_string(n) +
+                                 " particles, frame 0 has " + std::to_string(data.size()) + ": one set of particles per file");
+    else if (diameter != data.diameter)
+      throw DataError(where, frame + " (line " + std::to_string(count_line) +
+                                 ") has other diameters than frame 0: one set of diameters per file");
     data.frames.push_back(std::move(f));
   }
   if (data.frames.empty()) throw DataError(where, "empty extended XYZ input");

@@ -651,9 +651,25 @@ ParticleData h5md_parse(const std::vector<unsigned char>& bytes, const std::stri
       }
   }
 
+  // One set of particles per file: a time-dependent id (H5MD marks absent particles by a fill
+  // value) or diameter must be the same in every frame, else later frames would be read with
+  // the first frame's particles.
+  if (r.exists(r.file(), group + "/id") && r.is_group(r.file(), group + "/id")) {
+    std::vector<int64_t> id;
+    const auto d = r.read(r.file(), group + "/id/value", id, H5T_NATIVE_INT64);
+    if (d.size() != 2 || d[0] != t || d[1] != n) r.fail(group + "/id is not a [T,N] array like position");
+    for (size_t f = 1; f < t; ++f)
+      if (!std::equal(id.begin(), id.begin() + (long)n, id.begin() + (long)(f * n)))
+        r.fail("frame " + std::to_string(f) + " has other particles (" + group + "/id) than frame 0: one set of particles per file");
+  }
   if (r.exists(r.file(), group + "/diameter")) {
     r.element(group + "/diameter", data.diameter);
-    if (data.diameter.size() == t * n && t > 1) data.diameter.resize(n);  // time-dependent: first frame
+    if (data.diameter.size() == t * n && t > 1) {  // time-dependent: the same in every frame
+      for (size_t f = 1; f < t; ++f)
+        if (!std::equal(data.diameter.begin(), data.diameter.begin() + (long)n, data.diameter.begin() + (long)(f * n)))
+          r.fail("frame " + std::to_string(f) + " has other diameters than frame 0: one set of diameters per file");
+      data.diameter.resize(n);
+    }
     if (data.diameter.size() != n) r.fail(group + "/diameter has " + std::to_string(data.diameter.size()) + " entries for " + std::to_string(n) + " particles");
   } else {
     data.diameter.assign(n, 1.0);  // foreign H5MD files: unit diameters

@@ -174,6 +174,38 @@ lattice() { echo "Lattice=\"$1 0 0 0 $2 0 0 0 $3\" Properties=species:S:1:pos:R:
   done
 }
 
+@test "issue 12.6: an H5MD frame with other diameters or other particles is refused, naming the frame" {
+  # Two frames of 3 spheres, time-dependent diameter and id elements (H5MD allows both).
+  two_frames() {  # FILE DIAMETERS_OF_FRAME_1 IDS_OF_FRAME_1
+    $PY - "$@" <<'PYEOF'
+import sys, h5py, numpy as np
+path, d1, id1 = sys.argv[1], [float(x) for x in sys.argv[2].split(",")], [int(x) for x in sys.argv[3].split(",")]
+with h5py.File(path, "w") as f:
+    a = f.create_group("particles/all")
+    x = np.array([[1, 1, 1], [3, 3, 3], [1, 3, 1]], float)
+    for name, value in [("position", np.stack([x, x + 0.1])), ("diameter", np.array([[1, 1, 1.2], d1])),
+                        ("id", np.array([[0, 1, 2], id1]))]:
+        g = a.create_group(name)
+        g["value"], g["step"], g["time"] = value, np.array([0, 10]), np.array([0.0, 1.0])
+    b = a.create_group("box")
+    b.attrs["dimension"], b.attrs["boundary"] = 3, np.array([b"periodic"] * 3)
+    b["edges"] = np.diag([5.0, 5.0, 5.0])
+PYEOF
+  }
+  two_frames same.h5 1,1,1.2 0,1,2
+  run -0 --separate-stderr t sj-convert --info same.h5
+  check --summary "$stderr" "summary['work']['frames'] == 2"
+  two_frames radii.h5 1,1.1,1.2 0,1,2
+  for tool in fabric sj-convert; do
+    run -65 --separate-stderr t $(invoke_on_input $tool radii.h5 out.csv)
+    assert_one_line_error $tool "radii.h5: frame 1 has other diameters than frame 0"
+    assert_no_output out.csv
+  done
+  two_frames ids.h5 1,1,1.2 0,1,-1
+  run -65 --separate-stderr t fabric --tol 1e-5 ids.h5
+  assert_one_line_error fabric "ids.h5: frame 1 has other particles (/particles/all/id) than frame 0"
+}
+
 @test "issue 12.6: unwrapped coordinates 128 box lengths out give the same answer as wrapped ones" {
   sj-convert "$FIX/hs045.h5" -o wrapped.xyz 2>/dev/null
   $PY - <<'PYEOF'

@@ -216,6 +216,25 @@ TEST(Extxyz, ACountTheFileCannotHoldIsRefusedBeforeAnyAllocation) {
   EXPECT_EQ(extxyz_parse("2\n" + lat + "X 0 0 0\nX 2 2 2", "t").size(), 2u);
 }
 
+TEST(Extxyz, AFrameWithOtherDiametersOrCountIsRefused) {
+  const std::string lat = "Lattice=\"4 0 0 0 4 0 0 0 4\" Properties=species:S:1:pos:R:3:radius:R:1\n";
+  const std::string first = "2\n" + lat + "X 0 0 0 0.5\nX 2 2 2 0.5\n";
+  EXPECT_EQ(extxyz_parse(first + first, "t").frames.size(), 2u);
+  try {
+    extxyz_parse(first + "2\n" + lat + "X 0 0 0 0.5\nX 2 2 2 0.6\n", "two.xyz");
+    FAIL() << "a second frame with other radii was read with the first frame's";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.where(), "two.xyz");
+    EXPECT_STREQ(e.what(), "frame 1 (line 5) has other diameters than frame 0: one set of diameters per file");
+  }
+  try {
+    extxyz_parse(first + "1\n" + lat + "X 0 0 0 0.5\n", "two.xyz");
+    FAIL() << "a second frame with another particle count was accepted";
+  } catch (const DataError& e) {
+    EXPECT_STREQ(e.what(), "frame 1 (line 5) has 1 particles, frame 0 has 2: one set of particles per file");
+  }
+}
+
 TEST(Validate, ImpossibleGeometryIsRefusedByTheSharedCheck) {
   ParticleData d = sample(50, 1);
   EXPECT_NO_THROW(validate(d, "f"));
