@@ -132,9 +132,12 @@ class Writer {
   Writer() {
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     check(H5Pset_fapl_core(fapl, 1 << 16, 0), "set the in-memory driver");
-    // The HDF5 1.8 file format: its metadata (superblock, object headers) carries checksums,
-    // as Fletcher32 does for the data; every HDF5 since 1.8 (h5py, MDAnalysis, h5dump) reads it.
-    check(H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18), "select the HDF5 1.8 format");
+    // The HDF5 1.10 file format: all of its metadata (superblock, object headers and the
+    // chunk indexes) carries checksums, as Fletcher32 does for the data, so no flipped bit is
+    // read silently. (The 1.8 format indexes chunks by version-1 B-trees, which have none: a
+    // flip in a chunk address gave zeros or another chunk.) Every HDF5 since 1.10 (h5py,
+    // MDAnalysis, h5dump of Debian 10 and later) reads it.
+    check(H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110), "select the HDF5 1.10 format");
     Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);  // the root group: no timestamps either
     check(H5Pset_obj_track_times(fcpl, 0), "disable root group timestamps");
     file_ = H5Fcreate("shearjam-image.h5", H5F_ACC_TRUNC, fcpl, fapl);
@@ -444,13 +447,19 @@ class Reader {
     while (true) {
       pos = path.find('/', pos + 1);
       const std::string part = path.substr(0, pos);
-      if (H5Lexists(loc, part.c_str(), H5P_DEFAULT) <= 0) return false;
+      // An error (not "absent") is a corrupt header on the way: refused, so that a flipped bit
+      // cannot make an optional group (contacts, series) silently disappear.
+      const htri_t there = H5Lexists(loc, part.c_str(), H5P_DEFAULT);
+      if (there < 0) fail("cannot look up " + part + " (a corrupt header: the file is damaged)");
+      if (there == 0) return false;
       if (pos == std::string::npos) return true;
     }
   }
   bool is_group(hid_t loc, const std::string& path) const {
+    if (!exists(loc, path)) return false;
     H5O_info_t info;
-    if (H5Oget_info_by_name(loc, path.c_str(), &info, H5P_DEFAULT) < 0) return false;
+    if (H5Oget_info_by_name(loc, path.c_str(), &info, H5P_DEFAULT) < 0)
+      fail("cannot open " + path + " (a corrupt header: the file is damaged)");
     return info.type == H5O_TYPE_GROUP;
   }
 
