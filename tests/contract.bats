@@ -76,3 +76,27 @@ bad_input() {  # $1 fixture name, $2 expected exit code, $3 text expected in the
   run --separate-stderr bash -c "gen-hs -n 2000 --phi 0.2 --equil-sweeps 0 --sweeps 0 --format xyz | head -c 10 >/dev/null; echo \${PIPESTATUS[0]}"
   assert_output "74"
 }
+
+@test "issue 14: every option name a tool looks up is declared (a misspelt lookup fails here, not at run time)" {
+  run -0 $PY "$REPO/tests/option_names.py" "$REPO"
+  [[ $output =~ ^([0-9]+)\ option\ lookups\ in\ ([0-9]+)\ tools ]]
+  (( BASH_REMATCH[1] > 150 && BASH_REMATCH[2] == $(ls "$REPO"/tools/*.cpp | wc -l) ))
+  # A misspelt lookup in a tool, in a lib/ helper a tool calls, and a helper called without the
+  # option it needs are each found, with the tool, the name and the line.
+  for case in "tools/fabric.cpp|cli.on(\"q6-local\")|cli.on(\"q6-locale\")|fabric: --q6-locale looked up at tools/fabric.cpp:48" \
+              "lib/aqs_run.cpp|real(\"ftol\")|real(\"ftl\")|aqs-shear: --ftl looked up at lib/aqs_run.cpp:" \
+              "tools/gofr.cpp|.input_options()||gofr: --allow-incomplete looked up at lib/cli.cpp:"; do
+    IFS='|' read -r file from to want <<< "$case"
+    rm -rf "$BATS_TEST_TMPDIR/src" && mkdir -p "$BATS_TEST_TMPDIR/src"
+    cp -r "$REPO/tools" "$REPO/lib" "$BATS_TEST_TMPDIR/src/"
+    $PY - "$BATS_TEST_TMPDIR/src/$file" "$from" "$to" <<'PYEOF'
+import sys
+path, old, new = sys.argv[1:]
+text = open(path).read()
+assert old in text, (path, old)
+open(path, "w").write(text.replace(old, new, 1))
+PYEOF
+    run -1 $PY "$REPO/tests/option_names.py" "$BATS_TEST_TMPDIR/src"
+    assert_output --partial "$want"
+  done
+}
