@@ -26,6 +26,9 @@ import h5py
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "tests"))
+import lammps_gran  # noqa: E402  (the start and deck of the tests' LAMMPS oracle)
+
 BIN = os.path.join(ROOT, "bin")
 REPEATS = int(os.environ.get("REPEATS", "3"))
 STEPS = int(os.environ.get("STEPS", "20000"))
@@ -61,44 +64,14 @@ def make_start(tmp):
     L = (N * np.pi / 6 / PHI) ** (1 / 3)
     assert np.allclose(np.diag(edges) if edges.ndim == 2 else edges, L) and np.count_nonzero(edges) == 3, edges
     x = x % L
-    d = 1 + COMPRESS
     x[:, 0] += DGAMMA * x[:, 2]
-    tilt = DGAMMA * L
-    with open(os.path.join(tmp, "start.xyz"), "w") as f:
-        f.write("%d\nLattice=\"%r 0 0 0 %r 0 %r 0 %r\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T T\"\n"
-                % (N, L, L, tilt, L))
-        for r in x:
-            f.write("X %r %r %r %r\n" % (*r, d / 2))
-    with open(os.path.join(tmp, "data.lmp"), "w") as f:
-        f.write("bench\n\n%d atoms\n1 atom types\n0 %r xlo xhi\n0 %r ylo yhi\n0 %r zlo zhi\n0 %r 0 xy xz yz\n\nAtoms\n\n"
-                % (N, L, L, L, tilt))
-        for i, r in enumerate(x):
-            f.write("%d 1 %r %r %r %r %r\n" % (i + 1, d, 6 / (np.pi * d ** 3), *r))  # mass 1
-    with open(os.path.join(tmp, "in.lmp"), "w") as f:
-        f.write(f"""units lj
-atom_style sphere
-boundary p p p
-comm_modify vel yes
-read_data data.lmp
-pair_style gran/hooke/history 2.0 2.0 3.0 1.5 1.0 1
-pair_coeff * *
-neighbor 0.1 bin
-neigh_modify delay 0 every 1 check yes
-fix 1 all nve/sphere
-timestep {DT}
-thermo_style custom step pxz
-thermo_modify format float %.17g
-thermo {STEPS}
-run {STEPS}
-""")
+    lammps_gran.write_start(tmp, x, L, DGAMMA * L, 1 + COMPRESS)
+    lammps_gran.write_deck(tmp, mu=1.0, dt=DT, steps=STEPS, zeta_n=3.0, zeta_t=1.5, skin=0.1, pxz=True)
 
 
 def lammps(tmp):
     wall, p = timed([LMP, "-in", "in.lmp", "-log", "none"], cwd=tmp)
-    lines = p.stdout.splitlines()
-    head = [k for k, l in enumerate(lines) if l.split()[:1] == ["Step"]][0]
-    last = lines[head + 2].split()
-    return wall, -float(last[1])
+    return wall, lammps_gran.final_minus_pxz(p.stdout.splitlines())
 
 
 def dem(tmp, binary, extra):

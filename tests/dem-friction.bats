@@ -136,33 +136,14 @@ print(bool((a == b).all()), len(a))"
   # centres at phi = 0.5 in a box of tilt xz = 0.3 L, mu = 0.5, dt = 0.002, t = 2. Final
   # velocities and angular velocities agree to ~1e-5 of their largest value (the difference
   # is first order in dt: LAMMPS projects the spring into the tangent plane, we rotate it).
-  run -0 $PY - <<'EOF'
-import subprocess, numpy as np, h5py
-n, phi, tilt, steps, dt = 30, 0.5, 0.3, 1000, 0.002
-L = (n * np.pi / 6 / phi) ** (1 / 3)
-x = np.random.default_rng(3).uniform(0, 1, (n, 3)) @ np.array([[L, 0, tilt * L], [0, L, 0], [0, 0, L]]).T
-with open("start.xyz", "w") as f:
-    f.write("%d\nLattice=\"%r 0 0 0 %r 0 %r 0 %r\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T T\"\n" % (n, L, L, tilt * L, L))
-    for r in x: f.write("X %r %r %r 0.5\n" % tuple(r))
-with open("data.lmp", "w") as f:
-    f.write("oracle\n\n%d atoms\n1 atom types\n0 %r xlo xhi\n0 %r ylo yhi\n0 %r zlo zhi\n0 %r 0 xy xz yz\n\nAtoms\n\n" % (n, L, L, L, tilt * L))
-    for i, r in enumerate(x): f.write("%d 1 1.0 %r %r %r %r\n" % (i + 1, 6 / np.pi, *r))   # mass 1
-with open("in.lmp", "w") as f:
-    f.write(f"""units lj
-atom_style sphere
-boundary p p p
-comm_modify vel yes
-read_data data.lmp
-pair_style gran/hooke/history 2.0 2.0 0.0 0.0 0.5 0
-pair_coeff * *
-neighbor 0.3 bin
-neigh_modify delay 0 every 1 check yes
-fix 1 all nve/sphere
-timestep {dt}
-run {steps}
-write_dump all custom final.txt id vx vy vz omegax omegay omegaz modify sort id format float %.17g
-""")
-subprocess.run(["timeout", "60", "/usr/bin/lmp", "-in", "in.lmp", "-log", "none", "-screen", "none"], check=True)
+  run -0 $PY - "$REPO/tests" <<'EOF'
+import subprocess, sys, numpy as np, h5py
+sys.path.insert(0, sys.argv[1])
+import lammps_gran
+steps, dt = 1000, 0.002
+lammps_gran.random_start(".")
+lammps_gran.write_deck(".", mu=0.5, dt=dt, steps=steps, final_dump=True)
+lammps_gran.run_lammps(".", timeout=60)
 subprocess.run(["timeout", "60", "dem-friction", "--mu", "0.5", "--compress", "0", "--strain-step", "0", "--dt", str(dt),
                 "--time", str(steps * dt), "--record-every", "0.1", "start.xyz", "-o", "dem.h5"], check=True, stderr=subprocess.DEVNULL)
 lam = np.loadtxt("final.txt", skiprows=9)
@@ -198,38 +179,14 @@ EOF
   # half-step velocity, ours the predicted one; 2.4e-3 at dt = 0.002); with the cap rule they
   # differ by 7 % / 15 % at both dt, the sliding rule's own effect. LAMMPS's -pxz is our S_zx
   # (4e-4), not S_xz (14 % off: the contacts' torque), and the symmetric one is their mean.
-  run -0 $PY - <<'EOF'
-import subprocess, numpy as np, h5py
-n, phi, tilt, steps, dt = 30, 0.5, 0.3, 2000, 0.001
-L = (n * np.pi / 6 / phi) ** (1 / 3)
-x = np.random.default_rng(3).uniform(0, 1, (n, 3)) @ np.array([[L, 0, tilt * L], [0, L, 0], [0, 0, L]]).T
-with open("start.xyz", "w") as f:
-    f.write("%d\nLattice=\"%r 0 0 0 %r 0 %r 0 %r\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T T\"\n" % (n, L, L, tilt * L, L))
-    for r in x: f.write("X %r %r %r 0.5\n" % tuple(r))
-with open("data.lmp", "w") as f:
-    f.write("oracle\n\n%d atoms\n1 atom types\n0 %r xlo xhi\n0 %r ylo yhi\n0 %r zlo zhi\n0 %r 0 xy xz yz\n\nAtoms\n\n" % (n, L, L, L, tilt * L))
-    for i, r in enumerate(x): f.write("%d 1 1.0 %r %r %r %r\n" % (i + 1, 6 / np.pi, *r))   # mass 1
-with open("in.lmp", "w") as f:
-    f.write(f"""units lj
-atom_style sphere
-boundary p p p
-comm_modify vel yes
-read_data data.lmp
-pair_style gran/hooke/history 2.0 2.0 3.0 1.5 0.5 1
-pair_coeff * *
-neighbor 0.3 bin
-neigh_modify delay 0 every 1 check yes
-fix 1 all nve/sphere
-timestep {dt}
-thermo_style custom step pxz
-thermo_modify format float %.17g
-thermo {steps}
-run {steps}
-write_dump all custom final.txt id vx vy vz omegax omegay omegaz modify sort id format float %.17g
-""")
-out = subprocess.run(["timeout", "60", "/usr/bin/lmp", "-in", "in.lmp", "-log", "none"], check=True, capture_output=True, text=True).stdout.splitlines()
-head = [k for k, l in enumerate(out) if l.split()[:1] == ["Step"]][0]
-minus_pxz = -float(out[head + 2].split()[1])
+  run -0 $PY - "$REPO/tests" <<'EOF'
+import subprocess, sys, numpy as np, h5py
+sys.path.insert(0, sys.argv[1])
+import lammps_gran
+steps, dt = 2000, 0.001
+lammps_gran.random_start(".")
+lammps_gran.write_deck(".", mu=0.5, dt=dt, steps=steps, zeta_n=3.0, zeta_t=1.5, pxz=True, final_dump=True)
+minus_pxz = lammps_gran.final_minus_pxz(lammps_gran.run_lammps(".", timeout=60))
 lam = np.loadtxt("final.txt", skiprows=9)
 res = {}
 for rule in ["lammps", "cap"]:

@@ -103,32 +103,14 @@ print(len(f['particles/all/diameter']), np.allclose(e, [[3*a,0,0],[0.5*a,3*a,0],
 
 @test "dumps: shuffled ids, image flags, several snapshots; a dump without radius warns" {
   # Two snapshots of 3 atoms in a triclinic box (bounds are the bounding box of the cell).
-  cat > two.dump <<'EOF'
-ITEM: TIMESTEP
-100
-ITEM: NUMBER OF ATOMS
-3
-ITEM: BOX BOUNDS xy xz yz pp pp pp
--1 10 1
-0 8 -2
-0 6 0
-ITEM: ATOMS id x y z ix iy iz radius
-3 1.5 2 3 0 0 0 0.5
-1 0.5 1 1 1 0 0 0.5
-2 4 4 4 0 -1 0 0.6
-ITEM: TIMESTEP
-200
-ITEM: NUMBER OF ATOMS
-3
-ITEM: BOX BOUNDS xy xz yz pp pp pp
--1 10 1
-0 8 -2
-0 6 0
-ITEM: ATOMS id x y z ix iy iz radius
-1 0.75 1 1 0 0 0 0.5
-2 4 4 4 0 0 0 0.6
-3 1.5 2 3 0 0 0 0.5
-EOF
+  snapshot() {  # STEP, then the atom lines "id x y z ix iy iz radius"
+    printf 'ITEM: TIMESTEP\n%s\nITEM: NUMBER OF ATOMS\n3\nITEM: BOX BOUNDS xy xz yz pp pp pp\n' "$1"
+    printf -- '-1 10 1\n0 8 -2\n0 6 0\nITEM: ATOMS id x y z ix iy iz radius\n'
+    shift
+    printf '%s\n' "$@"
+  }
+  { snapshot 100 "3 1.5 2 3 0 0 0 0.5" "1 0.5 1 1 1 0 0 0.5" "2 4 4 4 0 -1 0 0.6"
+    snapshot 200 "1 0.75 1 1 0 0 0 0.5" "2 4 4 4 0 0 0 0.6" "3 1.5 2 3 0 0 0 0.5"; } > two.dump
   run -0 --separate-stderr sj-convert --info two.dump
   run -0 $PY -c "
 import json, sys
