@@ -103,6 +103,7 @@ setup() {
   # Success: both, the trace's last cycle at the packing's density (and a LAMMPS data file
   # stays one when written with a trace).
   run -0 --separate-stderr t $jam -o o.data --trace t.csv
+  [[ $stderr == "ls-compress: pressure after "* && $stderr != *"ls-compress: ls-compress:"* ]]  # item 11: one prefix
   head -n 1 o.data | grep -q "LAMMPS data file"
   grep -q "^Atoms # sphere" o.data
   check --summary "$stderr" --csv t.csv "csv['phi'][-1] <= summary['work']['phi'] * (1 + 1e-12)" \

@@ -201,7 +201,7 @@ int main(int argc, char** argv) {
       error["reduced_pressure_error"] = nullable(r.pressure.error);
       error["pressure_blocks"] = r.pressure.samples;
     }
-    run.log("ls-compress: " + r.stop_reason + " after " + std::to_string(r.collisions) + " collisions: phi " +
+    run.log(r.stop_reason + " after " + std::to_string(r.collisions) + " collisions: phi " +
             num(r.phi) + ", P/(rho kT) " + num(r.reduced_pressure) + ", state " + r.state);
     run.stamp(out, &in, json{{"work", work}, {"error", error}});
     // The trace is committed with the packing (temp files + renames): a failed write of either
