@@ -3,55 +3,12 @@
 // plain hard-sphere EDMD at --rate 0. Writes the final packing with its contacts (gaps).
 #include "cli.hpp"
 #include "ls_compress.hpp"
+#include "ls_report.hpp"
 #include "particle_io.hpp"
-#include "table.hpp"
 
 #include <cmath>
 
 using namespace sj;
-
-namespace {
-
-json nullable(double x) { return std::isnan(x) ? json(nullptr) : json(x); }
-
-// Contact statistics by both rattler rules: "iterative" is the load-bearing backbone (empty
-// after kinetic arrest at fast rates), "table1" the paper's Table I (Z <= 3, one pass).
-json contact_json(const LsResult& r, double tol) {
-  const ContactAnalysis& c = r.contacts;
-  const ContactAnalysis& t = r.contacts_table1;
-  return json{{"tol_relative", tol},
-              {"contacts", c.contacts},
-              {"z", c.z},
-              {"iterative", {{"rattler_fraction", c.rattler_fraction}, {"z_non_rattler", nullable(c.z_non_rattler)}}},
-              {"table1", {{"rattler_fraction", t.rattler_fraction}, {"z_non_rattler", nullable(t.z_non_rattler)}}},
-              {"q6", r.q6},
-              {"q6_bonds", r.q6_bonds},
-              {"crystallised", r.crystallised}};
-}
-
-json rigidity_json(const LsResult& r) {
-  if (!r.rigidity) return json(nullptr);
-  const RigidityResult& g = *r.rigidity;
-  return json{{"eps", g.eps},
-              {"verdict", g.verdict},
-              {"pressure", g.pressure},
-              {"energy_per_sphere", g.energy_per_sphere},
-              {"residual", g.residual},
-              {"iterations", g.iterations},
-              {"force_bearing_contacts", g.force_bearing},
-              {"z_force_bearing", g.z_force_bearing},
-              {"wall_s", g.wall_s}};
-}
-
-// The --trace table: one row per recorded collision cycle, with its wall time.
-std::string trace_csv(const LsResult& r) {
-  Table t({"cycle", "collisions", "time", "wall_s", "phi", "reduced_pressure", "relative_growth"});
-  for (const LsTraceRow& row : r.trace)
-    t.row({row.cycle, row.collisions, row.time, row.wall_s, row.phi, row.reduced_pressure, row.relative_growth});
-  return t.csv();
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   Cli cli("ls-compress", "[options] [INPUT] [-o OUT]",
@@ -132,82 +89,18 @@ int main(int argc, char** argv) {
     const LsResult r = ls_compress(f.box, f.position, in.diameter, f.velocity, req, in.source,
                                    [&](const std::string& m) { run.progress(m); });
 
-    ParticleData out;
+    LsOutput o = ls_output(r, cli.on("velocities"), cli.on("unit-diameter"));
+    ParticleData& out = o.data;
     out.source = out_path;
-    out.diameter = r.diameter;
-    Frame fo;
-    fo.step = r.collisions;
-    fo.time = r.sim_time;
-    fo.box = r.box;
-    fo.position = r.position;
-    if (cli.on("velocities")) fo.velocity = r.velocity;
-    double length_unit = 1;
-    if (cli.on("unit-diameter")) {
-      double mean = 0;
-      for (double d : out.diameter) mean += d;
-      length_unit = mean / (double)out.diameter.size();
-      const Box& b = r.box;
-      Box scaled(b.lx() / length_unit, b.ly() / length_unit, b.lz() / length_unit, b.xy() / length_unit,
-                 b.xz() / length_unit, b.yz() / length_unit);
-      scaled.attach_shear_strain(b.shear_strain());  // tilt / lz is unchanged by the scaling
-      fo.box = scaled;
-      for (Vec3& x : fo.position) x /= length_unit;
-      for (double& d : out.diameter) d /= length_unit;
-    }
-    out.frames.push_back(std::move(fo));
-    for (const Contact& c : r.contact_list) {
-      out.contacts.pairs.push_back({c.i, c.j});
-      out.contacts.data["gap"].push_back(c.gap / length_unit);
-    }
-    out.observables["phi"] = r.phi_series;
-    out.observables["reduced_pressure"] = r.pressure_series;
-    out.observables["relative_growth"] = r.growth_series;
-
-    json work{{"n", out.size()},
-              {"collisions", r.collisions},
-              {"collisions_per_s", r.collisions_per_s},
-              {"cycles", r.cycles},
-              {"sim_time", r.sim_time},
-              {"phi_initial", r.phi_initial},
-              {"phi", r.phi},
-              {"rate_g", req.rate},
-              {"rate_g_thermal", req.rate * std::sqrt(3.0)},
-              {"dphi_dt_initial", r.dphi_dt_initial},
-              {"stop_reason", r.stop_reason},
-              {"state", r.state},
-              {"rescale", schedule_name(req.rescale)},
-              {"rigidity", rigidity_json(r)},
-              {"rebuilds", r.rebuilds},
-              {"relists", r.relists},
-              {"rescales", r.rescales},
-              {"stale_events", r.stale_events},
-              {"mean_neighbours", r.mean_neighbours},
-              {"input_shrink", r.input_shrink},
-              {"output_shrink", r.output_shrink},
-              {"max_displacement", r.max_displacement},
-              {"min_contact_ratio", r.min_contact_ratio},
-              {"length_unit", length_unit},
-              {"contacts", contact_json(r, req.contact_tol)},
-              {"seed", seed}};
-    json error{{"measure", req.rate > 0 ? "distance from jamming: reduced pressure and relative diameter growth "
-                                          "of the last collision cycle (P ~ 3/gap)"
-                                        : "equation of state: reduced pressure from the collision virial, block "
-                                          "standard error over cycles"},
-               {"reduced_pressure", r.reduced_pressure},
-               {"relative_growth", r.last_growth},
-               {"stop_reason", r.stop_reason}};
-    if (req.rate == 0) {
-      error["reduced_pressure_mean"] = r.pressure.mean;
-      error["reduced_pressure_error"] = nullable(r.pressure.error);
-      error["pressure_blocks"] = r.pressure.samples;
-    }
-    run.log(r.stop_reason + " after " + std::to_string(r.collisions) + " collisions: phi " +
-            num(r.phi) + ", P/(rho kT) " + num(r.reduced_pressure) + ", state " + r.state);
+    const json work = ls_work_json(r, req, o.length_unit, seed);
+    const json error = ls_error_json(r, req);
+    run.log(r.stop_reason + " after " + std::to_string(r.collisions) + " collisions: phi " + num(r.phi) +
+            ", P/(rho kT) " + num(r.reduced_pressure) + ", state " + r.state);
     run.stamp(out, &in, json{{"work", work}, {"error", error}});
     // The trace is committed with the packing (temp files + renames): a failed write of either
     // leaves neither, and a write error is exit 74 naming the file.
     if (cli.has("trace"))
-      write_particles_with_text(out_path, out, format, cli.str("trace"), trace_csv(r));
+      write_particles_with_text(out_path, out, format, cli.str("trace"), ls_trace_csv(r));
     else
       write_particles(out_path, out, format);
     run.summary(work, error);
