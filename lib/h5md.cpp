@@ -453,6 +453,12 @@ class Reader {
       if (there < 0) fail("cannot look up " + part + " (a corrupt header: the file is damaged)");
       if (there == 0) return false;
       if (pos == std::string::npos) return true;
+      // Nothing lies below a dataset: a path through one is absent, not an error (a foreign
+      // file may have a dataset where we look for a group, e.g. /connectivity).
+      H5O_info_t info;
+      if (H5Oget_info_by_name(loc, part.c_str(), &info, H5P_DEFAULT) < 0)
+        fail("cannot open " + part + " (a corrupt header: the file is damaged)");
+      if (info.type != H5O_TYPE_GROUP) return false;
     }
   }
   bool is_group(hid_t loc, const std::string& path) const {

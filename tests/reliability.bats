@@ -191,6 +191,7 @@ with h5py.File(path, "w") as f:
     b = a.create_group("box")
     b.attrs["dimension"], b.attrs["boundary"] = 3, np.array([b"periodic"] * 3)
     b["edges"] = np.diag([5.0, 5.0, 5.0])
+    f["connectivity"] = np.arange(3)  # a dataset where we look for a group: nothing below it
 PYEOF
   }
   two_frames same.h5 1,1,1.2 0,1,2
