@@ -249,12 +249,21 @@ void check_outputs(const Cli& cli) {
   }
 }
 
-ParticleData read_input(const Cli& cli, const std::string& path) {
-  ParticleData data = read_particles(path);
+void refuse_incomplete(const Cli& cli, const ParticleData& data, const std::string& path) {
   const std::string why = incomplete_state(data);
   if (!why.empty() && !cli.on("allow-incomplete"))
     throw DataError(display_name(path), why + "; finish it (aqs-shear --resume) or pass --allow-incomplete");
+}
+
+ParticleData read_input(const Cli& cli, const std::string& path) {
+  ParticleData data = read_particles(path);
+  refuse_incomplete(cli, data, path);
   return data;
+}
+
+double physical_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? (double)pages * (double)page : 1e300;  // unknown: no limit
 }
 
 bool use_all_frames(const Cli& cli) {

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <functional>
 #include <map>
+#include <new>
 
 // Jenkins' lookup3 hash, HDF5's metadata checksum: exported by libhdf5 (H5private.h), not in
 // its public headers.
@@ -131,9 +132,12 @@ class Writer {
   Writer() {
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     check(H5Pset_fapl_core(fapl, 1 << 16, 0), "set the in-memory driver");
-    // The HDF5 1.8 file format: its metadata (superblock, object headers) carries checksums,
-    // as Fletcher32 does for the data; every HDF5 since 1.8 (h5py, MDAnalysis, h5dump) reads it.
-    check(H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18), "select the HDF5 1.8 format");
+    // The HDF5 1.10 file format: all of its metadata (superblock, object headers and the
+    // chunk indexes) carries checksums, as Fletcher32 does for the data, so no flipped bit is
+    // read silently. (The 1.8 format indexes chunks by version-1 B-trees, which have none: a
+    // flip in a chunk address gave zeros or another chunk.) Every HDF5 since 1.10 (h5py,
+    // MDAnalysis, h5dump of Debian 10 and later) reads it.
+    check(H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110), "select the HDF5 1.10 format");
     Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);  // the root group: no timestamps either
     check(H5Pset_obj_track_times(fcpl, 0), "disable root group timestamps");
     file_ = H5Fcreate("shearjam-image.h5", H5F_ACC_TRUNC, fcpl, fapl);
@@ -443,13 +447,25 @@ class Reader {
     while (true) {
       pos = path.find('/', pos + 1);
       const std::string part = path.substr(0, pos);
-      if (H5Lexists(loc, part.c_str(), H5P_DEFAULT) <= 0) return false;
+      // An error (not "absent") is a corrupt header on the way: refused, so that a flipped bit
+      // cannot make an optional group (contacts, series) silently disappear.
+      const htri_t there = H5Lexists(loc, part.c_str(), H5P_DEFAULT);
+      if (there < 0) fail("cannot look up " + part + " (a corrupt header: the file is damaged)");
+      if (there == 0) return false;
       if (pos == std::string::npos) return true;
+      // Nothing lies below a dataset: a path through one is absent, not an error (a foreign
+      // file may have a dataset where we look for a group, e.g. /connectivity).
+      H5O_info_t info;
+      if (H5Oget_info_by_name(loc, part.c_str(), &info, H5P_DEFAULT) < 0)
+        fail("cannot open " + part + " (a corrupt header: the file is damaged)");
+      if (info.type != H5O_TYPE_GROUP) return false;
     }
   }
   bool is_group(hid_t loc, const std::string& path) const {
+    if (!exists(loc, path)) return false;
     H5O_info_t info;
-    if (H5Oget_info_by_name(loc, path.c_str(), &info, H5P_DEFAULT) < 0) return false;
+    if (H5Oget_info_by_name(loc, path.c_str(), &info, H5P_DEFAULT) < 0)
+      fail("cannot open " + path + " (a corrupt header: the file is damaged)");
     return info.type == H5O_TYPE_GROUP;
   }
 
@@ -466,7 +482,12 @@ class Reader {
     H5Sget_simple_extent_dims(space, dims.data(), nullptr);
     size_t count = 1;
     for (hsize_t d : dims) count *= d;
-    out.resize(count);
+    // A shape the memory cannot hold is a wrong header, not our failure.
+    try {
+      out.resize(count);
+    } catch (const std::bad_alloc&) {
+      fail("dataset " + path + " claims " + std::to_string(count) + " elements, more than memory can hold (a corrupt header?)");
+    }
     if (count > 0 && H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
       fail(checksum_failed() ? "dataset " + path + " fails its Fletcher32 checksum (the file is corrupt)"
                              : "cannot read dataset " + path + " (truncated file?)");
@@ -645,9 +666,25 @@ ParticleData h5md_parse(const std::vector<unsigned char>& bytes, const std::stri
       }
   }
 
+  // One set of particles per file: a time-dependent id (H5MD marks absent particles by a fill
+  // value) or diameter must be the same in every frame, else later frames would be read with
+  // the first frame's particles.
+  if (r.exists(r.file(), group + "/id") && r.is_group(r.file(), group + "/id")) {
+    std::vector<int64_t> id;
+    const auto d = r.read(r.file(), group + "/id/value", id, H5T_NATIVE_INT64);
+    if (d.size() != 2 || d[0] != t || d[1] != n) r.fail(group + "/id is not a [T,N] array like position");
+    for (size_t f = 1; f < t; ++f)
+      if (!std::equal(id.begin(), id.begin() + (long)n, id.begin() + (long)(f * n)))
+        r.fail("frame " + std::to_string(f) + " has other particles (" + group + "/id) than frame 0: one set of particles per file");
+  }
   if (r.exists(r.file(), group + "/diameter")) {
     r.element(group + "/diameter", data.diameter);
-    if (data.diameter.size() == t * n && t > 1) data.diameter.resize(n);  // time-dependent: first frame
+    if (data.diameter.size() == t * n && t > 1) {  // time-dependent: the same in every frame
+      for (size_t f = 1; f < t; ++f)
+        if (!std::equal(data.diameter.begin(), data.diameter.begin() + (long)n, data.diameter.begin() + (long)(f * n)))
+          r.fail("frame " + std::to_string(f) + " has other diameters than frame 0: one set of diameters per file");
+      data.diameter.resize(n);
+    }
     if (data.diameter.size() != n) r.fail(group + "/diameter has " + std::to_string(data.diameter.size()) + " entries for " + std::to_string(n) + " particles");
   } else {
     data.diameter.assign(n, 1.0);  // foreign H5MD files: unit diameters

@@ -51,6 +51,22 @@ setup() {
   assert_no_output o.h5
 }
 
+@test "issue 12.7 and 12.8: gen-hs -n beyond memory and an extxyz count beyond the file are refused at once" {
+  for n in 100000000 9223372036854775807; do
+    SECONDS=0
+    run -2 --separate-stderr t gen-hs -n $n --phi 0.5 -o o.h5
+    assert_one_line_error gen-hs "-n $n needs about"
+    [[ $stderr == *"GB of memory (1.3e+03 bytes a sphere), more than this machine's"* ]] || { echo "$stderr"; return 1; }
+    (( SECONDS < 10 ))  # refused up front, not after allocating
+    assert_no_output o.h5
+  done
+  run -2 --separate-stderr t gen-hs -n 2000 --phi 0.45 --sweeps 1000000000 -o o.h5
+  assert_one_line_error gen-hs "MC moves, about 9.26 days at 400 ns a move"
+  printf '1000000000\nLattice="4 0 0 0 4 0 0 0 4" Properties=species:S:1:pos:R:3\nX 0 0 0\n' > big.xyz
+  run -65 --separate-stderr t fabric --tol 0.05 big.xyz
+  assert_one_line_error fabric "big.xyz: line 1: the particle count 1000000000 cannot be right"
+}
+
 @test "issue 12.3: side outputs are committed with the main output; a failure keeps existing files" {
   run -73 --separate-stderr t freevol --table t.csv "$FIX/hs045.h5" -o nodir/x.h5
   assert_one_line_error freevol "nodir/x.h5"
@@ -66,6 +82,32 @@ setup() {
   run -0 --separate-stderr t freevol --table t.csv "$FIX/hs045.h5" -o x.h5
   [[ -s t.csv && -s x.h5 ]]
   check --csv t.csv "len(csv) > 10" "np.isfinite(csv['density']).all()"
+}
+
+@test "issue 12.3: ls-compress --trace is committed with the packing; a write error is exit 74" {
+  jam="ls-compress --rate 0.1 --max-pressure 1e3 --reproducible $FIX/hs045.h5"
+  # A full device: exit 74 naming it, and the packing is not left either.
+  run -74 --separate-stderr t $jam -o o.h5 --trace /dev/full
+  [[ $(printf '%s\n' "$stderr" | tail -n 1) == "ls-compress: error: /dev/full: write failed"* ]]
+  [[ $stderr != *'"status"'* ]]  # no run summary
+  assert_no_output o.h5
+  # The packing fails: an existing trace is kept as it was, no temporary files.
+  echo "old trace" > t.csv
+  run -74 --separate-stderr t $jam -o /dev/full --format h5md --trace t.csv
+  [[ $(cat t.csv) == "old trace" ]]
+  [[ -z $(ls t.csv.tmp.* 2>/dev/null) ]]
+  # An uncreatable trace fails before the run: no summary, one line naming the path.
+  run -73 --separate-stderr t $jam -o o.h5 --trace nodir/t.csv
+  assert_one_line_error ls-compress "nodir/t.csv: directory nodir does not exist"
+  assert_no_output o.h5
+  # Success: both, the trace's last cycle at the packing's density (and a LAMMPS data file
+  # stays one when written with a trace).
+  run -0 --separate-stderr t $jam -o o.data --trace t.csv
+  [[ $stderr == "ls-compress: pressure after "* && $stderr != *"ls-compress: ls-compress:"* ]]  # item 11: one prefix
+  head -n 1 o.data | grep -q "LAMMPS data file"
+  grep -q "^Atoms # sphere" o.data
+  check --summary "$stderr" --csv t.csv "csv['phi'][-1] <= summary['work']['phi'] * (1 + 1e-12)" \
+    "(np.diff(csv['phi']) > 0).all()" "csv['collisions'][-1] <= summary['work']['collisions']"
 }
 
 @test "issue 12.4: an unfinished state is refused by every reading tool unless --allow-incomplete" {
@@ -88,6 +130,32 @@ setup() {
   check --h5 done.h5 "prov[-1]['result']['state']['complete'] == True"
 }
 
+@test "issue 12.4: ls-compress, sj-convert and gen-hs --from refuse an unfinished state too" {
+  for cmd in "ls-compress --shrink-overlaps --rate 0.1 --max-pressure 1e3 IN" "sj-convert IN" "gen-hs --phi 0.3 --from IN"; do
+    tool=${cmd%% *}
+    run -65 --separate-stderr t ${cmd/IN/$FIX/part.h5} -o out.h5
+    assert_one_line_error "$tool" "$FIX/part.h5: an unfinished aqs-shear state"
+    [[ $stderr == *"--allow-incomplete"* ]]
+    assert_no_output out.h5
+    run -65 --separate-stderr bash -c "cat '$FIX/part.h5' | ${cmd/IN/-} -o out.h5"
+    assert_one_line_error "$tool" "<stdin>: an unfinished aqs-shear state"
+    assert_no_output out.h5
+    run --separate-stderr t ${cmd/IN/$FIX/part.h5} --allow-incomplete -o out.h5
+    if [[ $tool == gen-hs ]]; then  # accepted as unfinished; refused as a soft packing with overlaps
+      (( status == 65 )) && [[ $stderr == *"overlap"* && $stderr != *"unfinished"* ]] || { echo "$stderr"; return 1; }
+      continue
+    fi
+    (( status == 0 )) || { echo "$cmd: exit $status: $stderr"; return 1; }
+    check --h5 out.h5 "len(h5['particles/all/diameter']) == 64"
+    rm -f out.h5
+  done
+  # --info describes it, and says it is unfinished (stdout and a warning naming the file).
+  run -0 --separate-stderr t sj-convert --info "$FIX/part.h5"
+  [[ $stderr == *"sj-convert: warning: $FIX/part.h5: an unfinished aqs-shear state"* ]]
+  run -0 $PY -c "import json, sys; s = json.loads(sys.argv[1])['state']; print(s['complete'], s['unfinished'][:29])" "$output"
+  assert_output "False an unfinished aqs-shear state"
+}
+
 lattice() { echo "Lattice=\"$1 0 0 0 $2 0 0 0 $3\" Properties=species:S:1:pos:R:3:radius:R:1"; }
 
 @test "issue 12.6: impossible geometry is refused by every tool through one check" {
@@ -105,6 +173,39 @@ lattice() { echo "Lattice=\"$1 0 0 0 $2 0 0 0 $3\" Properties=species:S:1:pos:R:
     assert_one_line_error "$tool" "far.xyz: frame 0: particle 1 is 2.5e+16 box lengths from the box"
     assert_no_output out.h5
   done
+}
+
+@test "issue 12.6: an H5MD frame with other diameters or other particles is refused, naming the frame" {
+  # Two frames of 3 spheres, time-dependent diameter and id elements (H5MD allows both).
+  two_frames() {  # FILE DIAMETERS_OF_FRAME_1 IDS_OF_FRAME_1
+    $PY - "$@" <<'PYEOF'
+import sys, h5py, numpy as np
+path, d1, id1 = sys.argv[1], [float(x) for x in sys.argv[2].split(",")], [int(x) for x in sys.argv[3].split(",")]
+with h5py.File(path, "w") as f:
+    a = f.create_group("particles/all")
+    x = np.array([[1, 1, 1], [3, 3, 3], [1, 3, 1]], float)
+    for name, value in [("position", np.stack([x, x + 0.1])), ("diameter", np.array([[1, 1, 1.2], d1])),
+                        ("id", np.array([[0, 1, 2], id1]))]:
+        g = a.create_group(name)
+        g["value"], g["step"], g["time"] = value, np.array([0, 10]), np.array([0.0, 1.0])
+    b = a.create_group("box")
+    b.attrs["dimension"], b.attrs["boundary"] = 3, np.array([b"periodic"] * 3)
+    b["edges"] = np.diag([5.0, 5.0, 5.0])
+    f["connectivity"] = np.arange(3)  # a dataset where we look for a group: nothing below it
+PYEOF
+  }
+  two_frames same.h5 1,1,1.2 0,1,2
+  run -0 --separate-stderr t sj-convert --info same.h5
+  check --summary "$stderr" "summary['work']['frames'] == 2"
+  two_frames radii.h5 1,1.1,1.2 0,1,2
+  for tool in fabric sj-convert; do
+    run -65 --separate-stderr t $(invoke_on_input $tool radii.h5 out.csv)
+    assert_one_line_error $tool "radii.h5: frame 1 has other diameters than frame 0"
+    assert_no_output out.csv
+  done
+  two_frames ids.h5 1,1,1.2 0,1,-1
+  run -65 --separate-stderr t fabric --tol 1e-5 ids.h5
+  assert_one_line_error fabric "ids.h5: frame 1 has other particles (/particles/all/id) than frame 0"
 }
 
 @test "issue 12.6: unwrapped coordinates 128 box lengths out give the same answer as wrapped ones" {
