@@ -202,16 +202,40 @@ struct UnionFind {
   void unite(int a, int b) { parent[(size_t)find(a)] = find(b); }
 };
 
+// The power |v|^2 - s^2 of a point v (relative to a sphere's centre). Near jamming a cavity's
+// vertices sit ~1e-12 outside spheres of radius ~1: the plain difference of the two O(1)
+// numbers would keep only ~4 digits, so the squares (s^2 too: its rounding would move the
+// sphere by 1e-16, a 1e-2 error in a finite-difference step of 1e-14) are summed exactly
+// (fma products, compensated sum) and the power keeps full relative precision.
+double power(const Vec3& v, double s) {
+  double hi = 0, lo = 0;
+  const auto add = [&](double a) {  // Knuth's TwoSum: hi + lo stays exact
+    const double sum = hi + a, bb = sum - hi;
+    lo += (hi - (sum - bb)) + (a - bb);
+    hi = sum;
+  };
+  for (int k = 0; k < 3; ++k) {
+    const double sq = v[k] * v[k];
+    add(sq);
+    lo += std::fma(v[k], v[k], -sq);
+  }
+  const double s2 = s * s;
+  add(-s2);
+  lo -= std::fma(s, s, -s2);
+  return hi + lo;
+}
+
 // Where the segment a + t (c - a), t in [0, 1], crosses the sphere |x| = s (coordinates
-// relative to the sphere's centre). One formula for all callers, so that the free-vertex
-// graph and the face components agree on every edge.
+// relative to the sphere's centre), pow_a = power(a, s). One formula for all callers, so
+// that the free-vertex graph and the face components agree on every edge; the root near a
+// is accurate relative to its size (callers wanting the crossing near c ask from c).
 struct Roots {
   double t1 = 0, t2 = 0;
   bool real = false;
 };
-Roots sphere_roots(const Vec3& a, const Vec3& c, double s2) {
+Roots sphere_roots(const Vec3& a, const Vec3& c, double pow_a) {
   const Vec3 e = c - a;
-  const double qa = e.squaredNorm(), qb = 2 * a.dot(e), qc = a.squaredNorm() - s2;
+  const double qa = e.squaredNorm(), qb = 2 * a.dot(e), qc = pow_a;
   Roots r;
   const double disc = qb * qb - 4 * qa * qc;
   if (!(qa > 0) || !(disc > 0)) return r;
@@ -222,9 +246,9 @@ Roots sphere_roots(const Vec3& a, const Vec3& c, double s2) {
   return r;
 }
 // Both ends outside the sphere, but the segment passes through it.
-bool edge_dips(const Vec3& a, const Vec3& c, double s2) {
+bool edge_dips(const Vec3& a, const Vec3& c, double pow_a) {
   const Vec3 e = c - a;
-  const double qa = e.squaredNorm(), qb = 2 * a.dot(e), qc = a.squaredNorm() - s2;
+  const double qa = e.squaredNorm(), qb = 2 * a.dot(e), qc = pow_a;
   if (!(qa > 0) || !(qb < 0) || !(-qb < 2 * qa)) return false;  // closest point not inside the edge
   return qb * qb - 4 * qa * qc > 0;
 }
@@ -243,19 +267,30 @@ struct FacePlane {
   Vec3 p;               // foot of the generator on the plane (centre of that disc)
 };
 
+// A point of a face boundary: a cell vertex plus a small offset along an edge (where the
+// edge crosses the disc's circle). Differences of points are taken vertex minus vertex
+// (exact for nearby vertices, Sterbenz) plus offset minus offset, so that a boundary of
+// size 1e-12 around cell vertices of size 1 keeps its relative precision.
+struct Pt {
+  Vec3 base, off = Vec3::Zero();
+  Vec3 value() const { return base + off; }
+};
+Vec3 minus(const Pt& a, const Pt& b) { return (a.base - b.base) + (a.off - b.off); }
+
 // Signed triangle (q, u, w) (positive when counter-clockwise seen from outside).
 // pow_q = |q|^2 - s^2 is passed in so that the quadrature below works with differences.
-Integrals triangle(const Vec3& q, double pow_q, const Vec3& u, const Vec3& w, const FacePlane& F) {
-  const Vec3 du = u - q, dw = w - q;
+Integrals triangle(const Pt& q, double pow_q, const Pt& u, const Pt& w, const FacePlane& F) {
+  const Vec3 du = minus(u, q), dw = minus(w, q);
   const Vec3 cr = du.cross(dw);
   const double area = 0.5 * F.n.dot(cr);
   Integrals r;
   if (area == 0) return r;
   // Van Oosterom & Strackee (1983); the triple product from differences, so that small
   // triangles keep their relative precision.
-  const double lq = q.norm(), lu = u.norm(), lw = w.norm();
-  const double den = lq * lu * lw + q.dot(u) * lw + q.dot(w) * lu + u.dot(w) * lq;
-  r.omega = 2 * std::atan2(q.dot(cr), den);
+  const Vec3 qv = q.value(), uv = u.value(), wv = w.value();
+  const double lq = qv.norm(), lu = uv.norm(), lw = wv.norm();
+  const double den = lq * lu * lw + qv.dot(uv) * lw + qv.dot(wv) * lu + uv.dot(wv) * lq;
+  r.omega = 2 * std::atan2(qv.dot(cr), den);
   const double size = std::max(du.norm(), dw.norm());
   if (size > 1e-2 * F.s) {
     r.vol = F.h / 3 * area - F.s2 * F.s / 3 * r.omega;
@@ -269,7 +304,7 @@ Integrals triangle(const Vec3& q, double pow_q, const Vec3& u, const Vec3& w, co
       for (size_t b = 0; b < g.x.size(); ++b) {
         const double x = g.x[a], y = g.x[b];
         const Vec3 dy = x * (1 - y) * du + x * y * dw;
-        const double pw = pow_q + 2 * q.dot(dy) + dy.squaredNorm();
+        const double pw = pow_q + 2 * qv.dot(dy) + dy.squaredNorm();
         sum += g.w[a] * g.w[b] * x * -std::expm1(-1.5 * std::log1p(pw / F.s2));
       }
     r.vol = 2 * area * F.h / 3 * sum;
@@ -280,7 +315,7 @@ Integrals triangle(const Vec3& q, double pow_q, const Vec3& u, const Vec3& w, co
 // The circular segment between the chord X-Y and the arc of the disc that runs
 // counter-clockwise from Y to X through the angle theta: its (negative) free-cone volume
 // integral and its solid angle, as positive-orientation integrals.
-Integrals circular_segment(double theta, const Vec3& x, const Vec3& y, const FacePlane& F) {
+Integrals circular_segment(double theta, const Pt& x, const Pt& y, const FacePlane& F) {
   Integrals r;
   const double h = F.h, s = F.s, a2 = F.a2;
   if (theta > 0.5) {
@@ -288,7 +323,7 @@ Integrals circular_segment(double theta, const Vec3& x, const Vec3& y, const Fac
     // int_disc-sector f = theta G(a), G(a) = -(a^4/6)(h + 2s)/(s + h)^2; omega = theta a^2/(s(s+h)).
     r.vol = -theta * a2 * a2 / 6 * (h + 2 * s) / ((s + h) * (s + h));
     r.omega = theta * a2 / (s * (s + h));
-    r -= triangle(F.p, -a2, y, x, F);
+    r -= triangle(Pt{F.p}, -a2, y, x, F);
   } else {
     // Thin segment: in polar coordinates about p the radial integrals are closed forms,
     // G(a) - G(r) = -(h/6)(s - rho)^2 (rho + 2s)/rho and h (s - rho)/(rho s), with
@@ -329,7 +364,7 @@ struct FreeVolumeCalculator::Impl {
   std::unique_ptr<CellGrid> grid;
 
   // scratch, per cavity
-  double scale = 1;
+  double scale = 1, shrink = 0;  // s_ij = scale (d_i + d_j)/2 - shrink
   std::vector<LocalPoint> pts;
   std::vector<Cell> cells;
   std::vector<int> cell_of;
@@ -358,7 +393,7 @@ struct FreeVolumeCalculator::Impl {
     s2_min = kInf;
     grid->for_each_near(pos[(size_t)i], i, [&](int j, const Vec3& d, double r2) {
       if (r2 >= r2max) return;
-      const double s = scale * 0.5 * (diameter[(size_t)i] + diameter[(size_t)j]);
+      const double s = scale * 0.5 * (diameter[(size_t)i] + diameter[(size_t)j]) - shrink;
       pts.push_back({d, s});
       s2_min = std::min(s2_min, s * s);
     });
@@ -404,7 +439,7 @@ struct FreeVolumeCalculator::Impl {
     }
     c.exact = safe;
     c.pow.resize(c.poly.v.size());
-    for (size_t v = 0; v < c.poly.v.size(); ++v) c.pow[v] = c.poly.v[v].squaredNorm() - c.s2;
+    for (size_t v = 0; v < c.poly.v.size(); ++v) c.pow[v] = power(c.poly.v[v], c.s);
   }
 
   int add_cell(int k, double radius) {
@@ -412,6 +447,13 @@ struct FreeVolumeCalculator::Impl {
     build_cell(k, radius, cells.back());
     cell_of[(size_t)k] = (int)cells.size() - 1;
     return (int)cells.size() - 1;
+  }
+
+  // Whether the edge between free vertices a and b of cell c passes through the ball, asked
+  // always from the lower index so that every caller gets the same answer.
+  static bool dips(const Cell& c, int a, int b) {
+    if (a > b) std::swap(a, b);
+    return edge_dips(c.poly.v[(size_t)a], c.poly.v[(size_t)b], c.pow[(size_t)a]);
   }
 
   // Free vertices of all cells so far, joined by uncut edges and by identity of position.
@@ -433,8 +475,7 @@ struct FreeVolumeCalculator::Impl {
         const size_t m = f.loop.size();
         for (size_t e = 0; e < m; ++e) {
           const int a = f.loop[e], b = f.loop[(e + 1) % m];
-          if (a < b && c.inst[(size_t)a] >= 0 && c.inst[(size_t)b] >= 0 &&
-              !edge_dips(c.poly.v[(size_t)a], c.poly.v[(size_t)b], c.s2))
+          if (a < b && c.inst[(size_t)a] >= 0 && c.inst[(size_t)b] >= 0 && !dips(c, a, b))
             uf.unite(c.inst[(size_t)a], c.inst[(size_t)b]);
         }
       }
@@ -493,7 +534,7 @@ struct FreeVolumeCalculator::Impl {
     // Fallback (rounding at a degenerate exit): a free vertex seen from r_i along a straight
     // line that stays outside the ball (the cell is convex, so the line stays in it).
     for (size_t v = 0; v < c.poly.v.size(); ++v)
-      if (c.inst[v] >= 0 && !edge_dips(x0, c.poly.v[v], c.s2)) return c.inst[v];
+      if (c.inst[v] >= 0 && !edge_dips(x0, c.poly.v[v], power(x0, c.s))) return c.inst[v];
     return -1;
   }
 
@@ -505,8 +546,8 @@ struct FreeVolumeCalculator::Impl {
     explicit BoundaryRun(size_t r = 0) : rep(r) {}
     size_t rep;
     bool has_start = false;
-    Vec3 start = Vec3::Zero(), end = Vec3::Zero();
-    std::vector<std::pair<Vec3, Vec3>> segs;
+    Pt start{Vec3::Zero()}, end{Vec3::Zero()};
+    std::vector<std::pair<Pt, Pt>> segs;
   };
 
   // A face of a cell seen from its first free vertex: vertex k is the k-th after it.
@@ -518,6 +559,14 @@ struct FreeVolumeCalculator::Impl {
     bool is_free(size_t k) const { return c.inst[(size_t)f.loop[(first + k) % m]] >= 0; }
     double pow_of(size_t k) const { return c.pow[(size_t)f.loop[(first + k) % m]]; }
     int instance(size_t k) const { return c.inst[(size_t)f.loop[(first + k) % m]]; }
+    int index(size_t k) const { return f.loop[(first + k) % m]; }
+    // Where the edge from vertex k towards vertex l first meets the circle, as vertex k
+    // plus an offset (accurate near k); t clamped to [0, 1].
+    Pt crossing_from(size_t k, size_t l) const {
+      const Vec3 &a = vtx(k), &b = vtx(l);
+      const Roots r = sphere_roots(a, b, pow_of(k));
+      return Pt{a, std::clamp(r.t1, 0.0, 1.0) * (b - a)};
+    }
   };
 
   // Walks the face's edges from its first free vertex and cuts them where they cross the
@@ -526,14 +575,12 @@ struct FreeVolumeCalculator::Impl {
   static std::vector<BoundaryRun> boundary_runs(const FaceWalk& w, BoundaryRun& open) {
     std::vector<BoundaryRun> runs;
     BoundaryRun cur(0);
-    const double s2 = w.c.s2;
     for (size_t k = 0; k < w.m; ++k) {
-      const Vec3 &a = w.vtx(k), &b = w.vtx(k + 1);
+      const Pt a{w.vtx(k)}, b{w.vtx(k + 1)};
       const bool fa = w.is_free(k), fb = w.is_free(k + 1);
       if (fa && fb) {
-        if (edge_dips(a, b, s2)) {
-          const Roots r = sphere_roots(a, b, s2);
-          const Vec3 x = a + r.t1 * (b - a), y = a + r.t2 * (b - a);
+        if (dips(w.c, w.index(k), w.index(k + 1))) {
+          const Pt x = w.crossing_from(k, k + 1), y = w.crossing_from(k + 1, k);
           cur.segs.emplace_back(a, x), cur.end = x;
           runs.push_back(std::move(cur));
           cur = BoundaryRun(k + 1);
@@ -543,13 +590,11 @@ struct FreeVolumeCalculator::Impl {
           cur.segs.emplace_back(a, b);
         }
       } else if (fa) {
-        const Roots r = sphere_roots(a, b, s2);
-        const Vec3 x = a + std::clamp(r.t1, 0.0, 1.0) * (b - a);
+        const Pt x = w.crossing_from(k, k + 1);
         cur.segs.emplace_back(a, x), cur.end = x;
         runs.push_back(std::move(cur));
       } else if (fb) {
-        const Roots r = sphere_roots(a, b, s2);
-        const Vec3 y = a + std::clamp(r.t2, 0.0, 1.0) * (b - a);
+        const Pt y = w.crossing_from(k + 1, k);
         cur = BoundaryRun(k + 1);
         cur.has_start = true, cur.start = y;
         cur.segs.emplace_back(y, b);
@@ -562,9 +607,9 @@ struct FreeVolumeCalculator::Impl {
 
   // A face the circle does not cross: the whole face, minus the disc if the disc lies inside it.
   static Integrals whole_face(const FaceWalk& w, const FacePlane& F, const std::vector<Vec3>& poly) {
-    const Vec3& q = w.vtx(0);
+    const Pt q{w.vtx(0)};
     Integrals in;
-    for (size_t k = 1; k + 1 < w.m; ++k) in += triangle(q, w.pow_of(0), w.vtx(k), w.vtx(k + 1), F);
+    for (size_t k = 1; k + 1 < w.m; ++k) in += triangle(q, w.pow_of(0), Pt{w.vtx(k)}, Pt{w.vtx(k + 1)}, F);
     if (F.a2 > 0 && inside_polygon(F.p, poly, F.n)) {
       in.vol -= -2 * kPi * F.a2 * F.a2 / 6 * (F.h + 2 * F.s) / ((F.s + F.h) * (F.s + F.h));
       in.omega -= 2 * kPi * F.a2 / (F.s * (F.s + F.h));
@@ -576,13 +621,14 @@ struct FreeVolumeCalculator::Impl {
   // of triangles from the run's free vertex, minus the circular segment of the arc.
   static Integrals run_component(const FaceWalk& w, const FacePlane& F, const std::vector<Vec3>& poly,
                                  const BoundaryRun& run) {
-    const Vec3& q = w.vtx(run.rep);
+    const Pt q{w.vtx(run.rep)};
     const double pq = w.pow_of(run.rep);
     Integrals in;
     for (const auto& [u, v] : run.segs) in += triangle(q, pq, u, v, F);
     // Closing arc from X = end clockwise back to Y = start (the disc on the right).
-    const Vec3 xp = run.end - F.p, yp = run.start - F.p;
-    double theta = std::atan2(F.n.dot(yp.cross(xp)), yp.dot(xp));
+    // yp x xp = yp x (X - Y), with the short chord X - Y taken from the accurate points.
+    const Vec3 xp = run.end.value() - F.p, yp = run.start.value() - F.p;
+    double theta = std::atan2(F.n.dot(yp.cross(minus(run.end, run.start))), yp.dot(xp));
     if (theta < 0) theta += 2 * kPi;
     if (theta < 1e-3 || theta > 2 * kPi - 1e-3) {
       // Nearly coincident ends: a sliver of the disc enters the face (theta ~ 0) or a
@@ -731,9 +777,9 @@ struct FreeVolumeCalculator::Impl {
     return Outcome::done;
   }
 
-  Cavity compute(int i, double rel) {
+  Cavity compute(int i, double rel, double delta) {
     if (i < 0 || (size_t)i >= pos.size()) throw InternalError("free volume of a particle that does not exist");
-    scale = req.diameter_scale * (1 + rel);
+    scale = req.diameter_scale * (1 + rel), shrink = delta;
     const double s_max = scale * d_max;
     double radius = 3.5 * s_max;
     const double limit = extent + 6 * s_max;
@@ -764,8 +810,16 @@ FreeVolumeCalculator::FreeVolumeCalculator(const Box& box, const Positions& pos,
   m.extent = request.max_extent > 0 ? request.max_extent : 0.5 * w.minCoeff();
 }
 FreeVolumeCalculator::~FreeVolumeCalculator() = default;
-Cavity FreeVolumeCalculator::cavity(int i) { return impl_->compute(i, 0); }
-Cavity FreeVolumeCalculator::cavity_scaled(int i, double rel) { return impl_->compute(i, rel); }
+Cavity FreeVolumeCalculator::cavity(int i) { return impl_->compute(i, 0, 0); }
+Cavity FreeVolumeCalculator::cavity_scaled(int i, double rel) { return impl_->compute(i, rel, 0); }
+Cavity FreeVolumeCalculator::cavity_shrunk(int i, double delta) { return impl_->compute(i, 0, delta); }
+double FreeVolumeCalculator::radius_step(double wanted) const {
+  // Twice the spacing of doubles at the largest exclusion radius: a multiple of the spacing
+  // at every smaller radius, so s - k * unit is exact for every pair.
+  const double s_max = impl_->req.diameter_scale * impl_->d_max;
+  const double unit = 2 * (std::nextafter(s_max, kInf) - s_max);
+  return std::max(1.0, std::round(wanted / unit)) * unit;
+}
 double FreeVolumeCalculator::max_extent() const { return impl_->extent; }
 
 double non_overlapping_scale(const Box& box, const Positions& pos, const std::vector<double>& diameter) {
@@ -865,7 +919,10 @@ FreeVolumeFrame analyse_free_volumes(FreeVolumeCalculator& calc, const std::vect
     fr.mean_surface = sum_s / (double)fr.closed;
     fr.mean_ratio = sum_ratio / (double)fr.closed;
   }
-  // s_f against -dv_f/dsigma on a spread of closed cavities (step ~1e-4 of their size).
+  // s_f against -dv_f/dsigma on a spread of closed cavities: every exclusion radius shrunk
+  // by delta and 2 delta, delta = kCheckStep of the cavity size, rounded so that the shrunk
+  // radii are exact (a step of 1e-14 on radii of 1 that rounding moved by 1e-16 would be a
+  // 1e-2 error by itself).
   const long m = (long)selection.size();
   for (long q = 0, done = 0; q < m && done < checks; ++q) {
     const size_t pick = (size_t)((q * 7919) % m);
@@ -874,12 +931,20 @@ FreeVolumeFrame analyse_free_volumes(FreeVolumeCalculator& calc, const std::vect
     if (c.status != CavityStatus::closed || !(c.volume > 0)) continue;
     // One-sided (second order) in the shrinking direction: enlarged spheres could reach
     // the centres of the closest pairs, whose gaps in jammed packings are ~1e-12.
-    const double rel = 1e-4 * std::cbrt(c.volume) / exclusion_diameter;
-    const Cavity m1 = calc.cavity_scaled(i, -rel), m2 = calc.cavity_scaled(i, -2 * rel);
+    // The step balances rounding against truncation. The volume of a cavity of size L
+    // carries a rounding error eps ~ 1e-16 sigma / L (positions of order sigma; measured:
+    // 6e-5 at L = 1.7e-12 in an LS packing at P = 1e12), which the difference divides by
+    // the step t L, while truncation grows as ~3 t^2: t = (eps/6)^(1/3), at least 1e-4
+    // (fluids) and at most 3e-2 (where the cavity's faces start to change).
+    const double size = std::cbrt(c.volume);
+    const double eps = 1e-16 * exclusion_diameter / size;
+    const double t = std::clamp(std::cbrt(eps / 6), kCheckStep, 3e-2);
+    const double delta = calc.radius_step(t * size);
+    const Cavity m1 = calc.cavity_shrunk(i, delta), m2 = calc.cavity_shrunk(i, 2 * delta);
     if (m1.status != CavityStatus::closed || m2.status != CavityStatus::closed) continue;
-    // d v / d ln(scale) = -sum_j s_j area_j
-    const double dv = (3 * c.volume - 4 * m1.volume + m2.volume) / (2 * rel);
-    fr.check_error = std::max(fr.check_error, std::abs(dv + c.surface_moment) / c.surface_moment);
+    // d v / d s = -s_f for every exclusion radius s
+    const double dv = (-3 * c.volume + 4 * m1.volume - m2.volume) / (2 * delta);
+    fr.check_error = std::max(fr.check_error, std::abs(dv - c.surface) / c.surface);
     ++done, ++fr.checked;
   }
   return fr;

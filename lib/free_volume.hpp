@@ -84,6 +84,12 @@ class FreeVolumeCalculator {
   // The same cavity with every exclusion radius multiplied by (1 + rel): for s_f against
   // -dv_f/dsigma. rel must keep the scaled spheres from overlapping a centre.
   Cavity cavity_scaled(int i, double rel);
+  // The same cavity with every exclusion radius reduced by delta (the derivative check:
+  // s_f = -dv_f/ds). Pass a delta from radius_step, which makes every reduced radius exact.
+  Cavity cavity_shrunk(int i, double delta);
+  // `wanted` rounded to a positive multiple of the spacing of doubles at the largest
+  // exclusion radius.
+  double radius_step(double wanted) const;
   double max_extent() const;
 
  private:
@@ -132,11 +138,13 @@ struct FreeVolumeFrame {
   double mean_volume = std::numeric_limits<double>::quiet_NaN();   // <v_f> over closed cavities
   double mean_surface = std::numeric_limits<double>::quiet_NaN();  // <s_f>
   double mean_ratio = std::numeric_limits<double>::quiet_NaN();    // <surface_moment / v_f>
-  double check_error = 0;        // max relative |s_f + dv_f/dsigma| / s_f (surface moments)
+  double check_error = 0;        // max relative |s_f + dv_f/ds| / s_f, s every exclusion radius
   long checked = 0;
 };
-// `exclusion_diameter` is the largest exclusion diameter (scale times the largest diameter):
-// the finite-difference step is 1e-4 of the cavity size in its units.
+// The smallest finite-difference step of the check, relative to the cavity size v_f^(1/3)
+// (tiny cavities, whose rounding error is larger, use up to 3e-2).
+constexpr double kCheckStep = 1e-4;
+// `exclusion_diameter` is the largest exclusion diameter (scale times the largest diameter).
 FreeVolumeFrame analyse_free_volumes(FreeVolumeCalculator& calc, const std::vector<int>& selection, long checks,
                                      double exclusion_diameter);
 

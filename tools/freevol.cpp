@@ -25,7 +25,10 @@ int main(int argc, char** argv) {
           "geometric pressure 1 + (sigma/6)<s_f/v_f>; h5md/xyz, the input with per-particle 'free_volume',\n"
           "'free_surface' (one input only). Overlapping (soft) spheres: by default every exclusion diameter is\n"
           "scaled to just below the closest pair (relative gap 1e-9), recorded as diameter_scale.\n"
-          "Error measure: max relative |s_f + dv_f/dsigma| / s_f over --check cavities (finite differences).");
+          "Error measure: max relative |s_f + dv_f/dsigma| / s_f over --check cavities (finite differences).\n"
+          "Above --max-error the result is 'inaccurate': refused (exit 1, nothing written) unless\n"
+          "--accept-inaccurate. Near jamming (P ~ 1e12, cavities ~1e-12 sigma across) rounding of the\n"
+          "O(1) coordinates limits it to ~1e-3.");
   cli.positional("FILE", "particle files (H5MD or extended XYZ); '-' for stdin", true)
       .input_options()
       .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
@@ -39,6 +42,8 @@ int main(int argc, char** argv) {
       .option("vf-max", "V", "1", "upper edge of the log bins of v_f")
       .option("per-decade", "K", "4", "log bins per decade")
       .option("check", "K", "8", "cavities per frame checked against -dv_f/dsigma (0: none)")
+      .option("max-error", "E", "1e-2", "largest error measure still called ok")
+      .flag("accept-inaccurate", "write the result (status 'inaccurate', exit 0) when the error measure exceeds --max-error")
       .option("table", "PATH", "", "with a particle-file output: also write the CSV table here")
       .example("freevol packing.h5 -o freevol.csv")
       .example("freevol --format json steady-*.h5 -o pvf.json")
@@ -57,6 +62,7 @@ int main(int argc, char** argv) {
     if (cli.has("max-extent")) req.max_extent = positive_real(cli, "max-extent");
     const long checks = cli.integer("check");
     if (checks < 0) throw UsageError("--check must be a non-negative integer");
+    const double max_error = positive_real(cli, "max-error");
     const double scale_asked = cli.has("diameter-scale") ? positive_real(cli, "diameter-scale") : 0;
     VolumeHistogram hist(positive_real(cli, "vf-min"), positive_real(cli, "vf-max"),
                          positive_integer(cli, "per-decade"));
@@ -132,11 +138,21 @@ int main(int argc, char** argv) {
     json document = scalars;
     document["bins"] = {{"v_lo", hist.lo}, {"v_hi", hist.hi}, {"density", mean}, {"density_err", err}};
     document["per_frame"] = per_frame;
-    json error{{"measure", "max relative |s_f + dv_f/dsigma| / s_f (one-sided second-order difference, step 1e-4 of the cavity size)"},
-               {"value", check_error}, {"checked", checked}, {"diameter_scale_min", scale_min}};
+    json error{{"measure", "max relative |s_f + dv_f/dsigma| / s_f (one-sided second-order difference in every exclusion "
+                           "radius, step 1e-4 to 3e-2 of the cavity size by its rounding error)"},
+               {"value", check_error}, {"checked", checked}, {"max_error", max_error},
+               {"diameter_scale_min", scale_min}};
     json work{{"files", inputs.size()}, {"samples", hist.density.size()}, {"particles", particles},
               {"closed", closed}, {"open", open}, {"compute_s", compute_s},
               {"cells_per_cavity", closed ? (double)cells / (double)closed : 0.0}};
+    // A result above the error bound is never called ok.
+    const bool inaccurate = !(check_error <= max_error);
+    const std::string status = inaccurate ? "inaccurate" : "ok";
+    if (inaccurate && !cli.on("accept-inaccurate")) {
+      run.summary(work, error, status);
+      throw NotDoneError("error measure " + num(check_error) + " is above --max-error " + num(max_error) +
+                         " (nothing written; --accept-inaccurate keeps the result)");
+    }
     if (particle_out) {
       run.stamp(out_data, &out_data, json{{"work", work}, {"error", error}, {"diameter_scale", scale_min}});
       const Format pf = format == OutputFormat::xyz ? Format::extxyz : Format::h5md;
@@ -147,6 +163,6 @@ int main(int argc, char** argv) {
     } else {
       write_table(out_path, format, table, document);
     }
-    run.summary(work, error);
+    run.summary(work, error, status);
   });
 }
