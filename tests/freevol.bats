@@ -140,3 +140,39 @@ assert np.isinf(v).all()"
   # At P ~ 1e6 gaps are ~3e-6: cavities of order 1e-17 (rattlers' larger), far below a fluid's 1e-3.
   $PY -c "import json; j = json.load(open('j.json')); assert 0 < j['mean_v_f'] < 1e-8, j['mean_v_f']"
 }
+
+# An LS packing at reduced pressure 1e12 (cavities ~1e-12 sigma across), made once per test (~1 s).
+ls_jammed_1e12() {
+  gen-hs -n 128 --phi 0.45 --equil-sweeps 1000 --sweeps 0 --seed 6 -o f.h5 2>/dev/null
+  ls-compress --rate 0.01 f.h5 -o jammed.h5 2>&1 | tail -n 1 |
+    $PY -c "import json, sys; e = json.loads(sys.stdin.read())['error']; assert e['reduced_pressure'] > 1e11, e"
+}
+# The JSON summary of a refused run: the line before the error line.
+refused_summary_field() { printf '%s\n' "$stderr" | tail -n 2 | head -n 1 | $PY -c "import json,sys; d=json.loads(sys.stdin.read()); print($1)"; }
+
+@test "issue 12.10: freevol on an LS packing at P = 1e12: the s_f check within 3e-2 (was 2.9-7.2), tiny cavities" {
+  [ -x "$REPO/bin/ls-compress" ] || skip "ls-compress not built"
+  ls_jammed_1e12
+  run -0 --separate-stderr t freevol jammed.h5 --check 32 --accept-inaccurate --format json -o j.json
+  [ "$(summary_field "d['work']['closed'], d['error']['checked']")" = "128 32" ]
+  # Measured 1.4e-2 (2.9 before): rounding of the O(1) coordinates leaves ~1e-3 on volumes of 1e-36.
+  $PY -c "import sys; e = float(sys.argv[1]); assert 0 < e < 3e-2, e" "$(summary_field "d['error']['value']")"
+  # The mean is a rattler's (1e-9); a fluid's is 1e-3.
+  $PY -c "import json; j = json.load(open('j.json')); assert 0 < j['mean_v_f'] < 1e-6, j['mean_v_f']"
+}
+
+@test "issue 12.10: a result above --max-error is never called ok: refused (exit 1, nothing written) or kept on request" {
+  [ -x "$REPO/bin/ls-compress" ] || skip "ls-compress not built"
+  ls_jammed_1e12
+  run -1 --separate-stderr t freevol jammed.h5 --max-error 1e-6 -o no.csv
+  [ "$(refused_summary_field "d['status']")" = inaccurate ]
+  $PY -c "import sys; e = float(sys.argv[1]); assert e > 1e-6, e" "$(refused_summary_field "d['error']['value']")"
+  [[ $(printf '%s\n' "$stderr" | tail -n 1) == "freevol: error: error measure "*" is above --max-error 1e-06"* ]]
+  assert_no_output no.csv
+  run -0 --separate-stderr t freevol jammed.h5 --max-error 1e-6 --accept-inaccurate -o yes.csv
+  [ "$(summary_field "d['status'], d['error']['max_error']")" = "inaccurate 1e-06" ]
+  grep -q '^v_lo,v_hi,v,density,density_err' yes.csv
+  # The same packing within the bound is ok.
+  run -0 --separate-stderr t freevol jammed.h5 --max-error 0.5 -o ok.csv
+  [ "$(summary_field "d['status']")" = ok ]
+}
