@@ -425,7 +425,10 @@ struct FreeVolumeCalculator::Impl {
         break;
       }
       const double sm = pts[(size_t)m].s;
-      const double b = (d2 + c.s2 - sm * sm) / (2 * dist);
+      // The radii's part apart (zero for equal spheres, (s - sm)(s + sm) exactly otherwise):
+      // (d2 + s^2) - sm^2 would round d2 differently at every radius, moving the cell's
+      // vertices by 1e-16 between the three evaluations of the derivative check.
+      const double b = (d2 + (c.s - sm) * (c.s + sm)) / (2 * dist);
       if (!(b > 0))
         throw NotDoneError(
             "a sphere centre lies outside its own power cell (polydispersity too large for the power-diagram method)",
@@ -903,7 +906,7 @@ double frame_diameter_scale(double closest, double requested, bool refuse_overla
 }
 
 FreeVolumeFrame analyse_free_volumes(FreeVolumeCalculator& calc, const std::vector<int>& selection, long checks,
-                                     double exclusion_diameter) {
+                                     double exclusion_diameter, FreeVolumeCalculator* translated) {
   FreeVolumeFrame fr;
   double sum_v = 0, sum_s = 0, sum_ratio = 0;
   for (int i : selection) {
@@ -931,20 +934,20 @@ FreeVolumeFrame analyse_free_volumes(FreeVolumeCalculator& calc, const std::vect
     if (c.status != CavityStatus::closed || !(c.volume > 0)) continue;
     // One-sided (second order) in the shrinking direction: enlarged spheres could reach
     // the centres of the closest pairs, whose gaps in jammed packings are ~1e-12.
-    // The step balances rounding against truncation. The volume of a cavity of size L
-    // carries a rounding error eps ~ 1e-16 sigma / L (positions of order sigma; measured:
-    // 6e-5 at L = 1.7e-12 in an LS packing at P = 1e12), which the difference divides by
-    // the step t L, while truncation grows as ~3 t^2: t = (eps/6)^(1/3), at least 1e-4
-    // (fluids) and at most 3e-2 (where the cavity's faces start to change).
-    const double size = std::cbrt(c.volume);
-    const double eps = 1e-16 * exclusion_diameter / size;
-    const double t = std::clamp(std::cbrt(eps / 6), kCheckStep, 3e-2);
+    // Truncation grows as ~2.5 t^2 (t the step over the cavity size): t = 1e-4, at least
+    // two spacings of doubles (cavities of 1e-12 near jamming: steps of 4e-16).
+    const double size = std::cbrt(c.volume), t = kCheckStep;
     const double delta = calc.radius_step(t * size);
     const Cavity m1 = calc.cavity_shrunk(i, delta), m2 = calc.cavity_shrunk(i, 2 * delta);
     if (m1.status != CavityStatus::closed || m2.status != CavityStatus::closed) continue;
     // d v / d s = -s_f for every exclusion radius s
     const double dv = (-3 * c.volume + 4 * m1.volume - m2.volume) / (2 * delta);
     fr.check_error = std::max(fr.check_error, std::abs(dv - c.surface) / c.surface);
+    if (translated) {
+      const Cavity ct = translated->cavity(i);
+      const double change = ct.status == CavityStatus::closed ? std::abs(ct.volume / c.volume - 1) : kInf;
+      fr.translation_error = std::max(fr.translation_error, change);
+    }
     ++done, ++fr.checked;
   }
   return fr;

@@ -139,14 +139,18 @@ struct FreeVolumeFrame {
   double mean_surface = std::numeric_limits<double>::quiet_NaN();  // <s_f>
   double mean_ratio = std::numeric_limits<double>::quiet_NaN();    // <surface_moment / v_f>
   double check_error = 0;        // max relative |s_f + dv_f/ds| / s_f, s every exclusion radius
+  double translation_error = 0;  // max relative change of v_f in the translated copy (if given)
   long checked = 0;
 };
-// The smallest finite-difference step of the check, relative to the cavity size v_f^(1/3)
-// (tiny cavities, whose rounding error is larger, use up to 3e-2).
+// The finite-difference step of the check, relative to the cavity size v_f^(1/3).
 constexpr double kCheckStep = 1e-4;
 // `exclusion_diameter` is the largest exclusion diameter (scale times the largest diameter).
+// `translated`, if given, computes the same configuration translated by a non-round vector:
+// the derivative check cannot see the rounding of the power cells' vertices (~1e-16 of the
+// box, a fixed error the three evaluations share, first order in 1e-16 / cavity size: 1e-3
+// near jamming at P = 1e12), the change of v_f under the translation does.
 FreeVolumeFrame analyse_free_volumes(FreeVolumeCalculator& calc, const std::vector<int>& selection, long checks,
-                                     double exclusion_diameter);
+                                     double exclusion_diameter, FreeVolumeCalculator* translated = nullptr);
 
 // "0-9,15" -> sorted unique indices below n (--select); UsageError otherwise.
 std::vector<int> parse_selection(const std::string& text, int n);

@@ -21,6 +21,8 @@ setup() {
   # The error measure: s_f against -dv_f/dsigma on 8 cavities, to 1e-6.
   $PY -c "import sys; e = float(sys.argv[1]); assert 0 <= e < 1e-6, e" "$(summary_field "d['error']['value']")"
   [ "$(summary_field "d['error']['checked']")" = 8 ]
+  # and v_f unchanged by a translation of the configuration to 1e-10 (rounding only).
+  $PY -c "import sys; e = float(sys.argv[1]); assert 0 <= e < 1e-10, e" "$(summary_field "d['error']['translation']")"
   # 27 decades at 4 bins per decade.
   [ "$(printf '%s\n' "$output" | grep -c '^[0-9.e+-]*,')" -eq 108 ]
 }
@@ -150,13 +152,16 @@ ls_jammed_1e12() {
 # The JSON summary of a refused run: the line before the error line.
 refused_summary_field() { printf '%s\n' "$stderr" | tail -n 2 | head -n 1 | $PY -c "import json,sys; d=json.loads(sys.stdin.read()); print($1)"; }
 
-@test "issue 12.10: freevol on an LS packing at P = 1e12: the s_f check within 3e-2 (was 2.9-7.2), tiny cavities" {
+@test "issue 12.10: freevol on an LS packing at P = 1e12: the s_f check within 1e-2 (was 2.9-7.2), rounding reported" {
   [ -x "$REPO/bin/ls-compress" ] || skip "ls-compress not built"
   ls_jammed_1e12
   run -0 --separate-stderr t freevol jammed.h5 --check 32 --accept-inaccurate --format json -o j.json
   [ "$(summary_field "d['work']['closed'], d['error']['checked']")" = "128 32" ]
-  # Measured 1.4e-2 (2.9 before): rounding of the O(1) coordinates leaves ~1e-3 on volumes of 1e-36.
-  $PY -c "import sys; e = float(sys.argv[1]); assert 0 < e < 3e-2, e" "$(summary_field "d['error']['value']")"
+  # Measured 2.3e-3 (2.9 before the fix).
+  $PY -c "import sys; e = float(sys.argv[1]); assert 0 < e < 1e-2, e" "$(summary_field "d['error']['value']")"
+  # The rounding of the cell geometry, which the check cannot see: v_f changes by ~1e-2 under a
+  # translation (measured 9.4e-3; 5e-14 in a fluid).
+  $PY -c "import sys; e = float(sys.argv[1]); assert 1e-6 < e < 3e-2, e" "$(summary_field "d['error']['translation']")"
   # The mean is a rattler's (1e-9); a fluid's is 1e-3.
   $PY -c "import json; j = json.load(open('j.json')); assert 0 < j['mean_v_f'] < 1e-6, j['mean_v_f']"
 }

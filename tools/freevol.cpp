@@ -25,10 +25,10 @@ int main(int argc, char** argv) {
           "geometric pressure 1 + (sigma/6)<s_f/v_f>; h5md/xyz, the input with per-particle 'free_volume',\n"
           "'free_surface' (one input only). Overlapping (soft) spheres: by default every exclusion diameter is\n"
           "scaled to just below the closest pair (relative gap 1e-9), recorded as diameter_scale.\n"
-          "Error measure: max relative |s_f + dv_f/dsigma| / s_f over --check cavities (finite differences).\n"
-          "Above --max-error the result is 'inaccurate': refused (exit 1, nothing written) unless\n"
-          "--accept-inaccurate. Near jamming (P ~ 1e12, cavities ~1e-12 sigma across) rounding of the\n"
-          "O(1) coordinates limits it to ~1e-3.");
+          "Error measures on --check cavities: max relative |s_f + dv_f/dsigma| / s_f (finite differences), and\n"
+          "the max relative change of v_f when the configuration is translated (rounding of the cell geometry:\n"
+          "~1e-3 near jamming at P ~ 1e12, where cavities are ~1e-12 sigma across). Either above --max-error:\n"
+          "the result is 'inaccurate', refused (exit 1, nothing written) unless --accept-inaccurate.");
   cli.positional("FILE", "particle files (H5MD or extended XYZ); '-' for stdin", true)
       .input_options()
       .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     std::map<std::string, std::vector<double>> values;
     json per_frame = json::array();
     long closed = 0, open = 0, particles = 0, cells = 0;
-    double check_error = 0, scale_min = 1, compute_s = 0;
+    double check_error = 0, translation_error = 0, scale_min = 1, compute_s = 0;
     long checked = 0;
     ParticleData out_data;
     for (const std::string& path : inputs) {
@@ -93,7 +93,11 @@ int main(int argc, char** argv) {
                                                     overlaps == "refuse", where);
           scale_min = std::min(scale_min, req.diameter_scale);
           FreeVolumeCalculator calc(f.box, f.position, data.diameter, req, where);
-          const FreeVolumeFrame fr = analyse_free_volumes(calc, sel, checks, req.diameter_scale * d_hi);
+          Positions moved = f.position;  // the same packing, other roundings
+          for (Vec3& x : moved) x = f.box.wrap(x + f.box.cartesian(Vec3(0.3183098861837907, 0.5772156649015329, 0.1415926535897932)));
+          FreeVolumeCalculator calc_moved(f.box, moved, data.diameter, req, where);
+          const FreeVolumeFrame fr = analyse_free_volumes(calc, sel, checks, req.diameter_scale * d_hi, &calc_moved);
+          translation_error = std::max(translation_error, fr.translation_error);
           for (size_t q = 0; q < sel.size(); ++q)
             vf[(size_t)sel[q]] = fr.cavities[q].volume, sf[(size_t)sel[q]] = fr.cavities[q].surface;
           check_error = std::max(check_error, fr.check_error), checked += fr.checked, cells += fr.cells;
@@ -139,19 +143,21 @@ int main(int argc, char** argv) {
     document["bins"] = {{"v_lo", hist.lo}, {"v_hi", hist.hi}, {"density", mean}, {"density_err", err}};
     document["per_frame"] = per_frame;
     json error{{"measure", "max relative |s_f + dv_f/dsigma| / s_f (one-sided second-order difference in every exclusion "
-                           "radius, step 1e-4 to 3e-2 of the cavity size by its rounding error)"},
-               {"value", check_error}, {"checked", checked}, {"max_error", max_error},
-               {"diameter_scale_min", scale_min}};
+                           "radius, step 1e-4 of the cavity size)"},
+               {"value", check_error}, {"checked", checked},
+               {"translation", translation_error},
+               {"translation_measure", "max relative change of v_f when the configuration is translated (rounding)"},
+               {"max_error", max_error}, {"diameter_scale_min", scale_min}};
     json work{{"files", inputs.size()}, {"samples", hist.density.size()}, {"particles", particles},
               {"closed", closed}, {"open", open}, {"compute_s", compute_s},
               {"cells_per_cavity", closed ? (double)cells / (double)closed : 0.0}};
     // A result above the error bound is never called ok.
-    const bool inaccurate = !(check_error <= max_error);
+    const bool inaccurate = !(check_error <= max_error) || !(translation_error <= max_error);
     const std::string status = inaccurate ? "inaccurate" : "ok";
     if (inaccurate && !cli.on("accept-inaccurate")) {
       run.summary(work, error, status);
-      throw NotDoneError("error measure " + num(check_error) + " is above --max-error " + num(max_error) +
-                         " (nothing written; --accept-inaccurate keeps the result)");
+      throw NotDoneError("error measure " + num(std::max(check_error, translation_error)) + " is above --max-error " +
+                         num(max_error) + " (nothing written; --accept-inaccurate keeps the result)");
     }
     if (particle_out) {
       run.stamp(out_data, &out_data, json{{"work", work}, {"error", error}, {"diameter_scale", scale_min}});
