@@ -413,7 +413,10 @@ struct FreeVolumeCalculator::Impl {
     }
     std::sort(cand.begin(), cand.end());
     c.poly.cube(radius);
-    const double eps = 1e-13 * d_max;
+    // On-plane tolerance: a few roundings of the O(1) vertex coordinates, so that crystals'
+    // degenerate vertices stay single, and far below the cavities of jammed packings
+    // (1e-13..1e-12 sigma at P = 1e12; 1e-13 here moved their faces by their own size).
+    const double eps = 1e-15 * d_max;
     double rho2 = c.poly.max_r2();
     bool safe = false;
     for (const auto& [d2, m] : cand) {
