@@ -153,10 +153,11 @@ echo
 # Jammed packings (issue 12 item 10): the s_f check (error.value, --check 32) against the time
 # of all free volumes (--check 0), LS packings at reduced pressure 1e12 (cavities ~1e-12 sigma).
 echo "LS-jammed packings (gen-hs phi = 0.45, 1000 sweeps, then \`ls-compress --rate 0.01\`, P ~ 1e12):"
-echo "error = max |s_f + dv_f/dsigma| / s_f over 32 cavities; time = compute_s of --check 0, median of $RUNS."
+echo "check = max |s_f + dv_f/dsigma| / s_f over 32 cavities, translation = max relative change of v_f"
+echo "when the configuration is translated (error.translation); time = compute_s of --check 0, median of $RUNS."
 echo
-echo "| N | seed | P | error (--check 32) | compute s | us per sphere |"
-echo "|---:|---:|---:|---:|---:|---:|"
+echo "| N | seed | P | check | translation | compute s | us per sphere |"
+echo "|---:|---:|---:|---:|---:|---:|---:|"
 for spec in "128 6" "256 5" "512 5"; do
   read -r n seed <<< "$spec"
   f=$tmp/j$n.h5
@@ -164,7 +165,7 @@ for spec in "128 6" "256 5" "512 5"; do
   p=$(ls-compress --rate 0.01 "$tmp/f$n.h5" -o "$f" 2>&1 | tail -n 1 |
       $PY -c "import json,sys; print(f\"{json.loads(sys.stdin.read())['error']['reduced_pressure']:.1e}\")")
   e=$(freevol --check 32 --accept-inaccurate "$f" -o /dev/null 2>&1 >/dev/null | tail -n 1 |
-      $PY -c "import json,sys; print(f\"{json.loads(sys.stdin.read())['error']['value']:.1e}\")")
+      $PY -c "import json,sys; e = json.loads(sys.stdin.read())['error']; print(f\"{e['value']:.1e} | {e['translation']:.1e}\")")
   read -r med lo hi <<< "$(median_compute "$f")"
   echo "| $n | $seed | $p | $e | $med | $($PY -c "print(f'{1e6 * $med / $n:.0f}')") |"
 done

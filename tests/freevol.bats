@@ -152,13 +152,13 @@ ls_jammed_1e12() {
 # The JSON summary of a refused run: the line before the error line.
 refused_summary_field() { printf '%s\n' "$stderr" | tail -n 2 | head -n 1 | $PY -c "import json,sys; d=json.loads(sys.stdin.read()); print($1)"; }
 
-@test "issue 12.10: freevol on an LS packing at P = 1e12: the s_f check within 1e-2 (was 2.9-7.2), rounding reported" {
+@test "issue 12.10: freevol on an LS packing at P = 1e12: the s_f check within 5e-3 (was 2.9-7.2), rounding reported" {
   [ -x "$REPO/bin/ls-compress" ] || skip "ls-compress not built"
   ls_jammed_1e12
   run -0 --separate-stderr t freevol jammed.h5 --check 32 --accept-inaccurate --format json -o j.json
   [ "$(summary_field "d['work']['closed'], d['error']['checked']")" = "128 32" ]
-  # Measured 2.3e-3 (2.9 before the fix).
-  $PY -c "import sys; e = float(sys.argv[1]); assert 0 < e < 1e-2, e" "$(summary_field "d['error']['value']")"
+  # Measured 8.1e-4 (2.9 before the fix; 2e-5 and 8e-5 at N = 256 and 512).
+  $PY -c "import sys; e = float(sys.argv[1]); assert 0 < e < 5e-3, e" "$(summary_field "d['error']['value']")"
   # The rounding of the cell geometry, which the check cannot see: v_f changes by ~1e-2 under a
   # translation (measured 9.4e-3; 5e-14 in a fluid).
   $PY -c "import sys; e = float(sys.argv[1]); assert 1e-6 < e < 3e-2, e" "$(summary_field "d['error']['translation']")"
