@@ -947,8 +947,14 @@ FreeVolumeFrame analyse_free_volumes(FreeVolumeCalculator& calc, const std::vect
     const double dv = (-3 * c.volume + 4 * m1.volume - m2.volume) / (2 * delta);
     fr.check_error = std::max(fr.check_error, std::abs(dv - c.surface) / c.surface);
     if (translated) {
-      const Cavity ct = translated->cavity(i);
-      const double change = ct.status == CavityStatus::closed ? std::abs(ct.volume / c.volume - 1) : kInf;
+      // A copy whose rounding puts a centre on a neighbour's exclusion sphere (pairs within
+      // 1e-16 of contact) has no cavity: v_f is then not determined by the data.
+      double change = kInf;
+      try {
+        const Cavity ct = translated->cavity(i);
+        if (ct.status == CavityStatus::closed) change = std::abs(ct.volume / c.volume - 1);
+      } catch (const DataError&) {
+      }
       fr.translation_error = std::max(fr.translation_error, change);
     }
     ++done, ++fr.checked;
