@@ -84,6 +84,12 @@ class FreeVolumeCalculator {
   // The same cavity with every exclusion radius multiplied by (1 + rel): for s_f against
   // -dv_f/dsigma. rel must keep the scaled spheres from overlapping a centre.
   Cavity cavity_scaled(int i, double rel);
+  // The same cavity with every exclusion radius reduced by delta (the derivative check:
+  // s_f = -dv_f/ds). Pass a delta from radius_step, which makes every reduced radius exact.
+  Cavity cavity_shrunk(int i, double delta);
+  // `wanted` rounded to a positive multiple of the spacing of doubles at the largest
+  // exclusion radius.
+  double radius_step(double wanted) const;
   double max_extent() const;
 
  private:
@@ -132,13 +138,19 @@ struct FreeVolumeFrame {
   double mean_volume = std::numeric_limits<double>::quiet_NaN();   // <v_f> over closed cavities
   double mean_surface = std::numeric_limits<double>::quiet_NaN();  // <s_f>
   double mean_ratio = std::numeric_limits<double>::quiet_NaN();    // <surface_moment / v_f>
-  double check_error = 0;        // max relative |s_f + dv_f/dsigma| / s_f (surface moments)
+  double check_error = 0;        // max relative |s_f + dv_f/ds| / s_f, s every exclusion radius
+  double translation_error = 0;  // max relative change of v_f in the translated copy (if given)
   long checked = 0;
 };
-// `exclusion_diameter` is the largest exclusion diameter (scale times the largest diameter):
-// the finite-difference step is 1e-4 of the cavity size in its units.
+// The finite-difference step of the check, relative to the cavity size v_f^(1/3).
+constexpr double kCheckStep = 1e-4;
+// `exclusion_diameter` is the largest exclusion diameter (scale times the largest diameter).
+// `translated`, if given, computes the same configuration translated by a non-round vector:
+// the derivative check cannot see the rounding of the power cells' vertices (~1e-16 of the
+// box, a fixed error the three evaluations share, first order in 1e-16 / cavity size: 1e-3
+// near jamming at P = 1e12), the change of v_f under the translation does.
 FreeVolumeFrame analyse_free_volumes(FreeVolumeCalculator& calc, const std::vector<int>& selection, long checks,
-                                     double exclusion_diameter);
+                                     double exclusion_diameter, FreeVolumeCalculator* translated = nullptr);
 
 // "0-9,15" -> sorted unique indices below n (--select); UsageError otherwise.
 std::vector<int> parse_selection(const std::string& text, int n);
