@@ -12,7 +12,11 @@ Starts (N = 2000, made once under benchmarks/inputs/):
 Runs: STEPS steps of d_gamma with |F|_2 <= FTOL, `--min METHODS` (space-separated), and
 LAMMPS (scripts/lammps_aqs.py) on the phi = 0.64 row when /usr/bin/lmp exists.
 
-Environment: STEPS (20), FTOL (1e-12), METHODS ("cg"), PHIS ("0.45 0.50 0.54 0.58 0.61 0.64"),
+The last column compares each method's states with the first method's (the reference, cg):
+the largest |stress after - reference| / |reference| over the steps ("same state" when it is
+~1e-8 or below; a different minimum after some step shows as ~1e-2 ... 1).
+
+Environment: STEPS (20), FTOL (1e-12), METHODS ("cg pcg"), PHIS ("0.45 0.50 0.54 0.58 0.61 0.64"),
 DGAMMAS ("5e-5 5e-7 5e-9 5e-12"), LAMMPS (1: run it), QUICK=1 (N = 500, 5 steps).
 """
 import csv
@@ -33,7 +37,7 @@ QUICK = os.environ.get("QUICK") == "1"
 N = 500 if QUICK else 2000
 STEPS = int(os.environ.get("STEPS", "5" if QUICK else "20"))
 FTOL = os.environ.get("FTOL", "1e-12")
-METHODS = os.environ.get("METHODS", "cg").split()
+METHODS = os.environ.get("METHODS", "cg pcg").split()
 PHIS = [float(p) for p in os.environ.get("PHIS", "0.45 0.50 0.54 0.58 0.61 0.64").split()]
 DGAMMAS = os.environ.get("DGAMMAS", "5e-5 5e-7 5e-9 5e-12").split()
 LAMMPS = os.environ.get("LAMMPS", "1") == "1" and os.path.exists("/usr/bin/lmp")
@@ -99,7 +103,8 @@ def sheared_start(phi):
 
 
 def per_step(method, start, dgamma):
-    """(evaluations per step, ms per step, Z) over steps 1..STEPS (step 0: the start's own minimum)."""
+    """(evaluations per step, ms per step, Z, summary, shear stress after each step) over steps
+    1..STEPS (step 0: the start's own minimum)."""
     out, series = os.path.join(WORK, "o.h5"), os.path.join(WORK, "s.csv")
     s = aqs(["--min", method, "--dgamma", dgamma, "--strain", repr(STEPS * float(dgamma)), "--ftol", FTOL, start],
             out, series)
@@ -108,7 +113,13 @@ def per_step(method, start, dgamma):
     steps = [r for r in rows if int(r["step"]) >= 1]
     evals = sum(float(r["evaluations"]) for r in steps) / len(steps)
     z = float(steps[-1]["contact_number"])
-    return evals, 1e3 * s["wall_s"] / STEPS, z, s
+    stress = np.array([float(r["shear_stress"]) for r in steps])
+    return evals, 1e3 * s["wall_s"] / STEPS, z, s, stress
+
+
+def deviation(stress, reference):
+    """Largest relative difference of the shear stress after minimisation, over the steps."""
+    return float(np.max(np.abs(stress - reference) / np.abs(reference)))
 
 
 def lammps(start, dgamma):
@@ -128,13 +139,15 @@ def main():
     starts = {phi: (jam if abs(phi - 0.64) < 1e-9 else sheared_start(phi)) for phi in PHIS}
     print("### Evaluations and wall per AQS step against phi (N = %d, %d steps of 5e-5, |F|_2 <= %s)" % (N, STEPS, FTOL))
     print()
-    print("| phi | start | method | Z after | evaluations per step | ms per step |")
-    print("|---:|---|---|---:|---:|---:|")
+    print("| phi | start | method | Z after | evaluations per step | ms per step | stress vs %s |" % METHODS[0])
+    print("|---:|---|---|---:|---:|---:|---:|")
     for phi in PHIS:
         kind = "LS jammed, rescaled" if starts[phi] == jam else "random, sheared 0.05"
+        ref = None
         for m in METHODS:
-            e, ms, z, _ = per_step(m, starts[phi], "5e-5")
-            print("| %.2f | %s | %s | %.3f | %.0f | %.1f |" % (phi, kind, m, z, e, ms))
+            e, ms, z, _, stress = per_step(m, starts[phi], "5e-5")
+            ref = stress if ref is None else ref
+            print("| %.2f | %s | %s | %.3f | %.0f | %.1f | %.1e |" % (phi, kind, m, z, e, ms, deviation(stress, ref)))
         if LAMMPS and starts[phi] == jam:
             e, ms = lammps(jam, "5e-5")
             print("| %.2f | %s | LAMMPS (CG, forcezero) | - | %.0f | %.1f |" % (phi, kind, e, ms))
@@ -142,12 +155,14 @@ def main():
     print("### Evaluations and wall per AQS step against d_gamma (N = %d, phi = 0.64 jammed, %d steps, |F|_2 <= %s)"
           % (N, STEPS, FTOL))
     print()
-    print("| d_gamma | method | evaluations per step | ms per step |")
-    print("|---:|---|---:|---:|")
+    print("| d_gamma | method | evaluations per step | ms per step | stress vs %s |" % METHODS[0])
+    print("|---:|---|---:|---:|---:|")
     for dg in DGAMMAS:
+        ref = None
         for m in METHODS:
-            e, ms, _, _ = per_step(m, jam, dg)
-            print("| %s | %s | %.0f | %.1f |" % (dg, m, e, ms))
+            e, ms, _, _, stress = per_step(m, jam, dg)
+            ref = stress if ref is None else ref
+            print("| %s | %s | %.0f | %.1f | %.1e |" % (dg, m, e, ms, deviation(stress, ref)))
     print()
 
 

@@ -38,13 +38,14 @@ void HarmonicSpheres::ensure_list(const double* x) {
 
 template <bool kMono>
 double HarmonicSpheres::force_chunk(const double* x, double* f, size_t inner_begin, size_t inner_end,
-                                    size_t outer_begin, size_t outer_end, std::vector<int>& touching) const {
+                                    size_t outer_begin, size_t outer_end, Scratch& sc) const {
   // Two passes. Most listed pairs are not in contact, and which ones are is irregular:
   // a branch on r < sigma is mispredicted about once per contact, and the contact work
   // (a square root and a division) would sit behind it. Pass 1 finds the overlapping
   // pairs, appending their index without a branch; pass 2 computes their forces.
   const std::vector<InnerPair>& inner = list_.inner();
   const std::vector<OuterPair>& outer = list_.outer();
+  std::vector<int>& touching = sc.touching;
   touching.resize(inner_end - inner_begin + outer_end - outer_begin + 1);
   int* hit = touching.data();
   size_t m = 0;
@@ -71,6 +72,7 @@ double HarmonicSpheres::force_chunk(const double* x, double* f, size_t inner_beg
     hit[m] = (int)k;
     m += dx * dx + dy * dy + dz * dz < sigma2_of(p.i, p.j);
   }
+  sc.touching_inner = m_inner, sc.touching_all = m;
   std::fill(f, f + 3 * n_, 0.0);
   double energy = 0;
   auto pair = [&](int i, int j, double dx, double dy, double dz) {
@@ -104,7 +106,7 @@ template <bool kMono>
 double HarmonicSpheres::force_loop(const double* x, double* f) {
   const std::vector<InnerPair>& inner = list_.inner();
   const std::vector<OuterPair>& outer = list_.outer();
-  if (!pool_) return force_chunk<kMono>(x, f, 0, inner.size(), 0, outer.size(), scratch_[0].touching);
+  if (!pool_) return force_chunk<kMono>(x, f, 0, inner.size(), 0, outer.size(), scratch_[0]);
   // Thread t takes the pairs whose first sphere is in its slice of indices. The lists are
   // sorted by i, so the slices are contiguous, and they do not depend on which skin pairs
   // happen to be listed: the result is the same whenever the list was built.
@@ -121,7 +123,7 @@ double HarmonicSpheres::force_loop(const double* x, double* f) {
     Scratch& sc = scratch_[(size_t)t];
     double* out = t == 0 ? f : sc.force.data();
     sc.energy = force_chunk<kMono>(x, out, ib[(size_t)t], ib[(size_t)t + 1], ob[(size_t)t], ob[(size_t)t + 1],
-                                   sc.touching);
+                                   sc);
   });
   double energy = scratch_[0].energy;
   for (int t = 1; t < threads; ++t) {  // fixed order: deterministic for a given thread count
@@ -188,6 +190,73 @@ HarmonicSpheres::ContactList HarmonicSpheres::contacts(const double* x) {
     c.force.push_back(law_.eps * (1 - r / sigma) / sigma);
   });
   return c;
+}
+
+bool HarmonicSpheres::build_preconditioner(const double* x) {
+  ensure_list(x);
+  std::vector<Mat3>& b = inverse_blocks_;
+  b.assign(n_, Mat3::Zero());
+  double mean_sigma = 0;
+  for (double d : diameter_) mean_sigma += d;
+  mean_sigma /= (double)n_;
+  list_.for_each([&](int i, int j, double ox, double oy, double oz) {
+    const double* xi = x + 3 * i;
+    const double* xj = x + 3 * j;
+    const Vec3 d(xj[0] - xi[0] + ox, xj[1] - xi[1] + oy, xj[2] - xi[2] + oz);
+    const double sigma = 0.5 * (diameter_[(size_t)i] + diameter_[(size_t)j]), r2 = d.squaredNorm();
+    if (r2 >= sigma * sigma) return;
+    const Mat3 k = (law_.eps / (sigma * sigma * r2)) * d * d.transpose();  // v'' n n^T
+    b[(size_t)i] += k;
+    b[(size_t)j] += k;
+  });
+  const double shift = preconditioner_shift * law_.eps / (mean_sigma * mean_sigma);
+  for (Mat3& m : b) m = (m + shift * Mat3::Identity()).inverse().eval();
+  return true;
+}
+
+bool HarmonicSpheres::curvature(const double* x, const double* d, double& c) const {
+  // Pair Hessian: v''(r) n n^T + (v'(r) / r) (1 - n n^T); for the harmonic law v'' = eps /
+  // sigma^2 and v'/r = -eps (1 - r / sigma) / (sigma r). With e = d_j - d_i,
+  // e^T H e = v'' (n.e)^2 + (v'/r) (e.e - (n.e)^2).
+  const std::vector<InnerPair>& inner = list_.inner();
+  const std::vector<OuterPair>& outer = list_.outer();
+  double sum = 0;
+  auto pair = [&](int i, int j, double dx, double dy, double dz) {
+    const double sigma = 0.5 * (diameter_[(size_t)i] + diameter_[(size_t)j]), inv_sigma = 1 / sigma;
+    const double* di = d + 3 * i;
+    const double* dj = d + 3 * j;
+    const double ex = dj[0] - di[0], ey = dj[1] - di[1], ez = dj[2] - di[2];
+    const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double ne = (dx * ex + dy * ey + dz * ez) / r, ee = ex * ex + ey * ey + ez * ez;
+    const double stiffness = law_.eps * inv_sigma * inv_sigma;           // v''
+    const double tension = -law_.eps * (1 - r * inv_sigma) * inv_sigma / r;  // v'/r < 0: compressed
+    sum += stiffness * ne * ne + tension * (ee - ne * ne);
+  };
+  for (const Scratch& sc : scratch_) {
+    for (size_t c2 = 0; c2 < sc.touching_inner; ++c2) {
+      const InnerPair& p = inner[(size_t)sc.touching[c2]];
+      const double* xi = x + 3 * p.i;
+      const double* xj = x + 3 * p.j;
+      pair(p.i, p.j, xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]);
+    }
+    for (size_t c2 = sc.touching_inner; c2 < sc.touching_all; ++c2) {
+      const OuterPair& p = outer[(size_t)sc.touching[c2]];
+      const double* xi = x + 3 * p.i;
+      const double* xj = x + 3 * p.j;
+      pair(p.i, p.j, xj[0] - xi[0] + p.ox, xj[1] - xi[1] + p.oy, xj[2] - xi[2] + p.oz);
+    }
+  }
+  c = sum;
+  return true;
+}
+
+void HarmonicSpheres::apply_preconditioner(const double* f, double* z) const {
+  for (size_t i = 0; i < n_; ++i) {
+    const Mat3& m = inverse_blocks_[i];
+    const double* fi = f + 3 * i;
+    double* zi = z + 3 * i;
+    for (int a = 0; a < 3; ++a) zi[a] = m(a, 0) * fi[0] + m(a, 1) * fi[1] + m(a, 2) * fi[2];
+  }
 }
 
 void HarmonicSpheres::shear_to(double gamma, Positions& x) {

@@ -64,6 +64,18 @@ class HarmonicSpheres : public Objective {
   };
   ContactList contacts(const double* x);
 
+  // PCG's preconditioner: per-sphere 3x3 blocks of the contact stiffness at x,
+  //   P_i = sum over contacts j of v''(r) n n^T + shift I,   n = (r_j - r_i) / r,
+  // (the diagonal blocks of the Hessian without the small prestress terms v'/r (1 - n n^T),
+  // which would make them indefinite); shift = preconditioner_shift x eps / sigma_mean^2
+  // keeps spheres with fewer than three contacts (and rattlers) invertible.
+  bool build_preconditioner(const double* x) override;
+  // PCG's Newton trial step: d^T H(x) d summed over the contacts found by the last
+  // energy_forces call (no pass over the pair list), exact when that call was at x.
+  bool curvature(const double* x, const double* d, double& c) const override;
+  void apply_preconditioner(const double* f, double* z) const override;
+  double preconditioner_shift = 1;
+
   // Affine simple shear of box and positions: x += (gamma - gamma_old) z, tilt follows.
   // On a box flip the positions are wrapped into the primary cell and the list rebuilt.
   void shear_to(double gamma, Positions& x);
@@ -84,11 +96,12 @@ class HarmonicSpheres : public Objective {
 
  private:
   void ensure_list(const double* x);
+  struct Scratch;
   template <bool kMono>
   double force_loop(const double* x, double* f);
   template <bool kMono>
   double force_chunk(const double* x, double* f, size_t inner_begin, size_t inner_end, size_t outer_begin,
-                     size_t outer_end, std::vector<int>& touching) const;
+                     size_t outer_end, Scratch& sc) const;
 
   size_t n_;
   Box box_;
@@ -101,10 +114,12 @@ class HarmonicSpheres : public Objective {
   long evaluations_ = 0;
   struct Scratch {  // per thread
     std::vector<int> touching;  // indices of the overlapping pairs
+    size_t touching_inner = 0, touching_all = 0;  // how many inner pairs, and all, of the last call
     std::vector<double> force;  // partial forces (threads > 0)
     double energy = 0;
   };
   std::vector<Scratch> scratch_;
+  std::vector<Mat3> inverse_blocks_;  // P_i^{-1} of the preconditioner
   std::unique_ptr<WorkerPool> pool_;
 };
 

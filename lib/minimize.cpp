@@ -11,10 +11,11 @@ namespace sj {
 Method parse_method(const std::string& name) {
   if (name == "cg") return Method::cg;
   if (name == "fire") return Method::fire;
-  throw UsageError("--min must be cg or fire, not '" + name + "'");
+  if (name == "pcg") return Method::pcg;
+  throw UsageError("--min must be cg, pcg or fire, not '" + name + "'");
 }
 
-const char* method_name(Method m) { return m == Method::cg ? "cg" : "fire"; }
+const char* method_name(Method m) { return m == Method::cg ? "cg" : m == Method::pcg ? "pcg" : "fire"; }
 
 namespace {
 
@@ -145,19 +146,35 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
   // forces (swapped on acceptance, never copied), d the search direction. The loops are
   // fused so that an iteration makes about five passes over the 3N numbers besides the
   // force evaluations.
+  //
+  // Preconditioned (Method::pcg): z = P^{-1} F replaces F in the directions and in
+  // Polak-Ribiere's beta = z.(F - F_old) / z_old.F_old, with P ~ the Hessian rebuilt every
+  // precondition_every iterations; the line search is the same.
   const size_t n = obj.size();
   Evaluator eval{obj};
   std::vector<double>&x = w.position, &x_trial = w.trial_position, &f = w.force, &f_trial = w.trial_force,
-  &d = w.direction;
+  &d = w.direction, &z = w.preconditioned;
   x.assign(x_out, x_out + n);
   for (auto* v : {&x_trial, &f, &f_trial, &d}) v->resize(n);
   MinimizeResult r;
   double energy = eval(x.data(), f);
-  double ff = dot(f, f);
+  const bool pc = o.method == Method::pcg && obj.build_preconditioner(x.data());
+  const bool newton_trial = o.method == Method::pcg || o.newton_trial;
+  if (pc) z.resize(n);
+  // zf = z.F (F.F without a preconditioner): the denominator of the next beta.
+  auto precondition = [&](const std::vector<double>& force) {
+    if (!pc) return dot(force, force);
+    obj.apply_preconditioner(force.data(), z.data());
+    return dot(z, force);
+  };
+  double ff = dot(f, f), zf = precondition(f);
   const double ftol2 = o.ftol * o.ftol;
-  d = f;
-  double g0 = -ff, dmax = max_norm3(d);
-  double alpha_guess = 0.1;  // harmonic contacts have unit stiffness: a ~ 1 / (contacts)
+  auto steepest = [&]() {  // d = P^{-1} F (F without a preconditioner)
+    d = pc ? z : f;
+  };
+  steepest();
+  double g0 = -zf, dmax = max_norm3(d);
+  double alpha_guess = pc ? 1.0 : 0.1;  // harmonic contacts have unit stiffness: a ~ 1 / (contacts)
   int failures = 0;
   while (ff > ftol2) {
     if (r.iterations >= o.max_iterations) {
@@ -168,18 +185,22 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
     const double line_tol =
         (o.tighten_after > 0 && r.iterations > o.tighten_after) ? std::min(o.line_tol, o.tight_line_tol) : o.line_tol;
     if (!(g0 < 0)) {  // not a descent direction: restart along the force
-      d = f;
-      g0 = -ff, dmax = max_norm3(d);
+      steepest();
+      g0 = -zf, dmax = max_norm3(d);
     }
     const double alpha_cap = o.max_displacement / dmax;
+    // The first trial: the Newton step -g0 / (d^T H d) along d where the curvature is
+    // known and positive (exact for a quadratic), otherwise the last accepted step.
+    double a_start = alpha_guess, curv = 0;
+    if (newton_trial && obj.curvature(x.data(), d.data(), curv) && curv > 0) a_start = -g0 / curv;
     const LineResult line =
-        linemin_secant(eval, x, d, g0, std::min(alpha_guess, alpha_cap), alpha_cap, line_tol, x_trial, f_trial);
+        linemin_secant(eval, x, d, g0, std::min(a_start, alpha_cap), alpha_cap, line_tol, x_trial, f_trial);
     if (!line.accepted && !(std::abs(line.g) < std::abs(g0))) {
       // No progress along d: restart along the force. Three times in a row means
       // round-off has the last word.
-      d = f;
-      g0 = -ff, dmax = max_norm3(d);
-      alpha_guess = 0.1;
+      steepest();
+      g0 = -zf, dmax = max_norm3(d);
+      alpha_guess = pc ? 1.0 : 0.1;
       if (++failures >= 3) {
         r.stopped = "line search made no progress (round-off floor of the forces)";
         break;
@@ -190,12 +211,21 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
     alpha_guess = line.a;
     energy = line.energy;
     x.swap(x_trial);
-    // Polak-Ribiere+: beta = max(0, F.(F - F_old) / F_old.F_old); f_trial is the new force.
-    const double ff_new = dot(f_trial, f_trial), f_fold = dot(f_trial, f);
-    const double beta = (r.iterations % (long)n == 0) ? 0.0 : std::max(0.0, (ff_new - f_fold) / ff);
-    ff = ff_new;
+    if (pc && o.precondition_every > 0 && r.iterations % o.precondition_every == 0) obj.build_preconditioner(x.data());
+    // Polak-Ribiere+: beta = max(0, z.(F - F_old) / z_old.F_old); f_trial is the new force.
+    const double ff_new = dot(f_trial, f_trial);
+    double zf_new, zf_old;
+    if (pc) {
+      zf_new = precondition(f_trial);
+      zf_old = dot(z, f);
+    } else {
+      zf_new = ff_new, zf_old = dot(f_trial, f);
+    }
+    const double beta = (r.iterations % (long)n == 0) ? 0.0 : std::max(0.0, (zf_new - zf_old) / zf);
+    ff = ff_new, zf = zf_new;
     f.swap(f_trial);
-    for (size_t k = 0; k < n; ++k) d[k] = f[k] + beta * d[k];
+    const std::vector<double>& s = pc ? z : f;
+    for (size_t k = 0; k < n; ++k) d[k] = s[k] + beta * d[k];
     g0 = -dot(f, d);
     dmax = max_norm3(d);
   }
@@ -217,8 +247,8 @@ MinimizeResult minimize_fire(Objective& obj, double* x, const MinimizeOptions& o
   MinimizeResult r;
   double energy = eval(x, f);
   const double ftol2 = o.ftol * o.ftol;
-  const int n_delay = 5;
-  const double f_inc = 1.1, f_dec = 0.5, alpha_start = 0.25, f_alpha = 0.99;
+  const int n_delay = o.fire_n_delay;
+  const double f_inc = o.fire_f_inc, f_dec = o.fire_f_dec, alpha_start = o.fire_alpha_start, f_alpha = o.fire_f_alpha;
   const double dt_min = 0.02 * o.fire_dt;
   double dt = o.fire_dt, alpha = alpha_start, ff = dot(f, f);
   long positive = 0;
@@ -266,8 +296,8 @@ MinimizeResult minimize_fire(Objective& obj, double* x, const MinimizeOptions& o
 
 MinimizeResult minimize(Objective& objective, double* x, const MinimizeOptions& options, MinimizeWorkspace& work) {
   if (!(options.ftol > 0)) throw UsageError("the force tolerance must be positive");
-  return options.method == Method::cg ? minimize_cg(objective, x, options, work)
-                                      : minimize_fire(objective, x, options, work);
+  return options.method == Method::fire ? minimize_fire(objective, x, options, work)
+                                        : minimize_cg(objective, x, options, work);
 }
 
 MinimizeResult minimize(Objective& objective, double* x, const MinimizeOptions& options) {

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   Cli cli("aqs-shear", "[options] [FILE] [-o OUT]",
           "Athermal quasistatic shear of harmonic spheres, v(r) = eps/2 (1 - r/sigma)^2 for r < sigma,\n"
           "in a Lees-Edwards box sheared in xz (x velocity grows with z). Each step: affine strain\n"
-          "--dgamma, then minimisation (--min cg or fire) until |F|_2, the 2-norm of the 3N force\n"
+          "--dgamma, then minimisation (--min cg, pcg or fire) until |F|_2, the 2-norm of the 3N force\n"
           "vector, is at most --ftol. Stress is sigma_xz = (1/V) dU/dgamma (positive in steady shear),\n"
           "recorded before minimisation (as in the paper) and after. Contacts: r < sigma (force-bearing)\n"
           "and r < sigma + --tol (geometric). --until-steady stops at the steady state: windows of\n"
@@ -45,7 +45,9 @@ int main(int argc, char** argv) {
       .physics_flag("until-steady", "stop when the steady state is detected (at most --strain)")
       .physics_option("steady-window", "W", "0.25", "strain per window of the steady-state test")
       .physics_option("steady-passes", "K", "2", "consecutive agreeing window pairs that make a steady state")
-      .physics_option("min", "METHOD", "cg", "minimiser: cg (Polak-Ribiere+, force-only line search) or fire (FIRE 2.0)")
+      .physics_option("min", "METHOD", "cg",
+                      "minimiser: cg (Polak-Ribiere+, force-only line search), pcg (CG preconditioned by "
+                      "contact-stiffness blocks, with Newton trial steps) or fire (FIRE 2.0)")
       .physics_option("ftol", "F", "1e-10", "force tolerance on |F|_2, the 2-norm of the 3N force vector")
       .option("max-iterations", "N", "200000", "minimiser iterations per step before giving up")
       .physics_option("line-tol", "ETA", "0.1", "CG line search: stop when |F.d| <= ETA |F0.d|")

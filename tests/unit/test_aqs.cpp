@@ -170,6 +170,85 @@ TEST(Minimize, FireAndCgLandInTheSameJammedMinimum) {
   EXPECT_EQ(m[0].overlapping, m[1].overlapping);
 }
 
+TEST(Minimize, PcgLandsInTheSameJammedMinimumAsCg) {
+  // The preconditioned CG with Newton trial steps reaches the minimum CG reaches from the
+  // same perturbed jammed start (phi = 0.66, N = 128): energy, pressure and stress agree to
+  // 1e-10 relative and the contacts are the same ones.
+  Jammed j = jammed(128, 0.66, 41);
+  Rng rng(3, "perturb");
+  for (auto& r : j.x) r += 1e-3 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+  Measures m[2];
+  long evaluations[2];
+  for (int k = 0; k < 2; ++k) {
+    Positions x = j.x;
+    HarmonicSpheres sys(j.box, x, j.d, 1, 1e-5, 0.1);
+    MinimizeOptions o;
+    o.method = k == 0 ? Method::cg : Method::pcg;
+    o.ftol = 1e-14;
+    const MinimizeResult r = minimize(sys, data(x), o);
+    ASSERT_TRUE(r.converged) << method_name(o.method) << ": " << r.stopped << " at " << r.residual;
+    EXPECT_LE(r.residual, 1e-14);
+    m[k] = sys.measure(data(x), 1e-5);
+    evaluations[k] = r.evaluations;
+  }
+  ASSERT_GT(m[0].energy, 1e-4);
+  EXPECT_NEAR(m[0].energy, m[1].energy, 1e-10 * m[0].energy);
+  EXPECT_NEAR(m[0].pressure, m[1].pressure, 1e-10 * m[0].pressure);
+  EXPECT_NEAR(m[0].stress(0, 2), m[1].stress(0, 2), 1e-10 * m[0].pressure);
+  EXPECT_EQ(m[0].overlapping, m[1].overlapping);
+  EXPECT_LT(evaluations[1], evaluations[0]) << "PCG should need fewer force evaluations than CG here";
+}
+
+TEST(Harmonic, CurvatureIsTheSecondDerivativeOfTheEnergyAlongD) {
+  // d^T H d from the contacts of the last force call against the central difference of the
+  // directional force, -(F(x + h d) - F(x - h d)).d / 2h, in a polydisperse overlapping state.
+  Jammed j = jammed(64, 0.7, 7);
+  std::vector<double> diam(64);
+  for (size_t i = 0; i < 64; ++i) diam[i] = 1 + 0.2 * (double)(i % 3) / 2;
+  HarmonicSpheres sys(j.box, j.x, diam, 1, 0, 0.1);
+  Rng rng(4, "direction");
+  std::vector<double> d(192), f(192), fp(192), fm(192);
+  for (double& v : d) v = rng.uniform(-1, 1);
+  std::vector<double> x(data(j.x), data(j.x) + 192), xp = x, xm = x;
+  const double h = 1e-6;
+  for (size_t k = 0; k < 192; ++k) xp[k] += h * d[k], xm[k] -= h * d[k];
+  sys.energy_forces(xp.data(), fp.data());
+  sys.energy_forces(xm.data(), fm.data());
+  double fd = 0;
+  for (size_t k = 0; k < 192; ++k) fd -= (fp[k] - fm[k]) * d[k] / (2 * h);
+  sys.energy_forces(x.data(), f.data());
+  double c = 0;
+  ASSERT_TRUE(sys.curvature(x.data(), d.data(), c));
+  ASSERT_GT(std::abs(c), 1.0);
+  EXPECT_NEAR(c, fd, 1e-6 * std::abs(c));
+}
+
+TEST(Minimize, PcgFallsBackWhereTheHessianIsIndefinite) {
+  // A ring of three spheres through a periodic box 2.7 long in x (overlaps 0.1), the
+  // middle one displaced by 1e-3 sideways: the force pushes it further out, along a
+  // direction of negative curvature (the prestress term), so the Newton trial step is
+  // refused and the line search takes plain CG's steps. PCG still reaches |F|_2 <= 1e-12
+  // in the buckled (zig-zag) state, at lower energy.
+  Box box(2.7, 10, 10, 0, 0, 0);
+  Positions x = {Vec3(0.45, 5, 5), Vec3(1.35, 5 + 1e-3, 5), Vec3(2.25, 5, 5)};
+  std::vector<double> d(3, 1.0);
+  HarmonicSpheres sys(box, x, d, 1, 0, 0.1);
+  std::vector<double> f(9);
+  const double e0 = sys.energy_forces(data(x), f.data());
+  ASSERT_GT(f[4], 0);  // the middle sphere is pushed out sideways
+  double c = 0;
+  ASSERT_TRUE(sys.curvature(data(x), f.data(), c));
+  EXPECT_LT(c, 0);  // indefinite along the force
+  MinimizeOptions o;
+  o.method = Method::pcg;
+  o.ftol = 1e-12;
+  const MinimizeResult r = minimize(sys, data(x), o);
+  EXPECT_TRUE(r.converged) << r.stopped;
+  EXPECT_LE(r.residual, 1e-12);
+  EXPECT_LT(r.energy, 0.5 * e0);
+  EXPECT_GT(std::abs(x[1][1] - 0.5 * (x[0][1] + x[2][1])), 0.1);  // buckled out of line
+}
+
 TEST(Minimize, CgConvergesAtZeroEnergyOnForcesAlone) {
   // Overlaps of 1e-9: energies ~1e-18 per contact, where energy-based line searches give
   // up. The force-only line search reaches |F|_2 <= 1e-16 in a handful of iterations.
