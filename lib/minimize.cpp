@@ -158,9 +158,19 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
   for (auto* v : {&x_trial, &f, &f_trial, &d}) v->resize(n);
   MinimizeResult r;
   double energy = eval(x.data(), f);
-  const bool pc = o.method == Method::pcg && obj.build_preconditioner(x.data());
-  const bool newton_trial = o.method == Method::pcg || o.newton_trial;
-  if (pc) z.resize(n);
+  // PCG starts as plain CG while |F|_2 > pcg_below (so that the path towards the basin is
+  // CG's: where the affine step opens contacts, the two paths can end in different minima),
+  // then switches once.
+  const double ftol2 = o.ftol * o.ftol;
+  bool pcg_pending = o.method == Method::pcg;
+  bool pc = false, newton_trial = o.newton_trial;
+  auto switch_to_pcg = [&]() {
+    pcg_pending = false;
+    newton_trial = true;
+    pc = obj.build_preconditioner(x.data());
+    if (pc) z.resize(n);
+  };
+  if (pcg_pending && dot(f, f) <= o.pcg_below * o.pcg_below) switch_to_pcg();
   // zf = z.F (F.F without a preconditioner): the denominator of the next beta.
   auto precondition = [&](const std::vector<double>& force) {
     if (!pc) return dot(force, force);
@@ -168,7 +178,6 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
     return dot(z, force);
   };
   double ff = dot(f, f), zf = precondition(f);
-  const double ftol2 = o.ftol * o.ftol;
   auto steepest = [&]() {  // d = P^{-1} F (F without a preconditioner)
     d = pc ? z : f;
   };
@@ -212,6 +221,16 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
     energy = line.energy;
     x.swap(x_trial);
     if (pc && o.precondition_every > 0 && r.iterations % o.precondition_every == 0) obj.build_preconditioner(x.data());
+    if (pcg_pending && dot(f_trial, f_trial) <= o.pcg_below * o.pcg_below) {
+      // Switch: restart along P^{-1} F at the new point.
+      f.swap(f_trial);
+      switch_to_pcg();
+      ff = dot(f, f), zf = precondition(f);
+      steepest();
+      g0 = -zf, dmax = max_norm3(d);
+      alpha_guess = 1.0;
+      continue;
+    }
     // Polak-Ribiere+: beta = max(0, z.(F - F_old) / z_old.F_old); f_trial is the new force.
     const double ff_new = dot(f_trial, f_trial);
     double zf_new, zf_old;

@@ -19,6 +19,7 @@
 // preconditioner, the search and the directions fall back to those of plain CG.
 #pragma once
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -65,7 +66,10 @@ struct MinimizeOptions {
   // gives the curvature (PCG always does): near a minimum the search then needs one force
   // evaluation instead of about 1.5.
   bool newton_trial = false;
-  long precondition_every = 50;  // PCG: rebuild the preconditioner every this many iterations
+  long precondition_every = 50;
+  // PCG: plain CG until |F|_2 <= pcg_below, then PCG (infinity: PCG from the start; below
+  // ftol: plain CG throughout). Not on the aqs-shear command line yet.
+  double pcg_below = std::numeric_limits<double>::infinity();  // PCG: rebuild the preconditioner every this many iterations
 };
 
 struct MinimizeResult {

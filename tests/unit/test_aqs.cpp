@@ -171,32 +171,58 @@ TEST(Minimize, FireAndCgLandInTheSameJammedMinimum) {
 }
 
 TEST(Minimize, PcgLandsInTheSameJammedMinimumAsCg) {
-  // The preconditioned CG with Newton trial steps reaches the minimum CG reaches from the
-  // same perturbed jammed start (phi = 0.66, N = 128): energy, pressure and stress agree to
-  // 1e-10 relative and the contacts are the same ones.
+  // The preconditioned CG with Newton trial steps, from the start and after CG has brought
+  // |F|_2 to 1e-6, reaches the minimum CG reaches from the same perturbed jammed start
+  // (phi = 0.66, N = 128): energy, pressure and stress agree to 1e-10 relative and the
+  // contacts are the same ones.
   Jammed j = jammed(128, 0.66, 41);
   Rng rng(3, "perturb");
   for (auto& r : j.x) r += 1e-3 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-  Measures m[2];
-  long evaluations[2];
-  for (int k = 0; k < 2; ++k) {
+  Measures m[3];
+  long evaluations[3];
+  for (int k = 0; k < 3; ++k) {
     Positions x = j.x;
     HarmonicSpheres sys(j.box, x, j.d, 1, 1e-5, 0.1);
     MinimizeOptions o;
     o.method = k == 0 ? Method::cg : Method::pcg;
+    if (k == 2) o.pcg_below = 1e-6;
     o.ftol = 1e-14;
     const MinimizeResult r = minimize(sys, data(x), o);
-    ASSERT_TRUE(r.converged) << method_name(o.method) << ": " << r.stopped << " at " << r.residual;
+    ASSERT_TRUE(r.converged) << k << ": " << r.stopped << " at " << r.residual;
     EXPECT_LE(r.residual, 1e-14);
     m[k] = sys.measure(data(x), 1e-5);
     evaluations[k] = r.evaluations;
   }
   ASSERT_GT(m[0].energy, 1e-4);
-  EXPECT_NEAR(m[0].energy, m[1].energy, 1e-10 * m[0].energy);
-  EXPECT_NEAR(m[0].pressure, m[1].pressure, 1e-10 * m[0].pressure);
-  EXPECT_NEAR(m[0].stress(0, 2), m[1].stress(0, 2), 1e-10 * m[0].pressure);
-  EXPECT_EQ(m[0].overlapping, m[1].overlapping);
-  EXPECT_LT(evaluations[1], evaluations[0]) << "PCG should need fewer force evaluations than CG here";
+  for (int k = 1; k < 3; ++k) {
+    EXPECT_NEAR(m[0].energy, m[k].energy, 1e-10 * m[0].energy) << k;
+    EXPECT_NEAR(m[0].pressure, m[k].pressure, 1e-10 * m[0].pressure) << k;
+    EXPECT_NEAR(m[0].stress(0, 2), m[k].stress(0, 2), 1e-10 * m[0].pressure) << k;
+    EXPECT_EQ(m[0].overlapping, m[k].overlapping) << k;
+    EXPECT_LT(evaluations[k], evaluations[0]) << k << ": PCG should need fewer force evaluations than CG here";
+  }
+}
+
+TEST(Minimize, PcgThatNeverSwitchesIsCg) {
+  // pcg_below under ftol: PCG never starts, and the run is CG's to the last bit.
+  Jammed j = jammed(64, 0.66, 8);
+  Rng rng(6, "perturb");
+  for (auto& r : j.x) r += 1e-3 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+  Positions x[2] = {j.x, j.x};
+  MinimizeResult r[2];
+  for (int k = 0; k < 2; ++k) {
+    HarmonicSpheres sys(j.box, x[k], j.d, 1, 1e-5, 0.1);
+    MinimizeOptions o;
+    o.ftol = 1e-12;
+    o.method = k == 0 ? Method::cg : Method::pcg;
+    o.pcg_below = 1e-13;
+    r[k] = minimize(sys, data(x[k]), o);
+  }
+  ASSERT_TRUE(r[0].converged);
+  EXPECT_EQ(r[0].iterations, r[1].iterations);
+  EXPECT_EQ(r[0].evaluations, r[1].evaluations);
+  EXPECT_EQ(r[0].residual, r[1].residual);
+  for (size_t i = 0; i < j.x.size(); ++i) EXPECT_EQ(x[0][i], x[1][i]) << i;
 }
 
 TEST(Harmonic, CurvatureIsTheSecondDerivativeOfTheEnergyAlongD) {
