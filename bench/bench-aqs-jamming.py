@@ -13,8 +13,9 @@ Runs: STEPS steps of d_gamma with |F|_2 <= FTOL, `--min METHODS` (space-separate
 LAMMPS (scripts/lammps_aqs.py) on the phi = 0.64 row when /usr/bin/lmp exists.
 
 The last column compares each method's states with the first method's (the reference, cg):
-the largest |stress after - reference| / |reference| over the steps ("same state" when it is
-~1e-8 or below; a different minimum after some step shows as ~1e-2 ... 1).
+the largest |stress after - reference| over the steps, relative to the largest |reference|
+("same state" when it is ~1e-8 or below; a different minimum after some step shows as
+~1e-2 ... 1; unjammed runs with zero reference stress: the absolute difference).
 
 Environment: STEPS (20), FTOL (1e-12), METHODS ("cg pcg"), PHIS ("0.45 0.50 0.54 0.58 0.61 0.64"),
 DGAMMAS ("5e-5 5e-7 5e-9 5e-12"), LAMMPS (1: run it), QUICK=1 (N = 500, 5 steps).
@@ -118,8 +119,11 @@ def per_step(method, start, dgamma):
 
 
 def deviation(stress, reference):
-    """Largest relative difference of the shear stress after minimisation, over the steps."""
-    return float(np.max(np.abs(stress - reference) / np.abs(reference)))
+    """Largest difference of the shear stress after minimisation over the steps, relative to
+    the largest |reference| of the run (unjammed runs, whose reference is zero: absolute)."""
+    scale = np.max(np.abs(reference))
+    d = float(np.max(np.abs(stress - reference)))
+    return "%.1e" % (d / scale) if scale > 0 else "%.1e abs" % d
 
 
 def lammps(start, dgamma):
@@ -147,7 +151,7 @@ def main():
         for m in METHODS:
             e, ms, z, _, stress = per_step(m, starts[phi], "5e-5")
             ref = stress if ref is None else ref
-            print("| %.2f | %s | %s | %.3f | %.0f | %.1f | %.1e |" % (phi, kind, m, z, e, ms, deviation(stress, ref)))
+            print("| %.2f | %s | %s | %.3f | %.0f | %.1f | %s |" % (phi, kind, m, z, e, ms, deviation(stress, ref)))
         if LAMMPS and starts[phi] == jam:
             e, ms = lammps(jam, "5e-5")
             print("| %.2f | %s | LAMMPS (CG, forcezero) | - | %.0f | %.1f |" % (phi, kind, e, ms))
@@ -162,7 +166,7 @@ def main():
         for m in METHODS:
             e, ms, _, _, stress = per_step(m, jam, dg)
             ref = stress if ref is None else ref
-            print("| %s | %s | %.0f | %.1f | %.1e |" % (dg, m, e, ms, deviation(stress, ref)))
+            print("| %s | %s | %.0f | %.1f | %s |" % (dg, m, e, ms, deviation(stress, ref)))
     print()
 
 
