@@ -139,15 +139,18 @@ print(np.median(d['evaluations']) < 20, d['evaluations'].mean() < 25, d['contact
   assert_output "steady state True"
 }
 
-@test "aqs-shear: FIRE and CG give the same first steps on a jammed packing" {
-  for m in cg fire; do
+@test "aqs-shear: FIRE, PCG and CG give the same first steps on a jammed packing" {
+  for m in cg fire pcg; do
     t aqs-shear --min $m --dgamma 1e-6 --strain 1e-5 --ftol 1e-13 "$FIX/jammed066.h5" -o $m.h5 --series $m.csv 2>/dev/null
   done
   run -0 $PY -c "
 import numpy as np
-a, b = (np.genfromtxt(m + '.csv', delimiter=',', names=True, skip_header=1) for m in ('cg', 'fire'))
-print(np.allclose(a['shear_stress'], b['shear_stress'], rtol=1e-8, atol=1e-14), np.allclose(a['energy'], b['energy'], rtol=1e-8))"
-  assert_output "True True"
+a = np.genfromtxt('cg.csv', delimiter=',', names=True, skip_header=1)
+for m in ('fire', 'pcg'):
+    b = np.genfromtxt(m + '.csv', delimiter=',', names=True, skip_header=1)
+    print(m, np.allclose(a['shear_stress'], b['shear_stress'], rtol=1e-8, atol=1e-14), np.allclose(a['energy'], b['energy'], rtol=1e-8))"
+  assert_line "fire True True"
+  assert_line "pcg True True"
 }
 
 @test "aqs-shear: agrees with LAMMPS on the first steps from the same jammed start (oracle)" {
