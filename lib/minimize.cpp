@@ -183,7 +183,8 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
   };
   steepest();
   double g0 = -zf, dmax = max_norm3(d);
-  double alpha_guess = pc ? 1.0 : 0.1;  // harmonic contacts have unit stiffness: a ~ 1 / (contacts)
+  // Harmonic contacts have unit stiffness: a ~ 1 / (contacts) along F, ~1 along P^{-1} F.
+  double alpha_guess = pc ? 1.0 : 0.1;
   int failures = 0;
   while (ff > ftol2) {
     if (r.iterations >= o.max_iterations) {
@@ -193,7 +194,7 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
     ++r.iterations;
     const double line_tol =
         (o.tighten_after > 0 && r.iterations > o.tighten_after) ? std::min(o.line_tol, o.tight_line_tol) : o.line_tol;
-    if (!(g0 < 0)) {  // not a descent direction: restart along the force
+    if (!(g0 < 0)) {  // not a descent direction: restart along the (preconditioned) force
       steepest();
       g0 = -zf, dmax = max_norm3(d);
     }
@@ -205,7 +206,7 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
     const LineResult line =
         linemin_secant(eval, x, d, g0, std::min(a_start, alpha_cap), alpha_cap, line_tol, x_trial, f_trial);
     if (!line.accepted && !(std::abs(line.g) < std::abs(g0))) {
-      // No progress along d: restart along the force. Three times in a row means
+      // No progress along d: restart along the (preconditioned) force. Three times in a row means
       // round-off has the last word.
       steepest();
       g0 = -zf, dmax = max_norm3(d);
@@ -233,14 +234,15 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
     }
     // Polak-Ribiere+: beta = max(0, z.(F - F_old) / z_old.F_old); f_trial is the new force.
     const double ff_new = dot(f_trial, f_trial);
-    double zf_new, zf_old;
+    // zf_new = z.F and z_fold = z.F_old with the new z (z = F without a preconditioner).
+    double zf_new, z_fold;
     if (pc) {
       zf_new = precondition(f_trial);
-      zf_old = dot(z, f);
+      z_fold = dot(z, f);
     } else {
-      zf_new = ff_new, zf_old = dot(f_trial, f);
+      zf_new = ff_new, z_fold = dot(f_trial, f);
     }
-    const double beta = (r.iterations % (long)n == 0) ? 0.0 : std::max(0.0, (zf_new - zf_old) / zf);
+    const double beta = (r.iterations % (long)n == 0) ? 0.0 : std::max(0.0, (zf_new - z_fold) / zf);
     ff = ff_new, zf = zf_new;
     f.swap(f_trial);
     const std::vector<double>& s = pc ? z : f;
