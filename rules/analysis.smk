@@ -39,8 +39,8 @@ rule freevol:
     output: "results/analysis/%s/freevol.csv" % POINT
     log: "logs/analysis/%s/freevol.log" % POINT
     benchmark: "benchmarks/analysis/%s/freevol.tsv" % POINT
-    params: frames=point_frames
-    shell: "freevol --frames {params.frames} --format csv {input} -o {output} 2> {log}"
+    params: frames=point_frames, max_error=FREEVOL_MAX_ERROR
+    shell: "freevol --frames {params.frames} --max-error {params.max_error} --format csv {input} -o {output} 2> {log}"
 
 rule table1:
     input:

@@ -256,6 +256,12 @@ def aqs_minutes(n, phi, steps):
     dens = 4.0 if float(phi) > 0.60 else 2.0 if float(phi) > 0.58 else 1.0
     return max(10, int(3 * steps * 8e-3 * (int(n) / 2000) ** 1.1 * dens / 60))
 
+# freevol's accuracy bound for the figures: its error measures (the s_f = -dv_f/dsigma check
+# and the change of v_f under a translation) reach 1e-3 .. 1e-2 on jammed packings at
+# pressure 1e12 (cell vertices rounded at 1e-16 of the box; issue 12), harmless for P(v_f)
+# over ten decades, so the workflow accepts up to 0.1; every file records the measures.
+FREEVOL_MAX_ERROR = 0.1
+
 # Functions of the rule files, kept here so that rule files hold rules only (snakemake --lint).
 
 # --- Initial states (rules/initial_states.smk): the route by density

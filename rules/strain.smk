@@ -44,7 +44,8 @@ rule strain_freevol:
     output: "results/strain/N{n}/phi{phi}/gamma{gamma}/freevol.csv"
     log: "logs/strain/N{n}/phi{phi}/gamma{gamma}_freevol.log"
     benchmark: "benchmarks/strain/N{n}/phi{phi}/gamma{gamma}_freevol.tsv"
-    shell: "freevol --frames all --format csv {input} -o {output} 2> {log}"
+    params: max_error=FREEVOL_MAX_ERROR
+    shell: "freevol --frames all --max-error {params.max_error} --format csv {input} -o {output} 2> {log}"
 
 rule figure_1:  # Fig. 1 (a-d): g(r) near contact, second peak, P(Z), P(v_f) along the strain
     input:
@@ -80,4 +81,5 @@ rule jammed_freevol:
     input: expand("results/jammed/N{{n}}/seed{seed}.h5", seed=SEEDS)
     output: "results/jammed/N{n}/freevol.csv"
     log: "logs/jammed/N{n}_freevol.log"
-    shell: "freevol --format csv {input} -o {output} 2> {log}"
+    params: max_error=FREEVOL_MAX_ERROR
+    shell: "freevol --max-error {params.max_error} --format csv {input} -o {output} 2> {log}"

@@ -6,7 +6,8 @@ cli.real("tl") would otherwise show only as an internal error when that line run
 
 Reads the sources, runs nothing. For each tools/X.cpp:
   declared  the Cli built-ins, .option/.flag/.physics_option/.physics_flag/.alias names,
-            output_options() (output, format), input_options() (allow-incomplete);
+            output_options() (output, format), input_options() (allow-incomplete), and
+            what the lib/ functions the tool calls declare (dem_model_options);
   looked up the literal names in cli.str/real/integer/has/on("NAME") and
             positive_real/positive_integer(cli, "NAME") in the tool, plus those looked up by
             every lib/ function the tool calls (read_input: allow-incomplete, contact_tolerance:
@@ -83,9 +84,25 @@ def lib_lookups(repo):
     return found
 
 
+def lib_declarations(repo):
+    """Function name -> option names it declares, for lib/ functions that declare options on the
+    Cli they are given (dem_model_options: the contact-model options of both DEM tools)."""
+    found = {}
+    lib = os.path.join(repo, "lib")
+    for f in sorted(os.listdir(lib)):
+        if f.endswith(".cpp"):
+            text = open(os.path.join(lib, f)).read()
+            for fn, start, end in function_bodies(text):
+                declared = {n for n, _ in names(DECLARE, text[start:end])}
+                if declared:
+                    found.setdefault(fn, set()).update(declared)
+    return found
+
+
 def main():
     repo = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
     helpers = lib_lookups(repo)
+    declaring = lib_declarations(repo)
     tools_dir = os.path.join(repo, "tools")
     problems, checked, tools = [], 0, 0
     for f in sorted(os.listdir(tools_dir)):
@@ -99,6 +116,9 @@ def main():
             declared |= {"output", "format"}
         if "input_options()" in text:
             declared |= {"allow-incomplete"}
+        for fn, decl in declaring.items():
+            if re.search(r"\b%s\s*\(" % re.escape(fn), text):
+                declared |= decl
         wanted = [(n, "tools/" + f, line_of(text, p)) for n, p in names(LOOKUP, text)]
         for fn, uses in helpers.items():
             if re.search(r"\b%s\s*\(" % re.escape(fn), text):
