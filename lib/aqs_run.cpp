@@ -181,6 +181,91 @@ namespace {
 json estimate_json(const Estimate& e) { return json{{"mean", e.mean}, {"error", e.error}, {"samples", e.samples}}; }
 }  // namespace
 
+Cli& aqs_run_options(Cli& cli) {
+  return cli
+      .physics_option("dgamma", "DG", "5e-5", "strain step (down to ~1e-13 at N = 2000)")
+      .physics_option("strain", "S", "1", "total strain to apply in this run")
+      .physics_flag("until-steady", "stop when the steady state is detected (at most --strain)")
+      .physics_option("steady-window", "W", "0.25", "strain per window of the steady-state test")
+      .physics_option("steady-passes", "K", "2", "consecutive agreeing window pairs that make a steady state")
+      .physics_option("min", "METHOD", "cg",
+                      "minimiser: cg (Polak-Ribiere+, force-only line search), pcg (CG preconditioned by "
+                      "contact-stiffness blocks, with Newton trial steps) or fire (FIRE 2.0)")
+      .physics_option("ftol", "F", "1e-10", "force tolerance on |F|_2, the 2-norm of the 3N force vector")
+      .option("max-iterations", "N", "200000", "minimiser iterations per step before giving up")
+      .physics_option("line-tol", "ETA", "0.1", "CG line search: stop when |F.d| <= ETA |F0.d|")
+      .physics_option("fire-dt", "DT", "0.1", "FIRE initial time step")
+      .physics_option("fire-dt-max", "DT", "1", "FIRE largest time step")
+      .physics_option("tol", "TOL", "1e-5", "geometric contact tolerance: r < sigma + TOL")
+      .physics_option("eps", "EPS", "1", "harmonic energy scale")
+      .physics_option("threads", "T", "1", "threads for force evaluations (2 pays for one long run on idle cores)")
+      .physics_option("skin", "S", "0.05", "Verlet skin (performance only: results do not depend on it)")
+      .physics_option("record-every", "K", "1", "record the time series every K steps")
+      .physics_option("snapshot-every", "S", "0", "store a frame every S strain (0: only the final state)")
+      .physics_option("snapshot-from", "S", "0", "store snapshots only from strain S of this run on (the steady part)")
+      .physics_option("contacts", "TOL", "", "at the end: scale diameters by 1 + TOL, minimise, write contact forces");
+}
+
+Frame aqs_frame(const AqsShear& aqs, const HarmonicSpheres& system, const Positions& x) {
+  Frame f;
+  f.step = aqs.steps();
+  f.time = system.box().shear_strain();
+  f.box = system.box();
+  f.position = x;
+  return f;
+}
+
+AqsRecorder::AqsRecorder(ParticleData& base, const AqsRunSettings& s, double strain0, bool resumed, size_t n)
+    : base_(base),
+      record_every_(s.record_every),
+      n_(n),
+      z_col_(aqs_column("contact_number_geometric")),
+      stress_col_(aqs_column("shear_stress_before")),
+      steady_(s.steady, {"contact_number_geometric", "shear_stress_before"}, strain0) {
+  if (resumed && base.observables.count(aqs_columns()[0])) {
+    const Series& z = base.observables.at("contact_number_geometric");
+    const Series& sb = base.observables.at("shear_stress_before");
+    for (size_t k = 0; k < z.size(); ++k) steady_.add(z.time[k], {z.value[k], sb.value[k]});
+  }
+}
+
+void AqsRecorder::add(const AqsStep& st) {
+  evaluations += st.min.evaluations, iterations += st.min.iterations;
+  if (st.min.residual >= worst_residual) worst_residual = st.min.residual, worst_step = st.step;
+  if (st.step % record_every_ != 0) return;
+  const std::vector<double> r = aqs_row(st, n_);
+  for (size_t c = 0; c < aqs_columns().size(); ++c) base_.observables[aqs_columns()[c]].push(st.step, st.strain, r[c]);
+  steady_.add(st.strain, {r[z_col_], r[stress_col_]});
+}
+
+json AqsRecorder::error_json(const AqsRunSettings& s) const {
+  return json{{"measure", "|F|_2 after minimisation (2-norm of the 3N force vector), worst step"},
+              {"ftol", s.aqs.min.ftol},
+              {"max_residual", worst_residual},
+              {"worst_step", worst_step},
+              {"steady_state", steady_state_json(steady_)}};
+}
+
+json AqsRecorder::work_json(const AqsRunSettings& s, long steps, long list_builds) const {
+  return json{{"steps", steps},           {"evaluations", evaluations},
+              {"iterations", iterations}, {"list_builds", list_builds},
+              {"n", n_},                  {"method", method_name(s.aqs.min.method)},
+              {"threads", s.threads}};
+}
+
+SnapshotSchedule::SnapshotSchedule(const AqsRunSettings& s, long steps_now)
+    : stride_(snapshot_stride(s.snapshot_every, s.dgamma)),
+      next_(stride_ ? (steps_now / stride_ + 1) * stride_ : 0),
+      dgamma_(s.dgamma),
+      from_(s.snapshot_from) {}
+
+bool SnapshotSchedule::due(long steps_done, long steps_total) {
+  if (!stride_ || steps_done != next_) return false;
+  next_ += stride_;
+  const bool steady_part = (double)steps_done * dgamma_ >= from_ * (1 - 1e-12);
+  return steps_done < steps_total && steady_part;
+}
+
 json steady_state_json(const SteadyStateDetector& steady) {
   const SteadyRule& r = steady.rule();
   json j{{"rule", {{"window", r.window}, {"blocks", r.blocks}, {"sigmas", r.sigmas}, {"passes", r.passes},

@@ -9,6 +9,7 @@
 // them on the command line; every record of the chain carries them.
 #pragma once
 #include "aqs.hpp"
+#include "cli.hpp"
 #include "particles.hpp"
 #include "steady_state.hpp"
 
@@ -29,6 +30,9 @@ struct AqsRunSettings {
   double eps = 1, skin = 0.05;
   int threads = 1;
 };
+// Declares the options aqs_run_settings reads (the physics options of a chain, marked
+// physics where declared, and --max-iterations), on aqs-shear's Cli.
+Cli& aqs_run_options(Cli& cli);
 // From option values as Cli::effective() holds them (text for valued options, booleans for
 // switches; numbers are accepted too). UsageError naming the option when out of range.
 AqsRunSettings aqs_run_settings(const json& values);
@@ -78,6 +82,45 @@ std::vector<double> aqs_row(const AqsStep& s, size_t n);
 
 // The steady-state detector's verdict and rule as a JSON record (summary and file).
 json steady_state_json(const SteadyStateDetector& steady);
+
+// What a run records of its steps: every record_every-th step as a row of the time series
+// (the observables of `base`), the steady-state detector over every recorded row (also the
+// rows a resumed chain recorded before this run), and the minimiser's work and worst
+// residual (the solver's error measure) over every step.
+class AqsRecorder {
+ public:
+  AqsRecorder(ParticleData& base, const AqsRunSettings& s, double strain0, bool resumed, size_t n);
+  void add(const AqsStep& st);
+  const SteadyStateDetector& steady() const { return steady_; }
+  long evaluations = 0, iterations = 0, worst_step = -1;
+  double worst_residual = 0;
+  // The error record (worst |F|_2 against ftol, the steady-state verdict) of the summary.
+  json error_json(const AqsRunSettings& s) const;
+  // The work record: steps of this run, evaluations, iterations, list builds, n, method.
+  json work_json(const AqsRunSettings& s, long steps, long list_builds) const;
+
+ private:
+  ParticleData& base_;
+  long record_every_;
+  size_t n_, z_col_, stress_col_;
+  SteadyStateDetector steady_;
+};
+
+// Which steps store a snapshot (--snapshot-every, --snapshot-from): every stride-th step of
+// the chain from the strain snapshot_from of this run on, the final step excepted (the
+// output's last frame is the final state anyway).
+class SnapshotSchedule {
+ public:
+  SnapshotSchedule(const AqsRunSettings& s, long steps_now);
+  bool due(long steps_done, long steps_total);  // call once per step, in order
+
+ private:
+  long stride_, next_;
+  double dgamma_, from_;
+};
+
+// The state of a run now as a frame (step of the chain, strain as time, box, positions).
+Frame aqs_frame(const AqsShear& aqs, const HarmonicSpheres& system, const Positions& x);
 
 // The paper's contact definition at the end of a run: diameters scaled by (1 + tol),
 // minimised, the force-bearing contacts listed with force, distance and gap (distance minus

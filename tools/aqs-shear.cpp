@@ -39,28 +39,8 @@ int main(int argc, char** argv) {
           "gives the same result as an uninterrupted run.");
   cli.positional("FILE", "input particle file (H5MD or extended XYZ); '-' for stdin")
       .input_options()
-      .output_options()
-      .physics_option("dgamma", "DG", "5e-5", "strain step (down to ~1e-13 at N = 2000)")
-      .physics_option("strain", "S", "1", "total strain to apply in this run")
-      .physics_flag("until-steady", "stop when the steady state is detected (at most --strain)")
-      .physics_option("steady-window", "W", "0.25", "strain per window of the steady-state test")
-      .physics_option("steady-passes", "K", "2", "consecutive agreeing window pairs that make a steady state")
-      .physics_option("min", "METHOD", "cg",
-                      "minimiser: cg (Polak-Ribiere+, force-only line search), pcg (CG preconditioned by "
-                      "contact-stiffness blocks, with Newton trial steps) or fire (FIRE 2.0)")
-      .physics_option("ftol", "F", "1e-10", "force tolerance on |F|_2, the 2-norm of the 3N force vector")
-      .option("max-iterations", "N", "200000", "minimiser iterations per step before giving up")
-      .physics_option("line-tol", "ETA", "0.1", "CG line search: stop when |F.d| <= ETA |F0.d|")
-      .physics_option("fire-dt", "DT", "0.1", "FIRE initial time step")
-      .physics_option("fire-dt-max", "DT", "1", "FIRE largest time step")
-      .physics_option("tol", "TOL", "1e-5", "geometric contact tolerance: r < sigma + TOL")
-      .physics_option("eps", "EPS", "1", "harmonic energy scale")
-      .physics_option("threads", "T", "1", "threads for force evaluations (2 pays for one long run on idle cores)")
-      .physics_option("skin", "S", "0.05", "Verlet skin (performance only: results do not depend on it)")
-      .physics_option("record-every", "K", "1", "record the time series every K steps")
-      .physics_option("snapshot-every", "S", "0", "store a frame every S strain (0: only the final state)")
-      .physics_option("snapshot-from", "S", "0", "store snapshots only from strain S of this run on (the steady part)")
-      .physics_option("contacts", "TOL", "", "at the end: scale diameters by 1 + TOL, minimise, write contact forces")
+      .output_options();
+  aqs_run_options(cli)
       .option("series", "CSV", "", "also write the time series as CSV to this path ('-' for stdout)")
       .option("checkpoint-every", "SEC", "300", "seconds between checkpoints written to OUT (0: none)")
       .flag("resume", "FILE is an interrupted aqs-shear output: continue its run (physics options from FILE)")
@@ -96,33 +76,8 @@ int main(int argc, char** argv) {
     system.set_threads(s.threads);
     AqsShear aqs(system, x, s.aqs, strain0, step0);
 
-    // The steady-state detector sees every recorded row (also those before a resume).
-    SteadyStateDetector steady(s.steady, {"contact_number_geometric", "shear_stress_before"}, strain0);
-    const size_t z_col = aqs_column("contact_number_geometric"), stress_col = aqs_column("shear_stress_before");
-    if (start.resumed && base.observables.count(aqs_columns()[0])) {
-      const Series& z = base.observables.at("contact_number_geometric");
-      const Series& sb = base.observables.at("shear_stress_before");
-      for (size_t k = 0; k < z.size(); ++k) steady.add(z.time[k], {z.value[k], sb.value[k]});
-    }
-
-    long evaluations = 0, iterations = 0, worst_step = -1;
-    double worst_residual = 0;
-    auto record = [&](const AqsStep& st) {
-      evaluations += st.min.evaluations, iterations += st.min.iterations;
-      if (st.min.residual >= worst_residual) worst_residual = st.min.residual, worst_step = st.step;
-      if (st.step % s.record_every != 0) return;
-      const std::vector<double> r = aqs_row(st, n);
-      for (size_t c = 0; c < aqs_columns().size(); ++c) base.observables[aqs_columns()[c]].push(st.step, st.strain, r[c]);
-      steady.add(st.strain, {r[z_col], r[stress_col]});
-    };
-    auto frame_now = [&]() {
-      Frame f;
-      f.step = aqs.steps();
-      f.time = system.box().shear_strain();
-      f.box = system.box();
-      f.position = x;
-      return f;
-    };
+    AqsRecorder rec(base, s, strain0, start.resumed, n);
+    auto frame_now = [&]() { return aqs_frame(aqs, system, x); };
 
     // Builds the output (complete or checkpoint) from the state after the last converged
     // step and writes it atomically (with the --series table when complete).
@@ -148,18 +103,17 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_stop_signal);
 
     // ---- relax the input (soft input may overlap), then shear ----
-    if (!start.resumed) record(aqs.relax());
+    if (!start.resumed) rec.add(aqs.relax());
     good = frame_now();
-    const long stride = snapshot_stride(s.snapshot_every, s.dgamma);
-    long next_snapshot_step = stride ? (aqs.steps() / stride + 1) * stride : 0;
+    SnapshotSchedule snapshots(s, aqs.steps());
     std::string stopped = "strain reached";
     while (aqs.steps() < steps_total) {
-      if (s.until_steady && steady.reached()) {
+      if (s.until_steady && rec.steady().reached()) {
         stopped = "steady state";
         break;
       }
       try {
-        record(aqs.step());
+        rec.add(aqs.step());
       } catch (const NotDoneError& e) {
         // Keep what was done: the last converged state becomes a checkpoint (marked
         // incomplete), so a hard step near jamming does not cost the whole run.
@@ -170,11 +124,7 @@ int main(int argc, char** argv) {
                            display_name(out_path, true));
       }
       good = frame_now();
-      if (stride && aqs.steps() == next_snapshot_step) {
-        const bool steady_part = (double)aqs.steps() * s.dgamma >= s.snapshot_from * (1 - 1e-12);
-        if (aqs.steps() < steps_total && steady_part) base.frames.push_back(frame_now());
-        next_snapshot_step += stride;
-      }
+      if (snapshots.due(aqs.steps(), steps_total)) base.frames.push_back(frame_now());
       if (g_stop_signal) break;
       if (checkpoint_every > 0 && out_path != "-" && run.wall_seconds() - last_checkpoint > checkpoint_every) {
         write(false, "checkpoint", json{});
@@ -184,14 +134,8 @@ int main(int argc, char** argv) {
                    (double)(aqs.steps() - step0) / (double)std::max(1L, steps_total - step0));
     }
 
-    json error{{"measure", "|F|_2 after minimisation (2-norm of the 3N force vector), worst step"},
-               {"ftol", s.aqs.min.ftol},
-               {"max_residual", worst_residual},
-               {"worst_step", worst_step},
-               {"steady_state", steady_state_json(steady)}};
-    json work{{"steps", aqs.steps() - step0}, {"evaluations", evaluations}, {"iterations", iterations},
-              {"list_builds", system.list_builds()}, {"n", n}, {"method", method_name(s.aqs.min.method)},
-              {"threads", s.threads}};
+    json error = rec.error_json(s);
+    json work = rec.work_json(s, aqs.steps() - step0, system.list_builds());
 
     if (g_stop_signal) {
       write(false, "signal", json{{"error", error}, {"work", work}});
@@ -205,9 +149,8 @@ int main(int argc, char** argv) {
       base.diameter = c.diameter;
       base.contacts = c.contacts;
       work["contacts"] = c.work;
-      evaluations += c.evaluations;
     }
-    if (steady.reached() && s.until_steady) stopped = "steady state";
+    if (rec.steady().reached() && s.until_steady) stopped = "steady state";
     write(true, stopped, json{{"error", error}, {"work", work}});
     run.summary(work, error);
   });

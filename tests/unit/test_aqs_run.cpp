@@ -153,3 +153,28 @@ TEST(CliTable, PhysicsMarkingAliasesAndDoubleDeclarations) {
   // Looking up a name that was never declared is an internal error, not a silent default.
   EXPECT_THROW(cli.has("dgama"), InternalError);
 }
+
+// The recorder keeps every record_every-th step as a row but sums the minimiser's work and
+// keeps the worst residual over every step; the snapshot schedule stores every stride-th
+// step from snapshot_from on, never the final step (the output's last frame).
+TEST(AqsRun, RecorderRowsWorkAndSnapshotSchedule) {
+  AqsRunSettings s;
+  s.record_every = 2, s.dgamma = 0.01, s.snapshot_every = 0.03, s.snapshot_from = 0.05;
+  ParticleData base;
+  AqsRecorder rec(base, s, 0, false, 10);
+  for (long k = 0; k <= 5; ++k) {
+    AqsStep st;
+    st.step = k, st.strain = 0.01 * (double)k;
+    st.min.evaluations = 10 + k, st.min.iterations = 1, st.min.residual = k == 3 ? 5e-11 : 1e-12;
+    rec.add(st);
+  }
+  EXPECT_EQ(base.observables.at(aqs_columns()[0]).size(), 3u);  // steps 0, 2, 4
+  EXPECT_EQ(rec.evaluations, 10 + 11 + 12 + 13 + 14 + 15);
+  EXPECT_EQ(rec.worst_step, 3);
+  EXPECT_DOUBLE_EQ(rec.error_json(s)["max_residual"].get<double>(), 5e-11);
+  SnapshotSchedule snaps(s, 0);
+  std::vector<long> stored;
+  for (long k = 1; k <= 12; ++k)
+    if (snaps.due(k, 12)) stored.push_back(k);
+  EXPECT_EQ(stored, (std::vector<long>{6, 9}));  // 3 is before strain 0.05, 12 is the final step
+}
