@@ -21,7 +21,6 @@ Environment: STEPS (20), FTOL (1e-12), METHODS ("cg pcg"), PHIS ("0.45 0.50 0.54
 DGAMMAS ("5e-5 5e-7 5e-9 5e-12"), LAMMPS (1: run it), QUICK=1 (N = 500, 5 steps).
 """
 import csv
-import io
 import json
 import os
 import subprocess
@@ -90,14 +89,10 @@ def sheared_start(phi):
     path = os.path.join(INPUTS, "random-n%d-phi%.2f-sheared.h5" % (N, phi))
     if os.path.exists(path):
         return path
-    rng = np.random.default_rng(N)
-    L = (N * np.pi / 6 / phi) ** (1 / 3)
+    # The random centres of scripts/random_centres.py (seed N: the same start as before).
     xyz = path + ".xyz"
-    with open(xyz, "w") as f:
-        f.write('%d\nLattice="%r 0 0 0 %r 0 0 0 %r" Properties=species:S:1:pos:R:3:radius:R:1 pbc="T T T"\n'
-                % (N, L, L, L))
-        for r in rng.uniform(0, L, (N, 3)):
-            f.write("X %r %r %r 0.5\n" % tuple(r))
+    subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", "random_centres.py"), str(N), repr(phi), str(N), xyz],
+                   check=True)
     aqs(["--strain", "0.05", "--ftol", FTOL, xyz], path)
     os.remove(xyz)
     return path

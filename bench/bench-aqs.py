@@ -49,13 +49,9 @@ def random_start(n, phi, path):
     """Random centres at phi, minimised: a soft-sphere start for the cost-against-N runs."""
     if os.path.exists(path):
         return path
-    rng = np.random.default_rng(n)
-    L = (n * np.pi / 6 / phi) ** (1 / 3)
-    xyz = path + ".xyz"
-    with open(xyz, "w") as f:
-        f.write('%d\nLattice="%r 0 0 0 %r 0 0 0 %r" Properties=species:S:1:pos:R:3:radius:R:1 pbc="T T T"\n' % (n, L, L, L))
-        for r in rng.uniform(0, L, (n, 3)):
-            f.write("X %r %r %r 0.5\n" % tuple(r))
+    xyz = path + ".xyz"  # scripts/random_centres.py with seed n
+    subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", "random_centres.py"), str(n), repr(phi), str(n), xyz],
+                   check=True)
     aqs(["--strain", "0.05", xyz], path)  # some shear: contacts like a sheared state
     os.remove(xyz)
     return path
