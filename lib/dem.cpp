@@ -219,8 +219,12 @@ inline double keep_length_factor(double sn, double s2) {
   return 1 / std::sqrt(1 - c);
 }
 
+// Compiled twice (target_clones): for x86-64 processors with AVX2 and FMA (2013 on), picked at
+// run time, and the baseline. The AVX2/FMA clone is 10-15 % faster here (bench/RESULTS.md);
+// with FMA its round-off differs from the baseline's, so one machine's runs are bitwise
+// reproducible, two kinds of machine agree to round-off.
 template <bool kTangential, bool kHistory>
-void DemSystem::pair_loop(bool advance_springs) {
+__attribute__((target_clones("arch=x86-64-v3", "default"))) void DemSystem::pair_loop(bool advance_springs) {
   const double kn = p_.kn, kt = p_.kt, mu = p_.mu, h = dt_;
   const double cn = p_.m_eff() * p_.zeta_n, ct = p_.m_eff() * p_.zeta_t;
   const bool clip = p_.clip_normal, lammps_rule = p_.sliding == SlidingRule::Lammps;
