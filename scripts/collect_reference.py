@@ -83,15 +83,27 @@ def crossing(xs, ys, errs, level, draws=2000):
     return x0, math.sqrt(sum((g - m) ** 2 for g in got) / (len(got) - 1))
 
 
+def rounding(stated):
+    """Half a unit of the last digit the paper prints: '0.55' -> 0.005 ('~0.55' is all it says)."""
+    text = str(stated)
+    return 0.5 * 10 ** -(len(text.split(".")[1]) if "." in text else 0)
+
+
 def verdict(paper, ours, err, k=3):
+    """Agreement within k of our standard errors, allowing the paper's own rounding: a value the
+    paper prints as 0.55 stands for [0.545, 0.555]."""
     if ours is None:
         return "not measured"
     if paper is None:
         return "no paper value"
     if not err == err or err == 0:
         return "no error estimate"
-    dev = (ours - paper) / err
-    return "agrees within %d errors (%+.1f)" % (k, dev) if abs(dev) <= k else "disagrees (%+.1f errors)" % dev
+    dev = (ours - float(paper)) / err
+    if abs(dev) <= k:
+        return "agrees within %d errors (%+.1f)" % (k, dev)
+    if abs(ours - float(paper)) <= k * err + rounding(paper):
+        return "agrees to the paper's precision (%s = +-%g; %+.1f errors from %s)" % (paper, rounding(paper), dev, paper)
+    return "disagrees (%+.1f errors)" % dev
 
 
 def percolation_curves(rule):
@@ -153,16 +165,16 @@ def main():
     if len(ok) >= 2:
         x, e = crossing([float(r["phi"]) for r in ok], [r["Z"] for r in ok], [r["Z_err"] for r in ok], 4.0)
         rows.append({"quantity": "phi where <Z> = 4 (isostatic for infinite friction)", "paper": 0.55,
-                     "ours": x, "ours_err": e, "verdict": verdict(0.55, x, e)})
+                     "ours": x, "ours_err": e, "verdict": verdict("0.55", x, e)})
         for r in t1:
             p = PAPER_T1.get(r["phi"])
             if p:
                 rows.append({"quantity": "<Z> at phi = %s" % r["phi"], "paper": float(p["Z"]), "ours": r["Z"],
-                             "ours_err": r["Z_err"], "verdict": verdict(float(p["Z"]), r["Z"], r["Z_err"])})
-    for rule, paper, label in [("z6", 0.585, "Z >= 6"), ("stable4", 0.53, "D + 1 = 4 (not in a half space)")]:
+                             "ours_err": r["Z_err"], "verdict": verdict(p["Z"], r["Z"], r["Z_err"])})
+    for rule, paper, label in [("z6", "0.585", "Z >= 6"), ("stable4", "0.53", "D + 1 = 4 (not in a half space)")]:
         x, e = percolation_threshold(rule)
         rows.append({"quantity": "percolation threshold of %s spheres (crossing of the smallest and largest N)" % label,
-                     "paper": paper, "ours": x, "ours_err": e, "verdict": verdict(paper, x, e)})
+                     "paper": float(paper), "ours": x, "ours_err": e, "verdict": verdict(paper, x, e)})
     rows += dem_thresholds()
     with open(os.path.join(OUT, "thresholds.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=["quantity", "paper", "ours", "ours_err", "verdict"])

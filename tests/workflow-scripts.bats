@@ -62,3 +62,31 @@ print("ok")
 PY
   assert_output "ok"
 }
+
+@test "collect_reference: a verdict allows the paper's rounding (0.55 stands for 0.545-0.555), no more" {
+  cd "$BATS_TEST_TMPDIR"
+  mkdir -p config/reference
+  cp "$REPO/config/reference/table1-paper.csv" config/reference/
+  # Z(phi) = 4 + 10 (phi - x): the Z = 4 crossing at x, with a crossing error of about 1e-3,
+  # far smaller than the paper's rounding of "~0.55".
+  for x in 0.5545 0.5600; do
+    for p in 0.50 0.60; do
+      d=res$x/analysis/n~2000/phi~$p/dgamma~5e-5/mu~0/damping~0; mkdir -p $d
+      z=$($PY -c "print(4 + 10 * ($p - $x))")
+      printf '{"samples": 10, "mean": {"Z": {"mean": %s, "stderr": 0.005}, "Q6": {"mean": 0.03, "stderr": 0.001}, "rattler_fraction": {"mean": 0.2, "stderr": 0.01}, "Z_non_rattler": {"mean": 5, "stderr": 0.01}}, "per_file": []}' $z > $d/fabric.json
+    done
+    run -0 $PY "$REPO/scripts/collect_reference.py" res$x out$x
+  done
+  run -0 $PY - <<'PY'
+import csv
+def z4(x):
+    rows = [r for r in csv.DictReader(open("out%s/thresholds.csv" % x)) if r["quantity"].startswith("phi where <Z> = 4")]
+    return rows[0]
+near, far = z4("0.5545"), z4("0.5600")
+assert abs(float(near["ours"]) - 0.5545) < 1e-5 and (0.5545 - 0.55) / float(near["ours_err"]) > 3, near
+assert near["verdict"].startswith("agrees to the paper's precision"), near
+assert far["verdict"].startswith("disagrees"), far
+print("ok")
+PY
+  assert_output "ok"
+}
