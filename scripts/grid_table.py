@@ -7,6 +7,11 @@ initial_states.n and shear.dgamma; this table also holds Fig. 3d's other sizes a
 extra points of the config's `points` table."""
 import csv
 import json
+import os
+import sys
+
+sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
+import sjio  # noqa: E402
 
 nan = float("nan")
 
@@ -18,9 +23,9 @@ def num(x):
 quantities = ["phi", "Z", "Q6", "rattler_fraction", "Z_non_rattler"]
 keys = ["n", "phi", "dgamma", "mu", "damping"]
 rows = []
-for point, path in zip(snakemake.params.points, snakemake.input):
-    d = json.load(open(path))
+for point in snakemake.params.points:
     row = {k: point[k] for k in keys}
+    d = json.load(open(sjio.one(snakemake.input, **row)))   # by each path's grid point, not by position
     row["configurations"] = d["samples"]
     for q in quantities:
         name = "phi_measured" if q == "phi" else q

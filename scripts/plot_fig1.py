@@ -6,10 +6,15 @@ distribution P(v_f); gamma = 0 is the hard-sphere initial state. The nearly jamm
 (thick green): the LS-jammed packings of rule jammed. Each curve: all seeds at that strain."""
 import csv
 import json
+import os
+import sys
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+
+sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
+import sjio  # noqa: E402
 
 nan = float("nan")
 
@@ -39,8 +44,9 @@ def plot_set(ax, gpath, fpath, vpath, shift, style):
 fig, ax = plt.subplots(1, 4, figsize=(14, 3.6))
 cmap = plt.get_cmap("viridis")
 ns = len(snakemake.params.strains)
-for i, (gamma, gp, fp, vp) in enumerate(zip(snakemake.params.strains, snakemake.input.gofr, snakemake.input.fabric,
-                                           snakemake.input.freevol)):
+for i, gamma in enumerate(snakemake.params.strains):
+    gp, fp, vp = (sjio.one(paths, gamma=gamma)   # by each path's gamma, not by position
+                  for paths in (snakemake.input.gofr, snakemake.input.fabric, snakemake.input.freevol))
     plot_set(ax, gp, fp, vp, i, dict(color=cmap(i / max(1, ns - 1)), lw=1, label=r"$\gamma = %s$" % gamma))
 ref = json.load(open(snakemake.input.jammed_fabric[0]))
 phij = num(ref["mean"]["phi"]["mean"])

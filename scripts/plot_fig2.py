@@ -5,6 +5,8 @@ of contact numbers, (d) the distribution of exact free volumes P(v_f) (log bins,
 the power-law tail; soft overlaps removed by freevol's recorded diameter shrink)."""
 import csv
 import json
+import os
+import sys
 
 nan = float("nan")
 
@@ -18,10 +20,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
+import sjio  # noqa: E402
+
 fig, ax = plt.subplots(1, 4, figsize=(14, 3.4))
 # The nearly jammed reference (the paper's thick green lines): the LS-jammed packings.
 ref = json.load(open(snakemake.input.jammed_fabric[0]))["mean"]["phi"]["mean"]
-sets = list(zip(snakemake.params.phis, snakemake.input.gofr, snakemake.input.fabric, snakemake.input.freevol))
+sets = [(phi, sjio.one(snakemake.input.gofr, phi=phi), sjio.one(snakemake.input.fabric, phi=phi),   # by each path's phi~
+         sjio.one(snakemake.input.freevol, phi=phi)) for phi in snakemake.params.phis]
 sets.append(("LS jammed %.3f" % ref, snakemake.input.jammed_gofr[0], snakemake.input.jammed_fabric[0],
              snakemake.input.jammed_freevol[0]))
 for phi, gpath, fpath, vpath in sets:

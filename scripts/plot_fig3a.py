@@ -6,6 +6,8 @@ to RCP at Z = 6); Silbert, Soft Matter 6, 2918 (2010): only its end points (mu =
 phi ~ 0.64, Z = 6; mu -> infinity: phi ~ 0.55, Z ~ 4) are drawn."""
 import csv
 import json
+import os
+import sys
 
 nan = float("nan")
 
@@ -19,8 +21,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
+import sjio  # noqa: E402
+
 phi = np.array([float(p) for p in snakemake.params.phis])
-d = [json.load(open(p)) for p in snakemake.input.fabric]
+d = [json.load(open(sjio.one(snakemake.input.fabric, phi=p))) for p in snakemake.params.phis]   # by each path's phi~
 z = np.array([num(x["mean"]["Z"]["mean"]) for x in d])
 ze = np.nan_to_num([num(x["mean"]["Z"]["stderr"]) for x in d])
 znr = np.array([num(x["mean"]["Z_non_rattler"]["mean"]) for x in d])

@@ -5,9 +5,14 @@ d_gamma at the first refine density: the departure from the power law moves with
 refine density: its plateau is the contact number. Steady states (d_gamma = shear.dgamma)
 continued by refine.steps' strain at each d_gamma; one curve: all seeds' final states."""
 import csv
+import os
+import sys
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+
+sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
+import sjio  # noqa: E402
 
 phis, dgs = snakemake.params.phis, snakemake.params.dgs
 
@@ -18,11 +23,11 @@ def tex(dg):
     return m if e is None else r"%s \times 10^{%d}" % (m, int(e))
 
 
-paths = iter(snakemake.input)   # expand() order: phi, then dgamma
 fig, ax = plt.subplots(1, 1 + len(phis), figsize=(4.2 * (1 + len(phis)), 3.6))
 for j, phi in enumerate(phis):
     for dg in dgs:
-        rows = [r for r in csv.DictReader(l for l in open(next(paths)) if not l.startswith("#")) if r["kind"] == "log"]
+        path = sjio.one(snakemake.input, phi=phi, dg=dg)   # by each path's phi~ and dg~, not by position
+        rows = [r for r in csv.DictReader(l for l in open(path) if not l.startswith("#")) if r["kind"] == "log"]
         x = [float(r["x"]) for r in rows]
         if j == 0:
             gx = [(a, float(r["g"])) for a, r in zip(x, rows) if float(r["g"]) > 0]

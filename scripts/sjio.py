@@ -15,6 +15,7 @@
 Choosing files by what they hold rather than by their position in a list:
 
     sjio.select(paths, phi=0.61)                  # files whose parameters match (see State.parameters)
+    sjio.one(paths, phi=0.61, seed=2)             # the one such file (ValueError if none or several)
     sjio.group_by(paths, "phi")                   # {0.61: [paths...], ...}
 
 Reads files written by 0.1 too (series in /observables, three angular velocity scalars).
@@ -32,7 +33,7 @@ import numpy as np
 
 Frame = namedtuple("Frame", "step time strain edges positions velocities")
 
-__all__ = ["State", "Frame", "select", "group_by", "path_parameters"]
+__all__ = ["State", "Frame", "select", "one", "group_by", "path_parameters"]
 
 
 class State:
@@ -178,10 +179,10 @@ def _number(x):
 
 def path_parameters(path):
     """key~value parts of a path: 'results/shear/n~64/phi~0.50/seed~1.h5' -> {n: 64, phi: 0.5, seed: 1}.
-    Also the older spellings N64, phi0.61, seed1."""
+    Also the older spellings N64, phi0.61, seed1, gamma0.5."""
     p = {}
     for part in re.split(r"[/_]", re.sub(r"\.(h5|csv|json|xyz)$", "", str(path))):
-        m = re.fullmatch(r"([A-Za-z]+)~(.+)", part) or re.fullmatch(r"(N|phi|seed)([0-9.eE+-]+)", part)
+        m = re.fullmatch(r"([A-Za-z]+)~(.+)", part) or re.fullmatch(r"(N|phi|seed|gamma)([0-9.eE+-]+)", part)
         if m:
             p[m.group(1).lower()] = _number(m.group(2))
     return p
@@ -225,6 +226,16 @@ def select(paths, **want):
         if _matches(have, want):
             out.append(p)
     return out
+
+
+def one(paths, **want):
+    """The single path select() finds; ValueError naming what was asked when there is none or
+    more than one (a figure would otherwise draw the wrong file or silently pool two)."""
+    found = select(paths, **want)
+    if len(found) != 1:
+        asked = ", ".join("%s=%s" % kv for kv in sorted(want.items()))
+        raise ValueError("%d input files match %s (expected one): %s" % (len(found), asked, found or list(paths)))
+    return found[0]
 
 
 def group_by(paths, key):

@@ -9,6 +9,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
+import sjio  # noqa: E402
 from fabric_stats import pooled_error, seed_error  # noqa: E402
 
 nan = float("nan")
@@ -22,8 +23,8 @@ def num(x):
 paper = {r["phi"]: r for r in csv.DictReader(l for l in open(snakemake.input.paper) if not l.startswith("#"))}
 keys = [("Z", "Z"), ("Q6", "Q6"), ("rattler_fraction", "rattler_fraction"), ("Z_non_rattler", "Z_non_rattler")]
 rows = []
-for phi, path in zip(snakemake.params.phis, snakemake.input.fabric):
-    d = json.load(open(path))
+for phi in snakemake.params.phis:
+    d = json.load(open(sjio.one(snakemake.input.fabric, phi=phi)))   # by each path's phi~, not by position
     row = {"phi": phi, "n": snakemake.params.n, "configurations": d["samples"],
            "seeds": len({r["file"] for r in d.get("per_file", [])})}
     for ours, theirs in keys:

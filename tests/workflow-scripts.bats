@@ -24,6 +24,96 @@ PY
   assert_output "ok"
 }
 
+@test "figure and table scripts read their inputs by the parameters of each path: reversed inputs, the same outputs" {
+  # Every script that takes several inputs of one kind (SI Fig. 2, Figs. 1, 2, 3a, Table I, the
+  # grid table) on synthetic analysis files whose numbers depend on the point, run with the
+  # rule's inputs in expand() order and reversed: the same bytes (a script reading by
+  # position would swap the labels of two curves or rows).
+  cd "$BATS_TEST_TMPDIR"
+  run -0 $PY - "$REPO" <<'PY'
+import json, os, runpy, sys, types, filecmp
+repo = sys.argv[1]
+def gofr(path, a):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        f.write("# gofr\nkind,x,r,g,z\n")
+        for k in range(1, 8):
+            x = 10.0 ** -k
+            f.write("log,%r,%r,%r,%r\n" % (x, 1 + x, a * x ** -0.5, 4 + a - k / 10))
+        for k in range(9):
+            r = 1.5 + 0.1 * k
+            f.write("linear,%r,%r,%r,%r\n" % (r - 1, r, 1 + a * (k % 3), 6 + a))
+def fabric(path, a):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    q = lambda m: {"mean": m, "stderr": 0.01 * a}
+    d = {"samples": 10 + int(10 * a), "mean": {"Z": q(3 + a), "Z_non_rattler": q(4 + a), "Q6": q(0.05 * a),
+         "rattler_fraction": q(0.5 / a), "phi": q(0.5 + a / 100), "anisotropy": q(0.1 * a)},
+         "per_file": [{"file": "s%d" % s, "Z": 3 + a + s / 10, "Q6": 0.05, "rattler_fraction": 0.2,
+                       "Z_non_rattler": 4.4} for s in (1, 2)]}
+    for z in range(2, 8):
+        d["mean"]["P(Z=%d)" % z] = q(a / (z + a))
+    json.dump(d, open(path, "w"))
+def freevol(path, a):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        f.write("# freevol\nv_lo,v_hi,v,density,density_err\n")
+        for k in range(1, 8):
+            f.write("%r,%r,%r,%r,0\n" % (10.0 ** -k, 10.0 ** (1 - k), 10.0 ** (0.5 - k), a * 10.0 ** k))
+ns = lambda **kw: types.SimpleNamespace(**kw)
+point = lambda phi, n=64: "res/analysis/n~%d/phi~%s/dgamma~5e-5/mu~0/damping~0" % (n, phi)
+phis, dgs, strains = ["0.55", "0.58", "0.60"], ["1e-6", "5e-7"], ["0", "0.1", "0.5"]
+for i, phi in enumerate(phis):
+    gofr(point(phi) + "/gofr.csv", 1 + i), fabric(point(phi) + "/fabric.json", 1 + i)
+    freevol(point(phi) + "/freevol.csv", 1 + i)
+    for j, dg in enumerate(dgs):
+        gofr("res/refine/%s/dg~%s_gofr.csv" % (point(phi)[13:], dg), 1 + i + 3 * j)
+for i, g in enumerate(strains):
+    d = "res/strain/N64/phi0.58/gamma%s/" % g
+    gofr(d + "gofr.csv", 2 + i), fabric(d + "fabric.json", 2 + i), freevol(d + "freevol.csv", 2 + i)
+gofr("res/jammed/N64/gofr.csv", 9), fabric("res/jammed/N64/fabric.json", 9), freevol("res/jammed/N64/freevol.csv", 9)
+jam = dict(jammed_gofr=["res/jammed/N64/gofr.csv"], jammed_fabric=["res/jammed/N64/fabric.json"],
+           jammed_freevol=["res/jammed/N64/freevol.csv"])
+per_phi = lambda name: [point(p) + "/" + name for p in phis]
+fig1 = lambda name: ["res/strain/N64/phi0.58/gamma%s/%s" % (g, name) for g in strains]
+points = [dict(n=n, phi=p, dgamma="5e-5", mu="0", damping="0") for n in (64, 128) for p in phis]
+for pt in points[3:]:
+    fabric(point(pt["phi"], 128) + "/fabric.json", 5 + phis.index(pt["phi"]))
+cases = {
+    "plot_si2.py": (["res/refine/%s/dg~%s_gofr.csv" % (point(p)[13:], dg) for p in phis for dg in dgs], {},
+                    ns(n=64, phis=phis, dgs=dgs, seeds=2, tol=1e-5), ["png"]),
+    "plot_fig1.py": (None, dict(gofr=fig1("gofr.csv"), fabric=fig1("fabric.json"), freevol=fig1("freevol.csv"), **jam),
+                     ns(n=64, phi="0.58", strains=strains, seeds=2), ["png"]),
+    "plot_fig2.py": (None, dict(gofr=per_phi("gofr.csv"), fabric=per_phi("fabric.json"), freevol=per_phi("freevol.csv"), **jam),
+                     ns(n=64, phis=phis, seeds=2), ["png"]),
+    "plot_fig3a.py": (None, dict(fabric=per_phi("fabric.json"), paper=repo + "/config/reference/table1-paper.csv"),
+                      ns(n=64, phis=phis), ["png"]),
+    "table1.py": (None, dict(fabric=per_phi("fabric.json"), paper=repo + "/config/reference/table1-paper.csv"),
+                  ns(n=64, phis=phis), ["csv", "md"]),
+    "grid_table.py": (["res/analysis/n~%d/phi~%s/dgamma~5e-5/mu~0/damping~0/fabric.json" % (pt["n"], pt["phi"])
+                       for pt in points], {}, ns(points=points), [0]),
+}
+class Input(list):  # snakemake's named input list: a list with attributes
+    pass
+os.chdir(repo)  # the scripts find sjio under ./scripts, as under Snakemake
+tmp = os.environ["BATS_TEST_TMPDIR"]
+for script, (plain, named, params, outs) in cases.items():
+    for order in ("given", "reversed"):
+        flip = (lambda l: l[::-1]) if order == "reversed" else (lambda l: list(l))
+        fix = lambda p: p if os.path.isabs(p) else os.path.join(tmp, p)
+        inp = Input(flip([fix(p) for p in plain]) if plain else [])
+        for k, v in named.items():
+            setattr(inp, k, flip([fix(p) for p in v]) if isinstance(v, list) else v)
+        files = {o: "%s/%s.%s.%s" % (tmp, script, order, o if isinstance(o, str) else "csv") for o in outs + ["pdf"]}
+        out = Input(files[o] for o in outs) if outs == [0] else ns(**{o: files[o] for o in outs + ["pdf"] if isinstance(o, str)})
+        runpy.run_path(repo + "/scripts/" + script, init_globals={"snakemake": ns(input=inp, output=out, params=params)})
+    for o in outs:
+        a, b = ("%s/%s.%s.%s" % (tmp, script, order, o if isinstance(o, str) else "csv") for order in ("given", "reversed"))
+        assert filecmp.cmp(a, b, shallow=False), (script, o, "reversed inputs changed the output")
+print("ok", len(cases))
+PY
+  assert_output "ok 6"
+}
+
 @test "collect_reference: Z = 4 crossing and the percolation crossing of the smallest and largest N" {
   cd "$BATS_TEST_TMPDIR"
   mkdir -p config/reference
