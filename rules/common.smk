@@ -311,6 +311,10 @@ def dem_command(mu, damping, strain_step):
             % (mu, damping, TOL, strain_step, c["time"], c["record_every"],
                c.get("normal_force", "linear"), c.get("sliding", "lammps")))
 
+# The shell command of both DEM rules (dem: the grid's frictional rows; dem_step: SI Fig. 7's
+# strain steps): dem_command on the final frame of a frictionless steady state.
+DEM_SHELL = "sj-convert --frame -1 --format h5md {input} 2> {log} | {params.cmd} - -o {output} 2>> {log}"
+
 def dem_minutes(n, damping):
     """SLURM runtime (minutes) of a DEM run. Measured per 100 time units at N = 2000 (README,
     dem-friction): 2.5 s at mu = 1, 6 s at zeta_n = 3, 62 s at zeta_n = 30 (the default step

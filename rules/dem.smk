@@ -21,7 +21,7 @@ rule dem:
         mem_mb=lambda wc: 200 + int(wc.n) // 10,
     params:  # only what the run uses, so editing dem.series or dem.modulus reruns nothing here
         cmd=lambda wc: dem_command(wc.mu, wc.damping, config["dem"]["strain_step"]),
-    shell: "sj-convert --frame -1 --format h5md {input} 2> {log} | {params.cmd} - -o {output} 2>> {log}"
+    shell: DEM_SHELL
 
 # Fig. 4 (d) ISO: isotropic frictional jamming (Silbert 2010's protocol, whose threshold
 # friction Fig. 4 (a) compares with): a fluid at dem.iso.phi grown under friction mu with
@@ -111,7 +111,7 @@ rule dem_step:
     resources:
         runtime=lambda wc: dem_minutes(wc.n, wc.fz),
         mem_mb=lambda wc: 200 + int(wc.n) // 10,
-    shell: "sj-convert --frame -1 --format h5md {input} 2> {log} | {params.cmd} - -o {output} 2>> {log}"
+    shell: DEM_SHELL
 
 rule figure_si7:  # SI Fig. 7: final contact shear stress against Delta gamma, one curve per d_gamma
     input:
