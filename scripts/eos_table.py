@@ -2,6 +2,10 @@
 """Equation of state of the initial states: mean reduced pressure per density over seeds,
 its standard error, and Carnahan-Starling beside it. Run by Snakemake (rule eos_table)."""
 import csv, collections, h5py, json, math
+import sys
+
+if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
+    sys.stderr = open(snakemake.log[0], "w")
 
 def carnahan_starling(phi):
     return (1 + phi + phi**2 - phi**3) / (1 - phi) ** 3

@@ -13,6 +13,9 @@ import sys
 sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
 import sjio  # noqa: E402
 
+if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
+    sys.stderr = open(snakemake.log[0], "w")
+
 nan = float("nan")
 
 

@@ -23,6 +23,9 @@ import numpy as np
 sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
 import sjio  # noqa: E402
 
+if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
+    sys.stderr = open(snakemake.log[0], "w")
+
 fig, ax = plt.subplots(1, 4, figsize=(14, 3.4))
 # The nearly jammed reference (the paper's thick green lines): the LS-jammed packings.
 ref = json.load(open(snakemake.input.jammed_fabric[0]))["mean"]["phi"]["mean"]

@@ -24,6 +24,9 @@ import numpy as np
 sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
 import sjio  # noqa: E402
 
+if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
+    sys.stderr = open(snakemake.log[0], "w")
+
 phi = np.array([float(p) for p in snakemake.params.phis])
 d = [json.load(open(sjio.one(snakemake.input.fabric, phi=p))) for p in snakemake.params.phis]   # by each path's phi~
 z = np.array([num(x["mean"]["Z"]["mean"]) for x in d])

@@ -18,6 +18,9 @@ import matplotlib.pyplot as plt
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sjio
 
+if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
+    sys.stderr = open(snakemake.log[0], "w")
+
 phis, seeds = snakemake.params.phis, snakemake.params.seeds
 LOG_EDGES = np.logspace(-4, 1.5, 34)
 LIN_EDGES = np.linspace(0, 5, 41)

@@ -14,6 +14,9 @@ import matplotlib.pyplot as plt
 sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
 import sjio  # noqa: E402
 
+if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
+    sys.stderr = open(snakemake.log[0], "w")
+
 phis, dgs = snakemake.params.phis, snakemake.params.dgs
 
 

@@ -17,6 +17,9 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sjio
 
+if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
+    sys.stderr = open(snakemake.log[0], "w")
+
 P = snakemake.params
 rows = []
 fig, ax = plt.subplots(figsize=(5.5, 4.2))

@@ -12,6 +12,9 @@ sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .sn
 import sjio  # noqa: E402
 from fabric_stats import pooled_error, seed_error  # noqa: E402
 
+if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
+    sys.stderr = open(snakemake.log[0], "w")
+
 nan = float("nan")
 
 

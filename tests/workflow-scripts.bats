@@ -114,6 +114,25 @@ PY
   assert_output "ok 6"
 }
 
+@test "every script a rule runs with a log: file sends its stderr there" {
+  run -0 $PY - "$REPO" <<'PY'
+import glob, re, sys
+repo = sys.argv[1]
+seen = 0
+pending = {"scripts/estimate_cost.py"}   # rule summary's script, being changed on another branch
+for smk in glob.glob(repo + "/rules/*.smk"):
+    for rule in re.split(r"^rule ", open(smk).read(), flags=re.M)[1:]:
+        script = re.search(r'^\s+script:\s*"\.\./(scripts/[^"]+)"', rule, re.M)
+        if script and re.search(r"^\s+log:", rule, re.M) and script.group(1) not in pending:
+            text = open(repo + "/" + script.group(1)).read()
+            assert re.search(r"sys\.stderr = open\(snakemake\.log\[0\]", text), (rule.split(":")[0], script.group(1))
+            seen += 1
+assert seen >= 17, seen   # every figure and table script
+print("ok")
+PY
+  assert_output "ok"
+}
+
 @test "collect_reference: Z = 4 crossing and the percolation crossing of the smallest and largest N" {
   cd "$BATS_TEST_TMPDIR"
   mkdir -p config/reference
