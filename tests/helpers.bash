@@ -22,6 +22,15 @@ invoke_on_input() {
   esac
 }
 
+# Assert: Snakemake's job table in $output (snakemake -n) has exactly COUNT jobs of rule RULE:
+# the row whose first column is RULE, not a regex (which "fabric +3" also passes on
+# "iso_fabric  3" or "fabric  37").
+assert_jobs() {
+  local rule=$1 count=$2 got
+  got=$(awk -v r="$rule" '$1 == r && $2 ~ /^[0-9]+$/ { print $2; exit }' <<< "$output")
+  [[ $got == "$count" ]] || { echo "rule $rule: expected $count jobs, the job table has ${got:-none}"; return 1; }
+}
+
 # Run with a timeout so a hung tool fails the test instead of hanging CI.
 t() { timeout 120 "$@"; }
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bats
-# The Snakemake study: configs validate, dry runs build the DAG (also through the SLURM
-# profile), a target pulls only its ancestors, the tiny config runs end to end with
-# well-formed outputs, and a rerun after a change rebuilds only what the change touched.
+# The Snakemake study: configs validate, dry runs build the DAG (job counts per rule read from
+# the job table: assert_jobs; also through the SLURM profile), a target pulls only its
+# ancestors, the tiny config runs end to end with well-formed outputs, and a rerun after a
+# change rebuilds only what the change touched.
 bats_require_minimum_version 1.5.0
 setup() {
   load helpers
@@ -17,37 +18,37 @@ setup() {
   run -0 /usr/bin/snakemake -n -q
   assert_output --partial "fluid"
   # N = 256 and, for Fig. 3d / SI Fig. 6 only, N = 128 (percolation.sizes).
-  assert_output --regexp "jammed +6"
-  assert_output --regexp "shear +39"         # 5 x 3 x 2 sizes + config/points.tsv: 3 x 3
-  assert_output --regexp "percolate +10"
-  assert_output --regexp "percolate_stable4 +10"
-  assert_output --regexp "fabric +37"         # 5 densities x N = 256, 128, 3 extra points, 24 DEM points
-  assert_output --regexp "dem +72"            # Fig. 4: 3 densities x 4 mu x 2 dampings x 3 seeds
-  assert_output --regexp "dem_step +30"       # SI Fig. 7: 5 strain steps x 2 d_gamma at 0.61 x 3 seeds
-  assert_output --regexp "refine +15"         # SI Fig. 2: 2 steps x 3 seeds; Fig. 3b: 3 more densities x 3
-  assert_output --regexp "contacts +12"       # Fig. 3b: 4 densities x 3 seeds
+  assert_jobs jammed 6
+  assert_jobs shear 39         # 5 x 3 x 2 sizes + config/points.tsv: 3 x 3
+  assert_jobs percolate 10
+  assert_jobs percolate_stable4 10
+  assert_jobs fabric 37         # 5 densities x N = 256, 128, 3 extra points, 24 DEM points
+  assert_jobs dem 72            # Fig. 4: 3 densities x 4 mu x 2 dampings x 3 seeds
+  assert_jobs dem_step 30       # SI Fig. 7: 5 strain steps x 2 d_gamma at 0.61 x 3 seeds
+  assert_jobs refine 15         # SI Fig. 2: 2 steps x 3 seeds; Fig. 3b: 3 more densities x 3
+  assert_jobs contacts 12       # Fig. 3b: 4 densities x 3 seeds
   run -0 /usr/bin/snakemake -n -q --configfile config/paper.yaml
   # N = 2000: 7 MC densities + 0.61, 0.627 by the LS route, 50 seeds each; N = 256 and 5000
   # (Fig. 3d): the 8 shear densities each; LS jamming of the 0.45 fluids at every N.
-  assert_output --regexp "fluid +1250"
-  assert_output --regexp "jammed +150"
-  assert_output --regexp "shear +1240"       # + config/points-paper.tsv: 4 x 10
-  assert_output --regexp "fabric +118"       # 8 densities x 3 sizes + 4 points + 6 x 5 x 3 DEM points
-  assert_output --regexp "dem_step +120"     # SI Fig. 7: 6 strain steps x 2 d_gamma at 0.61 x 10 seeds
-  assert_output --regexp "dem +900"          # Fig. 4: 6 densities x 5 mu x 3 dampings x 10 seeds
-  assert_output --regexp "percolate +24"     # 3 sizes x 8 densities
-  assert_output --regexp "percolate_stable4 +24"
-  assert_output --regexp "ls_jam +1200"      # 3 rates x 8 densities x 50 seeds (N = 2000 only)
+  assert_jobs fluid 1250
+  assert_jobs jammed 150
+  assert_jobs shear 1240       # + config/points-paper.tsv: 4 x 10
+  assert_jobs fabric 118       # 8 densities x 3 sizes + 4 points + 6 x 5 x 3 DEM points
+  assert_jobs dem_step 120     # SI Fig. 7: 6 strain steps x 2 d_gamma at 0.61 x 10 seeds
+  assert_jobs dem 900          # Fig. 4: 6 densities x 5 mu x 3 dampings x 10 seeds
+  assert_jobs percolate 24     # 3 sizes x 8 densities
+  assert_jobs percolate_stable4 24
+  assert_jobs ls_jam 1200      # 3 rates x 8 densities x 50 seeds (N = 2000 only)
   # 4 strain steps x 3 densities x 50 seeds; Fig. 3b reuses d_gamma = 5e-12 there, adds 0.50, 0.56.
-  assert_output --regexp "refine +700"
-  assert_output --regexp "contacts +250"     # Fig. 3b: 5 densities x 50 seeds
-  assert_output --regexp "strain_frame +400" # 8 strains x 50 seeds
+  assert_jobs refine 700
+  assert_jobs contacts 250     # Fig. 3b: 5 densities x 50 seeds
+  assert_jobs strain_frame 400 # 8 strains x 50 seeds
 }
 
 @test "the reference config: states continued at 1e-5 from the 5e-5 ones, DEM from the continued states" {
   run -0 /usr/bin/snakemake -n -q --configfile config/reference.yaml
-  assert_output --regexp "shear_continue +45"   # 9 densities x 5 seeds, continued at d_gamma = 1e-5
-  assert_output --regexp "dem +225"             # 5 densities x 5 mu x 3 dampings x 3 seeds
+  assert_jobs shear_continue 45   # 9 densities x 5 seeds, continued at d_gamma = 1e-5
+  assert_jobs dem 225             # 5 densities x 5 mu x 3 dampings x 3 seeds
   # A DEM run starts from the continued state, which starts from the 5e-5 steady state.
   local dem=results/shear/n~2000/phi~0.58/dgamma~1e-5/mu~10/damping~3/seed~2.h5
   run -0 /usr/bin/snakemake -n -p --configfile config/reference.yaml -- "$dem"
@@ -57,8 +58,8 @@ setup() {
   assert_output --partial "sj-convert --frame -1 --format h5md results/shear/n~2000/phi~0.58/dgamma~1e-5/mu~0/damping~0/seed~2.h5"
   # The continued step is never sheared from the fluid (rule shear does not take it).
   run -0 /usr/bin/snakemake -n -p --configfile config/reference.yaml -- results/shear/n~2000/phi~0.45/dgamma~1e-5/mu~0/damping~0/seed~1.h5
-  assert_output --regexp "shear_continue +1"
-  assert_output --regexp "shear +1"             # only the 5e-5 state it continues
+  assert_jobs shear_continue 1
+  assert_jobs shear 1             # only the 5e-5 state it continues
 }
 
 @test "a DEM strain step that is not a steady state of the grid is refused naming it" {
@@ -84,7 +85,7 @@ print(len(titles), "conda/container lints, nothing else")'
 
 @test "the paper config dry-runs through the SLURM profile with per-rule resources" {
   run -0 /usr/bin/snakemake -n --profile profiles/slurm --configfile config/paper.yaml
-  assert_output --regexp "shear +1240"
+  assert_jobs shear 1240
   # shear: runtime from N, phi, strain and d_gamma (rules/common.smk aqs_minutes); freevol: from the profile.
   grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=24$"    # phi <= 0.58: 60000 steps
   grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=96$"    # phi > 0.60
@@ -120,12 +121,12 @@ refuse_points() {
   # One spelling per number: 1.0e-3 and 0.5 name the main grid's point, so no job is added.
   printf 'n\tphi\tdgamma\tseeds\n64\t0.5\t1.0e-3\t2\n' > same.tsv
   run -0 /usr/bin/snakemake -n -q --configfile config/test.yaml --config points=same.tsv
-  assert_output --regexp "shear +12"
+  assert_jobs shear 12
   # A frictional row is a DEM job on the frictionless steady state of its (n, phi, dgamma, seed).
   printf 'n\tphi\tdgamma\tseeds\tmu\tdamping\n64\t0.45\t1e-3\t1\t0.5\t30\n' > dem.tsv
   run -0 /usr/bin/snakemake -n -q --configfile config/test.yaml --config points=dem.tsv
-  assert_output --regexp "dem +5"
-  assert_output --regexp "shear +12"
+  assert_jobs dem 5
+  assert_jobs shear 12
 }
 
 @test "the cost estimate reads benchmarks of both path layouts and attributes them to the right rule" {
@@ -159,18 +160,18 @@ print('ok')"
 
 @test "a single target pulls only its own ancestors" {
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/fluid/N64/phi0.30_seed1.xyz
-  assert_output --regexp "fluid +1"
+  assert_jobs fluid 1
   refute_output --partial "eos_table"
   refute_output --partial "shear"
   refute_output --partial "jammed"
   # The LS route: phi = 0.61 > ls_above needs the jammed 0.45 fluid of the same seed.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/fluid/N64/phi0.61_seed1.h5
-  assert_output --regexp "fluid +2"
-  assert_output --regexp "jammed +1"
+  assert_jobs fluid 2
+  assert_jobs jammed 1
   # Table I needs the sheared states and fabric, not g(r), percolation or the EOS.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/table1.md
-  assert_output --regexp "shear +6"
-  assert_output --regexp "fabric +3"
+  assert_jobs shear 6
+  assert_jobs fabric 3
   refute_output --partial "gofr"
   refute_output --partial "percolate"
   refute_output --partial "freevol"
@@ -178,55 +179,55 @@ print('ok')"
   refute_output --partial "ls_jam"
   # Fig. 3c: LS jamming of every sheared state at every rate, no analyses.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig3c.png
-  assert_output --regexp "ls_jam +12"
+  assert_jobs ls_jam 12
   refute_output --partial "fabric"
   refute_output --partial "refine"
   refute_output --partial "strain_"
   # SI Fig. 2: refinement of the refine.phi states only.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/si_fig2.png
-  assert_output --regexp "shear +2"
-  assert_output --regexp "refine +4"
-  assert_output --regexp "refine_gofr +2"
+  assert_jobs shear 2
+  assert_jobs refine 4
+  assert_jobs refine_gofr 2
   refute_output --partial "ls_jam"
   refute_output --partial "fabric"
   # Fig. 2 (like Table I and the other figures): initial_states.n only, not percolation.sizes.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig2.png
-  assert_output --regexp "shear +6"
+  assert_jobs shear 6
   refute_output --partial "percolate"
   # Fig. 3d: every size of percolation.sizes (N = 32, 64) x shear density x seed, the z6 rule.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig3d.png
-  assert_output --regexp "shear +12"
-  assert_output --regexp "jammed +4"
-  assert_output --regexp "percolate +6"
+  assert_jobs shear 12
+  assert_jobs jammed 4
+  assert_jobs percolate 6
   refute_output --partial "stable4"
   refute_output --regexp "fabric|refine|ls_jam|contacts"
   # SI Fig. 6: the same states, the stable4 rule.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/si_fig6.png
-  assert_output --regexp "shear +12"
-  assert_output --regexp "percolate_stable4 +6"
+  assert_jobs shear 12
+  assert_jobs percolate_stable4 6
   refute_output --regexp "percolate +[0-9]"
   # Fig. 4: the DEM runs (dem.phi x mu x damping x seeds) on their frictionless steady states only.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig4.png
-  assert_output --regexp "dem +4"
-  assert_output --regexp "shear +4"              # 0.50 and 0.61, seeds 1 (DEM) and 2 (SS anisotropy)
-  assert_output --regexp "fabric +6"             # (d): 2 frictionless points + 4 DEM points
-  assert_output --regexp "iso +1"                # (d) ISO: dem.iso.mu x seeds, grown from a fluid
-  assert_output --regexp "iso_fabric +1"
+  assert_jobs dem 4
+  assert_jobs shear 4              # 0.50 and 0.61, seeds 1 (DEM) and 2 (SS anisotropy)
+  assert_jobs fabric 6             # (d): 2 frictionless points + 4 DEM points
+  assert_jobs iso 1                # (d) ISO: dem.iso.mu x seeds, grown from a fluid
+  assert_jobs iso_fabric 1
   refute_output --regexp "gofr|percolate|refine|ls_jam|contacts|strain_"
   # SI Fig. 3 (dem.series): one density and damping, every mu.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/si_fig3.png
-  assert_output --regexp "dem +1"
-  assert_output --regexp "shear +1"
+  assert_jobs dem 1
+  assert_jobs shear 1
   # Fig. 3b: forces.phi states refined at forces.dgamma, then contact forces; N = 64 only.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig3b.png
-  assert_output --regexp "shear +4"
-  assert_output --regexp "refine +4"
-  assert_output --regexp "contacts +4"
+  assert_jobs shear 4
+  assert_jobs refine 4
+  assert_jobs contacts 4
   refute_output --regexp "fabric|percolate|ls_jam|refine_gofr|strain_"
   # Fig. 1: the strain series at figure1.phi, not the steady-state shear.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig1.png
-  assert_output --regexp "strain_series +2"
-  assert_output --regexp "strain_frame +6"
+  assert_jobs strain_series 2
+  assert_jobs strain_frame 6
   refute_output --regexp "(^| )shear "
   refute_output --partial "ls_jam"
 }
@@ -369,24 +370,24 @@ print('ok')"
   bin/sj-convert --format h5md results/fluid/N64/phi0.61_seed2.h5 -o new.h5 2>/dev/null
   mv new.h5 results/fluid/N64/phi0.61_seed2.h5
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml
-  assert_output --regexp "shear +1"
-  assert_output --regexp "ls_jam +2"
-  assert_output --regexp "fabric +1"
-  assert_output --regexp "refine +1"       # Fig. 3b's refinement at 0.61 (forces.phi)
-  assert_output --regexp "contacts +1"
+  assert_jobs shear 1
+  assert_jobs ls_jam 2
+  assert_jobs fabric 1
+  assert_jobs refine 1       # Fig. 3b's refinement at 0.61 (forces.phi)
+  assert_jobs contacts 1
   refute_output --regexp "fluid|jammed |eos_|strain_|refine_gofr"
   # One more compression rate: only the new LS jamming runs and Fig. 3c (and the summary).
   run -0 /usr/bin/snakemake -c2 -q --configfile config/test.yaml   # catch up after the touch
   printf 'jamming:\n  rates: [0.1, 0.01, 0.05]\n' > more.yaml
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml more.yaml
-  assert_output --regexp "ls_jam +6"
-  assert_output --regexp "figure_3c +1"
+  assert_jobs ls_jam 6
+  assert_jobs figure_3c 1
   refute_output --regexp "fluid|shear|fabric|gofr|refine|strain_"
   # One more applied strain step for SI Fig. 7: only that DEM run and the figure, no other DEM.
   printf 'dem:\n  modulus: {phi: "0.61", mu: 1, damping: 3, strain_steps: [1.0e-5, 1.0e-3, 1.0e-2]}\n' > more.yaml
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml more.yaml
-  assert_output --regexp "dem_step +1"
-  assert_output --regexp "figure_si7 +1"
+  assert_jobs dem_step 1
+  assert_jobs figure_si7 1
   refute_output --regexp "dem +|fluid|shear|fabric|figure_4"
 }
 
