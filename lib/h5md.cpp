@@ -558,12 +558,11 @@ class Reader {
   std::string where_;
 };
 
-}  // namespace
+// ---- h5md_parse, step by step (each step reads one part of the file and refuses what
+// does not fit the positions' shape [T,N,3]) ----
 
-ParticleData h5md_parse(const std::vector<unsigned char>& bytes, const std::string& where) {
-  Reader r(bytes, where);
-  ParticleData data;
-  data.source = where;
+// The particle group: /particles/all, else the only group under /particles.
+std::string particle_group(const Reader& r) {
   if (!r.exists(r.file(), "/particles")) r.fail("not an H5MD particle file: no /particles group");
   std::string group = "/particles/all";
   if (!r.exists(r.file(), group)) {
@@ -571,47 +570,87 @@ ParticleData h5md_parse(const std::vector<unsigned char>& bytes, const std::stri
     if (names.size() != 1) r.fail("no /particles/all group, and not exactly one other particle group");
     group = "/particles/" + names[0];
   }
+  return group;
+}
 
-  std::vector<double> pos;
-  const auto pdims = r.element(group + "/position", pos);
+// Frames and particles of the file, from the shape of its positions.
+struct Shape {
   size_t t = 1, n = 0;
+};
+
+Shape read_positions(const Reader& r, const std::string& group, std::vector<double>& pos) {
+  const auto pdims = r.element(group + "/position", pos);
+  Shape s;
   if (pdims.size() == 3 && pdims[2] == 3)
-    t = pdims[0], n = pdims[1];
+    s.t = pdims[0], s.n = pdims[1];
   else if (pdims.size() == 2 && pdims[1] == 3)
-    n = pdims[0];
+    s.n = pdims[0];
   else
     r.fail(group + "/position has shape other than [T,N,3]");
-  if (t == 0) r.fail("no frames in " + group + "/position");
+  if (s.t == 0) r.fail("no frames in " + group + "/position");
+  return s;
+}
 
-  std::vector<int64_t> steps(t, 0);
-  std::vector<double> times(t, 0.0);
-  if (r.is_group(r.file(), group + "/position")) {
-    std::vector<int64_t> s;
-    std::vector<double> tm;
-    if (r.exists(r.file(), group + "/position/step") &&
-        r.read(r.file(), group + "/position/step", s, H5T_NATIVE_INT64).size() <= 1 && s.size() == t)
-      steps = s;
-    if (r.exists(r.file(), group + "/position/time") && r.doubles(r.file(), group + "/position/time", tm).size() <= 1 &&
-        tm.size() == t)
-      times = tm;
-  }
+// Step and time of every frame (0 where the file has none, or none of the right length).
+void read_clock(const Reader& r, const std::string& group, size_t t, std::vector<int64_t>& steps,
+                std::vector<double>& times) {
+  steps.assign(t, 0), times.assign(t, 0.0);
+  if (!r.is_group(r.file(), group + "/position")) return;
+  std::vector<int64_t> s;
+  std::vector<double> tm;
+  if (r.exists(r.file(), group + "/position/step") &&
+      r.read(r.file(), group + "/position/step", s, H5T_NATIVE_INT64).size() <= 1 && s.size() == t)
+    steps = s;
+  if (r.exists(r.file(), group + "/position/time") && r.doubles(r.file(), group + "/position/time", tm).size() <= 1 &&
+      tm.size() == t)
+    times = tm;
+}
 
-  if (!r.exists(r.file(), group + "/box/edges")) r.fail("missing " + group + "/box/edges");
+// The box edges: one box or one per frame, diagonal [3] or full [3,3] (rows a, b, c).
+struct BoxEdges {
   std::vector<double> edges;
-  const auto edims = r.element(group + "/box/edges", edges);
-  size_t ecount = 1;
-  for (size_t k = 0; k + 2 < edims.size(); ++k) ecount *= edims[k];
-  const bool diagonal = !edims.empty() && edims.back() == 3 && (edims.size() == 1 || edims[edims.size() - 2] != 3);
-  if (diagonal) ecount = edims.size() == 1 ? 1 : edims[0];
-  if (ecount != 1 && ecount != t) r.fail("box edges have " + std::to_string(ecount) + " frames, positions " + std::to_string(t));
+  size_t count = 1;
+  bool diagonal = false;
+  Mat3 rows(size_t f) const {
+    const size_t ef = count == 1 ? 0 : f;
+    Mat3 m = Mat3::Zero();
+    if (diagonal)
+      for (int k = 0; k < 3; ++k) m(k, k) = edges[ef * 3 + k];
+    else
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) m(a, b) = edges[ef * 9 + a * 3 + b];
+    return m;
+  }
+};
+
+BoxEdges read_box_edges(const Reader& r, const std::string& group, size_t t) {
+  if (!r.exists(r.file(), group + "/box/edges")) r.fail("missing " + group + "/box/edges");
+  BoxEdges b;
+  const auto edims = r.element(group + "/box/edges", b.edges);
+  for (size_t k = 0; k + 2 < edims.size(); ++k) b.count *= edims[k];
+  b.diagonal = !edims.empty() && edims.back() == 3 && (edims.size() == 1 || edims[edims.size() - 2] != 3);
+  if (b.diagonal) b.count = edims.size() == 1 ? 1 : edims[0];
+  if (b.count != 1 && b.count != t)
+    r.fail("box edges have " + std::to_string(b.count) + " frames, positions " + std::to_string(t));
+  return b;
+}
+
+// Positions, clock, box (with the shear strain, which carries the full shear history when
+// the stored tilt is reduced) and velocities of every frame.
+Shape read_frames(const Reader& r, const std::string& group, ParticleData& data) {
+  std::vector<double> pos;
+  const Shape shape = read_positions(r, group, pos);
+  const size_t t = shape.t, n = shape.n;
+  std::vector<int64_t> steps;
+  std::vector<double> times;
+  read_clock(r, group, t, steps, times);
+  const BoxEdges edges = read_box_edges(r, group, t);
   std::vector<double> strain;
   if (r.exists(r.file(), group + "/box/shear_strain")) r.element(group + "/box/shear_strain", strain);
-
   std::vector<double> vel;
   if (r.exists(r.file(), group + "/velocity")) {
-    const auto vdims = r.element(group + "/velocity", vel);
+    r.element(group + "/velocity", vel);
     if (vel.size() != t * n * 3) r.fail(group + "/velocity does not match position's shape");
-    (void)vdims;
   }
 
   data.frames.resize(t);
@@ -619,15 +658,7 @@ ParticleData h5md_parse(const std::vector<unsigned char>& bytes, const std::stri
     Frame& fr = data.frames[f];
     fr.step = steps[f];
     fr.time = times[f];
-    const size_t ef = ecount == 1 ? 0 : f;
-    Mat3 rows = Mat3::Zero();
-    if (diagonal)
-      for (int k = 0; k < 3; ++k) rows(k, k) = edges[ef * 3 + k];
-    else
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) rows(a, b) = edges[ef * 9 + a * 3 + b];
-    fr.box = Box::from_edges(rows, where);
-    // The tilt stored may be reduced; the strain carries the full shear history.
+    fr.box = Box::from_edges(edges.rows(f), r.where());
     if (strain.size() == t && !fr.box.attach_shear_strain(strain[f]))
       r.fail("shear_strain does not match the box tilt in frame " + std::to_string(f));
     fr.position.resize(n);
@@ -639,8 +670,13 @@ ParticleData h5md_parse(const std::vector<unsigned char>& bytes, const std::stri
         fr.velocity[i] = Vec3(vel[(f * n + i) * 3], vel[(f * n + i) * 3 + 1], vel[(f * n + i) * 3 + 2]);
     }
   }
+  return shape;
+}
 
-  // Per-particle scalars: any other element of shape [T,N].
+// Per-particle scalars: any other element of shape [T,N]; the angular velocity, one [T,N,3]
+// element (files before 0.2 had three scalars, read with the others), as three scalars.
+void read_particle_scalars(const Reader& r, const std::string& group, Shape s, ParticleData& data) {
+  const size_t t = s.t, n = s.n;
   static const char* known[] = {"box", "position", "velocity", "diameter", "species", "image", "id", "mass",
                                 "force", "charge", "angular_velocity"};
   for (const std::string& name : r.children(group)) {
@@ -653,7 +689,6 @@ ParticleData h5md_parse(const std::vector<unsigned char>& bytes, const std::stri
     for (size_t f = 0; f < t; ++f) data.frames[f].scalars[name].assign(v.begin() + f * n, v.begin() + (f + 1) * n);
   }
 
-  // Angular velocity: one [T,N,3] element (files before 0.2 had three scalars, read above).
   if (r.exists(r.file(), group + "/angular_velocity")) {
     std::vector<double> w;
     const auto d = r.element(group + "/angular_velocity", w);
@@ -665,10 +700,13 @@ ParticleData h5md_parse(const std::vector<unsigned char>& bytes, const std::stri
         for (size_t i = 0; i < n; ++i) col[i] = w[(f * n + i) * 3 + k];
       }
   }
+}
 
-  // One set of particles per file: a time-dependent id (H5MD marks absent particles by a fill
-  // value) or diameter must be the same in every frame, else later frames would be read with
-  // the first frame's particles.
+// One set of particles per file: a time-dependent id (H5MD marks absent particles by a fill
+// value) or diameter must be the same in every frame, else later frames would be read with
+// the first frame's particles. Diameters absent (foreign H5MD files): unit diameters.
+void read_particle_set(const Reader& r, const std::string& group, Shape s, ParticleData& data) {
+  const size_t t = s.t, n = s.n;
   if (r.exists(r.file(), group + "/id") && r.is_group(r.file(), group + "/id")) {
     std::vector<int64_t> id;
     const auto d = r.read(r.file(), group + "/id/value", id, H5T_NATIVE_INT64);
@@ -687,46 +725,65 @@ ParticleData h5md_parse(const std::vector<unsigned char>& bytes, const std::stri
     }
     if (data.diameter.size() != n) r.fail(group + "/diameter has " + std::to_string(data.diameter.size()) + " entries for " + std::to_string(n) + " particles");
   } else {
-    data.diameter.assign(n, 1.0);  // foreign H5MD files: unit diameters
+    data.diameter.assign(n, 1.0);
   }
+}
 
-  if (r.exists(r.file(), "/connectivity/contacts")) {
-    std::vector<int> pairs;
-    const auto d = r.read(r.file(), "/connectivity/contacts", pairs, H5T_NATIVE_INT);
-    if (d.size() != 2 || d[1] != 2) r.fail("/connectivity/contacts is not an [M,2] array");
-    for (size_t k = 0; k < d[0]; ++k) data.contacts.pairs.push_back({pairs[2 * k], pairs[2 * k + 1]});
-    if (r.exists(r.file(), "/connectivity/contact_data"))
-      for (const std::string& name : r.children("/connectivity/contact_data"))
-        r.doubles(r.file(), "/connectivity/contact_data/" + name, data.contacts.data[name]);
-  }
+void read_contacts(const Reader& r, ParticleData& data) {
+  if (!r.exists(r.file(), "/connectivity/contacts")) return;
+  std::vector<int> pairs;
+  const auto d = r.read(r.file(), "/connectivity/contacts", pairs, H5T_NATIVE_INT);
+  if (d.size() != 2 || d[1] != 2) r.fail("/connectivity/contacts is not an [M,2] array");
+  for (size_t k = 0; k < d[0]; ++k) data.contacts.pairs.push_back({pairs[2 * k], pairs[2 * k + 1]});
+  if (r.exists(r.file(), "/connectivity/contact_data"))
+    for (const std::string& name : r.children("/connectivity/contact_data"))
+      r.doubles(r.file(), "/connectivity/contact_data/" + name, data.contacts.data[name]);
+}
 
-  // The recorded series: /series (one row per recorded step); files before 0.2 kept them in
-  // /observables, which now holds only rows aligned with the frames (derived, not read back).
+// The recorded series: /series (one row per recorded step); files before 0.2 kept them in
+// /observables, which now holds only rows aligned with the frames (derived, not read back).
+void read_series(const Reader& r, ParticleData& data) {
   const std::string series_group = r.exists(r.file(), "/series") ? "/series" : "/observables";
-  if (r.exists(r.file(), series_group))
-    for (const std::string& name : r.children(series_group)) {
-      const std::string p = series_group + "/" + name;
-      if (!r.is_group(r.file(), p) || !r.exists(r.file(), p + "/value")) continue;
-      Series s;
-      const auto d = r.doubles(r.file(), p + "/value", s.value);
-      s.width = d.size() >= 2 ? (int)d[1] : 1;
-      const size_t len = d.empty() ? 1 : d[0];
-      if (r.exists(r.file(), p + "/step")) r.read(r.file(), p + "/step", s.step, H5T_NATIVE_INT64);
-      if (r.exists(r.file(), p + "/time")) r.doubles(r.file(), p + "/time", s.time);
-      s.step.resize(len, 0);
-      s.time.resize(len, 0.0);
-      data.observables[name] = std::move(s);
-    }
-
-  if (r.exists(r.file(), "/parameters/provenance")) {
-    const std::string text = r.string_dataset("/parameters/provenance");
-    try {
-      data.provenance = json::parse(text);
-    } catch (const std::exception&) {
-      r.fail("/parameters/provenance is not valid JSON");
-    }
-    if (!data.provenance.is_array()) data.provenance = json::array({data.provenance});
+  if (!r.exists(r.file(), series_group)) return;
+  for (const std::string& name : r.children(series_group)) {
+    const std::string p = series_group + "/" + name;
+    if (!r.is_group(r.file(), p) || !r.exists(r.file(), p + "/value")) continue;
+    Series s;
+    const auto d = r.doubles(r.file(), p + "/value", s.value);
+    s.width = d.size() >= 2 ? (int)d[1] : 1;
+    const size_t len = d.empty() ? 1 : d[0];
+    if (r.exists(r.file(), p + "/step")) r.read(r.file(), p + "/step", s.step, H5T_NATIVE_INT64);
+    if (r.exists(r.file(), p + "/time")) r.doubles(r.file(), p + "/time", s.time);
+    s.step.resize(len, 0);
+    s.time.resize(len, 0.0);
+    data.observables[name] = std::move(s);
   }
+}
+
+void read_provenance(const Reader& r, ParticleData& data) {
+  if (!r.exists(r.file(), "/parameters/provenance")) return;
+  const std::string text = r.string_dataset("/parameters/provenance");
+  try {
+    data.provenance = json::parse(text);
+  } catch (const std::exception&) {
+    r.fail("/parameters/provenance is not valid JSON");
+  }
+  if (!data.provenance.is_array()) data.provenance = json::array({data.provenance});
+}
+
+}  // namespace
+
+ParticleData h5md_parse(const std::vector<unsigned char>& bytes, const std::string& where) {
+  Reader r(bytes, where);
+  ParticleData data;
+  data.source = where;
+  const std::string group = particle_group(r);
+  const Shape shape = read_frames(r, group, data);
+  read_particle_scalars(r, group, shape, data);
+  read_particle_set(r, group, shape, data);
+  read_contacts(r, data);
+  read_series(r, data);
+  read_provenance(r, data);
   validate(data, where);
   return data;
 }
