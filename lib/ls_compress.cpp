@@ -47,48 +47,41 @@ Estimate pressure_estimate(const std::vector<WindowStats>& w, long long skip) {
   return e;
 }
 
-}  // namespace
+// The steps of ls_compress, in order.
 
-LsResult ls_compress(const Box& box, const Positions& position, std::vector<double> diameter,
-                     const Positions& velocity, const LsRequest& req, const std::string& where,
-                     const LsProgress& progress) {
-  if (!(req.rate >= 0) || !std::isfinite(req.rate)) throw UsageError("--rate must be finite and >= 0");
-  if (req.rate == 0 && req.cycles <= 0 && req.max_time <= 0 && req.max_collisions <= 0)
-    throw UsageError("at rate 0 nothing jams: give --cycles, --time or --max-collisions");
-  const auto wall0 = std::chrono::steady_clock::now();
-  LsResult res;
-  const int n = (int)position.size();
-  res.phi_initial = packing_fraction(diameter, box);
-
-  // Overlaps in the input: refused, or (soft-sphere input) shrunk away.
+// Overlaps in the input: refused, or (soft-sphere input, --shrink-overlaps) shrunk away.
+void remove_input_overlaps(const Box& box, const Positions& position, std::vector<double>& diameter,
+                           const LsRequest& req, const std::string& where, LsResult& res) {
   const double ratio = min_contact_ratio(as_data(box, position, diameter), 1.5);
-  if (ratio < 1) {
-    if (!req.shrink_overlaps && ratio < 1 - 1e-12) {
-      std::ostringstream msg;
-      msg.precision(10);
-      msg << "hard spheres overlap (closest pair at " << ratio
-          << " of contact); use --shrink-overlaps for soft-sphere input";
-      throw DataError(where, msg.str());
-    }
-    if (!(ratio > 0)) throw DataError(where, "two spheres sit at the same position");
-    res.input_shrink = 1 - ratio;
-    for (double& d : diameter) d *= ratio;
+  if (ratio >= 1) return;
+  if (!req.shrink_overlaps && ratio < 1 - 1e-12) {
+    std::ostringstream msg;
+    msg.precision(10);
+    msg << "hard spheres overlap (closest pair at " << ratio
+        << " of contact); use --shrink-overlaps for soft-sphere input";
+    throw DataError(where, msg.str());
   }
-  if (req.phi_target > 0 && req.phi_target <= packing_fraction(diameter, box))
-    throw UsageError("--phi is not above the input's packing fraction: ls-compress only compresses");
+  if (!(ratio > 0)) throw DataError(where, "two spheres sit at the same position");
+  res.input_shrink = 1 - ratio;
+  for (double& d : diameter) d *= ratio;
+}
 
+EventMDOptions event_md_options(const LsRequest& req) {
   EventMDOptions opt;
   opt.rate = req.rate;
   opt.temperature_tol = req.temperature_tol;
   opt.rescale = req.rescale;
   opt.shell = req.shell;
-  EventMD md(box, position, diameter, velocity, opt, req.seed);
-  const double d_mean = md.mean_initial_diameter();
-  res.dphi_dt_initial = 6 * req.rate * md.packing_fraction() / d_mean;
-  // phi(s) = phi0 s^3 for the common scale s of the diameters.
-  const double s_target = req.phi_target > 0 ? std::cbrt(req.phi_target / md.packing_fraction()) : 0;
+  return opt;
+}
 
-  const long long cycle = std::max<long long>(kMinCycle, n / 2);
+// Collision cycles (N/2 collisions, at least kMinCycle) until a stop rule fires; the reason
+// goes to res.stop_reason, the recorded series and trace to res, every cycle's window
+// statistics are returned (the equation of state at g = 0 is made from them).
+std::vector<WindowStats> run_cycles(EventMD& md, const LsRequest& req, double s_target,
+                                    std::chrono::steady_clock::time_point wall0, const LsProgress& progress,
+                                    LsResult& res) {
+  const long long cycle = std::max<long long>(kMinCycle, md.size() / 2);
   std::vector<WindowStats> windows;
   double last_recorded_p = 0;
   auto record = [&](const WindowStats& w, double z) {
@@ -154,7 +147,12 @@ LsResult ls_compress(const Box& box, const Positions& position, std::vector<doub
     }
   }
   if (res.trace.empty() || res.trace.back().cycle != res.cycles) record(windows.back(), res.reduced_pressure);
+  return windows;
+}
 
+// What the run cost and measured, and its final state.
+void collect_run(const EventMD& md, const std::vector<WindowStats>& windows, const LsRequest& req,
+                 std::chrono::steady_clock::time_point wall0, LsResult& res) {
   res.wall_s = seconds_since(wall0);
   res.collisions = md.collisions();
   res.collisions_per_s = res.wall_s > 0 ? (double)res.collisions / res.wall_s : 0;
@@ -167,18 +165,19 @@ LsResult ls_compress(const Box& box, const Positions& position, std::vector<doub
   res.mean_neighbours = md.mean_neighbours();
   res.shell = md.shell();
   res.pressure = pressure_estimate(windows, req.equil_cycles);
-  res.box = box;
   res.position = md.positions();
   res.velocity = md.velocities();
   res.diameter = md.diameters();
+}
 
-  // No pair may overlap in the output: shrink by the closest pair's ratio (round-off of
-  // the last collisions and of wrapping) and a margin of a few ulps, so that any other
-  // way of computing the distances (minimum image, another cell search) agrees; checked
-  // again by the independent cell search of particles.hpp.
+// No pair may overlap in the output: shrink by the closest pair's ratio (round-off of the
+// last collisions and of wrapping) and a margin of a few ulps, so that any other way of
+// computing the distances (minimum image, another cell search) agrees; checked again by the
+// independent cell search of particles.hpp.
+void remove_output_overlaps(LsResult& res) {
   double kept = 1;
   for (int pass = 0; pass < 4; ++pass) {
-    const double r = min_contact_ratio(as_data(box, res.position, res.diameter), 1.5);
+    const double r = min_contact_ratio(as_data(res.box, res.position, res.diameter), 1.5);
     res.min_contact_ratio = r;
     if (r >= 1 + kOutputMargin) break;
     const double f = r / (1 + 2 * kOutputMargin);
@@ -187,10 +186,16 @@ LsResult ls_compress(const Box& box, const Positions& position, std::vector<doub
   }
   if (res.min_contact_ratio < 1) throw InternalError("ls-compress: could not remove the round-off overlaps");
   res.output_shrink = 1 - kept;
-  res.phi = packing_fraction(res.diameter, box);
+  res.phi = packing_fraction(res.diameter, res.box);
+}
 
+// Contacts, Q6 and the label of the final state (the rigidity test decides between jammed
+// and arrested when the pressure diverged).
+void label_state(const LsRequest& req, const LsProgress& progress, LsResult& res) {
+  const int n = (int)res.diameter.size();
   const double d_final = std::accumulate(res.diameter.begin(), res.diameter.end(), 0.0) / n;
   const double tol = req.contact_tol * d_final;
+  const Box& box = res.box;
   res.contacts = analyse_contacts(box, res.position, res.diameter, tol, RattlerRule::iterative, 1.2 * d_final);
   res.contacts_table1 = analyse_contacts(box, res.position, res.diameter, tol, RattlerRule::table1, 1.2 * d_final);
   res.contact_list = find_contacts(box, res.position, res.diameter, tol);
@@ -216,6 +221,32 @@ LsResult ls_compress(const Box& box, const Positions& position, std::vector<doub
     res.state = "arrested";
   else
     res.state = "undecided";
+}
+
+}  // namespace
+
+LsResult ls_compress(const Box& box, const Positions& position, std::vector<double> diameter,
+                     const Positions& velocity, const LsRequest& req, const std::string& where,
+                     const LsProgress& progress) {
+  if (!(req.rate >= 0) || !std::isfinite(req.rate)) throw UsageError("--rate must be finite and >= 0");
+  if (req.rate == 0 && req.cycles <= 0 && req.max_time <= 0 && req.max_collisions <= 0)
+    throw UsageError("at rate 0 nothing jams: give --cycles, --time or --max-collisions");
+  const auto wall0 = std::chrono::steady_clock::now();
+  LsResult res;
+  res.phi_initial = packing_fraction(diameter, box);
+  remove_input_overlaps(box, position, diameter, req, where, res);
+  if (req.phi_target > 0 && req.phi_target <= packing_fraction(diameter, box))
+    throw UsageError("--phi is not above the input's packing fraction: ls-compress only compresses");
+
+  EventMD md(box, position, diameter, velocity, event_md_options(req), req.seed);
+  res.dphi_dt_initial = 6 * req.rate * md.packing_fraction() / md.mean_initial_diameter();
+  // phi(s) = phi0 s^3 for the common scale s of the diameters.
+  const double s_target = req.phi_target > 0 ? std::cbrt(req.phi_target / md.packing_fraction()) : 0;
+  const std::vector<WindowStats> windows = run_cycles(md, req, s_target, wall0, progress, res);
+  res.box = box;
+  collect_run(md, windows, req, wall0, res);
+  remove_output_overlaps(res);
+  label_state(req, progress, res);
   return res;
 }
 
