@@ -1,10 +1,22 @@
-# Paper-size study (N = 2000, 50 seeds): every density of Table I; 0.61 and 0.627 by the LS
-# route (ls-compress of the 0.45 fluid, then gen-hs --from), as in Methods.
+# Paper-size study (N = 2000, 20 seeds x 50 steady snapshots = 1000 configurations per
+# point): every density of Table I; 0.61 and 0.627 by the LS route (ls-compress of the 0.45
+# fluid, then gen-hs --from), as in Methods.
 # Run on a cluster: snakemake --profile profiles/slurm --configfile config/paper.yaml
+#
+# Configurations from snapshots rather than runs (issue 15, bench/RESULTS.md "Decorrelation
+# strain of the steady state"): in the N = 2000 steady states (d_gamma = 5e-5, phi = 0.45-0.59)
+# the stress, energy and Z decorrelate over g = 2 x integrated correlation strain = 0.07-0.15
+# at phi >= 0.54 (stress at 0.45/0.50: 0.21-0.27), so snapshots 0.15 apart carry about one
+# independent sample each, and the steady state does not remember its start. The paper's
+# numbers of configurations therefore come from 20 runs x 50 snapshots: 1000 per point for
+# Fig. 3d / SI Fig. 6 (the paper: 1000) at every N, and as many for Table I and Figs. 1-3
+# (the paper: 50-70); Fig. 3b's 20 (one refined state per run) and Fig. 4's 10 (dem.seeds)
+# are runs. (Before: 50 runs x 16 snapshots 0.1 apart, whose neighbours correlate at
+# C(0.1) = 0.2-0.7: 800 snapshots, about 580 independent samples, at the same cost.)
 initial_states:
   n: 2000
   phi: ["0.26", "0.45", "0.50", "0.54", "0.56", "0.58", "0.59", "0.61", "0.627"]
-  seeds: 50
+  seeds: 20             # runs per point (Fig. 3b: 20 configurations, one per run)
   equil_sweeps: 1000
   sweeps: 4000
   ls_above: 0.60
@@ -12,10 +24,10 @@ initial_states:
 shear:
   phi: ["0.45", "0.50", "0.54", "0.56", "0.58", "0.59", "0.61", "0.627"]
   dgamma: 5.0e-5
-  strain: 3.0
+  strain: 8.4            # 50 snapshots per run: 1.05, 1.20, ..., 8.25 and the final state 8.4
   ftol: 1.0e-10
-  snapshot_every: 0.1
-  snapshot_from: 1.5
+  snapshot_every: 0.15   # >= the decorrelation strain g at phi >= 0.54 (bench/decorrelation.py)
+  snapshot_from: 1.05    # past the transient (steady from strain ~0.5-1; a multiple of snapshot_every)
 dem:           # Fig. 4, SI Figs. 3-5: mu from 0.01 to 100 in factors of 10, zeta_n = 0, 3, 30; 10 configurations
   phi: ["0.54", "0.56", "0.58", "0.59", "0.61", "0.627"]
   mu: [0.01, 0.1, 1, 10, 100]
@@ -58,7 +70,7 @@ refine:
     - {dgamma: "5e-7", strain: 1.0e-3, ftol: 1.0e-12}
     - {dgamma: "5e-9", strain: 1.0e-5, ftol: 1.0e-13}
     - {dgamma: "5e-12", strain: 1.0e-8, ftol: 1.0e-14}
-percolation:   # Fig. 3d, SI Fig. 6: N = 256, 2000, 5000 (the paper: 1000 configurations per point)
+percolation:   # Fig. 3d, SI Fig. 6: N = 256, 2000, 5000; 20 runs x 50 snapshots = 1000 configurations per point (the paper's)
   sizes: [256, 2000, 5000]
 forces:        # Fig. 3b: the paper's d_gamma = 5e-12 (the last refine step, reused)
   phi: ["0.50", "0.54", "0.56", "0.58", "0.61"]

@@ -4,7 +4,8 @@
 1. Our Table I against the paper's (from results/table1.csv: each entry with its standard
    error, the deviation in units of that error, and the number of configurations).
    Then whether the analysed part of each shear run is steady (its two halves compared).
-2. The measured rule benchmarks (benchmarks/**/*.tsv: wall seconds per job) summed per rule.
+2. The measured rule benchmarks (benchmarks/**/*.tsv: core-seconds per job, Snakemake's cpu_time
+   where recorded, else the wall time) summed per rule.
 3. The estimated core-hours of a target config (config/paper.yaml) from those benchmarks.
    Cost model, per job of the target DAG (one core per job; every rule is single-threaded):
      fluid (MC)   t(phi) * (N'/N) * (equil'+sweeps')/(equil+sweeps)  [MC sweeps cost ~ N]
@@ -18,9 +19,17 @@
      dem          t * (N'/N) * (time'/time)   [DEM: steps ~ time, each ~N]
    A density not measured takes the nearest measured one. The estimate is only as good as the
    benchmarks: measure at a larger N for a better one (the N-scaling dominates the error).
+   Several benchmark directories (--benchmarks/--measured-config pairs), and several N in one:
+   each row is scaled from the N nearest the N it is for (log N), so Fig. 3d's N = 5000 from
+   N = 2000 and its N = 256 from N = 500 if measured. Rules no directory has measured (at N =
+   2000 so far: DEM, LS jamming, refinement, Fig. 1, the analyses but fabric) take the
+   bench/RESULTS.md figures at N = 2000 (RESULTS_N2000; the column "from" says which).
 Run by the workflow's rule summary, or alone:
   scripts/estimate_cost.py --benchmarks benchmarks --measured-config config/config.yaml \
+      [--benchmarks DIR2 --measured-config CFG2 ...] \
       --config config/paper.yaml [--table1 results/table1.csv] [-o summary.md] [--csv bench.csv]
+  e.g. from the N = 2000 reference run: --benchmarks /work/ref/benchmarks --measured-config
+  /work/ref/config/reference.yaml
 """
 import argparse
 import collections
@@ -49,7 +58,7 @@ def read_benchmarks(root):
         group, n, rest = m.group(1), int(m.group(2) or m.group(3)), m.group(4)
         try:
             rows = list(csv.DictReader(open(path), delimiter="\t"))
-            s = float(rows[-1]["s"])
+            s = job_seconds(rows[-1])
         except (KeyError, ValueError, IndexError):
             continue
         if "~" in rest:
@@ -73,6 +82,20 @@ def read_benchmarks(root):
             rule = "shear (points)"   # extra grid points at another strain step: not the main recipe
         out[rule].append((n, keys, s))
     return out
+
+
+def job_seconds(row):
+    """Core-seconds of one job: Snakemake's cpu_time (user + system of the job's processes) when
+    recorded, else the wall time. On a shared machine the wall time counts the waits for a core
+    (the N = 2000 reference jobs ran at 20-90 % of a core), the CPU time does not; it misses
+    at most one sampling interval of the job (1 s in its first 30 s, then 30 s)."""
+    cpu = row.get("cpu_time")
+    try:
+        if cpu not in (None, "", "-") and float(cpu) > 0:
+            return float(cpu)
+    except ValueError:
+        pass
+    return float(row["s"])
 
 
 GRID_GROUPS = {"shear", "analysis", "lsjam", "refine", "contacts", "dem"}   # benchmark dirs in the grid layout
@@ -103,12 +126,14 @@ def per_phi(entries, key="phi"):
     return {p: mean(v) for p, v in by.items()}
 
 
-def estimate(bench_all, measured, target):
-    """Rows (rule, jobs, core-hours, how) for the target config: the main study at
-    initial_states.n, then the extra sizes of percolation.sizes (Fig. 3d, SI Fig. 6) and the
-    contact forces of Fig. 3b. Only the benchmarks at the measured initial_states.n are used."""
+def estimate(bench_all, measured, target, n0=None):
+    """Rows (rule, jobs, core-hours, how, N the row is for) for the target config: the main
+    study at initial_states.n, then the extra sizes of percolation.sizes (Fig. 3d, SI Fig. 6)
+    and the contact forces of Fig. 3b, all scaled from the benchmarks at N = n0 (default: the
+    measured initial_states.n; a percolation size of the measured run is another n0, made with
+    the same recipe)."""
     mi, ti = measured["initial_states"], target["initial_states"]
-    n0, n1 = mi["n"], ti["n"]
+    n0, n1 = n0 or mi["n"], ti["n"]
     bench = {k: [e for e in v if e[0] == n0] for k, v in bench_all.items()}
     r = n1 / n0
     raq = r ** AQS_EXP
@@ -118,8 +143,8 @@ def estimate(bench_all, measured, target):
     ls = [p for p in ti["phi"] if float(p) > ls_above]
     rows = []
 
-    def add(rule, jobs, seconds, how):
-        rows.append((rule, jobs, seconds / 3600.0, how))
+    def add(rule, jobs, seconds, how, n_for=None):
+        rows.append((rule, jobs, seconds / 3600.0, how, n_for or n1))
 
     fl = [e for e in bench.get("fluid", []) if float(e[1]["phi"]) <= float(mi.get("ls_above", 0.60))]
     if fl and mc:
@@ -203,7 +228,7 @@ def estimate(bench_all, measured, target):
             if tp:
                 t += sum(nearest(tp, p) for p in pphi) * rs * conf
         add("Fig. 3d/SI Fig. 6 at N = %d" % size, len(pphi) * seeds * 2 + 2 * len(pphi), t,
-            "fluid, shear, percolate as above at N = %d" % size)
+            "fluid, shear, percolate as above at N = %d" % size, size)
     # Extra grid points (the config's `points` table): fluid (where no other row has made it)
     # and shear at the row's strain step, as above; a fabric per point is negligible.
     pts = target.get("points")
@@ -280,6 +305,92 @@ def estimate(bench_all, measured, target):
             add("refine + contacts (Fig. 3b)", seeds * (len(new) + len(fo["phi"])), t,
                 "t/step(smallest d_gamma) x N^%.1f x steps; contacts t x N" % AQS_EXP)
     return rows
+
+
+# Figures at N = 2000 from bench/RESULTS.md for rules that no benchmark directory holds (the
+# N = 2000 reference run has not made them yet). Seconds on one core of the 2-core AMD EPYC.
+RESULTS_N2000 = {
+    # dem-friction, the paper's run (jammed, strain step 5e-5, mu = 1; 2026-12-14): s per 100 time units
+    "dem_per_100": {0.0: 2.54, 3.0: 6.08, 30.0: 60.9},
+    # ls-compress from the phi = 0.45 fluid to jamming (issue 15's table, 2026-12-15): s per job by rate
+    "lsjam": {"0.01": 2.2, "0.001": 11.8},
+    # freevol, every sphere of one N = 2000 configuration near jamming (2026-12-13): s
+    "freevol_per_config": 0.73,
+}
+
+
+def results_md_benchmarks(bench, measured, n0):
+    """Benchmarks synthesised at N = n0 (2000) for the rules missing from `bench`, in the form
+    read_benchmarks gives (per job of the measured config): DEM and LS jamming from the
+    RESULTS_N2000 figures; the AQS rules (Fig. 1 series, refinement: a smaller step needs fewer
+    evaluations, so this is an upper bound) at the measured shear cost per step; percolate,
+    percolate-stable4, gofr, contacts (one neighbour pass per configuration) at fabric's cost
+    per configuration; freevol at its per-configuration figure."""
+    out = collections.defaultdict(list)
+    ms, mi = measured["shear"], measured["initial_states"]
+    sh = per_phi([e for e in bench.get("shear", []) if e[0] == n0])
+    fab = per_phi([e for e in bench.get("fabric", []) if e[0] == n0])
+    if not sh:
+        return out
+    steps0 = ms["strain"] / ms["dgamma"]
+    frames0 = ms["strain"] - ms["snapshot_from"]
+    configs0 = mi["seeds"] * (frames0 / ms["snapshot_every"] + 1)
+    dm = measured.get("dem")
+    if dm and not bench.get("dem"):
+        for z, t in RESULTS_N2000["dem_per_100"].items():
+            out["dem"].append((n0, {"damping": z}, t * dm["time"] / 100.0))
+    if not bench.get("lsjam"):
+        for rate, t in RESULTS_N2000["lsjam"].items():
+            out["lsjam"].append((n0, {"rate": rate}, t))
+    f1 = measured.get("figure1")
+    if f1 and not bench.get("strain_series"):
+        st0 = max(float(g) for g in f1["strains"]) / ms["dgamma"]
+        out["strain_series"].append((n0, {"phi": f1["phi"]}, nearest(sh, f1["phi"]) / steps0 * st0))
+        out["strain_freevol"].append((n0, {"phi": f1["phi"]}, RESULTS_N2000["freevol_per_config"] * mi["seeds"]))
+    ref = measured.get("refine")
+    if ref and not bench.get("refine"):
+        t = mean([nearest(sh, p) for p in ref["phi"]]) / steps0
+        for st in ref["steps"]:
+            out["refine"].append((n0, {"dg": canon(st["dgamma"])}, t * st["strain"] / float(st["dgamma"])))
+    for rule in ["percolate", "percolate-stable4", "gofr"]:
+        if fab and not bench.get(rule):
+            out[rule] = [(n0, {"phi": p}, t) for p, t in fab.items()]
+    if fab and not bench.get("contacts"):
+        out["contacts"].append((n0, {}, mean(list(fab.values())) / configs0))
+    if not bench.get("freevol"):
+        out["freevol"] = [(n0, {"phi": p}, RESULTS_N2000["freevol_per_config"] * configs0) for p in sh]
+    return out
+
+
+def estimate_all(sources, target):
+    """Rows (rule, jobs, core-hours, how, measured at) for the target: each row scaled from the
+    benchmarks at the N nearest (in log N; a tie: the larger) to the N the row is for, over
+    every source (benchmark directory + its config) and every N in it; a row that no
+    benchmark gives comes from the bench/RESULTS.md figures at N = 2000 (results_md_benchmarks)
+    with the recipe of the source measured nearest N = 2000."""
+    cand = collections.OrderedDict()
+    for bench, measured, name in sources:
+        for n0 in sorted({e[0] for v in bench.values() for e in v}):
+            for row in estimate(bench, measured, target, n0):
+                cand.setdefault(row[0], []).append((abs(math.log(n0 / row[4])), -n0, row,
+                                                    "%s, N = %d" % (name, n0)))
+    if sources:
+        bench, measured, name = min(sources, key=lambda s: min(
+            [abs(math.log(e[0] / 2000.0)) for v in s[0].values() for e in v] or [1e9]))
+        ns = sorted({e[0] for e in bench.get("shear", [])}, key=lambda n: abs(math.log(n / 2000.0)))
+        if ns:
+            extra = results_md_benchmarks(bench, measured, ns[0])
+            merged = collections.defaultdict(list, {k: list(v) for k, v in bench.items()})
+            for k, v in extra.items():
+                merged[k] = merged[k] + v
+            for row in estimate(merged, measured, target, ns[0]):
+                if row[0] not in cand:
+                    cand[row[0]] = [(0, 0, row, "bench/RESULTS.md figures at N = %d, %s's recipe" % (ns[0], name))]
+    out = []
+    for rule, c in cand.items():
+        _, _, row, src = min(c, key=lambda x: (x[0], x[1]))
+        out.append(row[:4] + (src,))
+    return out
 
 
 def table1_section(path):
@@ -373,9 +484,19 @@ def steady_section(states, since):
 
 
 def main(a, measured):
+    """measured: the config of the first benchmark directory (a.benchmarks: one directory or a
+    list; a.measured_configs: the configs of the others, in order)."""
     global measured_dgamma
+    dirs = [a.benchmarks] if isinstance(a.benchmarks, str) else list(a.benchmarks)
+    configs = [measured] + [yaml.safe_load(open(c)) for c in getattr(a, "measured_configs", [])[1:]]
+    if len(configs) != len(dirs):
+        raise SystemExit("estimate_cost: %d benchmark directories but %d measured configs" % (len(dirs), len(configs)))
+    sources = []
+    for d, cfg in zip(dirs, configs):
+        measured_dgamma = cfg["shear"]["dgamma"]
+        sources.append((read_benchmarks(d), cfg, d))
     measured_dgamma = measured["shear"]["dgamma"]
-    bench = read_benchmarks(a.benchmarks)
+    bench = sources[0][0]
     target = yaml.safe_load(open(a.config))
     lines = ["# Study summary", ""]
     if a.table1:
@@ -383,8 +504,8 @@ def main(a, measured):
     if getattr(a, "states", None):
         lines += steady_section(a.states, measured["shear"]["snapshot_from"])
     lines += ["## Measured rule benchmarks (this run)", "",
-              "N = %s, %s seeds; wall seconds per job from Snakemake's benchmark: files (two jobs at a time on "
-              "two cores, which may be shared: under contention the walls, and the estimate below, run high)." % (
+              "N = %s, %s seeds; core-seconds per job from Snakemake's benchmark: files (cpu_time where recorded, "
+              "else the wall time, which on a shared machine runs high)." % (
                   measured["initial_states"]["n"], measured["initial_states"]["seeds"]), "",
               "| rule | jobs | total s | mean s | max s |", "|---|---:|---:|---:|---:|"]
     rows = []
@@ -394,13 +515,13 @@ def main(a, measured):
         lines.append("| %s | %d | %.1f | %.2f | %.2f |" % (rule, len(ss), sum(ss), mean(ss), max(ss)))
     total = sum(r["total_s"] for r in rows)
     lines += ["", "Total: %.1f core-seconds (%.3f core-hours)." % (total, total / 3600), ""]
-    est = estimate(bench, measured, target)
+    est = estimate_all(sources, target)
     lines += ["## Estimated cost of %s" % a.config, "",
               "N = %d, %d seeds; one core per job. Model (scripts/estimate_cost.py docstring): scaled from the "
-              "benchmarks above." % (target["initial_states"]["n"], target["initial_states"]["seeds"]), "",
-              "| rule | jobs | core-hours | scaling |", "|---|---:|---:|---|"]
-    for rule, jobs, ch, how in est:
-        lines.append("| %s | %d | %.1f | %s |" % (rule, jobs, ch, how))
+              "benchmarks at the nearest N (column 'from')." % (target["initial_states"]["n"], target["initial_states"]["seeds"]), "",
+              "| rule | jobs | core-hours | scaling | from |", "|---|---:|---:|---|---|"]
+    for rule, jobs, ch, how, src in est:
+        lines.append("| %s | %d | %.1f | %s | %s |" % (rule, jobs, ch, how, src))
     tot = sum(e[2] for e in est)
     big = max(est, key=lambda e: e[2]) if est else None
     lines += ["", "**Total: about %.0f core-hours**%s" % (
@@ -417,14 +538,18 @@ def main(a, measured):
 
 if __name__ == "__main__" and "snakemake" not in globals():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--benchmarks", default="benchmarks")
-    ap.add_argument("--measured-config", default="config/config.yaml", help="config the benchmarks were measured with")
+    ap.add_argument("--benchmarks", action="append",
+                    help="benchmark directory (default benchmarks); repeat for several, each with its --measured-config")
+    ap.add_argument("--measured-config", action="append",
+                    help="config the benchmarks were measured with (default config/config.yaml), one per --benchmarks")
     ap.add_argument("--config", default="config/paper.yaml", help="config to estimate")
     ap.add_argument("--table1", help="results/table1.csv of the run")
     ap.add_argument("--csv", help="also write the benchmark table as CSV")
     ap.add_argument("-o", "--output", default="-")
     a = ap.parse_args()
-    main(a, yaml.safe_load(open(a.measured_config)))
+    a.benchmarks = a.benchmarks or ["benchmarks"]
+    a.measured_configs = a.measured_config or ["config/config.yaml"]
+    main(a, yaml.safe_load(open(a.measured_configs[0])))
 elif "snakemake" in globals():
     a = argparse.Namespace(benchmarks="benchmarks", config=snakemake.input.paper_config, table1=snakemake.input.table,
                            csv=snakemake.output.bench, output=snakemake.output.md, states=list(snakemake.input.states))

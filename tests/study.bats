@@ -27,21 +27,21 @@ setup() {
   assert_output --regexp "refine +15"         # SI Fig. 2: 2 steps x 3 seeds; Fig. 3b: 3 more densities x 3
   assert_output --regexp "contacts +12"       # Fig. 3b: 4 densities x 3 seeds
   run -0 /usr/bin/snakemake -n -q --configfile config/paper.yaml
-  # N = 2000: 7 MC densities + 0.61, 0.627 by the LS route, 50 seeds each; N = 256 and 5000
-  # (Fig. 3d): the 8 shear densities each; LS jamming of the 0.45 fluids at every N.
-  assert_output --regexp "fluid +1250"
-  assert_output --regexp "jammed +150"
-  assert_output --regexp "shear +1240"       # + config/points-paper.tsv: 4 x 10
+  # N = 2000: 7 MC densities + 0.61, 0.627 by the LS route, 20 seeds (x 50 snapshots) each;
+  # N = 256 and 5000 (Fig. 3d): the 8 shear densities each; LS jamming of the 0.45 fluids at every N.
+  assert_output --regexp "fluid +500"
+  assert_output --regexp "jammed +60"
+  assert_output --regexp "shear +520"        # 3 sizes x 8 x 20 + config/points-paper.tsv: 3 x 2 + 10
   assert_output --regexp "fabric +118"       # 8 densities x 3 sizes + 4 points + 6 x 5 x 3 DEM points
   assert_output --regexp "dem_step +120"     # SI Fig. 7: 6 strain steps x 2 d_gamma at 0.61 x 10 seeds
   assert_output --regexp "dem +900"          # Fig. 4: 6 densities x 5 mu x 3 dampings x 10 seeds
   assert_output --regexp "percolate +24"     # 3 sizes x 8 densities
   assert_output --regexp "percolate_stable4 +24"
-  assert_output --regexp "ls_jam +1200"      # 3 rates x 8 densities x 50 seeds (N = 2000 only)
-  # 4 strain steps x 3 densities x 50 seeds; Fig. 3b reuses d_gamma = 5e-12 there, adds 0.50, 0.56.
-  assert_output --regexp "refine +700"
-  assert_output --regexp "contacts +250"     # Fig. 3b: 5 densities x 50 seeds
-  assert_output --regexp "strain_frame +400" # 8 strains x 50 seeds
+  assert_output --regexp "ls_jam +480"       # 3 rates x 8 densities x 20 seeds (N = 2000 only)
+  # 4 strain steps x 3 densities x 20 seeds; Fig. 3b reuses d_gamma = 5e-12 there, adds 0.50, 0.56.
+  assert_output --regexp "refine +280"
+  assert_output --regexp "contacts +100"     # Fig. 3b: 5 densities x 20 seeds (the paper's 20 configurations)
+  assert_output --regexp "strain_frame +160" # 8 strains x 20 seeds
 }
 
 @test "the reference config: states continued at 1e-5 from the 5e-5 ones, DEM from the continued states" {
@@ -84,10 +84,10 @@ print(len(titles), "conda/container lints, nothing else")'
 
 @test "the paper config dry-runs through the SLURM profile with per-rule resources" {
   run -0 /usr/bin/snakemake -n --profile profiles/slurm --configfile config/paper.yaml
-  assert_output --regexp "shear +1240"
+  assert_output --regexp "shear +520"
   # shear: runtime from N, phi, strain and d_gamma (rules/common.smk aqs_minutes); freevol: from the profile.
-  grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=24$"    # phi <= 0.58: 60000 steps
-  grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=96$"    # phi > 0.60
+  grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=67$"    # phi <= 0.58: 168000 steps
+  grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=268$"   # phi > 0.60
   grep -A10 "^rule freevol:" <<<"$output" | grep -q "mem_mb=2000"
 }
 
@@ -153,6 +153,33 @@ want = {'fluid': [(256, '0.58', None, None, 2.0)], 'jammed': [(256, None, None, 
         'contacts': [(256, '0.58', None, '5e-07', 0.5)], 'percolate-stable4': [(256, '0.58', None, None, 0.25)],
         'strain_series': [(256, '0.58', None, None, 7.0)]}
 assert got == want, got
+print('ok')"
+  assert_output "ok"
+}
+
+@test "the cost estimate scales each row from the nearest measured N and counts CPU time, not waits" {
+  G=phi~0.58/dgamma~5e-5/mu~0/damping~0
+  mkdir -p b/shear/n~2000/$G b/shear/n~256/$G
+  printf 's\th:m:s\tcpu_time\n100.0\t0:01:40\t40.0\n' > b/shear/n~2000/$G/seed~1.tsv   # waited 60 s for a core
+  printf 's\th:m:s\n4.0\t0:00:04\n' > b/shear/n~256/$G/seed~1.tsv                        # no cpu_time: the wall
+  base='initial_states: {n: 2000, phi: ["0.58"], seeds: 1, equil_sweeps: 0, sweeps: 1}
+shear: {phi: ["0.58"], dgamma: 5.0e-5, strain: 1.0, ftol: 1.0e-10, snapshot_every: 0.1, snapshot_from: 0.5}
+analysis: {tol: 1.0e-5}'
+  printf '%s\n' "$base" > m.yaml
+  printf '%s\npercolation: {sizes: [256, 500, 2000, 5000]}\n' "$base" > t.yaml
+  run -0 $PY -c "
+import sys, yaml; sys.path.insert(0, 'scripts')
+import estimate_cost as e
+e.measured_dgamma = 5e-05
+m, t = yaml.safe_load(open('m.yaml')), yaml.safe_load(open('t.yaml'))
+rows = {r[0]: r for r in e.estimate_all([(e.read_benchmarks('b'), m, 'b')], t)}
+def close(a, b): assert abs(a - b) < 1e-9 * b, (a, b)
+close(rows['shear'][2] * 3600, 40.0)                                  # N = 2000 from N = 2000, CPU seconds
+assert rows['shear'][4] == 'b, N = 2000', rows['shear']
+close(rows['Fig. 3d/SI Fig. 6 at N = 256'][2] * 3600, 4.0)            # from N = 256 itself
+close(rows['Fig. 3d/SI Fig. 6 at N = 500'][2] * 3600, 4.0 * (500 / 256) ** 1.1)   # log-nearer 256 than 2000
+close(rows['Fig. 3d/SI Fig. 6 at N = 5000'][2] * 3600, 40.0 * 2.5 ** 1.1)
+assert rows['Fig. 3d/SI Fig. 6 at N = 5000'][4] == 'b, N = 2000'
 print('ok')"
   assert_output "ok"
 }
