@@ -31,7 +31,7 @@ setup() {
   # N = 256 and 5000 (Fig. 3d): the 8 shear densities each; LS jamming of the 0.45 fluids at every N.
   assert_output --regexp "fluid +500"
   assert_output --regexp "jammed +60"
-  assert_output --regexp "shear +520"        # 3 sizes x 8 x 20 + config/points-paper.tsv: 3 x 2 + 10
+  assert_output --regexp "shear +496"        # 3 sizes x 8 x 20 + config/points-paper.tsv: 3 x 2 + 10
   assert_output --regexp "fabric +118"       # 8 densities x 3 sizes + 4 points + 6 x 5 x 3 DEM points
   assert_output --regexp "dem_step +120"     # SI Fig. 7: 6 strain steps x 2 d_gamma at 0.61 x 10 seeds
   assert_output --regexp "dem +900"          # Fig. 4: 6 densities x 5 mu x 3 dampings x 10 seeds
@@ -84,7 +84,7 @@ print(len(titles), "conda/container lints, nothing else")'
 
 @test "the paper config dry-runs through the SLURM profile with per-rule resources" {
   run -0 /usr/bin/snakemake -n --profile profiles/slurm --configfile config/paper.yaml
-  assert_output --regexp "shear +520"
+  assert_output --regexp "shear +496"
   # shear: runtime from N, phi, strain and d_gamma (rules/common.smk aqs_minutes); freevol: from the profile.
   grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=67$"    # phi <= 0.58: 168000 steps
   grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=268$"   # phi > 0.60
