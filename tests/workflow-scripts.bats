@@ -62,3 +62,43 @@ print("ok")
 PY
   assert_output "ok"
 }
+
+@test "bench/decorrelation.py: the integrated correlation strain of an AR(1) series is its known value" {
+  # x_{k+1} = a x_k + noise has C(k) = a^k, so gamma_int = d_gamma (1/2 + a / (1 - a)):
+  # a = 0.9, d_gamma = 1e-3: 0.0095. 4 runs x 20,000 steps: Sokal's error ~5 %.
+  cd "$BATS_TEST_TMPDIR"
+  run -0 $PY -c "
+import h5py, json, numpy as np, os
+rng = np.random.default_rng(7)
+for seed in range(1, 5):
+    d = 'n~64/phi~0.58/dgamma~1e-3/mu~0/damping~0'
+    os.makedirs(d, exist_ok=True)
+    with h5py.File('%s/seed~%d.h5' % (d, seed), 'w') as f:
+        prov = [{'tool': 'aqs-shear', 'options': {'snapshot-from': '0.5', 'dgamma': '1e-3'}, 'result': {'work': {'n': 64}}}]
+        f['parameters/provenance'] = json.dumps(prov)
+        n = 20500
+        t = np.arange(n) * 1e-3
+        for q, a in [('shear_stress_before', 0.9), ('contact_number_geometric', 0.9), ('energy_before', 0.5)]:
+            x = np.zeros(n); e = rng.normal(size=n)
+            for k in range(1, n):
+                x[k] = a * x[k - 1] + e[k]
+            f['series/%s/time' % q] = t
+            f['series/%s/value' % q] = x + (3.0 if q == 'shear_stress_before' else 0.0)
+print('ok')"
+  assert_output "ok"
+  echo broken > n~64/phi~0.58/dgamma~1e-3/mu~0/damping~0/seed~9.h5
+  run -0 --separate-stderr $PY "$REPO/bench/decorrelation.py" --lags 0.01 n~64/phi~0.58/dgamma~1e-3/mu~0/damping~0/seed~*.h5
+  [[ "$stderr" == *"skipped n~64/phi~0.58/dgamma~1e-3/mu~0/damping~0/seed~9.h5"* ]]
+  run -0 $PY -c "
+import re, sys
+rows = [l.split('|')[1:-1] for l in sys.stdin.read().splitlines() if l.startswith('| 64 ')]
+got = {r[5].strip(): r for r in rows}
+assert set(got) == {'stress', 'Z', 'energy'} and all(r[3].strip() == '4' for r in rows), rows
+for q, want in [('stress', 0.0095), ('Z', 0.0095), ('energy', 1e-3 * (0.5 + 1.0))]:
+    g, err = (float(v) for v in re.findall(r'[0-9.]+', got[q][6])[:2])
+    assert abs(g - want) < 3 * err + 1e-12 and err < 0.1 * want, (q, g, err, want)
+c = float(got['stress'][9])            # C(0.01) = 0.9^10 = 0.349
+assert abs(c - 0.349) < 0.05, c
+print('ok')" <<<"$output"
+  assert_output "ok"
+}
