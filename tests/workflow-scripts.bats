@@ -197,6 +197,8 @@ assert near["verdict"].startswith("agrees to the paper's precision"), near
 assert far["verdict"].startswith("disagrees"), far
 print("ok")
 PY
+  assert_output "ok"
+}
 
 @test "bench/decorrelation.py: the integrated correlation strain of an AR(1) series is its known value" {
   # x_{k+1} = a x_k + noise has C(k) = a^k, so gamma_int = d_gamma (1/2 + a / (1 - a)):
