@@ -92,6 +92,31 @@ print(len(t), t[0], t[-1], f['series/surviving_contacts/value'][0])"
   assert_no_output out.h5
 }
 
+@test "dem-friction: a default step the energy balance refuses is halved and the run restarted; a given --dt is refused" {
+  # With --sliding lammps and zeta_t > 0 at mu = 0.01 the springs absorb the tangential dashpot's
+  # force and the balance error is first order in dt (1.1e-3, 6.6e-4, 3.6e-4 at dt, dt/2, dt/4 on
+  # this state): a limit of 8e-4 refuses the default step and accepts half of it.
+  opts="--mu 0.01 --zeta-n 3 --time 50 --record-every 1 --normal-force linear --sliding lammps --max-balance-error 8e-4"
+  run -0 --separate-stderr t dem-friction $opts "$FIX/sheared045.h5" -o full.h5 --max-balance-error 1
+  dt0=$(summary_field "d['error']['dt']")
+  check --summary "$stderr" "summary['error']['default_step_halvings'] == 0"
+  run -0 --separate-stderr t dem-friction $opts "$FIX/sheared045.h5" -o halved.h5
+  [[ $stderr == *"was refused (the energy balance is off by"*"halved and started again"* ]]
+  check --summary "$stderr" "summary['error']['default_step_halvings'] == 1" \
+    "abs(summary['error']['dt'] - $dt0 / 2) < 1e-12 * $dt0" "summary['error']['energy_balance'] < 8e-4" \
+    "summary['work']['steps'] == round(50 / summary['error']['dt'])"
+  # The file holds the halved run only: its first row at t = 0, its last at --time, and the
+  # provenance's dt is the one that ran.
+  run -0 h5 halved.h5 "
+t = f['series/energy/time'][:]
+p = json.loads(f['parameters/provenance'][()])[-1]['result']['error']
+print(t[0], round(t[-1], 9), p['default_step_halvings'], p['dt'] == $dt0 / 2)"
+  [ "$output" = "0.0 50.0 1 True" ]
+  run -1 --separate-stderr t dem-friction $opts --dt "$dt0" "$FIX/sheared045.h5" -o given.h5
+  assert_one_line_error dem-friction "the energy balance is off by"
+  assert_no_output given.h5
+}
+
 @test "dem-friction: bad values and bad input give one line naming the option or file, no output" {
   for bad in "--sliding stick" "--normal-force soft" "--mu -1" "--kn 0" "--kn -2" "--time -1" "--zeta-n -3" "--eta -1" "--dt 0" "--compress 0.5" "--strain-step 1" "--mu nan"; do
     run -2 --separate-stderr t dem-friction $bad "$FIX/jammed066.h5" -o out.h5
