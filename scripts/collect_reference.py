@@ -9,6 +9,9 @@ that is committed (validation/n2000/), from whatever has finished so far:
                         Z >= 6 percolation threshold from the crossing of the largest and
                         smallest N, the D + 1 = 4 one, and the threshold mu per (phi, damping)
   grid.csv, summary.md, fig*.csv, figures/*.png   copies of the workflow's outputs
+  gofr_power_law.csv    the near-contact power law g(r) ~ (r/sigma - 1)^-gamma of the steady
+                        states per density and d_gamma (gofr --log-bins --find-tol over every
+                        snapshot of every seed): exponent, its error over seeds, the cutoff
   cost.csv              wall seconds per rule from benchmarks/ (core-hours: one core per job)
 
 Usage: collect_reference.py RESULTS_DIR OUT_DIR  (run from the repository root)."""
@@ -20,6 +23,7 @@ import os
 import random
 import re
 import shutil
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
@@ -28,6 +32,7 @@ from fabric_stats import quoted_error  # noqa: E402
 RES, OUT = sys.argv[1], sys.argv[2]
 N, DGAMMA, DG_CONT = "2000", "5e-5", "1e-5"
 TOL = 1e-5
+GOFR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "bin", "gofr")
 PAPER_T1 = {r["phi"]: r for r in csv.DictReader(l for l in open("config/reference/table1-paper.csv")
                                                   if not l.startswith("#"))}
 os.makedirs(os.path.join(OUT, "figures"), exist_ok=True)
@@ -157,7 +162,31 @@ def dem_thresholds():
     return rows
 
 
+def gofr_power_law(path):
+    """gofr on every finished steady state (all snapshots, errors over seeds) at both d_gamma."""
+    rows = []
+    for dg in (DGAMMA, DG_CONT):
+        for phi in densities(N, dg):
+            files = sorted(glob.glob(os.path.join(RES, "shear", point(N, phi, dg), "seed~*.h5")))
+            if len(files) < 2:
+                continue
+            run = subprocess.run([GOFR, "--log-bins", "--find-tol", "--format", "json", "-o", os.devnull] + files,
+                                 capture_output=True, text=True, check=True)
+            e = json.loads(run.stderr.strip().splitlines()[-1])["error"]
+            w = json.loads(run.stderr.strip().splitlines()[-1])["work"]
+            rows.append({"phi": phi, "dgamma": dg, "n": N, "seeds": len(files), "configs": w["frames"],
+                         "gamma": -e["tol_power_law_exponent"], "gamma_err": e["tol_power_law_exponent_err"],
+                         "tol_from_gofr": e["tol"] if e["tol_found"] else float("nan")})
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=["phi", "dgamma", "n", "seeds", "configs", "gamma", "gamma_err", "tol_from_gofr"])
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("%.4g" % v if isinstance(v, float) else v) for k, v in r.items()})
+    return rows
+
+
 def main():
+    gofr_power_law(os.path.join(OUT, "gofr_power_law.csv"))
     t1 = table1(DGAMMA, os.path.join(OUT, "table1.csv"))
     table1(DG_CONT, os.path.join(OUT, "table1_dg1e-5.csv"))
     rows = []

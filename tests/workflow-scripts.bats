@@ -153,9 +153,19 @@ JSON
     prob=$($PY -c "x = $p - 0.55; print(0.2 + 2 * x if $n == 500 else 5 * x)")
     printf 'n,configurations,probability,probability_err\n%s,100,%s,0.01\n' $n $prob > $d/percolation.csv
   done; done
+  # Two steady states at 0.60 for the g(r) power law: its row must be gofr's own fit on them.
+  d=res/shear/n~2000/phi~0.60/dgamma~5e-5/mu~0/damping~0; mkdir -p $d
+  gen-hs -n 128 --phi 0.58 --equil-sweeps 50 --sweeps 10 --seed 3 --reproducible -o fluid.h5 2>/dev/null
+  aqs-shear --dgamma 1e-3 --strain 0.4 --snapshot-every 0.1 --snapshot-from 0.2 fluid.h5 -o $d/seed~1.h5 2>/dev/null
+  aqs-shear --dgamma 1e-3 --strain 0.5 --snapshot-every 0.1 --snapshot-from 0.2 fluid.h5 -o $d/seed~2.h5 2>/dev/null
+  gofr --log-bins --find-tol --format json -o /dev/null $d/seed~1.h5 $d/seed~2.h5 2> gofr.err
   run -0 $PY "$REPO/scripts/collect_reference.py" res out
   run -0 $PY - <<'PY'
-import csv
+import csv, json
+g = list(csv.DictReader(open("out/gofr_power_law.csv")))
+direct = json.loads(open("gofr.err").read().strip().splitlines()[-1])
+assert [(r["phi"], r["dgamma"], r["seeds"], r["configs"]) for r in g] == [("0.60", "5e-5", "2", str(direct["work"]["frames"]))], g
+assert abs(float(g[0]["gamma"]) + direct["error"]["tol_power_law_exponent"]) < 1e-3 * abs(float(g[0]["gamma"])), (g, direct)
 rows = {r["quantity"]: r for r in csv.DictReader(open("out/thresholds.csv"))}
 z4 = [r for q, r in rows.items() if q.startswith("phi where <Z> = 4")][0]
 assert abs(float(z4["ours"]) - 0.55) < 1e-5 and 0 < float(z4["ours_err"]) < 1e-3, z4
