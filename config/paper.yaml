@@ -72,6 +72,11 @@ refine:
     - {dgamma: "5e-12", strain: 1.0e-8, ftol: 1.0e-14}
 percolation:   # Fig. 3d, SI Fig. 6: N = 256, 2000, 5000; 20 runs x 50 snapshots = 1000 configurations per point (the paper's)
   sizes: [256, 2000, 5000]
+  # The extra sizes at the densities that bracket both thresholds (D + 1 = 4: between 0.45
+  # and 0.50 at N = 2000, P = 0 / 0.82, the paper 0.53; Z >= 6 near 0.585), not at 0.627,
+  # 0.04 above the Z >= 6 threshold, which does not move the crossing. N = 2000 keeps all 8
+  # (shear.phi). 0.627 is the costliest density per step: 109 instead of 128 core-hours.
+  phi: ["0.45", "0.50", "0.54", "0.56", "0.58", "0.59", "0.61"]
 forces:        # Fig. 3b: the paper's d_gamma = 5e-12 (the last refine step, reused)
   phi: ["0.50", "0.54", "0.56", "0.58", "0.61"]
   dgamma: "5e-12"

@@ -29,15 +29,15 @@ setup() {
   assert_jobs contacts 12       # Fig. 3b: 4 densities x 3 seeds
   run -0 /usr/bin/snakemake -n -q --configfile config/paper.yaml
   # N = 2000: 7 MC densities + 0.61, 0.627 by the LS route, 20 seeds (x 50 snapshots) each;
-  # N = 256 and 5000 (Fig. 3d): the 8 shear densities each; LS jamming of the 0.45 fluids at every N.
-  assert_jobs fluid 500
+  # N = 256 and 5000 (Fig. 3d): 7 of the 8 (percolation.phi, not 0.627); LS jamming of the 0.45 fluids at every N.
+  assert_jobs fluid 460
   assert_jobs jammed 60
-  assert_jobs shear 496        # 3 sizes x 8 x 20 + config/points-paper.tsv: 3 x 2 + 10
-  assert_jobs fabric 118       # 8 densities x 3 sizes + 4 points + 6 x 5 x 3 DEM points
+  assert_jobs shear 456        # N = 2000: 8 x 20; N = 256, 5000: 7 x 20 (percolation.phi) + points-paper.tsv: 16
+  assert_jobs fabric 116       # 8 + 7 + 7 densities over the 3 sizes + 4 points + 6 x 5 x 3 DEM points
   assert_jobs dem_step 120     # SI Fig. 7: 6 strain steps x 2 d_gamma at 0.61 x 10 seeds
   assert_jobs dem 900          # Fig. 4: 6 densities x 5 mu x 3 dampings x 10 seeds
-  assert_jobs percolate 24     # 3 sizes x 8 densities
-  assert_jobs percolate_stable4 24
+  assert_jobs percolate 21     # 8 densities at N = 2000, 7 at 256 and 5000
+  assert_jobs percolate_stable4 21
   assert_jobs ls_jam 480       # 3 rates x 8 densities x 20 seeds (N = 2000 only)
   # 4 strain steps x 3 densities x 20 seeds; Fig. 3b reuses d_gamma = 5e-12 there, adds 0.50, 0.56.
   assert_jobs refine 280
@@ -85,7 +85,7 @@ print(len(titles), "conda/container lints, nothing else")'
 
 @test "the paper config dry-runs through the SLURM profile with per-rule resources" {
   run -0 /usr/bin/snakemake -n --profile profiles/slurm --configfile config/paper.yaml
-  assert_jobs shear 496
+  assert_jobs shear 456
   # shear: runtime from N, phi, strain and d_gamma (rules/common.smk aqs_minutes); freevol: from the profile.
   grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=67$"    # phi <= 0.58: 168000 steps
   grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=268$"   # phi > 0.60
