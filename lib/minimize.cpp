@@ -19,22 +19,94 @@ const char* method_name(Method m) { return m == Method::cg ? "cg" : m == Method:
 
 namespace {
 
-// Dot product with four partial sums: a single running sum is a chain of dependent
-// additions (4 cycles each), the slowest part of a CG iteration at N = 2000. The order of
-// summation is fixed, so results stay deterministic.
+// Two-wide vectors (SSE2, in every x86-64) for the vector operations of CG: elementwise
+// they are the scalar products and sums (no fused multiply-add: the baseline x86-64 has
+// none), so results are bitwise those of scalar code, with half the instructions.
+using v2 = double __attribute__((vector_size(16)));
+inline v2 load2(const double* p) {
+  v2 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store2(double* p, v2 v) { __builtin_memcpy(p, &v, sizeof v); }
+
+// Dot product with four partial sums, lanes (0, 1) and (2, 3) in two vectors: a single
+// running sum is a chain of dependent additions (4 cycles each), the slowest part of a CG
+// iteration at N = 2000. The order of summation is fixed, so results stay deterministic.
 double dot(const double* a, const double* b, size_t n) {
-  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  v2 s01 = {0, 0}, s23 = {0, 0};
   size_t k = 0;
   for (; k + 4 <= n; k += 4) {
-    s0 += a[k] * b[k];
-    s1 += a[k + 1] * b[k + 1];
-    s2 += a[k + 2] * b[k + 2];
-    s3 += a[k + 3] * b[k + 3];
+    s01 += load2(a + k) * load2(b + k);
+    s23 += load2(a + k + 2) * load2(b + k + 2);
   }
+  double s0 = s01[0], s1 = s01[1], s2 = s23[0], s3 = s23[1];
   for (; k < n; ++k) s0 += a[k] * b[k];
   return (s0 + s1) + (s2 + s3);
 }
 double dot(const std::vector<double>& a, const std::vector<double>& b) { return dot(a.data(), b.data(), a.size()); }
+
+// The three products a line-search trial needs of its force t: t.d (the slope), t.t and t.f (f
+// the force at the start: Polak-Ribiere's numerator), in one pass that reads t once. Each sum
+// keeps dot()'s four partial sums and their order, so the values are bitwise dot()'s.
+struct TrialDots {
+  double td = 0, tt = 0, tf = 0;
+};
+TrialDots trial_dots(const double* t, const double* d, const double* f, size_t n) {
+  v2 a01 = {0, 0}, a23 = {0, 0}, b01 = {0, 0}, b23 = {0, 0}, c01 = {0, 0}, c23 = {0, 0};
+  size_t k = 0;
+  for (; k + 4 <= n; k += 4) {
+    const v2 t01 = load2(t + k), t23 = load2(t + k + 2);
+    a01 += t01 * load2(d + k), a23 += t23 * load2(d + k + 2);
+    b01 += t01 * t01, b23 += t23 * t23;
+    c01 += t01 * load2(f + k), c23 += t23 * load2(f + k + 2);
+  }
+  double a0 = a01[0], a1 = a01[1], a2 = a23[0], a3 = a23[1];
+  double b0 = b01[0], b1 = b01[1], b2 = b23[0], b3 = b23[1];
+  double c0 = c01[0], c1 = c01[1], c2 = c23[0], c3 = c23[1];
+  for (; k < n; ++k) a0 += t[k] * d[k], b0 += t[k] * t[k], c0 += t[k] * f[k];
+  return {(a0 + a1) + (a2 + a3), (b0 + b1) + (b2 + b3), (c0 + c1) + (c2 + c3)};
+}
+
+// The new CG direction d = s + beta d, and in the same pass -f.d (the next line search's
+// initial slope, in dot()'s order: bitwise dot()) and the largest per-particle |d| (the
+// displacement cap). Chunks of 12 numbers are 4 particles and 3 rounds of dot()'s 4 lanes.
+double update_direction(const double* s, double beta, double* d, const double* f, size_t n, double& dmax) {
+  v2 s01 = {0, 0}, s23 = {0, 0};
+  double m = 0;
+  const v2 b = {beta, beta};
+  auto norm2 = [&](size_t k) { return d[k] * d[k] + d[k + 1] * d[k + 1] + d[k + 2] * d[k + 2]; };
+  const size_t n12 = n - n % 12;
+  size_t k = 0;
+  for (; k < n12; k += 12) {
+    for (size_t u = 0; u < 12; u += 4) {
+      const v2 d01 = load2(s + k + u) + b * load2(d + k + u), d23 = load2(s + k + u + 2) + b * load2(d + k + u + 2);
+      store2(d + k + u, d01), store2(d + k + u + 2, d23);
+      s01 += load2(f + k + u) * d01, s23 += load2(f + k + u + 2) * d23;
+    }
+    m = std::max(std::max(std::max(m, norm2(k)), norm2(k + 3)), std::max(norm2(k + 6), norm2(k + 9)));
+  }
+  double s0 = s01[0], s1 = s01[1], s2 = s23[0], s3 = s23[1];
+  for (size_t q = k; q < n; ++q) d[q] = s[q] + beta * d[q];
+  for (size_t q = k; q + 3 <= n; q += 3) m = std::max(m, norm2(q));
+  for (; k + 4 <= n; k += 4) {
+    s0 += f[k] * d[k];
+    s1 += f[k + 1] * d[k + 1];
+    s2 += f[k + 2] * d[k + 2];
+    s3 += f[k + 3] * d[k + 3];
+  }
+  for (; k < n; ++k) s0 += f[k] * d[k];
+  dmax = std::sqrt(m);
+  return -((s0 + s1) + (s2 + s3));
+}
+
+// y = x + a d.
+void axpy(const double* x, double a, const double* d, double* y, size_t n) {
+  const v2 av = {a, a};
+  size_t k = 0;
+  for (; k + 2 <= n; k += 2) store2(y + k, load2(x + k) + av * load2(d + k));
+  for (; k < n; ++k) y[k] = x[k] + a * d[k];
+}
 
 // Largest per-particle norm of a 3N vector.
 double max_norm3(const std::vector<double>& v) {
@@ -109,22 +181,24 @@ LineStep linemin_next(LineBracket& b, double a, double g, double alpha_cap, doub
 struct LineResult {
   bool accepted = false;
   double a = 0, g = 0, energy = 0;
+  double tt = 0, tf = 0;  // F(x + a d) . F(x + a d) and F(x + a d) . F(x) of the last trial
 };
 
 // Secant search along d from x for |g(a)| <= line_tol |g0| (at most 40 trials), starting
 // at a_start <= alpha_cap.
-LineResult linemin_secant(Evaluator& eval, const std::vector<double>& x, const std::vector<double>& d, double g0,
-                          double a_start, double alpha_cap, double line_tol, std::vector<double>& x_trial,
-                          std::vector<double>& f_trial) {
+LineResult linemin_secant(Evaluator& eval, const std::vector<double>& x, const std::vector<double>& f,
+                          const std::vector<double>& d, double g0, double a_start, double alpha_cap, double line_tol,
+                          std::vector<double>& x_trial, std::vector<double>& f_trial) {
   const size_t n = x.size();
   LineBracket bracket{0, g0};
   LineResult r;
   double a = a_start;
   for (int ls = 0; ls < 40; ++ls) {
-    for (size_t k = 0; k < n; ++k) x_trial[k] = x[k] + a * d[k];
+    axpy(x.data(), a, d.data(), x_trial.data(), n);
     r.energy = eval(x_trial.data(), f_trial);
     r.a = a;
-    r.g = -dot(f_trial, d);
+    const TrialDots t = trial_dots(f_trial.data(), d.data(), f.data(), n);
+    r.g = -t.td, r.tt = t.tt, r.tf = t.tf;
     if (std::abs(r.g) <= line_tol * std::abs(g0)) {
       r.accepted = true;
       break;
@@ -204,7 +278,7 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
     double a_start = alpha_guess, curv = 0;
     if (newton_trial && obj.curvature(x.data(), d.data(), curv) && curv > 0) a_start = -g0 / curv;
     const LineResult line =
-        linemin_secant(eval, x, d, g0, std::min(a_start, alpha_cap), alpha_cap, line_tol, x_trial, f_trial);
+        linemin_secant(eval, x, f, d, g0, std::min(a_start, alpha_cap), alpha_cap, line_tol, x_trial, f_trial);
     if (!line.accepted && !(std::abs(line.g) < std::abs(g0))) {
       // No progress along d: restart along the (preconditioned) force. Three times in a row means
       // round-off has the last word.
@@ -222,7 +296,7 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
     energy = line.energy;
     x.swap(x_trial);
     if (pc && o.precondition_every > 0 && r.iterations % o.precondition_every == 0) obj.build_preconditioner(x.data());
-    if (pcg_pending && dot(f_trial, f_trial) <= o.pcg_below * o.pcg_below) {
+    if (pcg_pending && line.tt <= o.pcg_below * o.pcg_below) {
       // Switch: restart along P^{-1} F at the new point.
       f.swap(f_trial);
       switch_to_pcg();
@@ -233,22 +307,19 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
       continue;
     }
     // Polak-Ribiere+: beta = max(0, z.(F - F_old) / z_old.F_old); f_trial is the new force.
-    const double ff_new = dot(f_trial, f_trial);
+    const double ff_new = line.tt;
     // zf_new = z.F and z_fold = z.F_old with the new z (z = F without a preconditioner).
     double zf_new, z_fold;
     if (pc) {
       zf_new = precondition(f_trial);
       z_fold = dot(z, f);
     } else {
-      zf_new = ff_new, z_fold = dot(f_trial, f);
+      zf_new = ff_new, z_fold = line.tf;
     }
     const double beta = (r.iterations % (long)n == 0) ? 0.0 : std::max(0.0, (zf_new - z_fold) / zf);
     ff = ff_new, zf = zf_new;
     f.swap(f_trial);
-    const std::vector<double>& s = pc ? z : f;
-    for (size_t k = 0; k < n; ++k) d[k] = s[k] + beta * d[k];
-    g0 = -dot(f, d);
-    dmax = max_norm3(d);
+    g0 = update_direction((pc ? z : f).data(), beta, d.data(), f.data(), n, dmax);
   }
   r.converged = ff <= ftol2;
   if (r.converged) r.stopped = "force tolerance";
