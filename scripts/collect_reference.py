@@ -12,6 +12,9 @@ that is committed (validation/n2000/), from whatever has finished so far:
   gofr_power_law.csv    the near-contact power law g(r) ~ (r/sigma - 1)^-gamma of the steady
                         states per density and d_gamma (gofr --log-bins --find-tol over every
                         snapshot of every seed): exponent, its error over seeds, the cutoff
+  steady_strain.csv     SI Fig. 1: the strain where the seed-averaged Z (r < sigma + tol) and shear
+                        stress (before minimisation) of the d_gamma = 5e-5 runs first reach 98 % /
+                        95 % of their plateau (the mean over strain 1-2), in windows of 0.02
   cost.csv              wall seconds per rule from benchmarks/ (core-hours: one core per job)
 
 Usage: collect_reference.py RESULTS_DIR OUT_DIR  (run from the repository root)."""
@@ -123,15 +126,27 @@ def percolation_curves(rule):
 
 
 def percolation_threshold(rule):
+    """(phi, error, bound) where the smallest and largest N's curves cross. Only densities where
+    at least one of the two is strictly between 0 and 1 count: where both are 0 (or both 1) the
+    curves touch without crossing. With no crossing among those, bound says on which side of
+    them the threshold lies ("< 0.50": already P_small < P_large at the lowest), else None."""
     c = percolation_curves(rule)
     if len(c) < 2:
-        return None, None
+        return None, None, None
     a, b = c[min(c)], c[max(c)]
-    common = sorted(set(p for p, _, _ in a) & set(p for p, _, _ in b))
     pa, pb = {p: (y, e) for p, y, e in a}, {p: (y, e) for p, y, e in b}
+    common = sorted(p for p in set(pa) & set(pb) if not (pa[p][0] == pb[p][0] and pa[p][0] in (0.0, 1.0)))
+    if not common:
+        return None, None, None
     diff = [pa[p][0] - pb[p][0] for p in common]
     errs = [math.hypot(pa[p][1], pb[p][1]) or 1e-3 for p in common]
-    return crossing(common, diff, errs, 0.0)
+    x, e = crossing(common, diff, errs, 0.0)
+    if x is not None:
+        return x, e, None
+    # Below the threshold the small system percolates more often (diff > 0), above it less.
+    def phi_text(x):
+        return "%.2f" % x if round(x, 2) == x else "%g" % x
+    return None, None, ("< " + phi_text(common[0])) if all(d < 0 for d in diff) else ("> " + phi_text(common[-1]))
 
 
 def dem_thresholds():
@@ -185,8 +200,48 @@ def gofr_power_law(path):
     return rows
 
 
+def steady_strain(path, window=0.02, levels=(("contact_number_geometric", 0.98), ("shear_stress_before", 0.95))):
+    """SI Fig. 1: where each quantity, averaged over seeds in windows of `window` strain, first
+    reaches `level` of its plateau (its mean over the last half of the run)."""
+    import h5py
+    import numpy as np
+    rows = []
+    for phi in densities(N, DGAMMA):
+        files = sorted(glob.glob(os.path.join(RES, "shear", point(N, phi, DGAMMA), "seed~*.h5")))
+        if not files:
+            continue
+        row = {"phi": phi, "n": N, "seeds": len(files)}
+        for name, level in levels:
+            curves = []
+            for path_h5 in files:
+                with h5py.File(path_h5, "r") as f:
+                    t, v = f["series/%s/time" % name][:], f["series/%s/value" % name][:]
+                edges = np.arange(0, t[-1] + window / 2, window)
+                idx = np.digitize(t, edges) - 1
+                curves.append(np.bincount(idx, v, len(edges)) / np.maximum(np.bincount(idx, None, len(edges)), 1))
+            k = min(len(c) for c in curves)
+            mean = np.mean([c[:k] for c in curves], axis=0)
+            centre = edges[:k] + window / 2
+            plateau = mean[centre >= centre[-1] / 2].mean()
+            reached = np.nonzero(mean >= level * plateau)[0]
+            key = "Z" if name.startswith("contact") else "stress"
+            row[key + "_plateau"] = float(plateau)
+            row["strain_" + key] = float(centre[reached[0]]) if len(reached) else float("nan")
+            row[key + "_peak_over_plateau"] = float(mean.max() / plateau)
+        rows.append(row)
+    cols = ["phi", "n", "seeds", "strain_Z", "Z_plateau", "Z_peak_over_plateau", "strain_stress", "stress_plateau",
+            "stress_peak_over_plateau"]
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=cols)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("%.4g" % v if isinstance(v, float) else v) for k, v in r.items()})
+    return rows
+
+
 def main():
     gofr_power_law(os.path.join(OUT, "gofr_power_law.csv"))
+    steady_strain(os.path.join(OUT, "steady_strain.csv"))
     t1 = table1(DGAMMA, os.path.join(OUT, "table1.csv"))
     table1(DG_CONT, os.path.join(OUT, "table1_dg1e-5.csv"))
     rows = []
@@ -201,7 +256,15 @@ def main():
                 rows.append({"quantity": "<Z> at phi = %s" % r["phi"], "paper": float(p["Z"]), "ours": r["Z"],
                              "ours_err": r["Z_err"], "verdict": verdict(p["Z"], r["Z"], r["Z_err"])})
     for rule, paper, label in [("z6", "0.585", "Z >= 6"), ("stable4", "0.53", "D + 1 = 4 (not in a half space)")]:
-        x, e = percolation_threshold(rule)
+        x, e, bound = percolation_threshold(rule)
+        if bound:
+            lo_hi = float(bound[2:])
+            agrees = (float(paper) < lo_hi) if bound[0] == "<" else (float(paper) > lo_hi)
+            v = "bound only (no crossing among the densities where P is not 0 or 1 at both N): %s" % (
+                "consistent" if agrees else "disagrees, the paper's %s is on the other side" % paper)
+            rows.append({"quantity": "percolation threshold of %s spheres (crossing of the smallest and largest N)" % label,
+                         "paper": float(paper), "ours": bound, "ours_err": None, "verdict": v})
+            continue
         rows.append({"quantity": "percolation threshold of %s spheres (crossing of the smallest and largest N)" % label,
                      "paper": float(paper), "ours": x, "ours_err": e, "verdict": verdict(paper, x, e)})
     rows += dem_thresholds()

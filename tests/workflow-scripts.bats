@@ -182,6 +182,30 @@ PY
   assert_output "ok"
 }
 
+@test "collect_reference: percolation curves that touch at P = 0 or 1 do not cross there; no crossing gives a bound" {
+  cd "$BATS_TEST_TMPDIR"
+  mkdir -p config/reference
+  cp "$REPO/config/reference/table1-paper.csv" config/reference/
+  # D + 1 = 4 as measured at N = 500 / 2000: both 0 at 0.45, 0.69 / 0.82 at 0.50, both 1 at 0.54.
+  for row in "500 0.45 0" "2000 0.45 0" "500 0.50 0.69" "2000 0.50 0.82" "500 0.54 1" "2000 0.54 1"; do
+    set -- $row
+    d=res/analysis/n~$1/phi~$2/dgamma~5e-5/mu~0/damping~0; mkdir -p $d
+    printf 'n,configurations,probability,probability_err\n%s,55,%s,0.05\n' $1 $3 > $d/percolation_stable4.csv
+  done
+  run -0 $PY "$REPO/scripts/collect_reference.py" res out
+  run -0 $PY - <<'PY'
+import csv
+rows = {r["quantity"]: r for r in csv.DictReader(open("out/thresholds.csv"))}
+d4 = [r for q, r in rows.items() if "D + 1 = 4" in q][0]
+assert d4["ours"] == "< 0.50" and d4["ours_err"] == "", d4
+assert d4["verdict"].startswith("bound only") and "disagrees" in d4["verdict"], d4
+z6 = [r for q, r in rows.items() if "Z >= 6" in q][0]
+assert z6["verdict"] == "not measured", z6
+print("ok")
+PY
+  assert_output "ok"
+}
+
 @test "collect_reference: a verdict allows the paper's rounding (0.55 stands for 0.545-0.555), no more" {
   cd "$BATS_TEST_TMPDIR"
   mkdir -p config/reference
