@@ -38,6 +38,11 @@ dem:                      # Fig. 4: mu from 0.01 to 100 in factors of 10, zeta_n
     growth_rate: 1.0e-4
     pressure: 1.0e-4
     seeds: 3
+  solvent:               # Fig. 4 (c) "zeta_n = 3, eta = 3": the 5e-12 refined states, mu well above threshold
+    dgamma: "5e-12"
+    mu: 10
+    zeta_n: 3
+    eta: 3
   series:
     - {name: si_fig3, phi: "0.627", damping: 0}
     - {name: si_fig4, phi: "0.58", damping: 0}

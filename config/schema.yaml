@@ -131,6 +131,16 @@ properties:
           seeds: {type: integer, minimum: 1}
         required: [phi, mu, zeta_n, eta, growth_rate, pressure, seeds]
         additionalProperties: false
+      solvent:
+        type: object
+        description: "Fig. 4 (c), the curve zeta_n = 3, eta = 3: steady states refined with a tiny strain step, DEM with solvent drag at a mu well above threshold (rule dem_solvent)"
+        properties:
+          dgamma: {type: string, pattern: "^[0-9.]+e-[0-9]+$", description: "the refinement step (one of refine.steps; the caption: 1e-12)"}
+          mu: {type: number, exclusiveMinimum: 0}
+          zeta_n: {type: number, minimum: 0}
+          eta: {type: number, exclusiveMinimum: 0, description: "solvent drag (dem-friction --eta)"}
+        required: [dgamma, mu, zeta_n, eta]
+        additionalProperties: false
       series:
         type: array
         description: "SI Figs. 3-5: stress and Z against time for every mu at one (phi, damping) each"

@@ -30,6 +30,11 @@ dem:
     growth_rate: 1.0e-3
     pressure: 1.0e-4
     seeds: 1
+  solvent:
+    dgamma: "1e-5"
+    mu: 1
+    zeta_n: 3
+    eta: 3
   series:
     - {name: si_fig3, phi: "0.61", damping: 0}
   modulus:

@@ -190,6 +190,25 @@ ISO_PHI = fmt_phi(ISO["phi"]) if ISO else ""
 ISO_MUS = [fmt_coef(m) for m in ISO["mu"]] if ISO else []
 ISO_SEEDS = list(range(1, ISO["seeds"] + 1)) if ISO else []
 
+# Fig. 4 (c), the curve "zeta_n = 3, eta = 3": steady states refined with a tiny strain step
+# (the caption's 1e-12; a refine.steps dgamma here), then the DEM run with solvent drag eta at a
+# mu well above threshold (dem.solvent; rule dem_solvent), at every dem.phi and dem seed.
+SOLVENT = (DEM or {}).get("solvent")
+if SOLVENT:
+    SOLVENT = dict(SOLVENT, dgamma=fmt_step(SOLVENT["dgamma"]), mu=fmt_coef(SOLVENT["mu"]),
+                   zeta_n=fmt_coef(SOLVENT["zeta_n"]), eta=fmt_coef(SOLVENT["eta"]))
+    if SOLVENT["dgamma"] not in AQS_STEPS:
+        raise ValueError("config: dem.solvent.dgamma %s must be one of the refine steps %s"
+                         % (SOLVENT["dgamma"], sorted(AQS_STEPS)))
+
+def solvent_states():
+    """The DEM runs of dem.solvent, one per dem.phi and dem seed (none without dem.solvent)."""
+    if not SOLVENT:
+        return []
+    return ["results/dem_solvent/n~%s/phi~%s/dg~%s/mu~%s/zeta~%s/eta~%s/seed~%s.h5"
+            % (N, p, SOLVENT["dgamma"], SOLVENT["mu"], SOLVENT["zeta_n"], SOLVENT["eta"], s)
+            for p in DEM_PHIS for s in DEM_SEEDS]
+
 def iso_states(kind="h5"):
     """The ISO packings at initial_states.n (kind h5) or their fabric analyses (kind fabric)."""
     pattern = "results/iso/n~%s/mu~%s/seed~%s.h5" if kind == "h5" else "results/analysis/iso/n~%s/mu~%s/seed~%s/fabric.json"

@@ -23,6 +23,25 @@ rule dem:
         cmd=lambda wc: dem_command(wc.mu, wc.damping, config["dem"]["strain_step"]),
     shell: DEM_SHELL
 
+# Fig. 4 (c), "zeta_n = 3, eta = 3": "configurations ... obtained with d_gamma = 1e-12, for
+# friction coefficients well above threshold, and finite solvent friction eta" (the caption),
+# where "overdamping results in cessation of particle motion before all contacts are lost".
+# The steady state refined with dem.solvent.dgamma (rule refine, from the shear.dgamma state),
+# then dem-friction as in rule dem with --eta added.
+rule dem_solvent:
+    input: lambda wc: state_of(wc.n, wc.phi, wc.seed, "results/refine", "dg~%s" % wc.dg)
+    output: "results/dem_solvent/n~{n}/phi~{phi}/dg~{dg}/mu~{mu}/zeta~{zeta}/eta~{eta}/seed~{seed}.h5"
+    log: "logs/dem_solvent/n~{n}/phi~{phi}/dg~{dg}/mu~{mu}/zeta~{zeta}/eta~{eta}/seed~{seed}.log"
+    benchmark: "benchmarks/dem_solvent/n~{n}/phi~{phi}/dg~{dg}/mu~{mu}/zeta~{zeta}/eta~{eta}/seed~{seed}.tsv"
+    wildcard_constraints:
+        mu=DEM_MU,
+    resources:
+        runtime=lambda wc: dem_minutes(wc.n, wc.zeta),
+        mem_mb=lambda wc: 200 + int(wc.n) // 10,
+    params:
+        cmd=lambda wc: dem_command(wc.mu, wc.zeta, config["dem"]["strain_step"]) + " --eta " + wc.eta,
+    shell: DEM_SHELL
+
 # Fig. 4 (d) ISO: isotropic frictional jamming (Silbert 2010's protocol, whose threshold
 # friction Fig. 4 (a) compares with): a fluid at dem.iso.phi grown under friction mu with
 # contact and solvent damping until it holds dem.iso.pressure at rest (dem-compress), then its
@@ -58,13 +77,15 @@ rule figure_4:  # Fig. 4 (a-d): threshold mu against phi per damping; surviving 
         sj_fabric=["results/analysis/%s/fabric.json" % point_of(N, p, DEM_DGAMMA, m, z)
                    for p in DEM_PHIS for m in DEM_MUS for z in DEM_DAMPINGS],
         iso_fabric=iso_states("fabric"),
+        solvent=solvent_states(),
     output:
         png=report("results/figures/fig4.png", caption="../report/fig4.rst", category="Figures"),
         pdf="results/figures/fig4.pdf",
         csv="results/fig4.csv",
         iso_csv="results/fig4_iso.csv",
+        solvent_csv="results/fig4_solvent.csv",
     log: "logs/figures/fig4.log"
-    params: n=N, phis=DEM_PHIS, mus=DEM_MUS, dampings=DEM_DAMPINGS, seeds=len(DEM_SEEDS)
+    params: n=N, phis=DEM_PHIS, mus=DEM_MUS, dampings=DEM_DAMPINGS, seeds=len(DEM_SEEDS), solvent=SOLVENT or {}
     script: "../scripts/plot_fig4.py"
 
 # SI Figs. 3-5: stress and Z against time for every mu at one (phi, damping) each.

@@ -6,12 +6,15 @@
     a density jammed at no mu of the list is drawn as an open triangle above the largest mu.
 (b) fraction of the initial contacts that survive against time, zeta_n = the first damping,
     at mu_c (or the largest mu where there is none, as the paper's mu = 10 at 0.55, 0.58).
-(c) Z of the initial (compressed, strained) and of the final state against phi, at the same mu.
+(c) Z of the initial (compressed, strained) and of the final state against phi, at the same mu;
+    with dem.solvent also the caption's "zeta_n = 3, eta = 3" curve: the states refined with a
+    tiny strain step, under solvent drag at a mu well above threshold (rule dem_solvent).
 (d) fabric anisotropy (fabric: from the eigenvalues of the contact fabric tensor) of the
     frictionless steady states (SS), of the final states at mu_c where they are jammed (SJ), and
     of isotropic frictional jammed packings (ISO, dem-compress: rule iso) at their phi_J per mu.
-The tables behind it: results/fig4.csv (one row per phi, damping, mu) and results/fig4_iso.csv
-(the ISO packings: phi_J and anisotropy per mu, over the seeds)."""
+The tables behind it: results/fig4.csv (one row per phi, damping, mu), results/fig4_iso.csv
+(the ISO packings: phi_J and anisotropy per mu, over the seeds) and results/fig4_solvent.csv
+(the solvent curve per phi; only a header without dem.solvent)."""
 import csv
 import json
 import os
@@ -103,6 +106,27 @@ for z in P.dampings:
         zi.append(r["z_initial"]), zf.append(r["z_final"])
     line, = ax[2].plot(phis, zf, "o-", label=r"final, $\zeta_n = %s$" % z)
 ax[2].plot(phis, zi, "ks--", mfc="none", label="initial")
+# The solvent curve: its own initial states (refined with a tiny step), so its own initial Z.
+solvent_rows = []
+if P.solvent:
+    sv = P.solvent
+    for phi in P.phis:
+        rs = [read(p) for p in snakemake.input.solvent if "/phi~%s/" % phi in p]
+        zc = [o["contact_number"][1] for _, o in rs]
+        solvent_rows.append({"phi": phi, "dgamma": sv["dgamma"], "mu": sv["mu"], "zeta_n": sv["zeta_n"], "eta": sv["eta"],
+                             "seeds": len(rs), "jammed_fraction": sum(j for j, _ in rs) / len(rs),
+                             "z_initial": np.mean([c[0] for c in zc]), "z_final": np.mean([c[-1] for c in zc]),
+                             "surviving_final": np.mean([o["surviving_contacts"][1][-1] for _, o in rs])})
+    line, = ax[2].plot(phis, [r["z_final"] for r in solvent_rows], "D-",
+                       label=r"final, $\zeta_n = %s$, $\eta = %s$ ($d\gamma = %s$, $\mu = %s$)"
+                       % (sv["zeta_n"], sv["eta"], sv["dgamma"], sv["mu"]))
+    ax[2].plot(phis, [r["z_initial"] for r in solvent_rows], "D:", mfc="none", color=line.get_color(),
+               label=r"initial, $d\gamma = %s$" % sv["dgamma"])
+with open(snakemake.output.solvent_csv, "w", newline="") as f:
+    w = csv.DictWriter(f, fieldnames=["phi", "dgamma", "mu", "zeta_n", "eta", "seeds", "jammed_fraction", "z_initial",
+                                      "z_final", "surviving_final"])
+    w.writeheader()
+    w.writerows(solvent_rows)
 ax[2].set_xlabel(r"$\phi$"), ax[2].set_ylabel(r"$Z$")
 ax[2].set_title(r"(c) $Z$ at $\mu_c$ (or the largest $\mu$)", fontsize=9)
 ax[2].legend(frameon=False, fontsize=7)

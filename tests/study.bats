@@ -240,7 +240,9 @@ print('ok')"
   assert_jobs fabric 6             # (d): 2 frictionless points + 4 DEM points
   assert_jobs iso 1                # (d) ISO: dem.iso.mu x seeds, grown from a fluid
   assert_jobs iso_fabric 1
-  refute_output --regexp "gofr|percolate|refine|ls_jam|contacts|strain_"
+  assert_jobs dem_solvent 2        # (c) dem.solvent: dem.phi x seeds, from states refined at its step
+  assert_jobs refine 2
+  refute_output --regexp "gofr|percolate|refine_gofr|ls_jam|contacts|strain_"
   # SI Fig. 3 (dem.series): one density and damping, every mu.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/si_fig3.png
   assert_jobs dem 1
@@ -329,6 +331,15 @@ assert [r['mu'] for r in iso] == ['10'] and 0.5 < float(iso[0]['phi_j']) < 0.63,
 m = list(csv.DictReader(open('results/si_fig7.csv')))
 assert [(r['dgamma'], r['strain_step']) for r in m] == [('1e-3', '1e-5'), ('1e-3', '1e-3')], m
 assert abs(float(m[1]['stress_final'])) > abs(float(m[0]['stress_final'])), m
+# Fig. 4 (c)'s solvent curve (dem.solvent): the states refined at 1e-5, mu 1, zeta_n 3, eta 3.
+sv = list(csv.DictReader(open('results/fig4_solvent.csv')))
+assert [(r['phi'], r['dgamma'], r['mu'], r['zeta_n'], r['eta'], r['seeds']) for r in sv] == \
+    [(p, '1e-5', '1', '3', '3', '1') for p in ['0.50', '0.61']], sv
+assert all(float(r['z_initial']) > 0 and 0 <= float(r['z_final']) < 12 for r in sv), sv
+so = h5py.File('results/dem_solvent/n~64/phi~0.61/dg~1e-5/mu~1/zeta~3/eta~3/seed~1.h5', 'r')
+rec = [r for r in json.loads(so['parameters/provenance'][()]) if r.get('tool') == 'dem-friction'][-1]
+assert rec['options']['eta'] == '3' and rec['options']['zeta-n'] == '3' and rec['options']['mu'] == '1', rec['options']
+assert any(r.get('tool') == 'aqs-shear' and r['options'].get('dgamma') == '1e-5' for r in json.loads(so['parameters/provenance'][()]))
 dem = h5py.File('results/shear/n~64/phi~0.61/dgamma~1e-3/mu~1/damping~3/seed~1.h5', 'r')
 rec = [r for r in json.loads(dem['parameters/provenance'][()]) if r.get('tool') == 'dem-friction'][-1]
 assert rec['options']['mu'] == '1' and rec['options']['zeta-n'] == '3', rec['options']
