@@ -135,7 +135,8 @@ def percolation_threshold(rule):
         return None, None, None
     a, b = c[min(c)], c[max(c)]
     pa, pb = {p: (y, e) for p, y, e in a}, {p: (y, e) for p, y, e in b}
-    common = sorted(p for p in set(pa) & set(pb) if not (pa[p][0] == pb[p][0] and pa[p][0] in (0.0, 1.0)))
+    both = sorted(set(pa) & set(pb))
+    common = [p for p in both if not (pa[p][0] == pb[p][0] and pa[p][0] in (0.0, 1.0))]
     if not common:
         return None, None, None
     diff = [pa[p][0] - pb[p][0] for p in common]
@@ -146,7 +147,13 @@ def percolation_threshold(rule):
     # Below the threshold the small system percolates more often (diff > 0), above it less.
     def phi_text(x):
         return "%.2f" % x if round(x, 2) == x else "%g" % x
-    return None, None, ("< " + phi_text(common[0])) if all(d < 0 for d in diff) else ("> " + phi_text(common[-1]))
+    # The other side of the bracket: the nearest density beyond it where neither size
+    # percolates (below) or both always do (above), if one was measured.
+    if all(d < 0 for d in diff):
+        below = [p for p in both if p < common[0] and pa[p][0] == pb[p][0] == 0.0]
+        return None, None, ("(%s, %s)" % (phi_text(below[-1]), phi_text(common[0]))) if below else ("< " + phi_text(common[0]))
+    above = [p for p in both if p > common[-1] and pa[p][0] == pb[p][0] == 1.0]
+    return None, None, ("(%s, %s)" % (phi_text(common[-1]), phi_text(above[0]))) if above else ("> " + phi_text(common[-1]))
 
 
 def dem_thresholds():
@@ -258,10 +265,14 @@ def main():
     for rule, paper, label in [("z6", "0.585", "Z >= 6"), ("stable4", "0.53", "D + 1 = 4 (not in a half space)")]:
         x, e, bound = percolation_threshold(rule)
         if bound:
-            lo_hi = float(bound[2:])
-            agrees = (float(paper) < lo_hi) if bound[0] == "<" else (float(paper) > lo_hi)
+            if bound[0] == "(":
+                lo, hi = (float(v) for v in bound[1:-1].split(","))
+                agrees = lo < float(paper) < hi
+            else:
+                lo_hi = float(bound[2:])
+                agrees = (float(paper) < lo_hi) if bound[0] == "<" else (float(paper) > lo_hi)
             v = "bound only (no crossing among the densities where P is not 0 or 1 at both N): %s" % (
-                "consistent" if agrees else "disagrees, the paper's %s is on the other side" % paper)
+                "consistent" if agrees else "disagrees, the paper's %s lies %s" % (paper, "outside it" if bound[0] == "(" else "on the other side"))
             rows.append({"quantity": "percolation threshold of %s spheres (crossing of the smallest and largest N)" % label,
                          "paper": float(paper), "ours": bound, "ours_err": None, "verdict": v})
             continue

@@ -197,7 +197,7 @@ PY
 import csv
 rows = {r["quantity"]: r for r in csv.DictReader(open("out/thresholds.csv"))}
 d4 = [r for q, r in rows.items() if "D + 1 = 4" in q][0]
-assert d4["ours"] == "< 0.50" and d4["ours_err"] == "", d4
+assert d4["ours"] == "(0.45, 0.50)" and d4["ours_err"] == "", d4   # P = 0 at both N at 0.45
 assert d4["verdict"].startswith("bound only") and "disagrees" in d4["verdict"], d4
 z6 = [r for q, r in rows.items() if "Z >= 6" in q][0]
 assert z6["verdict"] == "not measured", z6
