@@ -50,6 +50,15 @@ def densities(n, dg):
                    glob.glob(os.path.join(RES, "analysis", point(n, "*", dg), "fabric.json"))), key=float)
 
 
+def write_csv(path, cols, rows, digits=6):
+    """rows (dicts) as CSV with these columns; floats to `digits` significant digits."""
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=cols)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("%.*g" % (digits, v) if isinstance(v, float) else v) for k, v in r.items()})
+
+
 def table1(dg, path):
     names = [("Z", "Z"), ("Q6", "Q6"), ("rattler_fraction", "rattler_fraction"), ("Z_NR", "Z_non_rattler")]
     rows = []
@@ -62,12 +71,7 @@ def table1(dg, path):
             row[ours] = float("nan") if m is None else m
             row[ours + "_err"] = quoted_error(d, key)
         rows.append(row)
-    cols = ["phi", "n", "configs", "seeds", "tol"] + [k for o, _ in names for k in (o, o + "_err")]
-    with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=cols)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: ("%.6g" % v if isinstance(v, float) else v) for k, v in r.items()})
+    write_csv(path, ["phi", "n", "configs", "seeds", "tol"] + [k for o, _ in names for k in (o, o + "_err")], rows)
     return rows
 
 
@@ -199,11 +203,7 @@ def gofr_power_law(path):
             rows.append({"phi": phi, "dgamma": dg, "n": N, "seeds": len(files), "configs": w["frames"],
                          "gamma": -e["tol_power_law_exponent"], "gamma_err": e["tol_power_law_exponent_err"],
                          "tol_from_gofr": e["tol"] if e["tol_found"] else float("nan")})
-    with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=["phi", "dgamma", "n", "seeds", "configs", "gamma", "gamma_err", "tol_from_gofr"])
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: ("%.4g" % v if isinstance(v, float) else v) for k, v in r.items()})
+    write_csv(path, ["phi", "dgamma", "n", "seeds", "configs", "gamma", "gamma_err", "tol_from_gofr"], rows, 4)
     return rows
 
 
@@ -236,13 +236,8 @@ def steady_strain(path, window=0.02, levels=(("contact_number_geometric", 0.98),
             row["strain_" + key] = float(centre[reached[0]]) if len(reached) else float("nan")
             row[key + "_peak_over_plateau"] = float(mean.max() / plateau)
         rows.append(row)
-    cols = ["phi", "n", "seeds", "strain_Z", "Z_plateau", "Z_peak_over_plateau", "strain_stress", "stress_plateau",
-            "stress_peak_over_plateau"]
-    with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=cols)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: ("%.4g" % v if isinstance(v, float) else v) for k, v in r.items()})
+    write_csv(path, ["phi", "n", "seeds", "strain_Z", "Z_plateau", "Z_peak_over_plateau", "strain_stress",
+                     "stress_plateau", "stress_peak_over_plateau"], rows, 4)
     return rows
 
 
