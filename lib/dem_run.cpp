@@ -1,5 +1,9 @@
 #include "dem_run.hpp"
 
+#include "errors.hpp"
+#include "stats.hpp"
+
+#include <algorithm>
 #include <cmath>
 
 namespace sj {
@@ -96,6 +100,52 @@ json dem_work_json(const DemSystem& s, size_t n, long steps, double dt, bool rot
                 {"z_initial", v.z0},
                 {"z_final", v.z_final},
                 {"z_fraction", Verdict::kZFraction}}}};
+}
+
+DemTrajectory integrate_dem(const DemStart& start, const DemParams& params, double dt_try, const DemRunSettings& s,
+                            ParticleData& out, const DemProgress& progress) {
+  const double steps_needed = std::ceil(s.duration / dt_try - 1e-9);
+  if (!(steps_needed <= kMaxDemSteps))
+    throw UsageError("--time " + num(s.duration) + " / dt " + num(dt_try) + " = " + num(steps_needed) +
+                     " steps: more than " + num(kMaxDemSteps) + " cannot be run (shorten --time)");
+  const long steps = (long)steps_needed;
+  const double dt = steps > 0 ? s.duration / (double)steps : dt_try;  // whole steps to --time
+  const long stride = std::max(1L, std::lround(s.record_every / dt));
+  DemTrajectory run{DemSystem(start.box, start.x, start.diameter, params, dt, s.skin), steps, 0};
+  DemSystem& sys = run.system;
+  sys.set_balance_limit(s.balance_limit);
+  sys.mark_initial_contacts();
+  const bool rotation = params.tangential();
+  const double n = (double)start.x.size();
+  out.frames.assign(1, dem_frame(sys, rotation));
+  out.observables.clear();
+  auto record = [&]() {
+    const std::vector<double> r = dem_row(sys, n);
+    for (size_t c = 0; c < dem_columns().size(); ++c) out.observables[dem_columns()[c]].push(sys.steps(), sys.time(), r[c]);
+  };
+  record();
+  for (long k = 1; k <= steps; ++k) {
+    sys.step();
+    if (k % stride == 0 || k == steps) record();
+    if (k % 1000 == 0) progress(sys, (double)k / (double)steps);
+  }
+  return run;
+}
+
+DemTrajectory integrate_dem_default_step(const DemStart& start, const DemParams& params, double default_dt,
+                                         const DemRunSettings& s, ParticleData& out, const DemProgress& progress,
+                                         const std::function<void(const std::string&)>& log, int max_halvings) {
+  for (int halvings = 0;; ++halvings) {
+    const double dt = default_dt / std::ldexp(1.0, halvings);
+    try {
+      DemTrajectory run = integrate_dem(start, params, dt, s, out, progress);
+      run.halvings = halvings;
+      return run;
+    } catch (const NotDoneError& e) {
+      if (halvings == max_halvings) throw;
+      log("the default step " + num(dt) + " was refused (" + e.what() + "); halved and started again");
+    }
+  }
 }
 
 }  // namespace sj

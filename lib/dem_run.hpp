@@ -5,6 +5,7 @@
 #include "dem.hpp"
 #include "particles.hpp"
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,29 @@ std::vector<double> dem_row(const DemSystem& s, double n);
 Frame dem_frame(const DemSystem& s, bool rotation);
 // The contacts now: pairs with overlap, normal force, |tangential force| and sliding.
 Contacts dem_contacts(const DemSystem& s);
+
+// The dynamics of one run: DemSystem from `start` at step dt (rounded to whole steps of
+// `duration`), the start frame and a row every `record_every` into out.frames and
+// out.observables (replacing what they held), `progress(system, fraction)` every 1000 steps.
+struct DemRunSettings {
+  double duration = 100, record_every = 0.5, skin = 0.1, balance_limit = 1e-2;
+};
+struct DemTrajectory {
+  DemSystem system;
+  long steps = 0;
+  int halvings = 0;  // times the default step was halved (integrate_dem_default_step)
+};
+using DemProgress = std::function<void(const DemSystem&, double fraction)>;
+DemTrajectory integrate_dem(const DemStart& start, const DemParams& params, double dt, const DemRunSettings& s,
+                            ParticleData& out, const DemProgress& progress);
+// integrate_dem at the default step, halved and started again when the energy balance (or the
+// dynamics) refuses it (NotDoneError), at most max_halvings times; `log` hears of each restart.
+// Where the Cundall-Strack springs hold far more than the Coulomb force (--sliding lammps with
+// zeta_t > 0 at small mu) the balance error is first order in dt (bench/RESULTS.md), which no
+// fixed fraction of the contact time anticipates. A step the user gave is never changed.
+DemTrajectory integrate_dem_default_step(const DemStart& start, const DemParams& params, double default_dt,
+                                         const DemRunSettings& s, ParticleData& out, const DemProgress& progress,
+                                         const std::function<void(const std::string&)>& log, int max_halvings = 4);
 
 // The error record (energy balance, time step against the stability bounds) and the work
 // record (steps, dissipation, the verdict and its criterion) of a finished run.

@@ -83,59 +83,21 @@ int main(int argc, char** argv) {
     const bool rotation = p.tangential();
     ParticleData out = in;
     out.diameter = st.diameter;
-    // One run at step dt_try (whole steps to --time): the output's frames and rows, and the system.
-    auto integrate = [&](double dt_try) {
-      const double steps_needed = std::ceil(duration / dt_try - 1e-9);
-      if (!(steps_needed <= kMaxDemSteps))
-        throw UsageError("--time " + num(duration) + " / dt " + num(dt_try) + " = " + num(steps_needed) +
-                         " steps: more than " + num(kMaxDemSteps) + " cannot be run (shorten --time)");
-      const long steps = (long)steps_needed;
-      const double dt = steps > 0 ? duration / (double)steps : dt_try;
-      const long stride = std::max(1L, std::lround(record_every / dt));
-      DemSystem sys = [&]() {
-        try {
-          return DemSystem(st.box, st.x, st.diameter, p, dt, skin);
-        } catch (const DataError& e) {
-          throw DataError(display_name(cli.input()), e.what());
-        }
-      }();
-      sys.set_balance_limit(balance_limit);
-      sys.mark_initial_contacts();
-      out.frames.assign(1, dem_frame(sys, rotation));
-      out.observables.clear();
-      auto record = [&]() {
-        const std::vector<double> r = dem_row(sys, (double)n);
-        for (size_t c = 0; c < dem_columns().size(); ++c) out.observables[dem_columns()[c]].push(sys.steps(), sys.time(), r[c]);
-      };
-      record();
-      for (long k = 1; k <= steps; ++k) {
-        sys.step();
-        if (k % stride == 0 || k == steps) record();
-        if (k % 1000 == 0)
-          run.progress("t " + num(sys.time()) + "  Z " + num(2.0 * (double)sys.contacts().size() / n), (double)k / (double)steps);
-      }
-      return std::make_pair(std::move(sys), steps);
+    const DemRunSettings settings{duration, record_every, skin, balance_limit};
+    auto progress = [&](const DemSystem& sys, double fraction) {
+      run.progress("t " + num(sys.time()) + "  Z " + num(2.0 * (double)sys.contacts().size() / n), fraction);
     };
-    // The default step is halved and the run started again when the energy balance (or the
-    // dynamics) refuses it, at most kMaxStepHalvings times: where the Cundall-Strack springs hold
-    // far more than the Coulomb force (--sliding lammps with zeta_t > 0 at small mu) the balance
-    // error is first order in dt (bench/RESULTS.md), which no fixed fraction of the contact time
-    // anticipates. A --dt the user gave is never changed: that run is refused instead.
-    constexpr int kMaxStepHalvings = 4;
-    int halvings = 0;
-    auto attempt = [&]() {
-      for (;;) {
-        try {
-          return integrate(dt_asked / std::ldexp(1.0, halvings));
-        } catch (const NotDoneError& e) {
-          if (dt_given || halvings == kMaxStepHalvings) throw;
-          ++halvings;
-          run.log("the default step " + num(dt_asked / std::ldexp(1.0, halvings - 1)) + " was refused (" +
-                  e.what() + "); halved and started again");
-        }
+    auto log = [&](const std::string& line) { run.log(line); };
+    DemTrajectory traj = [&]() {
+      try {
+        return dt_given ? integrate_dem(st, p, dt_asked, settings, out, progress)
+                        : integrate_dem_default_step(st, p, dt_asked, settings, out, progress, log);
+      } catch (const DataError& e) {
+        throw DataError(display_name(cli.input()), e.what());
       }
-    };
-    auto [sys, steps] = attempt();
+    }();
+    DemSystem& sys = traj.system;
+    const long steps = traj.steps;
     const double dt = sys.dt();
     out.frames.push_back(dem_frame(sys, rotation));
     out.contacts = dem_contacts(sys);
@@ -144,7 +106,7 @@ int main(int argc, char** argv) {
     const Verdict v = jamming_verdict(t.time, t.value, out.observables.at("pressure").value,
                                       out.observables.at("contact_number").value);
     json error = dem_error_json(sys, dt, ts), work = dem_work_json(sys, n, steps, dt, rotation, v);
-    error["default_step_halvings"] = halvings;
+    error["default_step_halvings"] = traj.halvings;
     work["model"] = {{"normal_force", normal_force_name(p.clip_normal)}, {"sliding", sliding_rule_name(p.sliding)}};
     run.stamp(out, &in, json{{"work", work}, {"error", error}});
     if (cli.has("series")) {
