@@ -44,11 +44,12 @@ setup() {
 }
 
 @test "aqs-shear: SIGTERM leaves a checkpoint; --resume gives the same bits as an uninterrupted run" {
-  t aqs-shear --strain 0.4 --reproducible "$FIX/hs058.h5" -o full.h5 2>/dev/null
-  aqs-shear --strain 0.4 --reproducible --checkpoint-every 0 "$FIX/hs058.h5" -o part.h5 2>part.err &
+  # Strain 1.2 takes ~3.7 s here (0.4 took 0.6 s, too close to the 0.5 s before the signal).
+  t aqs-shear --strain 1.2 --reproducible "$FIX/hs058.h5" -o full.h5 2>/dev/null
+  aqs-shear --strain 1.2 --reproducible --checkpoint-every 0 "$FIX/hs058.h5" -o part.h5 2>part.err &
   local pid=$!
   sleep 0.5
-  kill -TERM $pid
+  kill -TERM $pid 2>/dev/null || true   # already finished: the skip below says so
   local rc=0
   wait $pid || rc=$?
   if [ "$rc" -eq 0 ]; then skip "the run finished before the signal (machine too fast for this check)"; fi

@@ -40,7 +40,7 @@ setup() {
   assert_jobs percolate_stable4 21
   assert_jobs ls_jam 480       # 3 rates x 8 densities x 20 seeds (N = 2000 only)
   # 4 strain steps x 3 densities x 20 seeds; Fig. 3b reuses d_gamma = 5e-12 there, adds 0.50, 0.56.
-  assert_jobs refine 280
+  assert_jobs refine 300       # SI Fig. 2: 3 densities x 4 steps x 20; Fig. 3b: 0.50, 0.56 at 5e-12 x 20; Fig. 4 (c) solvent: 0.59, 0.627 at 5e-12 x 10
   assert_jobs contacts 100     # Fig. 3b: 5 densities x 20 seeds (the paper's 20 configurations)
   assert_jobs strain_frame 160 # 8 strains x 20 seeds
 }
