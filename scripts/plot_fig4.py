@@ -45,15 +45,21 @@ for phi in P.phis:
             # each run's (phi, mu, damping) from its path, not its position in the list
             runs[(phi, mu, z)] = [read(p) for p in sjio.select(snakemake.input.dem, phi=phi, mu=mu, damping=z)]
 
-rows = []
-for (phi, mu, z), rs in runs.items():
+SUMMARY_COLUMNS = ["seeds", "jammed_fraction", "z_initial", "z_final", "stress_initial", "stress_final",
+                   "surviving_final"]
+
+
+def summary(rs):
+    """The seed averages of a set of runs (read()'s (jammed, series) pairs) for the tables."""
     zc = [o["contact_number"][1] for _, o in rs]
     st = [o["shear_stress_contact"][1] for _, o in rs]
-    rows.append({"phi": phi, "damping": z, "mu": mu, "seeds": len(rs),
-                 "jammed_fraction": sum(j for j, _ in rs) / len(rs),
-                 "z_initial": np.mean([c[0] for c in zc]), "z_final": np.mean([c[-1] for c in zc]),
-                 "stress_initial": np.mean([s[0] for s in st]), "stress_final": np.mean([s[-1] for s in st]),
-                 "surviving_final": np.mean([o["surviving_contacts"][1][-1] for _, o in rs])})
+    return {"seeds": len(rs), "jammed_fraction": sum(j for j, _ in rs) / len(rs),
+            "z_initial": np.mean([c[0] for c in zc]), "z_final": np.mean([c[-1] for c in zc]),
+            "stress_initial": np.mean([s[0] for s in st]), "stress_final": np.mean([s[-1] for s in st]),
+            "surviving_final": np.mean([o["surviving_contacts"][1][-1] for _, o in rs])}
+
+
+rows = [dict({"phi": phi, "damping": z, "mu": mu}, **summary(rs)) for (phi, mu, z), rs in runs.items()]
 with open(snakemake.output.csv, "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(rows[0]))
     w.writeheader()
@@ -112,19 +118,15 @@ if P.solvent:
     sv = P.solvent
     for phi in P.phis:
         rs = [read(p) for p in snakemake.input.solvent if "/phi~%s/" % phi in p]
-        zc = [o["contact_number"][1] for _, o in rs]
-        solvent_rows.append({"phi": phi, "dgamma": sv["dgamma"], "mu": sv["mu"], "zeta_n": sv["zeta_n"], "eta": sv["eta"],
-                             "seeds": len(rs), "jammed_fraction": sum(j for j, _ in rs) / len(rs),
-                             "z_initial": np.mean([c[0] for c in zc]), "z_final": np.mean([c[-1] for c in zc]),
-                             "surviving_final": np.mean([o["surviving_contacts"][1][-1] for _, o in rs])})
+        solvent_rows.append(dict({"phi": phi, "dgamma": sv["dgamma"], "mu": sv["mu"], "zeta_n": sv["zeta_n"],
+                                  "eta": sv["eta"]}, **summary(rs)))
     line, = ax[2].plot(phis, [r["z_final"] for r in solvent_rows], "D-",
                        label=r"final, $\zeta_n = %s$, $\eta = %s$ ($d\gamma = %s$, $\mu = %s$)"
                        % (sv["zeta_n"], sv["eta"], sv["dgamma"], sv["mu"]))
     ax[2].plot(phis, [r["z_initial"] for r in solvent_rows], "D:", mfc="none", color=line.get_color(),
                label=r"initial, $d\gamma = %s$" % sv["dgamma"])
 with open(snakemake.output.solvent_csv, "w", newline="") as f:
-    w = csv.DictWriter(f, fieldnames=["phi", "dgamma", "mu", "zeta_n", "eta", "seeds", "jammed_fraction", "z_initial",
-                                      "z_final", "surviving_final"])
+    w = csv.DictWriter(f, fieldnames=["phi", "dgamma", "mu", "zeta_n", "eta"] + SUMMARY_COLUMNS)
     w.writeheader()
     w.writerows(solvent_rows)
 ax[2].set_xlabel(r"$\phi$"), ax[2].set_ylabel(r"$Z$")
