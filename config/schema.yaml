@@ -99,6 +99,12 @@ properties:
       dgamma: {type: string, pattern: "^[0-9.]+e-[0-9]+$"}
       strain: {type: number, exclusiveMinimum: 0}
       ftol: {type: number, exclusiveMinimum: 0}
+      protocols:
+        type: array
+        minItems: 1
+        items: {type: string, enum: [relaxed, rescaled]}
+        default: [relaxed, rescaled]
+        description: "contact forces after the scaling by 1 + tol: relaxed (minimised again) and/or rescaled (of the scaled state as it is; aqs-shear --contact-forces)"
     required: [phi, dgamma, strain, ftol]
     additionalProperties: false
   dem:

@@ -52,6 +52,10 @@ AqsRunSettings aqs_run_settings(const json& values) {
   s.snapshot_from = real("snapshot-from");
   s.until_steady = values.at("until-steady").get<bool>();
   s.contacts_tol = value_text(values, "contacts").empty() ? -1 : real("contacts");
+  const std::string contact_forces = value_text(values, "contact-forces");
+  if (contact_forces != "relaxed" && contact_forces != "rescaled")
+    throw UsageError("--contact-forces must be relaxed or rescaled, not '" + contact_forces + "'");
+  s.contacts_relaxed = contact_forces == "relaxed";
   s.aqs.dgamma = s.dgamma;
   s.aqs.contact_tol = real("tol");
   s.aqs.min.method = parse_method(value_text(values, "min"));
@@ -203,7 +207,9 @@ Cli& aqs_run_options(Cli& cli) {
       .physics_option("record-every", "K", "1", "record the time series every K steps")
       .physics_option("snapshot-every", "S", "0", "store a frame every S strain (0: only the final state)")
       .physics_option("snapshot-from", "S", "0", "store snapshots only from strain S of this run on (the steady part)")
-      .physics_option("contacts", "TOL", "", "at the end: scale diameters by 1 + TOL, minimise, write contact forces");
+      .physics_option("contacts", "TOL", "", "at the end: scale diameters by 1 + TOL, minimise, write contact forces")
+      .physics_option("contact-forces", "MODE", "relaxed",
+                      "--contacts forces: 'relaxed' (minimised after the scaling) or 'rescaled' (of the scaled state as it is)");
 }
 
 Frame aqs_frame(const AqsShear& aqs, const HarmonicSpheres& system, const Positions& x) {
@@ -282,12 +288,26 @@ json steady_state_json(const SteadyStateDetector& steady) {
 }
 
 ClosingContacts closing_contacts(HarmonicSpheres& system, Positions& x, double tol, const MinimizeOptions& min,
-                                 const std::vector<double>& diameter) {
+                                 const std::vector<double>& diameter, bool relaxed) {
   const size_t n = diameter.size();
   const Measures before = system.measure(x[0].data(), std::max(tol, 0.0));
   system.scale_diameters(1 + tol);
-  const MinimizeResult m = minimize(system, x[0].data(), min);
-  if (!m.converged) throw NotDoneError("contact minimisation did not reach --ftol: " + m.stopped);
+  // Relaxed: the minimiser's residual is the error measure. Rescaled: no minimisation, the
+  // forces are those of the scaled configuration, and |F|_2 says how far it is from a
+  // minimum (the net force on each sphere is not zero there).
+  double residual = 0;
+  long evaluations = 0;
+  if (relaxed) {
+    const MinimizeResult m = minimize(system, x[0].data(), min);
+    if (!m.converged) throw NotDoneError("contact minimisation did not reach --ftol: " + m.stopped);
+    residual = m.residual, evaluations = m.evaluations;
+  } else {
+    std::vector<double> f(3 * n);
+    system.energy_forces(x[0].data(), f.data());
+    double f2 = 0;
+    for (double v : f) f2 += v * v;
+    residual = std::sqrt(f2), evaluations = 1;
+  }
   const HarmonicSpheres::ContactList c = system.contacts(x[0].data());
   ClosingContacts out;
   out.diameter = system.diameter();
@@ -300,11 +320,12 @@ ClosingContacts closing_contacts(HarmonicSpheres& system, Positions& x, double t
   out.contacts.data["gap"] = gap;
   out.work = {{"tol", tol},
               {"diameter_scale", 1 + tol},
+              {"forces", relaxed ? "relaxed" : "rescaled"},
               {"z_geometric_before", 2.0 * (double)before.geometric / n},
               {"z_force_bearing", 2.0 * (double)c.pairs.size() / n},
-              {"residual", m.residual},
-              {"evaluations", m.evaluations}};
-  out.evaluations = m.evaluations;
+              {relaxed ? "residual" : "net_force_norm", residual},
+              {"evaluations", evaluations}};
+  out.evaluations = evaluations;
   return out;
 }
 

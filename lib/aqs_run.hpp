@@ -22,6 +22,7 @@ namespace sj {
 struct AqsRunSettings {
   double dgamma = 0, strain = 0;
   double contacts_tol = -1;  // < 0: no closing contact analysis
+  bool contacts_relaxed = true;  // minimise after the scaling (else: forces of the scaled state as it is)
   long record_every = 1;
   double snapshot_every = 0, snapshot_from = 0;
   bool until_steady = false;
@@ -122,9 +123,12 @@ class SnapshotSchedule {
 // The state of a run now as a frame (step of the chain, strain as time, box, positions).
 Frame aqs_frame(const AqsShear& aqs, const HarmonicSpheres& system, const Positions& x);
 
-// The paper's contact definition at the end of a run: diameters scaled by (1 + tol),
-// minimised, the force-bearing contacts listed with force, distance and gap (distance minus
-// the unscaled contact distance of `diameter`). NotDoneError when the minimiser fails.
+// The paper's contact definition at the end of a run: diameters scaled by (1 + tol), then
+// (relaxed) minimised, or (not relaxed) taken as they are, and the force-bearing contacts
+// listed with force, distance and gap (distance minus the unscaled contact distance of
+// `diameter`). The paper's Methods ("compressed ... so that all neighbor pairs identified as
+// contact neighbors have finite contact forces") admit both readings; below jamming they
+// differ completely (docs/fidelity.md, P(f)). NotDoneError when the minimiser fails.
 struct ClosingContacts {
   Contacts contacts;
   std::vector<double> diameter;  // the scaled diameters
@@ -132,6 +136,6 @@ struct ClosingContacts {
   long evaluations = 0;
 };
 ClosingContacts closing_contacts(HarmonicSpheres& system, Positions& x, double tol, const MinimizeOptions& min,
-                                 const std::vector<double>& diameter);
+                                 const std::vector<double>& diameter, bool relaxed = true);
 
 }  // namespace sj

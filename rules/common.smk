@@ -87,10 +87,13 @@ PERC_SIZES = [int(s) for s in PERC.get("sizes", [N])]
 PERC_PHIS = [fmt_phi(p) for p in PERC.get("phi", SHEAR_PHIS)]
 
 # Fig. 3b: contact forces of steady states refined with a small strain step (forces.dgamma),
-# then the paper's contact definition (aqs-shear --strain 0 --contacts TOL).
+# then the paper's contact definition (aqs-shear --strain 0 --contacts TOL), under each of
+# forces.protocols: relaxed (minimised after the scaling) and rescaled (the scaled state as it is).
 FORCES = config.get("forces")
 if FORCES:
     FORCES_PHIS = [fmt_phi(p) for p in FORCES["phi"]]
+    FORCES_PROTOCOLS = FORCES.get("protocols", ["relaxed", "rescaled"])
+    FORCES_UNDER = {"relaxed": "results/forces", "rescaled": "results/forces_rescaled"}
     FORCES_DG = fmt_step(FORCES["dgamma"])
     if not set(FORCES_PHIS) <= set(SHEAR_PHIS):
         raise ValueError("config: forces.phi %s must be a subset of shear.phi %s" % (FORCES_PHIS, SHEAR_PHIS))

@@ -2,7 +2,13 @@
 # states are refined with the strain step forces.dgamma (rule refine, rules/refine.smk: the
 # paper's 5e-12 in config/paper.yaml, a cheaper step in the default config), then the paper's
 # contact definition: diameters scaled by 1 + analysis.tol, minimised, contact forces written
-# (aqs-shear --strain 0 --contacts TOL: /connectivity/contact_data/force).
+# (aqs-shear --strain 0 --contacts TOL: /connectivity/contact_data/force); and the other reading
+# of the paper's words, the forces of the scaled state as it is (--contact-forces rescaled:
+# results/forces_rescaled), which are the geometric neighbours within tol.
+
+# Fig. 3b's inputs: every protocol x density x seed.
+FORCES_FILES = [state_of(N, p, s, FORCES_UNDER[how], "dg~%s" % FORCES_DG)
+                for how in FORCES_PROTOCOLS for p in FORCES_PHIS for s in SEEDS] if FORCES else []
 
 rule contacts:
     input: "results/refine/%s/dg~{dg}.h5" % STATE
@@ -17,14 +23,28 @@ rule contacts:
         "aqs-shear --strain 0 --contacts {params.tol} --ftol {params.ftol} --checkpoint-every 0"
         " {input} -o {output} 2> {log}"
 
+rule contacts_rescaled:  # no minimisation: one force evaluation
+    input: "results/refine/%s/dg~{dg}.h5" % STATE
+    output: "results/forces_rescaled/%s/dg~{dg}.h5" % STATE
+    log: "logs/forces_rescaled/%s/dg~{dg}.log" % STATE
+    params: tol=TOL
+    resources:
+        runtime=5,
+        mem_mb=lambda wc: 200 + int(wc.n) // 10,
+    shell:
+        "aqs-shear --strain 0 --contacts {params.tol} --contact-forces rescaled --checkpoint-every 0"
+        " {input} -o {output} 2> {log}"
+
 rule figure_3b:  # Fig. 3b: P(f/<f>) per density, log-log and linear panels
-    input: [state_of(N, p, s, "results/forces", "dg~%s" % FORCES_DG) for p in FORCES_PHIS for s in SEEDS] if FORCES else []
+    input: FORCES_FILES
     output:
         png=report("results/figures/fig3b.png", caption="../report/fig3b.rst", category="Figures"),
         pdf="results/figures/fig3b.pdf",
         csv="results/fig3b.csv",
+        summary="results/fig3b_summary.csv",
     log: "logs/figures/fig3b.log"
     params:
         n=N, phis=FORCES_PHIS if FORCES else [], seeds=len(SEEDS), tol=TOL,
+        protocols=FORCES_PROTOCOLS if FORCES else [],
         dgamma=FORCES_DG if FORCES else "", paper_dgamma="5e-12",
     script: "../scripts/plot_fig3b.py"

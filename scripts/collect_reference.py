@@ -279,7 +279,7 @@ def main():
         w.writeheader()
         for r in rows:
             w.writerow({k: ("%.6g" % v if isinstance(v, float) else ("" if v is None else v)) for k, v in r.items()})
-    for name in ["grid.csv", "summary.md", "table1.md", "fig3b.csv", "fig3c.csv", "fig4.csv", "fig4_iso.csv", "fig4_solvent.csv",
+    for name in ["grid.csv", "summary.md", "table1.md", "fig3b.csv", "fig3b_summary.csv", "fig3c.csv", "fig4.csv", "fig4_iso.csv", "fig4_solvent.csv",
                  "si_fig7.csv"]:
         if os.path.exists(os.path.join(RES, name)):
             shutil.copy(os.path.join(RES, name), os.path.join(OUT, name))

@@ -133,6 +133,35 @@ print(np.median(d['evaluations']) < 20, d['evaluations'].mean() < 25, d['contact
   assert_output "True True True"
 }
 
+@test "aqs-shear: --contact-forces rescaled keeps the scaled state; relaxed unjams a hypostatic one" {
+  # A sheared phi = 0.58 state: Z ~ 4.4 geometric neighbours, below jamming (no rigid network).
+  t aqs-shear --dgamma 1e-3 --strain 0.5 "$FIX/hs058.h5" -o s.h5 2>/dev/null
+  run -0 --separate-stderr t aqs-shear --strain 0 --contacts 1e-3 --tol 1e-3 --contact-forces rescaled s.h5 -o r.h5
+  local zg zf
+  zg=$(summary_field "d['work']['contacts']['z_geometric_before']")
+  zf=$(summary_field "d['work']['contacts']['z_force_bearing']")
+  [ "$zf" = "$zg" ]   # unit diameters: r < sigma (1 + tol) is r < sigma + tol, pair for pair
+  run -0 $PY -c "print($(summary_field "d['work']['contacts']['net_force_norm']") > 1e-4)"   # not a minimum
+  assert_output "True"
+  # Positions as they were; each force is the harmonic law at the scaled diameter.
+  run -0 h5 r.h5 "
+import h5py
+x = f['particles/all/position/value'][-1]
+with h5py.File('s.h5', 'r') as g: x0 = g['particles/all/position/value'][-1]
+c = f['connectivity/contact_data']; s = 1 + 1e-3
+print(bool((x == x0).all()), bool(np.allclose(c['force'][:], (1 - c['distance'][:] / s) / s, rtol=0, atol=1e-15)), bool((c['gap'][:] < 1e-3).all()))"
+  assert_output "True True True"
+  # Relaxed: minimising after the scaling removes almost every overlap (the paper's Table I
+  # counts could not come from these).
+  run -0 --separate-stderr t aqs-shear --strain 0 --contacts 1e-3 --tol 1e-3 s.h5 -o m.h5
+  zf=$(summary_field "d['work']['contacts']['z_force_bearing']")
+  run -0 $PY -c "print($zf < 0.1 * $zg)"
+  assert_output "True"
+  run -2 --separate-stderr t aqs-shear --strain 0 --contacts 1e-3 --contact-forces both s.h5 -o x.h5
+  [[ $stderr == *"--contact-forces must be relaxed or rescaled"* ]]
+  [ ! -e x.h5 ]
+}
+
 @test "aqs-shear: --until-steady stops at a detected steady state (phi = 0.26), before the strain limit" {
   run -0 --separate-stderr t aqs-shear --until-steady --steady-window 0.05 --dgamma 1e-3 --strain 5 "$FIX/hs026.h5" -o out.h5
   [ "$(summary_field "d['error']['steady_state']['reached']")" = True ]

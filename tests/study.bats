@@ -252,6 +252,7 @@ print('ok')"
   assert_jobs shear 4
   assert_jobs refine 4
   assert_jobs contacts 4
+  assert_jobs contacts_rescaled 4  # forces.protocols: both readings by default
   refute_output --regexp "fabric|percolate|ls_jam|refine_gofr|strain_"
   # Fig. 1: the strain series at figure1.phi, not the steady-state shear.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig1.png
@@ -370,10 +371,17 @@ f = c['connectivity/contact_data/force'][...]
 assert len(f) > 0 and (f > 0).all() and len(c['connectivity/contacts']) == len(f), f
 h = list(csv.DictReader(open('results/fig3b.csv')))
 assert sorted(set(r['phi'] for r in h)) == ['0.50', '0.61'] and all(r['configurations'] == '2' for r in h)
+assert sorted(set(r['forces'] for r in h)) == ['relaxed', 'rescaled'], set(r['forces'] for r in h)
 for kind in ['log', 'linear']:
-    b = [r for r in h if r['phi'] == '0.61' and r['kind'] == kind]
+    b = [r for r in h if r['phi'] == '0.61' and r['kind'] == kind and r['forces'] == 'relaxed']
     s = sum(float(r['P']) * (float(r['f_hi']) - float(r['f_lo'])) for r in b)
     assert int(b[0]['contacts']) > 0 and 0.9 < s <= 1 + 1e-6, (kind, s)
+# The rescaled state's forces are all its neighbours within tol: at least as many as the
+# relaxed state keeps after minimising.
+u = {(r['forces'], r['phi']): r for r in csv.DictReader(open('results/fig3b_summary.csv'))}
+for phi in ['0.50', '0.61']:
+    a, b = u['relaxed', phi], u['rescaled', phi]
+    assert int(b['contacts']) >= int(a['contacts']) > 0 or phi == '0.50', (a, b)
 print('ok')"
   assert_output "ok"
   grep -q "paper" results/table1.md

@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
           "--steady-window strain, means of Z_geometric and stress-before from 10 block averages;\n"
           "--steady-passes consecutive window pairs agreeing within 3 sqrt(2) x the smaller standard error.\n"
           "--contacts TOL ends with the paper's contact definition: diameters scaled by (1 + TOL),\n"
-          "minimised, and the contact list with forces written. Checkpoints go to OUT every\n"
+          "minimised (--contact-forces rescaled: not minimised), and the contact list with forces\n"
+          "written. Checkpoints go to OUT every\n"
           "--checkpoint-every seconds and on SIGTERM/SIGINT; --resume continues from OUT's state and\n"
           "gives the same result as an uninterrupted run.");
   cli.positional("FILE", "input particle file (H5MD or extended XYZ); '-' for stdin")
@@ -145,7 +146,7 @@ int main(int argc, char** argv) {
                          display_name(out_path, true));
     }
     if (s.contacts_tol >= 0) {
-      const ClosingContacts c = closing_contacts(system, x, s.contacts_tol, s.aqs.min, in.diameter);
+      const ClosingContacts c = closing_contacts(system, x, s.contacts_tol, s.aqs.min, in.diameter, s.contacts_relaxed);
       base.diameter = c.diameter;
       base.contacts = c.contacts;
       work["contacts"] = c.work;
