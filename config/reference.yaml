@@ -71,6 +71,9 @@ refine:                   # SI Fig. 2 and the Z offset experiments: d_gamma down
 percolation:              # Fig. 3d, SI Fig. 6: three sizes around the crossings near 0.585 (Z >= 6)
   sizes: [500, 1000, 2000]  # and 0.45-0.54 for D + 1 = 4 (the paper's 0.53; ours: P = 0 at 0.45, 0.6-0.8 at 0.50)
   phi: ["0.45", "0.47", "0.50", "0.52", "0.54", "0.56", "0.58", "0.59", "0.61"]
+  continued:              # the Z >= 6 crossing at the continued step too (N = 2000, 0.59: P = 0.22 at 5e-5, 0.80 at 1e-5)
+    dgamma: 1.0e-5
+    phi: ["0.56", "0.58", "0.59", "0.61"]
 forces:                   # Fig. 3b: the paper's d_gamma = 5e-12 (the last refine step), both readings
   phi: ["0.45", "0.50", "0.54", "0.56", "0.58", "0.59", "0.61", "0.627"]   # of its compression (protocols)
   dgamma: "5e-12"

@@ -89,6 +89,14 @@ properties:
     properties:
       sizes: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
       phi: {$ref: "#/definitions/phi_list"}
+      continued:
+        type: object
+        description: "Fig. 3d also at a shear.continued step: every size continued at these densities"
+        properties:
+          dgamma: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+          phi: {$ref: "#/definitions/phi_list"}
+        required: [dgamma, phi]
+        additionalProperties: false
     required: [sizes]
     additionalProperties: false
   forces:

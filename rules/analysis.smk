@@ -98,6 +98,17 @@ rule figure_3d:  # Fig. 3d: percolation probability of Z >= 6 spheres against ph
     params: phis=[p for _ in PERC_SIZES for p in PERC_PHIS], rule="z6", panel="Fig. 3d"
     script: "../scripts/plot_fig3d.py"
 
+rule figure_3d_continued:  # Fig. 3d again, from the states continued at percolation.continued.dgamma
+    input: per_size_phi("percolation.csv", PERC_CONT_DG) if PERC_CONT else []
+    output:
+        png=report("results/figures/fig3d_continued.png", caption="../report/fig3d_continued.rst", category="Figures"),
+        pdf="results/figures/fig3d_continued.pdf",
+        csv="results/fig3d_continued.csv",
+    log: "logs/figures/fig3d_continued.log"
+    params: phis=[p for _ in PERC_SIZES for p in PERC_CONT_PHIS], rule="z6",
+            panel="Fig. 3d at d_gamma = %s (continued)" % PERC_CONT_DG
+    script: "../scripts/plot_fig3d.py"
+
 rule figure_si6:  # SI Fig. 6: the same for the stable4 rule (Z >= 4, contacts not in one half space)
     input: per_size_phi("percolation_stable4.csv")
     output:

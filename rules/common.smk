@@ -163,6 +163,21 @@ for _c in config["shear"].get("continued", []):
         raise ValueError("config: shear.continued %s: phi %s must be a subset of shear.phi %s" % (_dg, _phis, SHEAR_PHIS))
     CONTINUED[_dg] = dict(_c, dgamma=_dg, phi=_phis)
     _rows += _grid_rows([N], _phis, _dg, SEEDS)
+# Fig. 3d at a continued step as well (percolation.continued: dgamma, phi): every percolation
+# size's states continued like the main ones, so that the N curves can cross at that step too.
+PERC_CONT = PERC.get("continued")
+if PERC_CONT:
+    PERC_CONT_DG = fmt_step(PERC_CONT["dgamma"])
+    PERC_CONT_PHIS = [fmt_phi(p) for p in PERC_CONT["phi"]]
+    if PERC_CONT_DG not in CONTINUED:
+        raise ValueError("config: percolation.continued dgamma %s is not a shear.continued step %s"
+                         % (PERC_CONT_DG, sorted(CONTINUED)))
+    if not set(PERC_CONT_PHIS) <= set(PERC_PHIS):
+        raise ValueError("config: percolation.continued phi %s must be a subset of percolation.phi %s"
+                         % (PERC_CONT_PHIS, PERC_PHIS))
+    _rows += _grid_rows(PERC_SIZES, PERC_CONT_PHIS, PERC_CONT_DG, SEEDS)
+else:
+    PERC_CONT_DG, PERC_CONT_PHIS = None, []
 # Fig. 4, SI Figs. 3-5: the frictional DEM rows, from the main grid's steady states.
 DEM = config.get("dem")
 if DEM:
@@ -262,9 +277,12 @@ def per_phi(name):
     """One analysis file per shear.phi at the main point (initial_states.n, shear.dgamma)."""
     return ["results/analysis/%s/%s" % (point_of(N, p), name) for p in SHEAR_PHIS]
 
-def per_size_phi(name):
-    """Every (N in percolation.sizes, phi in percolation.phi), N outer (the order of the params)."""
-    return ["results/analysis/%s/%s" % (point_of(n, p), name) for n in PERC_SIZES for p in PERC_PHIS]
+def per_size_phi(name, dgamma=None):
+    """Every (N in percolation.sizes, phi in percolation.phi), N outer (the order of the params);
+    with dgamma, the continued states of percolation.continued instead."""
+    if dgamma is None:
+        return ["results/analysis/%s/%s" % (point_of(n, p), name) for n in PERC_SIZES for p in PERC_PHIS]
+    return ["results/analysis/%s/%s" % (point_of(n, p, dgamma), name) for n in PERC_SIZES for p in PERC_CONT_PHIS]
 
 def state_of(n, phi, seed, under="results/shear", leaf=None):
     """A steady state at the main strain step, or what hangs below it (leaf, e.g. "rate~0.1")."""

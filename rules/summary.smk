@@ -6,7 +6,7 @@ import glob
 
 FIGURES = ["results/figures/%s.png" % f for f in ["si_fig1", "fig2", "fig3a", "fig3d", "si_fig6"]
            + (["fig3c"] if JAM_RATES else []) + (["fig1"] if FIG1 else []) + (["si_fig2"] if REFINE else [])
-           + (["fig3b"] if FORCES else []) + (["fig4"] + sorted(DEM_SERIES) if DEM else []) + (["si_fig7"] if DEM and DEM.get("modulus") else [])]
+           + (["fig3b"] if FORCES else []) + (["fig3d_continued"] if PERC_CONT else []) + (["fig4"] + sorted(DEM_SERIES) if DEM else []) + (["si_fig7"] if DEM and DEM.get("modulus") else [])]
 
 rule summary:
     input:

@@ -118,23 +118,24 @@ def verdict(paper, ours, err, k=3):
     return "disagrees (%+.1f errors)" % dev
 
 
-def percolation_curves(rule):
-    """{n: [(phi, probability, error)]} from the per-point percolation tables at d_gamma = 5e-5."""
+def percolation_curves(rule, dgamma=None):
+    """{n: [(phi, probability, error)]} from the per-point percolation tables at d_gamma = 5e-5
+    (or at `dgamma`, the continued states of percolation.continued)."""
     name = "percolation.csv" if rule == "z6" else "percolation_stable4.csv"
     curves = {}
-    for path in glob.glob(os.path.join(RES, "analysis", point("*", "*", DGAMMA), name)):
+    for path in glob.glob(os.path.join(RES, "analysis", point("*", "*", dgamma or DGAMMA), name)):
         n, phi = re.search(r"n~(\d+)/phi~([0-9.]+)", path).groups()
         for r in csv.DictReader(l for l in open(path) if not l.startswith("#")):
             curves.setdefault(int(n), []).append((float(phi), float(r["probability"]), float(r["probability_err"])))
     return {n: sorted(v) for n, v in curves.items()}
 
 
-def percolation_threshold(rule):
+def percolation_threshold(rule, dgamma=None):
     """(phi, error, bound) where the smallest and largest N's curves cross. Only densities where
     at least one of the two is strictly between 0 and 1 count: where both are 0 (or both 1) the
     curves touch without crossing. With no crossing among those, bound says on which side of
     them the threshold lies ("< 0.50": already P_small < P_large at the lowest), else None."""
-    c = percolation_curves(rule)
+    c = percolation_curves(rule, dgamma)
     if len(c) < 2:
         return None, None, None
     a, b = c[min(c)], c[max(c)]
@@ -241,8 +242,19 @@ def steady_strain(path, window=0.02, levels=(("contact_number_geometric", 0.98),
     return rows
 
 
+def percolation_table(path):
+    """Every per-point percolation probability (Fig. 3d, SI Fig. 6, Fig. 3d at the continued step)."""
+    rows = []
+    for rule, dg in [("z6", DGAMMA), ("stable4", DGAMMA), ("z6", DG_CONT)]:
+        for n, pts in sorted(percolation_curves(rule, dg).items()):
+            rows += [{"rule": rule, "dgamma": dg, "n": n, "phi": "%g" % phi, "probability": y, "probability_err": e}
+                     for phi, y, e in pts]
+    write_csv(path, ["rule", "dgamma", "n", "phi", "probability", "probability_err"], rows, 4)
+
+
 def main():
     gofr_power_law(os.path.join(OUT, "gofr_power_law.csv"))
+    percolation_table(os.path.join(OUT, "percolation.csv"))
     steady_strain(os.path.join(OUT, "steady_strain.csv"))
     t1 = table1(DGAMMA, os.path.join(OUT, "table1.csv"))
     table1(DG_CONT, os.path.join(OUT, "table1_dg1e-5.csv"))
@@ -257,8 +269,11 @@ def main():
             if p:
                 rows.append({"quantity": "<Z> at phi = %s" % r["phi"], "paper": float(p["Z"]), "ours": r["Z"],
                              "ours_err": r["Z_err"], "verdict": verdict(p["Z"], r["Z"], r["Z_err"])})
-    for rule, paper, label in [("z6", "0.585", "Z >= 6"), ("stable4", "0.53", "D + 1 = 4 (not in a half space)")]:
-        x, e, bound = percolation_threshold(rule)
+    for rule, paper, label, dg in [("z6", "0.585", "Z >= 6", None), ("stable4", "0.53", "D + 1 = 4 (not in a half space)", None),
+                                   ("z6", "0.585", "Z >= 6 at d_gamma = %s (continued states)" % DG_CONT, DG_CONT)]:
+        x, e, bound = percolation_threshold(rule, dg)
+        if dg and x is None and bound is None:
+            continue   # no continued states at two sizes
         if bound:
             if bound[0] == "(":
                 lo, hi = (float(v) for v in bound[1:-1].split(","))
@@ -279,7 +294,7 @@ def main():
         w.writeheader()
         for r in rows:
             w.writerow({k: ("%.6g" % v if isinstance(v, float) else ("" if v is None else v)) for k, v in r.items()})
-    for name in ["grid.csv", "summary.md", "table1.md", "fig3b.csv", "fig3b_summary.csv", "fig3c.csv", "fig4.csv", "fig4_iso.csv", "fig4_solvent.csv",
+    for name in ["grid.csv", "summary.md", "table1.md", "fig3b.csv", "fig3b_summary.csv", "fig3d.csv", "fig3d_continued.csv", "si_fig6.csv", "fig3c.csv", "fig4.csv", "fig4_iso.csv", "fig4_solvent.csv",
                  "si_fig7.csv"]:
         if os.path.exists(os.path.join(RES, name)):
             shutil.copy(os.path.join(RES, name), os.path.join(OUT, name))

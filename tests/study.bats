@@ -47,7 +47,7 @@ setup() {
 
 @test "the reference config: states continued at 1e-5 from the 5e-5 ones, DEM from the continued states" {
   run -0 /usr/bin/snakemake -n -q --configfile config/reference.yaml
-  assert_jobs shear_continue 45   # 9 densities x 5 seeds, continued at d_gamma = 1e-5
+  assert_jobs shear_continue 85   # 9 densities x 5 seeds at N = 2000, and 4 x 5 at N = 500 and 1000 (percolation.continued)
   assert_jobs dem 225             # 5 densities x 5 mu x 3 dampings x 3 seeds
   # A DEM run starts from the continued state, which starts from the 5e-5 steady state.
   local dem=results/shear/n~2000/phi~0.58/dgamma~1e-5/mu~10/damping~3/seed~2.h5
@@ -60,6 +60,15 @@ setup() {
   run -0 /usr/bin/snakemake -n -p --configfile config/reference.yaml -- results/shear/n~2000/phi~0.45/dgamma~1e-5/mu~0/damping~0/seed~1.h5
   assert_jobs shear_continue 1
   assert_jobs shear 1             # only the 5e-5 state it continues
+  # Fig. 3d at the continued step: every size's states at percolation.continued.phi, continued.
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/reference.yaml -- results/figures/fig3d_continued.png
+  assert_jobs shear_continue 60   # 3 sizes x 4 densities x 5 seeds
+  assert_jobs percolate 12
+  refute_output --regexp "fabric|dem|refine|ls_jam|percolate_stable4"
+  # A continued percolation step that is not a shear.continued step is refused, naming both.
+  printf 'percolation:\n  sizes: [500, 2000]\n  phi: ["0.58"]\n  continued: {dgamma: 2.0e-6, phi: ["0.58"]}\n' > "$BATS_TEST_TMPDIR/bad.yaml"
+  run -1 /usr/bin/snakemake -n -q --configfile config/reference.yaml "$BATS_TEST_TMPDIR/bad.yaml"
+  assert_output --partial "percolation.continued dgamma 2e-6 is not a shear.continued step ['1e-5']"
 }
 
 @test "a DEM strain step that is not a steady state of the grid is refused naming it" {

@@ -152,6 +152,9 @@ JSON
     d=res/analysis/n~$n/phi~$p/dgamma~5e-5/mu~0/damping~0; mkdir -p $d
     prob=$($PY -c "x = $p - 0.55; print(0.2 + 2 * x if $n == 500 else 5 * x)")
     printf 'n,configurations,probability,probability_err\n%s,100,%s,0.01\n' $n $prob > $d/percolation.csv
+    # The continued states (d_gamma = 1e-5): the same curves shifted down by 0.02 in phi.
+    d=res/analysis/n~$n/phi~$($PY -c "print('%.2f' % ($p - 0.02))")/dgamma~1e-5/mu~0/damping~0; mkdir -p $d
+    printf 'n,configurations,probability,probability_err\n%s,30,%s,0.01\n' $n $prob > $d/percolation.csv
   done; done
   # Two steady states at 0.60 for the g(r) power law: its row must be gofr's own fit on them.
   d=res/shear/n~2000/phi~0.60/dgamma~5e-5/mu~0/damping~0; mkdir -p $d
@@ -173,6 +176,12 @@ assert z4["verdict"].startswith("agrees"), z4
 perc = [r for q, r in rows.items() if "Z >= 6" in q][0]
 x = 0.55 + 0.2 / 3
 assert abs(float(perc["ours"]) - x) < 1e-5, (perc, x)
+cont = [r for q, r in rows.items() if "Z >= 6 at d_gamma = 1e-5" in q][0]
+assert abs(float(cont["ours"]) - (x - 0.02)) < 1e-5, (cont, x - 0.02)
+p = list(csv.DictReader(open("out/percolation.csv")))
+assert [(r["dgamma"], r["n"], r["phi"]) for r in p if r["rule"] == "z6"] == \
+    [("5e-5", "500", "0.55"), ("5e-5", "500", "0.65"), ("5e-5", "2000", "0.55"), ("5e-5", "2000", "0.65"),
+     ("1e-5", "500", "0.53"), ("1e-5", "500", "0.63"), ("1e-5", "2000", "0.53"), ("1e-5", "2000", "0.63")], p
 t1 = list(csv.DictReader(open("out/table1.csv")))
 assert [r["phi"] for r in t1] == ["0.50", "0.60"] and t1[0]["configs"] == "10" and float(t1[0]["tol"]) == 1e-5
 assert set(t1[0]) >= {"phi", "n", "configs", "seeds", "tol", "Z", "Z_err", "Q6", "Q6_err", "rattler_fraction",
