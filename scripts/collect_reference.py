@@ -15,6 +15,11 @@ that is committed (validation/n2000/), from whatever has finished so far:
   steady_strain.csv     SI Fig. 1: the strain where the seed-averaged Z (r < sigma + tol) and shear
                         stress (before minimisation) of the d_gamma = 5e-5 runs first reach 98 % /
                         95 % of their plateau (the mean over strain 1-2), in windows of 0.02
+  percolation.csv       every per-point percolation probability (Z >= 6 and D + 1 = 4 at 5e-5,
+                        Z >= 6 at the continued step)
+  freevol_tail.csv      the power-law tail P(v_f) ~ v_f^-alpha of the exact free volumes per
+                        density (scripts/powerlaw.py: weighted fit over a fixed window), and of
+                        the LS-jammed reference packings
   cost.csv              wall seconds per rule from benchmarks/ (core-hours: one core per job)
 
 Usage: collect_reference.py RESULTS_DIR OUT_DIR  (run from the repository root)."""
@@ -31,6 +36,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
 from fabric_stats import quoted_error  # noqa: E402
+import powerlaw  # noqa: E402
 
 RES, OUT = sys.argv[1], sys.argv[2]
 N, DGAMMA, DG_CONT = "2000", "5e-5", "1e-5"
@@ -252,8 +258,34 @@ def percolation_table(path):
     write_csv(path, ["rule", "dgamma", "n", "phi", "probability", "probability_err"], rows, 4)
 
 
+def freevol_tail(path):
+    """The free-volume tail exponent per density (freevol's P(v_f) over all snapshots) and of
+    the LS-jammed packings (results/jammed)."""
+    sources = [(phi, os.path.join(RES, "analysis", point(N, phi, DGAMMA), "freevol.csv")) for phi in densities(N, DGAMMA)]
+    sources.append(("jammed", os.path.join(RES, "jammed", "N" + N, "freevol.csv")))
+    rows = []
+    for phi, src in sources:
+        if not os.path.exists(src):
+            continue
+        lines = open(src).read().splitlines()
+        head = json.loads(lines[1][2:]) if len(lines) > 1 and lines[1].startswith("# {") else {}
+        bins = list(csv.DictReader(l for l in lines if not l.startswith("#")))
+        fit = powerlaw.tail_exponent(bins)
+        # The window's two halves (in decades) on their own: how far the tail is from straight,
+        # a systematic error the statistical one does not contain.
+        mid = math.sqrt(fit.v_lo * fit.v_hi)
+        lower, upper = powerlaw.tail_exponent(bins, fit.v_lo, mid), powerlaw.tail_exponent(bins, mid, fit.v_hi)
+        rows.append({"phi": phi if phi != "jammed" else "jammed %.4f" % head.get("phi", float("nan")),
+                     "samples": head.get("samples", ""), "alpha": fit.exponent, "alpha_err": fit.error,
+                     "alpha_lower_half": lower.exponent, "alpha_upper_half": upper.exponent,
+                     "bins": fit.bins, "v_lo": fit.v_lo, "v_hi": fit.v_hi, "chi2_reduced": fit.chi2_reduced})
+    write_csv(path, ["phi", "samples", "alpha", "alpha_err", "alpha_lower_half", "alpha_upper_half", "bins",
+                     "v_lo", "v_hi", "chi2_reduced"], rows, 4)
+
+
 def main():
     gofr_power_law(os.path.join(OUT, "gofr_power_law.csv"))
+    freevol_tail(os.path.join(OUT, "freevol_tail.csv"))
     percolation_table(os.path.join(OUT, "percolation.csv"))
     steady_strain(os.path.join(OUT, "steady_strain.csv"))
     t1 = table1(DGAMMA, os.path.join(OUT, "table1.csv"))

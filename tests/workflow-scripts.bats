@@ -282,3 +282,41 @@ assert abs(c - 0.349) < 0.05, c
 print('ok')" <<<"$output"
   assert_output "ok"
 }
+
+@test "powerlaw: the free-volume tail fit recovers a known exponent over its window only; collect_reference tabulates it" {
+  cd "$BATS_TEST_TMPDIR"
+  mkdir -p config/reference res/analysis/n~2000/phi~0.58/dgamma~5e-5/mu~0/damping~0
+  cp "$REPO/config/reference/table1-paper.csv" config/reference/
+  cat > res/analysis/n~2000/phi~0.58/dgamma~5e-5/mu~0/damping~0/fabric.json <<JSON
+{"samples": 55, "mean": {"Z": {"mean": 4.4, "stderr": 0.01}, "Q6": {"mean": 0.05, "stderr": 0.001},
+ "rattler_fraction": {"mean": 0.2, "stderr": 0.01}, "Z_non_rattler": {"mean": 5, "stderr": 0.01}},
+ "per_file": []}
+JSON
+  # P(v) = v^-0.85 inside the window, v^-3 above 1e-3 (a roll-off the fit must not see), 10 % errors.
+  run -0 $PY -c "
+import json, sys
+sys.path.insert(0, '$REPO/scripts')
+import powerlaw
+rows = []
+for k in range(-100, 0):
+    v = 10 ** (k / 4)
+    d = v ** -0.85 if v < 1e-3 else 1e-3 ** -0.85 * (v / 1e-3) ** -3
+    rows.append({'v': v, 'density': d, 'density_err': 0.1 * d})
+f = powerlaw.tail_exponent(rows)
+assert abs(f.exponent - 0.85) < 1e-9 and 0 < f.error < 0.01 and f.bins == 41, f
+assert powerlaw.tail_exponent(rows, 1e-2, 1).exponent > 2.5   # the roll-off, where it is asked for
+with open('res/analysis/n~2000/phi~0.58/dgamma~5e-5/mu~0/damping~0/freevol.csv', 'w') as out:
+    out.write('# freevol ...\n# ' + json.dumps({'samples': 55, 'phi': 0.58}) + '\n# P(v_f)\nv_lo,v_hi,v,density,density_err\n')
+    for r in rows:
+        out.write('%g,%g,%r,%r,%r\n' % (r['v'], r['v'], r['v'], r['density'], r['density_err']))
+print('ok')"
+  assert_output "ok"
+  run -0 $PY "$REPO/scripts/collect_reference.py" res out
+  run -0 $PY -c "
+import csv
+r = list(csv.DictReader(open('out/freevol_tail.csv')))
+assert [x['phi'] for x in r] == ['0.58'] and r[0]['samples'] == '55', r
+assert abs(float(r[0]['alpha']) - 0.85) < 1e-3 and abs(float(r[0]['alpha_lower_half']) - 0.85) < 1e-3, r
+print('ok')"
+  assert_output "ok"
+}
