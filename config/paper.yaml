@@ -80,7 +80,7 @@ percolation:   # Fig. 3d, SI Fig. 6: N = 256, 2000, 5000; 20 runs x 50 snapshots
   # The extra sizes at the densities that bracket both thresholds (D + 1 = 4: between 0.45
   # and 0.50 at N = 2000, P = 0 / 0.82, the paper 0.53; Z >= 6 near 0.585), not at 0.627,
   # 0.04 above the Z >= 6 threshold, which does not move the crossing. N = 2000 keeps all 8
-  # (shear.phi). 0.627 is the costliest density per step: 109 instead of 128 core-hours.
+  # (shear.phi). 0.627 is the costliest density per step (0.61 costs 2.4x 0.59 per step).
   phi: ["0.45", "0.50", "0.54", "0.56", "0.58", "0.59", "0.61"]
 forces:        # Fig. 3b: the paper's d_gamma = 5e-12 (the last refine step, reused)
   phi: ["0.50", "0.54", "0.56", "0.58", "0.61"]
