@@ -141,7 +141,7 @@ install: all
 uninstall:
 	rm -f $(TOOLS:%=$(DESTDIR)$(BINDIR)/%) $(DESTDIR)$(PYDIR)/sjio.py
 
--include $(LIB_OBJ:.o=.d) $(CHECK_LIB_OBJ:.o=.d) $(UNIT_OBJ:.o=.d) $(TOOLS:%=build/tools/%.d)
+-include $(LIB_OBJ:.o=.d) $(CHECK_LIB_OBJ:.o=.d) $(UNIT_OBJ:.o=.d) $(TOOLS:%=build/tools/%.d) $(BENCH:bin/bench-%=build/bench/%.d)
 
 # The study (Snakemake); default config: small, one machine.
 study: deps
