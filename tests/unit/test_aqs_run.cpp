@@ -95,17 +95,19 @@ TEST(AqsRun, ResumeTakesExactlyThePhysicsOptionsFromTheFile) {
 TEST(AqsRun, SettingsRefuseValuesOutOfRangeNamingTheOption) {
   json v = {{"dgamma", "5e-5"}, {"strain", "1"}, {"eps", "1"}, {"skin", "0.05"}, {"threads", "1"},
             {"record-every", "1"}, {"snapshot-every", "0"}, {"snapshot-from", "0"}, {"until-steady", false},
-            {"contacts", ""}, {"tol", "1e-5"}, {"min", "cg"}, {"ftol", "1e-10"}, {"max-iterations", "200000"},
+            {"contacts", ""}, {"contact-forces", "relaxed"}, {"tol", "1e-5"}, {"min", "cg"}, {"ftol", "1e-10"}, {"max-iterations", "200000"},
             {"fire-dt", "0.1"}, {"line-tol", "0.1"}, {"fire-dt-max", "1"}, {"steady-window", "0.25"},
             {"steady-passes", "2"}};
   const AqsRunSettings s = aqs_run_settings(v);
   EXPECT_DOUBLE_EQ(s.aqs.dgamma, 5e-5);
   EXPECT_EQ(s.contacts_tol, -1);
+  EXPECT_TRUE(s.contacts_relaxed);
   EXPECT_EQ(s.aqs.min.max_iterations, 200000);
   v["dgamma"] = 1e-4;  // numbers (older records) are read too
   EXPECT_DOUBLE_EQ(aqs_run_settings(v).dgamma, 1e-4);
   for (const auto& [k, bad] : std::vector<std::pair<std::string, std::string>>{
-           {"strain", "-1"}, {"tol", "0.5"}, {"threads", "0"}, {"skin", "2"}, {"ftol", "nan"}, {"eps", "x"}}) {
+           {"strain", "-1"}, {"tol", "0.5"}, {"threads", "0"}, {"skin", "2"}, {"ftol", "nan"}, {"eps", "x"},
+           {"contact-forces", "both"}}) {
     json w = v;
     w[k] = bad;
     try {
