@@ -55,7 +55,7 @@ if len(curves) > 1:
     x = crossing(curves[ns[0]], curves[ns[-1]])
     if x is not None:
         ax.axvline(x, color="k", ls=":", lw=0.8)
-        title += r", N = %d and %d cross at $\phi \approx %.3f$" % (ns[0], ns[-1], x)
+        title += "\n" + r"N = %d and %d cross at $\phi \approx %.3f$" % (ns[0], ns[-1], x)
 ax.set_xlabel(r"$\phi$"), ax.set_ylabel(r"$P_{perc}$ (%s)" % RULE), ax.set_ylim(-0.05, 1.05)
 ax.set_title(title, fontsize=7.5)
 ax.legend(frameon=False, fontsize=7.5)
