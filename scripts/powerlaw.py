@@ -8,7 +8,7 @@ straight-line fit of log10 P against log10 v over a fixed window of v.
 The window is fixed rather than chosen per curve so that exponents at different densities
 are measured over the same decades: 1e-14 to 1e-4 sigma^3 lies inside the straight part of
 every N = 2000 steady state (0.45-0.59: free volumes from ~1e-26 to ~1e-2, the large-v_f
-roll-off above ~1e-3, round-off gaps below ~1e-20), and inside the paper's Fig. 2 (d) range.
+roll-off above ~1e-3, round-off gaps below ~1e-20).
 Each bin's weight is 1 / (its standard error over samples in log10); bins with no count or no
 error are left out. The exponent's error is the fit's standard error scaled by the root of
 the reduced chi-square when that exceeds 1 (scatter beyond the bins' own errors)."""
