@@ -24,6 +24,7 @@ import matplotlib.pyplot as plt
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sjio
+from force_stats import LIN_EDGES, MIN_CONTACTS, forces_of, shape
 
 if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
     sys.stderr = open(snakemake.log[0], "w")
@@ -32,8 +33,6 @@ phis, seeds = snakemake.params.phis, snakemake.params.seeds
 protocols = list(getattr(snakemake.params, "protocols", None) or ["relaxed"])
 UNDER = {"relaxed": "/forces/", "rescaled": "/forces_rescaled/"}
 LOG_EDGES = np.logspace(-4, 1.5, 34)
-LIN_EDGES = np.linspace(0, 5, 41)
-MIN_CONTACTS = 20
 TITLES = {"relaxed": "relaxed: diameters $\\times (1 + %s)$, minimised again",
           "rescaled": "rescaled: diameters $\\times (1 + %s)$, not minimised"}
 
@@ -41,29 +40,6 @@ TITLES = {"relaxed": "relaxed: diameters $\\times (1 + %s)$, minimised again",
 def tex(dg):
     m, e = dg.split("e") if "e" in dg else (dg, None)
     return m if e is None else r"%s \times 10^{%d}" % (m, int(e))
-
-
-def forces_of(paths):
-    """Normalised forces pooled over the files, the count of configurations and of contacts."""
-    fs, contacts, n = [], 0, 0
-    for path in paths:
-        st = sjio.State(path)
-        f = st.contacts()[1].get("force", np.zeros(0))
-        f = f[f > 0]
-        contacts += len(f)
-        n += st.n
-        if len(f):
-            fs.append(f / f.mean())
-    return (np.concatenate(fs) if fs else np.zeros(0)), len(paths), contacts, n
-
-
-def shape(x):
-    """Mode of the linear histogram, P(first bin) / P(mode), share of f/<f> > 2."""
-    if len(x) < MIN_CONTACTS:
-        return float("nan"), float("nan"), float("nan")
-    p, _ = np.histogram(x, bins=LIN_EDGES, density=True)
-    k = int(np.argmax(p))
-    return 0.5 * (LIN_EDGES[k] + LIN_EDGES[k + 1]), p[0] / p[k], float(np.mean(x > 2))
 
 
 rows, summary = [], []

@@ -320,3 +320,31 @@ assert abs(float(r[0]['alpha']) - 0.85) < 1e-3 and abs(float(r[0]['alpha_lower_h
 print('ok')"
   assert_output "ok"
 }
+
+@test "bench/pf_jammed.py: a jammed packing has force-bearing contacts with a peak of P(f) at finite f; a fluid state has none" {
+  # Random centres minimised: at phi = 0.70 (N = 256) the network is rigid, so after the
+  # paper's compression by 1 + 1e-5 and minimisation every sphere but rattlers bears force
+  # (Z >= 6, isostatic or above) and P(f / <f>) peaks away from 0; at 0.45 the minimum has no
+  # overlap left, so re-minimising leaves no force and the rescaled reading counts only the
+  # neighbours within 1e-5.
+  cd "$BATS_TEST_TMPDIR"
+  $PY "$REPO/scripts/random_centres.py" 256 0.70 3 j.xyz
+  $PY "$REPO/scripts/random_centres.py" 256 0.45 3 f.xyz
+  mkdir -p n~256/phi~0.70/dgamma~0 n~256/phi~0.45/dgamma~0
+  aqs-shear --strain 0 j.xyz -o n~256/phi~0.70/dgamma~0/seed~1.h5 2>/dev/null
+  aqs-shear --strain 0 f.xyz -o n~256/phi~0.45/dgamma~0/seed~1.h5 2>/dev/null
+  run -0 $PY "$REPO/bench/pf_jammed.py" pf.csv n~256/phi~0.70/dgamma~0/seed~1.h5 n~256/phi~0.45/dgamma~0/seed~1.h5
+  run -0 $PY -c "
+import csv
+rows = {(r['forces'], r['phi']): r for r in csv.DictReader(open('pf.csv'))}
+j = rows[('relaxed', '0.7')]
+assert j['n'] == '256' and j['dgamma'] == '0' and j['configurations'] == '1', j
+assert float(j['z_force_bearing']) >= 6.0, j
+assert 0.25 <= float(j['mode']) <= 2 and float(j['p_first_bin_over_peak']) < 1, j
+assert float(j['residual']) <= 1e-10, j
+assert rows[('relaxed', '0.45')]['contacts'] == '0', rows[('relaxed', '0.45')]
+r = rows[('rescaled', '0.45')]
+assert 0 < int(r['contacts']) and float(r['z_force_bearing']) < 1, r
+print('ok')"
+  assert_output "ok"
+}
