@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <vector>
 
 namespace sj {
@@ -13,13 +12,10 @@ Method parse_method(const std::string& name) {
   if (name == "cg") return Method::cg;
   if (name == "fire") return Method::fire;
   if (name == "pcg") return Method::pcg;
-  if (name == "lbfgs") return Method::lbfgs;
-  throw UsageError("--min must be cg, pcg, lbfgs or fire, not '" + name + "'");
+  throw UsageError("--min must be cg, pcg or fire, not '" + name + "'");
 }
 
-const char* method_name(Method m) {
-  return m == Method::cg ? "cg" : m == Method::pcg ? "pcg" : m == Method::lbfgs ? "lbfgs" : "fire";
-}
+const char* method_name(Method m) { return m == Method::cg ? "cg" : m == Method::pcg ? "pcg" : "fire"; }
 
 namespace {
 
@@ -332,95 +328,6 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
   return r;
 }
 
-
-// ---- L-BFGS ----
-//
-// Limited-memory BFGS (Nocedal, Math. Comp. 35, 773 (1980); Nocedal & Wright, Numerical
-// Optimization, Alg. 7.4): the direction is H F with H the inverse-Hessian estimate from the
-// last lbfgs_memory steps s = x_new - x_old and gradient changes y = F_old - F_new (two-loop
-// recursion, H0 = (s.y / y.y) I). The line search is CG's force-only secant search, started
-// at the full quasi-Newton step a = 1 and accepted at |g(a)| <= lbfgs_line_tol |g(0)|, the
-// curvature half of the Wolfe conditions: it guarantees s.y > 0, so H stays positive
-// definite. No energy differences are used (zero-energy states, as for CG).
-MinimizeResult minimize_lbfgs(Objective& obj, double* x_out, const MinimizeOptions& o, MinimizeWorkspace& w) {
-  const size_t n = obj.size();
-  int m_env = o.lbfgs_memory; double tol_env = o.lbfgs_line_tol;  // PROTOTYPE
-  if (const char* e = std::getenv("SJ_LBFGS_M")) m_env = std::atoi(e);
-  if (const char* e = std::getenv("SJ_LBFGS_TOL")) tol_env = std::atof(e);
-  const int m = std::max(1, m_env);
-  Evaluator eval{obj};
-  std::vector<double>&x = w.position, &x_trial = w.trial_position, &f = w.force, &f_trial = w.trial_force,
-  &d = w.direction;
-  x.assign(x_out, x_out + n);
-  for (auto* v : {&x_trial, &f, &f_trial, &d}) v->resize(n);
-  w.history_s.resize((size_t)m), w.history_y.resize((size_t)m);
-  for (int k = 0; k < m; ++k) w.history_s[(size_t)k].resize(n), w.history_y[(size_t)k].resize(n);
-  std::vector<double> rho((size_t)m), a_hist((size_t)m);
-  int stored = 0, newest = -1;  // ring buffer of the last `stored` pairs; `newest` the latest
-  double gamma = 0.1;           // H0 scale before any pair: CG's first step along F
-  MinimizeResult r;
-  double energy = eval(x.data(), f);
-  const double ftol2 = o.ftol * o.ftol;
-  double ff = dot(f, f);
-  int failures = 0;
-  while (ff > ftol2) {
-    if (r.iterations >= o.max_iterations) {
-      r.stopped = "iteration limit";
-      break;
-    }
-    ++r.iterations;
-    // d = H F by the two-loop recursion.
-    std::copy(f.begin(), f.end(), d.begin());
-    for (int k = 0; k < stored; ++k) {
-      const size_t i = (size_t)((newest - k + m) % m);
-      a_hist[i] = rho[i] * dot(w.history_s[i], d);
-      axpy(d.data(), -a_hist[i], w.history_y[i].data(), d.data(), n);
-    }
-    for (double& v : d) v *= gamma;
-    for (int k = stored - 1; k >= 0; --k) {
-      const size_t i = (size_t)((newest - k + m) % m);
-      const double b = rho[i] * dot(w.history_y[i], d);
-      axpy(d.data(), a_hist[i] - b, w.history_s[i].data(), d.data(), n);
-    }
-    double g0 = -dot(f, d);
-    if (!(g0 < 0)) {  // not a descent direction: forget the history, go along F
-      stored = 0, gamma = 0.1;
-      for (size_t k = 0; k < n; ++k) d[k] = gamma * f[k];
-      g0 = -gamma * ff;
-    }
-    const double alpha_cap = o.max_displacement / max_norm3(d);
-    const LineResult line =
-        linemin_secant(eval, x, f, d, g0, std::min(1.0, alpha_cap), alpha_cap, tol_env, x_trial, f_trial);
-    if (!line.accepted && !(std::abs(line.g) < std::abs(g0))) {
-      stored = 0, gamma = 0.1;
-      if (++failures >= 3) {
-        r.stopped = "line search made no progress (round-off floor of the forces)";
-        break;
-      }
-      continue;
-    }
-    failures = 0;
-    energy = line.energy;
-    // The new pair: s = a d, y = F_old - F_new; s.y = a (g(a) - g0) > 0 after an accepted search.
-    const size_t i = (size_t)((newest + 1) % m);
-    std::vector<double>&s_new = w.history_s[i], &y_new = w.history_y[i];
-    for (size_t k = 0; k < n; ++k) s_new[k] = line.a * d[k], y_new[k] = f[k] - f_trial[k];
-    const double sy = dot(s_new, y_new), yy = dot(y_new, y_new);
-    if (sy > 0 && yy > 0) {
-      rho[i] = 1 / sy, gamma = sy / yy;
-      newest = (int)i, stored = std::min(stored + 1, m);
-    }
-    x.swap(x_trial);
-    f.swap(f_trial);
-    ff = line.tt;
-  }
-  r.converged = ff <= ftol2;
-  if (r.converged) r.stopped = "force tolerance";
-  std::copy(x.begin(), x.end(), x_out);
-  finish(r, energy, f, eval.evaluations);
-  return r;
-}
-
 // ---- FIRE 2.0 ----
 
 MinimizeResult minimize_fire(Objective& obj, double* x, const MinimizeOptions& o, MinimizeWorkspace& w) {
@@ -481,9 +388,8 @@ MinimizeResult minimize_fire(Objective& obj, double* x, const MinimizeOptions& o
 
 MinimizeResult minimize(Objective& objective, double* x, const MinimizeOptions& options, MinimizeWorkspace& work) {
   if (!(options.ftol > 0)) throw UsageError("the force tolerance must be positive");
-  if (options.method == Method::fire) return minimize_fire(objective, x, options, work);
-  if (options.method == Method::lbfgs) return minimize_lbfgs(objective, x, options, work);
-  return minimize_cg(objective, x, options, work);
+  return options.method == Method::fire ? minimize_fire(objective, x, options, work)
+                                        : minimize_cg(objective, x, options, work);
 }
 
 MinimizeResult minimize(Objective& objective, double* x, const MinimizeOptions& options) {

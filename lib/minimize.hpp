@@ -42,8 +42,8 @@ class Objective {
   virtual bool curvature(const double* /*x*/, const double* /*d*/, double& /*c*/) const { return false; }
 };
 
-enum class Method { cg, fire, pcg, lbfgs };
-Method parse_method(const std::string& name);  // "cg", "fire", "pcg" or "lbfgs"; UsageError otherwise
+enum class Method { cg, fire, pcg };
+Method parse_method(const std::string& name);  // "cg", "fire" or "pcg"; UsageError otherwise
 const char* method_name(Method m);
 
 struct MinimizeOptions {
@@ -69,9 +69,7 @@ struct MinimizeOptions {
   long precondition_every = 50;
   // PCG: plain CG until |F|_2 <= pcg_below, then PCG (infinity: PCG from the start; below
   // ftol: plain CG throughout). Not on the aqs-shear command line yet.
-  double pcg_below = std::numeric_limits<double>::infinity();
-  int lbfgs_memory = 8;          // L-BFGS: pairs (s, y) kept
-  double lbfgs_line_tol = 0.9;   // L-BFGS: accept |g(a)| <= lbfgs_line_tol |g(0)| (Wolfe's curvature condition)  // PCG: rebuild the preconditioner every this many iterations
+  double pcg_below = std::numeric_limits<double>::infinity();  // PCG: rebuild the preconditioner every this many iterations
 };
 
 struct MinimizeResult {
@@ -90,7 +88,6 @@ struct MinimizeWorkspace {
   std::vector<double> direction;                 // CG search direction
   std::vector<double> preconditioned;            // PCG: P^{-1} F
   std::vector<double> velocity;                  // FIRE
-  std::vector<std::vector<double>> history_s, history_y;  // L-BFGS: the last steps and force changes
 };
 
 // Minimises in place; x holds 3N doubles.
