@@ -1,4 +1,4 @@
-"""Contact-force statistics of Fig. 3b, shared by scripts/plot_fig3b.py and bench/pf_jammed.py.
+"""Contact-force statistics of Fig. 3b, shared by scripts/plot_fig3b.py and bench/pf_steady.py.
 
     import force_stats
     x, configurations, contacts, spheres = force_stats.forces_of(paths)   # f / <f>, pooled

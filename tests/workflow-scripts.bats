@@ -321,7 +321,7 @@ print('ok')"
   assert_output "ok"
 }
 
-@test "bench/pf_jammed.py: a jammed packing has force-bearing contacts with a peak of P(f) at finite f; a fluid state has none" {
+@test "bench/pf_steady.py: a jammed packing holds the compression with a peak of P(f) at finite f; an unjammed state relaxes to no force" {
   # Random centres minimised: at phi = 0.70 (N = 256) the network is rigid, so after the
   # paper's compression by 1 + 1e-5 and minimisation every sphere but rattlers bears force
   # (Z >= 6, isostatic or above) and P(f / <f>) peaks away from 0; at 0.45 the minimum has no
@@ -333,7 +333,7 @@ print('ok')"
   mkdir -p n~256/phi~0.70/dgamma~0 n~256/phi~0.45/dgamma~0
   aqs-shear --strain 0 j.xyz -o n~256/phi~0.70/dgamma~0/seed~1.h5 2>/dev/null
   aqs-shear --strain 0 f.xyz -o n~256/phi~0.45/dgamma~0/seed~1.h5 2>/dev/null
-  run -0 $PY "$REPO/bench/pf_jammed.py" pf.csv n~256/phi~0.70/dgamma~0/seed~1.h5 n~256/phi~0.45/dgamma~0/seed~1.h5
+  run -0 $PY "$REPO/bench/pf_steady.py" pf.csv n~256/phi~0.70/dgamma~0/seed~1.h5 n~256/phi~0.45/dgamma~0/seed~1.h5
   run -0 $PY -c "
 import csv
 rows = {(r['forces'], r['phi']): r for r in csv.DictReader(open('pf.csv'))}
@@ -342,6 +342,7 @@ assert j['n'] == '256' and j['dgamma'] == '0' and j['configurations'] == '1', j
 assert float(j['z_force_bearing']) >= 6.0, j
 assert 0.25 <= float(j['mode']) <= 2 and float(j['p_first_bin_over_peak']) < 1, j
 assert float(j['residual']) <= 1e-10, j
+assert float(j['f_mean_over_tol']) > 1, j     # overlaps of the 0.70 packing (~1e-2) >> the 1e-5 compression
 assert rows[('relaxed', '0.45')]['contacts'] == '0', rows[('relaxed', '0.45')]
 r = rows[('rescaled', '0.45')]
 assert 0 < int(r['contacts']) and float(r['z_force_bearing']) < 1, r

@@ -1,18 +1,23 @@
 #!/usr/bin/python3
 """P(f) of Fig. 3b on steady states as they are, without the refinement to d_gamma = 5e-12
-(issue 16, P(f)). The paper's Fig. 3b refines every state with d_gamma = 5e-12 first; on a
-jammed state (phi >= 0.61 in the reference study) that costs 30-60 min of CG to |F|_2 <= 1e-14
-per configuration, while the forces of its d_gamma = 5e-5 minimum (|F|_2 <= 1e-10) are already
-those of a rigid network. This asks the question Fig. 3b asks, "is there a peak at finite f?",
-of the sheared states themselves, with both readings of the paper's compression by 1 + tol
-(scripts/plot_fig3b.py): "relaxed" (aqs-shear --strain 0 --contacts TOL: scaled, minimised
-again) and "rescaled" (--contact-forces rescaled: scaled, not minimised).
+(issue 16, P(f)), and whether the compressed state is rigid. The paper's Fig. 3b refines
+every state with d_gamma = 5e-12 first, which costs 30-60 min of CG to |F|_2 <= 1e-14 per
+configuration at phi >= 0.61; this asks the question of Fig. 3b, "is there a peak at finite
+f?", of the sheared states themselves (their last frame, |F|_2 <= 1e-10 at d_gamma = 5e-5),
+with both readings of the paper's compression by 1 + tol (scripts/plot_fig3b.py): "relaxed"
+(aqs-shear --strain 0 --contacts TOL: scaled, minimised again) and "rescaled"
+(--contact-forces rescaled: scaled, not minimised).
 
-Usage: bench/pf_jammed.py OUT.csv SHEAR.h5 ... [--tol 1e-5] [--ftol 1e-10]
+The relaxed reading is also a rigidity test: a jammed state holds the compression, so its
+mean contact force is of the order of the overlap it was given (f_mean_over_tol ~ 0.1-1 and
+above); an unjammed one relaxes to forces at the minimiser's residual (|F|_2 <= ftol: f_mean
+~ 1e-12, f_mean_over_tol ~ 1e-7), whose "contacts" are round-off overlaps, not a network.
+
+Usage: bench/pf_steady.py OUT.csv STATE.h5 ... [--tol 1e-5] [--ftol 1e-10]
        (tools from bin/ on PATH; the last frame of each file is used, one configuration each)
 Writes one row per (protocol, n, phi, dgamma): configurations, force-bearing contacts, their
-Z, the mode of P(f/<f>), P(first bin) / P(mode), the weight above 2 <f>, the minimiser's
-residual and the wall time (the error and run time of this measurement)."""
+Z, the mode of P(f/<f>), P(first bin) / P(mode), the weight above 2 <f>, the mean force over
+tol, the minimiser's residual and the wall time (the error and run time of this measurement)."""
 import argparse
 import csv
 import json
@@ -21,6 +26,8 @@ import subprocess
 import sys
 import tempfile
 import time
+
+import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
 import force_stats  # noqa: E402
@@ -52,17 +59,20 @@ with tempfile.TemporaryDirectory() as tmp:
                                    + extra + [path, "-o", out], capture_output=True, text=True)
                 wall += time.time() - t0
                 if r.returncode:
-                    sys.exit("pf_jammed: aqs-shear failed on %s: %s" % (path, r.stderr.strip().splitlines()[-1]))
+                    sys.exit("pf_steady: aqs-shear failed on %s: %s" % (path, r.stderr.strip().splitlines()[-1]))
                 c = json.loads(r.stderr.strip().splitlines()[-1])["work"]["contacts"]
                 residual = max(residual, float(c.get("residual", c.get("net_force_norm", 0.0))))
                 outs.append(out)
             x, confs, contacts, spheres = force_stats.forces_of(outs)
             mode, p0, tail = force_stats.shape(x)
+            raw = [f[f > 0] for f in (sjio.State(o).contacts()[1].get("force", np.zeros(0)) for o in outs)]
+            f_mean = float(np.concatenate(raw).mean()) if contacts else 0.0
             rows.append([how, n, phi, dg, confs, contacts, "%.4f" % (2.0 * contacts / spheres), "%.4g" % mode,
-                         "%.4g" % p0, "%.4g" % tail, "%.3g" % residual, "%.1f" % wall])
+                         "%.4g" % p0, "%.4g" % tail, "%.3g" % (f_mean / float(args.tol)), "%.3g" % residual,
+                         "%.1f" % wall])
             print(",".join(map(str, rows[-1])), flush=True)
 with open(args.out, "w") as f:
     w = csv.writer(f)
     w.writerow(["forces", "n", "phi", "dgamma", "configurations", "contacts", "z_force_bearing", "mode",
-                "p_first_bin_over_peak", "tail_above_2", "residual", "wall_s"])
+                "p_first_bin_over_peak", "tail_above_2", "f_mean_over_tol", "residual", "wall_s"])
     w.writerows(rows)
