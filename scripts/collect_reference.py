@@ -22,7 +22,14 @@ that is committed (validation/n2000/), from whatever has finished so far:
                         the LS-jammed reference packings
   cost.csv              wall seconds per rule from benchmarks/ (core-hours: one core per job)
 
-Usage: collect_reference.py RESULTS_DIR OUT_DIR  (run from the repository root)."""
+Usage: collect_reference.py [--merge] RESULTS_DIR OUT_DIR  (run from the repository root).
+
+--merge: RESULTS_DIR is a new run directory holding part of the study (a machine's run that
+did not survive is redone in parts): rows of the per-density tables whose key (density, N,
+d_gamma, rule) it does not produce are kept from OUT_DIR, the thresholds are computed from the
+merged tables (threshold mu rows of densities it has no DEM runs for are kept), its job times
+are added to cost.csv, and a copied output or figure never replaces an existing one (a partial
+grid.csv or figure would replace a complete one). Use it once per new run directory."""
 import csv
 import glob
 import json
@@ -38,7 +45,11 @@ sys.path.insert(0, os.path.dirname(__file__))
 from fabric_stats import quoted_error  # noqa: E402
 import powerlaw  # noqa: E402
 
-RES, OUT = sys.argv[1], sys.argv[2]
+ARGS = [a for a in sys.argv[1:] if a != "--merge"]
+MERGE = "--merge" in sys.argv[1:]
+if len(ARGS) != 2:
+    sys.exit("usage: collect_reference.py [--merge] RESULTS_DIR OUT_DIR")
+RES, OUT = ARGS
 N, DGAMMA, DG_CONT = "2000", "5e-5", "1e-5"
 TOL = 1e-5
 GOFR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "bin", "gofr")
@@ -56,13 +67,27 @@ def densities(n, dg):
                    glob.glob(os.path.join(RES, "analysis", point(n, "*", dg), "fabric.json"))), key=float)
 
 
-def write_csv(path, cols, rows, digits=6):
-    """rows (dicts) as CSV with these columns; floats to `digits` significant digits."""
+def _sort_key(value):
+    try:
+        return (0, float(value), "")
+    except ValueError:
+        return (1, 0.0, str(value))
+
+
+def write_csv(path, cols, rows, digits=6, key=None):
+    """rows (dicts) as CSV with these columns; floats to `digits` significant digits. With
+    --merge and `key` (column names), the rows already in `path` whose key the new rows do not
+    have are kept, and the table is sorted by key. Returns the rows written (kept rows as text)."""
+    out = [{k: ("%.*g" % (digits, v) if isinstance(v, float) else v) for k, v in r.items()} for r in rows]
+    if MERGE and key and os.path.exists(path):
+        new = {tuple(str(r[k]) for k in key) for r in out}
+        out += [r for r in csv.DictReader(open(path)) if tuple(r[k] for k in key) not in new]
+        out.sort(key=lambda r: [_sort_key(r[k]) for k in key])
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=cols)
         w.writeheader()
-        for r in rows:
-            w.writerow({k: ("%.*g" % (digits, v) if isinstance(v, float) else v) for k, v in r.items()})
+        w.writerows(out)
+    return out
 
 
 def table1(dg, path):
@@ -77,8 +102,12 @@ def table1(dg, path):
             row[ours] = float("nan") if m is None else m
             row[ours + "_err"] = quoted_error(d, key)
         rows.append(row)
-    write_csv(path, ["phi", "n", "configs", "seeds", "tol"] + [k for o, _ in names for k in (o, o + "_err")], rows)
-    return rows
+    merged = write_csv(path, ["phi", "n", "configs", "seeds", "tol"] + [k for o, _ in names for k in (o, o + "_err")],
+                       rows, key=["phi", "n"])
+    for r in merged:   # numbers again, for the crossings
+        for o, _ in names:
+            r[o], r[o + "_err"] = float(r[o]), float(r[o + "_err"])
+    return merged
 
 
 def crossing(xs, ys, errs, level, draws=2000):
@@ -136,12 +165,22 @@ def percolation_curves(rule, dgamma=None):
     return {n: sorted(v) for n, v in curves.items()}
 
 
-def percolation_threshold(rule, dgamma=None):
+def curves_from_table(table, rule, dgamma=None):
+    """percolation_curves' {n: [(phi, probability, error)]}, from the rows of percolation.csv."""
+    curves = {}
+    for r in table:
+        if r["rule"] == rule and float(r["dgamma"]) == float(dgamma or DGAMMA):
+            curves.setdefault(int(r["n"]), []).append((float(r["phi"]), float(r["probability"]),
+                                                      float(r["probability_err"])))
+    return {n: sorted(v) for n, v in curves.items()}
+
+
+def percolation_threshold(rule, dgamma=None, table=None):
     """(phi, error, bound) where the smallest and largest N's curves cross. Only densities where
     at least one of the two is strictly between 0 and 1 count: where both are 0 (or both 1) the
     curves touch without crossing. With no crossing among those, bound says on which side of
     them the threshold lies ("< 0.50": already P_small < P_large at the lowest), else None."""
-    c = percolation_curves(rule, dgamma)
+    c = curves_from_table(table, rule, dgamma) if table is not None else percolation_curves(rule, dgamma)
     if len(c) < 2:
         return None, None, None
     a, b = c[min(c)], c[max(c)]
@@ -210,7 +249,8 @@ def gofr_power_law(path):
             rows.append({"phi": phi, "dgamma": dg, "n": N, "seeds": len(files), "configs": w["frames"],
                          "gamma": -e["tol_power_law_exponent"], "gamma_err": e["tol_power_law_exponent_err"],
                          "tol_from_gofr": e["tol"] if e["tol_found"] else float("nan")})
-    write_csv(path, ["phi", "dgamma", "n", "seeds", "configs", "gamma", "gamma_err", "tol_from_gofr"], rows, 4)
+    write_csv(path, ["phi", "dgamma", "n", "seeds", "configs", "gamma", "gamma_err", "tol_from_gofr"], rows, 4,
+              key=["phi", "dgamma", "n"])
     return rows
 
 
@@ -244,7 +284,7 @@ def steady_strain(path, window=0.02, levels=(("contact_number_geometric", 0.98),
             row[key + "_peak_over_plateau"] = float(mean.max() / plateau)
         rows.append(row)
     write_csv(path, ["phi", "n", "seeds", "strain_Z", "Z_plateau", "Z_peak_over_plateau", "strain_stress",
-                     "stress_plateau", "stress_peak_over_plateau"], rows, 4)
+                     "stress_plateau", "stress_peak_over_plateau"], rows, 4, key=["phi", "n"])
     return rows
 
 
@@ -255,7 +295,8 @@ def percolation_table(path):
         for n, pts in sorted(percolation_curves(rule, dg).items()):
             rows += [{"rule": rule, "dgamma": dg, "n": n, "phi": "%g" % phi, "probability": y, "probability_err": e}
                      for phi, y, e in pts]
-    write_csv(path, ["rule", "dgamma", "n", "phi", "probability", "probability_err"], rows, 4)
+    return write_csv(path, ["rule", "dgamma", "n", "phi", "probability", "probability_err"], rows, 4,
+                     key=["rule", "dgamma", "n", "phi"])
 
 
 def freevol_tail(path):
@@ -280,13 +321,13 @@ def freevol_tail(path):
                      "alpha_lower_half": lower.exponent, "alpha_upper_half": upper.exponent,
                      "bins": fit.bins, "v_lo": fit.v_lo, "v_hi": fit.v_hi, "chi2_reduced": fit.chi2_reduced})
     write_csv(path, ["phi", "samples", "alpha", "alpha_err", "alpha_lower_half", "alpha_upper_half", "bins",
-                     "v_lo", "v_hi", "chi2_reduced"], rows, 4)
+                     "v_lo", "v_hi", "chi2_reduced"], rows, 4, key=["phi"])
 
 
 def main():
     gofr_power_law(os.path.join(OUT, "gofr_power_law.csv"))
     freevol_tail(os.path.join(OUT, "freevol_tail.csv"))
-    percolation_table(os.path.join(OUT, "percolation.csv"))
+    perc = percolation_table(os.path.join(OUT, "percolation.csv"))
     steady_strain(os.path.join(OUT, "steady_strain.csv"))
     t1 = table1(DGAMMA, os.path.join(OUT, "table1.csv"))
     table1(DG_CONT, os.path.join(OUT, "table1_dg1e-5.csv"))
@@ -303,7 +344,7 @@ def main():
                              "ours_err": r["Z_err"], "verdict": verdict(p["Z"], r["Z"], r["Z_err"])})
     for rule, paper, label, dg in [("z6", "0.585", "Z >= 6", None), ("stable4", "0.53", "D + 1 = 4 (not in a half space)", None),
                                    ("z6", "0.585", "Z >= 6 at d_gamma = %s (continued states)" % DG_CONT, DG_CONT)]:
-        x, e, bound = percolation_threshold(rule, dg)
+        x, e, bound = percolation_threshold(rule, dg, perc if MERGE else None)
         if dg and x is None and bound is None:
             continue   # no continued states at two sizes
         if bound:
@@ -321,17 +362,23 @@ def main():
         rows.append({"quantity": "percolation threshold of %s spheres (crossing of the smallest and largest N)" % label,
                      "paper": float(paper), "ours": x, "ours_err": e, "verdict": verdict(paper, x, e)})
     rows += dem_thresholds()
-    with open(os.path.join(OUT, "thresholds.csv"), "w", newline="") as f:
+    thresholds = os.path.join(OUT, "thresholds.csv")
+    if MERGE and os.path.exists(thresholds):   # e.g. threshold mu at densities this run has no DEM for
+        have = {r["quantity"] for r in rows}
+        rows += [r for r in csv.DictReader(open(thresholds)) if r["quantity"] not in have]
+    with open(thresholds, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=["quantity", "paper", "ours", "ours_err", "verdict"])
         w.writeheader()
         for r in rows:
             w.writerow({k: ("%.6g" % v if isinstance(v, float) else ("" if v is None else v)) for k, v in r.items()})
     for name in ["grid.csv", "summary.md", "table1.md", "fig3b.csv", "fig3b_summary.csv", "fig3d.csv", "fig3d_continued.csv", "si_fig6.csv", "fig3c.csv", "fig4.csv", "fig4_iso.csv", "fig4_solvent.csv",
                  "si_fig7.csv"]:
-        if os.path.exists(os.path.join(RES, name)):
+        if os.path.exists(os.path.join(RES, name)) and not (MERGE and os.path.exists(os.path.join(OUT, name))):
             shutil.copy(os.path.join(RES, name), os.path.join(OUT, name))
     for png in glob.glob(os.path.join(RES, "figures", "*.png")) + glob.glob(os.path.join(RES, "figures", "*.csv")):
-        shutil.copy(png, os.path.join(OUT, "figures", os.path.basename(png)))
+        dest = os.path.join(OUT, "figures", os.path.basename(png))
+        if not (MERGE and os.path.exists(dest)):
+            shutil.copy(png, dest)
     cost = {}
     for path in glob.glob("benchmarks/**/*.tsv", recursive=True):
         if "n~2000" not in path and "N2000" not in path and "n~500" not in path and "n~1000" not in path \
@@ -345,7 +392,14 @@ def main():
         c = cost.setdefault(rule, [0, 0.0])
         c[0] += 1
         c[1] += s
-    with open(os.path.join(OUT, "cost.csv"), "w", newline="") as f:
+    cost_csv = os.path.join(OUT, "cost.csv")
+    if MERGE and os.path.exists(cost_csv):   # the earlier run directories' jobs, plus this one's
+        for r in csv.DictReader(open(cost_csv)):
+            if r["rule"] != "total":
+                c = cost.setdefault(r["rule"], [0, 0.0])
+                c[0] += int(r["jobs"])
+                c[1] += float(r["seconds"])
+    with open(cost_csv, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["rule", "jobs", "seconds", "core_hours"])
         for rule, (k, s) in sorted(cost.items(), key=lambda kv: -kv[1][1]):

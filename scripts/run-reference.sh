@@ -7,11 +7,14 @@
 #   scripts/run-reference.sh                  # everything (cores: $CORES, default 2)
 #   scripts/run-reference.sh TARGET...        # only these targets and their ancestors
 #   scripts/run-reference.sh --collect        # copy the small results to validation/n2000/
+#   scripts/run-reference.sh --collect --merge  # the same for a run directory that holds part of
+#                                               # the study: keeps the rows it does not redo
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cores=${CORES:-2}
 if [[ "${1:-}" == "--collect" ]]; then
-  exec /usr/bin/python3 scripts/collect_reference.py results validation/n2000
+  shift
+  exec /usr/bin/python3 scripts/collect_reference.py "$@" results validation/n2000
 fi
 bash scripts/install-deps.sh
 make --no-print-directory -j"$cores" all

@@ -191,6 +191,59 @@ PY
   assert_output "ok"
 }
 
+@test "collect_reference --merge: a study collected in two run directories gives the tables and thresholds of one" {
+  # A run directory that did not survive the machine is redone in parts: collecting part A,
+  # then part B with --merge, must give what collecting A and B together gives, keep A's rows,
+  # add B's job times, and never replace a copied output already there.
+  cd "$BATS_TEST_TMPDIR"
+  mkdir -p config/reference
+  cp "$REPO/config/reference/table1-paper.csv" config/reference/
+  point() { echo "analysis/n~$1/phi~$2/dgamma~5e-5/mu~0/damping~0"; }
+  for part in a b; do
+    [[ $part == a ]] && p=0.50 || p=0.60
+    for r in res_$part res_all; do
+      d=$r/$(point 2000 $p); mkdir -p $d
+      printf '{"samples": 10, "mean": {"Z": {"mean": %s, "stderr": 0.01}, "Q6": {"mean": 0.03, "stderr": 0.001}, "rattler_fraction": {"mean": 0.2, "stderr": 0.01}, "Z_non_rattler": {"mean": 5, "stderr": 0.01}}, "per_file": []}' \
+        $($PY -c "print(3.5 + ($p - 0.50) * 10)") > $d/fabric.json
+      for n in 500 2000; do
+        q=$($PY -c "print('%.2f' % ($p + 0.05))")
+        d=$r/$(point $n $q); mkdir -p $d
+        printf 'n,configurations,probability,probability_err\n%s,100,%s,0.01\n' $n \
+          $($PY -c "x = $q - 0.55; print(0.2 + 2 * x if $n == 500 else 5 * x)") > $d/percolation.csv
+      done
+    done
+    mkdir -p benchmarks_$part/shear/n~2000
+    printf 's\th:m:s\n%s\t0\n' $([[ $part == a ]] && echo 100 || echo 50) > benchmarks_$part/shear/n~2000/x.tsv
+  done
+  echo "from part a" > res_a/grid.csv; echo "from part b" > res_b/grid.csv
+  rm -rf benchmarks; cp -r benchmarks_a benchmarks
+  run -0 $PY "$REPO/scripts/collect_reference.py" res_a out
+  rm -rf benchmarks; cp -r benchmarks_b benchmarks
+  run -0 $PY "$REPO/scripts/collect_reference.py" --merge res_b out
+  run -0 $PY "$REPO/scripts/collect_reference.py" res_all whole
+  run -0 $PY - <<'PY'
+import csv
+t = lambda d, f: list(csv.DictReader(open("%s/%s" % (d, f))))
+assert [r["phi"] for r in t("out", "table1.csv")] == ["0.50", "0.60"], t("out", "table1.csv")
+assert t("out", "table1.csv") == t("whole", "table1.csv")
+assert t("out", "percolation.csv") == t("whole", "percolation.csv"), t("out", "percolation.csv")
+th = lambda d: {r["quantity"]: r for r in t(d, "thresholds.csv")}
+a, b = th("out"), th("whole")
+assert set(a) == set(b), (a, b)
+for q in a:
+    assert a[q]["verdict"] == b[q]["verdict"], (q, a[q], b[q])
+    if a[q]["ours"] and b[q]["ours"][0] not in "(<>":
+        assert abs(float(a[q]["ours"]) - float(b[q]["ours"])) < 1e-4, (q, a[q], b[q])
+perc = [r for q, r in a.items() if "Z >= 6" in q][0]
+assert abs(float(perc["ours"]) - (0.55 + 0.2 / 3)) < 1e-4, perc
+assert open("out/grid.csv").read() == "from part a\n"
+cost = {r["rule"]: r for r in t("out", "cost.csv")}
+assert cost["shear"]["jobs"] == "2" and float(cost["shear"]["seconds"]) == 150, cost
+print("ok")
+PY
+  assert_output "ok"
+}
+
 @test "collect_reference: percolation curves that touch at P = 0 or 1 do not cross there; no crossing gives a bound" {
   cd "$BATS_TEST_TMPDIR"
   mkdir -p config/reference
