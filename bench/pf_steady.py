@@ -65,8 +65,7 @@ with tempfile.TemporaryDirectory() as tmp:
                 outs.append(out)
             x, confs, contacts, spheres = force_stats.forces_of(outs)
             mode, p0, tail = force_stats.shape(x)
-            raw = [f[f > 0] for f in (sjio.State(o).contacts()[1].get("force", np.zeros(0)) for o in outs)]
-            f_mean = float(np.concatenate(raw).mean()) if contacts else 0.0
+            f_mean = float(np.concatenate([force_stats.contact_forces(o) for o in outs]).mean()) if contacts else 0.0
             rows.append([how, n, phi, dg, confs, contacts, "%.4f" % (2.0 * contacts / spheres), "%.4g" % mode,
                          "%.4g" % p0, "%.4g" % tail, "%.3g" % (f_mean / float(args.tol)), "%.3g" % residual,
                          "%.1f" % wall])

@@ -18,13 +18,18 @@ LIN_EDGES = np.linspace(0, 5, 41)
 MIN_CONTACTS = 20
 
 
+def contact_forces(path):
+    """The positive contact forces of one file (aqs-shear --contacts), in the file's units."""
+    f = sjio.State(path).contacts()[1].get("force", np.zeros(0))
+    return f[f > 0]
+
+
 def forces_of(paths):
     """Normalised forces pooled over the files, the count of configurations, of contacts and of spheres."""
     fs, contacts, n = [], 0, 0
     for path in paths:
         st = sjio.State(path)
-        f = st.contacts()[1].get("force", np.zeros(0))
-        f = f[f > 0]
+        f = contact_forces(path)
         contacts += len(f)
         n += st.n
         if len(f):
