@@ -292,8 +292,10 @@ def state_of(n, phi, seed, under="results/shear", leaf=None):
 def aqs_minutes(n, phi, steps):
     """SLURM runtime (minutes) of an AQS run: 8 ms per step at N = 2000, phi <= 0.58 (bench/RESULTS.md:
     5 ms idle; benchmarks/shear under load), ~N^1.1, x2 at 0.59, x4 above 0.60 (the default study's
-    benchmarks: phi = 0.61 costs 4x phi = 0.58 per step), and a safety factor of 3."""
-    dens = 4.0 if float(phi) > 0.60 else 2.0 if float(phi) > 0.58 else 1.0
+    benchmarks: phi = 0.61 costs 4x phi = 0.58 per step), x6 above 0.62 (the reference run at
+    0.627: 48 ms of CPU per step at N = 2000, 1,150 evaluations), and a safety factor of 3."""
+    p = float(phi)
+    dens = 6.0 if p > 0.62 else 4.0 if p > 0.60 else 2.0 if p > 0.58 else 1.0
     return max(10, int(3 * steps * 8e-3 * (int(n) / 2000) ** 1.1 * dens / 60))
 
 # freevol's accuracy bound for the figures: its error measures (the s_f = -dv_f/dsigma check

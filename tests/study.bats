@@ -97,7 +97,8 @@ print(len(titles), "conda/container lints, nothing else")'
   assert_jobs shear 456
   # shear: runtime from N, phi, strain and d_gamma (rules/common.smk aqs_minutes); freevol: from the profile.
   grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=67$"    # phi <= 0.58: 168000 steps
-  grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=268$"   # phi > 0.60
+  grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=268$"   # 0.60 < phi <= 0.62
+  grep -A10 "^rule shear:" <<<"$output" | grep -q "runtime=403$"   # phi > 0.62 (0.627)
   grep -A10 "^rule freevol:" <<<"$output" | grep -q "mem_mb=2000"
 }
 
