@@ -34,7 +34,9 @@ LDLIBS   := $(HDF5_LIBS) -pthread
 # Tools and benchmarks are built without assertions; the unit tests and the library objects
 # they link are a separate object set (build/check/) with assertions on (Eigen's included).
 RELEASE  := -DNDEBUG
-STD      := -std=c++17
+# -fno-math-errno: sqrt inlines and vectorises (nothing here reads errno); -fopenmp-simd: the
+# `#pragma omp simd` loops (no OpenMP runtime).
+STD      := -std=c++17 -fno-math-errno -fopenmp-simd
 
 TOOLS    := $(notdir $(basename $(wildcard tools/*.cpp)))
 LIB_SRC  := $(wildcard lib/*.cpp)

@@ -1,6 +1,7 @@
 #include "harmonic.hpp"
 
 #include "errors.hpp"
+#include "simd.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -36,52 +37,122 @@ void HarmonicSpheres::ensure_list(const double* x) {
   }
 }
 
+namespace {
+// The contact law over the overlapping pairs, in a loop of its own so that it runs 2-8
+// pairs wide: the square root and the division dominate a contact's cost, and their
+// throughput in vector registers is several times the scalar one. Lane for lane these
+// are HarmonicLaw::evaluate's operations, so the results are the same to the last bit.
+SJ_VECTOR_CLONES void harmonic_batch(size_t m, const double* r2, const double* sigma, double inv_sigma0, double eps,
+                                     double* stiffness, double* overlap) {
+  if (sigma) {
+#pragma omp simd
+    for (size_t c = 0; c < m; ++c) {
+      const double inv_sigma = 1 / sigma[c];
+      const double r = std::sqrt(r2[c]), ov = 1 - r * inv_sigma;
+      overlap[c] = ov;
+      stiffness[c] = eps * ov * inv_sigma / r;
+    }
+  } else {
+#pragma omp simd
+    for (size_t c = 0; c < m; ++c) {
+      const double r = std::sqrt(r2[c]), ov = 1 - r * inv_sigma0;
+      overlap[c] = ov;
+      stiffness[c] = eps * ov * inv_sigma0 / r;
+    }
+  }
+}
+
+// Squared distances of listed pairs, four at a time, from positions padded to four doubles
+// per sphere (one vector load each; an outer pair's offset is padded likewise). Lane for
+// lane the sum is (dx^2 + dy^2) + (dz^2 + 0), the scalar (dx^2 + dy^2) + dz^2 to the last bit.
+__attribute__((always_inline)) inline void squared(const double* x4, const InnerPair& p, Lanes4& s) {
+  Lanes4 a, b;
+  load4(x4 + 4 * p.i, a), load4(x4 + 4 * p.j, b);
+  s = (b - a) * (b - a);
+}
+__attribute__((always_inline)) inline void squared(const double* x4, const OuterPair& p, Lanes4& s) {
+  Lanes4 a, b, offset;
+  load4(x4 + 4 * p.i, a), load4(x4 + 4 * p.j, b), load4(&p.ox, offset);  // (ox, oy, oz, 0)
+  s = (b - a + offset) * (b - a + offset);
+}
+// Four vectors of squares -> their four sums (s[0] + s[1]) + (s[2] + s[3]).
+__attribute__((always_inline)) inline void sum_lanes(const Lanes4& s0, const Lanes4& s1, const Lanes4& s2,
+                                                     const Lanes4& s3, double* out) {
+  const Lanes4 u01 = __builtin_shuffle(s0, s1, Index4{0, 4, 2, 6}) + __builtin_shuffle(s0, s1, Index4{1, 5, 3, 7});
+  const Lanes4 u23 = __builtin_shuffle(s2, s3, Index4{0, 4, 2, 6}) + __builtin_shuffle(s2, s3, Index4{1, 5, 3, 7});
+  store4(out, __builtin_shuffle(u01, u23, Index4{0, 1, 4, 5}) + __builtin_shuffle(u01, u23, Index4{2, 3, 6, 7}));
+}
+template <class Pair>
+__attribute__((always_inline)) inline void listed_r2(const Pair* pairs, size_t count, const double* x4, double* r2) {
+  size_t k = 0;
+  for (; k + 4 <= count; k += 4) {
+    Lanes4 s0, s1, s2, s3;
+    squared(x4, pairs[k], s0), squared(x4, pairs[k + 1], s1), squared(x4, pairs[k + 2], s2),
+        squared(x4, pairs[k + 3], s3);
+    sum_lanes(s0, s1, s2, s3, r2 + k);
+  }
+  for (; k < count; ++k) {
+    Lanes4 s;
+    squared(x4, pairs[k], s);
+    r2[k] = (s[0] + s[1]) + (s[2] + s[3]);
+  }
+}
+SJ_VECTOR_CLONES void inner_r2(const InnerPair* pairs, size_t count, const double* x4, double* r2) {
+  listed_r2(pairs, count, x4, r2);
+}
+SJ_VECTOR_CLONES void outer_r2(const OuterPair* pairs, size_t count, const double* x4, double* r2) {
+  listed_r2(pairs, count, x4, r2);
+}
+}  // namespace
+
 template <bool kMono>
 double HarmonicSpheres::force_chunk(const double* x, double* f, size_t inner_begin, size_t inner_end,
                                     size_t outer_begin, size_t outer_end, Scratch& sc) const {
-  // Two passes. Most listed pairs are not in contact, and which ones are is irregular:
+  // Three passes. Most listed pairs are not in contact, and which ones are is irregular:
   // a branch on r < sigma is mispredicted about once per contact, and the contact work
   // (a square root and a division) would sit behind it. Pass 1 finds the overlapping
-  // pairs, appending their index without a branch; pass 2 computes their forces.
+  // pairs, appending their index and r^2 without a branch; pass 2 evaluates the contact
+  // law on them in vector lanes (harmonic_batch); pass 3 sums energies and forces.
   const std::vector<InnerPair>& inner = list_.inner();
   const std::vector<OuterPair>& outer = list_.outer();
-  std::vector<int>& touching = sc.touching;
-  touching.resize(inner_end - inner_begin + outer_end - outer_begin + 1);
-  int* hit = touching.data();
+  const size_t listed = inner_end - inner_begin + outer_end - outer_begin + 1;
+  sc.touching.resize(listed), sc.r2.resize(listed), sc.stiffness.resize(listed), sc.overlap.resize(listed);
+  if (!kMono) sc.sigma.resize(listed);
+  int* hit = sc.touching.data();
+  double* hit_r2 = sc.r2.data();
+  double* hit_sigma = sc.sigma.data();
   size_t m = 0;
   const double sigma0 = diameter_[0], inv_sigma0 = 1 / sigma0, sigma0_2 = sigma0 * sigma0;
-  auto sigma2_of = [&](int i, int j) {
-    if (kMono) return sigma0_2;
-    const double sg = 0.5 * (diameter_[(size_t)i] + diameter_[(size_t)j]);
-    return sg * sg;
+  auto found = [&](size_t k, int i, int j, double r2) {
+    double sigma2 = sigma0_2;
+    if (!kMono) {
+      const double sg = 0.5 * (diameter_[(size_t)i] + diameter_[(size_t)j]);
+      hit_sigma[m] = sg;
+      sigma2 = sg * sg;
+    }
+    hit[m] = (int)k;
+    hit_r2[m] = r2;
+    m += r2 < sigma2;
   };
-  for (size_t k = inner_begin; k < inner_end; ++k) {
-    const InnerPair& p = inner[k];
-    const double* xi = x + 3 * p.i;
-    const double* xj = x + 3 * p.j;
-    const double dx = xj[0] - xi[0], dy = xj[1] - xi[1], dz = xj[2] - xi[2];
-    hit[m] = (int)k;
-    m += dx * dx + dy * dy + dz * dz < sigma2_of(p.i, p.j);
-  }
+  std::vector<double>& pair_r2 = sc.listed_r2;  // r^2 of the inner pairs, then of the outer ones
+  pair_r2.resize(inner_end - inner_begin);
+  inner_r2(inner.data() + inner_begin, inner_end - inner_begin, padded_.data(), pair_r2.data());
+  for (size_t k = inner_begin; k < inner_end; ++k) found(k, inner[k].i, inner[k].j, pair_r2[k - inner_begin]);
   const size_t m_inner = m;
-  for (size_t k = outer_begin; k < outer_end; ++k) {
-    const OuterPair& p = outer[k];
-    const double* xi = x + 3 * p.i;
-    const double* xj = x + 3 * p.j;
-    const double dx = xj[0] - xi[0] + p.ox, dy = xj[1] - xi[1] + p.oy, dz = xj[2] - xi[2] + p.oz;
-    hit[m] = (int)k;
-    m += dx * dx + dy * dy + dz * dz < sigma2_of(p.i, p.j);
-  }
+  pair_r2.resize(outer_end - outer_begin);
+  outer_r2(outer.data() + outer_begin, outer_end - outer_begin, padded_.data(), pair_r2.data());
+  for (size_t k = outer_begin; k < outer_end; ++k) found(k, outer[k].i, outer[k].j, pair_r2[k - outer_begin]);
   sc.touching_inner = m_inner, sc.touching_all = m;
+  harmonic_batch(m, hit_r2, kMono ? nullptr : hit_sigma, inv_sigma0, law_.eps, sc.stiffness.data(),
+                 sc.overlap.data());
   std::fill(f, f + 3 * n_, 0.0);
   double energy = 0;
-  auto pair = [&](int i, int j, double dx, double dy, double dz) {
-    double sigma = sigma0, inv_sigma = inv_sigma0;
-    if (!kMono) {
-      sigma = 0.5 * (diameter_[(size_t)i] + diameter_[(size_t)j]);
-      inv_sigma = 1 / sigma;
-    }
-    const double k = law_.evaluate(dx * dx + dy * dy + dz * dz, sigma, inv_sigma, energy);
+  const double* stiffness = sc.stiffness.data();
+  const double* overlap = sc.overlap.data();
+  const double half_eps = 0.5 * law_.eps;
+  auto pair = [&](size_t c, int i, int j, double dx, double dy, double dz) {
+    energy += half_eps * overlap[c] * overlap[c];
+    const double k = stiffness[c];
     double* fi = f + 3 * i;
     double* fj = f + 3 * j;
     fj[0] += k * dx, fj[1] += k * dy, fj[2] += k * dz;
@@ -91,13 +162,13 @@ double HarmonicSpheres::force_chunk(const double* x, double* f, size_t inner_beg
     const InnerPair& p = inner[(size_t)hit[c]];
     const double* xi = x + 3 * p.i;
     const double* xj = x + 3 * p.j;
-    pair(p.i, p.j, xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]);
+    pair(c, p.i, p.j, xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]);
   }
   for (size_t c = m_inner; c < m; ++c) {
     const OuterPair& p = outer[(size_t)hit[c]];
     const double* xi = x + 3 * p.i;
     const double* xj = x + 3 * p.j;
-    pair(p.i, p.j, xj[0] - xi[0] + p.ox, xj[1] - xi[1] + p.oy, xj[2] - xi[2] + p.oz);
+    pair(c, p.i, p.j, xj[0] - xi[0] + p.ox, xj[1] - xi[1] + p.oy, xj[2] - xi[2] + p.oz);
   }
   return energy;
 }
@@ -106,6 +177,9 @@ template <bool kMono>
 double HarmonicSpheres::force_loop(const double* x, double* f) {
   const std::vector<InnerPair>& inner = list_.inner();
   const std::vector<OuterPair>& outer = list_.outer();
+  padded_.resize(4 * n_);
+  for (size_t i = 0; i < n_; ++i)
+    padded_[4 * i] = x[3 * i], padded_[4 * i + 1] = x[3 * i + 1], padded_[4 * i + 2] = x[3 * i + 2], padded_[4 * i + 3] = 0;
   if (!pool_) return force_chunk<kMono>(x, f, 0, inner.size(), 0, outer.size(), scratch_[0]);
   // Thread t takes the pairs whose first sphere is in its slice of indices. The lists are
   // sorted by i, so the slices are contiguous, and they do not depend on which skin pairs

@@ -114,11 +114,14 @@ class HarmonicSpheres : public Objective {
   long evaluations_ = 0;
   struct Scratch {  // per thread
     std::vector<int> touching;  // indices of the overlapping pairs
+    std::vector<double> r2, sigma, stiffness, overlap;  // theirs, for the batched contact law
+    std::vector<double> listed_r2;  // r^2 of every listed pair of one kind (inner, then outer)
     size_t touching_inner = 0, touching_all = 0;  // how many inner pairs, and all, of the last call
     std::vector<double> force;  // partial forces (threads > 0)
     double energy = 0;
   };
   std::vector<Scratch> scratch_;
+  std::vector<double> padded_;  // positions, four doubles per sphere (x, y, z, 0)
   std::vector<Mat3> inverse_blocks_;  // P_i^{-1} of the preconditioner
   std::unique_ptr<WorkerPool> pool_;
 };

@@ -1,6 +1,7 @@
 #include "minimize.hpp"
 
 #include "errors.hpp"
+#include "simd.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,28 +20,21 @@ const char* method_name(Method m) { return m == Method::cg ? "cg" : m == Method:
 
 namespace {
 
-// Two-wide vectors (SSE2, in every x86-64) for the vector operations of CG: elementwise
-// they are the scalar products and sums (no fused multiply-add: the baseline x86-64 has
-// none), so results are bitwise those of scalar code, with half the instructions.
-using v2 = double __attribute__((vector_size(16)));
-inline v2 load2(const double* p) {
-  v2 v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void store2(double* p, v2 v) { __builtin_memcpy(p, &v, sizeof v); }
+// The vector operations of CG run in four lanes (lib/simd.hpp): the four lanes are the four
+// partial sums of a dot product in every clone, so results are bitwise those of scalar code.
+using v4 = Lanes4;
 
-// Dot product with four partial sums, lanes (0, 1) and (2, 3) in two vectors: a single
-// running sum is a chain of dependent additions (4 cycles each), the slowest part of a CG
-// iteration at N = 2000. The order of summation is fixed, so results stay deterministic.
-double dot(const double* a, const double* b, size_t n) {
-  v2 s01 = {0, 0}, s23 = {0, 0};
+// Dot product with four partial sums (the lanes): a single running sum is a chain of
+// dependent additions (4 cycles each), the slowest part of a CG iteration at N = 2000. The
+// order of summation is fixed, so results stay deterministic.
+SJ_VECTOR_CLONES double dot(const double* a, const double* b, size_t n) {
+  v4 s = {0, 0, 0, 0}, va, vb;
   size_t k = 0;
   for (; k + 4 <= n; k += 4) {
-    s01 += load2(a + k) * load2(b + k);
-    s23 += load2(a + k + 2) * load2(b + k + 2);
+    load4(a + k, va), load4(b + k, vb);
+    s += va * vb;
   }
-  double s0 = s01[0], s1 = s01[1], s2 = s23[0], s3 = s23[1];
+  double s0 = s[0], s1 = s[1], s2 = s[2], s3 = s[3];
   for (; k < n; ++k) s0 += a[k] * b[k];
   return (s0 + s1) + (s2 + s3);
 }
@@ -52,18 +46,16 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) { return 
 struct TrialDots {
   double td = 0, tt = 0, tf = 0;
 };
-TrialDots trial_dots(const double* t, const double* d, const double* f, size_t n) {
-  v2 a01 = {0, 0}, a23 = {0, 0}, b01 = {0, 0}, b23 = {0, 0}, c01 = {0, 0}, c23 = {0, 0};
+SJ_VECTOR_CLONES TrialDots trial_dots(const double* t, const double* d, const double* f, size_t n) {
+  v4 a = {0, 0, 0, 0}, b = {0, 0, 0, 0}, c = {0, 0, 0, 0}, vt, vd, vf;
   size_t k = 0;
   for (; k + 4 <= n; k += 4) {
-    const v2 t01 = load2(t + k), t23 = load2(t + k + 2);
-    a01 += t01 * load2(d + k), a23 += t23 * load2(d + k + 2);
-    b01 += t01 * t01, b23 += t23 * t23;
-    c01 += t01 * load2(f + k), c23 += t23 * load2(f + k + 2);
+    load4(t + k, vt), load4(d + k, vd), load4(f + k, vf);
+    a += vt * vd, b += vt * vt, c += vt * vf;
   }
-  double a0 = a01[0], a1 = a01[1], a2 = a23[0], a3 = a23[1];
-  double b0 = b01[0], b1 = b01[1], b2 = b23[0], b3 = b23[1];
-  double c0 = c01[0], c1 = c01[1], c2 = c23[0], c3 = c23[1];
+  double a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
+  double b0 = b[0], b1 = b[1], b2 = b[2], b3 = b[3];
+  double c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3];
   for (; k < n; ++k) a0 += t[k] * d[k], b0 += t[k] * t[k], c0 += t[k] * f[k];
   return {(a0 + a1) + (a2 + a3), (b0 + b1) + (b2 + b3), (c0 + c1) + (c2 + c3)};
 }
@@ -71,22 +63,24 @@ TrialDots trial_dots(const double* t, const double* d, const double* f, size_t n
 // The new CG direction d = s + beta d, and in the same pass -f.d (the next line search's
 // initial slope, in dot()'s order: bitwise dot()) and the largest per-particle |d| (the
 // displacement cap). Chunks of 12 numbers are 4 particles and 3 rounds of dot()'s 4 lanes.
-double update_direction(const double* s, double beta, double* d, const double* f, size_t n, double& dmax) {
-  v2 s01 = {0, 0}, s23 = {0, 0};
+SJ_VECTOR_CLONES double update_direction(const double* s, double beta, double* d, const double* f, size_t n,
+                                         double& dmax) {
+  v4 sum = {0, 0, 0, 0}, vs, vd, vf;
   double m = 0;
-  const v2 b = {beta, beta};
+  const v4 b = {beta, beta, beta, beta};
   auto norm2 = [&](size_t k) { return d[k] * d[k] + d[k + 1] * d[k + 1] + d[k + 2] * d[k + 2]; };
   const size_t n12 = n - n % 12;
   size_t k = 0;
   for (; k < n12; k += 12) {
     for (size_t u = 0; u < 12; u += 4) {
-      const v2 d01 = load2(s + k + u) + b * load2(d + k + u), d23 = load2(s + k + u + 2) + b * load2(d + k + u + 2);
-      store2(d + k + u, d01), store2(d + k + u + 2, d23);
-      s01 += load2(f + k + u) * d01, s23 += load2(f + k + u + 2) * d23;
+      load4(s + k + u, vs), load4(d + k + u, vd), load4(f + k + u, vf);
+      vd = vs + b * vd;
+      store4(d + k + u, vd);
+      sum += vf * vd;
     }
     m = std::max(std::max(std::max(m, norm2(k)), norm2(k + 3)), std::max(norm2(k + 6), norm2(k + 9)));
   }
-  double s0 = s01[0], s1 = s01[1], s2 = s23[0], s3 = s23[1];
+  double s0 = sum[0], s1 = sum[1], s2 = sum[2], s3 = sum[3];
   for (size_t q = k; q < n; ++q) d[q] = s[q] + beta * d[q];
   for (size_t q = k; q + 3 <= n; q += 3) m = std::max(m, norm2(q));
   for (; k + 4 <= n; k += 4) {
@@ -101,10 +95,14 @@ double update_direction(const double* s, double beta, double* d, const double* f
 }
 
 // y = x + a d.
-void axpy(const double* x, double a, const double* d, double* y, size_t n) {
-  const v2 av = {a, a};
+SJ_VECTOR_CLONES void axpy(const double* x, double a, const double* d, double* y, size_t n) {
+  const v4 av = {a, a, a, a};
+  v4 vx, vd;
   size_t k = 0;
-  for (; k + 2 <= n; k += 2) store2(y + k, load2(x + k) + av * load2(d + k));
+  for (; k + 4 <= n; k += 4) {
+    load4(x + k, vx), load4(d + k, vd);
+    store4(y + k, vx + av * vd);
+  }
   for (; k < n; ++k) y[k] = x[k] + a * d[k];
 }
 

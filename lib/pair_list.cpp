@@ -2,6 +2,7 @@
 
 #include "errors.hpp"
 #include "neighbors.hpp"
+#include "simd.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -26,7 +27,7 @@ void PairList::build(const Box& box, const Positions& x) {
       inner_.push_back({p.i, p.j});
     } else {
       const Vec3 o = box.image(p.shift);
-      outer_.push_back({p.i, p.j, o[0], o[1], o[2]});
+      outer_.push_back({o[0], o[1], o[2], 0.0, p.i, p.j});
       shifts_.push_back({(int8_t)p.shift[0], (int8_t)p.shift[1], (int8_t)p.shift[2]});
     }
   }
@@ -53,19 +54,26 @@ bool PairList::shear(const Box& box, double dgamma) {
   return true;
 }
 
+namespace {
+// The largest squared displacement since the build. Vector lanes (max is exact in any order).
+SJ_VECTOR_CLONES double max_displacement2(const double* x, const double* ref, size_t n) {
+  double umax2 = 0;
+#pragma omp simd reduction(max : umax2)
+  for (size_t i = 0; i < n; ++i) {
+    const double dx = x[3 * i] - ref[3 * i], dy = x[3 * i + 1] - ref[3 * i + 1], dz = x[3 * i + 2] - ref[3 * i + 2];
+    umax2 = std::max(umax2, dx * dx + dy * dy + dz * dz);
+  }
+  return umax2;
+}
+}  // namespace
+
 bool PairList::needs_rebuild(const double* x) const {
   // A pair outside rc + skin at the build comes within rc only after its two spheres
   // moved non-affinely by skin in total, or the shear since the build changed its
   // separation (at most strain * (rc + skin), from d_x += dgamma d_z).
   const double budget = skin_ - strain_since_build_ * (rc_ + skin_);
   if (budget <= 0) return true;
-  double umax2 = 0;
-  const size_t n = ref_.size();
-  for (size_t k = 0; k < n; k += 3) {
-    const double dx = x[k] - ref_[k], dy = x[k + 1] - ref_[k + 1], dz = x[k + 2] - ref_[k + 2];
-    umax2 = std::max(umax2, dx * dx + dy * dy + dz * dz);
-  }
-  return 4 * umax2 >= budget * budget;
+  return 4 * max_displacement2(x, ref_.data(), ref_.size() / 3) >= budget * budget;
 }
 
 }  // namespace sj

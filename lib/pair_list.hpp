@@ -26,8 +26,9 @@ struct InnerPair {
   int i, j;  // d = x_j - x_i
 };
 struct OuterPair {
+  // Offset first and padded to four doubles: the force loop loads it as one vector.
+  double ox, oy, oz, zero;  // lattice offset: d = x_j - x_i + (ox, oy, oz); zero = 0
   int i, j;
-  double ox, oy, oz;  // lattice offset: d = x_j - x_i + (ox, oy, oz)
 };
 
 class PairList {

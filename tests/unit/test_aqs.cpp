@@ -6,11 +6,13 @@
 #include "errors.hpp"
 #include "harmonic.hpp"
 #include "minimize.hpp"
+#include "pair_list.hpp"
 #include "random.hpp"
 #include "steady_state.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace sj;
@@ -403,4 +405,47 @@ TEST(SteadyState, AWindowHoldingATransientDoesNotAgreeWithThePlateau) {
   EXPECT_FALSE(windows_agree(relaxing, plateau, 3));
   SteadyWindow plateau2{0.5, 0.75, {Estimate{4.52, 0.012, 100}}};
   EXPECT_TRUE(windows_agree(plateau, plateau2, 3));
+}
+
+TEST(Harmonic, VectorisedForceLoopIsThePlainPairSumToTheLastBit) {
+  // The force loop computes r^2 four pairs at a time from padded positions and the contact
+  // law in vector lanes (the widest the processor has). It must equal the plain loop over
+  // the listed pairs in list order (same-image pairs, then the others) bit for bit, in a
+  // tilted box, for equal and for mixed sizes, with pair counts that are not multiples of 4.
+  Box box(5.1, 4.7, 4.9, 0, 1.7, 0);
+  for (const bool mixed : {false, true}) {
+    for (const int n : {61, 130}) {
+      Positions x = random_positions(box, n, 41 + (uint64_t)n);
+      std::vector<double> d((size_t)n, 1.1);
+      Rng rng(7, "diameters");
+      if (mixed)
+        for (double& di : d) di = 0.9 + 0.5 * rng.uniform();
+      const double eps = 1.7, reach = 1e-5, skin = 0.1;
+      HarmonicSpheres sys(box, x, d, eps, reach, skin);
+      std::vector<double> f(3 * (size_t)n);
+      const double e = sys.energy_forces(data(x), f.data());
+      PairList list(*std::max_element(d.begin(), d.end()) + reach, skin);
+      list.build(box, x);
+      ASSERT_EQ(list.size(), sys.listed_pairs());
+      std::vector<double> g(3 * (size_t)n, 0.0);
+      double e_plain = 0;
+      long touching = 0;
+      list.for_each([&](int i, int j, double ox, double oy, double oz) {
+        const double dx = x[(size_t)j][0] - x[(size_t)i][0] + ox, dy = x[(size_t)j][1] - x[(size_t)i][1] + oy,
+                     dz = x[(size_t)j][2] - x[(size_t)i][2] + oz;
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        const double sigma = mixed ? 0.5 * (d[(size_t)i] + d[(size_t)j]) : d[0], inv_sigma = 1 / sigma;
+        if (!(r2 < sigma * sigma)) return;
+        ++touching;
+        const double r = std::sqrt(r2), overlap = 1 - r * inv_sigma;
+        e_plain += 0.5 * eps * overlap * overlap;
+        const double k = eps * overlap * inv_sigma / r;
+        g[3 * (size_t)j] += k * dx, g[3 * (size_t)j + 1] += k * dy, g[3 * (size_t)j + 2] += k * dz;
+        g[3 * (size_t)i] -= k * dx, g[3 * (size_t)i + 1] -= k * dy, g[3 * (size_t)i + 2] -= k * dz;
+      });
+      ASSERT_GT(touching, 8) << "n " << n;
+      EXPECT_EQ(e, e_plain) << "n " << n << (mixed ? " mixed" : " equal");
+      for (size_t k = 0; k < g.size(); ++k) ASSERT_EQ(f[k], g[k]) << "component " << k << ", n " << n;
+    }
+  }
 }
