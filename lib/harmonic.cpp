@@ -97,6 +97,21 @@ __attribute__((always_inline)) inline void listed_r2(const Pair* pairs, size_t c
     r2[k] = (s[0] + s[1]) + (s[2] + s[3]);
   }
 }
+// x (three numbers per sphere) -> x4 (four, the fourth 0), four spheres per round: three
+// vector loads, five shuffles, four stores.
+SJ_VECTOR_CLONES void pad_positions(const double* x, size_t n, double* x4) {
+  const Lanes4 zero = {0, 0, 0, 0};
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    Lanes4 a, b, c;  // (x0 y0 z0 x1), (y1 z1 x2 y2), (z2 x3 y3 z3)
+    load4(x + 3 * i, a), load4(x + 3 * i + 4, b), load4(x + 3 * i + 8, c);
+    store4(x4 + 4 * i, __builtin_shuffle(a, zero, Index4{0, 1, 2, 4}));
+    store4(x4 + 4 * i + 4, __builtin_shuffle(__builtin_shuffle(a, b, Index4{3, 4, 5, 4}), zero, Index4{0, 1, 2, 4}));
+    store4(x4 + 4 * i + 8, __builtin_shuffle(__builtin_shuffle(b, c, Index4{2, 3, 4, 4}), zero, Index4{0, 1, 2, 4}));
+    store4(x4 + 4 * i + 12, __builtin_shuffle(c, zero, Index4{1, 2, 3, 4}));
+  }
+  for (; i < n; ++i) x4[4 * i] = x[3 * i], x4[4 * i + 1] = x[3 * i + 1], x4[4 * i + 2] = x[3 * i + 2], x4[4 * i + 3] = 0;
+}
 SJ_VECTOR_CLONES void inner_r2(const InnerPair* pairs, size_t count, const double* x4, double* r2) {
   listed_r2(pairs, count, x4, r2);
 }
@@ -178,8 +193,7 @@ double HarmonicSpheres::force_loop(const double* x, double* f) {
   const std::vector<InnerPair>& inner = list_.inner();
   const std::vector<OuterPair>& outer = list_.outer();
   padded_.resize(4 * n_);
-  for (size_t i = 0; i < n_; ++i)
-    padded_[4 * i] = x[3 * i], padded_[4 * i + 1] = x[3 * i + 1], padded_[4 * i + 2] = x[3 * i + 2], padded_[4 * i + 3] = 0;
+  pad_positions(x, n_, padded_.data());
   if (!pool_) return force_chunk<kMono>(x, f, 0, inner.size(), 0, outer.size(), scratch_[0]);
   // Thread t takes the pairs whose first sphere is in its slice of indices. The lists are
   // sorted by i, so the slices are contiguous, and they do not depend on which skin pairs
