@@ -42,20 +42,21 @@ namespace {
 // pairs wide: the square root and the division dominate a contact's cost, and their
 // throughput in vector registers is several times the scalar one. Lane for lane these
 // are HarmonicLaw::evaluate's operations, so the results are the same to the last bit.
-SJ_VECTOR_CLONES void harmonic_batch(size_t m, const double* r2, const double* sigma, double inv_sigma0, double eps,
-                                     double* stiffness, double* overlap) {
+SJ_VECTOR_CLONES void harmonic_batch(size_t m, const int* hit, size_t first, const double* pair_r2, const double* sigma,
+                                     double inv_sigma0, double eps, double* stiffness, double* overlap) {
+  // pair_r2[hit[c] - first] is contact c's r^2; sigma (mixed sizes) is per contact.
   if (sigma) {
 #pragma omp simd
     for (size_t c = 0; c < m; ++c) {
       const double inv_sigma = 1 / sigma[c];
-      const double r = std::sqrt(r2[c]), ov = 1 - r * inv_sigma;
+      const double r = std::sqrt(pair_r2[(size_t)hit[c] - first]), ov = 1 - r * inv_sigma;
       overlap[c] = ov;
       stiffness[c] = eps * ov * inv_sigma / r;
     }
   } else {
 #pragma omp simd
     for (size_t c = 0; c < m; ++c) {
-      const double r = std::sqrt(r2[c]), ov = 1 - r * inv_sigma0;
+      const double r = std::sqrt(pair_r2[(size_t)hit[c] - first]), ov = 1 - r * inv_sigma0;
       overlap[c] = ov;
       stiffness[c] = eps * ov * inv_sigma0 / r;
     }
@@ -131,10 +132,9 @@ double HarmonicSpheres::force_chunk(const double* x, double* f, size_t inner_beg
   const std::vector<InnerPair>& inner = list_.inner();
   const std::vector<OuterPair>& outer = list_.outer();
   const size_t listed = inner_end - inner_begin + outer_end - outer_begin + 1;
-  sc.touching.resize(listed), sc.r2.resize(listed), sc.stiffness.resize(listed), sc.overlap.resize(listed);
+  sc.touching.resize(listed), sc.stiffness.resize(listed), sc.overlap.resize(listed);
   if (!kMono) sc.sigma.resize(listed);
   int* hit = sc.touching.data();
-  double* hit_r2 = sc.r2.data();
   double* hit_sigma = sc.sigma.data();
   size_t m = 0;
   const double sigma0 = diameter_[0], inv_sigma0 = 1 / sigma0, sigma0_2 = sigma0 * sigma0;
@@ -146,20 +146,24 @@ double HarmonicSpheres::force_chunk(const double* x, double* f, size_t inner_beg
       sigma2 = sg * sg;
     }
     hit[m] = (int)k;
-    hit_r2[m] = r2;
     m += r2 < sigma2;
   };
-  std::vector<double>& pair_r2 = sc.listed_r2;  // r^2 of the inner pairs, then of the outer ones
-  pair_r2.resize(inner_end - inner_begin);
-  inner_r2(inner.data() + inner_begin, inner_end - inner_begin, padded_.data(), pair_r2.data());
-  for (size_t k = inner_begin; k < inner_end; ++k) found(k, inner[k].i, inner[k].j, pair_r2[k - inner_begin]);
+  // r^2 of every listed pair: the inner pairs', then the outer pairs'.
+  std::vector<double>& pair_r2 = sc.listed_r2;
+  const size_t n_inner = inner_end - inner_begin;
+  pair_r2.resize(n_inner + outer_end - outer_begin);
+  double* inner_r2s = pair_r2.data();
+  double* outer_r2s = pair_r2.data() + n_inner;
+  inner_r2(inner.data() + inner_begin, n_inner, padded_.data(), inner_r2s);
+  for (size_t k = inner_begin; k < inner_end; ++k) found(k, inner[k].i, inner[k].j, inner_r2s[k - inner_begin]);
   const size_t m_inner = m;
-  pair_r2.resize(outer_end - outer_begin);
-  outer_r2(outer.data() + outer_begin, outer_end - outer_begin, padded_.data(), pair_r2.data());
-  for (size_t k = outer_begin; k < outer_end; ++k) found(k, outer[k].i, outer[k].j, pair_r2[k - outer_begin]);
+  outer_r2(outer.data() + outer_begin, outer_end - outer_begin, padded_.data(), outer_r2s);
+  for (size_t k = outer_begin; k < outer_end; ++k) found(k, outer[k].i, outer[k].j, outer_r2s[k - outer_begin]);
   sc.touching_inner = m_inner, sc.touching_all = m;
-  harmonic_batch(m, hit_r2, kMono ? nullptr : hit_sigma, inv_sigma0, law_.eps, sc.stiffness.data(),
-                 sc.overlap.data());
+  harmonic_batch(m_inner, hit, inner_begin, inner_r2s, kMono ? nullptr : hit_sigma, inv_sigma0, law_.eps,
+                 sc.stiffness.data(), sc.overlap.data());
+  harmonic_batch(m - m_inner, hit + m_inner, outer_begin, outer_r2s, kMono ? nullptr : hit_sigma + m_inner, inv_sigma0,
+                 law_.eps, sc.stiffness.data() + m_inner, sc.overlap.data() + m_inner);
   std::fill(f, f + 3 * n_, 0.0);
   double energy = 0;
   const double* stiffness = sc.stiffness.data();
