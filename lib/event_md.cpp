@@ -2,6 +2,7 @@
 
 #include "errors.hpp"
 #include "random.hpp"
+#include "simd.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -333,6 +334,28 @@ double EventMD::predict_time(int i, Event& ev) const {
 // The list entry of sphere i's earliest collision if before `best` (its time in
 // pair_time_), else -1. Monodisperse: the contact distance and its growth are the same for
 // every pair, so they are computed once per sphere rather than once per candidate.
+namespace {
+// The collision roots of a batch of candidates from their b = dr.dv - sigma a, A = |dv|^2 -
+// a^2 and C = |dr|^2 - sigma^2: t = C / (-b + sqrt|b^2 - A C|) where the pair approaches (b <
+// 0 or A < 0) and the discriminant is not negative, else kNoEvent. In vector lanes (the
+// square root and the division dominate a candidate's cost); lane for lane the scalar
+// arithmetic, so the roots are bitwise those of one candidate at a time.
+SJ_VECTOR_CLONES void collision_roots(size_t m, const double* b, const double* A, const double* C, double* t) {
+#pragma omp simd
+  for (size_t k = 0; k < m; ++k) {
+    const double D = b[k] * b[k] - A[k] * C[k];
+    const double root = C[k] / (-b[k] + std::sqrt(std::fabs(D)));
+    const bool event = ((b[k] < 0) | (A[k] < 0)) & (D >= 0);
+    t[k] = event ? root : kNoEvent;
+  }
+}
+}  // namespace
+
+// The list entry of sphere i's earliest collision if before `best` (its time in
+// pair_time_), else -1. Monodisperse: the contact distance and its growth are the same for
+// every pair, so they are computed once per sphere rather than once per candidate. Three
+// passes without unpredictable branches (most candidates are decided by comparisons that go
+// either way at random): each candidate's b, A, C; their roots in vector lanes; the earliest.
 template <bool kMono>
 int EventMD::earliest_collision(int i, double best) const {
   const Sphere& p = sp_[(size_t)i];
@@ -342,33 +365,46 @@ int EventMD::earliest_collision(int i, double best) const {
   const double d0_i = d0_[(size_t)i];
   const double sigma_i = d0_i * s_now, a_i = d0_i * k_;
   const double sa_i = sigma_i * a_i, aa_i = a_i * a_i, ss_i = sigma_i * sigma_i;
-  int chosen = -1;
-  // collision_time() written out without unpredictable branches: most candidates are
-  // decided by comparisons that go either way at random, so every candidate's root is
-  // computed and the non-events masked out (sqrt and division pipeline well; mispredicted
-  // branches do not).
-  for (size_t k = 0; k < len; ++k) {
+  if (roots_.size() < 4 * len) roots_.resize(4 * len);
+  double *bs = roots_.data(), *As = bs + len, *Cs = As + len, *ts = Cs + len;
+  auto geometry = [&](size_t k, Vec3& dr, Vec3& dv, double& sigma, double& a) {
     const Neighbour& e = list[k];
     const Sphere& q = sp_[(size_t)e.j];
     const double dt = t_ - q.t;
-    const Vec3 dr = q.r + q.v * dt + shift_[(size_t)e.shift] - p.r;
-    const Vec3 dv = q.v - p.v;
-    double sigma = sigma_i, a = a_i, sa = sa_i, aa = aa_i, ss = ss_i;
+    dr = q.r + q.v * dt + shift_[(size_t)e.shift] - p.r;
+    dv = q.v - p.v;
+    sigma = sigma_i, a = a_i;
     if (!kMono) {
       const double sigma0 = 0.5 * (d0_i + d0_[(size_t)e.j]);
       sigma = sigma0 * s_now, a = sigma0 * k_;
-      sa = sigma * a, aa = a * a, ss = sigma * sigma;
     }
-    const double b = dr.dot(dv) - sa;
-    const double A = dv.squaredNorm() - aa;
-    const double C = dr.squaredNorm() - ss;
-    const double D = b * b - A * C;
-    const double root = C / (-b + std::sqrt(std::fabs(D)));
-    const bool event = ((b < 0) | (A < 0)) & (D >= 0);
-    double tc = select(event, root, kNoEvent);
-    if (__builtin_expect(!(C > 0), 0)) tc = touching_time(dr, dv, sigma, a);  // by round-off: rare
-    const bool better = tc < best;
-    best = better ? tc : best;
+  };
+  bool touching = false;  // some C <= 0: a pair touching by round-off (rare)
+  for (size_t k = 0; k < len; ++k) {
+    Vec3 dr, dv;
+    double sigma, a;
+    geometry(k, dr, dv, sigma, a);
+    double sa = sa_i, aa = aa_i, ss = ss_i;
+    if (!kMono) sa = sigma * a, aa = a * a, ss = sigma * sigma;
+    bs[k] = dr.dot(dv) - sa;
+    As[k] = dv.squaredNorm() - aa;
+    Cs[k] = dr.squaredNorm() - ss;
+    touching |= !(Cs[k] > 0);
+  }
+  collision_roots(len, bs, As, Cs, ts);
+  if (__builtin_expect(touching, 0)) {
+    for (size_t k = 0; k < len; ++k) {
+      if (Cs[k] > 0) continue;
+      Vec3 dr, dv;
+      double sigma, a;
+      geometry(k, dr, dv, sigma, a);
+      ts[k] = touching_time(dr, dv, sigma, a);
+    }
+  }
+  int chosen = -1;
+  for (size_t k = 0; k < len; ++k) {
+    const bool better = ts[k] < best;
+    best = better ? ts[k] : best;
     chosen = better ? (int)k : chosen;
   }
   pair_time_ = best;

@@ -237,6 +237,7 @@ class EventMD {
   template <bool kMono>
   int earliest_collision(int i, double best) const;
   mutable double pair_time_ = 0;  // earliest_collision()'s time (a second return value)
+  mutable std::vector<double> roots_;  // earliest_collision()'s per-candidate b, A, C and roots
   void predict(int i) {
     Event& ev = event_[(size_t)i];
     queue_.set(i, t_ + predict_time(i, ev));
