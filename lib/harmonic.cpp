@@ -84,7 +84,7 @@ __attribute__((always_inline)) inline void sum_lanes(const Lanes4& s0, const Lan
   store4(out, __builtin_shuffle(u01, u23, Index4{0, 1, 4, 5}) + __builtin_shuffle(u01, u23, Index4{2, 3, 6, 7}));
 }
 template <class Pair>
-__attribute__((always_inline)) inline void listed_r2(const Pair* pairs, size_t count, const double* x4, double* r2) {
+__attribute__((always_inline)) inline void squared_distances(const Pair* pairs, size_t count, const double* x4, double* r2) {
   size_t k = 0;
   for (; k + 4 <= count; k += 4) {
     Lanes4 s0, s1, s2, s3;
@@ -114,10 +114,10 @@ SJ_VECTOR_CLONES void pad_positions(const double* x, size_t n, double* x4) {
   for (; i < n; ++i) x4[4 * i] = x[3 * i], x4[4 * i + 1] = x[3 * i + 1], x4[4 * i + 2] = x[3 * i + 2], x4[4 * i + 3] = 0;
 }
 SJ_VECTOR_CLONES void inner_r2(const InnerPair* pairs, size_t count, const double* x4, double* r2) {
-  listed_r2(pairs, count, x4, r2);
+  squared_distances(pairs, count, x4, r2);
 }
 SJ_VECTOR_CLONES void outer_r2(const OuterPair* pairs, size_t count, const double* x4, double* r2) {
-  listed_r2(pairs, count, x4, r2);
+  squared_distances(pairs, count, x4, r2);
 }
 }  // namespace
 

@@ -115,7 +115,7 @@ class HarmonicSpheres : public Objective {
   struct Scratch {  // per thread
     std::vector<int> touching;  // indices of the overlapping pairs
     std::vector<double> r2, sigma, stiffness, overlap;  // theirs, for the batched contact law
-    std::vector<double> listed_r2;  // r^2 of every listed pair of one kind (inner, then outer)
+    std::vector<double> listed_r2;  // r^2 of every listed pair: the inner ones, then the outer ones
     size_t touching_inner = 0, touching_all = 0;  // how many inner pairs, and all, of the last call
     std::vector<double> force;  // partial forces (threads > 0)
     double energy = 0;
