@@ -84,7 +84,8 @@ __attribute__((always_inline)) inline void sum_lanes(const Lanes4& s0, const Lan
   store4(out, __builtin_shuffle(u01, u23, Index4{0, 1, 4, 5}) + __builtin_shuffle(u01, u23, Index4{2, 3, 6, 7}));
 }
 template <class Pair>
-__attribute__((always_inline)) inline void squared_distances(const Pair* pairs, size_t count, const double* x4, double* r2) {
+__attribute__((always_inline)) inline void squared_distances(const Pair* pairs, size_t count, const double* x4,
+                                                             double* r2) {
   size_t k = 0;
   for (; k + 4 <= count; k += 4) {
     Lanes4 s0, s1, s2, s3;
@@ -111,7 +112,8 @@ SJ_VECTOR_CLONES void pad_positions(const double* x, size_t n, double* x4) {
     store4(x4 + 4 * i + 8, __builtin_shuffle(__builtin_shuffle(b, c, Index4{2, 3, 4, 4}), zero, Index4{0, 1, 2, 4}));
     store4(x4 + 4 * i + 12, __builtin_shuffle(c, zero, Index4{1, 2, 3, 4}));
   }
-  for (; i < n; ++i) x4[4 * i] = x[3 * i], x4[4 * i + 1] = x[3 * i + 1], x4[4 * i + 2] = x[3 * i + 2], x4[4 * i + 3] = 0;
+  for (; i < n; ++i)
+    x4[4 * i] = x[3 * i], x4[4 * i + 1] = x[3 * i + 1], x4[4 * i + 2] = x[3 * i + 2], x4[4 * i + 3] = 0;
 }
 SJ_VECTOR_CLONES void inner_r2(const InnerPair* pairs, size_t count, const double* x4, double* r2) {
   squared_distances(pairs, count, x4, r2);
