@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 namespace sj {
 
@@ -17,19 +16,6 @@ enum Horizon { kNone = 0, kListsExpire, kScaleStop, kTimeStop, kSelfContact };
 Int3 lattice_index(const Box& box, const Vec3& approx) {
   const Vec3 s = box.fractional(approx);
   return Int3((int)std::lround(s[0]), (int)std::lround(s[1]), (int)std::lround(s[2]));
-}
-
-// x ? a : b without a branch (the compiler makes the ternary a jump, mispredicted half
-// the time when x is a coin toss, as for collision candidates).
-inline double select(bool x, double a, double b) {
-  uint64_t ua, ub;
-  std::memcpy(&ua, &a, 8);
-  std::memcpy(&ub, &b, 8);
-  const uint64_t m = -(uint64_t)x;
-  const uint64_t r = (ua & m) | (ub & ~m);
-  double out;
-  std::memcpy(&out, &r, 8);
-  return out;
 }
 
 // collision_time() for pairs touching by round-off, out of line: keeps the hot loop short.
@@ -331,9 +317,6 @@ double EventMD::predict_time(int i, Event& ev) const {
   return pair_time_;
 }
 
-// The list entry of sphere i's earliest collision if before `best` (its time in
-// pair_time_), else -1. Monodisperse: the contact distance and its growth are the same for
-// every pair, so they are computed once per sphere rather than once per candidate.
 namespace {
 // The collision roots of a batch of candidates from their b = dr.dv - sigma a, A = |dv|^2 -
 // a^2 and C = |dr|^2 - sigma^2: t = C / (-b + sqrt|b^2 - A C|) where the pair approaches (b <
