@@ -128,9 +128,10 @@ double HarmonicSpheres::force_chunk(const double* x, double* f, size_t inner_beg
                                     size_t outer_begin, size_t outer_end, Scratch& sc) const {
   // Three passes. Most listed pairs are not in contact, and which ones are is irregular:
   // a branch on r < sigma is mispredicted about once per contact, and the contact work
-  // (a square root and a division) would sit behind it. Pass 1 finds the overlapping
-  // pairs, appending their index and r^2 without a branch; pass 2 evaluates the contact
-  // law on them in vector lanes (harmonic_batch); pass 3 sums energies and forces.
+  // (a square root and a division) would sit behind it. Pass 1 computes r^2 of every listed
+  // pair (four at a time) and appends the overlapping pairs' indices without a branch;
+  // pass 2 evaluates the contact law on them in vector lanes (harmonic_batch); pass 3 sums
+  // energies and forces.
   const std::vector<InnerPair>& inner = list_.inner();
   const std::vector<OuterPair>& outer = list_.outer();
   const size_t listed = inner_end - inner_begin + outer_end - outer_begin + 1;

@@ -114,7 +114,7 @@ class HarmonicSpheres : public Objective {
   long evaluations_ = 0;
   struct Scratch {  // per thread
     std::vector<int> touching;  // indices of the overlapping pairs
-    std::vector<double> r2, sigma, stiffness, overlap;  // theirs, for the batched contact law
+    std::vector<double> sigma, stiffness, overlap;  // theirs, from the batched contact law
     std::vector<double> listed_r2;  // r^2 of every listed pair: the inner ones, then the outer ones
     size_t touching_inner = 0, touching_all = 0;  // how many inner pairs, and all, of the last call
     std::vector<double> force;  // partial forces (threads > 0)

@@ -1,8 +1,8 @@
 // Vector lanes without intrinsics (GCC/Clang vector extensions), and the function clones
 // that run them as wide as the processor allows.
 //
-// A function marked SJ_VECTOR_CLONES is compiled three times, for x86-64-v4 (AVX-512),
-// x86-64-v3 (AVX2) and the baseline (SSE2), and the loader picks one at run time. Lanes4
+// On x86-64 a function marked SJ_VECTOR_CLONES is compiled three times, for x86-64-v4
+// (AVX-512), x86-64-v3 (AVX2) and the baseline (SSE2), and the loader picks one at run time. Lanes4
 // is then one AVX register, or two SSE2 registers. Contraction of a * b + c into a fused
 // multiply-add is off in the clones: lane for lane the arithmetic is that of the scalar
 // code, so every clone gives the same bits on every x86-64.
@@ -21,5 +21,9 @@ __attribute__((always_inline)) inline void store4(double* p, const Lanes4& v) { 
 
 }  // namespace sj
 
+#if defined(__x86_64__)
 #define SJ_VECTOR_CLONES \
   __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), optimize("fp-contract=off")))
+#else  // elsewhere one build for the target's own vectors, contraction off likewise
+#define SJ_VECTOR_CLONES __attribute__((optimize("fp-contract=off")))
+#endif
