@@ -2,11 +2,13 @@
 
 #include "errors.hpp"
 #include "neighbors.hpp"
+#include "simd.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 namespace sj {
 
@@ -139,7 +141,7 @@ DemSystem::DemSystem(const Box& box, Positions x, std::vector<double> diameter, 
   inv_inertia_.resize(n);
   for (size_t i = 0; i < n; ++i) inv_inertia_[i] = 10 / (p_.mass * diameter_[i] * diameter_[i]);
   const Positions zero(n, Vec3::Zero());
-  v_ = w_ = f_ = torque_ = vp_ = wp_ = fd_ = td_ = fs_ = fd_old_ = td_old_ = fs_old_ = zero;
+  v_ = w_ = f_ = torque_ = vp_ = wp_ = fd_ = td_ = fs_ = fd_old_ = td_old_ = fs_old_ = v_old_ = w_old_ = zero;
   build_list();
   set_velocities(zero);
 }
@@ -188,9 +190,7 @@ void DemSystem::build_list() {
   ++builds_;
 }
 
-void DemSystem::maybe_rebuild() {
-  double umax2 = 0;
-  for (size_t i = 0; i < x_.size(); ++i) umax2 = std::max(umax2, (x_[i] - x_ref_[i]).squaredNorm());
+void DemSystem::maybe_rebuild(double umax2) {
   // Two spheres each moved less than u and the cutoff grew by rc - rc_listed since the list was
   // built: no unlisted pair can have come within rc while 2u + (rc - rc_listed) < skin.
   if (2 * std::sqrt(umax2) + (rc_ - rc_listed_) >= skin_) build_list();
@@ -204,184 +204,341 @@ void DemSystem::grow(double factor) {
   rc_ *= factor;
   if (box_.perpendicular_widths().minCoeff() <= rc_)
     throw DataError("", "grown to a diameter wider than the box (a sphere would touch its own image)");
-  maybe_rebuild();
+  double umax2 = 0;
+  for (size_t i = 0; i < x_.size(); ++i) umax2 = std::max(umax2, (x_[i] - x_ref_[i]).squaredNorm());
+  maybe_rebuild(umax2);
   evaluate(false);
   e0_ += measure().energy() - before;
 }
 
+void DemSystem::Touching::resize(size_t n) {
+  k.resize(n);
+  for (std::vector<double>* v : {&fn, &ftx, &fty, &ftz, &sliding}) v->resize(n);
+}
+
+namespace {
+
+// The contact law runs over blocks of this many contacts: a block's inputs (BlockIn) and what
+// it gives its spheres (BlockOut), ~12 kB together, stay in the first-level cache (32 was
+// faster than 16, 64 and 128: bench/RESULTS.md "Session 11").
+constexpr size_t kBlock = 32;
+
+struct Law {
+  double kn, kt, mu, h, cn, ct;  // cn, ct: m_eff zeta_n, m_eff zeta_t
+  bool clip;
+};
+
+// What the law reads per contact, gathered from the pairs and spheres into contiguous arrays
+// (so the lanes load them as vectors: a vector gather costs more than the scalar loads).
+struct BlockIn {
+  double dx[kBlock], dy[kBlock], dz[kBlock];  // d = r_j - r_i + image
+  double sigma[kBlock], ri[kBlock], rj[kBlock];
+  double vx[kBlock], vy[kBlock], vz[kBlock];  // v_i - v_j, predicted velocities
+  double ax[kBlock], ay[kBlock], az[kBlock];  // R_i w_i + R_j w_j, predicted
+  double ux[kBlock], uy[kBlock], uz[kBlock];  // the same two at the half step (history only)
+  double bx[kBlock], by[kBlock], bz[kBlock];
+  double sx[kBlock], sy[kBlock], sz[kBlock];  // spring before the step (history only)
+};
+// What it gives per contact: what the scatter pass adds to the spheres and the forces that
+// measure() and contacts() read.
+struct BlockOut {
+  double fx[kBlock], fy[kBlock], fz[kBlock];     // force on i (on j: minus it)
+  double fdx[kBlock], fdy[kBlock], fdz[kBlock];  // its non-spring part: dashpots, clip
+  double tix[kBlock], tiy[kBlock], tiz[kBlock];  // torque on i, R_i n x F_t
+  double tjx[kBlock], tjy[kBlock], tjz[kBlock];  // torque on j, R_j n x F_t
+  double dix[kBlock], diy[kBlock], diz[kBlock];  // their non-spring parts
+  double djx[kBlock], djy[kBlock], djz[kBlock];
+  double sx[kBlock], sy[kBlock], sz[kBlock];     // spring after the step (history only)
+  double u_normal[kBlock], u_tangential[kBlock], loss[kBlock];  // spring energies, sliding loss
+  double fn[kBlock], ftx[kBlock], fty[kBlock], ftz[kBlock];       // normal, tangential force on i
+  double sliding[kBlock];  // 1 at the Coulomb limit, else 0
+  double redo[kBlock];     // 1: the fast law does not hold for this contact (kFast only)
+};
+
+// A row (one contact) of a block copied to another block's row: the contacts the fast law
+// leaves to the full one go there and back.
+template <typename Block, size_t kRows>
+void copy_row(double (Block::*const (&rows)[kRows])[kBlock], const Block& from, size_t a, Block& to, size_t b) {
+  for (auto row : rows) (to.*row)[b] = (from.*row)[a];
+}
+constexpr double (BlockIn::*kInRows[])[kBlock] = {
+    &BlockIn::dx, &BlockIn::dy, &BlockIn::dz, &BlockIn::sigma, &BlockIn::ri, &BlockIn::rj, &BlockIn::vx,
+    &BlockIn::vy, &BlockIn::vz, &BlockIn::ax, &BlockIn::ay, &BlockIn::az, &BlockIn::ux, &BlockIn::uy,
+    &BlockIn::uz, &BlockIn::bx, &BlockIn::by, &BlockIn::bz, &BlockIn::sx, &BlockIn::sy, &BlockIn::sz};
+constexpr double (BlockOut::*kOutRows[])[kBlock] = {
+    &BlockOut::fx,       &BlockOut::fy,           &BlockOut::fz,   &BlockOut::fdx, &BlockOut::fdy, &BlockOut::fdz,
+    &BlockOut::tix,      &BlockOut::tiy,          &BlockOut::tiz,  &BlockOut::tjx, &BlockOut::tjy, &BlockOut::tjz,
+    &BlockOut::dix,      &BlockOut::diy,          &BlockOut::diz,  &BlockOut::djx, &BlockOut::djy, &BlockOut::djz,
+    &BlockOut::sx,       &BlockOut::sy,           &BlockOut::sz,   &BlockOut::u_normal,
+    &BlockOut::u_tangential, &BlockOut::loss,     &BlockOut::fn,   &BlockOut::ftx, &BlockOut::fty, &BlockOut::ftz,
+    &BlockOut::sliding};
+
 // The spring kept at its length when rotated into the new tangent plane: after removing the
 // normal part sn n from s (|s|^2 = s2), the length is restored by 1/sqrt(1 - c), c = sn^2/s2.
 // c is the squared angle the normal turned in one step (~1e-10 in a packing): the series to
-// c^3 is exact to round-off below 1e-4 and saves a square root per contact and step.
-inline double keep_length_factor(double sn, double s2) {
-  const double c = sn * sn / s2;
-  if (c < 1e-4) return 1 + c * (0.5 + c * (0.375 + c * 0.3125));
-  return 1 / std::sqrt(1 - c);
+// c^3 is exact to round-off below 1e-4 and saves a square root.
+constexpr double kSeriesLimit = 1e-4;
+inline double keep_length_series(double c) { return 1 + c * (0.5 + c * (0.375 + c * 0.3125)); }
+
+// The contact law of the m contacts of a block, every contact in its own vector lane: no
+// branch, each "if" of the law is a select between both outcomes (so clipping and the
+// rotation of the springs cost the same whatever their pattern). Sums over contacts are left
+// to the scalar scatter pass, in list order, so the result does not depend on the width of
+// the lanes: every clone gives the same bits.
+//
+// kFast: the law of a contact that does not slide and whose spring turned by less than
+// sqrt(kSeriesLimit) (nearly every contact of a packing), without the square roots and
+// divisions of Coulomb's limit and of a large turn; a contact for which that does not hold is
+// marked in out.redo, and pair_loop passes it to the full law (kFast = false). Both give
+// the same bits for a contact the fast law holds for.
+template <bool kTangential, bool kHistory, bool kAdvance, bool kLammpsRule, bool kFast>
+SJ_VECTOR_CLONES void contact_law(const Law& law, const BlockIn& in, size_t m, BlockOut& out) {
+  const double kn = law.kn, kt = law.kt, mu = law.mu, h = law.h, cn = law.cn, ct = law.ct;
+  const bool clip = law.clip;
+#pragma omp simd
+  for (size_t b = 0; b < m; ++b) {
+    const double r2 = in.dx[b] * in.dx[b] + in.dy[b] * in.dy[b] + in.dz[b] * in.dz[b];
+    const double r = std::sqrt(r2), inv_r = 1 / r;
+    const double nx = in.dx[b] * inv_r, ny = in.dy[b] * inv_r, nz = in.dz[b] * inv_r;
+    const double delta = in.sigma[b] - r;
+    const double ri = in.ri[b], rj = in.rj[b];
+    // Relative velocity of i's contact point (predicted velocities).
+    double vx = in.vx[b], vy = in.vy[b], vz = in.vz[b];
+    if (kTangential) {  // + (R_i w_i + R_j w_j) x n
+      const double ax = in.ax[b], ay = in.ay[b], az = in.az[b];
+      vx += ay * nz - az * ny, vy += az * nx - ax * nz, vz += ax * ny - ay * nx;
+    }
+    const double vn = vx * nx + vy * ny + vz * nz;  // d(delta)/dt
+    const double fspring = kn * delta;
+    double fn = fspring + cn * vn;
+    fn = clip & (fn < 0) ? 0 : fn;
+    out.u_normal[b] = 0.5 * fspring * delta;
+    double fix = -fn * nx, fiy = -fn * ny, fiz = -fn * nz;
+    const double fdn = fspring - fn;  // the non-spring part of the normal force (dashpot, clip)
+    double fdx = fdn * nx, fdy = fdn * ny, fdz = fdn * nz;
+    double ftx = 0, fty = 0, ftz = 0, slide = 0;
+    double redo = 0;
+    if (kTangential) {
+      const double vtx = vx - vn * nx, vty = vy - vn * ny, vtz = vz - vn * nz;
+      double sx = 0, sy = 0, sz = 0, s0x = 0, s0y = 0, s0z = 0, dsx = 0, dsy = 0, dsz = 0, loss = 0;
+      if (kHistory) {
+        sx = in.sx[b], sy = in.sy[b], sz = in.sz[b];
+        if (kAdvance) {
+          // Rigid rotation into the current tangent plane, its length kept (no energy change):
+          // the normal part sn n removed, the rest scaled by |s| / |s - sn n|.
+          const double s2 = sx * sx + sy * sy + sz * sz, sn = sx * nx + sy * ny + sz * nz;
+          // A spring (almost) along the normal has no tangential direction to keep: a round-off
+          // spring of a head-on contact (|s| ~ 1e-22). It is dropped and its energy counted as
+          // lost (the balance stays closed). A zero spring is "dropped" too, losing nothing.
+          const bool keep = sn * sn < (1 - 1e-6) * s2;
+          const double c = sn * sn / (keep ? s2 : 1), series = keep_length_series(c);
+          double factor = series;
+          if (kFast) {
+            redo = (keep ? c : 0) >= kSeriesLimit ? 1 : 0;
+          } else {
+            const double exact = 1 / std::sqrt(1 - c);
+            factor = c < kSeriesLimit ? series : exact;
+          }
+          sx = keep ? (sx - sn * nx) * factor : 0, sy = keep ? (sy - sn * ny) * factor : 0,
+          sz = keep ? (sz - sn * nz) * factor : 0;
+          loss = keep ? 0 : 0.5 * kt * s2;
+          s0x = sx, s0y = sy, s0z = sz;
+          // The tangential displacement of this step, from the half-step velocities.
+          double ux = in.ux[b], uy = in.uy[b], uz = in.uz[b];
+          const double ax = in.bx[b], ay = in.by[b], az = in.bz[b];
+          ux += ay * nz - az * ny, uy += az * nx - ax * nz, uz += ax * ny - ay * nx;
+          const double un = ux * nx + uy * ny + uz * nz;
+          dsx = h * (ux - un * nx), dsy = h * (uy - un * ny), dsz = h * (uz - un * nz);
+          sx += dsx, sy += dsy, sz += dsz;
+        }
+        ftx = -kt * sx - ct * vtx, fty = -kt * sy - ct * vty, ftz = -kt * sz - ct * vtz;
+      } else {
+        ftx = -ct * vtx, fty = -ct * vty, ftz = -ct * vtz;
+      }
+      // Coulomb: above mu |F_n| the force is scaled to the limit, its direction kept.
+      const double limit = mu * std::fabs(fn), f2 = ftx * ftx + fty * fty + ftz * ftz;
+      bool slides = f2 > limit * limit;
+      if (kFast) {
+        redo = slides ? 1 : redo;
+        slides = false;
+      } else {
+        const double to_limit = limit / std::sqrt(f2);  // computed in every lane, used where it slides
+        const double scale = slides ? to_limit : 1;
+        ftx *= scale, fty *= scale, ftz *= scale;
+      }
+      slide = slides ? 1 : 0;
+      double fdtx = ftx, fdty = fty, fdtz = ftz;  // the non-spring part of the tangential force
+      if (kHistory) {
+        // The spring after a slip (SlidingRule), then what sliding dissipated: the work done on
+        // the spring over the step, kt (s_start + s_end)/2 . ds (the trapezoid that Verlet's
+        // kinetic energy registers), minus the change of its energy (zero for a stuck step;
+        // negative when the LAMMPS rule stores energy taken from the dashpot).
+        bool reset = false;
+        if (kFast) {
+          // (nothing slides)
+        } else if (kLammpsRule) {
+          // LAMMPS gran/hooke/history: the spring is set so that spring and dashpot together
+          // give the Coulomb force, -(kt s + m_eff zeta_t v_t) = F_t; a contact with no spring
+          // at all slides without a tangential force.
+          const bool empty = (sx == 0) & (sy == 0) & (sz == 0), none = slides & empty, set = slides & !empty;
+          ftx = none ? 0 : ftx, fty = none ? 0 : fty, ftz = none ? 0 : ftz;
+          const double rx = -(ftx + ct * vtx) / kt, ry = -(fty + ct * vty) / kt, rz = -(ftz + ct * vtz) / kt;
+          sx = set ? rx : sx, sy = set ? ry : sy, sz = set ? rz : sz;
+          fdtx = ftx, fdty = fty, fdtz = ftz;
+          reset = slides;
+        } else {
+          // Capped: the spring is rescaled to the Coulomb limit (kt |s| <= mu |F_n|); below the
+          // limit (the dashpot made the excess) it is kept.
+          const double s2 = sx * sx + sy * sy + sz * sz, smax = limit / kt;
+          reset = slides & (s2 > smax * smax);
+          const double to_cap = smax / std::sqrt(s2), g = reset ? to_cap : 1;
+          sx *= g, sy *= g, sz *= g;
+        }
+        const double s2 = sx * sx + sy * sy + sz * sz;
+        if (kAdvance) {  // (a re-evaluation without a step dissipates nothing: it is not counted)
+          const double work = 0.5 * ((s0x + sx) * dsx + (s0y + sy) * dsy + (s0z + sz) * dsz);
+          const double change = 0.5 * (s2 - (s0x * s0x + s0y * s0y + s0z * s0z));
+          loss += reset ? kt * (work - change) : 0;
+        }
+        out.sx[b] = sx, out.sy[b] = sy, out.sz[b] = sz;
+        out.u_tangential[b] = 0.5 * kt * s2;
+        fdtx += kt * sx, fdty += kt * sy, fdtz += kt * sz;
+      } else {
+        out.u_tangential[b] = 0;
+      }
+      out.loss[b] = loss;
+      fix += ftx, fiy += fty, fiz += ftz;
+      fdx += fdtx, fdy += fdty, fdz += fdtz;
+      const double qx = ny * ftz - nz * fty, qy = nz * ftx - nx * ftz, qz = nx * fty - ny * ftx;  // n x F_t
+      const double px = ny * fdtz - nz * fdty, py = nz * fdtx - nx * fdtz, pz = nx * fdty - ny * fdtx;
+      out.tix[b] = ri * qx, out.tiy[b] = ri * qy, out.tiz[b] = ri * qz;
+      out.tjx[b] = rj * qx, out.tjy[b] = rj * qy, out.tjz[b] = rj * qz;
+      out.dix[b] = ri * px, out.diy[b] = ri * py, out.diz[b] = ri * pz;
+      out.djx[b] = rj * px, out.djy[b] = rj * py, out.djz[b] = rj * pz;
+    } else {
+      out.u_tangential[b] = 0, out.loss[b] = 0;
+    }
+    out.fx[b] = fix, out.fy[b] = fiy, out.fz[b] = fiz;
+    out.fdx[b] = fdx, out.fdy[b] = fdy, out.fdz[b] = fdz;
+    out.fn[b] = fn, out.ftx[b] = ftx, out.fty[b] = fty, out.ftz[b] = ftz, out.sliding[b] = slide;
+    if (kFast) out.redo[b] = redo;
+  }
 }
 
-// Compiled twice (target_clones): for x86-64 processors with AVX2 and FMA (2013 on), picked at
-// run time, and the baseline. The AVX2/FMA clone is 10-15 % faster here (bench/RESULTS.md);
-// with FMA its round-off differs from the baseline's, so one machine's runs are bitwise
-// reproducible, two kinds of machine agree to round-off.
+}  // namespace
+
 template <bool kTangential, bool kHistory>
-__attribute__((target_clones("arch=x86-64-v3", "default"))) void DemSystem::pair_loop(bool advance_springs) {
-  const double kn = p_.kn, kt = p_.kt, mu = p_.mu, h = dt_;
-  const double cn = p_.m_eff() * p_.zeta_n, ct = p_.m_eff() * p_.zeta_t;
-  const bool clip = p_.clip_normal, lammps_rule = p_.sliding == SlidingRule::Lammps;
+SJ_VECTOR_CLONES void DemSystem::pair_loop(bool advance_springs) {
   double u_normal = 0, u_tangential = 0, slip_loss = 0;
   long sliding = 0;
-  // First the geometry of every listed pair: the touching ones go (in list order) to
-  // touching_, the others end their contact if they had one. No branch on "touching" that the
-  // processor must guess (about a third of the listed pairs do not touch, in no pattern).
+  // Pass 1, over every listed pair: which ones touch (their indices, in list order, go to
+  // touching_.k); the others end their contact if they had one. No branch on "touching" that
+  // the processor must guess (about a third of the listed pairs do not touch, in no pattern).
   const size_t np = pairs_.size();
   if (touching_.size() < np) touching_.resize(np);
+  Touching& t = touching_;
+  int* hit = t.k.data();
   size_t nc = 0;
   for (size_t k = 0; k < np; ++k) {
     const Pair& q = pairs_[k];
     const size_t i = (size_t)q.i, j = (size_t)q.j;
     const Vec3 d = x_[j] - x_[i] + q.offset;
-    const double sigma = 0.5 * (diameter_[i] + diameter_[j]), r2 = d.squaredNorm();
-    const bool touch = r2 < sigma * sigma;
-    Touching& t = touching_[nc];
-    t.k = k, t.d = d, t.r2 = r2, t.sigma = sigma;
+    const double sigma = 0.5 * (diameter_[i] + diameter_[j]);
+    const bool touch = d.squaredNorm() < sigma * sigma;
+    hit[nc] = (int)k;
     nc += touch;
     const int id = initial_id_[k];
     const bool had = (kHistory && spring_[k] != Vec3::Zero()) | (id >= 0 && initial_alive_flag_[(size_t)id]);
     if (!touch & had) {  // open: the contact ends, and the energy of its spring is lost
       if (kHistory) {
-        slip_loss += 0.5 * kt * spring_[k].squaredNorm();
+        slip_loss += 0.5 * p_.kt * spring_[k].squaredNorm();
         spring_[k].setZero();
       }
       if (id >= 0 && initial_alive_flag_[(size_t)id]) initial_alive_flag_[(size_t)id] = 0, --initial_alive_;
     }
   }
-  // Then, in two short passes whose iterations are independent (so the processor overlaps
-  // many contacts; one long pass is bound by the latency of its chain of dependent square
-  // roots, divisions and products): the contact frame and the relative velocities of every
-  // touching pair, then its forces.
-  for (size_t c = 0; c < nc; ++c) {
-    Touching& t = touching_[c];
-    const Pair& q = pairs_[t.k];
-    const size_t i = (size_t)q.i, j = (size_t)q.j;
-    const double r = std::sqrt(t.r2);
-    t.delta = t.sigma - r;
-    t.n = t.d * (1 / r);
-    const double ri = 0.5 * diameter_[i], rj = 0.5 * diameter_[j];
-    Vec3 vrel = vp_[i] - vp_[j];
-    if (kTangential) vrel += (ri * wp_[i] + rj * wp_[j]).cross(t.n);
-    t.vn = vrel.dot(t.n);  // d(delta)/dt
-    if (kTangential) t.vt = vrel - t.vn * t.n;
-    if (kHistory && advance_springs) {  // the tangential displacement of this step, from the half-step velocities
-      const Vec3 vh = v_[i] - v_[j] + (ri * w_[i] + rj * w_[j]).cross(t.n);
-      t.ds = h * (vh - vh.dot(t.n) * t.n);
-    }
-  }
-  // The forces, sorted by i as the list is: sphere i's force, torque and their dissipative
-  // parts are summed locally over the run of its pairs, then stored once.
-  size_t c = 0;
-  while (c < nc) {
-    const size_t i = (size_t)pairs_[touching_[c].k].i;
-    const double ri = 0.5 * diameter_[i];
-    Vec3 f_i = Vec3::Zero(), fd_i = Vec3::Zero(), t_i = Vec3::Zero(), td_i = Vec3::Zero();
-    for (; c < nc && (size_t)pairs_[touching_[c].k].i == i; ++c) {
-      Touching& t = touching_[c];
-      const size_t k = t.k;
-      const size_t j = (size_t)pairs_[k].j;
-      const double rj = 0.5 * diameter_[j];
-      const Vec3& n = t.n;
-      const double delta = t.delta, vn = t.vn;
-      const double fspring = kn * delta;
-      double fn = fspring + cn * vn;
-      if (clip && fn < 0) fn = 0;
-      u_normal += 0.5 * fspring * delta;
-      Vec3 fi = -fn * n;
-      Vec3 fdi = (fspring - fn) * n;  // the non-spring part: dashpot (and the clip)
-      Vec3 ft = Vec3::Zero(), s = Vec3::Zero();
-      bool slide = false;
+  // Pass 2, block by block: the contacts' inputs gathered, the contact law in vector lanes
+  // (contact_law), then its forces and torques added to the spheres. The list is sorted by i:
+  // sphere i's sums are kept locally over the run of its contacts (across blocks too) and
+  // stored once.
+  const Law law{p_.kn, p_.kt, p_.mu, dt_, p_.m_eff() * p_.zeta_n, p_.m_eff() * p_.zeta_t, p_.clip_normal};
+  const bool lammps_rule = p_.sliding == SlidingRule::Lammps;
+  BlockIn in, in_redo;
+  BlockOut out, out_redo;
+  size_t redo[kBlock];
+  size_t cur = (size_t)-1;
+  Vec3 f_i = Vec3::Zero(), fd_i = Vec3::Zero(), t_i = Vec3::Zero(), td_i = Vec3::Zero();
+  for (size_t c0 = 0; c0 < nc; c0 += kBlock) {
+    const size_t m = std::min(kBlock, nc - c0);
+    for (size_t b = 0; b < m; ++b) {
+      const Pair& q = pairs_[(size_t)hit[c0 + b]];
+      const size_t i = (size_t)q.i, j = (size_t)q.j;
+      const Vec3 d = x_[j] - x_[i] + q.offset, dv = vp_[i] - vp_[j];
+      const double ri = 0.5 * diameter_[i], rj = 0.5 * diameter_[j];
+      in.dx[b] = d[0], in.dy[b] = d[1], in.dz[b] = d[2], in.sigma[b] = ri + rj, in.ri[b] = ri, in.rj[b] = rj;
+      in.vx[b] = dv[0], in.vy[b] = dv[1], in.vz[b] = dv[2];
       if (kTangential) {
-        const Vec3& vt = t.vt;
-        Vec3 s_start = Vec3::Zero(), ds = Vec3::Zero();
-        if (kHistory) {
-          s = spring_[k];
-          if (advance_springs) {
-            // Rigid rotation into the current tangent plane (length kept: no energy change),
-            // then the tangential displacement of this step.
-            const double s2 = s.squaredNorm();
-            if (s2 > 0) {
-              const double sn = s.dot(n);
-              if (sn * sn < (1 - 1e-6) * s2) {
-                s = (s - sn * n) * keep_length_factor(sn, s2);
-              } else {
-                // A spring (almost) along the normal has no tangential direction to keep: a
-                // round-off spring of a head-on contact (|s| ~ 1e-22). It is dropped, its
-                // energy counted as lost (the balance stays closed).
-                slip_loss += 0.5 * kt * s2;
-                s.setZero();
-              }
-            }
-            s_start = s;
-            ds = t.ds;
-            s += ds;
-          }
-          ft = -kt * s - ct * vt;
-        } else {
-          ft = -ct * vt;
-        }
-        const double limit = mu * std::abs(fn), f2 = ft.squaredNorm();
-        if (f2 > limit * limit) {
-          slide = true;
-          ft *= limit / std::sqrt(f2);
-          // The spring after a slip (SlidingRule), then what sliding dissipated: the work done
-          // on the spring over the step, kt (s_start + s_end)/2 . ds (the trapezoid that
-          // Verlet's kinetic energy registers), minus the change of its energy (zero for a
-          // stuck step; negative when the LAMMPS rule stores energy taken from the dashpot).
-          if (kHistory) {
-            bool reset = false;
-            if (lammps_rule) {
-              // LAMMPS gran/hooke/history: the spring is set so that spring and dashpot
-              // together give the Coulomb force, -(kt s + m_eff zeta_t v_t) = F_t; a contact
-              // with no spring at all slides without a tangential force.
-              if (s == Vec3::Zero())
-                ft.setZero();
-              else
-                s = -(ft + ct * vt) / kt;
-              reset = true;
-            } else {
-              // Capped: the spring is rescaled to the Coulomb limit (kt |s| <= mu |F_n|);
-              // below the limit (the dashpot made the excess) it is kept.
-              const double s2 = s.squaredNorm(), smax = limit / kt;
-              if (s2 > smax * smax) s *= smax / std::sqrt(s2), reset = true;
-            }
-            if (reset)
-              slip_loss += kt * (0.5 * (s_start + s).dot(ds) - 0.5 * (s.squaredNorm() - s_start.squaredNorm()));
-          }
-        }
-        Vec3 fdt = ft;  // the non-spring part of the tangential force
-        if (kHistory) {
-          spring_[k] = s;
-          u_tangential += 0.5 * kt * s.squaredNorm();
-          fdt += kt * s;
-        }
-        fi += ft;
-        fdi += fdt;
-        const Vec3 nxf = n.cross(ft), nxfd = n.cross(fdt);
-        t_i += ri * nxf;
-        torque_[j] += rj * nxf;
-        td_i += ri * nxfd;
-        td_[j] += rj * nxfd;
+        const Vec3 a = ri * wp_[i] + rj * wp_[j];
+        in.ax[b] = a[0], in.ay[b] = a[1], in.az[b] = a[2];
       }
-      f_i += fi;
-      f_[j] -= fi;
-      fd_i += fdi;
-      fd_[j] -= fdi;
-      sliding += slide;
-      // Kept for measure() and contacts(), which build the stress and the contact list from
-      // it when asked (not every step).
-      t.fn = fn, t.ft = ft, t.sliding = slide;
+      if (kHistory) {
+        const Vec3& s = spring_[(size_t)hit[c0 + b]];
+        in.sx[b] = s[0], in.sy[b] = s[1], in.sz[b] = s[2];
+        if (advance_springs) {
+          const Vec3 u = v_[i] - v_[j], a = ri * w_[i] + rj * w_[j];
+          in.ux[b] = u[0], in.uy[b] = u[1], in.uz[b] = u[2], in.bx[b] = a[0], in.by[b] = a[1], in.bz[b] = a[2];
+        }
+      }
     }
-    f_[i] += f_i;
-    fd_[i] += fd_i;
-    if (kTangential) torque_[i] += t_i, td_[i] += td_i;
+    // The fast law for all, the full law for the contacts it leaves (sliding, a large turn).
+    auto law_of = [&](auto fast, const BlockIn& i_, size_t m_, BlockOut& o_) {
+      constexpr bool kFast = decltype(fast)::value;
+      if (!advance_springs)
+        contact_law<kTangential, kHistory, false, false, kFast>(law, i_, m_, o_);
+      else if (kHistory && lammps_rule)
+        contact_law<kTangential, kHistory, true, true, kFast>(law, i_, m_, o_);
+      else
+        contact_law<kTangential, kHistory, true, false, kFast>(law, i_, m_, o_);
+    };
+    if (kTangential) {
+      law_of(std::true_type{}, in, m, out);
+      size_t nr = 0;
+      for (size_t b = 0; b < m; ++b) redo[nr] = b, nr += out.redo[b] != 0;
+      if (nr > 0) {
+        for (size_t r = 0; r < nr; ++r) copy_row(kInRows, in, redo[r], in_redo, r);
+        law_of(std::false_type{}, in_redo, nr, out_redo);
+        for (size_t r = 0; r < nr; ++r) copy_row(kOutRows, out_redo, r, out, redo[r]);
+      }
+    } else {
+      law_of(std::false_type{}, in, m, out);
+    }
+    for (size_t b = 0; b < m; ++b) {
+      const size_t k = (size_t)hit[c0 + b];
+      const size_t i = (size_t)pairs_[k].i, j = (size_t)pairs_[k].j;
+      if (i != cur) {
+        if (cur != (size_t)-1) {
+          f_[cur] += f_i, fd_[cur] += fd_i;
+          if (kTangential) torque_[cur] += t_i, td_[cur] += td_i;
+        }
+        cur = i, f_i.setZero(), fd_i.setZero(), t_i.setZero(), td_i.setZero();
+      }
+      const Vec3 fi(out.fx[b], out.fy[b], out.fz[b]), fdi(out.fdx[b], out.fdy[b], out.fdz[b]);
+      f_i += fi, f_[j] -= fi;
+      fd_i += fdi, fd_[j] -= fdi;
+      if (kTangential) {
+        t_i += Vec3(out.tix[b], out.tiy[b], out.tiz[b]), torque_[j] += Vec3(out.tjx[b], out.tjy[b], out.tjz[b]);
+        td_i += Vec3(out.dix[b], out.diy[b], out.diz[b]), td_[j] += Vec3(out.djx[b], out.djy[b], out.djz[b]);
+      }
+      if (kHistory) spring_[k] = Vec3(out.sx[b], out.sy[b], out.sz[b]);
+      u_normal += out.u_normal[b], u_tangential += out.u_tangential[b], slip_loss += out.loss[b];
+      sliding += out.sliding[b] != 0;
+    }
+    std::copy_n(out.fn, m, &t.fn[c0]), std::copy_n(out.sliding, m, &t.sliding[c0]);
+    std::copy_n(out.ftx, m, &t.ftx[c0]), std::copy_n(out.fty, m, &t.fty[c0]), std::copy_n(out.ftz, m, &t.ftz[c0]);
+  }
+  if (cur != (size_t)-1) {
+    f_[cur] += f_i, fd_[cur] += fd_i;
+    if (kTangential) torque_[cur] += t_i, td_[cur] += td_i;
   }
   u_normal_ += u_normal, u_tangential_ += u_tangential, slip_loss_ += slip_loss, sliding_ += sliding;
   touching_count_ = nc;
@@ -393,12 +550,16 @@ void DemSystem::evaluate(bool advance_springs) {
   u_normal_ = u_tangential_ = slip_loss_ = 0;
   sliding_ = 0;
   contacts_stale_ = true;
+  // What the model does not have stays zero: the solvent's force without solvent, torques
+  // without tangential forces.
+  const bool solvent = p_.eta > 0, rotation = p_.tangential();
   for (size_t i = 0; i < n; ++i) {
-    fs_[i] = -p_.eta * vp_[i];
-    f_[i] = fs_[i];
+    if (solvent)
+      fs_[i] = -p_.eta * vp_[i], f_[i] = fs_[i];
+    else
+      f_[i].setZero();
     fd_[i].setZero();
-    torque_[i].setZero();
-    td_[i].setZero();
+    if (rotation) torque_[i].setZero(), td_[i].setZero();
   }
   if (!p_.tangential())
     pair_loop<false, false>(advance_springs);
@@ -411,46 +572,50 @@ void DemSystem::evaluate(bool advance_springs) {
 void DemSystem::step() {
   const size_t n = x_.size();
   const double h = dt_, half = 0.5 * dt_, inv_m = 1 / p_.mass;
-  const bool rotation = p_.tangential();
-  v_old_ = v_, w_old_ = w_;
+  const bool rotation = p_.tangential(), solvent = p_.eta > 0;
   fd_.swap(fd_old_), td_.swap(td_old_), fs_.swap(fs_old_);
+  double umax2 = 0;  // largest displacement since the list was built, squared
   for (size_t i = 0; i < n; ++i) {
     const Vec3 a = f_[i] * inv_m;
+    v_old_[i] = v_[i];
     v_[i] += half * a;
     x_[i] += h * v_[i];
     vp_[i] = v_[i] + half * a;
+    umax2 = std::max(umax2, (x_[i] - x_ref_[i]).squaredNorm());
     if (rotation) {
       const Vec3 alpha = torque_[i] * inv_inertia_[i];
+      w_old_[i] = w_[i];
       w_[i] += half * alpha;
       wp_[i] = w_[i] + half * alpha;
     }
   }
-  maybe_rebuild();
+  maybe_rebuild(umax2);
   evaluate(true);
   // Velocity Verlet changes the kinetic energy by exactly (dt/2) sum (F(t) + F(t+dt)).vbar,
   // vbar the mean of the velocities at both ends (the same for torques): the part of that
   // done by the dashpots, the clip and the solvent is the work they dissipated.
-  double damping = 0, solvent = 0;
+  // The kinetic energies (sum v^2, sum I w^2) for the balance, in the same pass.
+  double damping = 0, solvent_work = 0, ke = 0, rot = 0;
   for (size_t i = 0; i < n; ++i) {
     v_[i] += half * inv_m * f_[i];
     const Vec3 vbar = 0.5 * (v_old_[i] + v_[i]);
     damping -= (fd_old_[i] + fd_[i]).dot(vbar);
-    solvent -= (fs_old_[i] + fs_[i]).dot(vbar);
+    if (solvent) solvent_work -= (fs_old_[i] + fs_[i]).dot(vbar);
+    ke += v_[i].squaredNorm();
     if (rotation) {
       w_[i] += half * inv_inertia_[i] * torque_[i];
       damping -= (td_old_[i] + td_[i]).dot(0.5 * (w_old_[i] + w_[i]));
+      rot += w_[i].squaredNorm() / inv_inertia_[i];
     }
   }
   work_.damping += half * damping;
-  work_.solvent += half * solvent;
+  work_.solvent += half * solvent_work;
   work_.sliding += slip_loss_;
   ++steps_;
-  track_balance();
+  track_balance(ke, rot);
 }
 
-void DemSystem::track_balance() {
-  double ke = 0, rot = 0;
-  for (size_t i = 0; i < x_.size(); ++i) ke += v_[i].squaredNorm(), rot += w_[i].squaredNorm() / inv_inertia_[i];
+void DemSystem::track_balance(double ke, double rot) {
   const double e = 0.5 * p_.mass * ke + 0.5 * rot + u_normal_ + u_tangential_;
   const double err = std::abs(e + work_.total() - e0_);
   if (!std::isfinite(err))
@@ -475,10 +640,12 @@ DemMeasures DemSystem::measure() const {
   m.stress_kinetic /= vol;
   // The contact virial sum F_i d^T over the touching pairs of the last force evaluation.
   Mat3 virial = Mat3::Zero();
+  const Touching& t = touching_;
   for (size_t c = 0; c < touching_count_; ++c) {
-    const Touching& t = touching_[c];
-    const Vec3 f = -t.fn * t.d / std::sqrt(t.r2) + t.ft;
-    virial += f * t.d.transpose();
+    const Pair& q = pairs_[(size_t)t.k[c]];
+    const Vec3 d = x_[(size_t)q.j] - x_[(size_t)q.i] + q.offset;
+    const Vec3 f = -t.fn[c] * d / d.norm() + Vec3(t.ftx[c], t.fty[c], t.ftz[c]);
+    virial += f * d.transpose();
   }
   m.stress_contact = virial / vol;
   m.pressure = -(m.stress_contact + m.stress_kinetic).trace() / 3;
@@ -492,11 +659,14 @@ DemMeasures DemSystem::measure() const {
 const std::vector<DemContact>& DemSystem::contacts() const {
   if (contacts_stale_) {
     contacts_.clear();
+    const Touching& t = touching_;
     for (size_t c = 0; c < touching_count_; ++c) {
-      const Touching& t = touching_[c];
-      const Pair& q = pairs_[t.k];
-      const Vec3 s = spring_.empty() ? Vec3::Zero() : spring_[t.k];
-      contacts_.push_back({q.i, q.j, q.shift, t.sigma - std::sqrt(t.r2), t.fn, t.ft, s, t.sliding});
+      const Pair& q = pairs_[(size_t)t.k[c]];
+      const Vec3 s = spring_.empty() ? Vec3::Zero() : spring_[(size_t)t.k[c]];
+      const double r = (x_[(size_t)q.j] - x_[(size_t)q.i] + q.offset).norm();
+      const double sigma = 0.5 * (diameter_[(size_t)q.i] + diameter_[(size_t)q.j]);
+      contacts_.push_back({q.i, q.j, q.shift, sigma - r, t.fn[c],
+                           Vec3(t.ftx[c], t.fty[c], t.ftz[c]), s, t.sliding[c] != 0});
     }
     contacts_stale_ = false;
   }

@@ -208,11 +208,11 @@ class DemSystem {
     Vec3 offset;
   };
   void build_list();
-  void maybe_rebuild();
+  void maybe_rebuild(double max_displacement2);
   void evaluate(bool advance_springs);
   template <bool kTangential, bool kHistory>
   void pair_loop(bool advance_springs);
-  void track_balance();
+  void track_balance(double sum_v2, double sum_iw2);  // the energy balance, from sum v^2 and sum I w^2
 
   Box box_;
   Positions x_, v_, w_, f_, torque_, vp_, wp_, x_ref_, v_old_, w_old_;
@@ -229,20 +229,19 @@ class DemSystem {
   long initial_total_ = 0, initial_alive_ = 0, peak_springs_ = 0;
   mutable std::vector<DemContact> contacts_;  // a cache of the touching pairs
   mutable bool contacts_stale_ = true;
-  struct Touching {  // a listed pair in contact at the last force evaluation
-    size_t k;        // index into pairs_
-    Vec3 d;          // r_j - r_i + image
-    double r2, sigma;
-    Vec3 n;          // d / |d|
-    double delta;    // overlap
-    double vn;       // normal relative velocity (predicted), d(delta)/dt
-    Vec3 vt;         // tangential relative velocity of the contact points (predicted)
-    Vec3 ds;         // tangential displacement of this step (half-step velocities)
-    double fn;       // normal force
-    Vec3 ft;         // tangential force on i
-    bool sliding;
+  // The listed pairs in contact at the last force evaluation and their forces, one array per
+  // quantity; the first touching_count_ entries are this step's, in list order (sorted by i).
+  // (Their geometry is recomputed from the positions when asked: they do not move between
+  // an evaluation and the next step.)
+  struct Touching {
+    std::vector<int> k;                         // index into pairs_
+    std::vector<double> fn;                     // normal force
+    std::vector<double> ftx, fty, ftz;          // tangential force on i
+    std::vector<double> sliding;                // 1 at the Coulomb limit this step, else 0
+    size_t size() const { return k.size(); }
+    void resize(size_t n);
   };
-  std::vector<Touching> touching_;  // the first touching_count_ are this step's
+  Touching touching_;
   size_t touching_count_ = 0;
   // From the last force evaluation.
   double u_normal_ = 0, u_tangential_ = 0, slip_loss_ = 0;

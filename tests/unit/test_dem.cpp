@@ -148,6 +148,50 @@ TEST(Dem, UndampedEnergyIsConservedAndTheDriftFallsAsDtSquared) {
   EXPECT_LT(coarse_t / fine_t, 5.0) << coarse_t << " " << fine_t;
 }
 
+// A grazing contact whose normal turns by 0.02-0.04 rad per step: its spring is rotated with the
+// exact length factor (the pair loop's full law; the fast law's series holds below 0.01 rad)
+// and stays in the tangent plane, and the energy balance closes and converges. (At first
+// order: the contact opens with its spring loaded, and near the opening mu F_n -> 0 makes it
+// slide, as in bench/bench-dem.sh's sliding packings.)
+TEST(Dem, ASpringWhoseNormalTurnsFastStaysTangentAndTheBalanceConverges) {
+  DemParams p;
+  p.kn = p.kt = 500, p.mu = 100;
+  struct Run {
+    double balance, max_spring, max_turn;
+  };
+  auto run = [&](double dt) {
+    // B passes A at speed 40 along x, 0.95 off its centre in y: the contact closes and opens
+    // again while the normal turns by ~0.6 rad.
+    const Box box = Box::cubic(20);
+    DemSystem s(box, {Vec3(10, 10, 10), Vec3(9, 10.95, 10)}, {1.0, 1.0}, p, dt);
+    s.set_velocities({Vec3(0, 0, 0), Vec3(40, 0, 0)});
+    s.set_balance_limit(1);
+    Run r{0, 0, 0};
+    Vec3 last_n = Vec3::Zero();
+    for (int k = 0; k < (int)std::lround(0.1 / dt); ++k) {
+      s.step();
+      if (s.contacts().empty()) {
+        last_n.setZero();
+        continue;
+      }
+      const Vec3 n = (s.positions()[1] - s.positions()[0]).normalized();
+      if (last_n != Vec3::Zero()) r.max_turn = std::max(r.max_turn, std::acos(std::min(1.0, n.dot(last_n))));
+      last_n = n;
+      const Vec3& spring = s.contacts()[0].spring;
+      EXPECT_LT(std::abs(spring.dot(n)), 1e-12 * std::max(1.0, spring.norm())) << "the spring left the tangent plane";
+      r.max_spring = std::max(r.max_spring, spring.norm());
+    }
+    r.balance = s.max_balance_error() / s.initial_energy();
+    return r;
+  };
+  const Run coarse = run(1e-3), fine = run(5e-4);
+  EXPECT_GT(fine.max_turn, 0.015);  // every step of both runs takes the full law
+  EXPECT_GT(coarse.max_spring, 0.1);
+  EXPECT_LT(coarse.balance, 1.6e-3);  // 1.39e-3; 2.1e-3 without the length factor of a large turn
+  EXPECT_GT(coarse.balance / fine.balance, 1.7) << coarse.balance << " " << fine.balance;
+  EXPECT_LT(coarse.balance / fine.balance, 5.0) << coarse.balance << " " << fine.balance;
+}
+
 TEST(Dem, DampedEnergyBalanceIsSecondOrderToo) {
   const Packing gas = random_packing(64, 0.55, 11);
   DemParams p;
