@@ -172,6 +172,7 @@ void DemSystem::build_list() {
   // contact (it moved beyond the skin), so its spring was already zero.
   std::vector<Vec3> spring(p_.history() ? next.size() : 0, Vec3::Zero());
   std::vector<int> initial(next.size(), -1);
+  std::vector<int> moved(pairs_.size(), -1);  // old index -> new index
   size_t a = 0;
   for (size_t b = 0; b < next.size(); ++b) {
     while (a < pairs_.size() &&
@@ -180,8 +181,14 @@ void DemSystem::build_list() {
     if (a < pairs_.size() && pairs_[a].i == next[b].i && pairs_[a].j == next[b].j && pairs_[a].shift == next[b].shift) {
       if (!spring.empty() && !spring_.empty()) spring[b] = spring_[a];
       if (!initial_id_.empty()) initial[b] = initial_id_[a];
+      moved[a] = (int)b;
     }
   }
+  // The touching pairs of the last evaluation keep their place in the new list (in order).
+  size_t kept = 0;
+  for (int k : last_touching_)
+    if (moved[(size_t)k] >= 0) last_touching_[kept++] = moved[(size_t)k];
+  last_touching_.resize(kept);
   pairs_ = std::move(next);
   spring_ = std::move(spring);
   initial_id_ = std::move(initial);
@@ -432,8 +439,8 @@ SJ_VECTOR_CLONES void DemSystem::pair_loop(bool advance_springs) {
   double u_normal = 0, u_tangential = 0, slip_loss = 0;
   long sliding = 0;
   // Pass 1, over every listed pair: which ones touch (their indices, in list order, go to
-  // touching_.k); the others end their contact if they had one. No branch on "touching" that
-  // the processor must guess (about a third of the listed pairs do not touch, in no pattern).
+  // touching_.k). No branch on "touching" that the processor must guess (about a third of the
+  // listed pairs do not touch, in no pattern).
   const size_t np = pairs_.size();
   if (touching_.size() < np) touching_.resize(np);
   Touching& t = touching_;
@@ -447,16 +454,23 @@ SJ_VECTOR_CLONES void DemSystem::pair_loop(bool advance_springs) {
     const bool touch = d.squaredNorm() < sigma * sigma;
     hit[nc] = (int)k;
     nc += touch;
-    const int id = initial_id_[k];
-    const bool had = (kHistory && spring_[k] != Vec3::Zero()) | (id >= 0 && initial_alive_flag_[(size_t)id]);
-    if (!touch & had) {  // open: the contact ends, and the energy of its spring is lost
-      if (kHistory) {
-        slip_loss += 0.5 * p_.kt * spring_[k].squaredNorm();
-        spring_[k].setZero();
-      }
-      if (id >= 0 && initial_alive_flag_[(size_t)id]) initial_alive_flag_[(size_t)id] = 0, --initial_alive_;
-    }
   }
+  // The contacts that opened since the last evaluation (touching then, not now; both lists
+  // are sorted): the energy of a spring is lost, and an initial contact is counted as open.
+  // (Only a pair that touched can hold a spring or be a surviving initial contact, so the
+  // pairs that did not touch need no look at their state.)
+  size_t now = 0;
+  for (int k : last_touching_) {
+    while (now < nc && hit[now] < k) ++now;
+    if (now < nc && hit[now] == k) continue;
+    if (kHistory) {
+      slip_loss += 0.5 * p_.kt * spring_[(size_t)k].squaredNorm();
+      spring_[(size_t)k].setZero();
+    }
+    const int id = initial_id_[(size_t)k];
+    if (id >= 0 && initial_alive_flag_[(size_t)id]) initial_alive_flag_[(size_t)id] = 0, --initial_alive_;
+  }
+  last_touching_.assign(hit, hit + nc);
   // Pass 2, block by block: the contacts' inputs gathered, the contact law in vector lanes
   // (contact_law), then its forces and torques added to the spheres. The list is sorted by i:
   // sphere i's sums are kept locally over the run of its contacts (across blocks too) and

@@ -242,6 +242,7 @@ class DemSystem {
     void resize(size_t n);
   };
   Touching touching_;
+  std::vector<int> last_touching_;  // the touching pairs of the last evaluation (sorted)
   size_t touching_count_ = 0;
   // From the last force evaluation.
   double u_normal_ = 0, u_tangential_ = 0, slip_loss_ = 0;
