@@ -5,6 +5,7 @@
 #include "simd.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -38,6 +39,31 @@ double spectral_radius(double w2, double c, double h) {
     m(0, col) = x1, m(1, col) = vh + 0.5 * h * a1, m(2, col) = a1;
   }
   return m.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+// A spatial order of the spheres: cells about one diameter wide, visited in Morton (Z) order,
+// so that the spheres a sphere touches are mostly near it in the arrays (6 % faster pair
+// loop at N = 2000 than a random order, bench/RESULTS.md "Session 11"). Stable: spheres in
+// one cell keep their order.
+std::vector<int> spatial_order(const Box& box, const Positions& x, double cell) {
+  const Vec3 widths = box.perpendicular_widths();
+  int cells[3];
+  for (int a = 0; a < 3; ++a) cells[a] = std::max(1, std::min(1024, (int)(widths[a] / cell)));
+  std::vector<uint32_t> key(x.size());
+  for (size_t i = 0; i < x.size(); ++i) {
+    Vec3 f = box.fractional(x[i]);
+    uint32_t k = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double u = f[a] - std::floor(f[a]);
+      const uint32_t c = (uint32_t)std::min(cells[a] - 1, (int)(u * cells[a]));
+      for (int bit = 0; bit < 10; ++bit) k |= ((c >> bit) & 1u) << (3 * bit + a);
+    }
+    key[i] = k;
+  }
+  std::vector<int> order(x.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = (int)i;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[(size_t)a] < key[(size_t)b]; });
+  return order;
 }
 
 }  // namespace
@@ -130,10 +156,13 @@ int max_coordination(const Box& box, const Positions& x, const std::vector<doubl
 
 DemSystem::DemSystem(const Box& box, Positions x, std::vector<double> diameter, const DemParams& params, double dt,
                      double skin)
-    : box_(box), x_(std::move(x)), diameter_(std::move(diameter)), p_(params), dt_(dt), skin_(skin) {
+    : box_(box), p_(params), dt_(dt), skin_(skin) {
   check_params(p_);
-  const size_t n = x_.size();
-  if (n == 0 || diameter_.size() != n) throw InternalError("DemSystem: diameters and positions differ in size");
+  const size_t n = x.size();
+  if (n == 0 || diameter.size() != n) throw InternalError("DemSystem: diameters and positions differ in size");
+  order_ = spatial_order(box_, x, *std::max_element(diameter.begin(), diameter.end()));
+  x_.resize(n), diameter_.resize(n);
+  for (size_t a = 0; a < n; ++a) x_[a] = x[(size_t)order_[a]], diameter_[a] = diameter[(size_t)order_[a]];
   if (!(dt_ > 0) || !std::isfinite(dt_)) throw InternalError("DemSystem: the time step must be positive");
   rc_ = *std::max_element(diameter_.begin(), diameter_.end());
   if (box_.perpendicular_widths().minCoeff() <= rc_)
@@ -150,8 +179,12 @@ void DemSystem::set_velocities(const Positions& v, const Positions& omega) {
   const size_t n = x_.size();
   if (v.size() != n || (!omega.empty() && omega.size() != n))
     throw InternalError("DemSystem: velocities do not match the particles");
-  v_ = vp_ = v;
-  w_ = wp_ = omega.empty() || !p_.tangential() ? Positions(n, Vec3::Zero()) : omega;
+  for (size_t a = 0; a < n; ++a) v_[a] = v[(size_t)order_[a]];
+  vp_ = v_;
+  w_.assign(n, Vec3::Zero());
+  if (!omega.empty() && p_.tangential())
+    for (size_t a = 0; a < n; ++a) w_[a] = omega[(size_t)order_[a]];
+  wp_ = w_;
   for (Vec3& s : spring_) s.setZero();
   work_ = DemWork{};
   evaluate(false);
@@ -670,6 +703,18 @@ DemMeasures DemSystem::measure() const {
   return m;
 }
 
+Positions DemSystem::in_caller_order(const Positions& internal) const {
+  Positions out(internal.size());
+  for (size_t a = 0; a < internal.size(); ++a) out[(size_t)order_[a]] = internal[a];
+  return out;
+}
+
+std::vector<double> DemSystem::diameter() const {
+  std::vector<double> out(diameter_.size());
+  for (size_t a = 0; a < diameter_.size(); ++a) out[(size_t)order_[a]] = diameter_[a];
+  return out;
+}
+
 const std::vector<DemContact>& DemSystem::contacts() const {
   if (contacts_stale_) {
     contacts_.clear();
@@ -679,9 +724,19 @@ const std::vector<DemContact>& DemSystem::contacts() const {
       const Vec3 s = spring_.empty() ? Vec3::Zero() : spring_[(size_t)t.k[c]];
       const double r = (x_[(size_t)q.j] - x_[(size_t)q.i] + q.offset).norm();
       const double sigma = 0.5 * (diameter_[(size_t)q.i] + diameter_[(size_t)q.j]);
-      contacts_.push_back({q.i, q.j, q.shift, sigma - r, t.fn[c],
-                           Vec3(t.ftx[c], t.fty[c], t.ftz[c]), s, t.sliding[c] != 0});
+      DemContact dc{order_[(size_t)q.i], order_[(size_t)q.j], q.shift, sigma - r, t.fn[c],
+                    Vec3(t.ftx[c], t.fty[c], t.ftz[c]), s, t.sliding[c] != 0};
+      if (dc.i > dc.j) {  // seen from the other sphere: its image of i, the force on it
+        std::swap(dc.i, dc.j);
+        dc.shift = Int3(-dc.shift[0], -dc.shift[1], -dc.shift[2]);
+        dc.tangential_force = -dc.tangential_force;
+        dc.spring = -dc.spring;
+      }
+      contacts_.push_back(dc);
     }
+    std::sort(contacts_.begin(), contacts_.end(), [](const DemContact& a, const DemContact& b) {
+      return pair_less(a.i, a.j, a.shift, b.i, b.j, b.shift);
+    });
     contacts_stale_ = false;
   }
   return contacts_;

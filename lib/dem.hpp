@@ -167,11 +167,13 @@ class DemSystem {
   // Throws DataError when a sphere would reach its own periodic image.
   void grow(double factor);
 
-  const Positions& positions() const { return x_; }
-  const Positions& velocities() const { return v_; }
-  const Positions& angular_velocities() const { return w_; }  // all zero without friction
+  // The spheres in the caller's order (internally they are kept in a spatial order, so that
+  // a sphere's neighbours are near it in memory: copies, not references).
+  Positions positions() const { return in_caller_order(x_); }
+  Positions velocities() const { return in_caller_order(v_); }
+  Positions angular_velocities() const { return in_caller_order(w_); }  // all zero without friction
   const Box& box() const { return box_; }
-  const std::vector<double>& diameter() const { return diameter_; }
+  std::vector<double> diameter() const;
   const DemParams& params() const { return p_; }
   double dt() const { return dt_; }
   long steps() const { return steps_; }
@@ -179,7 +181,7 @@ class DemSystem {
 
   DemMeasures measure() const;
   const DemWork& dissipated() const { return work_; }
-  const std::vector<DemContact>& contacts() const;  // built when asked
+  const std::vector<DemContact>& contacts() const;  // built when asked; i < j, sorted
   Vec3 momentum() const;
 
   // Energy balance: the energy at the start, and max_t |E(t) + W(t) - E(0)| (absolute) with
@@ -207,6 +209,7 @@ class DemSystem {
     Int3 shift;
     Vec3 offset;
   };
+  Positions in_caller_order(const Positions& internal) const;
   void build_list();
   void maybe_rebuild(double max_displacement2);
   void evaluate(bool advance_springs);
@@ -215,6 +218,7 @@ class DemSystem {
   void track_balance(double sum_v2, double sum_iw2);  // the energy balance, from sum v^2 and sum I w^2
 
   Box box_;
+  std::vector<int> order_;  // internal index -> the caller's (cells in Morton order)
   Positions x_, v_, w_, f_, torque_, vp_, wp_, x_ref_, v_old_, w_old_;
   Positions fd_, td_, fs_, fd_old_, td_old_, fs_old_;  // dissipative forces, torques, solvent
   std::vector<double> diameter_, inv_inertia_;
