@@ -169,6 +169,7 @@ DemSystem::DemSystem(const Box& box, Positions x, std::vector<double> diameter, 
     throw DataError("", "the box is narrower than a sphere diameter (a sphere would touch its own image)");
   inv_inertia_.resize(n);
   for (size_t i = 0; i < n; ++i) inv_inertia_[i] = 10 / (p_.mass * diameter_[i] * diameter_[i]);
+  expand_inertia();
   const Positions zero(n, Vec3::Zero());
   v_ = w_ = f_ = torque_ = vp_ = wp_ = fd_ = td_ = fs_ = fd_old_ = td_old_ = fs_old_ = v_old_ = w_old_ = zero;
   build_list();
@@ -241,6 +242,7 @@ void DemSystem::grow(double factor) {
   const double before = measure().energy();
   for (double& d : diameter_) d *= factor;
   for (double& g : inv_inertia_) g /= factor * factor;
+  expand_inertia();
   rc_ *= factor;
   if (box_.perpendicular_widths().minCoeff() <= rc_)
     throw DataError("", "grown to a diameter wider than the box (a sphere would touch its own image)");
@@ -616,50 +618,112 @@ void DemSystem::evaluate(bool advance_springs) {
     pair_loop<true, true>(advance_springs);
 }
 
+namespace {
+
+// The integrator's passes over the flat arrays (three numbers per sphere, m = 3N), in vector
+// lanes. Element by element the arithmetic is the scalar one; the sums keep four partial sums
+// in a fixed order, so every clone gives the same bits.
+
+// First half kick and drift: v += (h/2) a, x += h v, and the predicted velocity v + (h/2) a
+// for the velocity-dependent forces; v(t) kept for the dissipated work. (Rotation: the same
+// without the drift, scale = 1/I per component.)
+SJ_VECTOR_CLONES void kick_drift(size_t m, double h, double half, double inv_m, const double* f, double* v,
+                                 double* v_old, double* x, double* vp) {
+#pragma omp simd
+  for (size_t k = 0; k < m; ++k) {
+    const double a = f[k] * inv_m;
+    v_old[k] = v[k];
+    const double vk = v[k] + half * a;
+    v[k] = vk;
+    x[k] += h * vk;
+    vp[k] = vk + half * a;
+  }
+}
+SJ_VECTOR_CLONES void kick_rotation(size_t m, double half, const double* torque, const double* inv_i, double* w,
+                                    double* w_old, double* wp) {
+#pragma omp simd
+  for (size_t k = 0; k < m; ++k) {
+    const double alpha = torque[k] * inv_i[k];
+    w_old[k] = w[k];
+    const double wk = w[k] + half * alpha;
+    w[k] = wk;
+    wp[k] = wk + half * alpha;
+  }
+}
+// Largest squared displacement of a sphere since x_ref.
+SJ_VECTOR_CLONES double max_displacement2(size_t n, const double* x, const double* x_ref) {
+  double umax2 = 0;
+#pragma omp simd reduction(max : umax2)
+  for (size_t i = 0; i < n; ++i) {
+    const double dx = x[3 * i] - x_ref[3 * i], dy = x[3 * i + 1] - x_ref[3 * i + 1], dz = x[3 * i + 2] - x_ref[3 * i + 2];
+    umax2 = std::max(umax2, dx * dx + dy * dy + dz * dz);
+  }
+  return umax2;
+}
+// Second half kick, v += scale f (scale = h/2m, or (h/2)/I per component), with the sums of
+// the balance: sum (g_old + g) . (v_old + v) / 2 (g the non-spring force: dissipated work) and
+// sum weight v^2 (weight 1, or I per component).
+struct KickSums {
+  double work = 0, square = 0;
+};
+template <bool kPerComponent>
+SJ_VECTOR_CLONES KickSums second_kick(size_t m, double scale0, const double* scale, const double* weight,
+                                      const double* f, double* v, const double* v_old, const double* g,
+                                      const double* g_old) {
+  Lanes4 work = {0, 0, 0, 0}, square = work;
+  size_t k = 0;
+  for (; k + 4 <= m; k += 4) {
+    Lanes4 vf, vv, vo, vg, vgo, sc = {scale0, scale0, scale0, scale0}, wt = {1, 1, 1, 1};
+    load4(f + k, vf), load4(v + k, vv), load4(v_old + k, vo), load4(g + k, vg), load4(g_old + k, vgo);
+    if (kPerComponent) load4(scale + k, sc), load4(weight + k, wt);
+    vv += sc * vf;
+    store4(v + k, vv);
+    work += (vgo + vg) * (0.5 * (vo + vv));
+    square += kPerComponent ? wt * (vv * vv) : vv * vv;
+  }
+  double w0 = work[0], w1 = work[1], w2 = work[2], w3 = work[3];
+  double s0 = square[0], s1 = square[1], s2 = square[2], s3 = square[3];
+  for (; k < m; ++k) {
+    v[k] += (kPerComponent ? scale[k] : scale0) * f[k];
+    w0 += (g_old[k] + g[k]) * (0.5 * (v_old[k] + v[k]));
+    s0 += kPerComponent ? weight[k] * (v[k] * v[k]) : v[k] * v[k];
+  }
+  return {(w0 + w1) + (w2 + w3), (s0 + s1) + (s2 + s3)};
+}
+
+double* flat(Positions& x) { return x[0].data(); }
+
+}  // namespace
+
 void DemSystem::step() {
-  const size_t n = x_.size();
+  const size_t n = x_.size(), m = 3 * n;
   const double h = dt_, half = 0.5 * dt_, inv_m = 1 / p_.mass;
   const bool rotation = p_.tangential(), solvent = p_.eta > 0;
   fd_.swap(fd_old_), td_.swap(td_old_), fs_.swap(fs_old_);
-  double umax2 = 0;  // largest displacement since the list was built, squared
-  for (size_t i = 0; i < n; ++i) {
-    const Vec3 a = f_[i] * inv_m;
-    v_old_[i] = v_[i];
-    v_[i] += half * a;
-    x_[i] += h * v_[i];
-    vp_[i] = v_[i] + half * a;
-    umax2 = std::max(umax2, (x_[i] - x_ref_[i]).squaredNorm());
-    if (rotation) {
-      const Vec3 alpha = torque_[i] * inv_inertia_[i];
-      w_old_[i] = w_[i];
-      w_[i] += half * alpha;
-      wp_[i] = w_[i] + half * alpha;
-    }
-  }
-  maybe_rebuild(umax2);
+  kick_drift(m, h, half, inv_m, flat(f_), flat(v_), flat(v_old_), flat(x_), flat(vp_));
+  if (rotation) kick_rotation(m, half, flat(torque_), inv_inertia3_.data(), flat(w_), flat(w_old_), flat(wp_));
+  maybe_rebuild(max_displacement2(n, flat(x_), flat(x_ref_)));
   evaluate(true);
   // Velocity Verlet changes the kinetic energy by exactly (dt/2) sum (F(t) + F(t+dt)).vbar,
   // vbar the mean of the velocities at both ends (the same for torques): the part of that
-  // done by the dashpots, the clip and the solvent is the work they dissipated.
-  // The kinetic energies (sum v^2, sum I w^2) for the balance, in the same pass.
-  double damping = 0, solvent_work = 0, ke = 0, rot = 0;
-  for (size_t i = 0; i < n; ++i) {
-    v_[i] += half * inv_m * f_[i];
-    const Vec3 vbar = 0.5 * (v_old_[i] + v_[i]);
-    damping -= (fd_old_[i] + fd_[i]).dot(vbar);
-    if (solvent) solvent_work -= (fs_old_[i] + fs_[i]).dot(vbar);
-    ke += v_[i].squaredNorm();
-    if (rotation) {
-      w_[i] += half * inv_inertia_[i] * torque_[i];
-      damping -= (td_old_[i] + td_[i]).dot(0.5 * (w_old_[i] + w_[i]));
-      rot += w_[i].squaredNorm() / inv_inertia_[i];
-    }
+  // done by the dashpots, the clip and the solvent is the work they dissipated. The kinetic
+  // energies (sum v^2, sum I w^2) for the balance come from the same passes.
+  const KickSums t = second_kick<false>(m, half * inv_m, nullptr, nullptr, flat(f_), flat(v_), flat(v_old_), flat(fd_),
+                                        flat(fd_old_));
+  double damping = -t.work, solvent_work = 0, rot = 0;
+  if (solvent)
+    for (size_t i = 0; i < n; ++i) solvent_work -= (fs_old_[i] + fs_[i]).dot(0.5 * (v_old_[i] + v_[i]));
+  if (rotation) {
+    const KickSums r = second_kick<true>(m, half, half_inv_inertia3_.data(), inertia3_.data(), flat(torque_),
+                                         flat(w_), flat(w_old_), flat(td_), flat(td_old_));
+    damping -= r.work;
+    rot = r.square;
   }
   work_.damping += half * damping;
   work_.solvent += half * solvent_work;
   work_.sliding += slip_loss_;
   ++steps_;
-  track_balance(ke, rot);
+  track_balance(t.square, rot);
 }
 
 void DemSystem::track_balance(double ke, double rot) {
@@ -701,6 +765,15 @@ DemMeasures DemSystem::measure() const {
   m.contacts = (long)touching_count_;
   m.sliding = sliding_;
   return m;
+}
+
+void DemSystem::expand_inertia() {
+  const size_t m = 3 * inv_inertia_.size();
+  inv_inertia3_.resize(m), half_inv_inertia3_.resize(m), inertia3_.resize(m);
+  for (size_t k = 0; k < m; ++k) {
+    const double g = inv_inertia_[k / 3];
+    inv_inertia3_[k] = g, half_inv_inertia3_[k] = 0.5 * dt_ * g, inertia3_[k] = 1 / g;
+  }
 }
 
 Positions DemSystem::in_caller_order(const Positions& internal) const {

@@ -222,6 +222,8 @@ class DemSystem {
   Positions x_, v_, w_, f_, torque_, vp_, wp_, x_ref_, v_old_, w_old_;
   Positions fd_, td_, fs_, fd_old_, td_old_, fs_old_;  // dissipative forces, torques, solvent
   std::vector<double> diameter_, inv_inertia_;
+  std::vector<double> inv_inertia3_, half_inv_inertia3_, inertia3_;  // 1/I, (dt/2)/I, I per component
+  void expand_inertia();
   DemParams p_;
   double dt_, skin_, rc_;
   double rc_listed_ = 0;  // rc_ when the list was built (growth eats into the skin)
