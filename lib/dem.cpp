@@ -2,6 +2,7 @@
 
 #include "errors.hpp"
 #include "neighbors.hpp"
+#include "pair_list.hpp"
 #include "simd.hpp"
 
 #include <algorithm>
@@ -246,9 +247,7 @@ void DemSystem::grow(double factor) {
   rc_ *= factor;
   if (box_.perpendicular_widths().minCoeff() <= rc_)
     throw DataError("", "grown to a diameter wider than the box (a sphere would touch its own image)");
-  double umax2 = 0;
-  for (size_t i = 0; i < x_.size(); ++i) umax2 = std::max(umax2, (x_[i] - x_ref_[i]).squaredNorm());
-  maybe_rebuild(umax2);
+  maybe_rebuild(max_displacement2(x_[0].data(), x_ref_[0].data(), x_.size()));
   evaluate(false);
   e0_ += measure().energy() - before;
 }
@@ -650,16 +649,6 @@ SJ_VECTOR_CLONES void kick_rotation(size_t m, double half, const double* torque,
     wp[k] = wk + half * alpha;
   }
 }
-// Largest squared displacement of a sphere since x_ref.
-SJ_VECTOR_CLONES double max_displacement2(size_t n, const double* x, const double* x_ref) {
-  double umax2 = 0;
-#pragma omp simd reduction(max : umax2)
-  for (size_t i = 0; i < n; ++i) {
-    const double dx = x[3 * i] - x_ref[3 * i], dy = x[3 * i + 1] - x_ref[3 * i + 1], dz = x[3 * i + 2] - x_ref[3 * i + 2];
-    umax2 = std::max(umax2, dx * dx + dy * dy + dz * dz);
-  }
-  return umax2;
-}
 // Second half kick, v += scale f (scale = h/2m, or (h/2)/I per component), with the sums of
 // the balance: sum (g_old + g) . (v_old + v) / 2 (g the non-spring force: dissipated work) and
 // sum weight v^2 (weight 1, or I per component).
@@ -702,7 +691,7 @@ void DemSystem::step() {
   fd_.swap(fd_old_), td_.swap(td_old_), fs_.swap(fs_old_);
   kick_drift(m, h, half, inv_m, flat(f_), flat(v_), flat(v_old_), flat(x_), flat(vp_));
   if (rotation) kick_rotation(m, half, flat(torque_), inv_inertia3_.data(), flat(w_), flat(w_old_), flat(wp_));
-  maybe_rebuild(max_displacement2(n, flat(x_), flat(x_ref_)));
+  maybe_rebuild(max_displacement2(flat(x_), flat(x_ref_), n));
   evaluate(true);
   // Velocity Verlet changes the kinetic energy by exactly (dt/2) sum (F(t) + F(t+dt)).vbar,
   // vbar the mean of the velocities at both ends (the same for torques): the part of that

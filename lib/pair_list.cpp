@@ -54,8 +54,7 @@ bool PairList::shear(const Box& box, double dgamma) {
   return true;
 }
 
-namespace {
-// The largest squared displacement since the build. Vector lanes (max is exact in any order).
+// Vector lanes (max is exact in any order).
 SJ_VECTOR_CLONES double max_displacement2(const double* x, const double* ref, size_t n) {
   double umax2 = 0;
 #pragma omp simd reduction(max : umax2)
@@ -65,7 +64,6 @@ SJ_VECTOR_CLONES double max_displacement2(const double* x, const double* ref, si
   }
   return umax2;
 }
-}  // namespace
 
 bool PairList::needs_rebuild(const double* x) const {
   // A pair outside rc + skin at the build comes within rc only after its two spheres

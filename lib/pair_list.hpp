@@ -22,6 +22,10 @@ namespace sj {
 // Pairs whose image is the one in the same cell (most of them) need no offset: keeping
 // them apart makes the list 8 bytes a pair instead of 40, which keeps the force loop's
 // working set in cache.
+// The largest squared displacement |x_i - ref_i|^2 of n spheres (3 numbers each): what a
+// Verlet list's skin is checked against (here and in lib/dem).
+double max_displacement2(const double* x, const double* ref, size_t n);
+
 struct InnerPair {
   int i, j;  // d = x_j - x_i
 };
