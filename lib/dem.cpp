@@ -511,8 +511,8 @@ SJ_VECTOR_CLONES void DemSystem::pair_loop(bool advance_springs) {
   // stored once.
   const Law law{p_.kn, p_.kt, p_.mu, dt_, p_.m_eff() * p_.zeta_n, p_.m_eff() * p_.zeta_t, p_.clip_normal};
   const bool lammps_rule = p_.sliding == SlidingRule::Lammps;
-  BlockIn in, in_redo;
-  BlockOut out, out_redo;
+  BlockIn in{}, in_redo{};  // zeroed: a row copy of the redone contacts reads every field
+  BlockOut out{}, out_redo{};
   size_t redo[kBlock];
   size_t cur = (size_t)-1;
   Vec3 f_i = Vec3::Zero(), fd_i = Vec3::Zero(), t_i = Vec3::Zero(), td_i = Vec3::Zero();
@@ -541,7 +541,9 @@ SJ_VECTOR_CLONES void DemSystem::pair_loop(bool advance_springs) {
     // The fast law for all, the full law for the contacts it leaves (sliding, a large turn).
     auto law_of = [&](auto fast, const BlockIn& i_, size_t m_, BlockOut& o_) {
       constexpr bool kFast = decltype(fast)::value;
-      if (!advance_springs)
+      if (!advance_springs && kHistory && lammps_rule)
+        contact_law<kTangential, kHistory, false, true, kFast>(law, i_, m_, o_);
+      else if (!advance_springs)
         contact_law<kTangential, kHistory, false, false, kFast>(law, i_, m_, o_);
       else if (kHistory && lammps_rule)
         contact_law<kTangential, kHistory, true, true, kFast>(law, i_, m_, o_);
@@ -680,7 +682,25 @@ SJ_VECTOR_CLONES KickSums second_kick(size_t m, double scale0, const double* sca
   return {(w0 + w1) + (w2 + w3), (s0 + s1) + (s2 + s3)};
 }
 
+// sum weight v^2 over m numbers (weight 1 without kWeighted), in second_kick's four partial
+// sums: measure()'s kinetic energies are then bitwise those of the balance.
+template <bool kWeighted>
+SJ_VECTOR_CLONES double sum_squares(size_t m, const double* v, const double* weight) {
+  Lanes4 square = {0, 0, 0, 0};
+  size_t k = 0;
+  for (; k + 4 <= m; k += 4) {
+    Lanes4 vv, wt = {1, 1, 1, 1};
+    load4(v + k, vv);
+    if (kWeighted) load4(weight + k, wt);
+    square += kWeighted ? wt * (vv * vv) : vv * vv;
+  }
+  double s0 = square[0], s1 = square[1], s2 = square[2], s3 = square[3];
+  for (; k < m; ++k) s0 += kWeighted ? weight[k] * (v[k] * v[k]) : v[k] * v[k];
+  return (s0 + s1) + (s2 + s3);
+}
+
 double* flat(Positions& x) { return x[0].data(); }
+const double* flat(const Positions& x) { return x[0].data(); }
 
 }  // namespace
 
@@ -732,11 +752,10 @@ void DemSystem::track_balance(double ke, double rot) {
 DemMeasures DemSystem::measure() const {
   DemMeasures m;
   const double vol = box_.volume();
-  for (size_t i = 0; i < x_.size(); ++i) {
-    m.kinetic += 0.5 * p_.mass * v_[i].squaredNorm();
-    m.rotational += 0.5 * w_[i].squaredNorm() / inv_inertia_[i];
-    m.stress_kinetic -= p_.mass * v_[i] * v_[i].transpose();
-  }
+  const size_t n3 = 3 * x_.size();
+  m.kinetic = 0.5 * p_.mass * sum_squares<false>(n3, flat(v_), nullptr);  // as the balance sums them
+  m.rotational = 0.5 * sum_squares<true>(n3, flat(w_), inertia3_.data());
+  for (size_t i = 0; i < x_.size(); ++i) m.stress_kinetic -= p_.mass * v_[i] * v_[i].transpose();
   m.stress_kinetic /= vol;
   // The contact virial sum F_i d^T over the touching pairs of the last force evaluation.
   Mat3 virial = Mat3::Zero();
@@ -811,15 +830,13 @@ Vec3 DemSystem::momentum() const {
 }
 
 void DemSystem::mark_initial_contacts() {
+  // The contacts of the last force evaluation (the state has not moved since): the pairs whose
+  // opening pass 2 of pair_loop detects, from the same list.
   initial_id_.assign(pairs_.size(), -1);
   initial_alive_flag_.clear();
-  for (size_t k = 0; k < pairs_.size(); ++k) {
-    const Pair& q = pairs_[k];
-    const double sigma = 0.5 * (diameter_[(size_t)q.i] + diameter_[(size_t)q.j]);
-    if ((x_[(size_t)q.j] - x_[(size_t)q.i] + q.offset).squaredNorm() < sigma * sigma) {
-      initial_id_[k] = (int)initial_alive_flag_.size();
-      initial_alive_flag_.push_back(1);
-    }
+  for (size_t c = 0; c < touching_count_; ++c) {
+    initial_id_[(size_t)touching_.k[c]] = (int)initial_alive_flag_.size();
+    initial_alive_flag_.push_back(1);
   }
   initial_total_ = initial_alive_ = (long)initial_alive_flag_.size();
 }

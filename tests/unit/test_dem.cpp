@@ -236,6 +236,26 @@ TEST(Dem, TheLammpsSlidingRuleKeepsTheEnergyBalanceAndEqualsCapWithoutTangential
   EXPECT_GT(differ, 1e-3 * scale);
 }
 
+// The sliding rules hold in the evaluation at the start too (set_velocities, before any step):
+// a contact without a spring whose tangential dashpot alone exceeds mu F_n slides with F_t = 0
+// under LAMMPS's rule and at mu F_n under the cap.
+TEST(Dem, TheSlidingRuleHoldsInTheFirstEvaluation) {
+  for (SlidingRule rule : {SlidingRule::Lammps, SlidingRule::Cap}) {
+    DemParams p;
+    p.mu = 0.1, p.zeta_n = 1, p.zeta_t = 1, p.sliding = rule;
+    const Box box = Box::cubic(20);
+    DemSystem s(box, {Vec3(10, 10, 10), Vec3(10.99, 10, 10)}, {1.0, 1.0}, p, 1e-3);
+    s.set_velocities({Vec3(0, 1, 0), Vec3(0, -1, 0)});
+    ASSERT_EQ(s.contacts().size(), 1u);
+    const DemContact& c = s.contacts()[0];
+    EXPECT_TRUE(c.sliding);
+    if (rule == SlidingRule::Lammps)
+      EXPECT_EQ(c.tangential_force.norm(), 0.0);
+    else
+      EXPECT_NEAR(c.tangential_force.norm(), p.mu * c.normal_force, 1e-15);
+  }
+}
+
 TEST(Dem, CoulombSlidingSitsAtMuFnAndAStuckContactStaysBelow) {
   // Two spheres pressed together (overlap 0.01) with a tangential relative velocity: the
   // spring loads while stuck (F_t = -kt s, |F_t| < mu F_n), then slides at |F_t| = mu F_n.
@@ -387,6 +407,49 @@ TEST(Dem, ThreeTimesTheDefaultStepIsStillStableInACompressedPacking) {
     const long steps = std::lround(20 / s.dt());
     EXPECT_NO_THROW(for (long k = 0; k < steps; ++k) s.step()) << "zeta_n " << zeta;
     EXPECT_LT(s.max_balance_error() / s.initial_energy(), 1e-3) << "zeta_n " << zeta;
+  }
+}
+
+// DemSystem keeps its spheres in a spatial order of its own; what it hands out is in the
+// caller's order: positions, diameters and velocities as given, and each contact seen from its
+// lower index (i < j, j's image, the tangential force on i), sorted, matching the geometry of
+// positions() (mixed sizes, a tilted box, friction, after 200 steps).
+TEST(Dem, SpheresAreHandedOutInTheCallersOrderAndContactsFromTheLowerIndex) {
+  Packing pk = random_packing(64, 0.7, 5, 0.3);
+  Rng rng(7, "dem-sizes");
+  for (double& d : pk.d) d = 0.85 + 0.3 * rng.uniform();
+  DemParams p;
+  p.mu = 1, p.zeta_n = 3, p.zeta_t = 1.5;
+  DemSystem s(pk.box, pk.x, pk.d, p, 0.005);
+  EXPECT_EQ(s.positions(), pk.x);
+  EXPECT_EQ(s.diameter(), pk.d);
+  const Positions v = random_velocities(pk.x.size(), 9, 0.1);
+  s.set_velocities(v);
+  EXPECT_EQ(s.velocities(), v);
+  for (int k = 0; k < 200; ++k) s.step();
+  const Positions x = s.positions();
+  long overlapping = 0;  // counted from positions() over all images within reach
+  for (size_t i = 0; i < x.size(); ++i)
+    for (size_t j = i + 1; j < x.size(); ++j)
+      for (int a = -1; a <= 1; ++a)
+        for (int b = -1; b <= 1; ++b)
+          for (int c = -1; c <= 1; ++c) {
+            const double sigma = 0.5 * (pk.d[i] + pk.d[j]);
+            overlapping += (x[j] - x[i] + pk.box.image(Int3(a, b, c))).norm() < sigma;
+          }
+  const std::vector<DemContact>& cs = s.contacts();
+  ASSERT_GT(cs.size(), 20u);
+  EXPECT_EQ((long)cs.size(), overlapping);
+  for (size_t k = 0; k < cs.size(); ++k) {
+    const DemContact& c = cs[k];
+    ASSERT_LT(c.i, c.j);
+    if (k > 0) {
+      EXPECT_TRUE(cs[k - 1].i < c.i || (cs[k - 1].i == c.i && cs[k - 1].j <= c.j));
+    }
+    const Vec3 d = x[(size_t)c.j] - x[(size_t)c.i] + pk.box.image(c.shift);
+    EXPECT_NEAR(c.overlap, 0.5 * (pk.d[(size_t)c.i] + pk.d[(size_t)c.j]) - d.norm(), 1e-12);
+    EXPECT_LE(std::abs(c.tangential_force.dot(d)), 1e-12 * (1 + c.tangential_force.norm()));
+    EXPECT_LE(std::abs(c.spring.dot(d)), 1e-12 * (1 + c.spring.norm()));
   }
 }
 
