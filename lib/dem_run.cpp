@@ -43,11 +43,13 @@ Frame dem_frame(const DemSystem& s, bool rotation) {
   f.box = s.box();
   for (const Vec3& r : s.positions()) f.position.push_back(s.box().wrap(r));
   f.velocity = s.velocities();
-  if (rotation)
+  if (rotation) {
+    const Positions omega = s.angular_velocities();  // a copy in the caller's order
     for (int a = 0; a < 3; ++a) {
       std::vector<double>& w = f.scalars[std::string("angular_velocity_") + "xyz"[a]];
-      for (const Vec3& o : s.angular_velocities()) w.push_back(o[a]);
+      for (const Vec3& o : omega) w.push_back(o[a]);
     }
+  }
   return f;
 }
 
