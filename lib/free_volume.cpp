@@ -625,6 +625,9 @@ struct FreeVolumeCalculator::Impl {
 
   // One face component bounded by a run and the arc of the circle that closes it: the fan
   // of triangles from the run's free vertex, minus the circular segment of the arc.
+  // Chords of the closing arc shorter than this (relative to the exclusion radius) are not
+  // resolved by the accurate crossing points: 500 roundings of coordinates of order 1.
+  static constexpr double kChordResolution = 1e-13;
   static Integrals run_component(const FaceWalk& w, const FacePlane& F, const std::vector<Vec3>& poly,
                                  const BoundaryRun& run) {
     const Pt q{w.vtx(run.rep)};
@@ -636,9 +639,16 @@ struct FreeVolumeCalculator::Impl {
     const Vec3 xp = run.end.value() - F.p, yp = run.start.value() - F.p;
     double theta = std::atan2(F.n.dot(yp.cross(minus(run.end, run.start))), yp.dot(xp));
     if (theta < 0) theta += 2 * kPi;
-    if (theta < 1e-3 || theta > 2 * kPi - 1e-3) {
-      // Nearly coincident ends: a sliver of the disc enters the face (theta ~ 0) or a
-      // sliver leaves it (theta ~ 2 pi). The arc's far side tells which.
+    // The orientation of the chord decides between the short arc (theta ~ 0: a sliver of the
+    // disc enters the face, or a corner of the face pokes out of it) and the long one (theta
+    // ~ 2 pi: a sliver of the disc leaves the face) wherever the chord is resolved: X and Y
+    // are accurate to a few roundings of the vertices. Only an unresolved chord needs another
+    // witness: the far side of the circle, inside the face for the long arc. (Asking that
+    // witness for resolved chords was wrong where two corners of one face are free: at a
+    // near-contact of a sheared state it turned a 1e-20 sliver into a piece of 3e-4 with a
+    // negative surface.)
+    const bool unresolved_chord = minus(run.end, run.start).norm() < kChordResolution * F.s;
+    if (unresolved_chord && (theta < 1e-3 || theta > 2 * kPi - 1e-3)) {
       const Vec3 mid = (xp + yp).normalized();
       const bool far_side_inside = inside_polygon(F.p - std::sqrt(F.a2) * mid, poly, F.n);
       if (far_side_inside && theta < 1e-3) theta = 2 * kPi - theta;
@@ -908,6 +918,47 @@ double frame_diameter_scale(double closest, double requested, bool refuse_overla
   return scale;
 }
 
+CavityCheck check_cavity(FreeVolumeCalculator& calc, int i, const Cavity& c) {
+  CavityCheck out;
+  if (c.status != CavityStatus::closed || !(c.volume > 0)) return out;
+  // One-sided (second order) in the shrinking direction: enlarged spheres could reach the
+  // centres of the closest pairs, whose gaps in jammed packings are ~1e-12. The radii are
+  // shrunk by a multiple of the spacing of doubles at the largest radius (radius_step), so
+  // that every shrunk radius is exact (a step of 1e-14 on radii of 1 that rounding moved by
+  // 1e-16 would be a 1e-2 error by itself), and for equal spheres the power cells do not move
+  // with the radii: the three evaluations share their vertices' rounding. What is left is
+  // truncation, ~2.5 t^2 for a step t of the cavity size; where even the smallest step
+  // (two spacings of doubles) is too large for kResolvableCheck, the cavity is unresolved.
+  const double size = std::cbrt(c.volume);
+  const double t_min = calc.radius_step(0) / size;
+  if (2.5 * t_min * t_min > kResolvableCheck) {
+    out.outcome = CheckOutcome::unresolved;
+    return out;
+  }
+  double last_delta = 0;
+  for (int k = 0; k <= kCheckRetries; ++k) {
+    const double delta = calc.radius_step(kCheckStep * std::pow(10.0, -k) * size);
+    if (delta == last_delta) break;  // at the spacing of doubles: no smaller step exists
+    last_delta = delta;
+    const Cavity m1 = calc.cavity_shrunk(i, delta), m2 = calc.cavity_shrunk(i, 2 * delta);
+    if (m1.status != CavityStatus::closed || m2.status != CavityStatus::closed) continue;  // a window to open space
+    // The three on one smooth branch: the second difference small beside the first (for a
+    // smooth v_f, d2 / d1 = 1 + O(t); a jump between either pair of evaluations makes it
+    // ~0 or >> 1). A change of the cells or face pieces the cavity touches is no test: a
+    // cavity grows into a neighbouring cell continuously (a cage at P = 1e12 does so within
+    // two spacings of doubles).
+    const double d1 = m1.volume - c.volume, d2 = m2.volume - m1.volume;
+    if (!(d1 > 0) || !(std::abs(d2 / d1 - 1) < kSmoothBranch)) continue;
+    // d v / d s = -s_f for every exclusion radius s
+    const double dv = (-3 * c.volume + 4 * m1.volume - m2.volume) / (2 * delta);
+    out.outcome = CheckOutcome::checked, out.step = delta;
+    out.error = std::abs(dv - c.surface) / c.surface;
+    return out;
+  }
+  out.outcome = CheckOutcome::at_transition;
+  return out;
+}
+
 FreeVolumeFrame analyse_free_volumes(FreeVolumeCalculator& calc, const std::vector<int>& selection, long checks,
                                      double exclusion_diameter, FreeVolumeCalculator* translated) {
   FreeVolumeFrame fr;
@@ -925,27 +976,24 @@ FreeVolumeFrame analyse_free_volumes(FreeVolumeCalculator& calc, const std::vect
     fr.mean_surface = sum_s / (double)fr.closed;
     fr.mean_ratio = sum_ratio / (double)fr.closed;
   }
-  // s_f against -dv_f/dsigma on a spread of closed cavities: every exclusion radius shrunk
-  // by delta and 2 delta, delta = kCheckStep of the cavity size, rounded so that the shrunk
-  // radii are exact (a step of 1e-14 on radii of 1 that rounding moved by 1e-16 would be a
-  // 1e-2 error by itself).
+  // s_f against -dv_f/dsigma on a spread of closed cavities (check_cavity).
   const long m = (long)selection.size();
   for (long q = 0, done = 0; q < m && done < checks; ++q) {
     const size_t pick = (size_t)((q * 7919) % m);
     const int i = selection[pick];
     const Cavity& c = fr.cavities[pick];
     if (c.status != CavityStatus::closed || !(c.volume > 0)) continue;
-    // One-sided (second order) in the shrinking direction: enlarged spheres could reach
-    // the centres of the closest pairs, whose gaps in jammed packings are ~1e-12.
-    // Truncation grows as ~2.5 t^2 (t the step over the cavity size): t = 1e-4, at least
-    // two spacings of doubles (cavities of 1e-12 near jamming: steps of 4e-16).
-    const double size = std::cbrt(c.volume), t = kCheckStep;
-    const double delta = calc.radius_step(t * size);
-    const Cavity m1 = calc.cavity_shrunk(i, delta), m2 = calc.cavity_shrunk(i, 2 * delta);
-    if (m1.status != CavityStatus::closed || m2.status != CavityStatus::closed) continue;
-    // d v / d s = -s_f for every exclusion radius s
-    const double dv = (-3 * c.volume + 4 * m1.volume - m2.volume) / (2 * delta);
-    fr.check_error = std::max(fr.check_error, std::abs(dv - c.surface) / c.surface);
+    const CavityCheck check = check_cavity(calc, i, c);
+    if (check.outcome == CheckOutcome::open) continue;
+    ++done;
+    if (check.outcome == CheckOutcome::at_transition) {
+      ++fr.at_transition;
+      continue;
+    }
+    if (check.outcome == CheckOutcome::unresolved)
+      ++fr.unresolved;
+    else if (!std::isnan(fr.check_error) && !(check.error <= fr.check_error))  // NaN is the worst
+      fr.check_error = check.error, fr.check_worst = i;
     if (translated) {
       // A copy whose rounding puts a centre on a neighbour's exclusion sphere (pairs within
       // 1e-16 of contact) has no cavity: v_f is then not determined by the data.
@@ -955,9 +1003,9 @@ FreeVolumeFrame analyse_free_volumes(FreeVolumeCalculator& calc, const std::vect
         if (ct.status == CavityStatus::closed) change = std::abs(ct.volume / c.volume - 1);
       } catch (const DataError&) {
       }
-      fr.translation_error = std::max(fr.translation_error, change);
+      if (!std::isnan(fr.translation_error) && !(change <= fr.translation_error)) fr.translation_error = change, fr.translation_worst = i;
     }
-    ++done, ++fr.checked;
+    if (check.outcome == CheckOutcome::checked) ++fr.checked;
   }
   return fr;
 }

@@ -132,6 +132,18 @@ double frame_diameter_scale(double closest, double requested, bool refuse_overla
 // The free-volume analysis of one frame: the cavities of the selected spheres, the means
 // over the closed ones, and the error measure, s_f against -dv_f/dsigma on `checks` closed
 // cavities spread over the selection.
+//
+// v_f is not a smooth function of the exclusion radius everywhere: where a window between
+// two cavities (or a cavity and the open space) is closed by less than the check's step,
+// shrinking the radii opens it and v_f jumps (sheared unjammed states at phi = 0.45 have
+// such windows closed by < 1e-7 sigma). A finite difference across that jump measures the
+// jump, not the accuracy of s_f. So the check retries with steps ten times smaller, and
+// accepts a step only where the second difference of v_f is small beside the first (within
+// kSmoothBranch of a smooth function's ratio 1); a cavity no step resolves is
+// `at_transition`, counted and left out of the measure (its v_f and s_f are still the exact
+// ones at the requested radius). A cavity so small that even the smallest exact step (two
+// spacings of doubles) truncates above kResolvableCheck (cavities below ~7e-15 sigma) is
+// `unresolved`, counted too: the translation measure covers it.
 struct FreeVolumeFrame {
   std::vector<Cavity> cavities;  // in selection order
   long closed = 0, cells = 0;    // closed cavities; power cells they touch, summed
@@ -139,11 +151,21 @@ struct FreeVolumeFrame {
   double mean_surface = std::numeric_limits<double>::quiet_NaN();  // <s_f>
   double mean_ratio = std::numeric_limits<double>::quiet_NaN();    // <surface_moment / v_f>
   double check_error = 0;        // max relative |s_f + dv_f/ds| / s_f, s every exclusion radius
+  int check_worst = -1;          // the particle of that maximum (-1: none checked)
   double translation_error = 0;  // max relative change of v_f in the translated copy (if given)
+  int translation_worst = -1;    // the particle of that maximum
   long checked = 0;
+  long at_transition = 0;        // cavities whose topology changes within every step tried
+  long unresolved = 0;           // cavities too small for the derivative check (rounding)
 };
 // The finite-difference step of the check, relative to the cavity size v_f^(1/3).
 constexpr double kCheckStep = 1e-4;
+// Smaller steps tried where a step crosses a change of topology: step / 10^k, k = 1..kCheckRetries.
+constexpr int kCheckRetries = 4;
+// |d2 / d1 - 1| below this: the three evaluations of the check on one smooth branch of v_f.
+constexpr double kSmoothBranch = 0.1;
+// The truncation of the smallest possible step above which a cavity is `unresolved`.
+constexpr double kResolvableCheck = 1e-2;
 // `exclusion_diameter` is the largest exclusion diameter (scale times the largest diameter).
 // `translated`, if given, computes the same configuration translated by a non-round vector:
 // the derivative check cannot see the rounding of the power cells' vertices (~1e-16 of the
@@ -151,6 +173,16 @@ constexpr double kCheckStep = 1e-4;
 // near jamming at P = 1e12), the change of v_f under the translation does.
 FreeVolumeFrame analyse_free_volumes(FreeVolumeCalculator& calc, const std::vector<int>& selection, long checks,
                                      double exclusion_diameter, FreeVolumeCalculator* translated = nullptr);
+
+// One cavity's derivative check: the relative error of s_f against -dv_f/ds (NaN when no
+// step resolves it; `outcome` says why).
+enum class CheckOutcome { checked, at_transition, unresolved, open };
+struct CavityCheck {
+  CheckOutcome outcome = CheckOutcome::open;
+  double error = std::numeric_limits<double>::quiet_NaN();
+  double step = 0;  // the radius step used
+};
+CavityCheck check_cavity(FreeVolumeCalculator& calc, int i, const Cavity& c);
 
 // "0-9,15" -> sorted unique indices below n (--select); UsageError otherwise.
 std::vector<int> parse_selection(const std::string& text, int n);

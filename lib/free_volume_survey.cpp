@@ -55,10 +55,13 @@ void FreeVolumeSurvey::add_frame(const ParticleData& data, size_t k, const std::
   for (Vec3& x : moved) x = f.box.wrap(x + f.box.cartesian(kTranslation));
   FreeVolumeCalculator calc_moved(f.box, moved, data.diameter, req, where);
   const FreeVolumeFrame fr = analyse_free_volumes(calc, selection, settings_.checks, req.diameter_scale * d_hi, &calc_moved);
-  translation_error_ = std::max(translation_error_, fr.translation_error);
+  if (fr.translation_worst >= 0 && !std::isnan(translation_error_) && !(fr.translation_error <= translation_error_))
+    translation_error_ = fr.translation_error, translation_worst_ = {where, (long)k, fr.translation_worst};
   for (size_t q = 0; q < selection.size(); ++q)
     vf[(size_t)selection[q]] = fr.cavities[q].volume, sf[(size_t)selection[q]] = fr.cavities[q].surface;
-  check_error_ = std::max(check_error_, fr.check_error), checked_ += fr.checked, cells_ += fr.cells;
+  if (fr.check_worst >= 0 && !std::isnan(check_error_) && !(fr.check_error <= check_error_))
+    check_error_ = fr.check_error, check_worst_ = {where, (long)k, fr.check_worst};
+  checked_ += fr.checked, cells_ += fr.cells, at_transition_ += fr.at_transition, unresolved_ += fr.unresolved;
   compute_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   hist_.add_sample(fr.cavities);
 
@@ -110,13 +113,31 @@ json FreeVolumeSurvey::document() const {
   return d;
 }
 
+json FreeVolumeSurvey::Place::to_json() const {
+  if (particle < 0) return nullptr;
+  return {{"file", file}, {"frame", frame}, {"particle", particle}};
+}
+
 json FreeVolumeSurvey::error() const {
   return {{"measure", "max relative |s_f + dv_f/dsigma| / s_f (one-sided second-order difference in every exclusion "
-                      "radius, step 1e-4 of the cavity size)"},
-          {"value", check_error_}, {"checked", checked_},
-          {"translation", translation_error_},
+                      "radius, step 1e-4 of the cavity size, or 1e-5 .. 1e-8 where a larger one crosses a change of "
+                      "the cavity's topology)"},
+          {"value", check_error_}, {"checked", checked_}, {"worst", check_worst_.to_json()},
+          {"at_transition", at_transition_},
+          {"at_transition_meaning", "cavities with a window that opens within every step tried (v_f jumps there): "
+                                    "exact at the requested radius, not checked"},
+          {"unresolved", unresolved_},
+          {"translation", translation_error_}, {"translation_worst", translation_worst_.to_json()},
           {"translation_measure", "max relative change of v_f when the configuration is translated (rounding)"},
           {"max_error", settings_.max_error}, {"diameter_scale_min", scale_min_}};
+}
+
+std::string FreeVolumeSurvey::worst_where() const {
+  const bool check = !(check_error_ <= translation_error_);
+  const Place& p = check ? check_worst_ : translation_worst_;
+  if (p.particle < 0) return "";
+  return p.file + " frame " + std::to_string(p.frame) + " particle " + std::to_string(p.particle) +
+         (check ? " (the s_f = -dv_f/dsigma check)" : " (the translation check)");
 }
 
 json FreeVolumeSurvey::work() const {

@@ -55,6 +55,8 @@ class FreeVolumeSurvey {
   // Either error measure above max_error (or NaN).
   bool inaccurate() const;
   double worst_error() const;
+  // Where the worst error measure was found: "FILE frame K particle I (the s_f check)".
+  std::string worst_where() const;
   double diameter_scale_min() const { return scale_min_; }
 
  private:
@@ -66,8 +68,16 @@ class FreeVolumeSurvey {
   std::map<std::string, std::vector<double>> values_;  // per-frame scalars, by name
   json per_frame_ = json::array();
   size_t files_ = 0;
-  long closed_ = 0, open_ = 0, particles_ = 0, cells_ = 0, checked_ = 0;
+  // Where a maximum of an error measure sits: the file, the frame and the particle.
+  struct Place {
+    std::string file;
+    long frame = -1;
+    int particle = -1;
+    json to_json() const;
+  };
+  long closed_ = 0, open_ = 0, particles_ = 0, cells_ = 0, checked_ = 0, at_transition_ = 0, unresolved_ = 0;
   double check_error_ = 0, translation_error_ = 0, scale_min_ = 1, compute_s_ = 0;
+  Place check_worst_, translation_worst_;
 };
 
 }  // namespace sj

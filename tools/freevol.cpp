@@ -76,7 +76,9 @@ int main(int argc, char** argv) {
     const std::string status = survey.inaccurate() ? "inaccurate" : "ok";
     if (survey.inaccurate() && !cli.on("accept-inaccurate")) {
       run.summary(work, error, status);
-      throw NotDoneError("error measure " + num(survey.worst_error()) + " is above --max-error " + num(s.max_error) +
+      const std::string at = survey.worst_where();
+      throw NotDoneError("error measure " + num(survey.worst_error()) + (at.empty() ? "" : " at " + at) +
+                         " is above --max-error " + num(s.max_error) +
                          " (nothing written; --accept-inaccurate keeps the result)");
     }
     const Table table = survey.table(cli.command_line());

@@ -7,6 +7,7 @@
 #include "free_volume.hpp"
 #include "hard_sphere_fluid.hpp"
 #include "neighbors.hpp"
+#include "particle_io.hpp"
 #include "random.hpp"
 
 #include <gtest/gtest.h>
@@ -218,6 +219,100 @@ TEST(FreeVolGeometry, SurfaceIsMinusTheDerivativeOfVolumeWithSigma) {
     ++checked;
   }
   EXPECT_GE(checked, 10);
+}
+
+// A sphere caged by six neighbours on the axes at distances 1 + g_k (an octahedral cage,
+// each gap its own), in a periodic box of 3.2 (the cages' images bound every power cell; the
+// space between cages percolates): the central cavity is the star-shaped region about the
+// centre bounded by the six exclusion spheres.
+Config octahedral_cage(const double (&gap)[6]) {
+  Config c;
+  c.box = Box::cubic(3.2);
+  const Vec3 centre(1.6, 1.6, 1.6);
+  c.pos.push_back(centre);
+  const Vec3 axis[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int k = 0; k < 6; ++k) c.pos.push_back(centre + (1 + gap[k]) * axis[k]);
+  c.diameter.assign(c.pos.size(), 1.0);
+  return c;
+}
+
+TEST(FreeVolGeometry, CavityCagedAtContactTo1e9AgainstClosedFormAndQuadrature) {
+  // The sheared states' smallest cavities: a centre within 1e-9 of its neighbours'
+  // exclusion spheres. To first order in the gaps (the spheres' curvature adds O(g) = 1e-9
+  // relative), the cavity is the rectangular box with sides g_+x + g_-x, ...: v = abc,
+  // s = 2 (ab + bc + ca). Equal gaps (a cube) and unequal ones; v also against the
+  // directional quadrature (whose surface integrand jumps at the box's edges, so it checks v only).
+  const double equal[6] = {1e-9, 1e-9, 1e-9, 1e-9, 1e-9, 1e-9};
+  const double unequal[6] = {1e-9, 3e-9, 2e-9, 5e-10, 1.5e-9, 4e-9};
+  for (const auto* gap : {&equal, &unequal}) {
+    const Config c = octahedral_cage(*gap);
+    FreeVolumeCalculator calc(c.box, c.pos, c.diameter, {});
+    const Cavity cav = calc.cavity(0);
+    ASSERT_EQ(cav.status, CavityStatus::closed);
+    const double a = (*gap)[0] + (*gap)[1], b = (*gap)[2] + (*gap)[3], h = (*gap)[4] + (*gap)[5];
+    EXPECT_NEAR(cav.volume / (a * b * h), 1, 1e-6) << "v " << cav.volume;
+    EXPECT_NEAR(cav.surface / (2 * (a * b + b * h + h * a)), 1, 1e-6) << "s " << cav.surface;
+    EXPECT_NEAR(cav.volume / star_quadrature(neighbours(c, 0, 2.0), 600).first, 1, 1e-4);
+    const CavityCheck check = check_cavity(calc, 0, cav);
+    EXPECT_EQ(check.outcome, CheckOutcome::checked);
+    EXPECT_LT(check.error, 1e-6);
+  }
+}
+
+TEST(FreeVolCheck, RetriesWithSmallerStepsAcrossAWindowThatOpens) {
+  // The cage's eight triangular windows close when the circumradius of three neighbours,
+  // sqrt(2/3) (1 + g), falls below the exclusion radius 1: at g_c = sqrt(3/2) - 1. Just
+  // below g_c the cavity is closed, but shrinking the radii by more than the window's
+  // margin, sqrt(2/3) (g_c - g), opens it to the space outside the cage: v_f jumps there.
+  const double g_c = std::sqrt(1.5) - 1;
+  for (const double margin : {1e-7, 1e-14}) {
+    const double g = g_c - margin / std::sqrt(2.0 / 3.0);
+    const double gap[6] = {g, g, g, g, g, g};
+    const Config c = octahedral_cage(gap);
+    FreeVolumeCalculator calc(c.box, c.pos, c.diameter, {});
+    const Cavity cav = calc.cavity(0);
+    ASSERT_EQ(cav.status, CavityStatus::closed) << margin;
+    // The first step (1e-4 of the cavity size, ~4e-5) opens the windows.
+    EXPECT_EQ(calc.cavity_shrunk(0, calc.radius_step(kCheckStep * std::cbrt(cav.volume))).status, CavityStatus::open);
+    const CavityCheck check = check_cavity(calc, 0, cav);
+    if (margin > 1e-10) {
+      // A smaller step stays below the margin: checked, and accurate.
+      EXPECT_EQ(check.outcome, CheckOutcome::checked) << margin;
+      EXPECT_LT(2 * check.step, margin);
+      EXPECT_LT(check.error, 1e-5);
+    } else {
+      // No step the check tries stays below 1e-14: the cavity is at a transition.
+      EXPECT_EQ(check.outcome, CheckOutcome::at_transition) << margin;
+    }
+  }
+}
+
+TEST(FreeVolCheck, ShearedStateWithNearContactsHasPositiveSurfacesAndPassesTheCheck) {
+  // A sheared unjammed state (N = 256, phi = 0.45, strain 1 at 5e-5; the default study's
+  // seed 3): its near-contacts (gaps ~1e-9) put short but resolved chords on faces with two
+  // free corners, where the closing arc's orientation was once guessed from the far side
+  // of the circle: 3 cavities of 256 came out 1e3..1e17 times too large, with negative s_f.
+  const ParticleData data = read_particles("tests/data/sheared-phi045-near-contacts.xyz");
+  const Frame& f = data.last();
+  FreeVolumeRequest req;
+  req.diameter_scale = frame_diameter_scale(closest_pair_ratio(f.box, f.position, data.diameter), 0, false, "f");
+  FreeVolumeCalculator calc(f.box, f.position, data.diameter, req);
+  int checked = 0;
+  for (int i = 0; i < (int)data.size(); ++i) {
+    const Cavity cav = calc.cavity(i);
+    if (cav.status != CavityStatus::closed) continue;
+    EXPECT_GT(cav.surface, 0) << i;
+    EXPECT_GT(cav.volume, 0) << i;
+    const CavityCheck check = check_cavity(calc, i, cav);
+    EXPECT_NE(check.outcome, CheckOutcome::unresolved) << i;
+    if (check.outcome != CheckOutcome::checked) continue;
+    EXPECT_LT(check.error, 1e-4) << i << " v " << cav.volume << " s " << cav.surface;
+    ++checked;
+  }
+  EXPECT_GE(checked, 200);
+  // Sphere 31's cavity against a flood fill (grid 0.0031, half width 1: 2.7798e-3); the
+  // wrong arc gave 3.698e-2.
+  EXPECT_NEAR(calc.cavity(31).volume, 2.7798e-3, 2e-5);
 }
 
 TEST(FreeVolGeometry, InvariantUnderBoxFlipsAndRelabelling) {
