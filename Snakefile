@@ -52,3 +52,8 @@ rule all:
         FIGURES,
         "results/summary.md",
         "results/report.html",
+
+# A failed run says what it is missing: each failed job's rule, the output it did not make and
+# its tool's one-line error, on stderr and in results/failures.md (scripts/failure_report.py).
+onerror:
+    shell("/usr/bin/python3 scripts/failure_report.py {log} results/failures.md || true")

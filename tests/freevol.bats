@@ -173,6 +173,8 @@ refused_summary_field() { printf '%s\n' "$stderr" | tail -n 2 | head -n 1 | $PY 
   [ "$(refused_summary_field "d['status']")" = inaccurate ]
   $PY -c "import sys; e = float(sys.argv[1]); assert e > 1e-6, e" "$(refused_summary_field "d['error']['value']")"
   [[ $(printf '%s\n' "$stderr" | tail -n 1) == "freevol: error: error measure "*" is above --max-error 1e-06"* ]]
+  # The message names where the worst measure sits (issue 25): the file, the frame, the particle.
+  [[ $(printf '%s\n' "$stderr" | tail -n 1) == "freevol: error: error measure "*" at jammed.h5 frame 0 particle "[0-9]*" (the "*" check) is above"* ]]
   assert_no_output no.csv
   run -0 --separate-stderr t freevol jammed.h5 --max-error 1e-6 --accept-inaccurate -o yes.csv
   [ "$(summary_field "d['status'], d['error']['max_error']")" = "inaccurate 1e-06" ]
@@ -180,4 +182,19 @@ refused_summary_field() { printf '%s\n' "$stderr" | tail -n 2 | head -n 1 | $PY 
   # The same packing within the bound is ok.
   run -0 --separate-stderr t freevol jammed.h5 --max-error 0.5 -o ok.csv
   [ "$(summary_field "d['status']")" = ok ]
+}
+
+@test "issue 25: the default study's sheared phi = 0.45 state with near-contacts: every cavity checked, s_f > 0, exit 0" {
+  # Refused before with an error measure of 1.25e8 (three cavities with negative s_f, and
+  # windows that open within the check's step).
+  run -0 --separate-stderr t freevol "$REPO/tests/data/sheared-phi045-near-contacts.xyz" --check 256 --max-error 1e-4 --format h5md -o fv.h5
+  $PY -c "import sys; e = float(sys.argv[1]); assert 0 < e < 1e-4, e" "$(summary_field "d['error']['value']")"
+  [ "$(summary_field "d['error']['checked'] + d['error']['at_transition'] + d['error']['unresolved']")" -ge 250 ]
+  $PY - <<'PY'
+import h5py, numpy as np
+f = h5py.File("fv.h5")
+v = f["particles/all/free_volume/value"][-1]; s = f["particles/all/free_surface/value"][-1]
+closed = np.isfinite(v)
+assert closed.sum() > 200 and (v[closed] > 0).all() and (s[closed] > 0).all(), (closed.sum(), s[closed].min())
+PY
 }

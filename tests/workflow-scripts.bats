@@ -402,3 +402,38 @@ assert 0 < int(r['contacts']) and float(r['z_force_bearing']) < 1, r
 print('ok')"
   assert_output "ok"
 }
+
+@test "issue 25: a failed study says which analysis is missing and why (scripts/failure_report.py)" {
+  cd "$BATS_TEST_TMPDIR"
+  mkdir -p logs
+  cat > sm.log <<'LOG'
+Building DAG of jobs...
+Error in rule freevol:
+    jobid: 267
+    input: results/shear/a.h5
+    output: results/analysis/n~256/phi~0.45/freevol.csv
+    log: logs/freevol.log (check log file(s) for error details)
+    shell:
+        freevol ...
+        (one of the commands exited with non-zero exit code; note that snakemake uses bash strict mode!)
+
+Error in rule gofr:
+    jobid: 12
+    output: results/analysis/n~256/phi~0.50/gofr.csv
+    log: logs/gofr.log (check log file(s) for error details)
+
+Shutting down, this might take some time.
+LOG
+  printf '{"status":"inaccurate"}\nfreevol: error: error measure 3 at a.h5 frame 4 particle 0 (the s_f check) is above --max-error 0.1\n' > logs/freevol.log
+  run -0 /usr/bin/python3 "$REPO/scripts/failure_report.py" sm.log results/failures.md
+  assert_output --partial "2 job(s) failed"
+  assert_output --partial "freevol -> results/analysis/n~256/phi~0.45/freevol.csv"
+  assert_output --partial "a.h5 frame 4 particle 0"
+  assert_output --partial "gofr -> results/analysis/n~256/phi~0.50/gofr.csv"
+  grep -q '^| freevol | results/analysis/n~256/phi~0.45/freevol.csv | freevol: error: error measure 3 at a.h5 frame 4 particle 0' results/failures.md
+  # A log without failures: nothing printed, nothing written.
+  printf 'Building DAG of jobs...\nFinished job 0.\n' > ok.log
+  run -0 /usr/bin/python3 "$REPO/scripts/failure_report.py" ok.log none.md
+  assert_output ""
+  [ ! -e none.md ]
+}

@@ -19,10 +19,13 @@ int main(int argc, char** argv) {
           "geometric pressure 1 + (sigma/6)<s_f/v_f>; h5md/xyz, the input with per-particle 'free_volume',\n"
           "'free_surface' (one input only). Overlapping (soft) spheres: by default every exclusion diameter is\n"
           "scaled to just below the closest pair (relative gap 1e-9), recorded as diameter_scale.\n"
-          "Error measures on --check cavities: max relative |s_f + dv_f/dsigma| / s_f (finite differences), and\n"
-          "the max relative change of v_f when the configuration is translated (rounding of the cell geometry:\n"
-          "~1e-3 near jamming at P ~ 1e12, where cavities are ~1e-12 sigma across). Either above --max-error:\n"
-          "the result is 'inaccurate', refused (exit 1, nothing written) unless --accept-inaccurate.");
+          "Error measures on --check cavities: max relative |s_f + dv_f/dsigma| / s_f (finite differences, step\n"
+          "1e-4 of the cavity size, down to 1e-8 where a window of the cavity opens within the step: v_f jumps\n"
+          "there; cavities no step resolves are counted as at_transition, not checked), and the max relative\n"
+          "change of v_f when the configuration is translated (rounding of the cell geometry: ~1e-3 near\n"
+          "jamming at P ~ 1e12, where cavities are ~1e-12 sigma across). Either above --max-error: the result\n"
+          "is 'inaccurate', refused (exit 1, nothing written; the message names file, frame and particle)\n"
+          "unless --accept-inaccurate.");
   cli.positional("FILE", "particle files (H5MD or extended XYZ); '-' for stdin", true)
       .input_options()
       .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
