@@ -69,3 +69,24 @@ print("ok")
 PY
   assert_output ok
 }
+
+@test "README pipes: every line runs, and its numbers make physical sense" {
+  cd "$BATS_TEST_TMPDIR"
+  snippet pipes > pipes.sh
+  [ "$(grep -c . pipes.sh)" -ge 8 ]
+  run -0 --separate-stderr bash -euo pipefail pipes.sh
+  # fabric of the sheared steady part (the default rattler rule, Table I's): some rattlers,
+  # not all, and a finite Z without them above the isostatic 6 of no sphere.
+  $PY - "$output" <<'PY'
+import sys, math
+rows = dict(l.split(",")[:2] for l in sys.argv[1].splitlines() if l and not l.startswith(("#", "{")) and "," in l)
+f, z_nr, z = float(rows["rattler_fraction"]), float(rows["Z_non_rattler"]), float(rows["Z"])
+assert 0 < f < 1, f
+assert math.isfinite(z_nr) and z < z_nr < 6.5, (z, z_nr)
+PY
+  # Both freevol lines finished (exit 0 above) with their JSON documents; the fluid file and
+  # the start state exist; --info printed the state's N.
+  [[ "$output" == *'"mean_v_f"'* ]]
+  [ -s fluid.xyz ] && [ -s start.h5 ] && [ -s steady.h5 ]
+  [[ "$output" == *'"n": 2000'* ]]
+}

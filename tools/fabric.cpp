@@ -20,15 +20,16 @@ int main(int argc, char** argv) {
           "fabric tensor R = (1/N) sum u u^T with its eigenvalues C1 >= C2 >= C3, the anisotropy\n"
           "(C1 - C3)/(C1 + C2 + C3) and the principal directions. One sample per file (its last frame,\n"
           "or every frame with --frames all); means with standard errors over samples.\n"
-          "Rattler rules: iterative (fewer than 4 contacts, or all in one half space, removed until\n"
-          "none is left; Z_NR counts contacts among the rest) or table1 (Z <= 3, one pass; Z_NR is the\n"
-          "mean full Z of the others, as in the paper's Table I).");
+          "Rattler rules: table1 (the default: Z <= 3, one pass; Z_NR is the mean full Z of the others,\n"
+          "as in the paper's Table I) or iterative (fewer than 4 contacts, or all in one half space,\n"
+          "removed until none is left; Z_NR counts contacts among the rest: the rigid backbone, which\n"
+          "a sub-isostatic state (Z < 4) does not have: it removes every sphere, and says so).");
   cli.positional("FILE", "particle files (H5MD or extended XYZ); '-' for stdin", true)
       .input_options()
       .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
       .option("format", "FMT", "csv", "output format: csv (quantity,mean,stderr,samples) or json (also per file)")
       .option("tol", "TOL", "", "contact tolerance beyond contact, in length units (required)")
-      .option("rattlers", "RULE", "iterative", "rattler rule: iterative or table1")
+      .option("rattlers", "RULE", "table1", "rattler rule: table1 (Table I's) or iterative (the rigid backbone)")
       .option("q6-cutoff", "R", "", "bond length for Q6 [default: the contact distance, mean diameter + TOL]")
       .flag("q6-local", "also report Q6_local, the mean per-sphere q6 (larger than the global Q6)")
       .option("frames", "WHICH", "last", "frames to use from each file: last or all")
@@ -72,6 +73,10 @@ int main(int argc, char** argv) {
         d["rattlers"] = a.rattlers.count, d["rattler_passes"] = a.rattlers.passes, d["q6_bonds"] = a.q6_bonds;
         d["P(Z)"] = a.distribution;
         per_file.push_back(d);
+        if (rule == RattlerRule::iterative && a.rattler_fraction == 1)
+          run.log("warning: " + display_name(path) + " frame " + std::to_string(k) +
+                  ": the iterative rattler rule removed every sphere (no rigid backbone: Z = " + num(a.z) +
+                  "); Table I's rule is --rattlers table1");
       }
       run.progress(display_name(path));
     }
