@@ -8,19 +8,34 @@ namespace sj {
 
 CellGrid::CellGrid(const Box& box, double rc) : box_(box), rc_(rc), rc2_(rc * rc) {
   if (!(rc > 0) || !std::isfinite(rc)) throw InternalError("cell grid needs a positive cutoff");
-  const Vec3 w = box.perpendicular_widths();
-  long total = 1;
+  for (int k = 0; k < 3; ++k) n_[k] = 0, range_[k] = 0;  // laid out by assign, which knows N
+}
+
+void CellGrid::layout(size_t n) {
+  const Vec3 w = box_.perpendicular_widths();
+  // Cells at least rc wide, at most max(kMinCells, kCellsPerParticle N) of them: memory and
+  // set-up O(N) for any box and cutoff (64 spheres in a box 400 wide with a cutoff of 1 would
+  // otherwise have 6.4e7 cells, 12 GB of stencils). A capped grid has wider cells, so the
+  // 27 adjacent cells still hold every neighbour; dense states (phi > 0.25, rc >= 1) never
+  // reach the cap, and keep their cells and pair order.
+  double ideal[3], total = 1;
   for (int k = 0; k < 3; ++k) {
-    n_[k] = std::max(1, (int)std::floor(w[k] / rc));
-    // Keep memory linear in N even for a tiny cutoff in a huge box.
-    n_[k] = std::min(n_[k], 1024);
-    const double cell_width = w[k] / n_[k];
-    range_[k] = std::max(1, (int)std::ceil(rc / cell_width * (1 + 1e-12)));
-    if (range_[k] > 100) throw UsageError("cutoff is more than 100 box widths: use fewer periodic images");
-    total *= n_[k];
+    ideal[k] = std::min(1024.0, std::max(1.0, std::floor(w[k] / rc_)));
+    total *= ideal[k];
   }
-  members_.assign((size_t)total, {});
-  stencil_.resize((size_t)total);
+  const double cap = std::max((double)kMinCells, kCellsPerParticle * (double)n);
+  const double shrink = total > cap ? std::cbrt(cap / total) : 1.0;
+  long cells = 1;
+  for (int k = 0; k < 3; ++k) {
+    n_[k] = std::max(1, (int)std::floor(ideal[k] * shrink));
+    const double cell_width = w[k] / n_[k];
+    range_[k] = std::max(1, (int)std::ceil(rc_ / cell_width * (1 + 1e-12)));
+    if (range_[k] > 100) throw UsageError("cutoff is more than 100 box widths: use fewer periodic images");
+    cells *= n_[k];
+  }
+  laid_out_for_ = n;
+  members_.assign((size_t)cells, {});
+  stencil_.assign((size_t)cells, {});
   for (int z0 = 0; z0 < n_[2]; ++z0)
     for (int y0 = 0; y0 < n_[1]; ++y0)
       for (int x0 = 0; x0 < n_[0]; ++x0) {
@@ -48,8 +63,9 @@ void CellGrid::locate(const Vec3& r, int c[3], Int3& wrap) const {
 }
 
 void CellGrid::assign(const Positions& pos) {
-  for (auto& m : members_) m.clear();
   const size_t n = pos.size();
+  if (n != laid_out_for_) layout(n);
+  for (auto& m : members_) m.clear();
   cell_of_.resize(n);
   slot_of_.resize(n);
   wrap_of_.resize(n);
@@ -82,6 +98,7 @@ void CellGrid::update(int i, const Vec3& r) {
 }
 
 int CellGrid::add(const Vec3& r) {
+  if (members_.empty()) layout(0);  // kMinCells: insertion into an empty grid
   const int i = (int)wrapped_.size();
   int c[3];
   Int3 w;

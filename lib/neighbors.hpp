@@ -25,10 +25,16 @@ struct PairImage {
   Int3 shift; // image of j: d = r_j - r_i + box.image(shift)
 };
 
+// The grid's cells are laid out by assign(), which knows N: at most
+// max(kMinCells, kCellsPerParticle N) cells, so memory is O(N) for any box and cutoff.
+constexpr long kMinCells = 4096;
+constexpr double kCellsPerParticle = 8;
+
 class CellGrid {
  public:
   CellGrid(const Box& box, double rc);
-  // Bin every particle (copies wrapped positions; call again after the box changes).
+  // Bin every particle (copies wrapped positions; call again after the box changes). Lays
+  // the cells out when N differs from the last call's.
   void assign(const Positions& pos);
   // Re-bin particle i after it moved to r (MC moves).
   void update(int i, const Vec3& r);
@@ -48,6 +54,7 @@ class CellGrid {
 
  private:
   int cell_index(int cx, int cy, int cz) const { return (cz * n_[1] + cy) * n_[0] + cx; }
+  void layout(size_t n);  // the cells and their stencils for n particles
   void locate(const Vec3& r, int c[3], Int3& wrap) const;
 
   // For each cell, the cells to search and the lattice shift of each (precomputed once:
@@ -61,6 +68,7 @@ class CellGrid {
   Box box_;
   double rc_, rc2_;
   int n_[3], range_[3];
+  size_t laid_out_for_ = (size_t)-1;  // the N of the current layout
   std::vector<std::vector<int>> members_;  // particle indices per cell
   std::vector<int> cell_of_, slot_of_;     // cell of particle, index inside that cell
   std::vector<Int3> wrap_of_;              // r_i = wrapped_i + H wrap_i

@@ -276,3 +276,43 @@ PYEOF
   kill $live
   [[ -s out.csv ]]
 }
+
+# Issue 30.1: 64 unit spheres in a box 400 wide (a 4 KB file), and one sphere of diameter 1
+# with 63 of 1e-6 in a box of 5: before, the cell grids grew as (box / cutoff)^3 (fabric 12 GB
+# and killed at 60 s; aqs-shear 15 GB). Each tool now finishes in well under a second within
+# a 1 GB address-space limit (ulimit -v), its memory O(N) whatever the box.
+hostile_xyz() {  # FILE BOX D_BIG D_SMALL: 64 spheres, the first of D_BIG, the rest D_SMALL
+  $PY - "$@" <<'PY'
+import sys, numpy as np
+path, L, d0, d1 = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+rng = np.random.default_rng(3)
+d = np.array([d0] + [d1] * 63)
+pos = []
+while len(pos) < 64:
+    p = rng.uniform(0, L, 3); k = len(pos)
+    if all(np.linalg.norm((p - q + L / 2) % L - L / 2) > (d[k] + d[j]) / 2 + 1e-3 for j, q in enumerate(pos)):
+        pos.append(p)
+with open(path, "w") as f:
+    f.write('64\nLattice="%r 0 0 0 %r 0 0 0 %r" Properties=species:S:1:pos:R:3:radius:R:1 pbc="T T T"\n' % (L, L, L))
+    for p, di in zip(pos, d):
+        f.write("A %r %r %r %r\n" % (p[0], p[1], p[2], di / 2))
+PY
+}
+
+@test "issue 30.1: a dilute box 400 wide and a size ratio of 1e6 cost each tool O(N) memory and well under a second" {
+  hostile_xyz dilute.xyz 400 1 1
+  hostile_xyz ratio.xyz 5 1 1e-6
+  for f in dilute.xyz ratio.xyz; do
+    for cmd in "fabric --tol 1e-5" "percolate --tol 1e-5" "aqs-shear --strain 0" "freevol" "dem-friction --time 20" "ls-compress"; do
+      start=$(date +%s%N)
+      run --separate-stderr bash -c "ulimit -v 1000000; timeout 20 $cmd $f -o out.$$ >/dev/null"
+      ms=$(( ($(date +%s%N) - start) / 1000000 ))
+      [ "$status" -eq 0 ] || { echo "$cmd $f: exit $status: ${stderr##*$'\n'}"; false; }
+      [ "$ms" -lt 5000 ] || { echo "$cmd $f: $ms ms"; false; }
+      rm -f out.$$
+    done
+  done
+  # gofr is for equal spheres: the ratio file is refused as a data error, at once.
+  run -65 --separate-stderr bash -c "ulimit -v 1000000; timeout 20 gofr ratio.xyz -o g.csv"
+  run -0 --separate-stderr bash -c "ulimit -v 1000000; timeout 20 gofr dilute.xyz -o g.csv"
+}
