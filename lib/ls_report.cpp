@@ -126,4 +126,20 @@ std::string ls_trace_csv(const LsResult& r) {
   return t.csv();
 }
 
+std::string ls_refusal(const LsResult& r, const LsRequest& req, double rate, bool accept_arrest) {
+  const std::string at = " after " + std::to_string(r.collisions) + " collisions at phi " + num(r.phi);
+  if (req.rate > 0 && !std::isfinite(r.reduced_pressure))
+    return "the reduced pressure is infinite" + at + ": the growth at --rate " + num(rate) +
+           " outran the collisions; use a smaller --rate (0.1 or below)";
+  if (req.phi_target > 0 && r.phi < req.phi_target * (1 - 1e-9))
+    return "--phi " + num(req.phi_target) + " was not reached: the run stopped on " + r.stop_reason + at +
+           " (P/(rho kT) " + num(r.reduced_pressure) + ": the packing jammed below the requested density)";
+  const bool diverged = r.stop_reason == "pressure" || r.stop_reason == "growth";
+  if (req.rate > 0 && diverged && r.phi < kFreezingPhi && !accept_arrest)
+    return "the pressure diverged" + at + ", below the hard-sphere freezing density " + num(kFreezingPhi) +
+           ", where no fluid arrests: the growth at --rate " + num(rate) +
+           " outran the collisions; use a smaller --rate, or --accept-arrest to keep the quench";
+  return "";
+}
+
 }  // namespace sj

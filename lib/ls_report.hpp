@@ -26,6 +26,14 @@ json ls_work_json(const LsResult& r, const LsRequest& req, double length_unit, l
 // with its block error (rate 0).
 json ls_error_json(const LsResult& r, const LsRequest& req);
 
+// Why a finished run is not a result, or "" when it is: an infinite or NaN reduced pressure
+// (the growth outran the collisions); a requested --phi that was not reached (the packing
+// jammed below it); a diverged pressure below the hard-sphere freezing density
+// kFreezingPhi, where an equilibrium fluid never arrests (a quench faster than the
+// collisions), unless `accept_arrest`. `rate` is the rate as the user gave it.
+constexpr double kFreezingPhi = 0.494;
+std::string ls_refusal(const LsResult& r, const LsRequest& req, double rate, bool accept_arrest);
+
 // The --trace CSV: one row per recorded collision cycle, with its wall time.
 std::string ls_trace_csv(const LsResult& r);
 

@@ -149,3 +149,24 @@ print(abs((v ** 2).sum(1).mean() - 1) < 1e-9, np.allclose(f['particles/all/diame
   run -2 --separate-stderr ls-compress --rescale sometimes "$D/fluid.h5" -o o.h5; assert_one_line_error ls-compress "--rescale"
   run -2 --separate-stderr ls-compress --rigidity-eps 0.5 "$D/fluid.h5" -o o.h5; assert_one_line_error ls-compress "--rigidity-eps"
 }
+
+@test "issue 30.2: no success without the physics: infinite pressure, --phi not reached, an arrest below freezing" {
+  gen-hs -n 256 --phi 0.3 --seed 1 -o v.h5 2>/dev/null  # equilibrated and sampled: no lattice memory left
+  # g >= 1: refused before any work (g = 1000 hung before).
+  for g in 1 10 1000; do
+    run -2 --separate-stderr timeout 10 ls-compress --rate $g v.h5 -o o.h5
+    assert_one_line_error ls-compress "--rate $g grows the spheres faster than they move"
+  done
+  # g = 0.5 arrests below the freezing density 0.494 (measured 0.42; 0.48 at g = 0.3): refused, or kept on request.
+  # (stderr: the run's log line, its summary with status "refused", then the error line)
+  run -1 --separate-stderr t ls-compress --rate 0.5 v.h5 -o o.h5
+  [[ ${stderr##*$'\n'} == "ls-compress: error: the pressure diverged after "*" below the hard-sphere freezing density 0.494"*"(nothing written)" ]]
+  [[ $stderr == *'"status":"refused"'* ]]
+  assert_no_output o.h5
+  run -0 --separate-stderr t ls-compress --rate 0.5 --accept-arrest v.h5 -o o.h5
+  $PY -c "import sys; phi = float(sys.argv[1]); assert phi < 0.494, phi" "$(summary_field "d['work']['phi']")"
+  # A density beyond jamming is not reached: exit 1, nothing written (it exited 0 at 0.636).
+  run -1 --separate-stderr t ls-compress --rate 0.01 --phi 0.70 v.h5 -o p.h5
+  [[ ${stderr##*$'\n'} == "ls-compress: error: --phi 0.7 was not reached: the run stopped on pressure"* ]]
+  assert_no_output p.h5
+}

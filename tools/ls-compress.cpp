@@ -23,7 +23,11 @@ int main(int argc, char** argv) {
           "Output: the final packing (diameters as grown; --unit-diameter rescales lengths so <D> = 1),\n"
           "contacts with gap < --contact-tol * <D> and their gaps under /connectivity, and the time series\n"
           "phi, reduced_pressure, relative_growth under /observables. --rate 0 is plain hard-sphere EDMD\n"
-          "(the equation of state from the collision virial).");
+          "(the equation of state from the collision virial).\n"
+          "Refused (exit 1, nothing written): an infinite pressure; --phi not reached (the packing jammed\n"
+          "first); a state arrested below the hard-sphere freezing density 0.494, where no fluid arrests:\n"
+          "the growth outran the collisions (from a phi = 0.30 fluid, N = 256: --rate 0.2 arrests at 0.52,\n"
+          "0.3 at 0.48, 1 at 0.35; --accept-arrest keeps such a quench).");
   cli.positional("INPUT", "hard-sphere packing or fluid (H5MD or extended XYZ); '-' for stdin")
       .option("rate", "G", "0.01", "compression rate g = (dR/dt)/v_rms (0: no growth)")
       .option("rate-unit", "U", "vrms", "unit of --rate: vrms (dR/dt over v_rms) or thermal (over sqrt(kT/m) = v_rms/sqrt(3))")
@@ -42,6 +46,7 @@ int main(int argc, char** argv) {
       .flag("shrink-overlaps", "shrink the diameters by the smallest factor that removes every overlap first")
       .flag("unit-diameter", "rescale lengths in the output so that the mean diameter is 1")
       .flag("velocities", "write the final velocities")
+      .flag("accept-arrest", "write a state arrested below the freezing density 0.494 (a quench that outran the collisions)")
       .option("trace", "FILE", "", "CSV of the recorded cycles with wall time (for error against run time)")
       .option("seed", "S", "1", "random seed of the initial velocities (when the input has none)")
       .input_options()
@@ -54,6 +59,12 @@ int main(int argc, char** argv) {
     LsRequest req;
     req.rate = cli.real("rate");
     if (!(req.rate >= 0) || !std::isfinite(req.rate)) throw UsageError("--rate must be a finite number >= 0");
+    // g >= 1: the surfaces grow faster than the spheres move (v_rms = 1); from a phi = 0.30
+    // fluid g = 1 arrests at 0.35, and g >= 100 never gets through its first collisions.
+    if (req.rate >= 1)
+      throw UsageError("--rate " + num(req.rate) +
+                       " grows the spheres faster than they move (v_rms = 1): LS compression needs g << 1 "
+                       "(0.1 arrests at phi ~0.57, 0.001-0.01 reach ~0.64)");
     const std::string rate_unit = cli.str("rate-unit");
     if (rate_unit == "thermal")
       req.rate /= std::sqrt(3.0);  // dR/dt = g sqrt(kT/m), and v_rms = sqrt(3 kT/m)
@@ -96,6 +107,14 @@ int main(int argc, char** argv) {
     const json error = ls_error_json(r, req);
     run.log(r.stop_reason + " after " + std::to_string(r.collisions) + " collisions: phi " + num(r.phi) +
             ", P/(rho kT) " + num(r.reduced_pressure) + ", state " + r.state);
+    // No success without the physics: an infinite pressure, a requested density that was not
+    // reached, or an arrest below the hard-sphere freezing density (no fluid arrests there:
+    // the growth outran the collisions) is refused, nothing written.
+    const std::string refusal = ls_refusal(r, req, cli.real("rate"), cli.on("accept-arrest"));
+    if (!refusal.empty()) {
+      run.summary(work, error, "refused");
+      throw NotDoneError(refusal + " (nothing written)");
+    }
     run.stamp(out, &in, json{{"work", work}, {"error", error}});
     // The trace is committed with the packing (temp files + renames): a failed write of either
     // leaves neither, and a write error is exit 74 naming the file.
