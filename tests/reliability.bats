@@ -316,3 +316,24 @@ PY
   run -65 --separate-stderr bash -c "ulimit -v 1000000; timeout 20 gofr ratio.xyz -o g.csv"
   run -0 --separate-stderr bash -c "ulimit -v 1000000; timeout 20 gofr dilute.xyz -o g.csv"
 }
+
+@test "issue 30.1: degenerate requests finish or refuse at once: gen-hs -n 1, tiny phi; dem-friction's stiff plan" {
+  # One sphere has no collisions to compress by (it hung); MC can still place it.
+  run -2 --separate-stderr timeout 5 gen-hs -n 1 --phi 0.46 -o one.h5
+  assert_one_line_error gen-hs "-n 1 has no collisions to compress by"
+  assert_no_output one.h5
+  run -0 --separate-stderr timeout 5 gen-hs -n 1 --phi 0.46 --compress mc -o one.h5
+  run -0 --separate-stderr timeout 5 gen-hs -n 2 --phi 0.46 -o two.h5
+  # Tiny densities (--phi 1e-6 never finished, 1e-9 ran out of memory: the cell grid).
+  for phi in 1e-6 1e-9; do
+    run -0 --separate-stderr bash -c "ulimit -v 1000000; timeout 10 gen-hs -n 64 --phi $phi -o dilute.h5"
+  done
+  # --zeta-n 1e6 needs dt 5.7e-8: 1.75e7 steps for --time 1, refused with the numbers before any work.
+  run -1 --separate-stderr timeout 10 dem-friction --zeta-n 1e6 --time 1 --record-every 0.1 "$FIX/hs045.h5" -o d.h5
+  assert_one_line_error dem-friction "--time 1 needs 1.75e+07 steps of dt 5.7"
+  [[ $stderr == *"above --max-steps 1e+07"* ]]
+  assert_no_output d.h5
+  # ... and a run with --progress says its plan first.
+  run -0 --separate-stderr timeout 20 dem-friction --progress --time 5 --record-every 0.5 "$FIX/hs045.h5" -o d.h5
+  [[ $stderr == *"dem-friction: plan: "*" steps of dt "* ]]
+}

@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
       .alias("strain-step", "dgamma")
       .option("time", "T", "100", "duration of the dynamics")
       .option("dt", "DT", "", "time step (default: see above; refused above the stability bound)")
+      .option("max-steps", "K", "1e7", "refuse a run that needs more than K time steps (--time / dt)")
       .option("record-every", "T", "0.5", "time between recorded rows")
       .option("skin", "S", "0.1", "neighbour-list skin (performance only)")
       .option("max-balance-error", "E", "1e-2",
@@ -80,6 +81,16 @@ int main(int argc, char** argv) {
     if (dt_asked > ts.bound)
       throw NotDoneError("--dt " + num(dt_asked) + " is above the explicit stability bound " + num(ts.bound) +
                          " of the " + ts.limiting + " (default here: " + num(ts.default_dt) + ")");
+    // The plan, before any work: stiff dashpots (--zeta-n 1e6: dt 6e-8) make a short --time
+    // hours long. ~0.5 us per sphere and step (N = 256, bench/RESULTS.md's DEM figures).
+    const double planned = std::ceil(duration / dt_asked);
+    const double max_steps = positive_real(cli, "max-steps");
+    const std::string plan = num(planned) + " steps of dt " + num(dt_asked) + ", about " +
+                             num(std::round(planned * (double)n * 5e-7)) + " s at N = " + std::to_string(n);
+    if (planned > max_steps)
+      throw NotDoneError("--time " + num(duration) + " needs " + plan + ": above --max-steps " + num(max_steps) +
+                         " (raise it to run this)");
+    run.progress("plan: " + plan);  // with --progress (a terminal by default)
     const bool rotation = p.tangential();
     ParticleData out = in;
     out.diameter = st.diameter;

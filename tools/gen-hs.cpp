@@ -87,6 +87,11 @@ int main(int argc, char** argv) {
         throw NotDoneError("MC compression of a monodisperse fluid beyond phi = 0.60 is impractically slow and "
                            "crystallises; jam with ls-compress, then decompress: gen-hs --from PACKING --phi " +
                            cli.str("phi"));
+      // One sphere has no collision partner (its images move with it): event-driven growth
+      // and relaxation would wait for a collision that never comes.
+      if (req.n < 2 && req.compression == Compression::md && phi > req.phi_start)
+        throw UsageError("-n 1 has no collisions to compress by (its periodic images move with it): use -n >= 2, or "
+                         "--compress mc");
       check_fluid_cost(req, physical_memory_bytes());
       r = generate_fluid(req, [&](const std::string& m) { run.progress(m); });
     }
