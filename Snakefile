@@ -23,7 +23,9 @@ shell.prefix('set -euo pipefail; export PATH="$PWD/bin:$PATH"; ')
 # are outside the project's dependency policy (Debian packages only). tests/study.bats checks
 # that no other lint appears.
 configfile: "config/config.yaml"
-validate(config, "config/schema.yaml")
+# The config checked before any job (rules/config.smk): a user's --configfile replaces the
+# default, unknown sections are named, the schema validates, densities are in range.
+include: "rules/config.smk"
 
 report: "report/workflow.rst"
 
@@ -56,4 +58,4 @@ rule all:
 # A failed run says what it is missing: each failed job's rule, the output it did not make and
 # its tool's one-line error, on stderr and in results/failures.md (scripts/failure_report.py).
 onerror:
-    shell("/usr/bin/python3 scripts/failure_report.py {log} results/failures.md || true")
+    shell("python3 scripts/failure_report.py {log} results/failures.md || true")  # stdlib only: any python3

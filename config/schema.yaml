@@ -10,7 +10,8 @@ properties:
   initial_states:
     type: object
     properties:
-      n: {type: integer, minimum: 1}
+      n: {type: integer, minimum: 1, maximum: 10000000,
+          description: "spheres per state; 1e7 (about 2 GB per state in memory) is the most one node holds"}
       phi: {$ref: "#/definitions/phi_list"}
       seeds: {type: integer, minimum: 1}
       equil_sweeps: {type: integer, minimum: 0}
@@ -87,7 +88,7 @@ properties:
     type: object
     description: "Fig. 3d and SI Fig. 6 at several system sizes (shear recipe and seeds as above)"
     properties:
-      sizes: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
+      sizes: {type: array, minItems: 1, items: {type: integer, minimum: 1, maximum: 10000000}}
       phi: {$ref: "#/definitions/phi_list"}
       continued:
         type: object
@@ -182,3 +183,4 @@ properties:
     type: string
     description: "TSV table of extra grid points (columns n, phi, dgamma, seeds; mu, damping reserved for DEM), sheared with the recipe of shear"
 required: [initial_states, shear, analysis]
+additionalProperties: false

@@ -34,6 +34,7 @@ def fmt_coef(x):
     """Friction and damping coefficients ("0", "0.5", "100")."""
     return "%g" % float(x)
 
+
 PHIS = [fmt_phi(p) for p in config["initial_states"]["phi"]]
 SEEDS = list(range(1, config["initial_states"]["seeds"] + 1))
 N = config["initial_states"]["n"]

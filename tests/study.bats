@@ -273,7 +273,7 @@ print('ok')"
 }
 
 @test "a shear density outside the initial states is refused with a clear message" {
-  printf 'shear:\n  phi: ["0.99"]\n  dgamma: 1.0e-3\n  strain: 0.1\n  ftol: 1.0e-10\n  snapshot_every: 0.05\n  snapshot_from: 0\n' > bad.yaml
+  printf 'shear:\n  phi: ["0.44"]\n  dgamma: 1.0e-3\n  strain: 0.1\n  ftol: 1.0e-10\n  snapshot_every: 0.05\n  snapshot_from: 0\n' > bad.yaml
   run /usr/bin/snakemake -n --configfile config/test.yaml bad.yaml
   [[ $status -ne 0 ]]
   assert_output --partial "must be a subset"
@@ -453,4 +453,37 @@ print('ok')"
   run -0 timeout 300 /usr/bin/snakemake -c2 -q --configfile config/test.yaml
   run -0 /usr/bin/snakemake --report results/snakemake-report.html --configfile config/test.yaml
   [[ -s results/snakemake-report.html ]]
+}
+
+@test "issue 30.4: the config is checked before any job: densities in (0, 0.7405), sizes, unknown and misspelled sections, no fallback" {
+  base='initial_states:\n  n: 64\n  phi: ["PHI"]\n  seeds: 1\n  equil_sweeps: 1\n  sweeps: 1\nshear: {phi: ["PHI"], dgamma: 1.0e-3, strain: 0.1, ftol: 1.0e-10, snapshot_every: 0.1, snapshot_from: 0}\nanalysis: {tol: 1.0e-5}\n'
+  cd "$BATS_TEST_TMPDIR"
+  ln -s "$REPO/Snakefile" "$REPO/rules" "$REPO/config" "$REPO/scripts" "$REPO/report" .
+  printf "${base//PHI/0.45}" > ok.yaml
+  run -0 /usr/bin/snakemake -n -q --configfile ok.yaml
+  for phi in 0.9 0.99999; do
+    printf "${base//PHI/$phi}" > c.yaml
+    run -1 /usr/bin/snakemake -n -q --configfile c.yaml
+    assert_output --partial "config.initial_states.phi $phi is outside (0, 0.7405)"
+    refute_output --partial "Job stats"
+  done
+  printf "${base//PHI/0.0}" > c.yaml
+  run -1 /usr/bin/snakemake -n -q --configfile c.yaml
+  assert_output --partial "config.initial_states.phi 0.0 is not a density above 0"
+  sed 's/n: 64/n: 1000000000/' ok.yaml > c.yaml
+  run -1 /usr/bin/snakemake -n -q --configfile c.yaml
+  assert_output --partial "1000000000 is greater than the maximum of 10000000"
+  { cat ok.yaml; printf 'analysys: {tol: 1.0e-5}\n'; } > c.yaml
+  run -1 /usr/bin/snakemake -n -q --configfile c.yaml
+  assert_output --partial "unknown section 'analysys' (did you mean 'analysis'?)"
+  sed 's/^shear/sheer/' ok.yaml > c.yaml
+  run -1 /usr/bin/snakemake -n -q --configfile c.yaml
+  assert_output --partial "unknown section 'sheer' (did you mean 'shear'?)"
+  # A key the user's file deleted is an error, not config/config.yaml's value (n = 256).
+  sed '/n: 64/d' ok.yaml > c.yaml
+  run -1 /usr/bin/snakemake -n -q --configfile c.yaml
+  assert_output --partial "'n' is a required property"
+  # ... and a section it leaves out is not taken from config/config.yaml either (no DEM jobs).
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile ok.yaml
+  refute_output --regexp "dem_friction|dem_step|iso"
 }
