@@ -233,6 +233,14 @@ void check_outputs(const Cli& cli) {
     for (const std::string& in : cli.args())
       if (in != "-" && ::stat(in.c_str(), &in_st) == 0 && same_file(in, path) && !(may_overwrite && name == "output"))
         throw UsageError("--" + name + " " + path + " is also an input: refusing to overwrite it");
+    // Standard input redirected from the output file (tool -o w.h5 < w.h5): the same check by
+    // device and inode, for tools that read stdin (no input named, or '-').
+    const std::vector<std::string>& args = cli.args();
+    const bool reads_stdin = cli.has_positional() && (args.empty() || std::count(args.begin(), args.end(), "-") > 0);
+    struct stat out_st;
+    if (reads_stdin && ::fstat(0, &in_st) == 0 && S_ISREG(in_st.st_mode) && ::stat(path.c_str(), &out_st) == 0 &&
+        in_st.st_dev == out_st.st_dev && in_st.st_ino == out_st.st_ino && !(may_overwrite && name == "output"))
+      throw UsageError("--" + name + " " + path + " is also the standard input: refusing to overwrite it");
     for (size_t j = 0; j < k; ++j)
       if (same_file(outputs[j].second, path))
         throw UsageError("--" + outputs[j].first + " and --" + name + " both name " + path);

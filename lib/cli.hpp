@@ -34,6 +34,7 @@ class Cli {
   // Usage text extras.
   Cli& example(const std::string& text);
   Cli& positional(const std::string& metavar, const std::string& help, bool many = false);
+  bool has_positional() const { return !positionals_.empty(); }  // the tool reads inputs (stdin without one)
   // The shared output options: -o, --format.
   Cli& output_options();
   // The outputs (-o, --series, --table, --trace) are checked before the run (check_outputs):

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <climits>
 #include <csignal>
 #include <dirent.h>
 #include <cstdio>
@@ -158,10 +159,62 @@ namespace {
 // Temporary files of this target left by a writer that was killed (SIGKILL, power loss):
 // named PATH.tmp.PID.XXXXXX, they are removed when no process PID exists any more, so they
 // cannot pile up; a live writer's are left alone.
-void remove_stale_temporaries(const std::string& path) {
+// The temporary name's stem: the target's name, cut so that stem + ".tmp.PID.XXXXXX" stays
+// within NAME_MAX (a 250-character name could not be written before).
+std::string temporary_stem(const std::string& path) {
   const size_t slash = path.rfind('/');
-  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash + 1);
-  const std::string prefix = (slash == std::string::npos ? path : path.substr(slash + 1)) + ".tmp.";
+  const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
+  const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
+  const size_t room = NAME_MAX - 28;  // ".tmp." + up to 15 digits of PID + ".XXXXXX" + margin
+  return dir + base.substr(0, std::min(base.size(), room)) + ".tmp.";
+}
+
+// The temporary files not yet committed, for the signal handler (fixed storage: a handler
+// may not allocate).
+constexpr int kMaxPending = 16;
+char pending_names[kMaxPending][PATH_MAX];
+volatile sig_atomic_t pending_count = 0;
+
+extern "C" void remove_pending_and_die(int sig) {
+  for (int k = 0; k < pending_count; ++k)
+    if (pending_names[k][0]) ::unlink(pending_names[k]);
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+// SIGTERM, SIGINT and SIGHUP during a write remove its temporary files, then end the process
+// as the signal would have (the previous handlers come back when the write is done).
+class SignalGuard {
+ public:
+  SignalGuard() {
+    struct sigaction sa {};
+    sa.sa_handler = remove_pending_and_die;
+    sigemptyset(&sa.sa_mask);
+    for (int k = 0; k < 3; ++k) ::sigaction(kSignals[k], &sa, &old_[k]);
+  }
+  ~SignalGuard() {
+    for (int k = 0; k < 3; ++k) ::sigaction(kSignals[k], &old_[k], nullptr);
+    pending_count = 0;
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  static constexpr int kSignals[3] = {SIGTERM, SIGINT, SIGHUP};
+  struct sigaction old_[3];
+};
+
+void register_pending(const std::string& name) {
+  if (pending_count >= kMaxPending || name.size() >= PATH_MAX) return;
+  std::memcpy(pending_names[pending_count], name.c_str(), name.size() + 1);
+  pending_count = pending_count + 1;
+}
+
+void remove_stale_temporaries(const std::string& path) {
+  const std::string stem = temporary_stem(path);
+  const size_t slash = stem.rfind('/');
+  const std::string dir = slash == std::string::npos ? "." : stem.substr(0, slash + 1);
+  const std::string prefix = slash == std::string::npos ? stem : stem.substr(slash + 1);
   DIR* d = ::opendir(dir.c_str());
   if (!d) return;
   while (const dirent* e = ::readdir(d)) {
@@ -181,10 +234,18 @@ void remove_stale_temporaries(const std::string& path) {
 class PendingFile {
  public:
   PendingFile(const std::string& path, const void* bytes, size_t size)
-      : path_(path), tmp_(path + ".tmp." + std::to_string((long)::getpid()) + ".XXXXXX") {
+      : path_(path), tmp_(temporary_stem(path) + std::to_string((long)::getpid()) + ".XXXXXX") {
     remove_stale_temporaries(path);
+    // Created and registered with the signals held back, so that no signal falls between.
+    sigset_t hold, before;
+    sigemptyset(&hold);
+    for (int sig : {SIGTERM, SIGINT, SIGHUP}) sigaddset(&hold, sig);
+    ::sigprocmask(SIG_BLOCK, &hold, &before);
     const int fd = mkstemp(tmp_.data());
-    if (fd < 0) throw CantCreateError(path, std::strerror(errno));
+    if (fd >= 0) register_pending(tmp_);
+    const int err = errno;
+    ::sigprocmask(SIG_SETMASK, &before, nullptr);
+    if (fd < 0) throw CantCreateError(path, std::strerror(err));
     try {
       write_fully(fd, bytes, size, path);
       if (::close(fd) != 0) throw OutputError(path, std::string("close failed: ") + std::strerror(errno));
@@ -193,7 +254,11 @@ class PendingFile {
       ::unlink(tmp_.c_str());
       throw;
     }
-    ::chmod(tmp_.c_str(), 0644);
+    // mkstemp makes 0600; the output gets what the umask allows a new file (0644 under 022,
+    // 0600 under 077), as any other writer's would.
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    ::chmod(tmp_.c_str(), 0666 & ~mask);
     live_ = true;
   }
   PendingFile(PendingFile&& o) noexcept : path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), live_(o.live_) {
@@ -243,6 +308,7 @@ void check_terminal(const std::string& path, bool binary) {
 
 void write_outputs(const std::vector<OutputPart>& parts) {
   for (const OutputPart& p : parts) check_terminal(p.path, p.binary);
+  const SignalGuard guard;
   // Every file first, under temporary names: a failure here leaves the targets as they were.
   std::vector<PendingFile> files;
   for (const OutputPart& p : parts)
@@ -278,10 +344,12 @@ void write_output(const std::string& path, const void* bytes, size_t size, bool 
     write_fully(1, bytes, size, "<stdout>");
     return;
   }
-  if (is_special(path))
+  if (is_special(path)) {
     write_special(path, bytes, size);
-  else
+  } else {
+    const SignalGuard guard;
     PendingFile(path, bytes, size).commit();
+  }
 }
 
 }  // namespace sj

@@ -42,6 +42,17 @@ OutputFormat choose_output_format(const std::string& requested, const std::strin
       by_name = OutputFormat::json_doc;
     else if (ends_with(path, ".csv"))
       by_name = OutputFormat::csv;
+    // A name that says one format while the tool writes another (gofr -o g.h5 wrote CSV into
+    // it; a particle file named .csv got HDF5) is refused: --format says so when meant.
+    const bool recognised = ends_with(path, ".h5") || ends_with(path, ".h5md") || ends_with(path, ".xyz") ||
+                            ends_with(path, ".extxyz") || ends_with(path, ".data") || ends_with(path, ".lmp") ||
+                            ends_with(path, ".json") || ends_with(path, ".csv");
+    if (recognised && !ok(by_name)) {
+      std::string names;
+      for (OutputFormat f : allowed) names += std::string(names.empty() ? "" : ", ") + format_name(f);
+      throw UsageError("-o " + path + " names a " + format_name(by_name) + " file, but this output is " + names +
+                       ": give the file that extension, or --format to write it anyway");
+    }
     return ok(by_name) ? by_name : fallback;
   }
   for (OutputFormat f : allowed) {

@@ -83,7 +83,7 @@ bad_input() {  # $1 fixture name, $2 expected exit code, $3 text expected in the
   (( BASH_REMATCH[1] > 150 && BASH_REMATCH[2] == $(ls "$REPO"/tools/*.cpp | wc -l) ))
   # A misspelt lookup in a tool, in a lib/ helper a tool calls, and a helper called without the
   # option it needs are each found, with the tool, the name and the line.
-  for case in "tools/fabric.cpp|cli.on(\"q6-local\")|cli.on(\"q6-locale\")|fabric: --q6-locale looked up at tools/fabric.cpp:48" \
+  for case in "tools/fabric.cpp|cli.on(\"q6-local\")|cli.on(\"q6-locale\")|fabric: --q6-locale looked up at tools/fabric.cpp:49" \
               "lib/aqs_run.cpp|real(\"ftol\")|real(\"ftl\")|aqs-shear: --ftl looked up at lib/aqs_run.cpp:" \
               "tools/gofr.cpp|.input_options()||gofr: --allow-incomplete looked up at lib/cli.cpp:"; do
     IFS='|' read -r file from to want <<< "$case"

@@ -17,7 +17,9 @@ invoke_on_input() {
   local tool=$1 in=$2 out=$3
   case $tool in
     gen-hs) echo "gen-hs --from $in --phi 0.3 -o $out" ;;
-    fabric|percolate) echo "$tool --tol 1e-5 $in -o $out" ;;  # tol has no default (issue 5)
+    # tol has no default (issue 5); the tables' format said, since the harness names every output .h5
+    fabric|percolate) echo "$tool --tol 1e-5 --format csv $in -o $out" ;;
+    gofr) echo "gofr --format csv $in -o $out" ;;
     *) echo "$tool $in -o $out" ;;
   esac
 }

@@ -47,7 +47,7 @@ setup() {
   assert_one_line_error aqs-shear "--record-every: '1.5' is not an integer"
   run -2 --separate-stderr t dem-friction --time 1e12 "$FIX/jammed066.h5" -o o.h5
   assert_one_line_error dem-friction "--time 1e+12"
-  [[ $stderr == *"steps: more than 1e+09"* ]]
+  [[ $stderr == *"above --max-steps 1e+07"* ]]
   assert_no_output o.h5
 }
 
@@ -113,7 +113,7 @@ setup() {
 @test "issue 12.4: an unfinished state is refused by every reading tool unless --allow-incomplete" {
   run -0 h5 "$FIX/part.h5" "print(json.loads(f['parameters/provenance'][()])[-1]['result']['state']['complete'])"
   assert_output False
-  for cmd in "fabric --tol 1e-5" "percolate --tol 1e-5" "gofr" "freevol" "dem-friction --time 5" "aqs-shear --strain 0"; do
+  for cmd in "fabric --tol 1e-5 --format csv" "percolate --tol 1e-5 --format csv" "gofr --format csv" "freevol" "dem-friction --time 5" "aqs-shear --strain 0"; do
     tool=${cmd%% *}
     run -65 --separate-stderr t $cmd "$FIX/part.h5" -o out.h5
     assert_one_line_error "$tool" "$FIX/part.h5: an unfinished aqs-shear state"
@@ -329,11 +329,48 @@ PY
     run -0 --separate-stderr bash -c "ulimit -v 1000000; timeout 10 gen-hs -n 64 --phi $phi -o dilute.h5"
   done
   # --zeta-n 1e6 needs dt 5.7e-8: 1.75e7 steps for --time 1, refused with the numbers before any work.
-  run -1 --separate-stderr timeout 10 dem-friction --zeta-n 1e6 --time 1 --record-every 0.1 "$FIX/hs045.h5" -o d.h5
+  run -2 --separate-stderr timeout 10 dem-friction --zeta-n 1e6 --time 1 --record-every 0.1 "$FIX/hs045.h5" -o d.h5
   assert_one_line_error dem-friction "--time 1 needs 1.75e+07 steps of dt 5.7"
   [[ $stderr == *"above --max-steps 1e+07"* ]]
   assert_no_output d.h5
   # ... and a run with --progress says its plan first.
   run -0 --separate-stderr timeout 20 dem-friction --progress --time 5 --record-every 0.5 "$FIX/hs045.h5" -o d.h5
   [[ $stderr == *"dem-friction: plan: "*" steps of dt "* ]]
+}
+
+@test "issue 30.3: stdin that is the output, a name that says another format, the umask, long names, a signal during a write" {
+  cp "$FIX/hs045.h5" w.h5
+  cp w.h5 keep.h5
+  # gofr -o w.h5 < w.h5 overwrote its input with CSV (stdin was not compared with the output).
+  run -2 --separate-stderr gofr -o w.h5 < w.h5
+  assert_one_line_error gofr "--output w.h5 is also the standard input: refusing to overwrite it"
+  cmp w.h5 keep.h5
+  # A CSV table into a file named .h5, an HDF5 file named .csv: refused unless --format says so.
+  run -2 --separate-stderr gofr w.h5 -o g.h5
+  assert_one_line_error gofr "-o g.h5 names a h5md file, but this output is csv, json"
+  assert_no_output g.h5
+  run -2 --separate-stderr gen-hs -n 8 --phi 0.3 -o p.csv
+  assert_one_line_error gen-hs "-o p.csv names a csv file"
+  run -0 --separate-stderr gofr w.h5 --format csv -o forced.h5
+  run -0 --separate-stderr gofr w.h5 -o g.json
+  $PY -c "import json; json.load(open('g.json'))"   # .json now means JSON (it was CSV)
+  # Outputs honour the umask (always 0644 before).
+  (umask 077; gen-hs -n 8 --phi 0.3 -o private.h5 2>/dev/null)
+  [ "$(stat -c %a private.h5)" = 600 ]
+  (umask 022; gen-hs -n 8 --phi 0.3 -o shared.h5 2>/dev/null)
+  [ "$(stat -c %a shared.h5)" = 644 ]
+  # Names up to the file system's limit (255): the temporary name no longer overflows it.
+  long=$(printf 'a%.0s' $(seq 1 251)).h5
+  run -0 --separate-stderr gen-hs -n 8 --phi 0.3 -o "$long"
+  [ -s "$long" ]
+  # SIGTERM while a large output is being written leaves no temporary file (1 in 6 did).
+  $PY "$REPO/scripts/random_centres.py" 200000 0.3 1 big.xyz
+  for k in 1 2 3; do
+    sj-convert big.xyz -o out.xyz 2>/dev/null & pid=$!
+    for w in $(seq 1 2000); do ls out.xyz.tmp.* >/dev/null 2>&1 && break; sleep 0.005; done
+    kill -TERM $pid 2>/dev/null || true
+    wait $pid || true
+    [ -z "$(ls out.xyz.tmp.* 2>/dev/null)" ]
+    rm -f out.xyz
+  done
 }

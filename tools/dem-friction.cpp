@@ -88,8 +88,8 @@ int main(int argc, char** argv) {
     const std::string plan = num(planned) + " steps of dt " + num(dt_asked) + ", about " +
                              num(std::round(planned * (double)n * 5e-7)) + " s at N = " + std::to_string(n);
     if (planned > max_steps)
-      throw NotDoneError("--time " + num(duration) + " needs " + plan + ": above --max-steps " + num(max_steps) +
-                         " (raise it to run this)");
+      throw UsageError("--time " + num(duration) + " needs " + plan + ": above --max-steps " + num(max_steps) +
+                       " (raise it to run this)");
     run.progress("plan: " + plan);  // with --progress (a terminal by default)
     const bool rotation = p.tangential();
     ParticleData out = in;

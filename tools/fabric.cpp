@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   cli.positional("FILE", "particle files (H5MD or extended XYZ); '-' for stdin", true)
       .input_options()
       .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
-      .option("format", "FMT", "csv", "output format: csv (quantity,mean,stderr,samples) or json (also per file)")
+      .option("format", "FMT", "auto", "output format: auto (.json -> json, else csv), csv (quantity,mean,stderr,samples) or json (also per file)")
       .option("tol", "TOL", "", "contact tolerance beyond contact, in length units (required)")
       .option("rattlers", "RULE", "table1", "rattler rule: table1 (Table I's) or iterative (the rigid backbone)")
       .option("q6-cutoff", "R", "", "bond length for Q6 [default: the contact distance, mean diameter + TOL]")

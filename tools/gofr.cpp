@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
   cli.positional("FILE", "particle files (H5MD or extended XYZ); '-' for stdin", true)
       .input_options()
       .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
-      .option("format", "FMT", "csv", "output format: csv or json")
+      .option("format", "FMT", "auto", "output format: auto (.json -> json, else csv), csv or json")
       .option("r-max", "R", "3", "largest distance, in units of sigma")
       .option("dr", "DR", "0.01", "linear bin width, in units of sigma")
       .flag("log-bins", "also bin x = r/sigma - 1 logarithmically (near-contact power law)")

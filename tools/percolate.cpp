@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   cli.positional("FILE", "particle files (H5MD or extended XYZ); '-' for stdin", true)
       .input_options()
       .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
-      .option("format", "FMT", "csv", "output format: csv (one row per N) or json (also per configuration)")
+      .option("format", "FMT", "auto", "output format: auto (.json -> json, else csv), csv (one row per N) or json (also per configuration)")
       .option("tol", "TOL", "", "contact tolerance beyond contact, in length units (required)")
       .option("rule", "RULE", "z6", "selection rule: z6 or stable4")
       .option("wrap", "WHAT", "any", "what percolating means: any, x, y, z or all")

@@ -25,9 +25,14 @@ TEST(Table, OneFormatRuleForEveryTool) {
   EXPECT_EQ(choose_output_format("auto", "x.h5md", all, OutputFormat::csv), OutputFormat::h5md);
   EXPECT_EQ(choose_output_format("auto", "x.extxyz", all, OutputFormat::csv), OutputFormat::xyz);
   EXPECT_EQ(choose_output_format("auto", "-", all, OutputFormat::csv), OutputFormat::csv);
-  // An extension the tool cannot write falls back to its default.
-  EXPECT_EQ(choose_output_format("auto", "x.json", particles, OutputFormat::h5md), OutputFormat::h5md);
+  // A name that says a format the tool cannot write is refused (issue 30: a CSV table went
+  // into g.h5 without a word); a name that says none gets the tool's default.
+  EXPECT_THROW(choose_output_format("auto", "x.json", particles, OutputFormat::h5md), UsageError);
+  EXPECT_THROW(choose_output_format("auto", "g.h5", tables, OutputFormat::csv), UsageError);
+  EXPECT_EQ(choose_output_format("auto", "x.out", particles, OutputFormat::h5md), OutputFormat::h5md);
   EXPECT_EQ(choose_output_format("auto", "x.xyz", particles, OutputFormat::h5md), OutputFormat::xyz);
+  // --format given: the user's word, whatever the name.
+  EXPECT_EQ(choose_output_format("csv", "g.h5", tables, OutputFormat::csv), OutputFormat::csv);
   EXPECT_EQ(choose_output_format("h5", "x", particles, OutputFormat::h5md), OutputFormat::h5md);
   EXPECT_EQ(choose_output_format("extxyz", "x", particles, OutputFormat::h5md), OutputFormat::xyz);
   EXPECT_EQ(choose_output_format("json", "x.csv", tables, OutputFormat::csv), OutputFormat::json_doc);
