@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace sj {
@@ -128,6 +129,7 @@ Box restricted_box(Mat3 rows, Positions& pos, const std::string& where) {
 ParticleData extxyz_parse(const std::string& text, const std::string& where) {
   ParticleData data;
   data.source = where;
+  std::set<std::string> warned_columns;  // columns not kept, named once per file
   std::istringstream in(text);
   std::string line;
   size_t lineno = 0;
@@ -165,6 +167,28 @@ ParticleData extxyz_parse(const std::string& text, const std::string& where) {
       bool has_pos = false;
       for (auto& p : props) has_pos |= p.name == "pos" && p.count == 3;
       if (!has_pos) throw DataError(where, "line " + std::to_string(lineno) + ": Properties has no pos:R:3");
+      // A column kept as a per-particle value becomes an H5MD element of /particles/all: a
+      // name those already use (box, position, ...) or that is no HDF5 name is a data error
+      // naming it (it was an internal error at the write, or a file gofr then refused).
+      for (const Property& p : props) {
+        if (p.name == "pos" || p.name == "radius" || p.name == "diameter" || p.type == 'S' || p.type == 'L') continue;
+        const bool velocity = (p.name == "vel" || p.name == "velo" || p.name == "velocities") && p.count == 3;
+        if (velocity) continue;
+        const bool reserved = p.name == "box" || p.name == "position" || p.name == "velocity" || p.name == "image" ||
+                              p.name == "species" || p.name == "id" || p.name == "angular_velocity" ||
+                              p.name.rfind("angular_velocity_", 0) == 0;
+        const bool bad_name = p.name.empty() || p.name == "." || p.name == ".." ||
+                              p.name.find_first_of("/.") != std::string::npos;
+        if (p.count == 1 && (reserved || bad_name))
+          throw DataError(where, "line " + std::to_string(lineno) + ": the column '" + p.name +
+                                     "' cannot be kept (" + (bad_name ? "not a name HDF5 groups can have" :
+                                     "a name the particle files use for their own data") + "): rename it");
+        if (p.count != 1 && !warned_columns.count(p.name)) {
+          warned_columns.insert(p.name);
+          data.notes.push_back(where + ": column '" + p.name + "' (" + std::to_string(p.count) +
+                               " components) is not kept");
+        }
+      }
     }
     // The count must fit in what is left of the text (each of the n lines has its columns, a
     // character and a separator each): a wrong count is refused here, before any allocation.
@@ -207,6 +231,16 @@ ParticleData extxyz_parse(const std::string& text, const std::string& where) {
           }
         }
       }
+      // Nothing after the declared columns: without Properties= a fifth column (a radius, by
+      // the look of it) was dropped and d = 1 assumed.
+      std::string extra;
+      if (cs >> extra)
+        throw DataError(where, "line " + std::to_string(lineno) + ": more columns than " +
+                                   (kv.count("properties") ? "Properties= declares"
+                                                           : "the default species:S:1:pos:R:3 (the header has no "
+                                                             "Properties=; radii need e.g. "
+                                                             "Properties=species:S:1:pos:R:3:radius:R:1)") +
+                                   ": '" + extra + "'");
     }
     f.box = restricted_box(rows, f.position, where);
     if (auto s = kv.find("shear_strain"); s != kv.end())

@@ -112,3 +112,31 @@ print(np.array_equal(a, b))"
   [[ $(summary_field '"wall_s" in d and "work" in d and "error" in d') == True ]]
   [[ $(summary_field 'd["work"]["sweeps"] > 0') == True ]]
 }
+
+@test "issue 30.2: extended XYZ columns are read as declared or refused, never dropped in silence" {
+  cd "$BATS_TEST_TMPDIR"
+  # No Properties=: the default is species:S:1:pos:R:3; a fifth column (radii that give
+  # phi 0.0024, not 0.300) was ignored and d = 1 assumed.
+  printf '2\nLattice="4 0 0 0 4 0 0 0 4"\nA 1 1 1 0.01\nA 2 2 2 0.01\n' > noprop.xyz
+  run -65 --separate-stderr sj-convert --info noprop.xyz
+  assert_one_line_error sj-convert "noprop.xyz: line 3: more columns than the default species:S:1:pos:R:3"
+  printf '2\nLattice="4 0 0 0 4 0 0 0 4"\nA 1 1 1\nA 2 2 2\n' > plain.xyz
+  run -0 --separate-stderr sj-convert --info plain.xyz
+  # More columns than Properties= declares: refused too.
+  printf '2\nLattice="4 0 0 0 4 0 0 0 4" Properties=species:S:1:pos:R:3\nA 1 1 1 # a note\nA 2 2 2\n' > extra.xyz
+  run -65 --separate-stderr sj-convert --info extra.xyz
+  assert_one_line_error sj-convert "extra.xyz: line 3: more columns than Properties= declares: '#'"
+  # Names the particle files use themselves, or no HDF5 name: a data error naming the column
+  # (exit 70 "could not create group box" before, or a file gofr refused).
+  for col in box position velocity .; do
+    printf '2\nLattice="4 0 0 0 4 0 0 0 4" Properties=species:S:1:pos:R:3:%s:R:1\nA 1 1 1 0.5\nA 2 2 2 0.5\n' "$col" > c.xyz
+    run -65 --separate-stderr sj-convert c.xyz -o c.h5
+    assert_one_line_error sj-convert "the column '$col' cannot be kept"
+    assert_no_output c.h5
+  done
+  # A column of several components that is not kept is named in a warning; one of one is kept.
+  printf '2\nLattice="4 0 0 0 4 0 0 0 4" Properties=species:S:1:pos:R:3:force:R:3:charge:R:1\nA 1 1 1 0 0 1 0.5\nA 2 2 2 0 0 1 -0.5\n' > f.xyz
+  run -0 --separate-stderr sj-convert f.xyz -o f.h5
+  [[ $stderr == *"sj-convert: warning: f.xyz: column 'force' (3 components) is not kept"* ]]
+  $PY -c "import h5py; f = h5py.File('f.h5'); assert list(f['particles/all/charge/value'][0]) == [0.5, -0.5]"
+}
