@@ -121,7 +121,11 @@ Box restricted_box(Mat3 rows, Positions& pos, const std::string& where) {
     for (Vec3& p : pos) p = (p.transpose() * q).transpose();
     rows(0, 1) = rows(0, 2) = rows(1, 2) = 0;
   }
-  return Box::from_edges(rows, where);
+  // The same lattice in its reduced basis (tilts within half a box length): a cube tilted by
+  // exactly 10 box lengths is a cube, not a box 0.4 wide (its perpendicular widths are the
+  // reduced basis's).
+  const Box box = Box::from_edges(rows, where);
+  return box.is_reduced() ? box : box.reduced();
 }
 
 }  // namespace

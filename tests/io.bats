@@ -140,3 +140,13 @@ print(np.array_equal(a, b))"
   [[ $stderr == *"sj-convert: warning: f.xyz: column 'force' (3 components) is not kept"* ]]
   $PY -c "import h5py; f = h5py.File('f.h5'); assert list(f['particles/all/charge/value'][0]) == [0.5, -0.5]"
 }
+
+@test "issue 30.2: a cube whose Lattice is tilted by exactly 10 box lengths is the cube" {
+  cd "$BATS_TEST_TMPDIR"
+  printf '2\nLattice="4 0 0 0 4 0 40 0 4" Properties=species:S:1:pos:R:3\nA 1 1 1\nA 2 2 2\n' > tilt.xyz
+  printf '2\nLattice="4 0 0 0 4 0 0 0 4" Properties=species:S:1:pos:R:3\nA 1 1 1\nA 2 2 2\n' > cube.xyz
+  run -0 --separate-stderr sj-convert --info tilt.xyz
+  $PY -c "import json, sys; b = json.loads(sys.argv[1])['box']; assert b == dict(lx=4.0, ly=4.0, lz=4.0, xy=0.0, xz=0.0, yz=0.0), b" "$output"
+  # The same pair distances as the cube (it was refused as 0.398 wide).
+  diff <(gofr --format csv tilt.xyz 2>/dev/null | grep -v '^#') <(gofr --format csv cube.xyz 2>/dev/null | grep -v '^#')
+}
