@@ -31,6 +31,11 @@ CPPFLAGS += -Ilib -Ibuild
 # Third-party headers as system headers: our warning flags are not theirs.
 CPPFLAGS += $(patsubst -I%,-isystem %,$(EIGEN_CFLAGS) $(HDF5_CFLAGS) $(JSON_CFLAGS))
 LDLIBS   := $(HDF5_LIBS) -pthread
+# COIN-OR CLP, the LP solver behind force-balance: its headers only for lib/force_balance.cpp
+# (the one source that includes them), its libraries only on the link lines of the programs
+# that call it (bin/force-balance, bin/unit-tests).
+CLP_CFLAGS ?= $(or $(shell $(PKG_CONFIG) --cflags clp 2>/dev/null),-I/usr/include/coin)
+CLP_LIBS   ?= $(or $(shell $(PKG_CONFIG) --libs clp 2>/dev/null),-lClp -lCoinUtils)
 # Tools and benchmarks are built without assertions; the unit tests and the library objects
 # they link are a separate object set (build/check/) with assertions on (Eigen's included).
 RELEASE  := -DNDEBUG
@@ -60,6 +65,9 @@ build/gitrev.h: FORCE
 FORCE:
 
 build/lib/version.o build/check/lib/version.o: build/gitrev.h
+
+build/lib/force_balance.o build/check/lib/force_balance.o: CPPFLAGS += $(patsubst -I%,-isystem %,$(CLP_CFLAGS))
+bin/force-balance: LDLIBS += $(CLP_LIBS)
 
 build/lib/%.o: lib/%.cpp
 	@mkdir -p $(dir $@)
@@ -102,7 +110,7 @@ build/check/libshearjam.a: $(CHECK_LIB_OBJ)
 
 bin/unit-tests: $(UNIT_OBJ) build/check/libshearjam.a
 	@mkdir -p bin
-	$(CXX) $(CXXFLAGS) $(UNIT_OBJ) build/check/libshearjam.a $(LDLIBS) -lgtest -lgtest_main -pthread -o $@
+	$(CXX) $(CXXFLAGS) $(UNIT_OBJ) build/check/libshearjam.a $(LDLIBS) $(CLP_LIBS) -lgtest -lgtest_main -pthread -o $@
 
 deps:
 	@bash scripts/install-deps.sh

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# force-balance benchmark (issue 27): the polygonal friction cone's error against run time.
+# The state: a frictional packing jammed by dem-compress (mu = 1, gen-hs start at phi 0.45),
+# contacts geometric with --tol 1e-4 (Z ~ 3.9: it needs friction, mu_min ~ 1.2). Per N and
+# facet count K = 4 .. 64:
+#   N <= FIND_MAX (default 256): --find-mu --mu-rtol 1e-3, RUNS runs (default 3): the bracket
+#     of the true mu_min, [circumscribed lo, inscribed hi], its relative gap (~ pi^2 / (2 K^2)
+#     + rtol), LP solves, simplex iterations, wall time (median);
+#   larger N: one feasibility test at --mu TEST_MU (default 2, feasible), one run each (they
+#     take minutes), and the frictionless test of a jammed harmonic packing of the same N
+#     (random centres at phi 0.66 minimised by aqs-shear), the issue's reference case.
+# Usage: bench/bench-force-balance.sh [SIZES] [RUNS]    e.g. bench/bench-force-balance.sh "256 2000" 3
+# Markdown on stdout. STATES=DIR keeps the generated states there (a second run reuses them).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export PATH="$PWD/bin:$PATH"
+SIZES=${1:-256} RUNS=${2:-3}
+FIND_MAX=${FIND_MAX:-256} TEST_MU=${TEST_MU:-2}
+PY=/usr/bin/python3
+if [[ -n ${STATES:-} ]]; then mkdir -p "$STATES"; dir=$STATES; else dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT; fi
+
+state() {  # N -> the frictional state's path (made once)
+  local n=$1 f="$dir/dem-n$1.h5"
+  if [[ ! -f $f ]]; then
+    gen-hs -n "$n" --phi 0.45 --equil-sweeps 1000 --sweeps 0 --seed 5 -o "$dir/fluid-n$n.h5" 2>/dev/null
+    dem-compress --mu 1 --zeta-n 3 --eta 0.3 --growth-rate 1e-3 "$dir/fluid-n$n.h5" -o "$f" 2>/dev/null
+  fi
+  echo "$f"
+}
+jammed() {  # N -> a jammed harmonic packing (frictionless reference)
+  local n=$1 f="$dir/jammed-n$1.h5"
+  if [[ ! -f $f ]]; then
+    $PY scripts/random_centres.py "$n" 0.66 3 "$dir/centres-n$n.xyz"
+    aqs-shear --strain 0 --tol 1e-3 --contacts 0 "$dir/centres-n$n.xyz" -o "$f" 2>/dev/null
+  fi
+  echo "$f"
+}
+# Runs force-balance RUNS times with the given options; prints one Markdown row (median wall).
+row() {
+  local label=$1 runs=$2; shift 2
+  for _ in $(seq "$runs"); do force-balance --format json "$@" -o "$dir/out.json" 2>&1 >/dev/null | tail -n 1; done |
+    $PY -c "
+import json, statistics, sys
+r = [json.loads(l) for l in sys.stdin if l.startswith('{')]
+fr = json.load(open('$dir/out.json'))['frames'][0]
+g = lambda x: '-' if x is None else '%.4g' % x
+print('| $label | %d | %d | %s | %s | %s | %s | %d | %d | %.2f |' % (fr['n'], fr['lp_contacts'], fr['verdict'],
+      g(fr['circumscribed']['lo']), g(fr['inscribed']['hi']), g(fr['mu_min_relative_gap']), fr['lp_solves'],
+      fr['iterations'], statistics.median(x['wall_s'] for x in r)))"
+}
+
+echo "### force-balance: polygon gap against wall time ($(date -u +%F), $(nproc) cores, load $(cut -d' ' -f1 /proc/loadavg); CLP $(pkg-config --modversion clp 2>/dev/null || echo '?'))"
+echo
+echo "| case | N | LP contacts | verdict | circ. lo | insc. hi | rel. gap | LP solves | iterations | wall s (median) |"
+echo "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|"
+for n in $SIZES; do
+  s=$(state "$n")
+  for k in 4 8 16 32 64; do
+    if (( n <= FIND_MAX )); then
+      row "find-mu, K = $k" "$RUNS" --find-mu --mu-rtol 1e-3 --facets "$k" --contacts geometric --tol 1e-4 "$s"
+    else
+      row "mu = $TEST_MU, K = $k" 1 --mu "$TEST_MU" --facets "$k" --contacts geometric --tol 1e-4 "$s"
+    fi
+  done
+  row "jammed, mu = 0" "$(( n <= FIND_MAX ? RUNS : 1 ))" --mu 0 "$(jammed "$n")"
+done

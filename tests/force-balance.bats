@@ -1,0 +1,157 @@
+#!/usr/bin/env bats
+# force-balance: static force balance with Coulomb friction from geometry alone (issue 27).
+# Physics: a jammed harmonic packing (ls-compress, then aqs-shear minimisation above contact)
+# balances without friction, its own harmonic forces being one balanced network, checked in
+# numpy outside our code; a dilute fluid carries no load at any mu; a zig-zag chain needs
+# mu_min = tan(beta), bracketed by the two polygons; the forces written are balanced when
+# recomputed from the file. Then pipes, the summary, and refusals.
+
+bats_require_minimum_version 1.5.0
+setup_file() {
+  load helpers
+  export D="$BATS_FILE_TMPDIR"
+  gen-hs -n 256 --phi 0.45 --equil-sweeps 1000 --sweeps 0 --seed 5 -o "$D/fluid045.h5" 2>/dev/null
+  ls-compress --rate 0.01 "$D/fluid045.h5" -o "$D/ls.h5" 2>/dev/null
+  # LS states are arrested, not jammed: grow the diameters by 1e-3 (aqs-shear --contacts), then
+  # minimise at those diameters; --contacts 0 lists the overlapping pairs with their forces.
+  aqs-shear --strain 0 --tol 1e-3 --contacts 1e-3 "$D/ls.h5" 2>/dev/null |
+    aqs-shear --strain 0 --contacts 0 - -o "$D/jammed.h5" 2>/dev/null
+  gen-hs -n 128 --phi 0.30 --equil-sweeps 50 --sweeps 0 --seed 3 -o "$D/dilute.h5" 2>/dev/null
+  # A zig-zag chain wrapping the box along x, bonds at beta = 0.4 rad to x, in a tilted plane.
+  $PY - "$D/zigzag.xyz" <<'PY'
+import math, sys
+beta, phi = 0.4, 0.7
+s, h = math.cos(beta), 0.5 * math.sin(beta)
+w = (0, math.sin(phi), math.cos(phi))
+with open(sys.argv[1], "w") as f:
+    f.write('4\nLattice="%r 0 0 0 4 0 0 0 4" Properties=species:S:1:pos:R:3:diameter:R:1 pbc="T T T"\n' % (4 * s))
+    for k in range(4):
+        z = h if k % 2 else -h
+        f.write("X %r %r %r 1\n" % (k * s, 2 + z * w[1], 2 + z * w[2]))
+PY
+}
+setup() { load helpers; cd "$BATS_TEST_TMPDIR"; }
+
+# Net force and torque/radius per sphere of the network in FILE, recomputed here from its
+# positions and per-contact data (normal force NAME_N along the branch vector, tangential
+# vector NAME_T_x/y/z, or none), over the mean normal force: prints the two maxima.
+balance_py() {
+  $PY - "$@" <<'PY'
+import h5py, numpy as np, sys
+f = h5py.File(sys.argv[1]); fn_name = sys.argv[2]; ft_name = sys.argv[3] if len(sys.argv) > 3 else ""
+x = f["particles/all/position/value"][-1]; H = f["particles/all/box/edges/value"][-1].T
+dia = f["particles/all/diameter"][:]
+pairs = f["connectivity/contacts"][:]; cd = f["connectivity/contact_data"]
+fn = cd[fn_name][:]
+d = x[pairs[:, 1]] - x[pairs[:, 0]]
+s = d @ np.linalg.inv(H).T; s -= np.round(s); d = s @ H.T
+n = d / np.linalg.norm(d, axis=1)[:, None]
+ft = np.stack([cd[ft_name + "_" + a][:] for a in "xyz"], axis=1) if ft_name else np.zeros_like(n)
+on_j = fn[:, None] * n + ft
+force = np.zeros_like(x); torque = np.zeros_like(x)
+np.add.at(force, pairs[:, 1], on_j); np.add.at(force, pairs[:, 0], -on_j)
+t = -np.cross(n, ft)  # (contact point - centre) x force, over the radius, at both ends
+np.add.at(torque, pairs[:, 1], t); np.add.at(torque, pairs[:, 0], t)
+mean = fn[fn > 0].mean()
+print(np.linalg.norm(force, axis=1).max() / mean, np.linalg.norm(torque, axis=1).max() / mean)
+PY
+}
+
+@test "a jammed harmonic packing balances without friction; its harmonic forces are one such network" {
+  # The certificate, outside our code: the harmonic forces balance every sphere.
+  read -r fres tres < <(balance_py "$D/jammed.h5" force)
+  $PY -c "assert $fres < 1e-6, $fres"
+  run -0 --separate-stderr t force-balance --mu 0 --format json "$D/jammed.h5" -o fb.json
+  check --json fb.json --summary "$stderr" "js['frames'][0]['verdict'] == 'feasible'" \
+    "js['frames'][0]['contact_source'] == 'file'" "js['frames'][0]['lp_solves'] == 1" \
+    "js['frames'][0]['wrap_rank'] == 3" "summary['error']['residual_force'] < 1e-9" \
+    "summary['work']['verdict'] == 'feasible'"
+  # mu_min = 0 exactly: the frictionless LP answers first.
+  run -0 --separate-stderr t force-balance --find-mu --format json "$D/jammed.h5" -o mu.json
+  check --json mu.json "js['frames'][0]['mu'] == 0" "js['frames'][0]['inscribed']['hi'] == 0" \
+    "js['frames'][0]['mu_min_relative_gap'] == 0"
+  # The backbone holds every sphere the harmonic forces load.
+  run -0 --separate-stderr t force-balance --mu 0 --backbone --format json "$D/jammed.h5" -o bb.json
+  loaded=$($PY -c "
+import h5py, numpy as np; f = h5py.File('$D/jammed.h5'); p = f['connectivity/contacts'][:]
+print(len(np.unique(p[f['connectivity/contact_data/force'][:] > 0])))")
+  check --json bb.json "js['frames'][0]['backbone'] >= $loaded" \
+    "js['frames'][0]['backbone'] <= js['frames'][0]['lp_spheres']"
+}
+
+@test "the network written balances when recomputed from the file, in the layout dem-friction uses" {
+  run -0 --separate-stderr t force-balance --mu 0.2 "$D/jammed.h5" -o forces.h5
+  read -r fres tres < <(balance_py forces.h5 balance_normal_force balance_tangential_force)
+  $PY -c "assert $fres < 1e-8 and $tres < 1e-8, ($fres, $tres)"
+  check --h5 forces.h5 "prov[-1]['tool'] == 'force-balance'" "prov[-2]['tool'] == 'aqs-shear'" \
+    "len(h5['connectivity/contact_data/balance_normal_force']) == len(h5['connectivity/contacts'])" \
+    "abs(h5['connectivity/contact_data/balance_normal_force'][:].mean() - 1) < 1e-9" \
+    "'force' in h5['connectivity/contact_data']" \
+    "(h5['connectivity/contact_data/balance_tangential_force'][:] <= 0.2 * h5['connectivity/contact_data/balance_normal_force'][:] + 1e-9).all()" \
+    "'balance_load' in h5['particles/all'] and 'balance_rattler' in h5['particles/all']" \
+    "h5['particles/all/position/value'].shape[0] == 1"
+  # Extended XYZ keeps the per-sphere part.
+  run -0 --separate-stderr t force-balance --mu 0.2 "$D/jammed.h5" -o forces.xyz
+  head -n 2 forces.xyz | tail -n 1 | grep -q "balance_load:R:1"
+}
+
+@test "a dilute fluid carries no load at any friction" {
+  run -0 --separate-stderr t force-balance --mu 1 --format json "$D/dilute.h5" -o d.json
+  check --json d.json "js['frames'][0]['verdict'] == 'infeasible'" "js['frames'][0]['wrap_rank'] == 0"
+  run -0 --separate-stderr t force-balance --find-mu --contacts geometric --tol 1e-3 --format json "$D/dilute.h5" -o f.json
+  check --json f.json "js['frames'][0]['verdict'] == 'infeasible'" "js['frames'][0]['inscribed']['lo'] == 1000"
+}
+
+@test "a zig-zag chain needs mu_min = tan(beta), between the circumscribed and inscribed brackets" {
+  run -0 --separate-stderr t force-balance --find-mu --mu-rtol 1e-3 --format json "$D/zigzag.xyz" -o z.json
+  check --json z.json --summary "$stderr" "js['frames'][0]['circumscribed']['lo'] <= np.tan(0.4) <= js['frames'][0]['inscribed']['hi']" \
+    "js['frames'][0]['inscribed']['hi'] / js['frames'][0]['inscribed']['lo'] <= 1.001 + 1e-12" \
+    "abs(js['frames'][0]['friction_ratio_max'] - np.tan(0.4)) < 1e-9" \
+    "summary['work']['lp_solves'] > 3" "summary['error']['mu_min_relative_gap'] < 1 - np.cos(np.pi / 16) + 3e-3"
+  # The circumscribed polygon alone, by its own bisection: the inscribed bracket times cos(pi/K).
+  run -0 --separate-stderr t force-balance --find-mu --cone circumscribed --mu-rtol 1e-3 --format json "$D/zigzag.xyz" -o c.json
+  check --json c.json "js['frames'][0]['circumscribed']['lo'] <= np.tan(0.4) <= js['frames'][0]['circumscribed']['hi'] / np.cos(np.pi / 16)"
+  # More facets, a smaller gap.
+  run -0 --separate-stderr t force-balance --find-mu --facets 4 --mu-rtol 1e-3 "$D/zigzag.xyz" -o k4.csv
+  run -0 --separate-stderr t force-balance --find-mu --facets 32 --mu-rtol 1e-3 "$D/zigzag.xyz" -o k32.csv
+  check --csv k4.csv "csv['mu_min_relative_gap'] > 0.25"
+  check --csv k32.csv "csv['mu_min_relative_gap'] < 0.007"
+  # At one mu: feasible above tan(beta) / cos(pi/K) = 0.4311 (the inscribed polygon holds that
+  # disc), infeasible below tan(beta) cos(pi/K) = 0.4147 (the circumscribed one lies in that
+  # disc), undecided where only the circumscribed polygon balances (the inscribed bracket's lo).
+  run -0 --separate-stderr t force-balance --mu 0.432 "$D/zigzag.xyz" -o a.csv
+  check --csv a.csv "csv['verdict'] == 'feasible'"
+  run -0 --separate-stderr t force-balance --mu 0.414 "$D/zigzag.xyz" -o b.csv
+  check --csv b.csv "csv['verdict'] == 'infeasible'"
+  lo=$($PY -c "import json; print(repr(json.load(open('z.json'))['frames'][0]['inscribed']['lo']))")
+  run -0 --separate-stderr t force-balance --mu "$lo" "$D/zigzag.xyz" -o u.csv
+  check --csv u.csv "csv['verdict'] == 'undecided'" "csv['solution_cone'] == 'circumscribed'"
+}
+
+@test "reads a pipe, writes CSV to stdout, ends with a JSON summary with work and error parts" {
+  run -0 --separate-stderr bash -c "cat '$D/jammed.h5' | force-balance --mu 0 -"
+  [[ ${lines[0]} == "# force-balance --mu 0 -" ]]
+  assert_line --regexp '^frame,n,contacts,contact_source,'
+  check --summary "$stderr" "summary['tool'] == 'force-balance'" "summary['work']['lp_solves'] == 1" \
+    "summary['work']['iterations'] > 0" "'lp_seconds' in summary['work']" \
+    "'residual_torque' in summary['error']" "summary['status'] == 'ok'"
+}
+
+@test "refusals: bad values, impossible combinations, a file without contacts, all with one line" {
+  run -2 --separate-stderr t force-balance --mu -1 "$D/jammed.h5"
+  assert_one_line_error force-balance "--mu"
+  run -2 --separate-stderr t force-balance --mu 1 --find-mu "$D/jammed.h5"
+  assert_one_line_error force-balance "--find-mu"
+  run -2 --separate-stderr t force-balance --facets 2 "$D/jammed.h5"
+  assert_one_line_error force-balance "--facets"
+  run -2 --separate-stderr t force-balance --cone round "$D/jammed.h5"
+  assert_one_line_error force-balance "--cone"
+  run -2 --separate-stderr t force-balance --backbone --balance-tol 1e-3 "$D/jammed.h5"
+  assert_one_line_error force-balance "--balance-tol"
+  run -2 --separate-stderr t force-balance --frames all "$D/jammed.h5" -o out.h5
+  assert_one_line_error force-balance "--frames all"
+  assert_no_output out.h5
+  run -65 --separate-stderr t force-balance --contacts file "$D/dilute.h5" -o out.csv
+  assert_one_line_error force-balance "dilute.h5"
+  assert_no_output out.csv
+}

@@ -1,0 +1,288 @@
+// Physics tests of static force balance with friction (lib/force_balance, behind
+// force-balance), on configurations whose answer is known in closed form: straight chains
+// (balanced without friction), zig-zag chains (mu_min = tan(beta), a two-force member),
+// crystals at contact, a finite cluster (never balanced: it does not wrap the box), the
+// polygon bracket and its 1/K^2 gap, the rattler rules and the backbone.
+#include "force_balance.hpp"
+#include "errors.hpp"
+#include "lattices.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace sj;
+using namespace sj::fixtures;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Config {
+  Box box;
+  Positions pos;
+  std::vector<double> diameter;
+  ContactNetwork network(double tol = 1e-9) const { return geometric_network(box, pos, diameter, tol); }
+};
+
+// N spheres in a straight line along the box vector `axis` (0: a, 2: c), touching, wrapping
+// the box once: each has two opposite contacts. The other box lengths are 4.
+Config straight_chain(int n, int axis = 0, double tilt_xz = 0) {
+  Config c;
+  const double lz = std::sqrt(n * n - tilt_xz * tilt_xz);  // |c| = n: spheres touch along c
+  c.box = axis == 0 ? Box(n, 4, 4) : Box(4, 4, lz, 0, tilt_xz, 0);
+  const Vec3 step = (axis == 0 ? Vec3(n, 0, 0) : Vec3(tilt_xz, 0, lz)) / n;
+  for (int k = 0; k < n; ++k) c.pos.push_back(Vec3(0.3, 1.1, 0.7) + k * step);
+  c.diameter.assign((size_t)n, 1.0);
+  return c;
+}
+
+// A zig-zag chain along x wrapping the box: spheres alternate between +h and -h along the
+// unit direction w (perpendicular to x), every bond at angle beta to the x axis. Diameters
+// alternate d_a, d_b. Each sphere has two contacts, symmetric about its w axis: force and
+// torque balance make it a two-force member, its two contact forces equal and opposite along
+// the chord through the contact points, which is parallel to x. The chord makes the angle
+// beta with each contact normal, so Coulomb's law needs mu >= tan(beta): mu_min = tan(beta).
+Config zigzag(double beta, double phi, double d_a = 1, double d_b = 1, int n = 4) {
+  Config c;
+  const double sigma = 0.5 * (d_a + d_b);
+  const double s = sigma * std::cos(beta), h = 0.5 * sigma * std::sin(beta);
+  const Vec3 w(0, std::sin(phi), std::cos(phi));
+  c.box = Box(n * s, 4, 4);
+  for (int k = 0; k < n; ++k) {
+    c.pos.push_back(Vec3(k * s, 2, 2) + (k % 2 ? h : -h) * w);
+    c.diameter.push_back(k % 2 ? d_b : d_a);
+  }
+  return c;
+}
+
+// The 13-sphere cuboctahedron (a sphere and its 12 FCC neighbours, all at contact) alone in a
+// large box: a finite cluster, 36 contacts, every sphere with at least 5.
+Config cuboctahedron() {
+  Config c;
+  c.box = Box::cubic(10);
+  const Vec3 centre(5, 5, 5);
+  c.pos.push_back(centre);
+  for (int a = 0; a < 3; ++a)
+    for (double s1 : {-1.0, 1.0})
+      for (double s2 : {-1.0, 1.0}) {
+        Vec3 v = Vec3::Zero();
+        v[(a + 1) % 3] = s1, v[(a + 2) % 3] = s2;
+        c.pos.push_back(centre + v / std::sqrt(2.0));
+      }
+  c.diameter.assign(c.pos.size(), 1.0);
+  return c;
+}
+
+// Feasibility at mu in one polygon, with the network checked for balance when feasible.
+bool balances(const ContactNetwork& net, double mu, ConePolygon polygon = ConePolygon::inscribed, int facets = 16,
+              ContactForces* out = nullptr, NetworkChoice choice = NetworkChoice::vertex) {
+  const bool frictionless = mu == 0;
+  const GeometricRattlers r = find_geometric_rattlers(net, frictionless);
+  ForceBalanceLp lp(net, r, frictionless, facets);
+  const bool ok = lp.solve(mu, polygon, choice);
+  if (ok) {
+    const BalanceResidual res = balance_residual(net, lp.forces());
+    EXPECT_LT(res.force, 1e-9);
+    EXPECT_LT(res.torque, 1e-9);
+    // Inside the polygon, so inside the cone of radius mu rho.
+    EXPECT_LE(res.friction_ratio, mu * polygon_radius_factor(polygon, facets) * (1 + 1e-9));
+    EXPECT_GE(loaded_wrap_rank(net, lp.forces()), 1) << "a balanced network must wrap the box";
+    if (out) *out = lp.forces();
+  }
+  return ok;
+}
+
+MuBracket mu_min(const ContactNetwork& net, int facets, ConePolygon polygon, double rtol) {
+  const GeometricRattlers r0 = find_geometric_rattlers(net, true), r = find_geometric_rattlers(net, false);
+  ForceBalanceLp lp0(net, r0, true, 0), lp(net, r, false, facets);
+  MuSearchSettings s;
+  s.polygon = polygon, s.rtol = rtol;
+  return find_mu_min(&lp0, lp, s);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- closed forms
+
+TEST(ForceBalance, StraightChainBalancesWithoutFrictionAndItsForcesAreUnique) {
+  // Along x, and along the tilted box vector c (contacts across the boundary by image shift).
+  for (const Config& c : {straight_chain(4), straight_chain(5, 2, 1.5)}) {
+    const ContactNetwork net = c.network();
+    ASSERT_EQ(net.contacts.size(), c.pos.size());
+    ContactForces f;
+    ASSERT_TRUE(balances(net, 0, ConePolygon::inscribed, 16, &f));
+    // The frictionless equilibrium matrix has a one-dimensional null space (all forces equal):
+    // with mean normal force 1 every force is 1.
+    for (double fn : f.normal) EXPECT_NEAR(fn, 1.0, 1e-12);
+    EXPECT_EQ(loaded_wrap_rank(net, f), 1);
+    EXPECT_TRUE(balances(net, 0.3));  // and with friction, which it does not need
+  }
+}
+
+TEST(ForceBalance, ZigZagChainNeedsTanBetaInsideThePolygonBracket) {
+  const int facets = 16;
+  const double shrink = std::cos(kPi / facets);
+  struct Case {
+    double beta, phi, d_a, d_b;
+  };
+  // Generic orientations (the chord direction between polygon vertices), and bidisperse arms.
+  for (const Case& k : {Case{0.4, 0.7, 1, 1}, Case{0.25, 2.1, 1, 1}, Case{0.55, 1.3, 1.0, 0.7}}) {
+    const ContactNetwork net = zigzag(k.beta, k.phi, k.d_a, k.d_b).network();
+    ASSERT_EQ(net.contacts.size(), 4u);
+    const double exact = std::tan(k.beta);
+    // Without friction a bent sphere with two contacts cannot balance: all rattlers.
+    EXPECT_EQ(find_geometric_rattlers(net, true).count, 4);
+    EXPECT_FALSE(balances(net, 0));
+    // The inscribed polygon lies in the disc of radius mu and holds the one of radius
+    // mu cos(pi/K): infeasible below tan(beta), feasible above tan(beta) / cos(pi/K). The
+    // circumscribed one holds the disc of radius mu and lies in the one of radius mu / cos:
+    // feasible above tan(beta), infeasible below tan(beta) cos(pi/K).
+    EXPECT_FALSE(balances(net, exact * (1 - 1e-6)));
+    EXPECT_TRUE(balances(net, exact / shrink * (1 + 1e-6)));
+    EXPECT_TRUE(balances(net, exact * (1 + 1e-6), ConePolygon::circumscribed));
+    EXPECT_FALSE(balances(net, exact * shrink * (1 - 1e-6), ConePolygon::circumscribed));
+    // The bisection brackets tan(beta): circumscribed lo <= mu_min <= inscribed hi.
+    const double rtol = 1e-4;
+    const MuBracket b = mu_min(net, facets, ConePolygon::inscribed, rtol);
+    ASSERT_FALSE(b.frictionless || b.unbounded || b.below_floor);
+    EXPECT_LE(b.lo * shrink, exact * (1 + 1e-9));
+    EXPECT_GE(b.hi, exact * (1 - 1e-9));
+    EXPECT_LE(b.hi / b.lo, 1 + rtol + 1e-12);
+    EXPECT_LE(b.hi, exact / shrink * (1 + 2 * rtol));
+    EXPECT_GT(b.solves, 3);
+    // The returned network fits at hi, and is the two-force member: |f_t| / f_n = tan(beta).
+    const BalanceResidual res = balance_residual(net, b.forces);
+    EXPECT_LT(res.force, 1e-9);
+    EXPECT_NEAR(res.friction_ratio, exact, 1e-9);
+  }
+}
+
+TEST(ForceBalance, PolygonGapShrinksAsOneOverKSquaredAndTheCircumscribedBracketIsTheScaledOne) {
+  const ContactNetwork net = zigzag(0.4, 0.7).network();
+  const double rtol = 1e-5, exact = std::tan(0.4);
+  double previous = 0;
+  for (int facets : {4, 8, 16, 32, 64}) {
+    const double shrink = std::cos(kPi / facets);
+    const MuBracket insc = mu_min(net, facets, ConePolygon::inscribed, rtol);
+    // The true mu_min lies in [cos(pi/K) lo, hi]; its relative width is 1 - cos(pi/K) plus
+    // the bisection's rtol, ~ pi^2 / (2 K^2).
+    const double gap = (insc.hi - shrink * insc.lo) / insc.hi;
+    EXPECT_GE(gap, 1 - shrink - 1e-12) << facets;
+    EXPECT_LE(gap, 1 - shrink + 2 * rtol) << facets;
+    EXPECT_LE(shrink * insc.lo, exact * (1 + 1e-9));
+    EXPECT_GE(insc.hi, exact * (1 - 1e-9));
+    if (previous > 0) {
+      EXPECT_NEAR(previous / gap, 4.0, 0.6) << facets;
+    }
+    previous = gap;
+    // An independent bisection on the circumscribed polygon: the same bracket times cos(pi/K).
+    const MuBracket circ = mu_min(net, facets, ConePolygon::circumscribed, rtol);
+    EXPECT_NEAR(circ.hi / insc.hi, shrink, 2 * rtol * shrink) << facets;
+  }
+}
+
+TEST(ForceBalance, CrystalsAtContactBalanceWithoutFriction) {
+  struct Case {
+    const char* name;
+    Lattice l;
+  };
+  for (const Case& k : {Case{"fcc", fcc(3)}, Case{"sc", sc(4)}}) {
+    const ContactNetwork net = geometric_network(k.l.box, k.l.pos, k.l.diameter, 1e-6);
+    EXPECT_EQ(find_geometric_rattlers(net, true).count, 0) << k.name;
+    EXPECT_TRUE(balances(net, 0)) << k.name;
+    EXPECT_TRUE(balances(net, 0.5)) << k.name;
+  }
+  // With friction allowed, the least-friction network uses none (its objective reaches 0).
+  const Lattice l = sc(3);
+  const ContactNetwork net = geometric_network(l.box, l.pos, l.diameter, 1e-6);
+  ContactForces f;
+  ASSERT_TRUE(balances(net, 0.5, ConePolygon::inscribed, 8, &f, NetworkChoice::least_friction));
+  double tangential = 0;
+  for (const Vec3& t : f.tangential) tangential += t.norm();
+  EXPECT_LT(tangential, 1e-7 * (double)net.contacts.size());
+}
+
+TEST(ForceBalance, AFiniteClusterNeverBalancesWhateverTheFriction) {
+  // The virial argument: sum_c r_c . f_c = sum_i x_i . F_i = 0 for a finite cluster, yet every
+  // loaded contact adds |r_c| f_n > 0. No sphere is a rattler by geometry: the LP decides.
+  const ContactNetwork net = cuboctahedron().network();
+  ASSERT_EQ(net.contacts.size(), 36u);
+  EXPECT_EQ(find_geometric_rattlers(net, false).count, 0);
+  EXPECT_FALSE(balances(net, 0));
+  for (double mu : {0.1, 1.0, 1e3}) {
+    EXPECT_FALSE(balances(net, mu)) << mu;
+    EXPECT_FALSE(balances(net, mu, ConePolygon::circumscribed)) << mu;
+  }
+  const MuBracket b = mu_min(net, 16, ConePolygon::inscribed, 1e-2);
+  EXPECT_TRUE(b.unbounded);
+  EXPECT_EQ(b.lo, 1e3);
+}
+
+// ---------------------------------------------------------------- rattlers and backbone
+
+TEST(ForceBalance, GeometricRattlersAreRemovedRecursively) {
+  // A wrapping chain with a dangling pair: a sphere touching chain sphere 0 from the side and
+  // a second touching only the first. The end one has 1 contact; then its neighbour has 1.
+  Config c = straight_chain(4);
+  c.pos.push_back(c.pos[0] + Vec3(0, 1, 0));
+  c.pos.push_back(c.pos[0] + Vec3(0, 2, 0));
+  c.diameter.resize(6, 1.0);
+  const ContactNetwork net = c.network();
+  for (bool frictionless : {true, false}) {
+    const GeometricRattlers r = find_geometric_rattlers(net, frictionless);
+    EXPECT_EQ(r.count, 2) << frictionless;
+    EXPECT_EQ(r.passes, 2) << frictionless;
+    EXPECT_TRUE(r.removed[4] && r.removed[5] && !r.removed[0]);
+    EXPECT_EQ(r.contacts_kept, 4);
+  }
+  EXPECT_TRUE(balances(net, 0));
+}
+
+TEST(ForceBalance, BackboneCountsTheSpheresSomeNetworkLoads) {
+  // The wrapping chain (loadable) and, apart from it, a finite cluster (never loadable).
+  Config c = straight_chain(4);
+  const Config cluster = cuboctahedron();
+  for (const Vec3& p : cluster.pos) c.pos.push_back(p + Vec3(0, 0, 0));
+  c.box = Box(4, 10, 10);
+  c.diameter.assign(c.pos.size(), 1.0);
+  const ContactNetwork net = c.network();
+  for (double mu : {0.0, 0.5}) {
+    const GeometricRattlers r = find_geometric_rattlers(net, mu == 0);
+    ForceBalanceLp lp(net, r, mu == 0, 16);
+    const ForceBalanceLp::Backbone b = lp.backbone(mu, ConePolygon::inscribed);
+    EXPECT_EQ(b.size, 4) << mu;
+    for (int s = 0; s < 4; ++s) EXPECT_TRUE(b.loaded[(size_t)s]) << mu;
+    EXPECT_EQ(b.wrap_rank, 1) << mu;
+    ASSERT_TRUE(lp.solve(mu, ConePolygon::inscribed));
+    for (size_t k = 4; k < net.contacts.size(); ++k) EXPECT_LT(lp.forces().normal[k], 1e-9);
+  }
+  // Nothing to load at all: an empty backbone, and the same verdict from the normalised LP.
+  const ContactNetwork alone = cluster.network();
+  ForceBalanceLp lp(alone, find_geometric_rattlers(alone, false), false, 16);
+  EXPECT_EQ(lp.backbone(1.0, ConePolygon::inscribed).size, 0);
+  EXPECT_FALSE(lp.solve(1.0, ConePolygon::inscribed));
+}
+
+// ---------------------------------------------------------------- contact lists
+
+TEST(ForceBalance, ListedContactsFindTheirImagesAndRefuseNonsense) {
+  // Two spheres in a box 2 long: they touch twice, across the two faces. Listed twice, the
+  // pair is taken at its two nearest images: opposite normals, and a frictionless balance.
+  const Config c = straight_chain(2);
+  const ContactNetwork net = listed_network(c.box, c.pos, c.diameter, {{0, 1}, {0, 1}}, "two.h5");
+  ASSERT_EQ(net.contacts.size(), 2u);
+  EXPECT_NEAR(net.contacts[0].n.dot(net.contacts[1].n), -1.0, 1e-12);
+  EXPECT_TRUE(balances(net, 0));
+  // Listed once: one contact, a sphere with one contact each, nothing balances.
+  EXPECT_FALSE(balances(listed_network(c.box, c.pos, c.diameter, {{0, 1}}, "two.h5"), 0));
+  EXPECT_THROW(listed_network(c.box, c.pos, c.diameter, {{0, 2}}, "two.h5"), DataError);
+  EXPECT_THROW(listed_network(c.box, c.pos, c.diameter, {{1, 1}}, "two.h5"), DataError);
+  const Config far = straight_chain(4);
+  try {
+    listed_network(far.box, far.pos, far.diameter, {{0, 2}}, "far.h5");
+    FAIL() << "a pair two diameters apart was taken as a contact";
+  } catch (const DataError& e) {
+    EXPECT_NE(e.line().find("far.h5"), std::string::npos);
+  }
+}

@@ -1,0 +1,440 @@
+// force-balance: can a packing's contacts carry a force network in static equilibrium with
+// Coulomb friction mu, from the geometry alone? Feasibility at --mu, or the least mu
+// (--find-mu) bracketed between an inscribed and a circumscribed polygonal friction cone,
+// by linear programming (lib/force_balance, COIN-OR CLP; docs/force-balance.md).
+#include "cli.hpp"
+#include "force_balance.hpp"
+#include "particle_io.hpp"
+#include "stats.hpp"
+#include "table.hpp"
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+using namespace sj;
+
+namespace {
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kPi = 3.14159265358979323846;
+
+// What the run asks of each frame.
+struct Request {
+  bool find_mu = false;
+  double mu = 0;
+  int facets = 16;
+  bool inscribed = true, circumscribed = true;  // the polygons to solve (--cone)
+  MuSearchSettings search;
+  bool backbone = false;
+  double balance_tol = 0;
+  LpStrategy strategy;
+};
+
+// One frame's answer.
+struct FrameResult {
+  size_t frame = 0;
+  long spheres = 0, contacts = 0, rattlers = 0, lp_spheres = 0, lp_contacts = 0;
+  std::string contact_source;
+  std::string verdict;  // for the true Coulomb cone: feasible, infeasible or undecided
+  double mu = kNaN;     // the friction coefficient of the returned network
+  std::string solution_cone = "none";
+  // --mu: feasibility in each polygon (-1 not solved); --find-mu: the brackets.
+  int inscribed_feasible = -1, circumscribed_feasible = -1;
+  double inscribed_lo = kNaN, inscribed_hi = kNaN, circumscribed_lo = kNaN, circumscribed_hi = kNaN;
+  double gap = kNaN;  // (upper bound - lower bound) / upper bound on the true mu_min
+  long backbone = -1;
+  int backbone_wrap_rank = -1, wrap_rank = 0;
+  LpWork work;
+  BalanceResidual residual;
+  ContactNetwork network;
+  ContactForces forces;
+  std::vector<char> rattler;  // geometric rattler, or (with --backbone) outside the backbone
+};
+
+// The contact network of a frame: the file's list (last frame only) or geometric.
+ContactNetwork network_of(const ParticleData& data, size_t k, const std::string& which, double tol,
+                          const std::string& where, std::string& source) {
+  const Frame& f = data.frames[k];
+  const bool last = k + 1 == data.frames.size();
+  const bool use_file = which == "file" || (which == "auto" && last && !data.contacts.empty());
+  if (use_file) {
+    if (data.contacts.empty())
+      throw DataError(where, "--contacts file: the file lists no contacts (/connectivity/contacts)");
+    if (!last)
+      throw UsageError(
+          "--contacts file: the file's contacts belong to its last frame; use --frames last or --contacts geometric");
+    source = "file";
+    return listed_network(f.box, f.position, data.diameter, data.contacts.pairs, where);
+  }
+  source = "geometric";
+  return geometric_network(f.box, f.position, data.diameter, tol);
+}
+
+FrameResult analyse_frame(const ParticleData& data, size_t k, const Request& q, const std::string& which, double tol,
+                          const std::string& where) {
+  FrameResult r;
+  r.frame = k;
+  r.network = network_of(data, k, which, tol, where, r.contact_source);
+  const ContactNetwork& net = r.network;
+  r.spheres = net.spheres, r.contacts = (long)net.contacts.size();
+  const double shrink = std::cos(kPi / q.facets);  // circumscribed(mu) = inscribed(mu / shrink)
+
+  // The LPs, built when first needed: frictionless (its own rattler rule) and frictional.
+  std::unique_ptr<GeometricRattlers> rattlers0, rattlers;
+  std::unique_ptr<ForceBalanceLp> lp0, lp;
+  auto frictionless_lp = [&]() -> ForceBalanceLp& {
+    if (!lp0) {
+      rattlers0.reset(new GeometricRattlers(find_geometric_rattlers(net, true, q.balance_tol == 0)));
+      lp0.reset(new ForceBalanceLp(net, *rattlers0, true, 0, q.strategy, q.balance_tol));
+    }
+    return *lp0;
+  };
+  auto frictional_lp = [&]() -> ForceBalanceLp& {
+    if (!lp) {
+      rattlers.reset(new GeometricRattlers(find_geometric_rattlers(net, false)));
+      lp.reset(new ForceBalanceLp(net, *rattlers, false, q.facets, q.strategy, q.balance_tol));
+    }
+    return *lp;
+  };
+
+  // The LP whose network is returned, and at which mu / polygon.
+  ForceBalanceLp* chosen = nullptr;
+  ConePolygon chosen_polygon = ConePolygon::inscribed;
+  if (!q.find_mu && q.mu == 0) {
+    chosen = &frictionless_lp();
+    const bool ok = chosen->solve(0, ConePolygon::inscribed);
+    r.verdict = ok ? "feasible" : "infeasible";
+    r.inscribed_feasible = r.circumscribed_feasible = ok;  // mu = 0: no polygon, the exact cone
+    r.mu = 0, r.solution_cone = "exact";
+    r.forces = chosen->forces();
+  } else if (!q.find_mu) {
+    ForceBalanceLp& f = frictional_lp();
+    chosen = &f;
+    r.mu = q.mu;
+    // The verdict from feasibility solves (the vertex network); the least-friction network,
+    // when asked for, afterwards: a frictionless one if the geometry has one (the cheap
+    // frictionless LP), else the frictional LP's second solve.
+    if (q.inscribed) r.inscribed_feasible = f.solve(q.mu, ConePolygon::inscribed);
+    if (r.inscribed_feasible == 1) {
+      r.verdict = "feasible", r.solution_cone = "inscribed";
+      if (q.circumscribed) r.circumscribed_feasible = 1;  // the inscribed polygon is inside it
+    } else if (q.circumscribed) {
+      r.circumscribed_feasible = f.solve(q.mu, ConePolygon::circumscribed);
+      r.verdict = r.circumscribed_feasible ? "undecided" : "infeasible";
+      if (r.circumscribed_feasible) r.solution_cone = "circumscribed", chosen_polygon = ConePolygon::circumscribed;
+    } else {
+      r.verdict = "undecided";
+    }
+    r.forces = f.forces();  // zero when no polygon balanced
+    if (r.solution_cone != "none" && q.search.choice == NetworkChoice::least_friction) {
+      // (The rattlers and the backbone stay those of the frictional LP at mu.)
+      if (frictionless_lp().solve(0, ConePolygon::inscribed)) {
+        r.forces = lp0->forces();
+      } else if (f.solve(q.mu, chosen_polygon, NetworkChoice::least_friction)) {
+        r.forces = f.forces();
+      }
+    }
+  } else {
+    // One bisection: on the inscribed polygon unless only the circumscribed one is asked for.
+    // The other bracket follows exactly (circumscribed at mu = inscribed at mu / cos(pi/K)).
+    MuSearchSettings s = q.search;
+    s.polygon = q.inscribed ? ConePolygon::inscribed : ConePolygon::circumscribed;
+    const MuBracket b = find_mu_min(&frictionless_lp(), frictional_lp(), s);
+    const double to_circ = s.polygon == ConePolygon::inscribed ? shrink : 1.0;
+    const double to_insc = s.polygon == ConePolygon::inscribed ? 1.0 : 1.0 / shrink;
+    if (q.inscribed) r.inscribed_lo = b.lo * to_insc, r.inscribed_hi = b.hi * to_insc;
+    if (q.circumscribed) r.circumscribed_lo = b.lo * to_circ, r.circumscribed_hi = b.hi * to_circ;
+    // The true mu_min is in [lower, upper]: lower from the circumscribed polygon, upper from the inscribed.
+    const double lower = b.lo * to_circ, upper = b.hi * to_insc;
+    if (b.frictionless) {
+      r.verdict = "feasible", r.mu = 0, r.solution_cone = "exact", r.gap = 0;
+      chosen = lp0.get();
+    } else if (b.unbounded) {
+      r.verdict = "infeasible";  // at every mu up to the ceiling (times cos(pi/K) for the inscribed search)
+      chosen = lp.get();
+    } else {
+      r.verdict = "feasible";
+      r.mu = b.hi, r.solution_cone = cone_polygon_name(s.polygon), chosen_polygon = s.polygon;
+      r.gap = q.inscribed && q.circumscribed ? (upper - lower) / upper : kNaN;
+      chosen = lp.get();
+    }
+    r.forces = b.forces;
+  }
+
+  const GeometricRattlers& geo = chosen == lp0.get() ? *rattlers0 : *rattlers;
+  r.rattlers = geo.count, r.lp_spheres = chosen->spheres(), r.lp_contacts = chosen->contacts();
+  r.rattler = geo.removed;
+  if (q.backbone && r.solution_cone != "none") {
+    const ForceBalanceLp::Backbone bb = chosen->backbone(chosen->frictionless() ? 0.0 : r.mu, chosen_polygon);
+    r.backbone = bb.size, r.backbone_wrap_rank = bb.wrap_rank;
+    for (size_t s = 0; s < bb.loaded.size(); ++s) r.rattler[s] = !bb.loaded[s];
+  } else if (q.backbone) {
+    r.backbone = 0, r.backbone_wrap_rank = 0;
+    r.rattler.assign(r.rattler.size(), 1);
+  }
+  if (lp0) r.work += lp0->work();
+  if (lp) r.work += lp->work();
+  r.residual = balance_residual(net, r.forces);
+  r.wrap_rank = loaded_wrap_rank(net, r.forces);
+  return r;
+}
+
+json frame_json(const FrameResult& r) {
+  auto value = [](double x) { return std::isnan(x) ? json(nullptr) : json(x); };
+  auto flag = [](int x) { return x < 0 ? json(nullptr) : json(x == 1); };
+  return json{{"frame", r.frame},
+              {"n", r.spheres},
+              {"contacts", r.contacts},
+              {"contact_source", r.contact_source},
+              {"geometric_rattlers", r.rattlers},
+              {"lp_spheres", r.lp_spheres},
+              {"lp_contacts", r.lp_contacts},
+              {"verdict", r.verdict},
+              {"mu", value(r.mu)},
+              {"solution_cone", r.solution_cone},
+              {"inscribed_feasible", flag(r.inscribed_feasible)},
+              {"circumscribed_feasible", flag(r.circumscribed_feasible)},
+              {"inscribed", {{"lo", value(r.inscribed_lo)}, {"hi", value(r.inscribed_hi)}}},
+              {"circumscribed", {{"lo", value(r.circumscribed_lo)}, {"hi", value(r.circumscribed_hi)}}},
+              {"mu_min_relative_gap", value(r.gap)},
+              {"backbone", r.backbone < 0 ? json(nullptr) : json(r.backbone)},
+              {"backbone_fraction", r.backbone < 0 ? json(nullptr) : json((double)r.backbone / (double)r.spheres)},
+              {"backbone_wrap_rank", r.backbone_wrap_rank < 0 ? json(nullptr) : json(r.backbone_wrap_rank)},
+              {"wrap_rank", r.wrap_rank},
+              {"lp_solves", r.work.solves},
+              {"iterations", r.work.iterations},
+              {"lp_seconds", r.work.seconds},
+              {"residual_force", r.residual.force},
+              {"residual_torque", r.residual.torque},
+              {"friction_ratio_max", r.residual.friction_ratio}};
+}
+
+// The input state with the returned network: per contact (H5MD /connectivity/contact_data,
+// the layout dem-friction writes, under balance_* names so the file's own forces stay) the
+// normal force, |f_t| and f_t's components, in units of the mean normal force; per sphere
+// (H5MD and extended XYZ) the load sum_c f_n and whether it is a rattler.
+ParticleData with_forces(const ParticleData& in, const FrameResult& r) {
+  ParticleData out = in;
+  out.frames = {in.last()};
+  const ContactNetwork& net = r.network;
+  const bool same_list = r.contact_source == "file";  // the file's pairs, in its order
+  if (!same_list) out.contacts = Contacts();
+  out.contacts.pairs.clear();
+  for (const BranchContact& c : net.contacts) out.contacts.pairs.push_back({c.i, c.j});
+  auto& d = out.contacts.data;
+  d["balance_normal_force"] = r.forces.normal;
+  std::vector<double> ft(net.contacts.size()), fx(ft.size()), fy(ft.size()), fz(ft.size());
+  std::vector<double> load((size_t)net.spheres, 0.0);
+  for (size_t c = 0; c < ft.size(); ++c) {
+    const Vec3& t = r.forces.tangential[c];
+    ft[c] = t.norm(), fx[c] = t[0], fy[c] = t[1], fz[c] = t[2];
+    load[(size_t)net.contacts[c].i] += r.forces.normal[c], load[(size_t)net.contacts[c].j] += r.forces.normal[c];
+  }
+  d["balance_tangential_force"] = ft;
+  d["balance_tangential_force_x"] = fx, d["balance_tangential_force_y"] = fy, d["balance_tangential_force_z"] = fz;
+  Frame& f = out.frames[0];
+  f.scalars["balance_load"] = load;
+  std::vector<double> rattler(r.rattler.begin(), r.rattler.end());
+  f.scalars["balance_rattler"] = rattler;
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Cli cli("force-balance", "[--mu MU | --find-mu] [options] [FILE] [-o OUT]",
+          "Can the contacts carry forces in static equilibrium with Coulomb friction mu, from geometry alone?\n"
+          "Unknowns per contact: f_n >= 0 along the branch vector and f_t perpendicular to it, |f_t| <= mu f_n;\n"
+          "zero net force and torque on every sphere (contact points on the surfaces); mean f_n = 1. In a\n"
+          "periodic box a balanced network must wrap the box, so feasible means a system-spanning\n"
+          "load-bearing network. The cone |f_t| <= mu f_n becomes a K-gon (--facets): inscribed (feasible in it\n"
+          "=> feasible) or circumscribed (infeasible in it => infeasible); the verdict for the true cone is\n"
+          "feasible, infeasible or undecided (between the two). mu = 0 is exact (no polygon). --find-mu: the\n"
+          "least mu by bisection in log mu to --mu-rtol, as brackets [lo, hi] for both polygons (they differ\n"
+          "by the factor cos(pi/K)); the true mu_min is between circumscribed lo and inscribed hi. Neither\n"
+          "--mu nor --find-mu: --find-mu.\n"
+          "Contacts: the file's list (aqs-shear --contacts, dem-friction; last frame) or geometric,\n"
+          "r < (d_i + d_j)/2 + --tol. Spheres with fewer than 2 contacts (and at mu = 0 those whose 2 or 3\n"
+          "contact normals cannot balance) are rattlers, removed recursively before the LP; --backbone also\n"
+          "finds the spheres that some balanced network loads (the others are rattlers by force balance).\n"
+          "The returned network (particle outputs; at mu, or for --find-mu at the bracket's upper end) is\n"
+          "the LP's vertex (a minimal network), or with --network least-friction the one minimising the total\n"
+          "|f_t| (frictionless if the geometry allows). LP: COIN-OR CLP, dual simplex, warm-started.\n"
+          "Output: csv or json, a row per frame (verdict, brackets, rattlers, backbone, LP solves, time,\n"
+          "residuals), or h5md / xyz: the frame with per-contact balance_normal_force, balance_tangential_force\n"
+          "(and _x _y _z; H5MD only) and per-sphere balance_load, balance_rattler. Forces in units of the mean\n"
+          "normal force. Error measure: the relative gap (hi_inscribed - lo_circumscribed) / hi_inscribed and\n"
+          "the returned network's largest net force and torque/radius over the mean normal force.");
+  cli.positional("FILE", "input particle file (H5MD or extended XYZ); '-' for stdin")
+      .input_options()
+      .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
+      .option("format", "FMT", "auto",
+              "csv, json, h5md or xyz; auto: by extension (.csv .json .h5 .h5md .xyz .extxyz), else csv")
+      .option("mu", "MU", "", "test feasibility at this friction coefficient (>= 0)")
+      .flag("find-mu", "find the least friction coefficient that balances (the default)")
+      .option("facets", "K", "16", "facets of the polygonal friction cone (>= 3)")
+      .option("cone", "WHICH", "both", "polygon(s) to solve: inscribed, circumscribed or both")
+      .option("mu-rtol", "R", "1e-2", "--find-mu: stop when hi / lo <= 1 + R")
+      .option("mu-floor", "MU", "1e-4", "--find-mu: the smallest mu tried (feasible there: mu_min in (0, MU])")
+      .option("mu-ceiling", "MU", "1e3", "--find-mu: the largest mu tried (infeasible there: verdict infeasible)")
+      .option("contacts", "FROM", "auto", "file (the file's contact list), geometric, or auto (file if it has one)")
+      .option("tol", "TOL", "1e-5", "geometric contacts: r < (d_i + d_j)/2 + TOL, in length units")
+      .flag("backbone", "also find the load-bearing backbone (one more LP; rattlers by force balance)")
+      .option("frames", "WHICH", "last", "frames to analyse: last or all (all: csv or json output only)")
+      .option("network", "WHICH", "vertex",
+              "the network returned: vertex (the LP's basic solution) or least-friction (min total |f_t|: more LPs)")
+      .option("lp-method", "M", "dual", "CLP simplex: dual or primal (performance only)")
+      .flag("presolve", "use CLP's presolve on cold starts (performance only)")
+      .flag("no-warm-start", "start every LP solve from scratch (performance only)")
+      .option("balance-tol", "EPS", "0",
+              "accept net forces and torques/radius up to EPS x the mean normal force (not with --backbone)")
+
+      .example("force-balance --mu 0 jammed.h5")
+      .example("force-balance --find-mu --facets 32 --format json sheared.h5 -o mu.json")
+      .example("dem-compress --mu 1 --zeta-n 3 fluid.h5 | force-balance --contacts geometric --tol 1e-4 - -o mu.csv")
+      .example("force-balance --mu 0.5 --backbone --network least-friction jammed.h5 -o forces.h5")
+      .example("force-balance --contacts geometric --tol 1e-6 --frames all --find-mu run.h5 -o mu_min.csv");
+  return run_tool(cli, argc, argv, [&](Run& run) {
+    Request q;
+    if (cli.has("mu") && cli.on("find-mu")) throw UsageError("give --mu or --find-mu, not both");
+    q.find_mu = !cli.has("mu");
+    if (cli.has("mu")) {
+      q.mu = cli.real("mu");
+      if (!(q.mu >= 0 && std::isfinite(q.mu))) throw UsageError("--mu must be finite and >= 0, not " + cli.str("mu"));
+    }
+    const long long facets = cli.integer("facets");
+    if (facets < 3 || facets > 4096) throw UsageError("--facets must be in [3, 4096], not " + cli.str("facets"));
+    q.facets = (int)facets;
+    const std::string cone = cli.str("cone");
+    if (cone != "both") {
+      const ConePolygon p = parse_cone_polygon(cone);
+      q.inscribed = p == ConePolygon::inscribed, q.circumscribed = !q.inscribed;
+    }
+    q.search.rtol = positive_real(cli, "mu-rtol");
+    q.search.mu_floor = positive_real(cli, "mu-floor"), q.search.mu_ceiling = positive_real(cli, "mu-ceiling");
+    if (!(q.search.mu_floor < q.search.mu_ceiling) || !std::isfinite(q.search.mu_ceiling))
+      throw UsageError("--mu-floor must be below --mu-ceiling (both finite)");
+    q.backbone = cli.on("backbone");
+    q.strategy.method = parse_lp_method(cli.str("lp-method"));
+    q.strategy.presolve = cli.on("presolve"), q.strategy.warm_start = !cli.on("no-warm-start");
+    q.search.choice = parse_network_choice(cli.str("network"));
+    q.balance_tol = cli.real("balance-tol");
+    if (!(q.balance_tol >= 0 && q.balance_tol < 1)) throw UsageError("--balance-tol must be in [0, 1)");
+    if (q.backbone && q.balance_tol > 0) throw UsageError("--backbone needs exact balance (--balance-tol 0)");
+    const std::string which = cli.str("contacts");
+    if (which != "auto" && which != "file" && which != "geometric")
+      throw UsageError("--contacts must be file, geometric or auto, not '" + which + "'");
+    const double tol = cli.real("tol");
+    if (!(tol >= 0 && std::isfinite(tol))) throw UsageError("--tol must be finite and non-negative");
+    const bool all_frames = use_all_frames(cli);
+    const std::string out_path = cli.str("output");
+    const OutputFormat format = choose_output_format(
+        cli.str("format"), out_path, {OutputFormat::csv, OutputFormat::json_doc, OutputFormat::h5md, OutputFormat::xyz},
+        OutputFormat::csv);
+    if (is_particle_format(format) && all_frames)
+      throw UsageError("--frames all: a particle output holds one frame's forces; use csv or json (or --frames last)");
+
+    const std::string input = cli.input(), where = display_name(input);
+    const ParticleData in = read_input(cli, input);
+    for (const std::string& note : in.notes) run.log("warning: " + note);
+    check_no_coincident(in, where);
+
+    std::vector<FrameResult> results;
+    const size_t first = all_frames ? 0 : in.frames.size() - 1;
+    for (size_t k = first; k < in.frames.size(); ++k) {
+      results.push_back(analyse_frame(in, k, q, which, tol, where));
+      run.progress("frame " + std::to_string(k), (double)(k + 1 - first) / (double)(in.frames.size() - first));
+    }
+
+    LpWork work;
+    double gap = kNaN, residual_force = 0, residual_torque = 0;
+    json frames = json::array();
+    Table table({"frame",
+                 "n",
+                 "contacts",
+                 "contact_source",
+                 "geometric_rattlers",
+                 "lp_spheres",
+                 "lp_contacts",
+                 "verdict",
+                 "mu",
+                 "solution_cone",
+                 "inscribed_lo",
+                 "inscribed_hi",
+                 "circumscribed_lo",
+                 "circumscribed_hi",
+                 "mu_min_relative_gap",
+                 "backbone",
+                 "backbone_fraction",
+                 "wrap_rank",
+                 "lp_solves",
+                 "iterations",
+                 "lp_seconds",
+                 "residual_force",
+                 "residual_torque",
+                 "friction_ratio_max"});
+    table.comment(cli.command_line());
+    table.comment("facets " + std::to_string(q.facets) + ", cone " + cone + (q.find_mu ? "" : ", mu " + num(q.mu)) +
+                  "; forces in units of the mean normal force; verdict for the true Coulomb cone; mu: of the " +
+                  "returned network; true mu_min in [circumscribed_lo, inscribed_hi]");
+    for (const FrameResult& r : results) {
+      work += r.work;
+      if (!std::isnan(r.gap)) gap = std::isnan(gap) ? r.gap : std::max(gap, r.gap);
+      residual_force = std::max(residual_force, r.residual.force);
+      residual_torque = std::max(residual_torque, r.residual.torque);
+      frames.push_back(frame_json(r));
+      table.row({(long)r.frame,
+                 r.spheres,
+                 r.contacts,
+                 r.contact_source,
+                 r.rattlers,
+                 r.lp_spheres,
+                 r.lp_contacts,
+                 r.verdict,
+                 r.mu,
+                 r.solution_cone,
+                 r.inscribed_lo,
+                 r.inscribed_hi,
+                 r.circumscribed_lo,
+                 r.circumscribed_hi,
+                 r.gap,
+                 r.backbone,
+                 r.backbone < 0 ? kNaN : (double)r.backbone / (double)r.spheres,
+                 (long)r.wrap_rank,
+                 r.work.solves,
+                 r.work.iterations,
+                 r.work.seconds,
+                 r.residual.force,
+                 r.residual.torque,
+                 r.residual.friction_ratio});
+    }
+    const json work_json{{"frames", results.size()},
+                         {"n", in.size()},
+                         {"lp_solves", work.solves},
+                         {"iterations", work.iterations},
+                         {"lp_seconds", work.seconds},
+                         {"facets", q.facets},
+                         {"mode", q.find_mu ? "find-mu" : "mu"},
+                         {"verdict", results.back().verdict},
+                         {"mu", std::isnan(results.back().mu) ? json(nullptr) : json(results.back().mu)}};
+    const json error_json{{"measure",
+                           "mu_min_relative_gap: (inscribed hi - circumscribed lo) / inscribed hi, the "
+                           "relative width of the interval holding the true mu_min; residual_force, "
+                           "residual_torque: the returned network's largest net force and torque/radius on "
+                           "a sphere over the mean normal force"},
+                          {"mu_min_relative_gap", std::isnan(gap) ? json(nullptr) : json(gap)},
+                          {"residual_force", residual_force},
+                          {"residual_torque", residual_torque}};
+    if (is_particle_format(format)) {
+      ParticleData out = with_forces(in, results.back());
+      out.source = out_path;
+      run.stamp(out, &in, json{{"work", work_json}, {"error", error_json}, {"frame", frames.back()}});
+      write_particles(out_path, out, format == OutputFormat::xyz ? Format::extxyz : Format::h5md);
+    } else {
+      write_table(out_path, format, table,
+                  json{{"file", where}, {"facets", q.facets}, {"cone", cone}, {"frames", frames}});
+    }
+    run.summary(work_json, error_json);
+  });
+}
