@@ -296,13 +296,15 @@ CoinPackedMatrix ForceBalanceLp::matrix(double rim, Closure closure) const {
     for (int g = 0; g < per_contact; ++g) {
       start.push_back((CoinBigIndex)index.size());
       // Generator g per unit lambda: the force on j (normal component 1) and -n x f_t, the
-      // torque over the radius that each of the two spheres receives.
+      // torque over the radius that each of the two spheres receives, here divided by rim as
+      // well: only tangential forces enter the torque rows, and at mu = 1e-4 rows of 1e-4 made
+      // CLP give up (status 4). A row scale changes no verdict; the tolerance scales with it.
       Vec3 force = b.n, torque = Vec3::Zero();
       if (g > 0) {
         const double theta = 2 * kPi * (g - 1) / facets_;
         const Vec3 v = std::cos(theta) * frame_[k][0] + std::sin(theta) * frame_[k][1];
         force += rim * v;
-        torque = -rim * b.n.cross(v);
+        torque = -b.n.cross(v);
       }
       for (int a = 0; a < 3; ++a) add(3 * lo + a, sign_lo * force[a]);
       for (int a = 0; a < 3; ++a) add(3 * hi + a, -sign_lo * force[a]);
@@ -366,6 +368,9 @@ bool ForceBalanceLp::solve(double mu, ConePolygon polygon, NetworkChoice choice)
   const int nrows = a.getNumRows(), ncols = a.getNumCols();
   std::vector<double> col_lo((size_t)ncols, 0.0), col_hi((size_t)ncols, COIN_DBL_MAX), cost((size_t)ncols, 0.0);
   std::vector<double> row_lo((size_t)nrows, -balance_tol_), row_hi((size_t)nrows, balance_tol_);
+  if (!frictionless_)  // the torque rows are divided by rim (matrix()): so is their tolerance
+    for (int row = 3 * blocks_; row < 6 * blocks_; ++row)
+      row_lo[(size_t)row] = -balance_tol_ / rim, row_hi[(size_t)row] = balance_tol_ / rim;
   row_lo.back() = row_hi.back() = (double)lp_contacts_.size();  // mean normal force 1
   ClpSimplex& m = normalised_->model;
   m.loadProblem(a, col_lo.data(), col_hi.data(), cost.data(), row_lo.data(), row_hi.data());
@@ -482,15 +487,30 @@ MuBracket find_mu_min(ForceBalanceLp* frictionless_lp, ForceBalanceLp& lp, const
     lo = mu;
     return false;
   };
-  const double first = std::clamp(1.0, s.mu_floor, s.mu_ceiling);
-  if (!feasible_at(first) && (first == s.mu_ceiling || !feasible_at(s.mu_ceiling))) {
-    out.unbounded = true;
-    out.lo = s.mu_ceiling, out.hi = hi;
-    out.forces = lp.forces();  // zero
-    count();
-    return out;
+  // Bracket by decades from mu = 1 (physical mu_min are O(0.01 - 1): a decade step costs
+  // fewer solves than bisecting [floor, ceiling], and keeps away from extreme mu), then bisect.
+  if (feasible_at(std::clamp(1.0, s.mu_floor, s.mu_ceiling))) {
+    while (lo == 0) {
+      if (hi <= s.mu_floor) {
+        out.below_floor = true;
+        break;
+      }
+      const double mu = std::max(hi / 10, s.mu_floor);
+      if (feasible_at(mu) && mu == s.mu_floor) out.below_floor = true;
+      if (out.below_floor) break;
+    }
+  } else {
+    while (std::isinf(hi)) {
+      if (lo >= s.mu_ceiling) {
+        out.unbounded = true;
+        out.lo = s.mu_ceiling, out.hi = hi;
+        out.forces = lp.forces();  // zero
+        count();
+        return out;
+      }
+      feasible_at(std::min(lo * 10, s.mu_ceiling));
+    }
   }
-  if (lo == 0 && (hi <= s.mu_floor || feasible_at(s.mu_floor))) out.below_floor = true;
   if (!out.below_floor)
     while (hi > lo * (1 + s.rtol)) feasible_at(std::sqrt(lo * hi));
   // The returned network: `choice` at hi. Should CLP's tolerances call hi infeasible after

@@ -20,7 +20,8 @@
 // about feasibility (it is inside the cone); it lets the returned solution be "the network
 // that uses the least friction" (min sum_ck lambda_ck, ForceBalanceLp::solve). The balance
 // rows are equalities: 3 force rows per sphere, and at mu > 0 3 torque rows (divided by the
-// lever arm d_i/2, so every row is in units of force); the zero network is excluded by the
+// lever arm d_i/2, so every row is in units of force, and in the LP by mu rho as well, which
+// keeps them O(1) at small mu); the zero network is excluded by the
 // normalisation sum_c f_n = number of contacts (mean normal force 1). At mu = 0 a contact has
 // the one column f_n and there are no torque rows: the frictionless problem exactly.
 //
@@ -222,8 +223,8 @@ class ForceBalanceLp {
 
 // Bisection for the least mu at which `polygon` admits a balanced network, in log mu on
 // [mu_floor, mu_ceiling], to hi / lo <= 1 + rtol. mu = 0 is tried first on the frictionless
-// LP, when given (feasible: mu_min = 0, exactly); then mu = 1, then the end the answer lies
-// towards. Each feasible solve lowers hi to the mu its forces need (forces_mu_bound), and
+// LP, when given (feasible: mu_min = 0, exactly); then mu = 1, then decades down (or up) until
+// the answer is bracketed. Each feasible solve lowers hi to the mu its forces need (forces_mu_bound), and
 // every solve starts from the previous basis; the returned network is `choice` at mu = hi
 // (least_friction: one more solve).
 struct MuSearchSettings {
