@@ -279,8 +279,8 @@ PYEOF
 
 # Issue 30.1: 64 unit spheres in a box 400 wide (a 4 KB file), and one sphere of diameter 1
 # with 63 of 1e-6 in a box of 5: before, the cell grids grew as (box / cutoff)^3 (fabric 12 GB
-# and killed at 60 s; aqs-shear 15 GB). Each tool now finishes in well under a second within
-# a 1 GB address-space limit (ulimit -v), its memory O(N) whatever the box.
+# and killed at 60 s; aqs-shear 15 GB). Each tool now finishes in well under a second of CPU
+# and 200 MB of peak resident memory (getrusage), its memory O(N) whatever the box.
 hostile_xyz() {  # FILE BOX D_BIG D_SMALL: 64 spheres, the first of D_BIG, the rest D_SMALL
   $PY - "$@" <<'PY'
 import sys, numpy as np
@@ -299,22 +299,44 @@ with open(path, "w") as f:
 PY
 }
 
-@test "issue 30.1: a dilute box 400 wide and a size ratio of 1e6 cost each tool O(N) memory and well under a second" {
+# Runs a command (its output thrown away) and prints "EXIT CPU_SECONDS PEAK_RSS_MB" (the
+# child's user + system time and its peak resident set, from getrusage).
+cost_of() {
+  $PY -c '
+import resource, subprocess, sys
+r = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+u = resource.getrusage(resource.RUSAGE_CHILDREN)
+print(r.returncode, "%.3f" % (u.ru_utime + u.ru_stime), u.ru_maxrss // 1024)' "$@"
+}
+
+@test "issue 30.1: a dilute box 400 wide and a size ratio of 1e6 cost each tool under 1 s of CPU and 200 MB" {
   hostile_xyz dilute.xyz 400 1 1
   hostile_xyz ratio.xyz 5 1 1e-6
-  for f in dilute.xyz ratio.xyz; do
-    for cmd in "fabric --tol 1e-5" "percolate --tol 1e-5" "aqs-shear --strain 0" "freevol" "dem-friction --time 20" "ls-compress"; do
-      start=$(date +%s%N)
-      run --separate-stderr bash -c "ulimit -v 1000000; timeout 20 $cmd $f -o out.$$ >/dev/null"
-      ms=$(( ($(date +%s%N) - start) / 1000000 ))
-      [ "$status" -eq 0 ] || { echo "$cmd $f: exit $status: ${stderr##*$'\n'}"; false; }
-      [ "$ms" -lt 5000 ] || { echo "$cmd $f: $ms ms"; false; }
+  hostile_xyz wide.xyz 4000 1 1   # was exit 70, out of memory
+  for f in dilute.xyz wide.xyz ratio.xyz; do
+    for cmd in "fabric --tol 1e-5" "percolate --tol 1e-5" "aqs-shear --strain 0" "freevol" "dem-friction --time 20" \
+               "ls-compress" "force-balance" "sj-convert --format h5md"; do
+      read -r rc cpu mb < <(cost_of timeout 20 $cmd $f -o out.$$)
+      echo "$cmd $f: exit $rc, $cpu s CPU, $mb MB"
+      [ "$rc" -eq 0 ]
+      (( mb < 200 ))
+      $PY -c "import sys; sys.exit(not float('$cpu') < 1.0)"
       rm -f out.$$
     done
   done
   # gofr is for equal spheres: the ratio file is refused as a data error, at once.
-  run -65 --separate-stderr bash -c "ulimit -v 1000000; timeout 20 gofr ratio.xyz -o g.csv"
-  run -0 --separate-stderr bash -c "ulimit -v 1000000; timeout 20 gofr dilute.xyz -o g.csv"
+  read -r rc cpu mb < <(cost_of timeout 20 gofr ratio.xyz -o g.csv)
+  [ "$rc" -eq 65 ] && (( mb < 200 ))
+  read -r rc cpu mb < <(cost_of timeout 20 gofr dilute.xyz -o g.csv)
+  [ "$rc" -eq 0 ] && (( mb < 200 ))
+  # dem-compress grows the spheres until they jam: its time is that growth (ln(phi_J / phi) over
+  # --growth-rate: 3-5 s of CPU from phi 5e-7), but its memory is still O(N). The ratio file
+  # cannot jam in its box (the big sphere reaches the box first): a data error naming the file.
+  read -r rc cpu mb < <(cost_of timeout 60 dem-compress --mu 1 --growth-rate 1e-3 dilute.xyz -o d.h5)
+  [ "$rc" -eq 0 ] && (( mb < 200 ))
+  run -65 --separate-stderr timeout 60 dem-compress --mu 1 --growth-rate 1e-3 ratio.xyz -o r.h5
+  assert_one_line_error dem-compress "ratio.xyz: grown to a diameter wider than the box"
+  assert_no_output r.h5
 }
 
 @test "issue 30.1: degenerate requests finish or refuse at once: gen-hs -n 1, tiny phi; dem-friction's stiff plan" {

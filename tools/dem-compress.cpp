@@ -84,7 +84,13 @@ int main(int argc, char** argv) {
       out.observables["packing_fraction"].push(s.steps(), s.time(), phi);
       next_record += record_every;
     };
-    const IsoResult r = compress_to_jamming(sys, iso, record);
+    const IsoResult r = [&]() {
+      try {
+        return compress_to_jamming(sys, iso, record);
+      } catch (const DataError& e) {  // e.g. the largest sphere outgrew the box before jamming
+        throw DataError(display_name(cli.input()), e.what());
+      }
+    }();
     out.diameter = sys.diameter();
     out.frames.push_back(dem_frame(sys, rotation));
     out.contacts = dem_contacts(sys);
