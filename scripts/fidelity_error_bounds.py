@@ -1,0 +1,176 @@
+#!/usr/bin/python3
+"""Errors of the thresholds in docs/fidelity.md, with the run (seed) as the independent unit
+where the committed data allow it, and bounds where they do not.
+
+What is committed (validation/n2000/): per-point percolation probabilities with a binomial
+error over all configurations of all seeds (percolation.csv, fig3d*.csv: 55 configurations =
+5 seeds x 11 snapshots at d_gamma = 5e-5, 30 = 5 x 6 at 1e-5), and Table I per density with
+the error scripts/fabric_stats.py quotes: the larger of the pooled standard error and the
+standard error of the 5 seed means (table1*.csv). The per-seed numbers themselves are not
+committed: percolate's per-configuration output (`percolate --format json`, one record per
+file and frame) and fabric's per_file records (fabric.json) of the reference run directory
+are not in the repository. So:
+
+  crossing rows   the Z = 4 crossing at both steps, recomputed from table1*.csv exactly as
+                  scripts/collect_reference.py does (piecewise linear, the error from 2000
+                  normal redraws of every Z within its quoted error, random.Random(1)); its
+                  inputs' errors are already seed-aware. Also the crossing of the paper's own
+                  Table I (no error), and Z(0.55) - 4 in units of our error.
+  perc rows       for every percolation point with 0 < P < 1: the binomial error (committed)
+                  and the smallest and largest standard error of the mean over the 5 seed
+                  means that the committed count allows (k = P x configurations percolating
+                  configurations split in every possible way over 5 seeds of configurations/5
+                  each). The true seed-block error lies between the two.
+  perc_difference P(N = 500) - P(N = 2000) at each density where the two are not both 0 or both
+                  1: its sign says on which side of the threshold the density lies (the
+                  smaller system percolates more often below it); in units of each error.
+  perc_crossing   the crossing of the N = 500 and N = 2000 curves of Z >= 6 at d_gamma = 1e-5
+                  (the 0.5825 of thresholds.csv) redone with the binomial errors (a check:
+                  it must give 0.5825 +- 0.0014), and with the smallest and the largest
+                  seed-block errors at each point; `crossed` is the fraction of the 2000
+                  redraws that cross at all between the two densities (the others are
+                  dropped, as collect_reference.py drops them).
+
+Usage: /usr/bin/python3 scripts/fidelity_error_bounds.py [VALIDATION_DIR]  (default
+validation/n2000); writes VALIDATION_DIR/error_bounds.csv. Runs in well under a second."""
+import csv
+import itertools
+import math
+import os
+import random
+import sys
+
+VAL = sys.argv[1] if len(sys.argv) > 1 else "validation/n2000"
+SEEDS = 5
+PAPER_T1 = "config/reference/table1-paper.csv"
+
+
+def rows(path):
+    return list(csv.DictReader(l for l in open(path) if not l.startswith("#")))
+
+
+def crossing(xs, ys, errs, level, draws=2000):
+    """scripts/collect_reference.py's crossing(), with the fraction of redraws that cross."""
+    def cross(yv):
+        for i in range(len(xs) - 1):
+            a, b = yv[i] - level, yv[i + 1] - level
+            if a != b and a * b <= 0 and not (a == 0 and i > 0):
+                return xs[i] + (xs[i + 1] - xs[i]) * a / (a - b)
+        return None
+    x0 = cross(ys)
+    if x0 is None:
+        return None, None, 0.0
+    rng = random.Random(1)
+    got = [c for c in (cross([y + rng.gauss(0, e) for y, e in zip(ys, errs)]) for _ in range(draws)) if c is not None]
+    if len(got) < 2:
+        return x0, float("nan"), (len(got) / draws) if draws else 0.0
+    m = sum(got) / len(got)
+    return x0, math.sqrt(sum((g - m) ** 2 for g in got) / (len(got) - 1)), len(got) / draws
+
+
+def seed_block_range(k, configs):
+    """Smallest and largest standard error of the mean of SEEDS per-seed fractions k_i / m,
+    over every split of k successes into SEEDS seeds of m = configs / SEEDS configurations."""
+    m = configs // SEEDS
+    assert m * SEEDS == configs, (k, configs)
+    lo, hi = float("inf"), 0.0
+    for split in itertools.combinations_with_replacement(range(m + 1), SEEDS):
+        if sum(split) != k:
+            continue
+        p = [s / m for s in split]
+        mean = sum(p) / SEEDS
+        se = math.sqrt(sum((x - mean) ** 2 for x in p) / (SEEDS - 1) / SEEDS)
+        lo, hi = min(lo, se), max(hi, se)
+    return lo, hi
+
+
+out = []
+
+# --- the Z = 4 crossing ---------------------------------------------------------------------
+for name, dg in [("table1.csv", "5e-5"), ("table1_dg1e-5.csv", "1e-5")]:
+    t = rows(os.path.join(VAL, name))
+    xs, ys, es = [float(r["phi"]) for r in t], [float(r["Z"]) for r in t], [float(r["Z_err"]) for r in t]
+    x, e, frac = crossing(xs, ys, es, 4.0)
+    out.append({"kind": "crossing", "quantity": "phi where Z = 4", "dgamma": dg, "n": 2000, "phi": "",
+                "value": "%.4f" % x, "error": "%.4f" % e, "error_model": "Z_err as committed (max of pooled and seed)",
+                "note": "from %s; %.2f of the redraws cross; (x - 0.55)/error = %+.1f" % (name, frac, (x - 0.55) / e)})
+    z55 = [r for r in t if r["phi"] == "0.55"][0]
+    z, ze = float(z55["Z"]), float(z55["Z_err"])
+    out.append({"kind": "crossing", "quantity": "Z(0.55) - 4", "dgamma": dg, "n": 2000, "phi": "0.55",
+                "value": "%.4f" % (z - 4), "error": "%.4f" % ze, "error_model": "Z_err as committed",
+                "note": "(Z - 4)/error = %+.1f (the caption's 'Z > 4 for phi >= 0.55')" % ((z - 4) / ze)})
+p = rows(PAPER_T1)
+xs, ys = [float(r["phi"]) for r in p], [float(r["Z"]) for r in p]
+x, _, _ = crossing(xs, ys, [0.0] * len(xs), 4.0, draws=0)
+out.append({"kind": "crossing", "quantity": "phi where Z = 4, the paper's Table I", "dgamma": "5e-5", "n": 2000,
+            "phi": "", "value": "%.4f" % x, "error": "", "error_model": "none (the paper gives none)",
+            "note": "linear between the paper's 0.54 (3.88) and 0.56 (4.24); from %s" % PAPER_T1})
+
+# --- percolation: binomial against seed-block ----------------------------------------------
+perc = rows(os.path.join(VAL, "percolation.csv"))
+configs = {"5e-5": 55, "1e-5": 30}
+bounds = {}
+for r in perc:
+    P = float(r["probability"])
+    if not 0.0 < P < 1.0:
+        continue
+    c = configs[r["dgamma"]]
+    k = round(P * c)
+    assert abs(k / c - P) < 1e-3, r
+    lo, hi = seed_block_range(k, c)
+    bounds[(r["rule"], r["dgamma"], r["n"], r["phi"])] = (lo, hi)
+    out.append({"kind": "perc", "quantity": "P(%s)" % r["rule"], "dgamma": r["dgamma"], "n": r["n"], "phi": r["phi"],
+                "value": "%.4f" % P, "error": "%.4f" % float(r["probability_err"]), "error_model": "binomial (committed)",
+                "note": "%d of %d configurations; seed-block standard error between %.4f and %.4f" % (k, c, lo, hi)})
+    out.append({"kind": "perc", "quantity": "P(%s)" % r["rule"], "dgamma": r["dgamma"], "n": r["n"], "phi": r["phi"],
+                "value": "%.4f" % P, "error": "%.4f-%.4f" % (lo, hi), "error_model": "seed blocks: range allowed by the count",
+                "note": "5 seeds x %d configurations" % (c // SEEDS)})
+
+# --- P(N = 500) - P(N = 2000): which side of the threshold a density is on -----------------
+def curve(n, rule="z6", dg="1e-5"):
+    return {r["phi"]: (float(r["probability"]), float(r["probability_err"]))
+            for r in perc if r["rule"] == rule and r["dgamma"] == dg and r["n"] == n}
+
+
+def seed_err(n, ph, which, rule="z6", dg="1e-5"):
+    key = (rule, dg, n, ph)
+    return bounds[key][which] if key in bounds else 0.0
+
+
+for rule, dg in [("z6", "5e-5"), ("stable4", "5e-5"), ("z6", "1e-5")]:
+    a, b = curve("500", rule, dg), curve("2000", rule, dg)
+    for ph in sorted(set(a) & set(b), key=float):
+        if a[ph][0] == b[ph][0] and a[ph][0] in (0.0, 1.0):
+            continue
+        d = a[ph][0] - b[ph][0]
+        eb = math.hypot(a[ph][1], b[ph][1])
+        elo = math.hypot(seed_err("500", ph, 0, rule, dg), seed_err("2000", ph, 0, rule, dg))
+        ehi = math.hypot(seed_err("500", ph, 1, rule, dg), seed_err("2000", ph, 1, rule, dg))
+        out.append({"kind": "perc_difference", "quantity": "P(%s, N = 500) - P(N = 2000)" % rule, "dgamma": dg,
+                    "n": "500/2000", "phi": ph, "value": "%+.4f" % d, "error": "%.4f" % eb, "error_model": "binomial (committed)",
+                    "note": "difference/error = %+.1f binomial, between %+.1f and %+.1f seed-block (errors %.4f-%.4f); "
+                            "> 0: below the threshold, < 0: above" % (d / eb, d / ehi, d / elo if elo else float("inf"), elo, ehi)})
+
+# --- the Z >= 6 crossing at 1e-5 (N = 500 against N = 2000) --------------------------------
+a, b = curve("500"), curve("2000")
+common = [ph for ph in sorted(set(a) & set(b), key=float) if not (a[ph][0] == b[ph][0] and a[ph][0] in (0.0, 1.0))]
+diff = [a[ph][0] - b[ph][0] for ph in common]
+
+
+for model, errs in [("binomial (committed)", [math.hypot(a[ph][1], b[ph][1]) or 1e-3 for ph in common]),
+                    ("seed blocks, smallest allowed", [math.hypot(seed_err("500", ph, 0), seed_err("2000", ph, 0)) or 1e-3 for ph in common]),
+                    ("seed blocks, largest allowed", [math.hypot(seed_err("500", ph, 1), seed_err("2000", ph, 1)) or 1e-3 for ph in common])]:
+    x, e, frac = crossing([float(ph) for ph in common], diff, errs, 0.0)
+    out.append({"kind": "perc_crossing", "quantity": "Z >= 6: N = 500 and 2000 curves cross", "dgamma": "1e-5",
+                "n": "500/2000", "phi": " ".join(common), "value": "%.4f" % x, "error": "%.4f" % e, "error_model": model,
+                "note": "P differences %s with errors %s; %.2f of the redraws cross; (x - 0.585)/error = %+.1f"
+                        % (" ".join("%+.3f" % d for d in diff), " ".join("%.4f" % v for v in errs), frac, (x - 0.585) / e)})
+
+path = os.path.join(VAL, "error_bounds.csv")
+with open(path, "w", newline="") as f:
+    f.write("# scripts/fidelity_error_bounds.py: thresholds and percolation errors, binomial against seed blocks\n")
+    w = csv.DictWriter(f, fieldnames=["kind", "quantity", "dgamma", "n", "phi", "value", "error", "error_model", "note"])
+    w.writeheader()
+    w.writerows(out)
+for r in out:
+    print(",".join(str(r[k]) for k in ["kind", "quantity", "dgamma", "n", "phi", "value", "error", "error_model", "note"]))
