@@ -174,6 +174,12 @@ double polygon_radius_factor(ConePolygon p, int facets) {
   return p == ConePolygon::inscribed ? 1.0 : 1.0 / std::cos(kPi / facets);
 }
 
+// The LP's unknown for a rim generator is lambda / s, s = 1 / |n + rim v| = 1 / sqrt(1 + rim^2):
+// its column then carries a unit force whatever mu. Unscaled, at mu = 100 force entries of 1 and
+// 100 in one column made a cold dual simplex take minutes where mu = 10 took 3.5 s and mu = 1000
+// 0.4 s (N = 256 steady state at 0.50). A positive column scale changes no verdict.
+static double rim_column_scale(double rim) { return 1.0 / std::sqrt(1.0 + rim * rim); }
+
 BalanceResidual balance_residual(const ContactNetwork& net, const ContactForces& f) {
   const size_t n = (size_t)net.spheres;
   std::vector<Vec3> force(n, Vec3::Zero()), torque(n, Vec3::Zero());  // torque over the radius
@@ -283,7 +289,8 @@ CoinPackedMatrix ForceBalanceLp::matrix(double rim, Closure closure) const {
   start.reserve(ncols + 1), index.reserve(contact_columns * 14 + ncols), value.reserve(contact_columns * 14 + ncols);
   // Components that are zero but for rounding (a tangent frame along an axis) are left out:
   // 1e-17 entries only make the factorisation work harder.
-  const double negligible = 1e-13 * std::max(1.0, rim);
+  const double negligible = 1e-13;  // every entry is O(1): unit forces, unit torque arms
+  const double scale = rim_column_scale(rim);
   auto add = [&](int row, double v) {
     if (std::abs(v) > negligible) index.push_back(row), value.push_back(v);
   };
@@ -295,16 +302,19 @@ CoinPackedMatrix ForceBalanceLp::matrix(double rim, Closure closure) const {
     const double sign_lo = lo == bj ? 1.0 : -1.0;  // j receives +f, i receives -f
     for (int g = 0; g < per_contact; ++g) {
       start.push_back((CoinBigIndex)index.size());
-      // Generator g per unit lambda: the force on j (normal component 1) and -n x f_t, the
-      // torque over the radius that each of the two spheres receives, here divided by rim as
-      // well: only tangential forces enter the torque rows, and at mu = 1e-4 rows of 1e-4 made
-      // CLP give up (status 4). A row scale changes no verdict; the tolerance scales with it.
+      // Generator g per unit of its column (lambda_g, or lambda_g / s for a rim generator,
+      // rim_column_scale): the force on j and -n x f_t, the torque over the radius that each of
+      // the two spheres receives, here divided by rim s as well: only rim generators enter the
+      // torque rows, and at mu = 1e-4 rows of 1e-4 made CLP give up (status 4). Row and column
+      // scales change no verdict; the torque rows' tolerance scales with them.
       Vec3 force = b.n, torque = Vec3::Zero();
+      double fn = 1.0;  // the normal force per unit of the column
       if (g > 0) {
         const double theta = 2 * kPi * (g - 1) / facets_;
         const Vec3 v = std::cos(theta) * frame_[k][0] + std::sin(theta) * frame_[k][1];
-        force += rim * v;
+        force = scale * (b.n + rim * v);
         torque = -b.n.cross(v);
+        fn = scale;
       }
       for (int a = 0; a < 3; ++a) add(3 * lo + a, sign_lo * force[a]);
       for (int a = 0; a < 3; ++a) add(3 * hi + a, -sign_lo * force[a]);
@@ -313,9 +323,9 @@ CoinPackedMatrix ForceBalanceLp::matrix(double rim, Closure closure) const {
         for (int a = 0; a < 3; ++a) add(torque0 + 3 * hi + a, torque[a]);
       }
       if (closure == Closure::mean_force) {
-        add(balance_rows, 1.0);
+        add(balance_rows, fn);
       } else {
-        add(balance_rows + lo, -1.0), add(balance_rows + hi, -1.0);
+        add(balance_rows + lo, -fn), add(balance_rows + hi, -fn);
       }
     }
   }
@@ -368,9 +378,10 @@ bool ForceBalanceLp::solve(double mu, ConePolygon polygon, NetworkChoice choice)
   const int nrows = a.getNumRows(), ncols = a.getNumCols();
   std::vector<double> col_lo((size_t)ncols, 0.0), col_hi((size_t)ncols, COIN_DBL_MAX), cost((size_t)ncols, 0.0);
   std::vector<double> row_lo((size_t)nrows, -balance_tol_), row_hi((size_t)nrows, balance_tol_);
-  if (!frictionless_)  // the torque rows are divided by rim (matrix()): so is their tolerance
-    for (int row = 3 * blocks_; row < 6 * blocks_; ++row)
-      row_lo[(size_t)row] = -balance_tol_ / rim, row_hi[(size_t)row] = balance_tol_ / rim;
+  if (!frictionless_) {  // the torque rows are divided by rim s (matrix()): so is their tolerance
+    const double torque_tol = balance_tol_ / (rim * rim_column_scale(rim));
+    for (int row = 3 * blocks_; row < 6 * blocks_; ++row) row_lo[(size_t)row] = -torque_tol, row_hi[(size_t)row] = torque_tol;
+  }
   row_lo.back() = row_hi.back() = (double)lp_contacts_.size();  // mean normal force 1
   ClpSimplex& m = normalised_->model;
   m.loadProblem(a, col_lo.data(), col_hi.data(), cost.data(), row_lo.data(), row_hi.data());
@@ -395,12 +406,13 @@ bool ForceBalanceLp::solve(double mu, ConePolygon polygon, NetworkChoice choice)
 void ForceBalanceLp::extract(const double* lambda, double mu, ConePolygon polygon) {
   const int per_contact = frictionless_ ? 1 : facets_ + 1;
   const double rim = frictionless_ ? 0.0 : mu * polygon_radius_factor(polygon, facets_);
+  const double scale = rim_column_scale(rim);
   double gauge_max = 0;
   for (size_t k = 0; k < lp_contacts_.size(); ++k) {
     const double* l = lambda + k * (size_t)per_contact;
     double fn = 0, x1 = 0, x2 = 0;
     for (int g = 0; g < per_contact; ++g) {
-      const double lg = std::max(l[g], 0.0);  // CLP holds bounds to its tolerance only
+      const double lg = std::max(l[g], 0.0) * (g > 0 ? scale : 1.0);  // CLP holds bounds to its tolerance only
       fn += lg;
       if (g > 0) {
         const double theta = 2 * kPi * (g - 1) / facets_;
@@ -454,8 +466,10 @@ ForceBalanceLp::Backbone ForceBalanceLp::backbone(double mu, ConePolygon polygon
   f.normal.assign(net_.contacts.size(), 0.0);
   f.tangential.assign(net_.contacts.size(), Vec3::Zero());
   const size_t per_contact = frictionless_ ? 1 : (size_t)facets_ + 1;
+  const double scale = rim_column_scale(rim);
   for (size_t k = 0; k < lp_contacts_.size(); ++k)
-    for (size_t g = 0; g < per_contact; ++g) f.normal[(size_t)lp_contacts_[k]] += std::max(x[k * per_contact + g], 0.0);
+    for (size_t g = 0; g < per_contact; ++g)
+      f.normal[(size_t)lp_contacts_[k]] += std::max(x[k * per_contact + g], 0.0) * (g > 0 ? scale : 1.0);
   out.wrap_rank = loaded_wrap_rank(net_, f);
   work_.seconds += seconds_since(t0);
   return out;
