@@ -42,6 +42,7 @@ include: "rules/jamming.smk"
 include: "rules/refine.smk"
 include: "rules/forces.smk"
 include: "rules/dem.smk"
+include: "rules/balance.smk"
 include: "rules/summary.smk"
 
 rule all:

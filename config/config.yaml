@@ -40,6 +40,10 @@ dem:                      # Fig. 4, SI Figs. 3-5: steady states under friction (
     mu: 10
     damping: 3
     strain_steps: [1.0e-6, 1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2]
+force_balance:            # issue 27: the least mu that balances each state's contacts, from geometry (force-balance)
+  facets: 8               # K-gon friction cone: bracket gap 1 - cos(pi/K) = 7.6 % (16: 1.9 %, 2x the time)
+  mu_rtol: 2.0e-2
+  mu_ceiling: 100         # the largest mu of dem.mu: infeasible there = no jamming at any mu studied
 points: config/points.tsv   # extra grid points (TSV: n, phi, dgamma, seeds, mu, damping) -> results/grid.csv
 analysis:
   tol: 1.0e-5             # the paper's contact tolerance

@@ -58,6 +58,10 @@ dem:           # Fig. 4, SI Figs. 3-5: mu from 0.01 to 100 in factors of 10, zet
     mu: 10
     damping: 3
     strain_steps: [1.0e-7, 1.0e-6, 1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2]
+force_balance:  # issue 27: mu_min from geometry of the steady states (N = 2000: minutes per LP), the DEM final states, Fig. 3b
+  facets: 16
+  mu_rtol: 1.0e-2
+  mu_ceiling: 100
 points: config/points-paper.tsv   # extra grid points (d_gamma dependence at 0.58) -> results/grid.csv
 analysis:
   tol: 1.0e-5

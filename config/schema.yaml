@@ -111,10 +111,22 @@ properties:
       protocols:
         type: array
         minItems: 1
-        items: {type: string, enum: [relaxed, rescaled]}
-        default: [relaxed, rescaled]
-        description: "contact forces after the scaling by 1 + tol: relaxed (minimised again) and/or rescaled (of the scaled state as it is; aqs-shear --contact-forces)"
+        items: {type: string, enum: [relaxed, rescaled, balanced]}
+        description: "contact forces after the scaling by 1 + tol: relaxed (minimised again) and/or rescaled (of the scaled state as it is; aqs-shear --contact-forces), and/or balanced (force-balance's network at the least mu; needs force_balance). Default: relaxed, rescaled, and balanced with a force_balance section"
     required: [phi, dgamma, strain, ftol]
+    additionalProperties: false
+  force_balance:
+    type: object
+    description: "issue 27: force-balance --find-mu on the steady states of dem.phi (contacts r < sigma + analysis.tol), the DEM final states (their own contacts) and the refined states of forces (Fig. 3b 'balanced')"
+    properties:
+      facets: {type: integer, minimum: 3, maximum: 256, default: 16,
+               description: "K of the polygonal friction cone: the bracket's relative gap is 1 - cos(pi/K) (8: 7.6 %, 16: 1.9 %)"}
+      mu_rtol: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0e-2,
+                description: "bisection stop, hi / lo <= 1 + mu_rtol"}
+      mu_ceiling: {type: number, exclusiveMinimum: 0, default: 1000,
+                   description: "infeasible at this mu: the verdict is infeasible (no mu_min)"}
+      dem_balance_tol: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0,
+                        description: "DEM final states: net force and torque/radius accepted up to this fraction of the mean normal force"}
     additionalProperties: false
   dem:
     type: object

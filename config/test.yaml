@@ -43,6 +43,10 @@ dem:
     damping: 3
     strain_steps: [1.0e-5, 1.0e-3]
 points: config/test-points.tsv   # extra grid points (TSV: n, phi, dgamma, seeds, mu, damping) -> results/grid.csv
+force_balance:            # mu_min of the steady states of dem.phi, the DEM final states, Fig. 3b "balanced"
+  facets: 8
+  mu_rtol: 5.0e-2
+  mu_ceiling: 100
 analysis:
   tol: 1.0e-5
 jamming:

@@ -312,6 +312,7 @@ ClosingContacts closing_contacts(HarmonicSpheres& system, Positions& x, double t
   ClosingContacts out;
   out.diameter = system.diameter();
   out.contacts.pairs = c.pairs;
+  out.contacts.listed = true;
   std::vector<double> gap(c.pairs.size());
   for (size_t k = 0; k < c.pairs.size(); ++k)
     gap[k] = c.distance[k] - 0.5 * (diameter[(size_t)c.pairs[k][0]] + diameter[(size_t)c.pairs[k][1]]);

@@ -55,6 +55,8 @@ Frame dem_frame(const DemSystem& s, bool rotation) {
 
 Contacts dem_contacts(const DemSystem& s) {
   Contacts out;
+  out.listed = true;  // also when every contact has opened: the list is then empty
+  for (const char* name : {"overlap", "normal_force", "tangential_force", "sliding"}) out.data[name];
   for (const DemContact& c : s.contacts()) {
     out.pairs.push_back({c.i, c.j});
     out.data["overlap"].push_back(c.overlap);

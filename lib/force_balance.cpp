@@ -355,8 +355,18 @@ int ForceBalanceLp::run(Solver& s, double mu, bool primal) {
     options.setSolveType(primal ? ClpSolve::usePrimal : ClpSolve::useDual);
     m.initialSolve(options);
   }
-  const int status = m.status();
+  int status = m.status();
   work_.iterations += m.getIterationCount();
+  // CLP can stop without a verdict (status 4: numerical trouble) from a warm basis where a cold
+  // start does not: at mu = 0.1 on an N = 256 steady state at 0.61, K = 16, after the bisection's
+  // other solves. Retry from the slack basis, then with the other simplex.
+  for (int retry = 0; retry < 2 && status != 0 && status != 1; ++retry) {
+    m.allSlackBasis(true);
+    if (primal != (retry == 1)) m.primal(); else m.dual();
+    status = m.status();
+    work_.iterations += m.getIterationCount();
+    work_.retries += 1;
+  }
   if (status != 0 && status != 1)
     throw NotDoneError("the LP solver (CLP) stopped without a verdict (status " + std::to_string(status) +
                        ", secondary " + std::to_string(m.secondaryStatus()) + ") at mu " + num(mu));

@@ -114,12 +114,13 @@ BalanceResidual balance_residual(const ContactNetwork& net, const ContactForces&
 // 1e-9 of the largest): >= 1 for every balanced network (the virial argument above).
 int loaded_wrap_rank(const ContactNetwork& net, const ContactForces& f);
 
-// The LP's bill: solves, simplex iterations, seconds in the LP (building the matrix included).
+// The LP's bill: solves, simplex iterations, seconds in the LP (building the matrix included),
+// and retries (a solve CLP stopped without a verdict, repeated from the slack basis).
 struct LpWork {
-  long solves = 0, iterations = 0;
+  long solves = 0, iterations = 0, retries = 0;
   double seconds = 0;
   LpWork& operator+=(const LpWork& o) {
-    solves += o.solves, iterations += o.iterations, seconds += o.seconds;
+    solves += o.solves, iterations += o.iterations, retries += o.retries, seconds += o.seconds;
     return *this;
   }
 };

@@ -384,7 +384,7 @@ std::vector<unsigned char> h5md_image(const ParticleData& data) {
   }
   w.unit_attrs(w.doubles(all, "diameter", {n}, data.diameter.data()), &kLength);
 
-  if (!data.contacts.empty()) {
+  if (data.contacts.has_list()) {  // an empty list is written as an empty [0, 2] array
     hid_t conn = w.group(w.file(), "connectivity");
     std::vector<int> pairs;
     for (const auto& p : data.contacts.pairs) pairs.push_back(p[0]), pairs.push_back(p[1]);
@@ -731,6 +731,7 @@ void read_particle_set(const Reader& r, const std::string& group, Shape s, Parti
 
 void read_contacts(const Reader& r, ParticleData& data) {
   if (!r.exists(r.file(), "/connectivity/contacts")) return;
+  data.contacts.listed = true;
   std::vector<int> pairs;
   const auto d = r.read(r.file(), "/connectivity/contacts", pairs, H5T_NATIVE_INT);
   if (d.size() != 2 || d[1] != 2) r.fail("/connectivity/contacts is not an [M,2] array");

@@ -64,6 +64,8 @@ LsOutput ls_output(const LsResult& r, bool velocities, bool unit_diameter) {
     for (double& d : out.diameter) d /= u;
   }
   out.frames.push_back(std::move(fo));
+  out.contacts.listed = true;
+  out.contacts.data["gap"];
   for (const Contact& c : r.contact_list) {
     out.contacts.pairs.push_back({c.i, c.j});
     out.contacts.data["gap"].push_back(c.gap / o.length_unit);

@@ -42,10 +42,14 @@ struct Series {
 };
 
 // Contacts of the last frame: index pairs, and named per-contact arrays (force, gap...).
+// `listed`: the file (or the tool) has a contact list, possibly empty: a DEM state whose
+// contacts all opened lists none, which is not the same as a file without a list.
 struct Contacts {
   std::vector<std::array<int, 2>> pairs;
   std::map<std::string, std::vector<double>> data;
+  bool listed = false;
   bool empty() const { return pairs.empty(); }
+  bool has_list() const { return listed || !pairs.empty(); }
 };
 
 struct ParticleData {

@@ -1,5 +1,6 @@
 # Shared helpers: the parameter grid (a Paramspace table) and tool paths.
 import os
+import re
 
 import pandas as pd
 from snakemake.utils import Paramspace
@@ -90,11 +91,17 @@ PERC_PHIS = [fmt_phi(p) for p in PERC.get("phi", SHEAR_PHIS)]
 # Fig. 3b: contact forces of steady states refined with a small strain step (forces.dgamma),
 # then the paper's contact definition (aqs-shear --strain 0 --contacts TOL), under each of
 # forces.protocols: relaxed (minimised after the scaling) and rescaled (the scaled state as it is).
+# With force_balance also "balanced": the networks force-balance finds on the refined states
+# (rules/balance.smk), at the least mu that balances them.
 FORCES = config.get("forces")
+BALANCE = config.get("force_balance")
 if FORCES:
     FORCES_PHIS = [fmt_phi(p) for p in FORCES["phi"]]
-    FORCES_PROTOCOLS = FORCES.get("protocols", ["relaxed", "rescaled"])
-    FORCES_UNDER = {"relaxed": "results/forces", "rescaled": "results/forces_rescaled"}
+    FORCES_PROTOCOLS = FORCES.get("protocols", ["relaxed", "rescaled"] + (["balanced"] if BALANCE else []))
+    FORCES_UNDER = {"relaxed": "results/forces", "rescaled": "results/forces_rescaled",
+                    "balanced": "results/balance/refine"}
+    if "balanced" in FORCES_PROTOCOLS and not BALANCE:
+        raise ValueError("config: forces.protocols has 'balanced', which needs a force_balance section")
     FORCES_DG = fmt_step(FORCES["dgamma"])
     if not set(FORCES_PHIS) <= set(SHEAR_PHIS):
         raise ValueError("config: forces.phi %s must be a subset of shear.phi %s" % (FORCES_PHIS, SHEAR_PHIS))
@@ -370,3 +377,24 @@ def dem_states(mus=None, dampings=None, phis=None):
     return ["results/shear/%s/seed~%s.h5" % (point_of(N, p, DEM_DGAMMA, m, z), s)
             for p in (phis or DEM_PHIS) for m in (mus or DEM_MUS) for z in (dampings or DEM_DAMPINGS)
             for s in DEM_SEEDS]
+
+# force-balance (rules/balance.smk, issue 27).
+def balance_options(wc):
+    """force-balance options for the state results/<kind>/<path>.h5: the paper's contacts
+    (r < sigma + analysis.tol) for a frictionless state, the file's own list for a DEM final
+    state (a grid row with mu > 0), balanced to force_balance.dem_balance_tol."""
+    b = BALANCE or {}
+    mu = re.search(r"(?:^|/)mu~([^/]+)/", wc.path)
+    dem = wc.kind == "shear" and mu and mu.group(1) != "0"
+    contacts = ("--contacts file --balance-tol %g" % b.get("dem_balance_tol", 0) if dem
+                else "--contacts geometric --tol %g" % TOL)
+    return "--facets %d --mu-rtol %g --mu-ceiling %g %s" % (b.get("facets", 16), b.get("mu_rtol", 1e-2),
+                                                             b.get("mu_ceiling", 1e3), contacts)
+
+def balance_n(wc):
+    """N of a force_balance job (its path starts with n~N)."""
+    return int(re.match(r"n~(\d+)", wc.path).group(1))
+
+def balance_states(states):
+    """The force-balance outputs of state files results/<kind>/<path>.h5 (none without force_balance)."""
+    return ["results/balance/%s" % s[len("results/"):] for s in states] if BALANCE else []

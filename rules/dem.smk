@@ -78,12 +78,17 @@ rule figure_4:  # Fig. 4 (a-d): threshold mu against phi per damping; surviving 
                    for p in DEM_PHIS for m in DEM_MUS for z in DEM_DAMPINGS],
         iso_fabric=iso_states("fabric"),
         solvent=solvent_states(),
+        # force-balance (rules/balance.smk): the steady states' mu_min, and the DEM final states'
+        balance_ss=balance_states(["results/shear/%s/seed~%s.h5" % (point_of(N, p, DEM_DGAMMA), s)
+                                   for p in DEM_PHIS for s in DEM_SEEDS]),
+        balance_dem=balance_states(dem_states()),
     output:
         png=report("results/figures/fig4.png", caption="../report/fig4.rst", category="Figures"),
         pdf="results/figures/fig4.pdf",
         csv="results/fig4.csv",
         iso_csv="results/fig4_iso.csv",
         solvent_csv="results/fig4_solvent.csv",
+        balance_csv="results/fig4_balance.csv",
     log: "logs/figures/fig4.log"
     params: n=N, phis=DEM_PHIS, mus=DEM_MUS, dampings=DEM_DAMPINGS, seeds=len(DEM_SEEDS), solvent=SOLVENT or {}
     script: "../scripts/plot_fig4.py"

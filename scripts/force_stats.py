@@ -19,8 +19,10 @@ MIN_CONTACTS = 20
 
 
 def contact_forces(path):
-    """The positive contact forces of one file (aqs-shear --contacts), in the file's units."""
-    f = sjio.State(path).contacts()[1].get("force", np.zeros(0))
+    """The positive contact forces of one file, in the file's units: aqs-shear --contacts' force,
+    or force-balance's balance_normal_force (the network it returns)."""
+    data = sjio.State(path).contacts()[1]
+    f = data.get("force", data.get("balance_normal_force", np.zeros(0)))
     return f[f > 0]
 
 

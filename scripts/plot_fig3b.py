@@ -5,7 +5,10 @@ in steady state: the sheared states refined with the strain step params.dgamma (
 again ("relaxed") or taken as they are ("rescaled", --contact-forces rescaled), one row of
 panels per protocol in params.protocols. The paper's Methods ("compressed ... so that all
 neighbor pairs identified as contact neighbors have finite contact forces") admit both
-readings. <f> is the mean over the contacts of each configuration; the histogram pools the
+readings. A third reading, "balanced" (with a force_balance section, rules/balance.smk): the
+network force-balance returns for the contacts r < sigma + tol of the refined state at the
+least mu that balances them (the upper end of its bracket, where the balanced networks shrink
+to about one: a well-defined network, not one of many), normal forces only. <f> is the mean over the contacts of each configuration; the histogram pools the
 seeds. Left: log-log with logarithmic bins; right: linear. A density with fewer than
 MIN_CONTACTS force-bearing contacts is listed, not drawn.
 
@@ -31,10 +34,11 @@ if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's 
 
 phis, seeds = snakemake.params.phis, snakemake.params.seeds
 protocols = list(getattr(snakemake.params, "protocols", None) or ["relaxed"])
-UNDER = {"relaxed": "/forces/", "rescaled": "/forces_rescaled/"}
+UNDER = {"relaxed": "/forces/", "rescaled": "/forces_rescaled/", "balanced": "/balance/refine/"}
 LOG_EDGES = np.logspace(-4, 1.5, 34)
 TITLES = {"relaxed": "relaxed: diameters $\\times (1 + %s)$, minimised again",
-          "rescaled": "rescaled: diameters $\\times (1 + %s)$, not minimised"}
+          "rescaled": "rescaled: diameters $\\times (1 + %s)$, not minimised",
+          "balanced": "balanced: force-balance's network on $r < \\sigma + %s$ at the least $\\mu$"}
 
 
 def tex(dg):

@@ -9,12 +9,21 @@
 (c) Z of the initial (compressed, strained) and of the final state against phi, at the same mu;
     with dem.solvent also the caption's "zeta_n = 3, eta = 3" curve: the states refined with a
     tiny strain step, under solvent drag at a mu well above threshold (rule dem_solvent).
+    With force_balance (rules/balance.smk) also mu_min from geometry alone: the least mu at
+    which the contacts of the frictionless steady state (r < sigma + tol) can carry a balanced
+    network (force-balance --find-mu; the bar spans the seeds' brackets, the marker is the median
+    of their upper ends; open diamonds at the top: no balanced network up to the ceiling for
+    at least half the seeds). It is a necessary condition for a static jammed state on those
+    contacts, not a sufficient one (force balance is not rigidity).
 (d) fabric anisotropy (fabric: from the eigenvalues of the contact fabric tensor) of the
     frictionless steady states (SS), of the final states at mu_c where they are jammed (SJ), and
     of isotropic frictional jammed packings (ISO, dem-compress: rule iso) at their phi_J per mu.
 The tables behind it: results/fig4.csv (one row per phi, damping, mu), results/fig4_iso.csv
 (the ISO packings: phi_J and anisotropy per mu, over the seeds) and results/fig4_solvent.csv
-(the solvent curve per phi; only a header without dem.solvent)."""
+(the solvent curve per phi; only a header without dem.solvent) and results/fig4_balance.csv (one
+row per steady state and per DEM final state: force-balance's verdict and mu_min bracket beside
+the DEM verdict; the check: every DEM run called jammed must leave a final state that balances
+at its own mu, mu_min <= mu; only a header without force_balance)."""
 import csv
 import json
 import os
@@ -85,12 +94,65 @@ for k, z in enumerate(P.dampings):
     line, = ax[0].plot(x, y, "o-", label=r"$\zeta_n = %s$" % z)
     none = [f for f, t in zip(phis, th) if t is None]   # offset per damping so none hides another
     ax[0].plot(none, [2 * top * 1.25 ** k] * len(none), "^", mfc="none", color=line.get_color())
+# Force balance from geometry (force-balance --find-mu on the steady states and the DEM final states).
+def balance(path):
+    fr = sjio.State(path).record("force-balance")["result"]["frame"]
+    return fr["verdict"], fr["circumscribed"]["lo"], fr["inscribed"]["hi"], fr["lp_contacts"]
+
+
+balance_rows = []
+for path in getattr(snakemake.input, "balance_ss", []):
+    q = sjio.path_parameters(path)
+    v, lo, hi, c = balance(path)
+    balance_rows.append({"state": "steady", "phi": P.phis[[float(x) for x in P.phis].index(q["phi"])], "mu": "0",
+                         "damping": "", "seed": q["seed"], "dem_verdict": "", "balance_verdict": v,
+                         "mu_min_lo": lo, "mu_min_hi": hi, "lp_contacts": c, "balances_at_mu": ""})
+dem_verdict = {}
+for path in snakemake.input.dem:
+    dem_verdict[path.split("results/", 1)[1]] = sjio.State(path).record("dem-friction")["result"]["work"]["verdict"]
+for path in getattr(snakemake.input, "balance_dem", []):
+    q = sjio.path_parameters(path)
+    v, lo, hi, c = balance(path)
+    mu = float(q["mu"])
+    # balances at mu: feasible at the least mu's upper end hi <= mu; not when circumscribed lo > mu
+    at_mu = "yes" if v == "feasible" and hi <= mu else "no" if v != "feasible" or lo > mu else "undecided"
+    balance_rows.append({"state": "dem_final", "phi": "%s" % path.split("phi~")[1].split("/")[0],
+                         "mu": path.split("mu~")[1].split("/")[0], "damping": path.split("damping~")[1].split("/")[0],
+                         "seed": q["seed"], "dem_verdict": dem_verdict[path.split("results/balance/", 1)[1]],
+                         "balance_verdict": v, "mu_min_lo": lo, "mu_min_hi": hi, "lp_contacts": c,
+                         "balances_at_mu": at_mu})
+with open(snakemake.output.balance_csv, "w", newline="") as f:
+    w = csv.DictWriter(f, fieldnames=["state", "phi", "mu", "damping", "seed", "dem_verdict", "balance_verdict",
+                                      "mu_min_lo", "mu_min_hi", "lp_contacts", "balances_at_mu"])
+    w.writeheader()
+    w.writerows(balance_rows)
+steady = [r for r in balance_rows if r["state"] == "steady"]
+if steady:
+    ceiling = 2 * top * 1.25 ** len(P.dampings)
+    for phi, f in zip(P.phis, phis):
+        rs = [r for r in steady if r["phi"] == phi]
+        ok = [r for r in rs if r["balance_verdict"] == "feasible"]
+        label = "force balance of the SS contacts (geometry)" if phi == P.phis[0] else None
+        if len(ok) * 2 >= len(rs) and ok:
+            lo, hi = min(r["mu_min_lo"] for r in ok), max(r["mu_min_hi"] for r in ok)
+            ax[0].plot([f, f], [lo, hi], "k-", lw=3, alpha=0.4)
+            ax[0].plot([f], [float(np.median([r["mu_min_hi"] for r in ok]))], "kD", ms=5, label=label)
+        else:
+            ax[0].plot([f], [ceiling], "kD", mfc="none", ms=5, label=label)
+balance_note = ""
+if balance_rows:
+    final = [r for r in balance_rows if r["state"] == "dem_final"]
+    jammed = [r for r in final if r["dem_verdict"] == "jammed"]
+    loose = [r for r in final if r["dem_verdict"] != "jammed"]
+    balance_note = ("\nDEM final states that balance at their own $\\mu$: jammed %d of %d, unjammed %d of %d"
+                    % (sum(r["balances_at_mu"] == "yes" for r in jammed), len(jammed),
+                       sum(r["balances_at_mu"] == "yes" for r in loose), len(loose)))
 ax[0].axhline(top, color="0.7", lw=0.5, ls=":")
 ax[0].set_yscale("log")
 ax[0].set_ylim(min(float(m) for m in P.mus) / 3, 4 * top * 1.25 ** len(P.dampings))
 ax[0].set_xlabel(r"$\phi$"), ax[0].set_ylabel(r"$\mu_c$")
-ax[0].set_title(r"(a) threshold $\mu$ (open: unjammed at every $\mu \leq %g$)" % top, fontsize=9)
-ax[0].legend(frameon=False, fontsize=8)
+ax[0].set_title(r"(a) threshold $\mu$ (open: unjammed at every $\mu \leq %g$)" % top + balance_note, fontsize=8)
+ax[0].legend(frameon=False, fontsize=7, loc="center left")
 
 z0 = P.dampings[0]
 for phi in P.phis:

@@ -152,6 +152,21 @@ print(len(np.unique(p[f['connectivity/contact_data/force'][:] > 0])))")
   assert_one_line_error force-balance "--frames all"
   assert_no_output out.h5
   run -65 --separate-stderr t force-balance --contacts file "$D/dilute.h5" -o out.csv
-  assert_one_line_error force-balance "dilute.h5"
+  assert_one_line_error force-balance "dilute.h5: --contacts file: the file has no contact list"
   assert_no_output out.csv
+}
+
+@test "an empty contact list (every contact open) is a list: infeasible, not refused" {
+  # aqs-shear --contacts on the dilute fluid lists no pair within 1e-9: an empty [0, 2] list,
+  # as a DEM run whose contacts all opened writes it (before, the file had no list at all and
+  # force-balance --contacts file refused it, failing the study's rule on unjammed DEM states).
+  t aqs-shear --strain 0 --contacts 1e-9 "$D/dilute.h5" -o listed.h5 2>/dev/null
+  run -0 $PY -c "import h5py; print(h5py.File('listed.h5')['connectivity/contacts'].shape)"
+  assert_output "(0, 2)"
+  run -0 --separate-stderr t force-balance --find-mu --contacts file --format json listed.h5 -o out.json
+  run -0 $PY -c "
+import json; fr = json.load(open('out.json'))['frames'][0]
+assert fr['contact_source'] == 'file' and fr['contacts'] == 0 and fr['verdict'] == 'infeasible', fr
+print('ok')"
+  assert_output "ok"
 }

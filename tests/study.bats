@@ -335,6 +335,33 @@ d = list(csv.DictReader(open('results/fig4.csv')))
 assert [(r['phi'], r['damping'], r['mu']) for r in d] == [(p, z, '1') for p in ['0.50', '0.61'] for z in ['0', '3']], d
 assert all(r['seeds'] == '1' and float(r['jammed_fraction']) in (0.0, 1.0) for r in d), d
 assert all(float(r['jammed_fraction']) == 0 and float(r['z_final']) < 0.5 for r in d if r['phi'] == '0.50'), d
+# Fig. 4 and force-balance check each other (force_balance; results/fig4_balance.csv): a row per
+# steady state of dem.phi and per DEM final state; a final state whose contacts balance at its
+# own mu (mu_min <= mu) is one the DEM calls jammed; a state whose contacts all opened carries
+# nothing; brackets are ordered and within the K = 8 polygon's gap. (The converse, jammed =>
+# balanced, holds for the default study's T = 200 runs at N = 256, 20 of 20, but not here: the
+# runs of T = 20 are not at rest, kinetic ~ elastic energy at zeta_n = 0, and their contact
+# lists balance to no better than 5 % of the mean force; the DEM's verdict is the clock's.)
+import math
+b = list(csv.DictReader(open('results/fig4_balance.csv')))
+ss = {r['phi']: r for r in b if r['state'] == 'steady'}
+assert sorted(ss) == ['0.50', '0.61'], b
+# At 0.50 (Z ~ 1 at N = 64) no sphere keeps two contacts: nothing to balance; at 0.61 the
+# steady contacts balance with a finite mu.
+assert ss['0.50']['lp_contacts'] == '0' and ss['0.50']['balance_verdict'] == 'infeasible', ss
+assert ss['0.61']['balance_verdict'] == 'feasible' and 0 < float(ss['0.61']['mu_min_hi']) < 100, ss
+assert len([r for r in b if r['state'] == 'dem_final']) == 4, b
+for r in b:
+    if r['state'] == 'dem_final' and r['balances_at_mu'] == 'yes':
+        assert r['dem_verdict'] == 'jammed', r
+    if int(r['lp_contacts']) == 0:
+        assert r['balance_verdict'] == 'infeasible', r
+    if r['balance_verdict'] == 'feasible':
+        lo, hi = float(r['mu_min_lo']), float(r['mu_min_hi'])
+        assert 0 <= lo <= hi and (hi - lo) / hi <= 1 - math.cos(math.pi / 8) + 0.06, r
+fb = h5py.File('results/balance/shear/n~64/phi~0.61/dgamma~1e-3/mu~0/damping~0/seed~1.h5', 'r')
+rec = [r for r in json.loads(fb['parameters/provenance'][()]) if r.get('tool') == 'force-balance'][-1]
+assert rec['options']['contacts'] == 'geometric' and rec['options']['tol'] == '1e-05', rec['options']
 # Fig. 4 (d) ISO: the mu = 10 packing of dem.iso, jammed below random close packing.
 iso = list(csv.DictReader(open('results/fig4_iso.csv')))
 assert [r['mu'] for r in iso] == ['10'] and 0.5 < float(iso[0]['phi_j']) < 0.63, iso
@@ -381,7 +408,7 @@ f = c['connectivity/contact_data/force'][...]
 assert len(f) > 0 and (f > 0).all() and len(c['connectivity/contacts']) == len(f), f
 h = list(csv.DictReader(open('results/fig3b.csv')))
 assert sorted(set(r['phi'] for r in h)) == ['0.50', '0.61'] and all(r['configurations'] == '2' for r in h)
-assert sorted(set(r['forces'] for r in h)) == ['relaxed', 'rescaled'], set(r['forces'] for r in h)
+assert sorted(set(r['forces'] for r in h)) == ['balanced', 'relaxed', 'rescaled'], set(r['forces'] for r in h)
 for kind in ['log', 'linear']:
     b = [r for r in h if r['phi'] == '0.61' and r['kind'] == kind and r['forces'] == 'relaxed']
     s = sum(float(r['P']) * (float(r['f_hi']) - float(r['f_lo'])) for r in b)

@@ -57,10 +57,10 @@ ContactNetwork network_of(const ParticleData& data, size_t k, const std::string&
                           const std::string& where, std::string& source) {
   const Frame& f = data.frames[k];
   const bool last = k + 1 == data.frames.size();
-  const bool use_file = which == "file" || (which == "auto" && last && !data.contacts.empty());
+  const bool use_file = which == "file" || (which == "auto" && last && data.contacts.has_list());
   if (use_file) {
-    if (data.contacts.empty())
-      throw DataError(where, "--contacts file: the file lists no contacts (/connectivity/contacts)");
+    if (!data.contacts.has_list())
+      throw DataError(where, "--contacts file: the file has no contact list (/connectivity/contacts)");
     if (!last)
       throw UsageError(
           "--contacts file: the file's contacts belong to its last frame; use --frames last or --contacts geometric");
@@ -204,6 +204,7 @@ json frame_json(const FrameResult& r) {
               {"wrap_rank", r.wrap_rank},
               {"lp_solves", r.work.solves},
               {"iterations", r.work.iterations},
+              {"lp_retries", r.work.retries},
               {"lp_seconds", r.work.seconds},
               {"residual_force", r.residual.force},
               {"residual_torque", r.residual.torque},
@@ -221,6 +222,7 @@ ParticleData with_forces(const ParticleData& in, const FrameResult& r) {
   const bool same_list = r.contact_source == "file";  // the file's pairs, in its order
   if (!same_list) out.contacts = Contacts();
   out.contacts.pairs.clear();
+  out.contacts.listed = true;
   for (const BranchContact& c : net.contacts) out.contacts.pairs.push_back({c.i, c.j});
   auto& d = out.contacts.data;
   d["balance_normal_force"] = r.forces.normal;
@@ -413,6 +415,7 @@ int main(int argc, char** argv) {
                          {"n", in.size()},
                          {"lp_solves", work.solves},
                          {"iterations", work.iterations},
+                         {"lp_retries", work.retries},
                          {"lp_seconds", work.seconds},
                          {"facets", q.facets},
                          {"mode", q.find_mu ? "find-mu" : "mu"},
