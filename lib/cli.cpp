@@ -399,8 +399,57 @@ void Run::progress(const std::string& msg, double fraction) const {
     std::cerr << line << "\n" << std::flush;
 }
 
+namespace {
+// One line of words for a person at a terminal: the status, the wall time, the work's scalar
+// results (the verdict, phi, Z, mu, ... first) and the error measure's numbers.
+std::string in_words(const std::string& tool, const std::string& status, double wall, const json& work,
+                     const json& error) {
+  auto value = [](const json& v) -> std::string {
+    if (v.is_null()) return "-";
+    if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+    if (v.is_string()) return v.get<std::string>();
+    if (v.is_number_integer()) return std::to_string(v.get<long long>());
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", v.get<double>());
+    return b;
+  };
+  // A scalar, or a {mean, stderr} pair (the analyses' averages) as "mean +- stderr".
+  auto shown = [](const json& v) { return !v.is_structured() || (v.is_object() && v.contains("mean")); };
+  auto text = [&](const json& v) {
+    if (!v.is_object()) return value(v);
+    const bool err = v.contains("stderr") && v["stderr"].is_number() && std::isfinite(v["stderr"].get<double>());
+    return value(v["mean"]) + (err ? " +- " + value(v["stderr"]) : "");
+  };
+  auto scalars = [&](const json& j, const std::vector<std::string>& first, size_t most) {
+    std::vector<std::string> keys, parts;
+    if (!j.is_object()) return std::string();
+    for (const std::string& k : first)
+      if (j.contains(k) && shown(j[k])) keys.push_back(k);
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (shown(it.value()) && it.key() != "measure" && std::find(keys.begin(), keys.end(), it.key()) == keys.end())
+        keys.push_back(it.key());
+    for (size_t k = 0; k < keys.size() && k < most; ++k) parts.push_back(keys[k] + " " + text(j[keys[k]]));
+    std::string out;
+    for (const std::string& p : parts) out += (out.empty() ? "" : ", ") + p;
+    return out;
+  };
+  char t[32];
+  std::snprintf(t, sizeof t, "%.3g s", wall);
+  std::string line = tool + ": " + status + " in " + t;
+  const std::string w = scalars(work, {"verdict", "state", "phi", "phi_j", "Z", "contact_number", "mu", "n"}, 8);
+  const std::string e = scalars(error, {"Z", "Z_non_rattler", "rattler_fraction"}, 5);
+  if (!w.empty()) line += ": " + w;
+  if (!e.empty()) line += "; error: " + e;
+  return line;
+}
+}  // namespace
+
 void Run::summary(const json& work, const json& error, const std::string& status) const {
-  if (progress_ && isatty(2)) std::cerr << "\r\033[K";  // clear the progress line (terminals only)
+  const bool tty = isatty(2);
+  if (progress_ && tty) std::cerr << "\r\033[K";  // clear the progress line (terminals only)
+  // On a terminal, the result in words first; the JSON line stays last for scripts.
+  if (tty)
+    std::cerr << in_words(cli_.tool(), status, wall_seconds(), work, error) << "\n";
   json s;
   s["tool"] = cli_.tool();
   s["version"] = version_string();

@@ -100,3 +100,21 @@ PYEOF
     assert_output --partial "$want"
   done
 }
+
+@test "issue 29.7: on a terminal the result comes in words first; the JSON summary stays the last line" {
+  # script(1) gives the tool a terminal as stderr (and stdout: the output goes to a file).
+  run -0 script -qec "fabric --tol 1e-5 --format csv '$FIX/fluid.h5' -o '$BATS_TEST_TMPDIR/f.csv'" /dev/null
+  local lines
+  mapfile -t lines < <(printf '%s\n' "$output" | tr '\r' '\n' | sed 's/\x1b\[K//g' | grep .)
+  local n=${#lines[@]}
+  (( n >= 2 ))
+  [[ ${lines[n-1]} == '{"error":'*'"tool":"fabric"'* ]] || { echo "last line is not the JSON: ${lines[n-1]}"; false; }
+  # The sentence: status, wall time, the work, then the results with their errors; Z is the
+  # JSON's Z (to the 4 digits shown).
+  [[ ${lines[n-2]} =~ ^fabric:\ ok\ in\ [0-9.e+-]+\ s:\ .*\;\ error:\ Z\ ([0-9.e+-]+) ]] || { echo "no sentence: ${lines[n-2]}"; false; }
+  local z=${BASH_REMATCH[1]}
+  run -0 $PY -c "import json, sys; w = json.loads(sys.argv[1])['error']['Z']['mean']; assert abs(w - $z) <= 1e-3 * abs(w), (w, $z); print('ok')" "${lines[n-1]}"
+  # Not on a terminal: no sentence, the JSON alone.
+  run -0 --separate-stderr fabric --tol 1e-5 --format csv "$FIX/fluid.h5" -o "$BATS_TEST_TMPDIR/g.csv"
+  [[ $(printf '%s\n' "$stderr" | grep -c .) -eq 1 && $stderr == '{'* ]] || { echo "stderr: $stderr"; false; }
+}

@@ -23,5 +23,8 @@ setup() { load helpers; cd "$BATS_TEST_TMPDIR"; }
   command -v script >/dev/null || skip "no script(1) (bsdutils)"
   script -qc "aqs-shear --strain 0.02 --dgamma 1e-3 '$W/rc.xyz' -o tty.h5" /dev/null > tty.txt
   grep -q $'\r''aqs-shear: strain .*%  ETA ' tty.txt
-  grep -q $'\r\033\\[K{"error"' tty.txt   # the line is cleared before the JSON summary
+  # The line is cleared before the result in words (issue 29.7), then the JSON summary.
+  grep -q $'\r\033\\[Kaqs-shear: ok in ' tty.txt
+  tr -d '\r' < tty.txt | tail -n 1 | grep -q '^{"error"'
+  tr '\r' '\n' < tty.txt | sed 's/\x1b\[K//g' | grep . | tail -n 2 | head -n 1 | grep -q '^aqs-shear: ok in .*; error: '
 }
