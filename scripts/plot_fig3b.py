@@ -38,7 +38,7 @@ UNDER = {"relaxed": "/forces/", "rescaled": "/forces_rescaled/", "balanced": "/b
 LOG_EDGES = np.logspace(-4, 1.5, 34)
 TITLES = {"relaxed": "relaxed: diameters $\\times (1 + %s)$, minimised again",
           "rescaled": "rescaled: diameters $\\times (1 + %s)$, not minimised",
-          "balanced": "balanced: force-balance's network on $r < \\sigma + %s$ at the least $\\mu$"}
+          "balanced": "balanced: force-balance, $r < \\sigma + %s$, least $\\mu$"}
 
 
 def tex(dg):
