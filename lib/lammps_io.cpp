@@ -1,6 +1,7 @@
 #include "lammps_io.hpp"
 
 #include "errors.hpp"
+#include "stats.hpp"
 #include "version.hpp"
 
 #include <algorithm>
@@ -47,6 +48,31 @@ class Parser {
     if (s.empty() || *end != '\0' || !std::isfinite(v)) fail(lineno, "'" + s + "' is not a finite number");
     return v;
   }
+  // A coordinate: the number; its text's significant digits and its size (times `unit`, the
+  // box edge for scaled coordinates) are kept for coarsest_resolution(). Writers that strip
+  // trailing zeros (%g writes 3.00000 as "3") hide a token's own precision, so the precision is
+  // that of the file's longest coordinate, applied to its largest.
+  double coordinate(const std::string& s, size_t lineno, double unit = 1) {
+    const double v = real(s, lineno);
+    int digits = 0;
+    bool leading = true;
+    for (char ch : s.substr(0, s.find_first_of("eE"))) {
+      if (ch < '0' || ch > '9') continue;
+      if (ch == '0' && leading) continue;
+      leading = false, ++digits;
+    }
+    if (digits > digits_) digits_ = digits;
+    if (s.find_first_of(".eE") != std::string::npos) decimal_ = true;
+    largest_ = std::max(largest_, std::abs(v) * unit);
+    return v;
+  }
+  // The place value of the last digit of the largest coordinate at the file's precision.
+  double coarsest_resolution() const {
+    // Integer coordinates only (a lattice written by hand) are exact, whatever their digits.
+    if (!decimal_ || digits_ == 0 || !(largest_ > 0)) return 0;
+    return std::pow(10.0, std::floor(std::log10(largest_)) - (digits_ - 1));
+  }
+  int significant_digits() const { return digits_; }
   long long integer(const std::string& s, size_t lineno) const {
     char* end = nullptr;
     const long long v = std::strtoll(s.c_str(), &end, 10);
@@ -56,6 +82,9 @@ class Parser {
   const std::string& where() const { return where_; }
 
  private:
+  int digits_ = 0;
+  double largest_ = 0;
+  bool decimal_ = false;
   std::string where_;
 };
 
@@ -91,6 +120,22 @@ Vec3 inside(const Box& box, const Vec3& r) {
 // Position in our box (origin 0) from a LAMMPS position, wrapped into the cell.
 Vec3 to_ours(const Box& box, const LammpsBox& lb, const Vec3& r) {
   return inside(box, Vec3(r[0] - lb.lo[0], r[1] - lb.lo[1], r[2] - lb.lo[2]));
+}
+
+// Positions written with too few digits cannot resolve contacts: the paper's tolerance is
+// 1e-5 sigma and g(r) is read down to r - sigma ~ 1e-10. LAMMPS's default dump format (%g, six
+// significant digits) leaves 1e-5 in a box of 10; a warning says so, and how to write them.
+constexpr double kCoarsestResolution = 1e-7;  // in units of the mean diameter
+
+void precision_note(const Parser& p, const ParticleData& data, std::vector<std::string>& notes) {
+  double mean_d = 0;
+  for (double d : data.diameter) mean_d += d / (double)data.size();
+  if (!(p.coarsest_resolution() > kCoarsestResolution * mean_d)) return;
+  notes.push_back("positions in " + p.where() + " carry only " + num(p.coarsest_resolution()) + " (" +
+                  std::to_string(p.significant_digits()) + " significant digits), above " +
+                  num(kCoarsestResolution) +
+                  " of a diameter: contacts at a tolerance of 1e-5 are not resolved; write dumps with "
+                  "dump_modify format float %.17g");
 }
 
 void finish(ParticleData& data, double title_strain, const std::string& where, std::vector<std::string>& notes) {
@@ -208,7 +253,7 @@ ParticleData lammps_data_parse(const std::string& text, const std::string& where
   for (const auto& [ln, r] : atoms) {
     const size_t i = index[std::atoll(r[0].c_str())];
     const size_t c = style == "sphere" ? 4 : 2;  // first coordinate column
-    Vec3 x(p.real(r[c], ln), p.real(r[c + 1], ln), p.real(r[c + 2], ln));
+    Vec3 x(p.coordinate(r[c], ln), p.coordinate(r[c + 1], ln), p.coordinate(r[c + 2], ln));
     if (r.size() == c + 6)
       x += box.image(Int3((int)p.integer(r[c + 3], ln), (int)p.integer(r[c + 4], ln), (int)p.integer(r[c + 5], ln)));
     f.position[i] = to_ours(box, lb, x);
@@ -240,6 +285,7 @@ ParticleData lammps_data_parse(const std::string& text, const std::string& where
     }
   }
   data.frames.push_back(std::move(f));
+  precision_note(p, data, notes);
   finish(data, strain_in_title(lines[0]), where, notes);
   return data;
 }
@@ -335,7 +381,9 @@ ParticleData lammps_dump_parse(const std::string& text, const std::string& where
       const auto w = words(lines[ln]);
       auto at = [&](const std::string& name) { return p.real(w[col[name]], ln); };
       const std::string sfx = kind.substr(1);
-      Vec3 x(at(kind), at("y" + sfx), at("z" + sfx));
+      // Scaled coordinates are fractions of the box: their resolution in lengths is times its edges.
+      auto coord = [&](const std::string& name, double edge) { return p.coordinate(w[col[name]], ln, scaled ? edge : 1); };
+      Vec3 x(coord(kind, box.lx()), coord("y" + sfx, box.ly()), coord("z" + sfx, box.lz()));
       if (scaled) x = box.cartesian(x) + Vec3(lb.lo[0], lb.lo[1], lb.lo[2]);
       if (images) x += box.image(Int3((int)at("ix"), (int)at("iy"), (int)at("iz")));
       f.position[i] = to_ours(box, lb, x);
@@ -357,6 +405,7 @@ ParticleData lammps_dump_parse(const std::string& text, const std::string& where
   }
   if (data.frames.empty()) throw DataError(where, "LAMMPS dump without snapshots");
   if (radius_note) notes.push_back("no radius or diameter column in " + where + ": every diameter taken as 1");
+  precision_note(p, data, notes);
   finish(data, std::nan(""), where, notes);
   return data;
 }

@@ -161,3 +161,33 @@ PY
   run -0 bash -c "sj-convert --info - < piped 2>/dev/null | $PY -c 'import json,sys; print(json.load(sys.stdin)[\"n\"])'"
   assert_output 60
 }
+
+@test "issue 29.5: a dump whose positions carry too few digits for the contact tolerance is named in a warning" {
+  # LAMMPS's default dump format (%g: six significant digits) leaves 1e-4 in a box of 10: a
+  # contact at tol 1e-5 cannot be resolved. %.17g keeps them; the warning says how to write them.
+  make_dump() {  # FILE FORMAT: two spheres in a box of 12.5, positions written with FORMAT
+    $PY - "$@" <<'PY'
+import sys
+path, fmt = sys.argv[1], sys.argv[2]
+x = [(1.2345678901234567, 2.0, 3.0), (2.2345778901234567, 2.0, 3.0)]   # gap 1e-5 at d = 1
+with open(path, "w") as f:
+    f.write("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n")
+    f.write("0 12.5\n0 12.5\n0 12.5\nITEM: ATOMS id x y z diameter\n")
+    for i, p in enumerate(x):
+        f.write("%d %s %s %s 1\n" % (i + 1, fmt % p[0], fmt % p[1], fmt % p[2]))
+PY
+  }
+  make_dump coarse.dump '%g'
+  make_dump fine.dump '%.17g'
+  run -0 --separate-stderr sj-convert coarse.dump -o coarse.h5
+  [[ $stderr == *"positions in coarse.dump carry only 1e-05"*"dump_modify format float %.17g"* ]] || { echo "$stderr"; false; }
+  run -0 --separate-stderr sj-convert fine.dump -o fine.h5
+  [[ $stderr != *"carry only"* ]] || { echo "$stderr"; false; }
+  # The same from lmp itself, when it is here: its default format is the coarse one.
+  command -v lmp >/dev/null || return 0
+  sj-convert fine.h5 --format lammps-data -o two.data 2>/dev/null
+  printf 'units lj\natom_style sphere\nboundary p p p\nread_data two.data\nwrite_dump all custom d.dump id x y z diameter modify sort id\n' > in.lmp
+  t lmp -in in.lmp -log none -screen none >/dev/null 2>&1
+  run -0 --separate-stderr sj-convert d.dump -o d.h5
+  [[ $stderr == *"positions in d.dump carry only"* ]] || { echo "$stderr"; false; }
+}
