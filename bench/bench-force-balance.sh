@@ -57,9 +57,9 @@ for n in $SIZES; do
   s=$(state "$n")
   for k in 4 8 16 32 64; do
     if (( n <= FIND_MAX )); then
-      row "find-mu, K = $k" "$RUNS" --find-mu --mu-rtol 1e-3 --facets "$k" --contacts geometric --tol 1e-4 "$s"
+      row "find-mu, K = $k" "$RUNS" --find-mu --mu-rtol 1e-3 --facets "$k" --contacts-from geometric --tol 1e-4 "$s"
     else
-      row "mu = $TEST_MU, K = $k" 1 --mu "$TEST_MU" --facets "$k" --contacts geometric --tol 1e-4 "$s"
+      row "mu = $TEST_MU, K = $k" 1 --mu "$TEST_MU" --facets "$k" --contacts-from geometric --tol 1e-4 "$s"
     fi
   done
   row "jammed, mu = 0" "$(( n <= FIND_MAX ? RUNS : 1 ))" --mu 0 "$(jammed "$n")"

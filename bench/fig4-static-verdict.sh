@@ -34,7 +34,7 @@ for phi in $PHIS; do
           t1=$(date +%s.%N)
           rm -f "$dir/b.json"
           # A near-degenerate LP can take minutes: give up after LIMIT s (default 60), "timeout".
-          timeout "${LIMIT:-60}" force-balance --mu "$mu" --contacts file --format json "$dir/d.h5" -o "$dir/b.json" \
+          timeout "${LIMIT:-60}" force-balance --mu "$mu" --contacts-from file --format json "$dir/d.h5" -o "$dir/b.json" \
             2>/dev/null || true
           t2=$(date +%s.%N)
           $PY - "$dir/d.h5" "$dir/b.json" "$N" "$phi" "$seed" "$z" "$mu" "$T" "$t0" "$t1" "$t2" <<'PY'

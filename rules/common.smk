@@ -386,8 +386,8 @@ def balance_options(wc):
     b = BALANCE or {}
     mu = re.search(r"(?:^|/)mu~([^/]+)/", wc.path)
     dem = wc.kind == "shear" and mu and mu.group(1) != "0"
-    contacts = ("--contacts file --balance-tol %g" % b.get("dem_balance_tol", 0) if dem
-                else "--contacts geometric --tol %g" % TOL)
+    contacts = ("--contacts-from file --balance-tol %g" % b.get("dem_balance_tol", 0) if dem
+                else "--contacts-from geometric --tol %g" % TOL)
     return "--facets %d --mu-rtol %g --mu-ceiling %g %s" % (b.get("facets", 16), b.get("mu_rtol", 1e-2),
                                                              b.get("mu_ceiling", 1e3), contacts)
 

@@ -96,35 +96,35 @@ print(len(np.unique(p[f['connectivity/contact_data/force'][:] > 0])))")
 }
 
 @test "a dilute fluid carries no load at any friction" {
-  run -0 --separate-stderr t force-balance --mu 1 --format json "$D/dilute.h5" -o d.json
+  run -0 --separate-stderr t force-balance --tol 1e-5 --mu 1 --format json "$D/dilute.h5" -o d.json
   check --json d.json "js['frames'][0]['verdict'] == 'infeasible'" "js['frames'][0]['wrap_rank'] == 0"
-  run -0 --separate-stderr t force-balance --find-mu --contacts geometric --tol 1e-3 --format json "$D/dilute.h5" -o f.json
+  run -0 --separate-stderr t force-balance --find-mu --contacts-from geometric --tol 1e-3 --format json "$D/dilute.h5" -o f.json
   check --json f.json "js['frames'][0]['verdict'] == 'infeasible'" "js['frames'][0]['inscribed']['lo'] == 1000"
 }
 
 @test "a zig-zag chain needs mu_min = tan(beta), between the circumscribed and inscribed brackets" {
-  run -0 --separate-stderr t force-balance --find-mu --mu-rtol 1e-3 --format json "$D/zigzag.xyz" -o z.json
+  run -0 --separate-stderr t force-balance --tol 1e-5 --find-mu --mu-rtol 1e-3 --format json "$D/zigzag.xyz" -o z.json
   check --json z.json --summary "$stderr" "js['frames'][0]['circumscribed']['lo'] <= np.tan(0.4) <= js['frames'][0]['inscribed']['hi']" \
     "js['frames'][0]['inscribed']['hi'] / js['frames'][0]['inscribed']['lo'] <= 1.001 + 1e-12" \
     "abs(js['frames'][0]['friction_ratio_max'] - np.tan(0.4)) < 1e-9" \
     "summary['work']['lp_solves'] > 3" "summary['error']['mu_min_relative_gap'] < 1 - np.cos(np.pi / 16) + 3e-3"
   # The circumscribed polygon alone, by its own bisection: the inscribed bracket times cos(pi/K).
-  run -0 --separate-stderr t force-balance --find-mu --cone circumscribed --mu-rtol 1e-3 --format json "$D/zigzag.xyz" -o c.json
+  run -0 --separate-stderr t force-balance --tol 1e-5 --find-mu --cone circumscribed --mu-rtol 1e-3 --format json "$D/zigzag.xyz" -o c.json
   check --json c.json "js['frames'][0]['circumscribed']['lo'] <= np.tan(0.4) <= js['frames'][0]['circumscribed']['hi'] / np.cos(np.pi / 16)"
   # More facets, a smaller gap.
-  run -0 --separate-stderr t force-balance --find-mu --facets 4 --mu-rtol 1e-3 "$D/zigzag.xyz" -o k4.csv
-  run -0 --separate-stderr t force-balance --find-mu --facets 32 --mu-rtol 1e-3 "$D/zigzag.xyz" -o k32.csv
+  run -0 --separate-stderr t force-balance --tol 1e-5 --find-mu --facets 4 --mu-rtol 1e-3 "$D/zigzag.xyz" -o k4.csv
+  run -0 --separate-stderr t force-balance --tol 1e-5 --find-mu --facets 32 --mu-rtol 1e-3 "$D/zigzag.xyz" -o k32.csv
   check --csv k4.csv "csv['mu_min_relative_gap'] > 0.25"
   check --csv k32.csv "csv['mu_min_relative_gap'] < 0.007"
   # At one mu: feasible above tan(beta) / cos(pi/K) = 0.4311 (the inscribed polygon holds that
   # disc), infeasible below tan(beta) cos(pi/K) = 0.4147 (the circumscribed one lies in that
   # disc), undecided where only the circumscribed polygon balances (the inscribed bracket's lo).
-  run -0 --separate-stderr t force-balance --mu 0.432 "$D/zigzag.xyz" -o a.csv
+  run -0 --separate-stderr t force-balance --tol 1e-5 --mu 0.432 "$D/zigzag.xyz" -o a.csv
   check --csv a.csv "csv['verdict'] == 'feasible'"
-  run -0 --separate-stderr t force-balance --mu 0.414 "$D/zigzag.xyz" -o b.csv
+  run -0 --separate-stderr t force-balance --tol 1e-5 --mu 0.414 "$D/zigzag.xyz" -o b.csv
   check --csv b.csv "csv['verdict'] == 'infeasible'"
   lo=$($PY -c "import json; print(repr(json.load(open('z.json'))['frames'][0]['inscribed']['lo']))")
-  run -0 --separate-stderr t force-balance --mu "$lo" "$D/zigzag.xyz" -o u.csv
+  run -0 --separate-stderr t force-balance --tol 1e-5 --mu "$lo" "$D/zigzag.xyz" -o u.csv
   check --csv u.csv "csv['verdict'] == 'undecided'" "csv['solution_cone'] == 'circumscribed'"
 }
 
@@ -151,19 +151,23 @@ print(len(np.unique(p[f['connectivity/contact_data/force'][:] > 0])))")
   run -2 --separate-stderr t force-balance --frames all "$D/jammed.h5" -o out.h5
   assert_one_line_error force-balance "--frames all"
   assert_no_output out.h5
-  run -65 --separate-stderr t force-balance --contacts file "$D/dilute.h5" -o out.csv
-  assert_one_line_error force-balance "dilute.h5: --contacts file: the file has no contact list"
+  # Geometric contacts need a tolerance, as fabric's and percolate's do (no default: issue 29.3).
+  run -2 --separate-stderr t force-balance --mu 1 "$D/dilute.h5" -o out.csv
+  assert_one_line_error force-balance "--tol is required for geometric contacts"
+  assert_no_output out.csv
+  run -65 --separate-stderr t force-balance --contacts-from file "$D/dilute.h5" -o out.csv
+  assert_one_line_error force-balance "dilute.h5: --contacts-from file: the file has no contact list"
   assert_no_output out.csv
 }
 
 @test "an empty contact list (every contact open) is a list: infeasible, not refused" {
   # aqs-shear --contacts on the dilute fluid lists no pair within 1e-9: an empty [0, 2] list,
   # as a DEM run whose contacts all opened writes it (before, the file had no list at all and
-  # force-balance --contacts file refused it, failing the study's rule on unjammed DEM states).
+  # force-balance --contacts-from file refused it, failing the study's rule on unjammed DEM states).
   t aqs-shear --strain 0 --contacts 1e-9 "$D/dilute.h5" -o listed.h5 2>/dev/null
   run -0 $PY -c "import h5py; print(h5py.File('listed.h5')['connectivity/contacts'].shape)"
   assert_output "(0, 2)"
-  run -0 --separate-stderr t force-balance --find-mu --contacts file --format json listed.h5 -o out.json
+  run -0 --separate-stderr t force-balance --find-mu --contacts-from file --format json listed.h5 -o out.json
   run -0 $PY -c "
 import json; fr = json.load(open('out.json'))['frames'][0]
 assert fr['contact_source'] == 'file' and fr['contacts'] == 0 and fr['verdict'] == 'infeasible', fr

@@ -19,6 +19,7 @@ invoke_on_input() {
     gen-hs) echo "gen-hs --from $in --phi 0.3 -o $out" ;;
     # tol has no default (issue 5); the tables' format said, since the harness names every output .h5
     fabric|percolate) echo "$tool --tol 1e-5 --format csv $in -o $out" ;;
+    force-balance) echo "force-balance --tol 1e-5 $in -o $out" ;;   # geometric contacts: tol required
     gofr) echo "gofr --format csv $in -o $out" ;;
     *) echo "$tool $in -o $out" ;;
   esac

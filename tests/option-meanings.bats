@@ -28,9 +28,10 @@ fake_tool() {
 }
 
 # The conflicts found when the checker was written (2026-12-23) are listed, one per line, in
-# tests/option-conflicts-open.txt: --compress (gen-hs HOW, dem-friction TOL), --contacts
-# (aqs-shear TOL, force-balance FROM), --record-every (aqs-shear steps, the DEM tools time),
-# --tol (required in fabric and percolate, 1e-5 in aqs-shear and force-balance). They are issue
+# tests/option-conflicts-open.txt: --compress (gen-hs HOW, dem-friction TOL), --record-every
+# (aqs-shear steps, the DEM tools time), --tol (required in fabric, percolate and force-balance,
+# 1e-5 in aqs-shear). (force-balance's --contacts FROM became --contacts-from, its --tol lost
+# its default: two of the first eight, fixed.) They are issue
 # 29.3's open work (renames with deprecated aliases), not accepted meanings: the test fails on
 # any conflict not in the file, and on any line of the file that no longer occurs (a fixed
 # conflict must leave the list), so the list can only shrink.

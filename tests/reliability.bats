@@ -315,7 +315,7 @@ print(r.returncode, "%.3f" % (u.ru_utime + u.ru_stime), u.ru_maxrss // 1024)' "$
   hostile_xyz wide.xyz 4000 1 1   # was exit 70, out of memory
   for f in dilute.xyz wide.xyz ratio.xyz; do
     for cmd in "fabric --tol 1e-5" "percolate --tol 1e-5" "aqs-shear --strain 0" "freevol" "dem-friction --time 20" \
-               "ls-compress" "force-balance" "sj-convert --format h5md"; do
+               "ls-compress" "force-balance --tol 1e-5" "sj-convert --format h5md"; do
       read -r rc cpu mb < <(cost_of timeout 20 $cmd $f -o out.$$)
       echo "$cmd $f: exit $rc, $cpu s CPU, $mb MB"
       [ "$rc" -eq 0 ]

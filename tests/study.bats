@@ -361,7 +361,7 @@ for r in b:
         assert 0 <= lo <= hi and (hi - lo) / hi <= 1 - math.cos(math.pi / 8) + 0.06, r
 fb = h5py.File('results/balance/shear/n~64/phi~0.61/dgamma~1e-3/mu~0/damping~0/seed~1.h5', 'r')
 rec = [r for r in json.loads(fb['parameters/provenance'][()]) if r.get('tool') == 'force-balance'][-1]
-assert rec['options']['contacts'] == 'geometric' and rec['options']['tol'] == '1e-05', rec['options']
+assert rec['options']['contacts-from'] == 'geometric' and rec['options']['tol'] == '1e-05', rec['options']
 # Fig. 4 (d) ISO: the mu = 10 packing of dem.iso, jammed below random close packing.
 iso = list(csv.DictReader(open('results/fig4_iso.csv')))
 assert [r['mu'] for r in iso] == ['10'] and 0.5 < float(iso[0]['phi_j']) < 0.63, iso

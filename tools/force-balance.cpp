@@ -60,14 +60,17 @@ ContactNetwork network_of(const ParticleData& data, size_t k, const std::string&
   const bool use_file = which == "file" || (which == "auto" && last && data.contacts.has_list());
   if (use_file) {
     if (!data.contacts.has_list())
-      throw DataError(where, "--contacts file: the file has no contact list (/connectivity/contacts)");
+      throw DataError(where, "--contacts-from file: the file has no contact list (/connectivity/contacts)");
     if (!last)
       throw UsageError(
-          "--contacts file: the file's contacts belong to its last frame; use --frames last or --contacts geometric");
+          "--contacts-from file: the file's contacts belong to its last frame; use --frames last or --contacts-from geometric");
     source = "file";
     return listed_network(f.box, f.position, data.diameter, data.contacts.pairs, where);
   }
   source = "geometric";
+  if (!std::isfinite(tol))
+    throw UsageError("--tol is required for geometric contacts (the contact tolerance; see gofr --find-tol)" +
+                     std::string(which == "auto" ? ": the file has no contact list" : ""));
   return geometric_network(f.box, f.position, data.diameter, tol);
 }
 
@@ -280,8 +283,8 @@ int main(int argc, char** argv) {
       .option("mu-rtol", "R", "1e-2", "--find-mu: stop when hi / lo <= 1 + R")
       .option("mu-floor", "MU", "1e-4", "--find-mu: the smallest mu tried (feasible there: mu_min in (0, MU])")
       .option("mu-ceiling", "MU", "1e3", "--find-mu: the largest mu tried (infeasible there: verdict infeasible)")
-      .option("contacts", "FROM", "auto", "file (the file's contact list), geometric, or auto (file if it has one)")
-      .option("tol", "TOL", "1e-5", "geometric contacts: r < (d_i + d_j)/2 + TOL, in length units")
+      .option("contacts-from", "FROM", "auto", "file (the file's contact list), geometric, or auto (file if it has one)")
+      .option("tol", "TOL", "", "contact tolerance beyond contact, in length units (required with geometric contacts)")
       .flag("backbone", "also find the load-bearing backbone (one more LP; rattlers by force balance)")
       .option("frames", "WHICH", "last", "frames to analyse: last or all (all: csv or json output only)")
       .option("network", "WHICH", "vertex",
@@ -294,9 +297,9 @@ int main(int argc, char** argv) {
 
       .example("force-balance --mu 0 jammed.h5")
       .example("force-balance --find-mu --facets 32 --format json sheared.h5 -o mu.json")
-      .example("dem-compress --mu 1 --zeta-n 3 fluid.h5 | force-balance --contacts geometric --tol 1e-4 - -o mu.csv")
+      .example("dem-compress --mu 1 --zeta-n 3 fluid.h5 | force-balance --contacts-from geometric --tol 1e-4 - -o mu.csv")
       .example("force-balance --mu 0.5 --backbone --network least-friction jammed.h5 -o forces.h5")
-      .example("force-balance --contacts geometric --tol 1e-6 --frames all --find-mu run.h5 -o mu_min.csv");
+      .example("force-balance --contacts-from geometric --tol 1e-6 --frames all --find-mu run.h5 -o mu_min.csv");
   return run_tool(cli, argc, argv, [&](Run& run) {
     Request q;
     if (cli.has("mu") && cli.on("find-mu")) throw UsageError("give --mu or --find-mu, not both");
@@ -324,11 +327,13 @@ int main(int argc, char** argv) {
     q.balance_tol = cli.real("balance-tol");
     if (!(q.balance_tol >= 0 && q.balance_tol < 1)) throw UsageError("--balance-tol must be in [0, 1)");
     if (q.backbone && q.balance_tol > 0) throw UsageError("--backbone needs exact balance (--balance-tol 0)");
-    const std::string which = cli.str("contacts");
+    const std::string which = cli.str("contacts-from");
     if (which != "auto" && which != "file" && which != "geometric")
-      throw UsageError("--contacts must be file, geometric or auto, not '" + which + "'");
-    const double tol = cli.real("tol");
-    if (!(tol >= 0 && std::isfinite(tol))) throw UsageError("--tol must be finite and non-negative");
+      throw UsageError("--contacts-from must be file, geometric or auto, not '" + which + "'");
+    // As fabric's and percolate's, no default: the tolerance belongs to the protocol (gofr
+    // --find-tol); NaN until a frame needs geometric contacts (network_of refuses then).
+    const double tol = cli.has("tol") ? cli.real("tol") : std::nan("");
+    if (cli.has("tol") && !(tol >= 0 && std::isfinite(tol))) throw UsageError("--tol must be finite and non-negative");
     const bool all_frames = use_all_frames(cli);
     const std::string out_path = cli.str("output");
     const OutputFormat format = choose_output_format(
