@@ -25,7 +25,7 @@ double value_real(const json& values, const std::string& k) {
   return x;
 }
 
-// A whole number (--record-every 1.5 is not silently 1).
+// A whole number (--record-every-steps 1.5 is not silently 1).
 long value_integer(const json& values, const std::string& k) {
   const double x = value_real(values, k);
   if (x != std::floor(x) || std::abs(x) > 9e15)
@@ -47,7 +47,7 @@ AqsRunSettings aqs_run_settings(const json& values) {
   s.skin = real("skin");
   const auto integer = [&](const char* k) { return value_integer(values, k); };
   s.threads = (int)std::clamp(integer("threads"), -1L, 1000L);
-  s.record_every = integer("record-every");
+  s.record_every = integer("record-every-steps");
   s.snapshot_every = real("snapshot-every");
   s.snapshot_from = real("snapshot-from");
   s.until_steady = values.at("until-steady").get<bool>();
@@ -73,7 +73,7 @@ AqsRunSettings aqs_run_settings(const json& values) {
   if (s.threads < 1 || s.threads > 64) throw UsageError("--threads must be in 1..64");
   if (!(s.skin > 0) || s.skin > 1) throw UsageError("--skin must be in (0, 1]");
   if (!(s.aqs.min.line_tol > 0 && s.aqs.min.line_tol < 1)) throw UsageError("--line-tol must be in (0, 1)");
-  if (s.record_every < 1) throw UsageError("--record-every must be a positive integer");
+  if (s.record_every < 1) throw UsageError("--record-every-steps must be a positive integer");
   if (s.aqs.min.max_iterations < 1) throw UsageError("--max-iterations must be a positive integer");
   if (!(s.aqs.min.fire_dt > 0) || s.aqs.min.fire_dt_max < s.aqs.min.fire_dt)
     throw UsageError("FIRE needs 0 < --fire-dt <= --fire-dt-max");
@@ -204,12 +204,14 @@ Cli& aqs_run_options(Cli& cli) {
       .physics_option("eps", "EPS", "1", "harmonic energy scale")
       .physics_option("threads", "T", "1", "threads for force evaluations (2 pays for one long run on idle cores)")
       .physics_option("skin", "S", "0.05", "Verlet skin (performance only: results do not depend on it)")
-      .physics_option("record-every", "K", "1", "record the time series every K steps")
+      .physics_option("record-every-steps", "K", "1", "record the time series every K steps")
       .physics_option("snapshot-every", "S", "0", "store a frame every S strain (0: only the final state)")
       .physics_option("snapshot-from", "S", "0", "store snapshots only from strain S of this run on (the steady part)")
       .physics_option("contacts", "TOL", "", "at the end: scale diameters by 1 + TOL, minimise, write contact forces")
       .physics_option("contact-forces", "MODE", "relaxed",
-                      "--contacts forces: 'relaxed' (minimised after the scaling) or 'rescaled' (of the scaled state as it is)");
+                      "--contacts forces: 'relaxed' (minimised after the scaling) or 'rescaled' (of the scaled state as it is)")
+      // Issue 29.3: the DEM tools' --record-every is a time; aqs-shear's counts steps.
+      .deprecated_alias("record-every", "record-every-steps");
 }
 
 Frame aqs_frame(const AqsShear& aqs, const HarmonicSpheres& system, const Positions& x) {

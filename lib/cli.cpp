@@ -29,11 +29,11 @@ Cli::Cli(std::string tool, std::string synopsis, std::string description)
 
 Cli& Cli::option(const std::string& name, const std::string& metavar, const std::string& def, const std::string& help,
                  char short_name) {
-  declare({name, metavar, def, help, short_name, false, false, def, false, {}});
+  declare({name, metavar, def, help, short_name, false, false, def, false, {}, {}});
   return *this;
 }
 Cli& Cli::flag(const std::string& name, const std::string& help, char short_name) {
-  declare({name, "", "", help, short_name, true, false, "", false, {}});
+  declare({name, "", "", help, short_name, true, false, "", false, {}, {}});
   return *this;
 }
 // Declared at start-up, so a name or short name given twice fails every run of the tool.
@@ -62,9 +62,22 @@ std::vector<std::string> Cli::physics_options() const {
     if (o.physics) names.push_back(o.name);
   return names;
 }
+Cli& Cli::deprecated_alias(const std::string& alias, const std::string& name) {
+  for (const Opt& o : opts_)
+    if (o.name == alias || std::count(o.aliases.begin(), o.aliases.end(), alias) ||
+        std::count(o.deprecated.begin(), o.deprecated.end(), alias))
+      throw InternalError("option --" + alias + " is declared twice");
+  for (Opt& o : opts_)
+    if (o.name == name) {
+      o.deprecated.push_back(alias);
+      return *this;
+    }
+  throw InternalError("deprecated alias --" + alias + " of an option --" + name + " that was never declared");
+}
 Cli& Cli::alias(const std::string& alias, const std::string& name) {
   for (const Opt& o : opts_)
-    if (o.name == alias || std::count(o.aliases.begin(), o.aliases.end(), alias))
+    if (o.name == alias || std::count(o.aliases.begin(), o.aliases.end(), alias) ||
+        std::count(o.deprecated.begin(), o.deprecated.end(), alias))
       throw InternalError("option --" + alias + " is declared twice");
   for (Opt& o : opts_)
     if (o.name == name) {
@@ -121,6 +134,11 @@ bool Cli::parse(int argc, char** argv) {
       if (eq != std::string::npos) value = name.substr(eq + 1), name = name.substr(0, eq), has_value = true;
       for (Opt& o : opts_)
         if (o.name == name || std::count(o.aliases.begin(), o.aliases.end(), name)) hit = &o;
+      for (Opt& o : opts_)
+        if (!hit && std::count(o.deprecated.begin(), o.deprecated.end(), name)) {
+          hit = &o;
+          std::cerr << tool_ << ": warning: --" << name << " is deprecated: use --" << o.name << "\n";
+        }
       if (!hit) throw UsageError("unknown option '" + a + "' (see " + tool_ + " --help)");
     } else {
       if (a.size() != 2) {  // -o3.h5 style is not supported; keep it simple

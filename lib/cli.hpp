@@ -31,6 +31,9 @@ class Cli {
   // Another spelling of a declared option (kept for scripts): --alias VALUE sets `name`.
   // Listed in the help of `name`.
   Cli& alias(const std::string& alias, const std::string& name);
+  // An old spelling that still works but warns (one line on stderr) and is not in the help:
+  // for an option renamed because another tool uses the name for something else (issue 29.3).
+  Cli& deprecated_alias(const std::string& alias, const std::string& name);
   // Usage text extras.
   Cli& example(const std::string& text);
   Cli& positional(const std::string& metavar, const std::string& help, bool many = false);
@@ -74,6 +77,7 @@ class Cli {
     std::string value;
     bool physics = false;
     std::vector<std::string> aliases;
+    std::vector<std::string> deprecated;  // old spellings: accepted with a warning, not in the help
   };
   const Opt& find(const std::string& name) const;
   void declare(Opt o);

@@ -19,7 +19,7 @@ namespace sj {
 Compression parse_compression(const std::string& name) {
   if (name == "md") return Compression::md;
   if (name == "mc") return Compression::mc;
-  throw UsageError("--compress must be md or mc, not '" + name + "'");
+  throw UsageError("--compress-method must be md or mc, not '" + name + "'");
 }
 
 double carnahan_starling(double phi) {

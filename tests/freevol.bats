@@ -134,7 +134,7 @@ assert np.isinf(v).all()"
   [ -x "$REPO/bin/ls-compress" ] || skip "ls-compress not built"
   # The fixture of this test: MC compression (gen-hs default until 2026-12-15); from the
   # event-driven route one rattler of this N = 128 packing has a cavity of ~2e-4.
-  gen-hs -n 128 --phi 0.5 --compress mc --equil-sweeps 50 --sweeps 0 --seed 2 -o f.h5 2>/dev/null
+  gen-hs -n 128 --phi 0.5 --compress-method mc --equil-sweeps 50 --sweeps 0 --seed 2 -o f.h5 2>/dev/null
   t ls-compress f.h5 --max-pressure 1e6 --unit-diameter -o jammed.h5 2>/dev/null
   run -0 --separate-stderr t freevol jammed.h5 --check 32 --format json -o j.json
   [ "$(summary_field "d['work']['closed'], d['error']['checked']")" = "128 32" ]

@@ -99,13 +99,13 @@ print(np.allclose(xb, xa * s, rtol=1e-14, atol=1e-13), np.allclose(eb, ea * s, r
   run -2 --separate-stderr gen-hs -n 10 --phi abc -o o.h5;     assert_one_line_error gen-hs "not a finite number"
   run -2 --separate-stderr gen-hs -n 10 -o o.h5;               assert_one_line_error gen-hs "--phi is required"
   run -1 --separate-stderr gen-hs -n 10 --phi 0.62 -o o.h5;    assert_one_line_error gen-hs "gen-hs --from"
-  run -1 --separate-stderr gen-hs -n 300 --phi 0.59 --compress mc --equil-sweeps 0 --max-compress-sweeps 3 -o o.h5
+  run -1 --separate-stderr gen-hs -n 300 --phi 0.59 --compress-method mc --equil-sweeps 0 --max-compress-sweeps 3 -o o.h5
   assert_one_line_error gen-hs "stalled"
   assert_no_output o.h5
   run -1 --separate-stderr gen-hs -n 300 --phi 0.60 --md-rate 0.1 --equil-sweeps 0 -o o.h5
   assert_one_line_error gen-hs "jammed at phi"
   assert_no_output o.h5
-  run -2 --separate-stderr gen-hs -n 10 --phi 0.3 --compress lots -o o.h5; assert_one_line_error gen-hs "--compress"
+  run -2 --separate-stderr gen-hs -n 10 --phi 0.3 --compress-method lots -o o.h5; assert_one_line_error gen-hs "--compress"
 }
 
 @test "HDF5 is never written to a terminal" {

@@ -27,21 +27,17 @@ fake_tool() {
   chmod +x "$f"
 }
 
-# The conflicts found when the checker was written (2026-12-23) are listed, one per line, in
-# tests/option-conflicts-open.txt: --compress (gen-hs HOW, dem-friction TOL), --record-every
-# (aqs-shear steps, the DEM tools time), --tol (required in fabric, percolate and force-balance,
-# 1e-5 in aqs-shear). (force-balance's --contacts FROM became --contacts-from, its --tol lost
-# its default: two of the first eight, fixed.) They are issue
-# 29.3's open work (renames with deprecated aliases), not accepted meanings: the test fails on
-# any conflict not in the file, and on any line of the file that no longer occurs (a fixed
-# conflict must leave the list), so the list can only shrink.
+# When the checker was written (2026-12-23) it found 8 conflicts: --compress (gen-hs HOW,
+# dem-friction TOL), --contacts (aqs-shear TOL, force-balance FROM), --record-every (aqs-shear
+# steps, the DEM tools time), --tol (required in the analyses, 1e-5 elsewhere). Renamed:
+# gen-hs --compress-method, force-balance --contacts-from, aqs-shear --record-every-steps (the
+# old spellings warn: last test); force-balance's --tol lost its default; aqs-shear's keeps one
+# (allow-listed in tests/option_meanings.py with the reason).
 @test "issue 29.3: every option name the tools share has one metavariable, kind of default and meaning" {
   run $PY "$REPO/tests/option_meanings.py"
-  [[ ${lines[-1]} =~ ^([0-9]+)\ options\ shared\ by\ ([0-9]+)\ tools,\ ([0-9]+)\ conflicts$ ]]
+  assert_success  # on failure bats-assert prints the conflict lines
+  [[ ${lines[-1]} =~ ^([0-9]+)\ options\ shared\ by\ ([0-9]+)\ tools,\ 0\ conflicts$ ]]
   (( BASH_REMATCH[1] > 20 && BASH_REMATCH[2] == $(all_tools | wc -l) ))
-  diff <(printf '%s\n' "${lines[@]}" | grep -v '^allowed: ' | grep -v ' options shared by ' | sort) \
-       <(sort "$REPO/tests/option-conflicts-open.txt") || {
-    echo "conflicts differ from tests/option-conflicts-open.txt (<: found now, >: listed)"; false; }
 }
 
 @test "issue 29.3: the checker fails on a shared option with two metavariables and two kinds of default" {
@@ -64,4 +60,20 @@ fake_tool() {
   printf '#!/bin/sh\nexit 3\n' > "$BATS_TEST_TMPDIR/bin/unit-tests" && chmod +x "$BATS_TEST_TMPDIR/bin/unit-tests"
   run -0 $PY "$REPO/tests/option_meanings.py" "$BATS_TEST_TMPDIR/bin"
   assert_output "2 options shared by 2 tools, 0 conflicts"
+}
+
+@test "issue 29.3: renamed options keep their old spelling as a deprecated alias that warns and is not in the help" {
+  # aqs-shear --record-every (steps; the DEM tools' --record-every is a time) -> --record-every-steps;
+  # gen-hs --compress (a method; dem-friction's --compress is a tolerance) -> --compress-method.
+  run -0 --separate-stderr bash -c "aqs-shear --help | grep -c -- '--record-every ' || true"
+  assert_output 0
+  run -0 --separate-stderr gen-hs -n 16 --phi 0.3 --compress mc --equil-sweeps 10 --sweeps 0 --seed 1 -o old.h5
+  [[ ${stderr%%$'\n'*} == "gen-hs: warning: --compress is deprecated: use --compress-method" ]] || { echo "$stderr"; false; }
+  run -0 --separate-stderr gen-hs -n 16 --phi 0.3 --compress-method mc --equil-sweeps 10 --sweeps 0 --seed 1 -o new.h5
+  [[ $stderr != *deprecated* ]]
+  # The same state either way.
+  run -0 $PY -c "import h5py, numpy as np; a, b = h5py.File('old.h5'), h5py.File('new.h5'); print(np.array_equal(a['particles/all/position/value'][...], b['particles/all/position/value'][...]))"
+  assert_output True
+  run -0 --separate-stderr aqs-shear --record-every 2 --strain 2e-3 --dgamma 1e-3 old.h5 -o a.h5
+  [[ $stderr == "aqs-shear: warning: --record-every is deprecated: use --record-every-steps"* ]] || { echo "$stderr"; false; }
 }

@@ -85,6 +85,18 @@ ALLOWED = [
     ("--mu", "dem-compress", "force-balance", "default",
      "Coulomb friction coefficient (0: frictionless) [1]", "find the least friction coefficient that balances (the default)",
      "force-balance without --mu searches for the least mu, so its --mu can have no default; a DEM run needs one"),
+    # aqs-shear's --tol labels only the contact number it monitors along the run (the steady-state
+    # detector reads it), at the paper's 1e-5; an analysis's tolerance defines its result and is
+    # chosen per protocol (gofr --find-tol), hence required there (issue 5).
+    ("--tol", "aqs-shear", "fabric", "default",
+     "geometric contact tolerance: r < sigma + TOL [1e-5]", "contact tolerance beyond contact, in length units (required)",
+     "aqs-shear's --tol only labels the monitored contact number; an analysis's defines its result (issue 5)"),
+    ("--tol", "aqs-shear", "percolate", "default",
+     "geometric contact tolerance: r < sigma + TOL [1e-5]", "contact tolerance beyond contact, in length units (required)",
+     "aqs-shear's --tol only labels the monitored contact number; an analysis's defines its result (issue 5)"),
+    ("--tol", "aqs-shear", "force-balance", "default",
+     "geometric contact tolerance: r < sigma + TOL [1e-5]", "contact tolerance beyond contact, in length units (required with geometric contacts)",
+     "aqs-shear's --tol only labels the monitored contact number; force-balance's defines its network (issue 5)"),
     ("--time", "dem-friction", "ls-compress", "default",
      "duration of the dynamics [100]", "a requested limit (--phi, --cycles, --time, --max-collisions)",
      "ls-compress ends when it jams, --time is an optional extra limit; dem-friction's dynamics end only at --time"),

@@ -43,8 +43,8 @@ setup() {
   done
   run -2 --separate-stderr t aqs-shear --strain 1e-6 "$FIX/jammed066.h5" -o o.h5
   assert_one_line_error aqs-shear "less than half a --dgamma step"
-  run -2 --separate-stderr t aqs-shear --record-every 1.5 --strain 1e-3 --dgamma 1e-4 "$FIX/jammed066.h5" -o o.h5
-  assert_one_line_error aqs-shear "--record-every: '1.5' is not an integer"
+  run -2 --separate-stderr t aqs-shear --record-every-steps 1.5 --strain 1e-3 --dgamma 1e-4 "$FIX/jammed066.h5" -o o.h5
+  assert_one_line_error aqs-shear "--record-every-steps: '1.5' is not an integer"
   run -2 --separate-stderr t dem-friction --time 1e12 "$FIX/jammed066.h5" -o o.h5
   assert_one_line_error dem-friction "--time 1e+12"
   [[ $stderr == *"above --max-steps 1e+07"* ]]
@@ -344,7 +344,7 @@ print(r.returncode, "%.3f" % (u.ru_utime + u.ru_stime), u.ru_maxrss // 1024)' "$
   run -2 --separate-stderr timeout 5 gen-hs -n 1 --phi 0.46 -o one.h5
   assert_one_line_error gen-hs "-n 1 has no collisions to compress by"
   assert_no_output one.h5
-  run -0 --separate-stderr timeout 5 gen-hs -n 1 --phi 0.46 --compress mc -o one.h5
+  run -0 --separate-stderr timeout 5 gen-hs -n 1 --phi 0.46 --compress-method mc -o one.h5
   run -0 --separate-stderr timeout 5 gen-hs -n 2 --phi 0.46 -o two.h5
   # Tiny densities (--phi 1e-6 never finished, 1e-9 ran out of memory: the cell grid).
   for phi in 1e-6 1e-9; do

@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   Cli cli("gen-hs", "[-n N] --phi PHI [options] [-o OUT]",
           "Equilibrated hard-sphere fluid of N unit-diameter spheres: a start at --phi-start (0.45), MC\n"
           "equilibration there, compression to --phi by event-driven LS growth and an EDMD relaxation at\n"
-          "--phi (--compress md, default; or MC compression, --compress mc), or expansion, then --sweeps\n"
+          "--phi (--compress-method md, default; or MC compression, --compress-method mc), or expansion, then --sweeps\n"
           "MC production sweeps that measure the pressure from the contact value of g(r) (initial\n"
           "transient dropped, blocking error) beside EDMD's collision-virial pressure.\n"
           "With --from, rescale the box of an existing packing to a lower density instead.");
@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
       .option("sweeps", "K", "1000", "production sweeps at --phi (pressure sampled); with --from default 0")
       .option("sample-every", "K", "1", "sweeps between pressure samples")
       .option("acceptance", "A", "0.4", "target acceptance ratio for the step-size tuning")
-      .option("compress", "HOW", "md", "md: event-driven LS growth to --phi, then EDMD relaxation there; mc: MC compression")
+      .option("compress-method", "HOW", "md", "md: event-driven LS growth to --phi, then EDMD relaxation there; mc: MC compression")
+      .deprecated_alias("compress", "compress-method")  // issue 29.3: dem-friction's --compress is a tolerance
       .option("md-rate", "G", "0.001", "LS growth rate g = (dR/dt)/v_rms of the md compression")
       .option("md-msd", "X", "1", "md: relax at --phi until the mean square displacement is X diameters^2")
       .option("md-min-collisions", "K", "200", "md: relax at least K collisions per sphere")
@@ -74,7 +75,7 @@ int main(int argc, char** argv) {
       req.acceptance = acceptance;
       req.max_compress_sweeps = (long)positive_integer(cli, "max-compress-sweeps");
       req.seed = (uint64_t)seed;
-      req.compression = parse_compression(cli.str("compress"));
+      req.compression = parse_compression(cli.str("compress-method"));
       req.md.rate = positive_real(cli, "md-rate");
       if (req.md.rate > 0.1) throw UsageError("--md-rate above 0.1 jams the fluid on the way");
       req.md.msd = cli.real("md-msd");
@@ -91,7 +92,7 @@ int main(int argc, char** argv) {
       // and relaxation would wait for a collision that never comes.
       if (req.n < 2 && req.compression == Compression::md && phi > req.phi_start)
         throw UsageError("-n 1 has no collisions to compress by (its periodic images move with it): use -n >= 2, or "
-                         "--compress mc");
+                         "--compress-method mc");
       check_fluid_cost(req, physical_memory_bytes());
       r = generate_fluid(req, [&](const std::string& m) { run.progress(m); });
     }
