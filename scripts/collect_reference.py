@@ -35,13 +35,13 @@ import glob
 import json
 import math
 import os
-import random
 import re
 import shutil
 import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
+from crossing import crossing  # noqa: E402
 from fabric_stats import quoted_error  # noqa: E402
 import powerlaw  # noqa: E402
 
@@ -108,26 +108,6 @@ def table1(dg, path):
         for o, _ in names:
             r[o], r[o + "_err"] = float(r[o]), float(r[o + "_err"])
     return merged
-
-
-def crossing(xs, ys, errs, level, draws=2000):
-    """phi where y(phi) (piecewise linear through the points) first crosses `level`, and its
-    standard error from resampling every y within its error (normal), None if it does not cross."""
-    def cross(yv):
-        for i in range(len(xs) - 1):
-            a, b = yv[i] - level, yv[i + 1] - level
-            if a != b and a * b <= 0 and not (a == 0 and i > 0):
-                return xs[i] + (xs[i + 1] - xs[i]) * a / (a - b)
-        return None
-    x0 = cross(ys)
-    if x0 is None:
-        return None, None
-    rng = random.Random(1)
-    got = [c for c in (cross([y + rng.gauss(0, e) for y, e in zip(ys, errs)]) for _ in range(draws)) if c is not None]
-    if len(got) < 2:
-        return x0, float("nan")
-    m = sum(got) / len(got)
-    return x0, math.sqrt(sum((g - m) ** 2 for g in got) / (len(got) - 1))
 
 
 def rounding(stated):

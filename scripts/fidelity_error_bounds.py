@@ -40,6 +40,9 @@ import os
 import random
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from crossing import crossing as shared_crossing  # noqa: E402
+
 VAL = sys.argv[1] if len(sys.argv) > 1 else "validation/n2000"
 SEEDS = 5
 PAPER_T1 = "config/reference/table1-paper.csv"
@@ -50,22 +53,8 @@ def rows(path):
 
 
 def crossing(xs, ys, errs, level, draws=2000):
-    """scripts/collect_reference.py's crossing(), with the fraction of redraws that cross."""
-    def cross(yv):
-        for i in range(len(xs) - 1):
-            a, b = yv[i] - level, yv[i + 1] - level
-            if a != b and a * b <= 0 and not (a == 0 and i > 0):
-                return xs[i] + (xs[i + 1] - xs[i]) * a / (a - b)
-        return None
-    x0 = cross(ys)
-    if x0 is None:
-        return None, None, 0.0
-    rng = random.Random(1)
-    got = [c for c in (cross([y + rng.gauss(0, e) for y, e in zip(ys, errs)]) for _ in range(draws)) if c is not None]
-    if len(got) < 2:
-        return x0, float("nan"), (len(got) / draws) if draws else 0.0
-    m = sum(got) / len(got)
-    return x0, math.sqrt(sum((g - m) ** 2 for g in got) / (len(got) - 1)), len(got) / draws
+    """scripts/crossing.py's crossing(), with the fraction of redraws that cross."""
+    return shared_crossing(xs, ys, errs, level, draws, with_fraction=True)
 
 
 def seed_block_range(k, configs):
