@@ -62,29 +62,23 @@ std::vector<std::string> Cli::physics_options() const {
     if (o.physics) names.push_back(o.name);
   return names;
 }
-Cli& Cli::deprecated_alias(const std::string& alias, const std::string& name) {
+// Another spelling of option `name`: listed in its help (alias) or, deprecated, accepted with
+// a warning and left out of the help.
+Cli& Cli::add_spelling(const std::string& alias, const std::string& name, bool deprecated) {
   for (const Opt& o : opts_)
     if (o.name == alias || std::count(o.aliases.begin(), o.aliases.end(), alias) ||
         std::count(o.deprecated.begin(), o.deprecated.end(), alias))
       throw InternalError("option --" + alias + " is declared twice");
   for (Opt& o : opts_)
     if (o.name == name) {
-      o.deprecated.push_back(alias);
-      return *this;
-    }
-  throw InternalError("deprecated alias --" + alias + " of an option --" + name + " that was never declared");
-}
-Cli& Cli::alias(const std::string& alias, const std::string& name) {
-  for (const Opt& o : opts_)
-    if (o.name == alias || std::count(o.aliases.begin(), o.aliases.end(), alias) ||
-        std::count(o.deprecated.begin(), o.deprecated.end(), alias))
-      throw InternalError("option --" + alias + " is declared twice");
-  for (Opt& o : opts_)
-    if (o.name == name) {
-      o.aliases.push_back(alias);
+      (deprecated ? o.deprecated : o.aliases).push_back(alias);
       return *this;
     }
   throw InternalError("alias --" + alias + " of an option --" + name + " that was never declared");
+}
+Cli& Cli::alias(const std::string& alias, const std::string& name) { return add_spelling(alias, name, false); }
+Cli& Cli::deprecated_alias(const std::string& alias, const std::string& name) {
+  return add_spelling(alias, name, true);
 }
 Cli& Cli::example(const std::string& text) {
   examples_.push_back(text);

@@ -81,6 +81,7 @@ class Cli {
   };
   const Opt& find(const std::string& name) const;
   void declare(Opt o);
+  Cli& add_spelling(const std::string& alias, const std::string& name, bool deprecated);
   std::string tool_, synopsis_, description_, command_line_;
   std::vector<std::string> examples_;
   std::vector<std::pair<std::string, std::string>> positionals_;
