@@ -1,8 +1,9 @@
 # Issue 27: can a state's contact network carry load with friction, from geometry alone?
 # (force-balance; docs/force-balance.md). Any state file of the study,
 # results/<kind>/<path>.h5 -> results/balance/<kind>/<path>.h5 (kind: shear, refine): its last
-# frame with the network that balances at the least mu (--find-mu), the bracket, verdict and
-# work in the file's provenance record (record "force-balance", result.frame).
+# frame with a balanced network, the verdict and work in the file's provenance record (record
+# "force-balance", result.frame): for a frictionless state the least mu (--find-mu) and its
+# bracket, for a DEM final state one test at the run's mu.
 # Contacts: a frictionless state (a mu~0 grid row, or a refined state of Fig. 3b) by the
 # paper's definition, r < sigma + analysis.tol; a DEM final state (mu > 0) by its own list, as
 # dem-friction wrote it, balanced exactly (force_balance.dem_balance_tol: 0 unless set).
@@ -24,4 +25,4 @@ rule force_balance:
         # N = 2000 takes 60-100 s, docs/force-balance.md) and --find-mu needs ~10 of them.
         runtime=lambda wc: max(5, int(2 * (balance_n(wc) / 256) ** 2)),
         mem_mb=lambda wc: 200 + balance_n(wc) // 4,
-    shell: "force-balance --find-mu {params.opts} {input} -o {output} 2> {log}"
+    shell: "force-balance {params.opts} {input} -o {output} 2> {log}"

@@ -380,16 +380,18 @@ def dem_states(mus=None, dampings=None, phis=None):
 
 # force-balance (rules/balance.smk, issue 27).
 def balance_options(wc):
-    """force-balance options for the state results/<kind>/<path>.h5: the paper's contacts
-    (r < sigma + analysis.tol) for a frictionless state, the file's own list for a DEM final
-    state (a grid row with mu > 0), balanced to force_balance.dem_balance_tol."""
+    """force-balance options for the state results/<kind>/<path>.h5. A frictionless state: the
+    least mu (--find-mu) on the paper's contacts, r < sigma + analysis.tol. A DEM final state (a
+    grid row with mu > 0): one feasibility test at the run's own mu on the file's contact list,
+    balanced to force_balance.dem_balance_tol (a --find-mu there costs ~10 tests: an hour and
+    more at N = 2000, and the check needs only the one)."""
     b = BALANCE or {}
     mu = re.search(r"(?:^|/)mu~([^/]+)/", wc.path)
-    dem = wc.kind == "shear" and mu and mu.group(1) != "0"
-    contacts = ("--contacts-from file --balance-tol %g" % b.get("dem_balance_tol", 0) if dem
-                else "--contacts-from geometric --tol %g" % TOL)
-    return "--facets %d --mu-rtol %g --mu-ceiling %g %s" % (b.get("facets", 16), b.get("mu_rtol", 1e-2),
-                                                             b.get("mu_ceiling", 1e3), contacts)
+    if wc.kind == "shear" and mu and mu.group(1) != "0":
+        return "--mu %s --facets %d --contacts-from file --balance-tol %g" % (
+            mu.group(1), b.get("facets", 16), b.get("dem_balance_tol", 0))
+    return "--find-mu --facets %d --mu-rtol %g --mu-ceiling %g --contacts-from geometric --tol %g" % (
+        b.get("facets", 16), b.get("mu_rtol", 1e-2), b.get("mu_ceiling", 1e3), TOL)
 
 def balance_n(wc):
     """N of a force_balance job (its path starts with n~N)."""

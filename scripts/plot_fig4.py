@@ -113,9 +113,9 @@ for path in snakemake.input.dem:
 for path in getattr(snakemake.input, "balance_dem", []):
     q = sjio.path_parameters(path)
     v, lo, hi, c = balance(path)
-    mu = float(q["mu"])
-    # balances at mu: feasible at the least mu's upper end hi <= mu; not when circumscribed lo > mu
-    at_mu = "yes" if v == "feasible" and hi <= mu else "no" if v != "feasible" or lo > mu else "undecided"
+    # one test at the run's mu (rules/balance.smk): feasible, infeasible or undecided (between
+    # the inscribed and the circumscribed polygon: friction mobilised to about mu itself)
+    at_mu = {"feasible": "yes", "infeasible": "no"}.get(v, "undecided")
     balance_rows.append({"state": "dem_final", "phi": "%s" % path.split("phi~")[1].split("/")[0],
                          "mu": path.split("mu~")[1].split("/")[0], "damping": path.split("damping~")[1].split("/")[0],
                          "seed": q["seed"], "dem_verdict": dem_verdict[path.split("results/balance/", 1)[1]],

@@ -336,8 +336,8 @@ assert [(r['phi'], r['damping'], r['mu']) for r in d] == [(p, z, '1') for p in [
 assert all(r['seeds'] == '1' and float(r['jammed_fraction']) in (0.0, 1.0) for r in d), d
 assert all(float(r['jammed_fraction']) == 0 and float(r['z_final']) < 0.5 for r in d if r['phi'] == '0.50'), d
 # Fig. 4 and force-balance check each other (force_balance; results/fig4_balance.csv): a row per
-# steady state of dem.phi and per DEM final state; a final state whose contacts balance at its
-# own mu (mu_min <= mu) is one the DEM calls jammed; a state whose contacts all opened carries
+# steady state of dem.phi (its mu_min) and per DEM final state (one test at its own mu); a final
+# state whose contacts balance at its mu is one the DEM calls jammed; a state whose contacts all opened carries
 # nothing; brackets are ordered and within the K = 8 polygon's gap. (The converse, jammed =>
 # balanced, holds for the default study's T = 200 runs at N = 256, 20 of 20, but not here: the
 # runs of T = 20 are not at rest, kinetic ~ elastic energy at zeta_n = 0, and their contact
@@ -356,7 +356,7 @@ for r in b:
         assert r['dem_verdict'] == 'jammed', r
     if int(r['lp_contacts']) == 0:
         assert r['balance_verdict'] == 'infeasible', r
-    if r['balance_verdict'] == 'feasible':
+    if r['state'] == 'steady' and r['balance_verdict'] == 'feasible':   # DEM rows: one test at mu, no bracket
         lo, hi = float(r['mu_min_lo']), float(r['mu_min_hi'])
         assert 0 <= lo <= hi and (hi - lo) / hi <= 1 - math.cos(math.pi / 8) + 0.06, r
 fb = h5py.File('results/balance/shear/n~64/phi~0.61/dgamma~1e-3/mu~0/damping~0/seed~1.h5', 'r')
