@@ -62,14 +62,17 @@ class Parser {
       leading = false, ++digits;
     }
     if (digits > digits_) digits_ = digits;
+    ++tokens_;
     if (s.find_first_of(".eE") != std::string::npos) decimal_ = true;
     largest_ = std::max(largest_, std::abs(v) * unit);
     return v;
   }
   // The place value of the last digit of the largest coordinate at the file's precision.
   double coarsest_resolution() const {
-    // Integer coordinates only (a lattice written by hand) are exact, whatever their digits.
-    if (!decimal_ || digits_ == 0 || !(largest_ > 0)) return 0;
+    // Integer coordinates only (a lattice written by hand) are exact, whatever their digits; and
+    // a few short tokens ("0.5") say nothing of the writer's precision (with %g one coordinate in
+    // ten loses a trailing zero, so 12 tokens of 6 digits show 6 digits but for 1e-12).
+    if (!decimal_ || digits_ == 0 || !(largest_ > 0) || tokens_ < kTokensToJudge) return 0;
     return std::pow(10.0, std::floor(std::log10(largest_)) - (digits_ - 1));
   }
   int significant_digits() const { return digits_; }
@@ -82,7 +85,9 @@ class Parser {
   const std::string& where() const { return where_; }
 
  private:
+  static constexpr long kTokensToJudge = 12;  // 4 spheres
   int digits_ = 0;
+  long tokens_ = 0;
   double largest_ = 0;
   bool decimal_ = false;
   std::string where_;

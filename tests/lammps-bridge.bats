@@ -165,13 +165,14 @@ PY
 @test "issue 29.5: a dump whose positions carry too few digits for the contact tolerance is named in a warning" {
   # LAMMPS's default dump format (%g: six significant digits) leaves 1e-4 in a box of 10: a
   # contact at tol 1e-5 cannot be resolved. %.17g keeps them; the warning says how to write them.
-  make_dump() {  # FILE FORMAT: two spheres in a box of 12.5, positions written with FORMAT
+  make_dump() {  # FILE FORMAT: eight spheres in a box of 12.5, positions written with FORMAT
     $PY - "$@" <<'PY'
 import sys
 path, fmt = sys.argv[1], sys.argv[2]
 x = [(1.2345678901234567, 2.0, 3.0), (2.2345778901234567, 2.0, 3.0)]   # gap 1e-5 at d = 1
+x += [(1.0 + 1.4142135623730951 * k, 5.0 + 1.7320508075688772 * k, 9.0) for k in range(6)]
 with open(path, "w") as f:
-    f.write("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n")
+    f.write("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n%d\nITEM: BOX BOUNDS pp pp pp\n" % len(x))
     f.write("0 12.5\n0 12.5\n0 12.5\nITEM: ATOMS id x y z diameter\n")
     for i, p in enumerate(x):
         f.write("%d %s %s %s 1\n" % (i + 1, fmt % p[0], fmt % p[1], fmt % p[2]))
@@ -180,7 +181,11 @@ PY
   make_dump coarse.dump '%g'
   make_dump fine.dump '%.17g'
   run -0 --separate-stderr sj-convert coarse.dump -o coarse.h5
-  [[ $stderr == *"positions in coarse.dump carry only 1e-05"*"dump_modify format float %.17g"* ]] || { echo "$stderr"; false; }
+  [[ $stderr == *"positions in coarse.dump carry only 0.0001 (6 significant digits)"*"dump_modify format float %.17g"* ]] || { echo "$stderr"; false; }
+  # Two spheres with short coordinates ("0.5") say nothing of the writer's precision: no warning.
+  printf 'ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 4\n0 4\n0 4\nITEM: ATOMS id x y z diameter\n1 0.5 0.5 0.5 1\n2 2.5 0.5 0.5 1\n' > two.dump
+  run -0 --separate-stderr sj-convert two.dump -o two.h5
+  [[ $stderr != *"carry only"* ]] || { echo "$stderr"; false; }
   run -0 --separate-stderr sj-convert fine.dump -o fine.h5
   [[ $stderr != *"carry only"* ]] || { echo "$stderr"; false; }
   # The same from lmp itself, when it is here: its default format is the coarse one.

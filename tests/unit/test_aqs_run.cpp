@@ -94,7 +94,7 @@ TEST(AqsRun, ResumeTakesExactlyThePhysicsOptionsFromTheFile) {
 
 TEST(AqsRun, SettingsRefuseValuesOutOfRangeNamingTheOption) {
   json v = {{"dgamma", "5e-5"}, {"strain", "1"}, {"eps", "1"}, {"skin", "0.05"}, {"threads", "1"},
-            {"record-every", "1"}, {"snapshot-every", "0"}, {"snapshot-from", "0"}, {"until-steady", false},
+            {"record-every-steps", "1"}, {"snapshot-every", "0"}, {"snapshot-from", "0"}, {"until-steady", false},
             {"contacts", ""}, {"contact-forces", "relaxed"}, {"tol", "1e-5"}, {"min", "cg"}, {"ftol", "1e-10"}, {"max-iterations", "200000"},
             {"fire-dt", "0.1"}, {"line-tol", "0.1"}, {"fire-dt-max", "1"}, {"steady-window", "0.25"},
             {"steady-passes", "2"}};
