@@ -139,28 +139,4 @@ std::vector<PairImage> neighbor_pairs_brute(const Box& box, const Positions& pos
   return out;
 }
 
-void VerletList::build(const Box& box, const Positions& pos) {
-  pairs_ = neighbor_pairs(box, pos, rc_ + skin_);
-  box0_ = box;
-  frac0_.resize(pos.size());
-  for (size_t i = 0; i < pos.size(); ++i) frac0_[i] = box.fractional(pos[i]);
-  built_ = true;
-  ++builds_;
-}
-
-bool VerletList::needs_rebuild(const Box& box, const Positions& pos) const {
-  if (pos.size() != frac0_.size()) return true;
-  if (box.lx() != box0_.lx() || box.ly() != box0_.ly() || box.lz() != box0_.lz() ||
-      box.xy() != box0_.xy() || box.yz() != box0_.yz())
-    return true;
-  const double dxz = box.xz() - box0_.xz();
-  if (std::abs(dxz) > 0.25 * box.lx()) return true;  // the box flipped: new image basis
-  // Co-moving displacement u_i = H (s_i - s_i0); a listed-or-not pair's distance changes
-  // by at most |u_i| + |u_j| + |dxz| (rc + skin) / lz.
-  double umax2 = 0;
-  for (size_t i = 0; i < pos.size(); ++i)
-    umax2 = std::max(umax2, box.cartesian(box.fractional(pos[i]) - frac0_[i]).squaredNorm());
-  return 2 * std::sqrt(umax2) + std::abs(dxz) * (rc_ + skin_) / box.lz() >= skin_;
-}
-
 }  // namespace sj

@@ -81,31 +81,6 @@ std::vector<PairImage> neighbor_pairs(const Box& box, const Positions& pos, doub
 // O(N^2): the reference for tests.
 std::vector<PairImage> neighbor_pairs_brute(const Box& box, const Positions& pos, double rc);
 
-// Verlet list: pairs within rc + skin, rebuilt only when some pair may have moved
-// from outside rc + skin to inside rc. Under affine shear the test uses co-moving
-// (fractional) displacements plus the change of the tilt.
-class VerletList {
- public:
-  VerletList(double rc, double skin) : rc_(rc), skin_(skin) {}
-  void build(const Box& box, const Positions& pos);
-  bool needs_rebuild(const Box& box, const Positions& pos) const;
-  // Rebuild if needed; returns true when it rebuilt.
-  bool update(const Box& box, const Positions& pos) {
-    if (!built_ || needs_rebuild(box, pos)) return build(box, pos), true;
-    return false;
-  }
-  const std::vector<PairImage>& pairs() const { return pairs_; }
-  long builds() const { return builds_; }
-
- private:
-  double rc_, skin_;
-  bool built_ = false;
-  long builds_ = 0;
-  Box box0_;
-  Positions frac0_;
-  std::vector<PairImage> pairs_;
-};
-
 // ---- template implementations ----
 
 template <class F>

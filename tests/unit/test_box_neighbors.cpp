@@ -128,38 +128,6 @@ TEST(Neighbors, CostIsLinearInN) {
   EXPECT_NEAR(per[0], per[1], 0.1 * per[1]);
 }
 
-TEST(Neighbors, VerletListStaysCompleteUnderShearAndMotion) {
-  Box box = Box::cubic(8);
-  Positions pos = random_positions(box, 200, 9);
-  VerletList list(1.0, 0.3);
-  list.update(box, pos);
-  Rng rng(9, "moves");
-  double gamma = 0;
-  for (int step = 0; step < 150; ++step) {
-    const double dg = 0.01;  // 1.5 strain in all: three flips
-    gamma += dg;
-    for (Vec3& p : pos) {
-      p[0] += dg * p[2];  // affine shear, positions unwrapped
-      p += 0.005 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-    }
-    box.set_shear_strain(gamma);
-    list.update(box, pos);
-    // Every pair within rc must be in the list with the right image.
-    auto inside = [&](const std::vector<PairImage>& pairs) {
-      std::vector<std::tuple<int, int, long>> out;
-      for (const auto& p : pairs) {
-        const double r = (pos[p.j] - pos[p.i] + box.image(p.shift)).norm();
-        if (r < 1.0) out.emplace_back(p.i, p.j, std::lround(r * 1e9));
-      }
-      std::sort(out.begin(), out.end());
-      return out;
-    };
-    ASSERT_TRUE(inside(list.pairs()) == inside(neighbor_pairs_brute(box, pos, 1.0))) << "step " << step;
-  }
-  EXPECT_GT(list.builds(), 2);     // the strain crossed flips and the skin
-  EXPECT_LT(list.builds(), 200);  // but the list was reused most steps
-}
-
 TEST(Random, StreamsAreReproducibleAndDistinct) {
   Rng a(42, "x", 3), b(42, "x", 3), c(42, "y", 3), d(42, "x", 4);
   const uint64_t va = a.next();
