@@ -78,29 +78,24 @@ MEANINGS = {
 # Conflicts that must stay: (option, tool, tool (in name order), what: metavariable|default|meaning, words of the
 # first tool's help, words of the second's, why). The quotes are checked against the help texts:
 # an entry whose words are gone (or whose conflict is gone) is itself reported.
-ALLOWED = [
-    ("--mu", "dem-friction", "force-balance", "default",
-     "Coulomb friction coefficient (0: frictionless) [1]", "find the least friction coefficient that balances (the default)",
-     "force-balance without --mu searches for the least mu, so its --mu can have no default; a DEM run needs one"),
-    ("--mu", "dem-compress", "force-balance", "default",
-     "Coulomb friction coefficient (0: frictionless) [1]", "find the least friction coefficient that balances (the default)",
-     "force-balance without --mu searches for the least mu, so its --mu can have no default; a DEM run needs one"),
-    # aqs-shear's --tol labels only the contact number it monitors along the run (the steady-state
-    # detector reads it), at the paper's 1e-5; an analysis's tolerance defines its result and is
-    # chosen per protocol (gofr --find-tol), hence required there (issue 5).
-    ("--tol", "aqs-shear", "fabric", "default",
-     "geometric contact tolerance: r < sigma + TOL [1e-5]", "contact tolerance beyond contact, in length units (required)",
-     "aqs-shear's --tol only labels the monitored contact number; an analysis's defines its result (issue 5)"),
-    ("--tol", "aqs-shear", "percolate", "default",
-     "geometric contact tolerance: r < sigma + TOL [1e-5]", "contact tolerance beyond contact, in length units (required)",
-     "aqs-shear's --tol only labels the monitored contact number; an analysis's defines its result (issue 5)"),
-    ("--tol", "aqs-shear", "force-balance", "default",
-     "geometric contact tolerance: r < sigma + TOL [1e-5]", "contact tolerance beyond contact, in length units (required with geometric contacts)",
-     "aqs-shear's --tol only labels the monitored contact number; force-balance's defines its network (issue 5)"),
-    ("--time", "dem-friction", "ls-compress", "default",
-     "duration of the dynamics [100]", "a requested limit (--phi, --cycles, --time, --max-collisions)",
-     "ls-compress ends when it jams, --time is an optional extra limit; dem-friction's dynamics end only at --time"),
-]
+# The reasons, one per kind of exemption; the entries below name the pairs they cover.
+MU_SEARCH = ("Coulomb friction coefficient (0: frictionless) [1]",
+             "find the least friction coefficient that balances (the default)",
+             "force-balance without --mu searches for the least mu, so its --mu can have no default; a DEM run needs one")
+# aqs-shear's --tol labels only the contact number it monitors along the run (the steady-state
+# detector reads it), at the paper's 1e-5; an analysis's tolerance defines its result and is
+# chosen per protocol (gofr --find-tol), hence required there (issue 5).
+AQS_TOL = "geometric contact tolerance: r < sigma + TOL [1e-5]"
+AQS_TOL_WHY = "aqs-shear's --tol only labels the monitored contact number; an analysis's defines its result (issue 5)"
+ANALYSIS_TOL = "contact tolerance beyond contact, in length units (required"
+ALLOWED = (
+    [("--mu", dem, "force-balance", "default") + MU_SEARCH for dem in ("dem-compress", "dem-friction")]
+    + [("--tol", "aqs-shear", tool, "default", AQS_TOL, ANALYSIS_TOL, AQS_TOL_WHY)
+       for tool in ("fabric", "force-balance", "percolate")]
+    + [("--time", "dem-friction", "ls-compress", "default",
+        "duration of the dynamics [100]", "a requested limit (--phi, --cycles, --time, --max-collisions)",
+        "ls-compress ends when it jams, --time is an optional extra limit; dem-friction's dynamics end only at --time")]
+)
 
 OPTION = re.compile(r"^\s{2,}(?:(-\w), )?(--[A-Za-z0-9][\w-]*)(?: ([A-Z][A-Z0-9_]*)(?=\s|$))?\s*(.*)$")
 ALIAS = re.compile(r"\s*\(also (--[\w-]+)\)\s*$")
