@@ -63,7 +63,7 @@ def rescale(src, phi, out):
     with open(out, "wb") as g:
         g.write(data)
     with h5py.File(out, "r+") as f:
-        p = f["particles/all"]
+        p = f["particles/trajectory"]
         edges, d = p["box/edges/value"][-1], p["diameter"][:]
         phi0 = np.pi / 6 * np.sum(d ** 3) / abs(np.linalg.det(edges))
         s = (phi0 / phi) ** (1 / 3)

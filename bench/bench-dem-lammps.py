@@ -59,8 +59,8 @@ def make_start(tmp):
     run([os.path.join(BIN, "aqs-shear"), "--strain", "0", "--ftol", "1e-12", os.path.join(tmp, "random.xyz"),
          "-o", os.path.join(tmp, "jammed.h5")])
     with h5py.File(os.path.join(tmp, "jammed.h5"), "r") as f:
-        x = f["particles/all/position/value"][-1]
-        edges = np.asarray(f["particles/all/box/edges/value"][-1])
+        x = f["particles/trajectory/position/value"][-1]
+        edges = np.asarray(f["particles/trajectory/box/edges/value"][-1])
     L = (N * np.pi / 6 / PHI) ** (1 / 3)
     assert np.allclose(np.diag(edges) if edges.ndim == 2 else edges, L) and np.count_nonzero(edges) == 3, edges
     x = x % L

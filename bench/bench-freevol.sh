@@ -33,7 +33,7 @@ tile() {
 import h5py, numpy as np, shutil, sys
 src, dst, reps = sys.argv[1], sys.argv[2], [int(c) for c in sys.argv[3]]
 a = h5py.File(src)
-x = a["particles/all/position/value"][-1]; E = a["particles/all/box/edges/value"][-1]; d = a["particles/all/diameter"][()]
+x = a["particles/trajectory/position/value"][-1]; E = a["particles/trajectory/box/edges/value"][-1]; d = a["particles/trajectory/diameter"][()]
 xs = [x + i * E[0] + j * E[1] + k * E[2] for i in range(reps[0]) for j in range(reps[1]) for k in range(reps[2])]
 X = np.concatenate(xs); E2 = E * np.array(reps)[:, None]
 with open(dst + ".xyz", "w") as f:

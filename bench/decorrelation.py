@@ -21,7 +21,7 @@ series' first strain (so a run continued from strain 2 with --snapshot-from 0.1 
 unless --from is given (also counted from the first strain). Files that fail to open (being
 written) are skipped with a warning.
 
-  bench/decorrelation.py [--from STRAIN] [--lags 0.05,0.1,0.2] results/shear/n~2000/*/*/mu~0/damping~0/seed~*.h5
+  bench/decorrelation.py [--from STRAIN] [--lags 0.05,0.1,0.2] results/shear/n~2000/*/*/mu~0/damping~0/seed~*.h5md
 """
 import argparse
 import collections

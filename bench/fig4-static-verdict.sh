@@ -21,7 +21,7 @@ trap 'rm -rf "$dir"' EXIT
 printf 'n\tphi\tseed\tzeta_n\tmu\ttime\tdem_verdict\tstatic_verdict\tcontacts\tkinetic_over_elastic\tdem_s\tstatic_s\n'
 for phi in $PHIS; do
   for seed in $SEEDS; do
-    ss=results/shear/n~$N/phi~$phi/dgamma~5e-5/mu~0/damping~0/seed~$seed.h5
+    ss=results/shear/n~$N/phi~$phi/dgamma~5e-5/mu~0/damping~0/seed~$seed.h5md
     [[ -f $ss ]] || { echo "missing $ss (run make study)" >&2; exit 66; }
     sj-convert --frame -1 --format h5md "$ss" -o "$dir/start.h5" 2>/dev/null
     for z in $DAMPINGS; do

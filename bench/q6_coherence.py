@@ -54,7 +54,7 @@ def main():
     per, weights, q6s = [], [], []
     for path in a.files:
         with h5py.File(path, "r") as f:
-            p = f["particles/all"]
+            p = f["particles/trajectory"]
             d = np.asarray(p["diameter"]["value"][-1] if isinstance(p["diameter"], h5py.Group) else p["diameter"])
             xs, hs = p["position/value"], p["box/edges/value"]
             for k in range(xs.shape[0]):

@@ -32,10 +32,10 @@ def main():
     a = ap.parse_args()
     print("phi,seed,q6_fluid,q6_sheared_first,q6_sheared_mean,q6_sheared_min,q6_sheared_max,snapshots")
     pattern = os.path.join(a.results, "shear", "n~%s" % a.n, "phi~*", "dgamma~%s" % a.dgamma, "mu~0", "damping~0",
-                           "seed~*.h5")
+                           "seed~*.h5md")
     for path in sorted(glob.glob(pattern)):
         phi, seed = re.search(r"phi~([^/]+)/.*seed~(\d+)\.h5$", path).groups()
-        fluid = os.path.join(a.results, "fluid", "N%s" % a.n, "phi%s_seed%s.h5" % (phi, seed))
+        fluid = os.path.join(a.results, "fluid", "N%s" % a.n, "phi%s_seed%s.h5md" % (phi, seed))
         if not os.path.exists(fluid):
             print("q6_preparation: no initial state %s for %s" % (fluid, path), file=sys.stderr)
             continue

@@ -55,7 +55,7 @@ def fabric(paths, tol, frames="all"):
 
 
 def states(res, phi, dg):
-    return sorted(glob.glob(os.path.join(res, "shear", point(phi, dg), "seed~*.h5")))
+    return sorted(glob.glob(os.path.join(res, "shear", point(phi, dg), "seed~*.h5md")))
 
 
 def main():

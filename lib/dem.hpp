@@ -11,7 +11,7 @@
 // mass m (default 1) and the solid-sphere moment of inertia I = m sigma^2 / 10, so a
 // tangential force gives the torques R_i n x F_t on i and R_j n x F_t on j.
 //
-// Choices (documented in README "dem-friction"; both recorded in the tool's output):
+// Choices (documented in docs/tools/dem-friction.md; both recorded in the tool's output):
 //  - The normal force (NormalForce, DemParams::clip_normal): "clipped" at zero (no attraction
 //    from the dashpot as the spheres part, Schwager & Poeschel 2007; the default) or "linear",
 //    the paper's SI equation literally (and LAMMPS's gran/hooke/history).

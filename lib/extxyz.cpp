@@ -171,7 +171,7 @@ ParticleData extxyz_parse(const std::string& text, const std::string& where) {
       bool has_pos = false;
       for (auto& p : props) has_pos |= p.name == "pos" && p.count == 3;
       if (!has_pos) throw DataError(where, "line " + std::to_string(lineno) + ": Properties has no pos:R:3");
-      // A column kept as a per-particle value becomes an H5MD element of /particles/all: a
+      // A column kept as a per-particle value becomes an H5MD element of /particles/trajectory: a
       // name those already use (box, position, ...) or that is no HDF5 name is a data error
       // naming it (it was an internal error at the write, or a file gofr then refused).
       for (const Property& p : props) {

@@ -46,22 +46,21 @@ const Silence silence_once;
 
 // ---------- writing ----------
 
-// Units. MD readers accept only physical unit names (MDAnalysis refuses a file whose position
-// or time unit it does not know), so the reduced units are written as labels: 1 sigma (the
-// unit of the diameters, the sphere diameter of the paper) as "Angstrom" and 1 tau as "ps";
-// the model is scale free, so this is one physical realisation of it, and every dataset with
-// a unit also carries `reduced_unit`, the unit it is in the model. Energies and stresses keep
-// reduced unit strings (no MD reader interprets observables). The table is by element name.
+// Units. The model is in reduced units (sigma = the sphere diameter, the paper's length;
+// epsilon = k_n sigma^2, the energy of the harmonic contact; tau the time unit of the DEM,
+// unit mass), which have no symbols in H5MD's unit system (SI). So no dataset carries H5MD's
+// `unit` attribute, which would claim a physical unit the data are not in (0.1 wrote sigma as
+// "Angstrom" and tau as "ps" to please MD readers); every dataset with a dimension carries
+// `reduced_unit` instead (ours, not H5MD's), and dimensionless ones `reduced_unit` "1".
+// MDAnalysis refuses a file without units unless told: mda.Universe(path, convert_units=False).
+// The table is by element name.
 struct Unit {
-  const char* label;    // H5MD `unit` attribute
   const char* reduced;  // `reduced_unit` attribute
 };
-const Unit kLength{"Angstrom", "sigma"}, kTime{"ps", "tau"}, kNone{"1", "1"}, kVelocity{"Angstrom ps-1", "sigma tau-1"},
-    kRate{"ps-1", "tau-1"}, kEnergy{"epsilon", "epsilon"}, kStress{"epsilon sigma-3", "epsilon sigma-3"},
-    kForce{"epsilon sigma-1", "epsilon sigma-1"}, kVolume{"Angstrom3", "sigma3"}, kArea{"Angstrom2", "sigma2"},
-    // aqs-shear's time is the strain, a pure number; MDAnalysis refuses a time unit it does not
-    // know, so the label says ps (one unit per unit of strain) and reduced_unit says what it is.
-    kStrainAsTime{"ps", "1 (shear strain)"};
+const Unit kLength{"sigma"}, kTime{"tau"}, kNone{"1"}, kVelocity{"sigma tau-1"}, kRate{"tau-1"}, kEnergy{"epsilon"},
+    kStress{"epsilon sigma-3"}, kForce{"epsilon sigma-1"}, kVolume{"sigma3"}, kArea{"sigma2"},
+    // aqs-shear has no time: its `time` holds the shear strain, a pure number.
+    kStrainAsTime{"1 (shear strain)"}, kMeanForce{"<f_n> (the mean normal force)"};
 
 const Unit* unit_of(const std::string& name) {
   static const std::map<std::string, const Unit*> table = {
@@ -75,7 +74,13 @@ const Unit* unit_of(const std::string& name) {
       {"contact_number_geometric", &kNone}, {"sliding_fraction", &kNone}, {"surviving_contacts", &kNone},
       {"max_overlap", &kLength}, {"residual_force", &kForce}, {"max_force", &kForce}, {"iterations", &kNone},
       {"evaluations", &kNone}, {"phi", &kNone}, {"relative_growth", &kNone}, {"force", &kForce},
-      {"gap", &kLength}, {"overlap", &kLength}, {"normal_force", &kForce}};
+      {"gap", &kLength}, {"overlap", &kLength}, {"normal_force", &kForce},
+      {"distance", &kLength}, {"packing_fraction", &kNone}, {"shear_stress_symmetric", &kStress},
+      {"shear_stress_zx", &kStress}, {"sliding", &kNone}, {"tangential_force", &kForce},
+      // force-balance's network is in units of its mean normal force (the LP's normalisation)
+      {"balance_normal_force", &kMeanForce}, {"balance_tangential_force", &kMeanForce},
+      {"balance_tangential_force_x", &kMeanForce}, {"balance_tangential_force_y", &kMeanForce},
+      {"balance_tangential_force_z", &kMeanForce}, {"balance_load", &kMeanForce}, {"balance_rattler", &kNone}};
   auto it = table.find(name);
   return it == table.end() ? nullptr : it->second;
 }
@@ -160,18 +165,24 @@ class Writer {
   // Every non-empty array is chunked with the Fletcher32 checksum filter, so a flipped bit in
   // the data is a read error, not a different number. Chunks of at most ~1 MiB (whole frames
   // when they fit). Scalars are compact: stored in their object header, which is checksummed.
+  // `extensible` (the step, time and value of a time-dependent element, whose first dimension
+  // counts frames or rows): that dimension has no maximum, so another writer (h5py's resize,
+  // MDAnalysis's H5MDWriter style) may append frames; such a dataset is chunked even if empty.
   hid_t dataset(hid_t parent, const std::string& name, hid_t type, const std::vector<hsize_t>& dims,
-                const void* buf) {
+                const void* buf, bool extensible = false) {
     Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
     check(H5Pset_obj_track_times(dcpl, 0), "disable dataset timestamps");
     size_t count = 1;
     for (hsize_t d : dims) count *= d;
+    extensible = extensible && !dims.empty();
     if (dims.empty()) {
       if (H5Tget_size(type) < 60000) check(H5Pset_layout(dcpl, H5D_COMPACT), "use a compact layout");
-    } else if (count > 0) {
+    } else if (count > 0 || extensible) {
       std::vector<hsize_t> chunk = dims;
+      for (hsize_t& c : chunk) c = std::max<hsize_t>(1, c);
       const size_t limit = (1u << 20) / H5Tget_size(type);
-      size_t size = count;
+      size_t size = 1;
+      for (hsize_t c : chunk) size *= c;
       for (size_t k = 0; k < chunk.size() && size > limit; ++k) {
         const size_t rest = size / chunk[k];  // elements per index of this dimension
         chunk[k] = std::max<hsize_t>(1, limit / std::max<size_t>(1, rest));
@@ -180,7 +191,10 @@ class Writer {
       check(H5Pset_chunk(dcpl, (int)chunk.size(), chunk.data()), "set the chunk shape");
       check(H5Pset_fletcher32(dcpl), "enable the Fletcher32 checksum");
     }
-    Handle space(dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple((int)dims.size(), dims.data(), nullptr),
+    std::vector<hsize_t> maxdims = dims;
+    if (extensible) maxdims[0] = H5S_UNLIMITED;
+    Handle space(dims.empty() ? H5Screate(H5S_SCALAR)
+                              : H5Screate_simple((int)dims.size(), dims.data(), maxdims.data()),
                  H5Sclose);
     hid_t ds = H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
     if (ds < 0) throw InternalError("HDF5 could not create dataset " + name);
@@ -188,8 +202,9 @@ class Writer {
     if (count > 0) check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf), "write a dataset");
     return ds;
   }
-  hid_t doubles(hid_t parent, const std::string& name, const std::vector<hsize_t>& dims, const double* buf) {
-    return dataset(parent, name, H5T_NATIVE_DOUBLE, dims, buf);
+  hid_t doubles(hid_t parent, const std::string& name, const std::vector<hsize_t>& dims, const double* buf,
+                bool extensible = false) {
+    return dataset(parent, name, H5T_NATIVE_DOUBLE, dims, buf, extensible);
   }
 
   // Fixed-length ASCII strings (H5MD 1.1 asks for them in its attributes).
@@ -212,12 +227,10 @@ class Writer {
     Handle attr(H5Acreate2(obj, name.c_str(), H5T_NATIVE_INT, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
     check(H5Awrite(attr, H5T_NATIVE_INT, values.data()), "write an integer attribute");
   }
-  // Units are variable-length strings, unlike H5MD's units module asks: MDAnalysis compares
-  // them as Python str, and h5py reads fixed-length strings as bytes (b"ps" is not "ps").
+  // Variable-length strings, so that h5py reads them as str (fixed-length ones come back as
+  // bytes).
   void unit_attrs(hid_t obj, const Unit* u) {
-    if (!u) return;
-    variable_string_attr(obj, "unit", u->label);
-    variable_string_attr(obj, "reduced_unit", u->reduced);
+    if (u) variable_string_attr(obj, "reduced_unit", u->reduced);
   }
   void variable_string_attr(hid_t obj, const std::string& name, const std::string& value) {
     Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
@@ -246,12 +259,12 @@ class Writer {
       check(H5Lcreate_hard(clock, "step", g, "step", H5P_DEFAULT, H5P_DEFAULT), "link step");
       check(H5Lcreate_hard(clock, "time", g, "time", H5P_DEFAULT, H5P_DEFAULT), "link time");
     } else {
-      dataset(g, "step", H5T_NATIVE_INT64, {step.size()}, step.data());
-      hid_t t = doubles(g, "time", {time.size()}, time.data());
+      dataset(g, "step", H5T_NATIVE_INT64, {step.size()}, step.data(), true);
+      hid_t t = doubles(g, "time", {time.size()}, time.data(), true);
       unit_attrs(t, meaning.unit);
       variable_string_attr(t, "quantity", meaning.quantity);
     }
-    unit_attrs(doubles(g, "value", value_dims, value), unit);
+    unit_attrs(doubles(g, "value", value_dims, value, true), unit);
     return g;
   }
 
@@ -335,7 +348,9 @@ std::vector<unsigned char> h5md_image(const ParticleData& data) {
   for (size_t f = 0; f < t; ++f) steps[f] = data.frames[f].step, times[f] = data.frames[f].time;
 
   hid_t particles = w.group(w.file(), "particles");
-  hid_t all = w.group(particles, "all");
+  // One particle group, named as MDAnalysis names its own (its minimal topology reads
+  // /particles/trajectory by that name), so mda.Universe(path) needs no topology.
+  hid_t all = w.group(particles, "trajectory");
 
   auto per_particle_vectors = [&](const char* name, auto&& get) {
     std::vector<double> buf(t * n * 3);
@@ -389,7 +404,7 @@ std::vector<unsigned char> h5md_image(const ParticleData& data) {
     std::vector<int> pairs;
     for (const auto& p : data.contacts.pairs) pairs.push_back(p[0]), pairs.push_back(p[1]);
     hid_t ds = w.dataset(conn, "contacts", H5T_NATIVE_INT, {data.contacts.pairs.size(), 2}, pairs.data());
-    w.object_reference_attr(ds, "particles_group", "/particles/all");
+    w.object_reference_attr(ds, "particles_group", "/particles/trajectory");
     if (!data.contacts.data.empty()) {
       hid_t cd = w.group(conn, "contact_data");
       for (const auto& [name, v] : data.contacts.data) w.unit_attrs(w.doubles(cd, name, {v.size()}, v.data()), unit_of(name));
@@ -418,10 +433,6 @@ std::vector<unsigned char> h5md_image(const ParticleData& data) {
 
   hid_t params = w.group(w.file(), "parameters");
   w.string_dataset(params, "provenance", data.provenance.dump(1));
-  // MDAnalysis builds its topology from /particles/trajectory (a fixed name in its reader):
-  // a second hard link to the same group, so `mda.Universe(file, format="H5MD")` works.
-  if (H5Lcreate_hard(all, ".", particles, "trajectory", H5P_DEFAULT, H5P_DEFAULT) < 0)
-    throw InternalError("HDF5 failed to link /particles/trajectory");
   return w.image();
 }
 
@@ -561,16 +572,16 @@ class Reader {
 // ---- h5md_parse, step by step (each step reads one part of the file and refuses what
 // does not fit the positions' shape [T,N,3]) ----
 
-// The particle group: /particles/all, else the only group under /particles.
+// The particle group: /particles/trajectory (ours after 0.2.0, and MDAnalysis's), else
+// /particles/all (0.2.0 and earlier, which also linked it as trajectory; other writers),
+// else the only group under /particles.
 std::string particle_group(const Reader& r) {
   if (!r.exists(r.file(), "/particles")) r.fail("not an H5MD particle file: no /particles group");
-  std::string group = "/particles/all";
-  if (!r.exists(r.file(), group)) {
-    const auto names = r.children("/particles");
-    if (names.size() != 1) r.fail("no /particles/all group, and not exactly one other particle group");
-    group = "/particles/" + names[0];
-  }
-  return group;
+  for (const char* group : {"/particles/trajectory", "/particles/all"})
+    if (r.exists(r.file(), group)) return group;
+  const auto names = r.children("/particles");
+  if (names.size() != 1) r.fail("no /particles/trajectory or /particles/all group, and not exactly one other particle group");
+  return "/particles/" + names[0];
 }
 
 // Frames and particles of the file, from the shape of its positions.

@@ -1,6 +1,6 @@
 // When has a sheared system reached its steady state?
 //
-// The rule (documented in README and tested): the strain axis is cut into consecutive
+// The rule (documented in docs/tools/aqs-shear.md and tested): the strain axis is cut into consecutive
 // windows of `window` strain. For each closed window, the mean of each monitored
 // quantity (contact number and shear stress) and its standard error are computed from
 // `blocks` block averages (blocks absorb the correlation along the strain). Two

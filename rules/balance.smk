@@ -1,6 +1,6 @@
 # Issue 27: can a state's contact network carry load with friction, from geometry alone?
 # (force-balance; docs/force-balance.md). Any state file of the study,
-# results/<kind>/<path>.h5 -> results/balance/<kind>/<path>.h5 (kind: shear, refine): its last
+# results/<kind>/<path>.h5md -> results/balance/<kind>/<path>.h5md (kind: shear, refine): its last
 # frame with a balanced network, the verdict and work in the file's provenance record (record
 # "force-balance", result.frame): for a frictionless state the least mu (--find-mu) and its
 # bracket, for a DEM final state one test at the run's mu.
@@ -13,8 +13,8 @@
 # Without a force_balance section none of this runs.
 
 rule force_balance:
-    input: "results/{kind}/{path}.h5"
-    output: "results/balance/{kind}/{path}.h5"
+    input: "results/{kind}/{path}.h5md"
+    output: "results/balance/{kind}/{path}.h5md"
     wildcard_constraints:
         kind="shear|refine",
     log: "logs/balance/{kind}/{path}.log"

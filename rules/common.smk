@@ -122,7 +122,7 @@ if FORCES:
 # all with the shear recipe of `shear` (strain, ftol, snapshots). mu = damping = 0 is the
 # frictionless quasistatic limit (rule shear, aqs-shear); a row with mu > 0 is that steady
 # state under friction mu and normal damping zeta_n = damping (rule dem, dem-friction).
-# A steady state is results/shear/n~256/phi~0.58/dgamma~5e-5/mu~0/damping~0/seed~1.h5; what
+# A steady state is results/shear/n~256/phi~0.58/dgamma~5e-5/mu~0/damping~0/seed~1.h5md; what
 # is made from it (LS jamming, refinement, contact forces) hangs below that path, and the
 # per-point analyses over seeds are results/analysis/n~.../damping~0/<analysis>.
 GRID_KEYS = ["n", "phi", "dgamma", "mu", "damping"]
@@ -231,13 +231,13 @@ def solvent_states():
     """The DEM runs of dem.solvent, one per dem.phi and dem seed (none without dem.solvent)."""
     if not SOLVENT:
         return []
-    return ["results/dem_solvent/n~%s/phi~%s/dg~%s/mu~%s/zeta~%s/eta~%s/seed~%s.h5"
+    return ["results/dem_solvent/n~%s/phi~%s/dg~%s/mu~%s/zeta~%s/eta~%s/seed~%s.h5md"
             % (N, p, SOLVENT["dgamma"], SOLVENT["mu"], SOLVENT["zeta_n"], SOLVENT["eta"], s)
             for p in DEM_PHIS for s in DEM_SEEDS]
 
 def iso_states(kind="h5"):
     """The ISO packings at initial_states.n (kind h5) or their fabric analyses (kind fabric)."""
-    pattern = "results/iso/n~%s/mu~%s/seed~%s.h5" if kind == "h5" else "results/analysis/iso/n~%s/mu~%s/seed~%s/fabric.json"
+    pattern = "results/iso/n~%s/mu~%s/seed~%s.h5md" if kind == "h5" else "results/analysis/iso/n~%s/mu~%s/seed~%s/fabric.json"
     return [pattern % (N, m, s) for m in ISO_MUS for s in ISO_SEEDS]
 POINTS_TABLE = config.get("points")
 if POINTS_TABLE:
@@ -279,7 +279,7 @@ def point_seeds(wc):
 
 def steady_states(wc):
     """Every seed's sheared state at one grid point: the inputs of the per-point analyses."""
-    return ["results/shear/%s/seed~%s.h5" % (POINT.format(**dict(wc.items())), s) for s in point_seeds(wc)]
+    return ["results/shear/%s/seed~%s.h5md" % (POINT.format(**dict(wc.items())), s) for s in point_seeds(wc)]
 
 def per_phi(name):
     """One analysis file per shear.phi at the main point (initial_states.n, shear.dgamma)."""
@@ -295,7 +295,7 @@ def per_size_phi(name, dgamma=None):
 def state_of(n, phi, seed, under="results/shear", leaf=None):
     """A steady state at the main strain step, or what hangs below it (leaf, e.g. "rate~0.1")."""
     parts = [under, point_of(n, phi), "seed~%s" % seed] + ([leaf] if leaf else [])
-    return "%s.h5" % os.path.join(*parts)
+    return "%s.h5md" % os.path.join(*parts)
 
 def aqs_minutes(n, phi, steps):
     """SLURM runtime (minutes) of an AQS run: 8 ms per step at N = 2000, phi <= 0.58 (bench/RESULTS.md:
@@ -317,7 +317,7 @@ FREEVOL_MAX_ERROR = 0.1
 # --- Initial states (rules/initial_states.smk): the route by density
 
 def initial_route_input(wc):
-    return ["results/jammed/N{n}/seed{seed}.h5".format(n=wc.n, seed=wc.seed)] if float(wc.phi) > LS_ABOVE else []
+    return ["results/jammed/N{n}/seed{seed}.h5md".format(n=wc.n, seed=wc.seed)] if float(wc.phi) > LS_ABOVE else []
 
 def initial_route_command(wc, input):
     if float(wc.phi) > LS_ABOVE:
@@ -337,11 +337,11 @@ def point_frames(wc):
 
 def strain_frame_input(wc):
     if float(wc.gamma) == 0:
-        return "results/fluid/N{n}/phi{phi}_seed{seed}.h5".format(**wc)
-    return "results/strain/N{n}/phi{phi}_seed{seed}/series.h5".format(**wc)
+        return "results/fluid/N{n}/phi{phi}_seed{seed}.h5md".format(**wc)
+    return "results/strain/N{n}/phi{phi}_seed{seed}/series.h5md".format(**wc)
 
 def strain_frames(wc):
-    return expand("results/strain/N{n}/phi{phi}_seed{seed}/gamma{gamma}.h5", n=wc.n, phi=wc.phi, seed=SEEDS, gamma=wc.gamma)
+    return expand("results/strain/N{n}/phi{phi}_seed{seed}/gamma{gamma}.h5md", n=wc.n, phi=wc.phi, seed=SEEDS, gamma=wc.gamma)
 
 def fig1_inputs(kind):
     return expand("results/strain/N{n}/phi{phi}/gamma{gamma}/%s" % kind, n=N, phi=FIG1_PHI, gamma=FIG1_STRAINS) if FIG1 else []
@@ -366,21 +366,21 @@ def dem_command(mu, damping, strain_step):
 DEM_SHELL = "sj-convert --frame -1 --format h5md {input} 2> {log} | {params.cmd} - -o {output} 2>> {log}"
 
 def dem_minutes(n, damping):
-    """SLURM runtime (minutes) of a DEM run. Measured per 100 time units at N = 2000 (README,
-    dem-friction): 2.5 s at mu = 1, 6 s at zeta_n = 3, 62 s at zeta_n = 30 (the default step
+    """SLURM runtime (minutes) of a DEM run. Measured per 100 time units at N = 2000
+    (docs/tools/dem-friction.md): 2.5 s at mu = 1, 6 s at zeta_n = 3, 62 s at zeta_n = 30 (the default step
     shrinks with damping): ~(2.5 + 2 zeta_n) s, ~N, safety factor 3."""
     return max(10, int(3 * int(n) / 2000 * config["dem"]["time"] / 100 * (2.5 + 2 * float(damping)) / 60))
 
 def dem_states(mus=None, dampings=None, phis=None):
     """DEM results at initial_states.n over dem.phi x dem.mu x dem.damping x dem seeds, in
     that order (plot_fig4.py reads each run's point from its path)."""
-    return ["results/shear/%s/seed~%s.h5" % (point_of(N, p, DEM_DGAMMA, m, z), s)
+    return ["results/shear/%s/seed~%s.h5md" % (point_of(N, p, DEM_DGAMMA, m, z), s)
             for p in (phis or DEM_PHIS) for m in (mus or DEM_MUS) for z in (dampings or DEM_DAMPINGS)
             for s in DEM_SEEDS]
 
 # force-balance (rules/balance.smk, issue 27).
 def balance_options(wc):
-    """force-balance options for the state results/<kind>/<path>.h5. A frictionless state: the
+    """force-balance options for the state results/<kind>/<path>.h5md. A frictionless state: the
     least mu (--find-mu) on the paper's contacts, r < sigma + analysis.tol. A DEM final state (a
     grid row with mu > 0): one feasibility test at the run's own mu on the file's contact list,
     balanced to force_balance.dem_balance_tol (a --find-mu there costs ~10 tests: an hour and
@@ -398,5 +398,5 @@ def balance_n(wc):
     return int(re.match(r"n~(\d+)", wc.path).group(1))
 
 def balance_states(states):
-    """The force-balance outputs of state files results/<kind>/<path>.h5 (none without force_balance)."""
+    """The force-balance outputs of state files results/<kind>/<path>.h5md (none without force_balance)."""
     return ["results/balance/%s" % s[len("results/"):] for s in states] if BALANCE else []

@@ -10,8 +10,8 @@
 DEM_MU = r"0\.\d*[1-9][0-9e+-]*|[1-9][0-9.e+-]*"
 
 rule dem:
-    input: lambda wc: "results/shear/%s/seed~%s.h5" % (point_of(wc.n, wc.phi, wc.dgamma), wc.seed)
-    output: "results/shear/%s.h5" % STATE
+    input: lambda wc: "results/shear/%s/seed~%s.h5md" % (point_of(wc.n, wc.phi, wc.dgamma), wc.seed)
+    output: "results/shear/%s.h5md" % STATE
     log: "logs/dem/%s.log" % STATE
     benchmark: "benchmarks/dem/%s.tsv" % STATE
     wildcard_constraints:
@@ -30,7 +30,7 @@ rule dem:
 # then dem-friction as in rule dem with --eta added.
 rule dem_solvent:
     input: lambda wc: state_of(wc.n, wc.phi, wc.seed, "results/refine", "dg~%s" % wc.dg)
-    output: "results/dem_solvent/n~{n}/phi~{phi}/dg~{dg}/mu~{mu}/zeta~{zeta}/eta~{eta}/seed~{seed}.h5"
+    output: "results/dem_solvent/n~{n}/phi~{phi}/dg~{dg}/mu~{mu}/zeta~{zeta}/eta~{eta}/seed~{seed}.h5md"
     log: "logs/dem_solvent/n~{n}/phi~{phi}/dg~{dg}/mu~{mu}/zeta~{zeta}/eta~{eta}/seed~{seed}.log"
     benchmark: "benchmarks/dem_solvent/n~{n}/phi~{phi}/dg~{dg}/mu~{mu}/zeta~{zeta}/eta~{eta}/seed~{seed}.tsv"
     wildcard_constraints:
@@ -47,8 +47,8 @@ rule dem_solvent:
 # contact and solvent damping until it holds dem.iso.pressure at rest (dem-compress), then its
 # fabric. Not a grid row: it has no steady state, d_gamma or seed of the shear study.
 rule iso:
-    input: lambda wc: "results/fluid/N%s/phi%s_seed%s.h5" % (wc.n, ISO_PHI, wc.seed)
-    output: "results/iso/n~{n}/mu~{mu}/seed~{seed}.h5"
+    input: lambda wc: "results/fluid/N%s/phi%s_seed%s.h5md" % (wc.n, ISO_PHI, wc.seed)
+    output: "results/iso/n~{n}/mu~{mu}/seed~{seed}.h5md"
     log: "logs/iso/n~{n}/mu~{mu}/seed~{seed}.log"
     benchmark: "benchmarks/iso/n~{n}/mu~{mu}/seed~{seed}.tsv"
     wildcard_constraints:
@@ -64,7 +64,7 @@ rule iso:
         " --growth-rate {params.c[growth_rate]} --pressure {params.c[pressure]} {input} -o {output} 2> {log}"
 
 rule iso_fabric:
-    input: "results/iso/n~{n}/mu~{mu}/seed~{seed}.h5"
+    input: "results/iso/n~{n}/mu~{mu}/seed~{seed}.h5md"
     output: "results/analysis/iso/n~{n}/mu~{mu}/seed~{seed}/fabric.json"
     log: "logs/analysis/iso/n~{n}/mu~{mu}/seed~{seed}/fabric.log"
     params: tol=TOL
@@ -79,7 +79,7 @@ rule figure_4:  # Fig. 4 (a-d): threshold mu against phi per damping; surviving 
         iso_fabric=iso_states("fabric"),
         solvent=solvent_states(),
         # force-balance (rules/balance.smk): the steady states' mu_min, and the DEM final states'
-        balance_ss=balance_states(["results/shear/%s/seed~%s.h5" % (point_of(N, p, DEM_DGAMMA), s)
+        balance_ss=balance_states(["results/shear/%s/seed~%s.h5md" % (point_of(N, p, DEM_DGAMMA), s)
                                    for p in DEM_PHIS for s in DEM_SEEDS]),
         balance_dem=balance_states(dem_states()),
     output:
@@ -127,8 +127,8 @@ if MOD:
         raise ValueError("config: dem.modulus.phi %s has no frictionless steady state at N = %s in the grid" % (MOD_PHI, N))
 
 rule dem_step:
-    input: "results/shear/n~{n}/phi~{phi}/dgamma~{dgamma}/mu~0/damping~0/seed~{seed}.h5"
-    output: "results/dem_step/n~{n}/phi~{phi}/dgamma~{dgamma}/seed~{seed}/mu~{fmu}_damping~{fz}_dstep~{dstep}.h5"
+    input: "results/shear/n~{n}/phi~{phi}/dgamma~{dgamma}/mu~0/damping~0/seed~{seed}.h5md"
+    output: "results/dem_step/n~{n}/phi~{phi}/dgamma~{dgamma}/seed~{seed}/mu~{fmu}_damping~{fz}_dstep~{dstep}.h5md"
     log: "logs/dem_step/n~{n}/phi~{phi}/dgamma~{dgamma}/seed~{seed}/mu~{fmu}_damping~{fz}_dstep~{dstep}.log"
     benchmark: "benchmarks/dem/n~{n}/phi~{phi}/dgamma~{dgamma}/seed~{seed}/mu~{fmu}_damping~{fz}_dstep~{dstep}.tsv"
     wildcard_constraints:
@@ -141,7 +141,7 @@ rule dem_step:
 
 rule figure_si7:  # SI Fig. 7: final contact shear stress against Delta gamma, one curve per d_gamma
     input:
-        ["results/dem_step/n~%s/phi~%s/dgamma~%s/seed~%s/mu~%s_damping~%s_dstep~%s.h5" % (N, MOD_PHI, dg, s, MOD_MU, MOD_Z, x)
+        ["results/dem_step/n~%s/phi~%s/dgamma~%s/seed~%s/mu~%s_damping~%s_dstep~%s.h5md" % (N, MOD_PHI, dg, s, MOD_MU, MOD_Z, x)
          for dg in MOD_DGS for x in MOD_STEPS for s in DEM_SEEDS] if MOD else []
     output:
         png=report("results/figures/si_fig7.png", caption="../report/si_fig7.rst", category="Figures"),

@@ -11,8 +11,8 @@ FORCES_FILES = [state_of(N, p, s, FORCES_UNDER[how], "dg~%s" % FORCES_DG)
                 for how in FORCES_PROTOCOLS for p in FORCES_PHIS for s in SEEDS] if FORCES else []
 
 rule contacts:
-    input: "results/refine/%s/dg~{dg}.h5" % STATE
-    output: "results/forces/%s/dg~{dg}.h5" % STATE
+    input: "results/refine/%s/dg~{dg}.h5md" % STATE
+    output: "results/forces/%s/dg~{dg}.h5md" % STATE
     log: "logs/forces/%s/dg~{dg}.log" % STATE
     benchmark: "benchmarks/contacts/%s/dg~{dg}.tsv" % STATE
     params: ftol=lambda wc: AQS_STEPS[wc.dg]["ftol"], tol=TOL
@@ -24,8 +24,8 @@ rule contacts:
         " {input} -o {output} 2> {log}"
 
 rule contacts_rescaled:  # no minimisation: one force evaluation
-    input: "results/refine/%s/dg~{dg}.h5" % STATE
-    output: "results/forces_rescaled/%s/dg~{dg}.h5" % STATE
+    input: "results/refine/%s/dg~{dg}.h5md" % STATE
+    output: "results/forces_rescaled/%s/dg~{dg}.h5md" % STATE
     log: "logs/forces_rescaled/%s/dg~{dg}.log" % STATE
     params: tol=TOL
     resources:

@@ -1,11 +1,11 @@
 # Fig. 3c: LS jamming of the sheared steady states (Methods: the small overlaps removed by
 # shrinking the diameters by the smallest factor that does it, ~1e-9 or less, then LS
 # growth at rate G) at each compression rate of jamming.rates, per seed. Generic over the
-# grid: results/lsjam/<state>/rate~G.h5 for any steady state.
+# grid: results/lsjam/<state>/rate~G.h5md for any steady state.
 
 rule ls_jam:
-    input: "results/shear/%s.h5" % STATE
-    output: "results/lsjam/%s/rate~{rate}.h5" % STATE
+    input: "results/shear/%s.h5md" % STATE
+    output: "results/lsjam/%s/rate~{rate}.h5md" % STATE
     log: "logs/lsjam/%s/rate~{rate}.log" % STATE
     benchmark: "benchmarks/lsjam/%s/rate~{rate}.tsv" % STATE
     resources:

@@ -4,8 +4,8 @@
 # and the cumulative neighbour number Z(r) (gofr's z column) per (phi, dgamma) over seeds.
 
 rule refine:
-    input: "results/shear/%s.h5" % STATE
-    output: "results/refine/%s/dg~{dg}.h5" % STATE
+    input: "results/shear/%s.h5md" % STATE
+    output: "results/refine/%s/dg~{dg}.h5md" % STATE
     log: "logs/refine/%s/dg~{dg}.log" % STATE
     benchmark: "benchmarks/refine/%s/dg~{dg}.tsv" % STATE
     params: s=lambda wc: AQS_STEPS[wc.dg]
@@ -18,7 +18,7 @@ rule refine:
         " --checkpoint-every 0 - -o {output} 2>> {log}"
 
 rule refine_gofr:
-    input: lambda wc: ["results/refine/%s/seed~%s/dg~%s.h5" % (POINT.format(**dict(wc.items())), s, wc.dg) for s in point_seeds(wc)]
+    input: lambda wc: ["results/refine/%s/seed~%s/dg~%s.h5md" % (POINT.format(**dict(wc.items())), s, wc.dg) for s in point_seeds(wc)]
     output: "results/refine/%s/dg~{dg}_gofr.csv" % POINT
     log: "logs/refine/%s/dg~{dg}_gofr.log" % POINT
     params: log_min=REFINE["log_min"] if REFINE else 1e-8

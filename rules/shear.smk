@@ -6,8 +6,8 @@
 FRESH_DGAMMAS = "|".join(sorted(set(GRID.dataframe.dgamma) - set(CONTINUED))).replace(".", r"\.") or "none"
 
 rule shear:
-    input: "results/fluid/N{n}/phi{phi}_seed{seed}.h5"
-    output: "results/shear/%s.h5" % STATE
+    input: "results/fluid/N{n}/phi{phi}_seed{seed}.h5md"
+    output: "results/shear/%s.h5md" % STATE
     log: "logs/shear/%s.log" % STATE
     benchmark: "benchmarks/shear/%s.tsv" % STATE
     wildcard_constraints:
@@ -30,7 +30,7 @@ rule shear:
 # `strain` at the row's dgamma, its snapshots from `snapshot_from` of this run are the row's.
 rule shear_continue:
     input: lambda wc: state_of(wc.n, wc.phi, wc.seed)
-    output: "results/shear/%s.h5" % STATE
+    output: "results/shear/%s.h5md" % STATE
     log: "logs/shear/%s.log" % STATE
     benchmark: "benchmarks/shear/%s.tsv" % STATE
     wildcard_constraints:

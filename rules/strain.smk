@@ -4,8 +4,8 @@
 # then the usual analyses per strain over seeds.
 
 rule strain_series:
-    input: "results/fluid/N{n}/phi{phi}_seed{seed}.h5"
-    output: "results/strain/N{n}/phi{phi}_seed{seed}/series.h5"
+    input: "results/fluid/N{n}/phi{phi}_seed{seed}.h5md"
+    output: "results/strain/N{n}/phi{phi}_seed{seed}/series.h5md"
     log: "logs/strain/N{n}/phi{phi}_seed{seed}_series.log"
     benchmark: "benchmarks/strain/N{n}/phi{phi}_seed{seed}_series.tsv"
     params:
@@ -21,7 +21,7 @@ rule strain_series:
 
 rule strain_frame:
     input: strain_frame_input
-    output: "results/strain/N{n}/phi{phi}_seed{seed}/gamma{gamma}.h5"
+    output: "results/strain/N{n}/phi{phi}_seed{seed}/gamma{gamma}.h5md"
     log: "logs/strain/N{n}/phi{phi}_seed{seed}_gamma{gamma}.log"
     params: frame=lambda wc: 0 if float(wc.gamma) == 0 else strain_frame_index(wc.gamma)
     shell: "sj-convert --frame {params.frame} --format h5md {input} -o {output} 2> {log}"
@@ -65,20 +65,20 @@ rule figure_1:  # Fig. 1 (a-d): g(r) near contact, second peak, P(Z), P(v_f) alo
 # The nearly jammed reference of Figs. 1 and 2 (the paper's thick green lines at 0.639): the
 # LS-jammed packings of rule jammed, analysed like the steady states.
 rule jammed_fabric:
-    input: expand("results/jammed/N{{n}}/seed{seed}.h5", seed=SEEDS)
+    input: expand("results/jammed/N{{n}}/seed{seed}.h5md", seed=SEEDS)
     output: "results/jammed/N{n}/fabric.json"
     log: "logs/jammed/N{n}_fabric.log"
     params: tol=TOL
     shell: "fabric --tol {params.tol} --rattlers table1 --format json {input} -o {output} 2> {log}"
 
 rule jammed_gofr:
-    input: expand("results/jammed/N{{n}}/seed{seed}.h5", seed=SEEDS)
+    input: expand("results/jammed/N{{n}}/seed{seed}.h5md", seed=SEEDS)
     output: "results/jammed/N{n}/gofr.csv"
     log: "logs/jammed/N{n}_gofr.log"
     shell: "gofr --log-bins {input} -o {output} 2> {log}"
 
 rule jammed_freevol:
-    input: expand("results/jammed/N{{n}}/seed{seed}.h5", seed=SEEDS)
+    input: expand("results/jammed/N{{n}}/seed{seed}.h5md", seed=SEEDS)
     output: "results/jammed/N{n}/freevol.csv"
     log: "logs/jammed/N{n}_freevol.log"
     params: max_error=FREEVOL_MAX_ERROR

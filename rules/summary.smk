@@ -14,7 +14,7 @@ rule summary:
         figures=FIGURES,
         eos="results/eos/eos.png",
         paper_config="config/paper.yaml",
-        states=["results/shear/%s.h5" % s for s, mu in zip(GRID.instance_patterns, GRID.dataframe.mu) if mu == "0"],  # AQS runs
+        states=["results/shear/%s.h5md" % s for s, mu in zip(GRID.instance_patterns, GRID.dataframe.mu) if mu == "0"],  # AQS runs
     output:
         md=report("results/summary.md", caption="../report/summary.rst", category="Summary"),
         bench=report("results/benchmarks.csv", caption="../report/benchmarks.rst", category="Summary"),

@@ -194,7 +194,7 @@ def dem_thresholds():
     except ImportError:
         return []
     runs = {}
-    for path in glob.glob(os.path.join(RES, "shear", point(N, "*", DG_CONT, "*", "*"), "seed~*.h5")):
+    for path in glob.glob(os.path.join(RES, "shear", point(N, "*", DG_CONT, "*", "*"), "seed~*.h5md")):
         phi, mu, z = re.search(r"phi~([0-9.]+)/dgamma~[^/]+/mu~([^/]+)/damping~([^/]+)/", path).groups()
         if mu == "0":
             continue
@@ -219,7 +219,7 @@ def gofr_power_law(path):
     rows = []
     for dg in (DGAMMA, DG_CONT):
         for phi in densities(N, dg):
-            files = sorted(glob.glob(os.path.join(RES, "shear", point(N, phi, dg), "seed~*.h5")))
+            files = sorted(glob.glob(os.path.join(RES, "shear", point(N, phi, dg), "seed~*.h5md")))
             if len(files) < 2:
                 continue
             run = subprocess.run([GOFR, "--log-bins", "--find-tol", "--format", "json", "-o", os.devnull] + files,
@@ -241,7 +241,7 @@ def steady_strain(path, window=0.02, levels=(("contact_number_geometric", 0.98),
     import numpy as np
     rows = []
     for phi in densities(N, DGAMMA):
-        files = sorted(glob.glob(os.path.join(RES, "shear", point(N, phi, DGAMMA), "seed~*.h5")))
+        files = sorted(glob.glob(os.path.join(RES, "shear", point(N, phi, DGAMMA), "seed~*.h5md")))
         if not files:
             continue
         row = {"phi": phi, "n": N, "seeds": len(files)}

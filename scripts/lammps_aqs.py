@@ -8,7 +8,7 @@ near zero energy) and ftol is LAMMPS's 2-norm of the global force vector, as in
 aqs-shear. Box flips: `box tilt large` plus an explicit flip without remap when the tilt
 passes lx/2 (what fix deform does).
 
-usage: lammps_aqs.py START.h5 --dgamma DG --steps K --ftol F --out CSV [--lmp /usr/bin/lmp]
+usage: lammps_aqs.py START.h5md --dgamma DG --steps K --ftol F --out CSV [--lmp /usr/bin/lmp]
 Writes one row per step (step 0 is the initial minimisation): strain, energy per particle
 and shear stress before and after minimisation (stress in aqs-shear's sign convention,
 sigma_xz = -pxz), iterations and force evaluations; prints a JSON summary with wall time.
@@ -28,9 +28,9 @@ import numpy as np
 
 def write_start(h5path, data_path):
     with h5py.File(h5path, "r") as f:
-        edges = f["particles/all/box/edges/value"][-1]
-        pos = f["particles/all/position/value"][-1]
-        diam = f["particles/all/diameter"][:]
+        edges = f["particles/trajectory/box/edges/value"][-1]
+        pos = f["particles/trajectory/position/value"][-1]
+        diam = f["particles/trajectory/diameter"][:]
     if not np.allclose(diam, 1.0):
         sys.exit("lammps_aqs.py: only unit diameters are supported")
     h = edges.T  # columns are box vectors

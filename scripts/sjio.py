@@ -1,7 +1,7 @@
 """sjio: read shearjam's particle files (H5MD) from Python.
 
     import sjio
-    s = sjio.State("steady.h5")
+    s = sjio.State("steady.h5md")
     s.n, s.n_frames, s.diameter           # particles, frames, diameters [N]
     fr = s.frame(-1)                      # Frame(step, time, strain, edges [3,3] rows a b c, positions [N,3], velocities)
     atoms = s.atoms(-1)                   # ase.Atoms: cell = box rows, pbc, arrays["radius"]
@@ -19,8 +19,8 @@ Choosing files by what they hold rather than by their position in a list:
     sjio.group_by(paths, "phi")                   # {0.61: [paths...], ...}
 
 Reads files written by 0.1 too (series in /observables, three angular velocity scalars).
-Units are the model's reduced units (sigma, epsilon, tau); the `unit` attributes in the files
-say Angstrom and ps as labels for MD readers (see the README, "Particle files").
+Units are the model's reduced units (sigma, epsilon, tau): each dataset's `reduced_unit`
+attribute names its unit (see the README, "Particle files"); there are no `unit` labels.
 Needs h5py and numpy; ase only for State.atoms.
 """
 import json
@@ -45,7 +45,8 @@ class State:
             if "particles" not in f:
                 raise ValueError("%s: not an H5MD particle file (no /particles)" % self.path)
             groups = list(f["particles"])
-            self._group = "particles/all" if "all" in groups else "particles/" + groups[0]
+            # /particles/trajectory after 0.2.0 (the one group), /particles/all up to 0.2.0
+            self._group = next(("particles/" + g for g in ("trajectory", "all") if g in groups), "particles/" + groups[0])
             g = f[self._group]
             self.n = g["position/value"].shape[-2]
             self.n_frames = g["position/value"].shape[0] if g["position/value"].ndim == 3 else 1
@@ -178,10 +179,10 @@ def _number(x):
 
 
 def path_parameters(path):
-    """key~value parts of a path: 'results/shear/n~64/phi~0.50/seed~1.h5' -> {n: 64, phi: 0.5, seed: 1}.
+    """key~value parts of a path: 'results/shear/n~64/phi~0.50/seed~1.h5md' -> {n: 64, phi: 0.5, seed: 1}.
     Also the older spellings N64, phi0.61, seed1, gamma0.5."""
     p = {}
-    for part in re.split(r"[/_]", re.sub(r"\.(h5|csv|json|xyz)$", "", str(path))):
+    for part in re.split(r"[/_]", re.sub(r"\.(h5md|h5|csv|json|xyz)$", "", str(path))):
         m = re.fullmatch(r"([A-Za-z]+)~(.+)", part) or re.fullmatch(r"(N|phi|seed|gamma)([0-9.eE+-]+)", part)
         if m:
             p[m.group(1).lower()] = _number(m.group(2))
@@ -206,7 +207,7 @@ def _matches(have, want):
 
 def _parameters(path):
     path = str(path)
-    if path.endswith(".h5"):
+    if path.endswith((".h5md", ".h5")):
         try:
             return State(path).parameters()
         except (OSError, ValueError, KeyError):
@@ -217,7 +218,7 @@ def _parameters(path):
 def select(paths, **want):
     """The paths whose parameters match every key=value given (numbers compared with a relative
     tolerance of 1e-6): the path's key~value parts when they name every key asked for, else
-    State.parameters of the file (.h5)."""
+    State.parameters of the file (.h5md or .h5)."""
     out = []
     for p in paths:
         have = path_parameters(p)

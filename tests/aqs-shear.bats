@@ -31,7 +31,7 @@ setup() {
 @test "aqs-shear: the series has one row per step, strain exact, stress and Z recorded" {
   run -0 --separate-stderr t aqs-shear --dgamma 1e-3 --strain 0.2 "$FIX/hs058.h5" -o out.h5 --series s.csv
   [ "$(summary_field "d['work']['steps']")" = 200 ]
-  run -0 h5 out.h5 "o = f['series']; t = o['shear_stress_before/time'][:]; print(len(t), t[-1], f['particles/all/box/shear_strain/value'][-1])"
+  run -0 h5 out.h5 "o = f['series']; t = o['shear_stress_before/time'][:]; print(len(t), t[-1], f['particles/trajectory/box/shear_strain/value'][-1])"
   assert_output "201 0.2 0.2"
   # CSV: header + 201 rows; the residual never exceeds ftol.
   run -0 $PY -c "import numpy as np; d = np.genfromtxt('s.csv', delimiter=',', names=True, skip_header=1); print(len(d), bool((d['residual_force'] <= 1e-10).all()), bool((d['contact_number_geometric'] >= d['contact_number']).all()))"
@@ -61,7 +61,7 @@ setup() {
   run -0 $PY -c "
 import h5py, numpy as np
 a, b = h5py.File('full.h5', 'r'), h5py.File('part.h5', 'r')
-same = np.array_equal(a['particles/all/position/value'][-1], b['particles/all/position/value'][-1])
+same = np.array_equal(a['particles/trajectory/position/value'][-1], b['particles/trajectory/position/value'][-1])
 obs = all(np.array_equal(a['series'][k]['value'][:], b['series'][k]['value'][:]) for k in a['series'])
 print(same, obs)"
   assert_output "True True"
@@ -82,7 +82,7 @@ print(same, obs)"
   run -0 $PY -c "
 import h5py, numpy as np
 a, b = h5py.File('full.h5', 'r'), h5py.File('part.h5', 'r')
-print(np.array_equal(a['particles/all/position/value'][-1], b['particles/all/position/value'][-1]))"
+print(np.array_equal(a['particles/trajectory/position/value'][-1], b['particles/trajectory/position/value'][-1]))"
   assert_output "True"
 }
 
@@ -116,7 +116,7 @@ import numpy as np
 d = np.genfromtxt('s.csv', delimiter=',', names=True, skip_header=1)
 print(np.median(d['evaluations']) < 20, d['evaluations'].mean() < 25, d['contact_number_geometric'].mean() < 0.5)"
   assert_output "True True True"
-  run -0 h5 out.h5 "e = f['particles/all/box/edges/value'][-1]; print(f['particles/all/box/shear_strain/value'][-1], abs(e[2][0]) <= e[0][0] / 2)"
+  run -0 h5 out.h5 "e = f['particles/trajectory/box/edges/value'][-1]; print(f['particles/trajectory/box/shear_strain/value'][-1], abs(e[2][0]) <= e[0][0] / 2)"
   assert_output "2.2 True"
 }
 
@@ -146,8 +146,8 @@ print(np.median(d['evaluations']) < 20, d['evaluations'].mean() < 25, d['contact
   # Positions as they were; each force is the harmonic law at the scaled diameter.
   run -0 h5 r.h5 "
 import h5py
-x = f['particles/all/position/value'][-1]
-with h5py.File('s.h5', 'r') as g: x0 = g['particles/all/position/value'][-1]
+x = f['particles/trajectory/position/value'][-1]
+with h5py.File('s.h5', 'r') as g: x0 = g['particles/trajectory/position/value'][-1]
 c = f['connectivity/contact_data']; s = 1 + 1e-3
 print(bool((x == x0).all()), bool(np.allclose(c['force'][:], (1 - c['distance'][:] / s) / s, rtol=0, atol=1e-15)), bool((c['gap'][:] < 1e-3).all()))"
   assert_output "True True True"
@@ -165,7 +165,7 @@ print(bool((x == x0).all()), bool(np.allclose(c['force'][:], (1 - c['distance'][
 @test "aqs-shear: --until-steady stops at a detected steady state (phi = 0.26), before the strain limit" {
   run -0 --separate-stderr t aqs-shear --until-steady --steady-window 0.05 --dgamma 1e-3 --strain 5 "$FIX/hs026.h5" -o out.h5
   [ "$(summary_field "d['error']['steady_state']['reached']")" = True ]
-  run -0 h5 out.h5 "print(json.loads(f['parameters/provenance'][()])[-1]['result']['state']['stopped'], f['particles/all/box/shear_strain/value'][-1] < 5)"
+  run -0 h5 out.h5 "print(json.loads(f['parameters/provenance'][()])[-1]['result']['state']['stopped'], f['particles/trajectory/box/shear_strain/value'][-1] < 5)"
   assert_output "steady state True"
 }
 

@@ -33,7 +33,7 @@ setup() {
     "summary['work']['verdict'] == 'jammed'"
   run -0 h5 out.h5 "
 p = json.loads(f['parameters/provenance'][()])
-a = f['particles/all']
+a = f['particles/trajectory']
 print([r['tool'] for r in p], 'wall_s' in p[-1]['result'], p[-1]['result']['error']['energy_balance'] < 1e-6)
 print(a['position/value'].shape[0], a['velocity/value'].shape == a['position/value'].shape, 'angular_velocity' in a)
 t = f['series/energy/time'][:]
@@ -69,7 +69,7 @@ print(len(t), t[0], t[-1], f['series/surviving_contacts/value'][0])"
   run -0 --separate-stderr t dem-friction --mu 0 --time 5 "$FIX/jammed066.h5" -o frictionless.h5
   [ "$(summary_field "d['work']['tangential_springs']")" = 0 ]
   [ "$(summary_field "d['work']['rotation']")" = False ]
-  run -0 h5 frictionless.h5 "print('angular_velocity' in f['particles/all'], float(np.abs(f['series/rotational_energy/value'][:]).max()))"
+  run -0 h5 frictionless.h5 "print('angular_velocity' in f['particles/trajectory'], float(np.abs(f['series/rotational_energy/value'][:]).max()))"
   assert_output "False 0.0"
   run -0 --separate-stderr t dem-friction --mu 1 --time 5 "$FIX/jammed066.h5" -o friction.h5
   check --summary "$stderr" "summary['work']['tangential_springs'] > 300"
@@ -172,7 +172,7 @@ lammps_gran.run_lammps(".", timeout=60)
 subprocess.run(["timeout", "60", "dem-friction", "--mu", "0.5", "--compress", "0", "--strain-step", "0", "--dt", str(dt),
                 "--time", str(steps * dt), "--record-every", "0.1", "start.xyz", "-o", "dem.h5"], check=True, stderr=subprocess.DEVNULL)
 lam = np.loadtxt("final.txt", skiprows=9)
-a = h5py.File("dem.h5", "r")["particles/all"]
+a = h5py.File("dem.h5", "r")["particles/trajectory"]
 v = a["velocity/value"][-1]
 w = a["angular_velocity/value"][-1]
 dv = np.abs(v - lam[:, 1:4]).max() / np.abs(lam[:, 1:4]).max()
@@ -219,7 +219,7 @@ for rule in ["lammps", "cap"]:
                     "--sliding", rule, "--compress", "0", "--strain-step", "0", "--dt", str(dt), "--time", str(steps * dt),
                     "--record-every", "0.1", "start.xyz", "-o", rule + ".h5"], check=True, stderr=subprocess.DEVNULL)
     f = h5py.File(rule + ".h5", "r")
-    a, o = f["particles/all"], f["observables"]
+    a, o = f["particles/trajectory"], f["observables"]
     v = a["velocity/value"][-1]
     w = a["angular_velocity/value"][-1]   # one [N][3] element per frame (H5MD 1.1)
     res[rule] = (np.abs(v - lam[:, 1:4]).max() / np.abs(lam[:, 1:4]).max(), np.abs(w - lam[:, 4:7]).max() / np.abs(lam[:, 4:7]).max(),
@@ -236,8 +236,8 @@ EOF
 @test "dem-friction: --strain-step is an alias of --dgamma (one name per concept, as in aqs-shear)" {
   run -0 --separate-stderr t dem-friction --dgamma 1e-3 --time 5 --reproducible "$FIX/jammed066.h5" -o a.h5
   run -0 --separate-stderr t dem-friction --strain-step 1e-3 --time 5 --reproducible "$FIX/jammed066.h5" -o b.h5
-  cmp <(h5 a.h5 "print(f['particles/all/position/value'][-1].tobytes().hex(), f['observables/shear_stress/value'][:].tobytes().hex())") \
-      <(h5 b.h5 "print(f['particles/all/position/value'][-1].tobytes().hex(), f['observables/shear_stress/value'][:].tobytes().hex())")
+  cmp <(h5 a.h5 "print(f['particles/trajectory/position/value'][-1].tobytes().hex(), f['observables/shear_stress/value'][:].tobytes().hex())") \
+      <(h5 b.h5 "print(f['particles/trajectory/position/value'][-1].tobytes().hex(), f['observables/shear_stress/value'][:].tobytes().hex())")
   check --h5 a.h5 "prov[-1]['options']['dgamma'] == '1e-3'" "'strain-step' not in prov[-1]['options']"
   run -0 --separate-stderr t dem-friction --help
   assert_output --partial "(also --strain-step)"

@@ -39,8 +39,8 @@ balance_py() {
   $PY - "$@" <<'PY'
 import h5py, numpy as np, sys
 f = h5py.File(sys.argv[1]); fn_name = sys.argv[2]; ft_name = sys.argv[3] if len(sys.argv) > 3 else ""
-x = f["particles/all/position/value"][-1]; H = f["particles/all/box/edges/value"][-1].T
-dia = f["particles/all/diameter"][:]
+x = f["particles/trajectory/position/value"][-1]; H = f["particles/trajectory/box/edges/value"][-1].T
+dia = f["particles/trajectory/diameter"][:]
 pairs = f["connectivity/contacts"][:]; cd = f["connectivity/contact_data"]
 fn = cd[fn_name][:]
 d = x[pairs[:, 1]] - x[pairs[:, 0]]
@@ -88,8 +88,8 @@ print(len(np.unique(p[f['connectivity/contact_data/force'][:] > 0])))")
     "abs(h5['connectivity/contact_data/balance_normal_force'][:].mean() - 1) < 1e-9" \
     "'force' in h5['connectivity/contact_data']" \
     "(h5['connectivity/contact_data/balance_tangential_force'][:] <= 0.2 * h5['connectivity/contact_data/balance_normal_force'][:] + 1e-9).all()" \
-    "'balance_load' in h5['particles/all'] and 'balance_rattler' in h5['particles/all']" \
-    "h5['particles/all/position/value'].shape[0] == 1"
+    "'balance_load' in h5['particles/trajectory'] and 'balance_rattler' in h5['particles/trajectory']" \
+    "h5['particles/trajectory/position/value'].shape[0] == 1"
   # Extended XYZ keeps the per-sphere part.
   run -0 --separate-stderr t force-balance --mu 0.2 "$D/jammed.h5" -o forces.xyz
   head -n 2 forces.xyz | tail -n 1 | grep -q "balance_load:R:1"

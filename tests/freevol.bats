@@ -32,7 +32,7 @@ setup() {
   $PY - <<'PY'
 import h5py, numpy as np
 f = h5py.File("out.h5")
-v = f["particles/all/free_volume/value"][-1]; s = f["particles/all/free_surface/value"][-1]
+v = f["particles/trajectory/free_volume/value"][-1]; s = f["particles/trajectory/free_surface/value"][-1]
 assert v.shape == (256,) and np.all(v > 0) and np.all(np.isfinite(v)), v
 assert np.all(s > 0)
 # a cavity's surface to volume ratio is at least that of a ball of the same volume
@@ -48,7 +48,7 @@ PY
   [ "$(summary_field "d['work']['particles']")" = 11 ]
   $PY -c "
 import h5py, numpy as np
-v = h5py.File('sel.h5')['particles/all/free_volume/value'][-1]
+v = h5py.File('sel.h5')['particles/trajectory/free_volume/value'][-1]
 assert np.isfinite(v[:10]).all() and np.isfinite(v[20]) and np.isnan(v[10:20]).all() and np.isnan(v[21:]).all()"
 }
 
@@ -73,15 +73,15 @@ import h5py, numpy as np, sys, shutil
 for name, shift in (("tilt.h5", 0.0), ("flip.h5", -1.0)):
     shutil.copy(sys.argv[1], name)
     f = h5py.File(name, "r+")
-    e = f["particles/all/box/edges/value"]
-    x = f["particles/all/position/value"]
+    e = f["particles/trajectory/box/edges/value"]
+    x = f["particles/trajectory/position/value"]
     E = e[-1].copy(); L = E[0, 0]
     s = x[-1] @ np.linalg.inv(E)          # fractional coordinates (rows are box vectors)
     E[2, 0] = 0.31 * L                    # shear the cell: tilt xz = 0.31 lx
     pos = s @ E
     E[2, 0] += shift * L                  # the same lattice, flipped
     e[-1] = E; x[-1] = pos
-    f["particles/all/box/shear_strain/value"][-1] = 0.31 * L / E[2, 2]  # strain kept across the flip
+    f["particles/trajectory/box/shear_strain/value"][-1] = 0.31 * L / E[2, 2]  # strain kept across the flip
     f.close()
 PY
   # The affine shear brings some pairs closer: freevol shrinks the exclusion diameter.
@@ -89,8 +89,8 @@ PY
   run -0 --separate-stderr t freevol flip.h5 -o flip.out.h5
   $PY -c "
 import h5py, numpy as np
-a = h5py.File('tilt.out.h5')['particles/all/free_volume/value'][-1]
-b = h5py.File('flip.out.h5')['particles/all/free_volume/value'][-1]
+a = h5py.File('tilt.out.h5')['particles/trajectory/free_volume/value'][-1]
+b = h5py.File('flip.out.h5')['particles/trajectory/free_volume/value'][-1]
 fin = np.isfinite(a)
 assert (fin == np.isfinite(b)).all() and fin.sum() > 200
 assert np.allclose(a[fin], b[fin], rtol=1e-9, atol=0), np.abs(a[fin] / b[fin] - 1).max()"
@@ -114,7 +114,7 @@ assert np.allclose(a[fin], b[fin], rtol=1e-9, atol=0), np.abs(a[fin] / b[fin] - 
   [ "$(summary_field "d['work']['open']")" = 64 ]
   $PY -c "
 import h5py, numpy as np
-v = h5py.File('dilute.out.h5')['particles/all/free_volume/value'][-1]
+v = h5py.File('dilute.out.h5')['particles/trajectory/free_volume/value'][-1]
 assert np.isinf(v).all()"
 }
 
@@ -193,7 +193,7 @@ refused_summary_field() { printf '%s\n' "$stderr" | tail -n 2 | head -n 1 | $PY 
   $PY - <<'PY'
 import h5py, numpy as np
 f = h5py.File("fv.h5")
-v = f["particles/all/free_volume/value"][-1]; s = f["particles/all/free_surface/value"][-1]
+v = f["particles/trajectory/free_volume/value"][-1]; s = f["particles/trajectory/free_surface/value"][-1]
 closed = np.isfinite(v)
 assert closed.sum() > 200 and (v[closed] > 0).all() and (s[closed] > 0).all(), (closed.sum(), s[closed].min())
 PY

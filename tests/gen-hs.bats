@@ -8,7 +8,7 @@ min_ratio_py() {
   $PY - "$1" <<'PY'
 import h5py, numpy as np, sys
 f = h5py.File(sys.argv[1])
-x = f["particles/all/position/value"][-1]; H = f["particles/all/box/edges/value"][-1].T
+x = f["particles/trajectory/position/value"][-1]; H = f["particles/trajectory/box/edges/value"][-1].T
 s = x @ np.linalg.inv(H).T
 d = s[:, None, :] - s[None, :, :]
 d -= np.round(d)
@@ -73,8 +73,8 @@ PY
   run -0 $PY -c "
 import h5py, numpy as np
 a, b = h5py.File('dense.h5'), h5py.File('dilute.h5')
-xa, xb = a['particles/all/position/value'][-1], b['particles/all/position/value'][-1]
-ea, eb = a['particles/all/box/edges/value'][-1], b['particles/all/box/edges/value'][-1]
+xa, xb = a['particles/trajectory/position/value'][-1], b['particles/trajectory/position/value'][-1]
+ea, eb = a['particles/trajectory/box/edges/value'][-1], b['particles/trajectory/box/edges/value'][-1]
 s = (0.50 / 0.26) ** (1 / 3)
 print(np.allclose(xb, xa * s, rtol=1e-14, atol=1e-13), np.allclose(eb, ea * s, rtol=1e-14))"
   assert_output "True True"

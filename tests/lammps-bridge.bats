@@ -41,7 +41,7 @@ EOF
   box=$output
   # LAMMPS's box is ours: lx ly lz and the tilts as lengths.
   run -0 h5 "$W/moving.h5" "
-b = f['particles/all/box/edges/value'][-1]
+b = f['particles/trajectory/box/edges/value'][-1]
 got = [float(x) for x in '''$box'''.split()[1:]]
 want = [b[0,0], b[1,1], b[2,2], b[1,0], b[2,0], b[2,1]]
 assert np.allclose(got[:6], want, rtol=0, atol=1e-14), (got, want)
@@ -53,7 +53,7 @@ print('ok')"
     run -0 $PY - "$W/moving.h5" "$back.h5" "$back" <<'PY'
 import sys, h5py, numpy as np
 a, b, name = h5py.File(sys.argv[1]), h5py.File(sys.argv[2]), sys.argv[3]
-pa, pb = a["particles/all"], b["particles/all"]
+pa, pb = a["particles/trajectory"], b["particles/trajectory"]
 ea, eb = pa["box/edges/value"][-1], pb["box/edges/value"][-1]
 assert np.allclose(ea, eb, rtol=0, atol=1e-14), (ea, eb)
 # positions equal modulo the lattice (both wrapped, maybe into different images at a face)
@@ -95,9 +95,9 @@ EOF
   run -0 --separate-stderr sj-convert atomic.data -o atomic.h5
   [[ $stderr == *"warning: no diameters in atomic.data (atom_style atomic): every diameter taken as 1"* ]] || { echo "$stderr"; false; }
   run -0 h5 atomic.h5 "
-e = f['particles/all/box/edges/value'][-1]
+e = f['particles/trajectory/box/edges/value'][-1]
 a = (4 / 1.2) ** (1 / 3)                              # fcc lattice constant at density 1.2
-print(len(f['particles/all/diameter']), np.allclose(e, [[3*a,0,0],[0.5*a,3*a,0],[0.25*a,0,3*a]], atol=1e-12), set(f['particles/all/diameter'][:]))"
+print(len(f['particles/trajectory/diameter']), np.allclose(e, [[3*a,0,0],[0.5*a,3*a,0],[0.25*a,0,3*a]], atol=1e-12), set(f['particles/trajectory/diameter'][:]))"
   assert_output "108 True {1.0}"
 }
 

@@ -16,8 +16,8 @@ min_ratio_py() {
   $PY - "$1" <<'PY'
 import h5py, numpy as np, sys
 f = h5py.File(sys.argv[1])
-x = f["particles/all/position/value"][-1]; H = f["particles/all/box/edges/value"][-1].T
-dia = f["particles/all/diameter"][:]
+x = f["particles/trajectory/position/value"][-1]; H = f["particles/trajectory/box/edges/value"][-1].T
+dia = f["particles/trajectory/diameter"][:]
 s = x @ np.linalg.inv(H).T
 d = s[:, None, :] - s[None, :, :]
 d -= np.round(d)
@@ -48,7 +48,7 @@ PY
 import h5py, numpy as np
 f = h5py.File('jammed.h5')
 gap = f['connectivity/contact_data/gap'][:]; pairs = f['connectivity/contacts'][:]
-dia = f['particles/all/diameter'][:]
+dia = f['particles/trajectory/diameter'][:]
 print(len(gap) == len(pairs) > 256, gap.min() >= 0, gap.max() < 1e-9 * dia.mean() * (1 + 1e-6),
       np.ptp(dia) == 0, 'reduced_pressure' in f['series'])"
   assert_output "True True True True True"
@@ -68,7 +68,7 @@ print(len(gap) == len(pairs) > 256, gap.min() >= 0, gap.max() < 1e-9 * dia.mean(
   # Inflate the diameters by 2e-9: every near contact now overlaps, as in an AQS state.
   $PY -c "
 import h5py
-f = h5py.File('j.h5', 'r+'); f['particles/all/diameter'][:] *= 1 + 2e-9"
+f = h5py.File('j.h5', 'r+'); f['particles/trajectory/diameter'][:] *= 1 + 2e-9"
   run -65 --separate-stderr t ls-compress --rate 0.1 j.h5 -o no.h5
   assert_one_line_error ls-compress "overlap"
   assert_no_output no.h5
@@ -102,7 +102,7 @@ PY
   run -0 summary_field '0.58 < d["work"]["phi"] < 0.655 and d["work"]["stop_reason"] == "pressure"'
   assert_output True
   run -0 $PY -c "
-import h5py; e = h5py.File('tj.h5')['particles/all/box/edges/value'][-1]
+import h5py; e = h5py.File('tj.h5')['particles/trajectory/box/edges/value'][-1]
 print(abs(e[2][0] - 0.4 * e[0][0]) < 1e-12 * e[0][0])"
   assert_output True
   r=$(min_ratio_py tj.h5)
@@ -116,8 +116,8 @@ print(abs(e[2][0] - 0.4 * e[0][0]) < 1e-12 * e[0][0])"
   assert_output True
   run -0 $PY -c "
 import h5py, numpy as np
-f = h5py.File('md.h5'); v = f['particles/all/velocity/value'][-1]
-print(abs((v ** 2).sum(1).mean() - 1) < 1e-9, np.allclose(f['particles/all/diameter'][:], 1, rtol=1e-14))"
+f = h5py.File('md.h5'); v = f['particles/trajectory/velocity/value'][-1]
+print(abs((v ** 2).sum(1).mean() - 1) < 1e-9, np.allclose(f['particles/trajectory/diameter'][:], 1, rtol=1e-14))"
   assert_output "True True"
 }
 

@@ -5,7 +5,7 @@
 # description states; a conflict is one line naming both tools.
 
 bats_require_minimum_version 1.5.0
-setup() { load helpers; }
+setup() { load helpers; cd "$BATS_TEST_TMPDIR"; }   # files the tests write stay out of the work tree
 
 # fake_tool NAME LINE...: an executable in $BATS_TEST_TMPDIR/bin whose --help has these option lines.
 fake_tool() {
@@ -72,7 +72,7 @@ fake_tool() {
   run -0 --separate-stderr gen-hs -n 16 --phi 0.3 --compress-method mc --equil-sweeps 10 --sweeps 0 --seed 1 -o new.h5
   [[ $stderr != *deprecated* ]]
   # The same state either way.
-  run -0 $PY -c "import h5py, numpy as np; a, b = h5py.File('old.h5'), h5py.File('new.h5'); print(np.array_equal(a['particles/all/position/value'][...], b['particles/all/position/value'][...]))"
+  run -0 $PY -c "import h5py, numpy as np; a, b = h5py.File('old.h5'), h5py.File('new.h5'); print(np.array_equal(a['particles/trajectory/position/value'][...], b['particles/trajectory/position/value'][...]))"
   assert_output True
   run -0 --separate-stderr aqs-shear --record-every 2 --strain 2e-3 --dgamma 1e-3 old.h5 -o a.h5
   [[ $stderr == "aqs-shear: warning: --record-every is deprecated: use --record-every-steps"* ]] || { echo "$stderr"; false; }

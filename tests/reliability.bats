@@ -146,7 +146,7 @@ setup() {
       continue
     fi
     (( status == 0 )) || { echo "$cmd: exit $status: $stderr"; return 1; }
-    check --h5 out.h5 "len(h5['particles/all/diameter']) == 64"
+    check --h5 out.h5 "len(h5['particles/trajectory/diameter']) == 64"
     rm -f out.h5
   done
   # --info describes it, and says it is unfinished (stdout and a warning naming the file).
@@ -182,7 +182,7 @@ lattice() { echo "Lattice=\"$1 0 0 0 $2 0 0 0 $3\" Properties=species:S:1:pos:R:
 import sys, h5py, numpy as np
 path, d1, id1 = sys.argv[1], [float(x) for x in sys.argv[2].split(",")], [int(x) for x in sys.argv[3].split(",")]
 with h5py.File(path, "w") as f:
-    a = f.create_group("particles/all")
+    a = f.create_group("particles/trajectory")
     x = np.array([[1, 1, 1], [3, 3, 3], [1, 3, 1]], float)
     for name, value in [("position", np.stack([x, x + 0.1])), ("diameter", np.array([[1, 1, 1.2], d1])),
                         ("id", np.array([[0, 1, 2], id1]))]:
@@ -205,7 +205,7 @@ PYEOF
   done
   two_frames ids.h5 1,1,1.2 0,1,-1
   run -65 --separate-stderr t fabric --tol 1e-5 ids.h5
-  assert_one_line_error fabric "ids.h5: frame 1 has other particles (/particles/all/id) than frame 0"
+  assert_one_line_error fabric "ids.h5: frame 1 has other particles (/particles/trajectory/id) than frame 0"
 }
 
 @test "issue 12.6: unwrapped coordinates 128 box lengths out give the same answer as wrapped ones" {

@@ -24,7 +24,7 @@ setup() { load helpers; cd "$BATS_TEST_TMPDIR"; export PYTHONPATH="$REPO/scripts
 import sys, h5py, numpy as np, sjio
 path = sys.argv[1]
 s, f = sjio.State(path), h5py.File(path, "r")
-g = f["particles/all"]
+g = f["particles/trajectory"]
 assert (s.n, s.n_frames) == (40, 3) and np.array_equal(s.diameter, g["diameter"][:])
 for k in range(s.n_frames):
     fr = s.frame(k)
@@ -61,10 +61,10 @@ with h5py.File(sys.argv[1], "r+") as f:          # mark the aqs-shear record as 
 assert sjio.State(sys.argv[1]).state == {"complete": False, "recorded_by": "aqs-shear", "stopped": "checkpoint"}
 new, old = sjio.State(sys.argv[2]), sjio.State(sys.argv[3])
 w = new.per_particle("angular_velocity")
-assert w.shape == (40, 3) and np.array_equal(w, h5py.File(sys.argv[2])["particles/all/angular_velocity/value"][-1])
+assert w.shape == (40, 3) and np.array_equal(w, h5py.File(sys.argv[2])["particles/trajectory/angular_velocity/value"][-1])
 w0 = old.per_particle("angular_velocity")         # three scalars in 0.1
 f0 = h5py.File(sys.argv[3])
-assert np.array_equal(w0[:, 2], f0["particles/all/angular_velocity_z/value"][-1])
+assert np.array_equal(w0[:, 2], f0["particles/all/angular_velocity_z/value"][-1])   # 0.1: /particles/all
 t, v = old.series("energy")[1:]                  # 0.1: series in /observables
 assert np.array_equal(v, f0["observables/energy/value"][:]) and len(v) == 11
 assert new.parameters()["mu"] == 0.5 and new.state["recorded_by"] == "aqs-shear"   # the chain's last state

@@ -50,14 +50,14 @@ setup() {
   assert_jobs shear_continue 85   # 9 densities x 5 seeds at N = 2000, and 4 x 5 at N = 500 and 1000 (percolation.continued)
   assert_jobs dem 225             # 5 densities x 5 mu x 3 dampings x 3 seeds
   # A DEM run starts from the continued state, which starts from the 5e-5 steady state.
-  local dem=results/shear/n~2000/phi~0.58/dgamma~1e-5/mu~10/damping~3/seed~2.h5
+  local dem=results/shear/n~2000/phi~0.58/dgamma~1e-5/mu~10/damping~3/seed~2.h5md
   run -0 /usr/bin/snakemake -n -p --configfile config/reference.yaml -- "$dem"
   assert_output --partial "rule shear_continue:"
   assert_output --regexp "aqs-shear --dgamma 1e-5 --strain 0.2 .*--snapshot-every 0.02 --snapshot-from 0.1"
-  assert_output --partial "sj-convert --frame -1 --format h5md results/shear/n~2000/phi~0.58/dgamma~5e-5/mu~0/damping~0/seed~2.h5"
-  assert_output --partial "sj-convert --frame -1 --format h5md results/shear/n~2000/phi~0.58/dgamma~1e-5/mu~0/damping~0/seed~2.h5"
+  assert_output --partial "sj-convert --frame -1 --format h5md results/shear/n~2000/phi~0.58/dgamma~5e-5/mu~0/damping~0/seed~2.h5md"
+  assert_output --partial "sj-convert --frame -1 --format h5md results/shear/n~2000/phi~0.58/dgamma~1e-5/mu~0/damping~0/seed~2.h5md"
   # The continued step is never sheared from the fluid (rule shear does not take it).
-  run -0 /usr/bin/snakemake -n -p --configfile config/reference.yaml -- results/shear/n~2000/phi~0.45/dgamma~1e-5/mu~0/damping~0/seed~1.h5
+  run -0 /usr/bin/snakemake -n -p --configfile config/reference.yaml -- results/shear/n~2000/phi~0.45/dgamma~1e-5/mu~0/damping~0/seed~1.h5md
   assert_jobs shear_continue 1
   assert_jobs shear 1             # only the 5e-5 state it continues
   # Fig. 3d at the continued step: every size's states at percolation.continued.phi, continued.
@@ -202,7 +202,7 @@ print('ok')"
   refute_output --partial "shear"
   refute_output --partial "jammed"
   # The LS route: phi = 0.61 > ls_above needs the jammed 0.45 fluid of the same seed.
-  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/fluid/N64/phi0.61_seed1.h5
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/fluid/N64/phi0.61_seed1.h5md
   assert_jobs fluid 2
   assert_jobs jammed 1
   # Table I needs the sheared states and fabric, not g(r), percolation or the EOS.
@@ -310,14 +310,14 @@ assert all(int(r['configurations']) == 6 for r in rows), rows   # 2 seeds x 3 sn
 assert all(0 <= float(r['Z']) < 12 and float(r['paper_Z']) > 0 for r in rows), rows
 # The quoted error is the larger of the pooled and the between-seed standard errors.
 assert all(r['seeds'] == '2' and float(r['Z_err']) == max(float(r['Z_err_pooled']), float(r['Z_err_seeds'])) for r in rows), rows
-f = h5py.File('results/shear/n~64/phi~0.50/dgamma~1e-3/mu~0/damping~0/seed~1.h5', 'r')
-assert abs(f['particles/all/box/shear_strain/value'][-1] - 0.2) < 1e-12
+f = h5py.File('results/shear/n~64/phi~0.50/dgamma~1e-3/mu~0/damping~0/seed~1.h5md', 'r')
+assert abs(f['particles/trajectory/box/shear_strain/value'][-1] - 0.2) < 1e-12
 assert len(f['series/shear_stress_before/value']) == 201
 # The LS route: a jammed packing (unit mean diameter) decompressed to exactly 0.61.
-j = h5py.File('results/jammed/N64/seed1.h5', 'r')
+j = h5py.File('results/jammed/N64/seed1.h5md', 'r')
 assert 0.60 < j['series/phi/value'][-1] < 0.66
 import json, subprocess
-phi = json.loads(subprocess.run(['bin/sj-convert', '--info', 'results/fluid/N64/phi0.61_seed1.h5'], capture_output=True, text=True).stdout)['phi']
+phi = json.loads(subprocess.run(['bin/sj-convert', '--info', 'results/fluid/N64/phi0.61_seed1.h5md'], capture_output=True, text=True).stdout)['phi']
 assert abs(phi - 0.61) < 1e-9, phi
 # The grid table: every point once, the extra point of config/test-points.tsv sheared at its own step.
 g = list(csv.DictReader(open('results/grid.csv')))
@@ -327,7 +327,7 @@ assert [r['configurations'] for r in g if r['dgamma'] == '2e-3'] == ['3'], g   #
 # The DEM rows (dem: 0.50, 0.61 x mu 1 x damping 0, 3, one seed): one final state each.
 assert sorted(k[1:] for k in keys if k[3] != '0') == [(p, '1e-3', '1', z) for p in ['0.50', '0.61'] for z in ['0', '3']], keys
 assert all(r['configurations'] == '1' for r in g if r['mu'] != '0'), g
-e = h5py.File('results/shear/n~64/phi~0.50/dgamma~2e-3/mu~0/damping~0/seed~1.h5', 'r')
+e = h5py.File('results/shear/n~64/phi~0.50/dgamma~2e-3/mu~0/damping~0/seed~1.h5md', 'r')
 assert len(e['series/shear_stress_before/value']) == 101   # 0.2 / 2e-3 steps + the start
 # Fig. 4: one row per (phi, damping, mu); the dilute state loses its contacts under friction
 # (the paper: no frictional jamming below ~0.55), and no run gains contacts it did not have.
@@ -359,7 +359,7 @@ for r in b:
     if r['state'] == 'steady' and r['balance_verdict'] == 'feasible':   # DEM rows: one test at mu, no bracket
         lo, hi = float(r['mu_min_lo']), float(r['mu_min_hi'])
         assert 0 <= lo <= hi and (hi - lo) / hi <= 1 - math.cos(math.pi / 8) + 0.06, r
-fb = h5py.File('results/balance/shear/n~64/phi~0.61/dgamma~1e-3/mu~0/damping~0/seed~1.h5', 'r')
+fb = h5py.File('results/balance/shear/n~64/phi~0.61/dgamma~1e-3/mu~0/damping~0/seed~1.h5md', 'r')
 rec = [r for r in json.loads(fb['parameters/provenance'][()]) if r.get('tool') == 'force-balance'][-1]
 assert rec['options']['contacts-from'] == 'geometric' and rec['options']['tol'] == '1e-05', rec['options']
 # Fig. 4 (d) ISO: the mu = 10 packing of dem.iso, jammed below random close packing.
@@ -374,11 +374,11 @@ sv = list(csv.DictReader(open('results/fig4_solvent.csv')))
 assert [(r['phi'], r['dgamma'], r['mu'], r['zeta_n'], r['eta'], r['seeds']) for r in sv] == \
     [(p, '1e-5', '1', '3', '3', '1') for p in ['0.50', '0.61']], sv
 assert all(float(r['z_initial']) > 0 and 0 <= float(r['z_final']) < 12 for r in sv), sv
-so = h5py.File('results/dem_solvent/n~64/phi~0.61/dg~1e-5/mu~1/zeta~3/eta~3/seed~1.h5', 'r')
+so = h5py.File('results/dem_solvent/n~64/phi~0.61/dg~1e-5/mu~1/zeta~3/eta~3/seed~1.h5md', 'r')
 rec = [r for r in json.loads(so['parameters/provenance'][()]) if r.get('tool') == 'dem-friction'][-1]
 assert rec['options']['eta'] == '3' and rec['options']['zeta-n'] == '3' and rec['options']['mu'] == '1', rec['options']
 assert any(r.get('tool') == 'aqs-shear' and r['options'].get('dgamma') == '1e-5' for r in json.loads(so['parameters/provenance'][()]))
-dem = h5py.File('results/shear/n~64/phi~0.61/dgamma~1e-3/mu~1/damping~3/seed~1.h5', 'r')
+dem = h5py.File('results/shear/n~64/phi~0.61/dgamma~1e-3/mu~1/damping~3/seed~1.h5md', 'r')
 rec = [r for r in json.loads(dem['parameters/provenance'][()]) if r.get('tool') == 'dem-friction'][-1]
 assert rec['options']['mu'] == '1' and rec['options']['zeta-n'] == '3', rec['options']
 assert rec['result']['work']['verdict'] in ('jammed', 'unjammed') and rec['result']['error']['energy_balance'] < 1e-2, rec
@@ -388,11 +388,11 @@ assert [(r['rate'], r['phi']) for r in c] == [(a, b) for a in ['0.1', '0.01'] fo
 assert all(float(r['phi']) - 1e-6 <= float(r['phi_jammed']) < 0.66 and r['configurations'] == '2' for r in c), c
 # Fig. 1 frames: strain 0 is the initial state, the others the series' snapshots.
 for g in ['0.05', '0.1']:
-    s = h5py.File('results/strain/N64/phi0.50_seed1/gamma%s.h5' % g, 'r')
-    assert abs(s['particles/all/box/shear_strain/value'][-1] - float(g)) < 1e-9, g
+    s = h5py.File('results/strain/N64/phi0.50_seed1/gamma%s.h5md' % g, 'r')
+    assert abs(s['particles/trajectory/box/shear_strain/value'][-1] - float(g)) < 1e-9, g
 # SI Fig. 2: refined states went the requested extra strain; Z(r) is monotone.
-r = h5py.File('results/refine/n~64/phi~0.50/dgamma~1e-3/mu~0/damping~0/seed~1/dg~1e-5.h5', 'r')
-assert abs(r['particles/all/box/shear_strain/value'][-1] - 0.2 - 1e-4) < 1e-9
+r = h5py.File('results/refine/n~64/phi~0.50/dgamma~1e-3/mu~0/damping~0/seed~1/dg~1e-5.h5md', 'r')
+assert abs(r['particles/trajectory/box/shear_strain/value'][-1] - 0.2 - 1e-4) < 1e-9
 z = [float(x['z']) for x in csv.DictReader(l for l in open('results/refine/n~64/phi~0.50/dgamma~1e-3/mu~0/damping~0/dg~1e-5_gofr.csv') if l[0] != '#') if x['kind'] == 'log']
 assert z == sorted(z) and z[-1] > 0, z
 # Table I stays at initial_states.n; Fig. 3d and SI Fig. 6 have one curve per percolation size.
@@ -403,7 +403,7 @@ for name, rule in [('fig3d', 'z6'), ('si_fig6', 'stable4')]:
     assert all(r['rule'] == rule and r['configurations'] == '6' and 0 <= float(r['probability']) <= 1 for r in p), p
 # Fig. 3b: refined at forces.dgamma, contact forces all positive at 0.61, P(f/<f>) normalised.
 import numpy as np
-c = h5py.File('results/forces/n~64/phi~0.61/dgamma~1e-3/mu~0/damping~0/seed~1/dg~1e-5.h5', 'r')
+c = h5py.File('results/forces/n~64/phi~0.61/dgamma~1e-3/mu~0/damping~0/seed~1/dg~1e-5.h5md', 'r')
 f = c['connectivity/contact_data/force'][...]
 assert len(f) > 0 and (f > 0).all() and len(c['connectivity/contacts']) == len(f), f
 h = list(csv.DictReader(open('results/fig3b.csv')))
@@ -445,13 +445,13 @@ print('ok')"
   refute_output --partial "fluid"
   refute_output --partial "shear"
   # Touching a file is no change (Snakemake 7.21 compares checksums): nothing to do.
-  sleep 1; touch results/fluid/N64/phi0.61_seed2.h5
+  sleep 1; touch results/fluid/N64/phi0.61_seed2.h5md
   run -0 /usr/bin/snakemake -n -q --configfile config/test.yaml
   assert_output --partial "Nothing to be done"
   # Change one initial state (a rewrite adds a provenance record): only its descendants are
   # rebuilt (0.61 seed 2: neither in Fig. 1 nor in SI Fig. 2).
-  bin/sj-convert --format h5md results/fluid/N64/phi0.61_seed2.h5 -o new.h5 2>/dev/null
-  mv new.h5 results/fluid/N64/phi0.61_seed2.h5
+  bin/sj-convert --format h5md results/fluid/N64/phi0.61_seed2.h5md -o new.h5md 2>/dev/null
+  mv new.h5md results/fluid/N64/phi0.61_seed2.h5md
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml
   assert_jobs shear 1
   assert_jobs ls_jam 2

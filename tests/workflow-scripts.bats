@@ -8,17 +8,17 @@ load helpers
   run -0 $PY - <<'PY'
 import sys; sys.path.insert(0, "scripts")
 import sjio
-p = sjio.path_parameters("results/shear/n~2000/phi~0.627/dgamma~2.5e-5/mu~0.01/damping~30/seed~12/rate~0.1.h5")
+p = sjio.path_parameters("results/shear/n~2000/phi~0.627/dgamma~2.5e-5/mu~0.01/damping~30/seed~12/rate~0.1.h5md")
 assert p == dict(n=2000, phi=0.627, dgamma=2.5e-5, mu=0.01, damping=30, seed=12, rate=0.1), p
-p = sjio.path_parameters("results/dem_step/n~64/phi~0.61/dgamma~1e-3/seed~1/mu~1_damping~3_dstep~1e-5.h5")
+p = sjio.path_parameters("results/dem_step/n~64/phi~0.61/dgamma~1e-3/seed~1/mu~1_damping~3_dstep~1e-5.h5md")
 assert (p["mu"], p["damping"], p["dstep"]) == (1, 3, 1e-5), p
 # DEM runs listed in any order: select() by (phi, mu, damping) as the config spells them.
-paths = ["results/shear/n~64/phi~%s/dgamma~1e-3/mu~%s/damping~%s/seed~%d.h5" % (phi, mu, z, s)
+paths = ["results/shear/n~64/phi~%s/dgamma~1e-3/mu~%s/damping~%s/seed~%d.h5md" % (phi, mu, z, s)
          for phi in ["0.50", "0.61"] for mu in ["0.1", "1", "10"] for z in ["0", "3"] for s in (1, 2)]
 for order in (paths, paths[::-1], sorted(paths)):
     got = sjio.select(order, phi="0.50", mu="1", damping="3")
-    assert sorted(got) == ["results/shear/n~64/phi~0.50/dgamma~1e-3/mu~1/damping~3/seed~%d.h5" % s for s in (1, 2)], got
-    assert sjio.select(order, phi="0.61", mu="0.1", damping="0", seed=2) == ["results/shear/n~64/phi~0.61/dgamma~1e-3/mu~0.1/damping~0/seed~2.h5"]
+    assert sorted(got) == ["results/shear/n~64/phi~0.50/dgamma~1e-3/mu~1/damping~3/seed~%d.h5md" % s for s in (1, 2)], got
+    assert sjio.select(order, phi="0.61", mu="0.1", damping="0", seed=2) == ["results/shear/n~64/phi~0.61/dgamma~1e-3/mu~0.1/damping~0/seed~2.h5md"]
 print("ok")
 PY
   assert_output "ok"
@@ -158,10 +158,10 @@ JSON
   done; done
   # Two steady states at 0.60 for the g(r) power law: its row must be gofr's own fit on them.
   d=res/shear/n~2000/phi~0.60/dgamma~5e-5/mu~0/damping~0; mkdir -p $d
-  gen-hs -n 128 --phi 0.58 --equil-sweeps 50 --sweeps 10 --seed 3 --reproducible -o fluid.h5 2>/dev/null
-  aqs-shear --dgamma 1e-3 --strain 0.4 --snapshot-every 0.1 --snapshot-from 0.2 fluid.h5 -o $d/seed~1.h5 2>/dev/null
-  aqs-shear --dgamma 1e-3 --strain 0.5 --snapshot-every 0.1 --snapshot-from 0.2 fluid.h5 -o $d/seed~2.h5 2>/dev/null
-  gofr --log-bins --find-tol --format json -o /dev/null $d/seed~1.h5 $d/seed~2.h5 2> gofr.err
+  gen-hs -n 128 --phi 0.58 --equil-sweeps 50 --sweeps 10 --seed 3 --reproducible -o fluid.h5md 2>/dev/null
+  aqs-shear --dgamma 1e-3 --strain 0.4 --snapshot-every 0.1 --snapshot-from 0.2 fluid.h5md -o $d/seed~1.h5md 2>/dev/null
+  aqs-shear --dgamma 1e-3 --strain 0.5 --snapshot-every 0.1 --snapshot-from 0.2 fluid.h5md -o $d/seed~2.h5md 2>/dev/null
+  gofr --log-bins --find-tol --format json -o /dev/null $d/seed~1.h5md $d/seed~2.h5md 2> gofr.err
   run -0 $PY "$REPO/scripts/collect_reference.py" res out
   run -0 $PY - <<'PY'
 import csv, json
@@ -306,7 +306,7 @@ rng = np.random.default_rng(7)
 for seed in range(1, 5):
     d = 'n~64/phi~0.58/dgamma~1e-3/mu~0/damping~0'
     os.makedirs(d, exist_ok=True)
-    with h5py.File('%s/seed~%d.h5' % (d, seed), 'w') as f:
+    with h5py.File('%s/seed~%d.h5md' % (d, seed), 'w') as f:
         prov = [{'tool': 'aqs-shear', 'options': {'snapshot-from': '0.5', 'dgamma': '1e-3'}, 'result': {'work': {'n': 64}}}]
         f['parameters/provenance'] = json.dumps(prov)
         n = 20500
@@ -319,9 +319,9 @@ for seed in range(1, 5):
             f['series/%s/value' % q] = x + (3.0 if q == 'shear_stress_before' else 0.0)
 print('ok')"
   assert_output "ok"
-  echo broken > n~64/phi~0.58/dgamma~1e-3/mu~0/damping~0/seed~9.h5
-  run -0 --separate-stderr $PY "$REPO/bench/decorrelation.py" --lags 0.01 n~64/phi~0.58/dgamma~1e-3/mu~0/damping~0/seed~*.h5
-  [[ "$stderr" == *"skipped n~64/phi~0.58/dgamma~1e-3/mu~0/damping~0/seed~9.h5"* ]]
+  echo broken > n~64/phi~0.58/dgamma~1e-3/mu~0/damping~0/seed~9.h5md
+  run -0 --separate-stderr $PY "$REPO/bench/decorrelation.py" --lags 0.01 n~64/phi~0.58/dgamma~1e-3/mu~0/damping~0/seed~*.h5md
+  [[ "$stderr" == *"skipped n~64/phi~0.58/dgamma~1e-3/mu~0/damping~0/seed~9.h5md"* ]]
   run -0 $PY -c "
 import re, sys
 rows = [l.split('|')[1:-1] for l in sys.stdin.read().splitlines() if l.startswith('| 64 ')]
@@ -384,9 +384,9 @@ print('ok')"
   $PY "$REPO/scripts/random_centres.py" 256 0.70 3 j.xyz
   $PY "$REPO/scripts/random_centres.py" 256 0.45 3 f.xyz
   mkdir -p n~256/phi~0.70/dgamma~0 n~256/phi~0.45/dgamma~0
-  aqs-shear --strain 0 j.xyz -o n~256/phi~0.70/dgamma~0/seed~1.h5 2>/dev/null
-  aqs-shear --strain 0 f.xyz -o n~256/phi~0.45/dgamma~0/seed~1.h5 2>/dev/null
-  run -0 $PY "$REPO/bench/pf_steady.py" pf.csv n~256/phi~0.70/dgamma~0/seed~1.h5 n~256/phi~0.45/dgamma~0/seed~1.h5
+  aqs-shear --strain 0 j.xyz -o n~256/phi~0.70/dgamma~0/seed~1.h5md 2>/dev/null
+  aqs-shear --strain 0 f.xyz -o n~256/phi~0.45/dgamma~0/seed~1.h5md 2>/dev/null
+  run -0 $PY "$REPO/bench/pf_steady.py" pf.csv n~256/phi~0.70/dgamma~0/seed~1.h5md n~256/phi~0.45/dgamma~0/seed~1.h5md
   run -0 $PY -c "
 import csv
 rows = {(r['forces'], r['phi']): r for r in csv.DictReader(open('pf.csv'))}
@@ -410,7 +410,7 @@ print('ok')"
 Building DAG of jobs...
 Error in rule freevol:
     jobid: 267
-    input: results/shear/a.h5
+    input: results/shear/a.h5md
     output: results/analysis/n~256/phi~0.45/freevol.csv
     log: logs/freevol.log (check log file(s) for error details)
     shell:
@@ -424,13 +424,13 @@ Error in rule gofr:
 
 Shutting down, this might take some time.
 LOG
-  printf '{"status":"inaccurate"}\nfreevol: error: error measure 3 at a.h5 frame 4 particle 0 (the s_f check) is above --max-error 0.1\n' > logs/freevol.log
+  printf '{"status":"inaccurate"}\nfreevol: error: error measure 3 at a.h5md frame 4 particle 0 (the s_f check) is above --max-error 0.1\n' > logs/freevol.log
   run -0 /usr/bin/python3 "$REPO/scripts/failure_report.py" sm.log results/failures.md
   assert_output --partial "2 job(s) failed"
   assert_output --partial "freevol -> results/analysis/n~256/phi~0.45/freevol.csv"
-  assert_output --partial "a.h5 frame 4 particle 0"
+  assert_output --partial "a.h5md frame 4 particle 0"
   assert_output --partial "gofr -> results/analysis/n~256/phi~0.50/gofr.csv"
-  grep -q '^| freevol | results/analysis/n~256/phi~0.45/freevol.csv | freevol: error: error measure 3 at a.h5 frame 4 particle 0' results/failures.md
+  grep -q '^| freevol | results/analysis/n~256/phi~0.45/freevol.csv | freevol: error: error measure 3 at a.h5md frame 4 particle 0' results/failures.md
   # A log without failures: nothing printed, nothing written.
   printf 'Building DAG of jobs...\nFinished job 0.\n' > ok.log
   run -0 /usr/bin/python3 "$REPO/scripts/failure_report.py" ok.log none.md

@@ -45,9 +45,9 @@ int main(int argc, char** argv) {
       .option("series", "CSV", "", "also write the time series as CSV to this path ('-' for stdout)")
       .option("checkpoint-every", "SEC", "300", "seconds between checkpoints written to OUT (0: none)")
       .flag("resume", "FILE is an interrupted aqs-shear output: continue its run (physics options from FILE)")
-      .example("gen-hs -n 2000 --phi 0.58 --seed 1 | aqs-shear --strain 3 --until-steady -o steady.h5")
-      .example("aqs-shear --dgamma 5e-12 --strain 1e-8 --ftol 1e-14 steady.h5 -o refined.h5")
-      .example("aqs-shear --strain 0 --contacts 1e-5 steady.h5 -o contacts.h5");
+      .example("gen-hs -n 2000 --phi 0.58 --seed 1 | aqs-shear --strain 3 --until-steady -o steady.h5md")
+      .example("aqs-shear --dgamma 5e-12 --strain 1e-8 --ftol 1e-14 steady.h5md -o refined.h5md")
+      .example("aqs-shear --strain 0 --contacts 1e-5 steady.h5md -o contacts.h5md");
   cli.output_may_overwrite_input_with("resume");
   return run_tool(cli, argc, argv, [&](Run& run) {
     const std::string out_path = cli.str("output");

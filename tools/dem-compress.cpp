@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
       .option("record-every", "T", "10", "time between recorded rows")
       .option("skin", "S", "0.1", "neighbour-list skin (performance only)")
       .option("max-balance-error", "E", "1e-2", "stop (exit 1) once |E + W - E(0)| > E x E(0)")
-      .example("gen-hs -n 2000 --phi 0.45 --seed 1 | dem-compress --mu 1 --zeta-n 3 --eta 0.3 - -o iso.h5");
+      .example("gen-hs -n 2000 --phi 0.45 --seed 1 | dem-compress --mu 1 --zeta-n 3 --eta 0.3 - -o iso.h5md");
   return run_tool(cli, argc, argv, [&](Run& run) {
     const DemParams p = dem_model(cli);
     IsoParams iso;

@@ -49,8 +49,8 @@ int main(int argc, char** argv) {
       .option("max-balance-error", "E", "1e-2",
               "stop (exit 1, no output) once |E + W - E(0)| > E x E(0): the step is unstable for this packing")
       .option("series", "CSV", "", "also write the recorded rows as CSV to this path ('-' for stdout)")
-      .example("aqs-shear --strain 0 --contacts 1e-5 steady.h5 | dem-friction --mu 10 --zeta-n 3 - -o dem.h5")
-      .example("dem-friction --mu 0.1 --time 50 --series rows.csv steady.h5 -o dem.h5");
+      .example("aqs-shear --strain 0 --contacts 1e-5 steady.h5md | dem-friction --mu 10 --zeta-n 3 - -o dem.h5md")
+      .example("dem-friction --mu 0.1 --time 50 --series rows.csv steady.h5md -o dem.h5md");
   return run_tool(cli, argc, argv, [&](Run& run) {
     const DemParams p = dem_model(cli);
     const double compress = cli.real("compress"), dgamma = cli.real("dgamma"), duration = cli.real("time");

@@ -33,8 +33,8 @@ int main(int argc, char** argv) {
       .option("q6-cutoff", "R", "", "bond length for Q6 [default: the contact distance, mean diameter + TOL]")
       .flag("q6-local", "also report Q6_local, the mean per-sphere q6 (larger than the global Q6)")
       .option("frames", "WHICH", "last", "frames to use from each file: last or all")
-      .example("fabric --tol 1e-5 steady-*.h5")
-      .example("fabric --tol 1e-5 --rattlers table1 --format json steady-*.h5 -o table1.json");
+      .example("fabric --tol 1e-5 steady-*.h5md")
+      .example("fabric --tol 1e-5 --rattlers table1 --format json steady-*.h5md -o table1.json");
   return run_tool(cli, argc, argv, [&](Run& run) {
     const double tol = contact_tolerance(cli);
     const RattlerRule rule = parse_rattler_rule(cli.str("rattlers"));

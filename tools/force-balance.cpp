@@ -295,11 +295,11 @@ int main(int argc, char** argv) {
       .option("balance-tol", "EPS", "0",
               "accept net forces and torques/radius up to EPS x the mean normal force (not with --backbone)")
 
-      .example("force-balance --mu 0 jammed.h5")
-      .example("force-balance --find-mu --facets 32 --format json sheared.h5 -o mu.json")
-      .example("dem-compress --mu 1 --zeta-n 3 fluid.h5 | force-balance --contacts-from geometric --tol 1e-4 - -o mu.csv")
-      .example("force-balance --mu 0.5 --backbone --network least-friction jammed.h5 -o forces.h5")
-      .example("force-balance --contacts-from geometric --tol 1e-6 --frames all --find-mu run.h5 -o mu_min.csv");
+      .example("force-balance --mu 0 jammed.h5md")
+      .example("force-balance --find-mu --facets 32 --format json sheared.h5md -o mu.json")
+      .example("dem-compress --mu 1 --zeta-n 3 fluid.h5md | force-balance --contacts-from geometric --tol 1e-4 - -o mu.csv")
+      .example("force-balance --mu 0.5 --backbone --network least-friction jammed.h5md -o forces.h5md")
+      .example("force-balance --contacts-from geometric --tol 1e-6 --frames all --find-mu run.h5md -o mu_min.csv");
   return run_tool(cli, argc, argv, [&](Run& run) {
     Request q;
     if (cli.has("mu") && cli.on("find-mu")) throw UsageError("give --mu or --find-mu, not both");

@@ -42,9 +42,9 @@ int main(int argc, char** argv) {
       .option("max-error", "E", "1e-2", "largest error measure still called ok")
       .flag("accept-inaccurate", "write the result (status 'inaccurate', exit 0) when the error measure exceeds --max-error")
       .option("table", "PATH", "", "with a particle-file output: also write the CSV table here")
-      .example("freevol packing.h5 -o freevol.csv")
-      .example("freevol --format json steady-*.h5 -o pvf.json")
-      .example("gen-hs -n 500 --phi 0.5 | freevol - -o with-free-volumes.h5");
+      .example("freevol packing.h5md -o freevol.csv")
+      .example("freevol --format json steady-*.h5md -o pvf.json")
+      .example("gen-hs -n 500 --phi 0.5 | freevol - -o with-free-volumes.h5md");
   return run_tool(cli, argc, argv, [&](Run& run) {
     const std::string out_path = cli.str("output"), overlaps = cli.str("overlaps");
     const OutputFormat format = choose_output_format(

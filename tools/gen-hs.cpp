@@ -36,8 +36,8 @@ int main(int argc, char** argv) {
       .option("from", "PACKING", "", "rescale the box of this packing ('-' for stdin) instead of running MC from scratch")
       .input_options()
       .output_options()
-      .example("gen-hs -n 2000 --phi 0.58 --seed 7 -o fluid.h5")
-      .example("gen-hs --from jammed.h5 --phi 0.61 -o start.h5")
+      .example("gen-hs -n 2000 --phi 0.58 --seed 7 -o fluid.h5md")
+      .example("gen-hs --from jammed.h5md --phi 0.61 -o start.h5md")
       .example("gen-hs -n 500 --phi 0.45 | sj-convert --format xyz > fluid.xyz");
   return run_tool(cli, argc, argv, [&](Run& run) {
     if (!cli.has("phi")) throw UsageError("--phi is required");

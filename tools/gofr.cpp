@@ -72,8 +72,8 @@ int main(int argc, char** argv) {
       .option("errors-over", "WHAT", "auto", "samples for error bars: files, frames, or auto (files if several)")
       .flag("contact-value", "report g(sigma+) from a quadratic fit to the bins in [sigma, 1.1 sigma]")
       .flag("find-tol", "report the contact tolerance where g departs from its power law (needs --log-bins)")
-      .example("gofr fluid.h5 --contact-value")
-      .example("gofr --log-bins --find-tol sheared-*.h5 -o gofr.csv")
+      .example("gofr fluid.h5md --contact-value")
+      .example("gofr --log-bins --find-tol sheared-*.h5md -o gofr.csv")
       .example("gen-hs -n 500 --phi 0.45 | gofr --r-max 2.5");
   return run_tool(cli, argc, argv, [&](Run& run) {
     const OutputFormat format = choose_output_format(cli.str("format"), cli.str("output"),

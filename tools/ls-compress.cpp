@@ -51,10 +51,10 @@ int main(int argc, char** argv) {
       .option("seed", "S", "1", "random seed of the initial velocities (when the input has none)")
       .input_options()
       .output_options()
-      .example("ls-compress fluid.h5 --rate 0.01 -o jammed.h5")
-      .example("gen-hs -n 2000 --phi 0.45 | ls-compress --rate 0.001 - -o jammed.h5")
-      .example("ls-compress --shrink-overlaps --rate 0.1 aqs-steady.h5 -o jammed.h5")
-      .example("ls-compress --rate 0 --cycles 2000 --equil-cycles 200 fluid.h5 -o md.h5");
+      .example("ls-compress fluid.h5md --rate 0.01 -o jammed.h5md")
+      .example("gen-hs -n 2000 --phi 0.45 | ls-compress --rate 0.001 - -o jammed.h5md")
+      .example("ls-compress --shrink-overlaps --rate 0.1 aqs-steady.h5md -o jammed.h5md")
+      .example("ls-compress --rate 0 --cycles 2000 --equil-cycles 200 fluid.h5md -o md.h5md");
   return run_tool(cli, argc, argv, [&](Run& run) {
     LsRequest req;
     req.rate = cli.real("rate");

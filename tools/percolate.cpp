@@ -30,8 +30,8 @@ int main(int argc, char** argv) {
       .option("rule", "RULE", "z6", "selection rule: z6 or stable4")
       .option("wrap", "WHAT", "any", "what percolating means: any, x, y, z or all")
       .option("frames", "WHICH", "last", "frames to use from each file: last or all")
-      .example("percolate --tol 1e-5 jammed-*.h5")
-      .example("percolate --tol 1e-5 --rule stable4 --wrap z --format json n2000-*.h5 -o perc.json");
+      .example("percolate --tol 1e-5 jammed-*.h5md")
+      .example("percolate --tol 1e-5 --rule stable4 --wrap z --format json n2000-*.h5md -o perc.json");
   return run_tool(cli, argc, argv, [&](Run& run) {
     const double tol = contact_tolerance(cli);
     const SelectionRule rule = parse_selection_rule(cli.str("rule"));

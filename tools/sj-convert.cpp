@@ -24,10 +24,10 @@ int main(int argc, char** argv) {
       .option("frame", "K", "all", "write only frame K (0-based; negative counts from the end)")
       .flag("info", "print a JSON description of the file on stdout instead of converting")
       .example("gen-hs -n 500 --phi 0.45 | sj-convert > fluid.xyz")
-      .example("sj-convert fluid.xyz -o fluid.h5")
-      .example("sj-convert --info sheared.h5")
-      .example("sj-convert steady.h5 --format lammps-data -o steady.data   # then read_data in LAMMPS")
-      .example("sj-convert dump.lammpstrj -o from-lammps.h5");
+      .example("sj-convert fluid.xyz -o fluid.h5md")
+      .example("sj-convert --info sheared.h5md")
+      .example("sj-convert steady.h5md --format lammps-data -o steady.data   # then read_data in LAMMPS")
+      .example("sj-convert dump.lammpstrj -o from-lammps.h5md");
   return run_tool(cli, argc, argv, [&](Run& run) {
     ParticleData data = read_particles(cli.input());
     for (const std::string& note : data.notes) run.log("warning: " + note);
