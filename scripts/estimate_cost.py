@@ -257,7 +257,7 @@ def estimate(bench_all, measured, target, n0=None):
                 jobs += k
         add("extra grid points (%s)" % pts, jobs, t, "t/step(phi) x N^%.1f x steps at each row's d_gamma" % AQS_EXP)
     # Fig. 4: DEM jobs, t x N x time (steps ~ time / dt). The default step shrinks with the
-    # damping: per unit time ~(2.5 + 2 zeta_n) at N = 2000 (README, dem-friction: 2.5 s, 6 s and
+    # damping: per unit time ~(2.5 + 2 zeta_n) at N = 2000 (docs/tools/dem-friction.md: 2.5 s, 6 s and
     # 62 s per 100 time units at zeta_n = 0, 3, 30), so a damping not measured is scaled from
     # the nearest measured one by that law.
     dm, dt_ = measured.get("dem"), target.get("dem")
