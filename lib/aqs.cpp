@@ -1,9 +1,9 @@
 #include "aqs.hpp"
 
-#include "errors.hpp"
-
 #include <cmath>
 #include <sstream>
+
+#include "errors.hpp"
 
 namespace sj {
 
@@ -17,9 +17,9 @@ void check_strain_step(double dgamma, const Box& box) {
   const double typical = dgamma * 0.5 * box.lz();
   if (typical < 256 * ulp) {
     std::ostringstream m;
-    m << "--dgamma " << dgamma << " moves particles by ~" << typical << ", below the resolution of positions ("
-      << ulp << " at |x| ~ " << size << "): the affine step would be lost in round-off; use --dgamma >= "
-      << 256 * ulp / (0.5 * box.lz());
+    m << "--dgamma " << dgamma << " moves particles by ~" << typical << ", below the resolution of positions (" << ulp
+      << " at |x| ~ " << size
+      << "): the affine step would be lost in round-off; use --dgamma >= " << 256 * ulp / (0.5 * box.lz());
     throw NotDoneError(m.str());
   }
   if (dgamma > 0.1) throw NotDoneError("--dgamma above 0.1 is not quasistatic; use smaller steps");
@@ -36,9 +36,9 @@ void AqsShear::minimise_and_measure() {
   last_.after = system_.measure(x, options_.contact_tol);
   if (!last_.min.converged) {
     std::ostringstream m;
-    m << "minimisation at strain " << last_.strain << " (step " << last_.step << ") stopped by "
-      << last_.min.stopped << " at |F|_2 = " << last_.min.residual << " > --ftol " << options_.min.ftol
-      << " after " << last_.min.evaluations << " force evaluations; the round-off floor here is about "
+    m << "minimisation at strain " << last_.strain << " (step " << last_.step << ") stopped by " << last_.min.stopped
+      << " at |F|_2 = " << last_.min.residual << " > --ftol " << options_.min.ftol << " after " << last_.min.evaluations
+      << " force evaluations; the round-off floor here is about "
       << 1e-16 * std::sqrt((double)x_.size()) * last_.after.force_scale << ": raise --ftol or --max-iterations";
     throw NotDoneError(m.str());
   }

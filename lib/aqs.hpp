@@ -7,11 +7,11 @@
 // The strain after step k is computed as gamma_0 + k dgamma, never accumulated, so a
 // million steps of 5e-12 land on the right strain.
 #pragma once
-#include "harmonic.hpp"
-#include "minimize.hpp"
-
 #include <string>
 #include <vector>
+
+#include "harmonic.hpp"
+#include "minimize.hpp"
 
 namespace sj {
 

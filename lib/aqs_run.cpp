@@ -1,12 +1,12 @@
 #include "aqs_run.hpp"
 
-#include "errors.hpp"
-#include "stats.hpp"
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+
+#include "errors.hpp"
+#include "stats.hpp"
 
 namespace sj {
 
@@ -88,7 +88,8 @@ long strain_steps(double strain, double dgamma) {
   const double steps = strain / dgamma;
   if (!(std::abs(steps) <= kMaxAqsSteps))
     throw UsageError("--strain " + num(strain) + " / --dgamma " + num(dgamma) + " = " + num(steps) +
-                     " steps: more than " + num(kMaxAqsSteps) + " cannot be run (split the strain or take larger steps)");
+                     " steps: more than " + num(kMaxAqsSteps) +
+                     " cannot be run (split the strain or take larger steps)");
   const long k = std::llround(steps);
   if (strain > 0 && k == 0)
     throw UsageError("--strain " + num(strain) + " is less than half a --dgamma step (" + num(dgamma) +
@@ -108,7 +109,8 @@ long AqsRunStart::chain_steps(const AqsRunSettings& s) const {
   return strain_steps(s.strain, s.dgamma);
 }
 
-AqsRunStart aqs_run_start(const ParticleData& in, bool resume, const json& given, const std::vector<std::string>& physics,
+AqsRunStart aqs_run_start(const ParticleData& in, bool resume, const json& given,
+                          const std::vector<std::string>& physics,
                           const std::function<bool(const std::string&)>& on_command_line) {
   AqsRunStart st;
   st.base = in;
@@ -154,14 +156,15 @@ void restore_physics_options(json& record_options, const AqsRunStart& start, con
 
 json aqs_state(bool complete, const std::string& stopped, long steps_done, long steps_total, double start_strain,
                double strain) {
-  return json{{"complete", complete},       {"stopped", stopped},          {"steps_done", steps_done},
+  return json{{"complete", complete},       {"stopped", stopped},           {"steps_done", steps_done},
               {"steps_total", steps_total}, {"start_strain", start_strain}, {"strain", strain}};
 }
 
 const std::vector<std::string>& aqs_columns() {
   static const std::vector<std::string> columns = {
-      "shear_stress_before", "shear_stress", "pressure_before", "pressure", "energy_before", "energy",
-      "contact_number", "contact_number_geometric", "max_overlap", "residual_force", "max_force", "iterations",
+      "shear_stress_before", "shear_stress",   "pressure_before", "pressure",
+      "energy_before",       "energy",         "contact_number",  "contact_number_geometric",
+      "max_overlap",         "residual_force", "max_force",       "iterations",
       "evaluations"};
   return columns;
 }
@@ -175,10 +178,19 @@ size_t aqs_column(const std::string& name) {
 
 std::vector<double> aqs_row(const AqsStep& s, size_t n) {
   const double per = 1.0 / (double)n;
-  return {s.before.stress(0, 2), s.after.stress(0, 2), s.before.pressure, s.after.pressure,
-          s.before.energy * per, s.after.energy * per, 2.0 * (double)s.after.overlapping * per,
-          2.0 * (double)s.after.geometric * per, s.after.max_overlap, s.min.residual, s.min.max_force,
-          (double)s.min.iterations, (double)s.min.evaluations};
+  return {s.before.stress(0, 2),
+          s.after.stress(0, 2),
+          s.before.pressure,
+          s.after.pressure,
+          s.before.energy * per,
+          s.after.energy * per,
+          2.0 * (double)s.after.overlapping * per,
+          2.0 * (double)s.after.geometric * per,
+          s.after.max_overlap,
+          s.min.residual,
+          s.min.max_force,
+          (double)s.min.iterations,
+          (double)s.min.evaluations};
 }
 
 namespace {
@@ -186,8 +198,7 @@ json estimate_json(const Estimate& e) { return json{{"mean", e.mean}, {"error", 
 }  // namespace
 
 Cli& aqs_run_options(Cli& cli) {
-  return cli
-      .physics_option("dgamma", "DG", "5e-5", "strain step (down to ~1e-13 at N = 2000)")
+  return cli.physics_option("dgamma", "DG", "5e-5", "strain step (down to ~1e-13 at N = 2000)")
       .physics_option("strain", "S", "1", "total strain to apply in this run")
       .physics_flag("until-steady", "stop when the steady state is detected (at most --strain)")
       .physics_option("steady-window", "W", "0.25", "strain per window of the steady-state test")
@@ -208,8 +219,9 @@ Cli& aqs_run_options(Cli& cli) {
       .physics_option("snapshot-every", "S", "0", "store a frame every S strain (0: only the final state)")
       .physics_option("snapshot-from", "S", "0", "store snapshots only from strain S of this run on (the steady part)")
       .physics_option("contacts", "TOL", "", "at the end: scale diameters by 1 + TOL, minimise, write contact forces")
-      .physics_option("contact-forces", "MODE", "relaxed",
-                      "--contacts forces: 'relaxed' (minimised after the scaling) or 'rescaled' (of the scaled state as it is)")
+      .physics_option(
+          "contact-forces", "MODE", "relaxed",
+          "--contacts forces: 'relaxed' (minimised after the scaling) or 'rescaled' (of the scaled state as it is)")
       // Issue 29.3: the DEM tools' --record-every is a time; aqs-shear's counts steps.
       .deprecated_alias("record-every", "record-every-steps");
 }
@@ -255,9 +267,12 @@ json AqsRecorder::error_json(const AqsRunSettings& s) const {
 }
 
 json AqsRecorder::work_json(const AqsRunSettings& s, long steps, long list_builds) const {
-  return json{{"steps", steps},           {"evaluations", evaluations},
-              {"iterations", iterations}, {"list_builds", list_builds},
-              {"n", n_},                  {"method", method_name(s.aqs.min.method)},
+  return json{{"steps", steps},
+              {"evaluations", evaluations},
+              {"iterations", iterations},
+              {"list_builds", list_builds},
+              {"n", n_},
+              {"method", method_name(s.aqs.min.method)},
               {"threads", s.threads}};
 }
 
@@ -276,8 +291,12 @@ bool SnapshotSchedule::due(long steps_done, long steps_total) {
 
 json steady_state_json(const SteadyStateDetector& steady) {
   const SteadyRule& r = steady.rule();
-  json j{{"rule", {{"window", r.window}, {"blocks", r.blocks}, {"sigmas", r.sigmas}, {"passes", r.passes},
-                   {"quantities", steady.names()}}},
+  json j{{"rule",
+          {{"window", r.window},
+           {"blocks", r.blocks},
+           {"sigmas", r.sigmas},
+           {"passes", r.passes},
+           {"quantities", steady.names()}}},
          {"reached", steady.reached()}};
   if (steady.reached()) j["since_strain"] = steady.since();
   if (!steady.windows().empty()) {

@@ -8,20 +8,20 @@
 // result of a chain: --resume takes them from the interrupted run's record and refuses
 // them on the command line; every record of the chain carries them.
 #pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
 #include "aqs.hpp"
 #include "cli.hpp"
 #include "particles.hpp"
 #include "steady_state.hpp"
 
-#include <functional>
-#include <string>
-#include <vector>
-
 namespace sj {
 
 struct AqsRunSettings {
   double dgamma = 0, strain = 0;
-  double contacts_tol = -1;  // < 0: no closing contact analysis
+  double contacts_tol = -1;      // < 0: no closing contact analysis
   bool contacts_relaxed = true;  // minimise after the scaling (else: forces of the scaled state as it is)
   long record_every = 1;
   double snapshot_every = 0, snapshot_from = 0;
@@ -50,12 +50,12 @@ long snapshot_stride(double snapshot_every, double dgamma);
 
 struct AqsRunStart {
   bool resumed = false;
-  ParticleData base;         // what this run's output continues: snapshots, observables, provenance
-  json options;              // the option values this run uses (on resume: physics from the file)
-  json stored_options;       // the interrupted run's options (null when fresh)
-  json state;                // the interrupted run's state record (null when fresh)
-  long step0 = 0;            // steps of the chain done before this run
-  double strain0 = 0;        // strain at the start of the chain
+  ParticleData base;    // what this run's output continues: snapshots, observables, provenance
+  json options;         // the option values this run uses (on resume: physics from the file)
+  json stored_options;  // the interrupted run's options (null when fresh)
+  json state;           // the interrupted run's state record (null when fresh)
+  long step0 = 0;       // steps of the chain done before this run
+  double strain0 = 0;   // strain at the start of the chain
   // Steps of the whole chain: the stored count on resume, else strain_steps().
   long chain_steps(const AqsRunSettings& s) const;
 };
@@ -65,7 +65,8 @@ struct AqsRunStart {
 // a physics option on the command line is a UsageError; --max-iterations is kept unless
 // given again (a converged step does not depend on it); base drops the checkpoint frame
 // (the state to continue from, still in `in`) and the interrupted run's record.
-AqsRunStart aqs_run_start(const ParticleData& in, bool resume, const json& given, const std::vector<std::string>& physics,
+AqsRunStart aqs_run_start(const ParticleData& in, bool resume, const json& given,
+                          const std::vector<std::string>& physics,
                           const std::function<bool(const std::string&)>& on_command_line);
 // The physics options of the chain into this run's provenance record (`options` of the
 // record), so that a further --resume finds them.

@@ -1,11 +1,11 @@
 #include "bond_order.hpp"
 
-#include "errors.hpp"
-#include "neighbors.hpp"
-
 #include <cmath>
 #include <complex>
 #include <vector>
+
+#include "errors.hpp"
+#include "neighbors.hpp"
 
 namespace sj {
 

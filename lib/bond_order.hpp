@@ -3,10 +3,10 @@
 // with bonds = pairs closer than a cutoff (the nearest-neighbour shell). Q6 tells a
 // disordered packing (~0.02-0.05 for N = 2000) from FCC (0.5745) or HCP (0.4848).
 #pragma once
+#include <vector>
+
 #include "box.hpp"
 #include "vec.hpp"
-
-#include <vector>
 
 namespace sj {
 

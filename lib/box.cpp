@@ -1,9 +1,9 @@
 #include "box.hpp"
 
-#include "errors.hpp"
-
 #include <cmath>
 #include <sstream>
+
+#include "errors.hpp"
 
 namespace sj {
 
@@ -34,8 +34,8 @@ Box Box::from_edges(const Mat3& rows, const std::string& where) {
 void Box::update_matrices() {
   h_ << lx_, xy_, xz_, 0, ly_, yz_, 0, 0, lz_;
   // Exact inverse of an upper-triangular matrix.
-  h_inv_ << 1 / lx_, -xy_ / (lx_ * ly_), (xy_ * yz_ - ly_ * xz_) / (lx_ * ly_ * lz_), 0, 1 / ly_,
-      -yz_ / (ly_ * lz_), 0, 0, 1 / lz_;
+  h_inv_ << 1 / lx_, -xy_ / (lx_ * ly_), (xy_ * yz_ - ly_ * xz_) / (lx_ * ly_ * lz_), 0, 1 / ly_, -yz_ / (ly_ * lz_), 0,
+      0, 1 / lz_;
 }
 
 void Box::set_shear_strain(double gamma) {

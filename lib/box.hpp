@@ -8,9 +8,9 @@
 // recomputes the tilt from gamma, so a million steps of 5e-12 do not drift. Tilt is a
 // length (as in LAMMPS and Voro++), not a factor (as in HOOMD): see tilt_factor().
 #pragma once
-#include "vec.hpp"
-
 #include <string>
+
+#include "vec.hpp"
 
 namespace sj {
 

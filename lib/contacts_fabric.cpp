@@ -1,16 +1,15 @@
 #include "contacts_fabric.hpp"
 
-#include "bond_order.hpp"
-#include "errors.hpp"
-#include "neighbors.hpp"
-#include "stats.hpp"
-
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
+
+#include "bond_order.hpp"
+#include "errors.hpp"
+#include "neighbors.hpp"
+#include "stats.hpp"
 
 namespace sj {
 

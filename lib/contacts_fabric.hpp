@@ -9,20 +9,20 @@
 // from its neighbours, which may make them rattlers: the iterative rule repeats until
 // nothing changes. Table I's rattlers are the simpler single pass Z <= 3.
 #pragma once
+#include <limits>
+#include <string>
+#include <vector>
+
 #include "box.hpp"
 #include "vec.hpp"
-
-#include <string>
-#include <limits>
-#include <vector>
 
 namespace sj {
 
 struct Contact {
-  int i, j;     // i <= j (i == j: a sphere touching its own periodic image)
-  Int3 shift;   // image of j: d = r_j - r_i + box.image(shift)
-  Vec3 u;       // unit vector from i towards that image of j
-  double gap;   // r - (d_i + d_j)/2; negative for overlaps
+  int i, j;    // i <= j (i == j: a sphere touching its own periodic image)
+  Int3 shift;  // image of j: d = r_j - r_i + box.image(shift)
+  Vec3 u;      // unit vector from i towards that image of j
+  double gap;  // r - (d_i + d_j)/2; negative for overlaps
 };
 
 // More expected contact pairs than this are refused (UsageError naming --tol) before the search.

@@ -1,16 +1,16 @@
 #include "dem.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+#include <type_traits>
+
 #include "errors.hpp"
 #include "neighbors.hpp"
 #include "pair_list.hpp"
 #include "simd.hpp"
-
-#include <algorithm>
-#include <cstdint>
-#include <cmath>
-#include <limits>
-#include <sstream>
-#include <type_traits>
 
 namespace sj {
 
@@ -289,11 +289,11 @@ struct BlockOut {
   double tjx[kBlock], tjy[kBlock], tjz[kBlock];  // torque on j, R_j n x F_t
   double dix[kBlock], diy[kBlock], diz[kBlock];  // their non-spring parts
   double djx[kBlock], djy[kBlock], djz[kBlock];
-  double sx[kBlock], sy[kBlock], sz[kBlock];     // spring after the step (history only)
+  double sx[kBlock], sy[kBlock], sz[kBlock];                    // spring after the step (history only)
   double u_normal[kBlock], u_tangential[kBlock], loss[kBlock];  // spring energies, sliding loss
-  double fn[kBlock], ftx[kBlock], fty[kBlock], ftz[kBlock];       // normal, tangential force on i
-  double sliding[kBlock];  // 1 at the Coulomb limit, else 0
-  double redo[kBlock];     // 1: the fast law does not hold for this contact (kFast only)
+  double fn[kBlock], ftx[kBlock], fty[kBlock], ftz[kBlock];     // normal, tangential force on i
+  double sliding[kBlock];                                       // 1 at the Coulomb limit, else 0
+  double redo[kBlock];  // 1: the fast law does not hold for this contact (kFast only)
 };
 
 // A row (one contact) of a block copied to another block's row: the contacts the fast law
@@ -304,15 +304,14 @@ void copy_row(double (Block::*const (&rows)[kRows])[kBlock], const Block& from, 
 }
 constexpr double (BlockIn::*kInRows[])[kBlock] = {
     &BlockIn::dx, &BlockIn::dy, &BlockIn::dz, &BlockIn::sigma, &BlockIn::ri, &BlockIn::rj, &BlockIn::vx,
-    &BlockIn::vy, &BlockIn::vz, &BlockIn::ax, &BlockIn::ay, &BlockIn::az, &BlockIn::ux, &BlockIn::uy,
-    &BlockIn::uz, &BlockIn::bx, &BlockIn::by, &BlockIn::bz, &BlockIn::sx, &BlockIn::sy, &BlockIn::sz};
+    &BlockIn::vy, &BlockIn::vz, &BlockIn::ax, &BlockIn::ay,    &BlockIn::az, &BlockIn::ux, &BlockIn::uy,
+    &BlockIn::uz, &BlockIn::bx, &BlockIn::by, &BlockIn::bz,    &BlockIn::sx, &BlockIn::sy, &BlockIn::sz};
 constexpr double (BlockOut::*kOutRows[])[kBlock] = {
-    &BlockOut::fx,       &BlockOut::fy,           &BlockOut::fz,   &BlockOut::fdx, &BlockOut::fdy, &BlockOut::fdz,
-    &BlockOut::tix,      &BlockOut::tiy,          &BlockOut::tiz,  &BlockOut::tjx, &BlockOut::tjy, &BlockOut::tjz,
-    &BlockOut::dix,      &BlockOut::diy,          &BlockOut::diz,  &BlockOut::djx, &BlockOut::djy, &BlockOut::djz,
-    &BlockOut::sx,       &BlockOut::sy,           &BlockOut::sz,   &BlockOut::u_normal,
-    &BlockOut::u_tangential, &BlockOut::loss,     &BlockOut::fn,   &BlockOut::ftx, &BlockOut::fty, &BlockOut::ftz,
-    &BlockOut::sliding};
+    &BlockOut::fx,  &BlockOut::fy,  &BlockOut::fz,  &BlockOut::fdx,      &BlockOut::fdy,          &BlockOut::fdz,
+    &BlockOut::tix, &BlockOut::tiy, &BlockOut::tiz, &BlockOut::tjx,      &BlockOut::tjy,          &BlockOut::tjz,
+    &BlockOut::dix, &BlockOut::diy, &BlockOut::diz, &BlockOut::djx,      &BlockOut::djy,          &BlockOut::djz,
+    &BlockOut::sx,  &BlockOut::sy,  &BlockOut::sz,  &BlockOut::u_normal, &BlockOut::u_tangential, &BlockOut::loss,
+    &BlockOut::fn,  &BlockOut::ftx, &BlockOut::fty, &BlockOut::ftz,      &BlockOut::sliding};
 
 // The spring kept at its length when rotated into the new tangent plane: after removing the
 // normal part sn n from s (|s|^2 = s2), the length is restored by 1/sqrt(1 - c), c = sn^2/s2.
@@ -717,14 +716,14 @@ void DemSystem::step() {
   // vbar the mean of the velocities at both ends (the same for torques): the part of that
   // done by the dashpots, the clip and the solvent is the work they dissipated. The kinetic
   // energies (sum v^2, sum I w^2) for the balance come from the same passes.
-  const KickSums t = second_kick<false>(m, half * inv_m, nullptr, nullptr, flat(f_), flat(v_), flat(v_old_), flat(fd_),
-                                        flat(fd_old_));
+  const KickSums t =
+      second_kick<false>(m, half * inv_m, nullptr, nullptr, flat(f_), flat(v_), flat(v_old_), flat(fd_), flat(fd_old_));
   double damping = -t.work, solvent_work = 0, rot = 0;
   if (solvent)
     for (size_t i = 0; i < n; ++i) solvent_work -= (fs_old_[i] + fs_[i]).dot(0.5 * (v_old_[i] + v_[i]));
   if (rotation) {
-    const KickSums r = second_kick<true>(m, half, half_inv_inertia3_.data(), inertia3_.data(), flat(torque_),
-                                         flat(w_), flat(w_old_), flat(td_), flat(td_old_));
+    const KickSums r = second_kick<true>(m, half, half_inv_inertia3_.data(), inertia3_.data(), flat(torque_), flat(w_),
+                                         flat(w_old_), flat(td_), flat(td_old_));
     damping -= r.work;
     rot = r.square;
   }
@@ -805,8 +804,9 @@ const std::vector<DemContact>& DemSystem::contacts() const {
       const Vec3 s = spring_.empty() ? Vec3::Zero() : spring_[(size_t)t.k[c]];
       const double r = (x_[(size_t)q.j] - x_[(size_t)q.i] + q.offset).norm();
       const double sigma = 0.5 * (diameter_[(size_t)q.i] + diameter_[(size_t)q.j]);
-      DemContact dc{order_[(size_t)q.i], order_[(size_t)q.j], q.shift, sigma - r, t.fn[c],
-                    Vec3(t.ftx[c], t.fty[c], t.ftz[c]), s, t.sliding[c] != 0};
+      DemContact dc{
+          order_[(size_t)q.i], order_[(size_t)q.j], q.shift, sigma - r, t.fn[c], Vec3(t.ftx[c], t.fty[c], t.ftz[c]), s,
+          t.sliding[c] != 0};
       if (dc.i > dc.j) {  // seen from the other sphere: its image of i, the force on it
         std::swap(dc.i, dc.j);
         dc.shift = Int3(-dc.shift[0], -dc.shift[1], -dc.shift[2]);
@@ -815,9 +815,8 @@ const std::vector<DemContact>& DemSystem::contacts() const {
       }
       contacts_.push_back(dc);
     }
-    std::sort(contacts_.begin(), contacts_.end(), [](const DemContact& a, const DemContact& b) {
-      return pair_less(a.i, a.j, a.shift, b.i, b.j, b.shift);
-    });
+    std::sort(contacts_.begin(), contacts_.end(),
+              [](const DemContact& a, const DemContact& b) { return pair_less(a.i, a.j, a.shift, b.i, b.j, b.shift); });
     contacts_stale_ = false;
   }
   return contacts_;

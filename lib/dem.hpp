@@ -41,11 +41,11 @@
 // fixed during the run (Lees-Edwards at a fixed tilt: images do not stream), so periodic
 // images move with their particles.
 #pragma once
-#include "box.hpp"
-#include "vec.hpp"
-
 #include <string>
 #include <vector>
+
+#include "box.hpp"
+#include "vec.hpp"
 
 namespace sj {
 
@@ -240,10 +240,10 @@ class DemSystem {
   // (Their geometry is recomputed from the positions when asked: they do not move between
   // an evaluation and the next step.)
   struct Touching {
-    std::vector<int> k;                         // index into pairs_
-    std::vector<double> fn;                     // normal force
-    std::vector<double> ftx, fty, ftz;          // tangential force on i
-    std::vector<double> sliding;                // 1 at the Coulomb limit this step, else 0
+    std::vector<int> k;                 // index into pairs_
+    std::vector<double> fn;             // normal force
+    std::vector<double> ftx, fty, ftz;  // tangential force on i
+    std::vector<double> sliding;        // 1 at the Coulomb limit this step, else 0
     size_t size() const { return k.size(); }
     void resize(size_t n);
   };

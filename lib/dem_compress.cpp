@@ -1,11 +1,11 @@
 #include "dem_compress.hpp"
 
-#include "errors.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+
+#include "errors.hpp"
 
 namespace sj {
 
@@ -23,8 +23,9 @@ void check_iso_params(const IsoParams& p, const DemParams& dem) {
   if (!(p.ke_tol > 0 && p.ke_tol < 1)) throw UsageError("--ke-tol must be in (0, 1)");
   if (!(p.max_time > 0) || !std::isfinite(p.max_time)) throw UsageError("--max-time must be positive");
   if (dem.zeta_n == 0 && dem.zeta_t == 0 && dem.eta == 0 && dem.mu == 0)
-    throw UsageError("a compression without dissipation (zeta-n = 0, eta = 0, mu = 0) never comes to rest: give "
-                     "--zeta-n or --eta");
+    throw UsageError(
+        "a compression without dissipation (zeta-n = 0, eta = 0, mu = 0) never comes to rest: give "
+        "--zeta-n or --eta");
 }
 
 IsoResult compress_to_jamming(DemSystem& sys, const IsoParams& p, const IsoObserver& each_check) {

@@ -19,11 +19,11 @@
 // A compression without dissipation (zeta_n = 0, eta = 0 and no friction) can never come to
 // rest: refused. Frictional sliding alone dissipates too slowly to be useful; it is accepted.
 #pragma once
-#include "dem.hpp"
-#include "particles.hpp"
-
 #include <functional>
 #include <string>
+
+#include "dem.hpp"
+#include "particles.hpp"
 
 namespace sj {
 
@@ -40,12 +40,12 @@ struct IsoParams {
 void check_iso_params(const IsoParams& p, const DemParams& dem);
 
 struct IsoResult {
-  double phi = 0;             // packing fraction at jamming (box volume fixed, spheres grown)
-  double pressure = 0;        // contact pressure then
-  double kinetic_ratio = 0;   // translational kinetic / elastic energy then
-  double contact_number = 0;  // 2 contacts / N (every sphere, rattlers included)
+  double phi = 0;                    // packing fraction at jamming (box volume fixed, spheres grown)
+  double pressure = 0;               // contact pressure then
+  double kinetic_ratio = 0;          // translational kinetic / elastic energy then
+  double contact_number = 0;         // 2 contacts / N (every sphere, rattlers included)
   double time = 0, growth_time = 0;  // total, and the part spent growing
-  long steps = 0, holds = 0;  // holds: checks at which P >= p_target (no growth)
+  long steps = 0, holds = 0;         // holds: checks at which P >= p_target (no growth)
 };
 
 // Runs the schedule on `sys` (its spheres as they are at its start) to jamming. `each_check`

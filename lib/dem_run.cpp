@@ -1,18 +1,19 @@
 #include "dem_run.hpp"
 
-#include "errors.hpp"
-#include "stats.hpp"
-
 #include <algorithm>
 #include <cmath>
+
+#include "errors.hpp"
+#include "stats.hpp"
 
 namespace sj {
 
 const std::vector<std::string>& dem_columns() {
   static const std::vector<std::string> columns = {
-      "shear_stress",   "shear_stress_contact", "shear_stress_zx", "shear_stress_symmetric", "pressure",
-      "contact_number", "sliding_fraction",     "surviving_contacts", "kinetic_energy",      "rotational_energy",
-      "spring_energy",  "energy",               "dissipated",         "energy_balance"};
+      "shear_stress",   "shear_stress_contact", "shear_stress_zx",  "shear_stress_symmetric",
+      "pressure",       "contact_number",       "sliding_fraction", "surviving_contacts",
+      "kinetic_energy", "rotational_energy",    "spring_energy",    "energy",
+      "dissipated",     "energy_balance"};
   return columns;
 }
 
@@ -125,7 +126,8 @@ DemTrajectory integrate_dem(const DemStart& start, const DemParams& params, doub
   out.observables.clear();
   auto record = [&]() {
     const std::vector<double> r = dem_row(sys, n);
-    for (size_t c = 0; c < dem_columns().size(); ++c) out.observables[dem_columns()[c]].push(sys.steps(), sys.time(), r[c]);
+    for (size_t c = 0; c < dem_columns().size(); ++c)
+      out.observables[dem_columns()[c]].push(sys.steps(), sys.time(), r[c]);
   };
   record();
   for (long k = 1; k <= steps; ++k) {

@@ -2,12 +2,12 @@
 // columns and one row of them, the frames and the final contact list of the output file,
 // and the error and work records (energy balance, time scales, verdict) of the summary.
 #pragma once
-#include "dem.hpp"
-#include "particles.hpp"
-
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "dem.hpp"
+#include "particles.hpp"
 
 namespace sj {
 

@@ -45,8 +45,7 @@ struct NoInputError : Error {
   NoInputError(std::string where, const std::string& what) : Error(kExitNoInput, std::move(where), what) {}
 };
 struct CantCreateError : Error {
-  CantCreateError(std::string where, const std::string& what)
-      : Error(kExitCantCreate, std::move(where), what) {}
+  CantCreateError(std::string where, const std::string& what) : Error(kExitCantCreate, std::move(where), what) {}
 };
 struct OutputError : Error {
   OutputError(std::string where, const std::string& what) : Error(kExitIoErr, std::move(where), what) {}

@@ -1,11 +1,11 @@
 #include "event_md.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "errors.hpp"
 #include "random.hpp"
 #include "simd.hpp"
-
-#include <algorithm>
-#include <cmath>
 
 namespace sj {
 
@@ -448,7 +448,7 @@ WindowStats EventMD::run(long long collisions, double s_stop, double t_stop) {
         rebuild();
         continue;
       }
-      limit_ = horizon_kind_ == kScaleStop ? RunLimit::scale
+      limit_ = horizon_kind_ == kScaleStop  ? RunLimit::scale
                : horizon_kind_ == kTimeStop ? RunLimit::time
                                             : RunLimit::self_contact;
       break;
@@ -494,7 +494,8 @@ Positions EventMD::positions() const {
     const Sphere& p = sp_[(size_t)i];
     const Vec3 r = p.r + p.v * (t_ - p.t);
     const Vec3 s = box_.fractional(r);
-    out[(size_t)id_[(size_t)i]] = r - box_.image(Int3((int)std::floor(s[0]), (int)std::floor(s[1]), (int)std::floor(s[2])));
+    out[(size_t)id_[(size_t)i]] =
+        r - box_.image(Int3((int)std::floor(s[0]), (int)std::floor(s[1]), (int)std::floor(s[2])));
   }
   return out;
 }

@@ -44,11 +44,6 @@
 // the surface frame, so no pair is ever left overlapping and no zero-time loop can form.
 // ls_compress shrinks the final diameters by the last round-off overlap, if any.
 #pragma once
-#include "box.hpp"
-#include "event_queue.hpp"
-#include "neighbors.hpp"
-#include "vec.hpp"
-
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -56,6 +51,11 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "box.hpp"
+#include "event_queue.hpp"
+#include "neighbors.hpp"
+#include "vec.hpp"
 
 namespace sj {
 
@@ -70,7 +70,7 @@ constexpr double kMinSeparation = 1e-12;
 // contact by round-off (|dr| <= sigma) count as touching: 0 if they approach in the frame
 // of the growing surfaces, else the time at which the growth catches up with them again.
 inline double collision_time(const Vec3& dr, const Vec3& dv, double sigma, double a, double limit = kNoEvent) {
-  const double b = dr.dot(dv) - sigma * a;   // half the rate of change of |dr|^2 - sigma^2
+  const double b = dr.dot(dv) - sigma * a;    // half the rate of change of |dr|^2 - sigma^2
   const double A = dv.squaredNorm() - a * a;  // > 0: relative motion outruns the growth
   const double C = dr.squaredNorm() - sigma * sigma;
   if (C <= 0) {
@@ -108,7 +108,7 @@ RescaleSchedule parse_rescale_schedule(const std::string& name);  // "heating" o
 const char* schedule_name(RescaleSchedule s);
 
 struct EventMDOptions {
-  double rate = 0;               // g = (dR/dt) / v_rms, R the mean radius (see above)
+  double rate = 0;  // g = (dR/dt) / v_rms, R the mean radius (see above)
   RescaleSchedule rescale = RescaleSchedule::heating;
   double temperature_tol = 0.1;  // heating: rescale to v_rms = 1 when K grew by this fraction
   // Neighbour shell radius delta in units of the mean diameter; <= 0: chosen at each
@@ -196,7 +196,7 @@ class EventMD {
  private:
   // Everything the inner loop touches about one sphere, in one cache line.
   struct alignas(64) Sphere {
-    Vec3 r;          // position at local time t
+    Vec3 r;  // position at local time t
     double t;
     Vec3 v;
     uint32_t count;  // collisions so far (stale-event test)
@@ -222,10 +222,10 @@ class EventMD {
     moved_[(size_t)i] += p.v * dt;
     p.t = t_;
   }
-  void synchronise();  // every sphere to t_, then the time origin moved to t_
-  void rebuild();      // wrap, new cell grid and neighbour lists, every event re-predicted
-  void relist(int i);  // sphere i left its shell: new centre, new list (local)
-  void sort_spatially();  // renumber the spheres in Morton order of their cells
+  void synchronise();              // every sphere to t_, then the time origin moved to t_
+  void rebuild();                  // wrap, new cell grid and neighbour lists, every event re-predicted
+  void relist(int i);              // sphere i left its shell: new centre, new list (local)
+  void sort_spatially();           // renumber the spheres in Morton order of their cells
   int shift_index(const Int3& n);  // index of the lattice shift H n in shift_ (added if new)
   void add_neighbour(int i, int j, int shift);
   void remove_neighbour(int i, int j);
@@ -236,16 +236,16 @@ class EventMD {
   double predict_time(int i, Event& ev) const;  // sphere i must be at t_
   template <bool kMono>
   int earliest_collision(int i, double best) const;
-  mutable double pair_time_ = 0;  // earliest_collision()'s time (a second return value)
+  mutable double pair_time_ = 0;       // earliest_collision()'s time (a second return value)
   mutable std::vector<double> roots_;  // earliest_collision()'s per-candidate b, A, C and roots
   void predict(int i) {
     Event& ev = event_[(size_t)i];
     queue_.set(i, t_ + predict_time(i, ev));
   }
   void predict_all();
-  double collide(int i);  // returns the virial |r_ij| J
+  double collide(int i);                // returns the virial |r_ij| J
   double shell_radius(double z) const;  // for reduced pressure z (<= 1: not known yet)
-  void check_shell();  // every cycle: new lists if the pressure calls for a smaller shell
+  void check_shell();                   // every cycle: new lists if the pressure calls for a smaller shell
   void update_horizon();
 
   int n_;
@@ -280,7 +280,7 @@ class EventMD {
   double s_base_ = 1, k_ = 0;    // s(t) = s_base + k t
   double s_list_ = 1;            // lists valid while s < s_list (pair cutoff sigma0 s_list + 2 delta)
   double self_scale_ = kNoEvent;
-  double delta_ = 0.1;           // shell radius of the current lists
+  double delta_ = 0.1;  // shell radius of the current lists
   double kinetic_ = 0, kinetic_target_ = 0;
   // Pressure over the last cycle, for the shell choice.
   double virial_sum_ = 0, kinetic_sum_ = 0, recent_pressure_ = 0;

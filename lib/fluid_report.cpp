@@ -58,8 +58,9 @@ json fluid_work_json(const FluidResult& r, double phi, long long seed) {
 json fluid_error_json(const FluidResult& r, double phi) {
   if (!r.pressure) return json{{"measure", "none (no production sweeps)"}};
   const PressureReport& p = *r.pressure;
-  json j{{"measure", "reduced pressure P/(rho kT) = 1 + 4 phi g(sigma+) over MC samples, initial transient "
-                    "dropped, Flyvbjerg-Petersen blocking error"},
+  json j{{"measure",
+          "reduced pressure P/(rho kT) = 1 + 4 phi g(sigma+) over MC samples, initial transient "
+          "dropped, Flyvbjerg-Petersen blocking error"},
          {"reduced_pressure", nullable(p.reduced_pressure)},
          {"reduced_pressure_error", nullable(p.error)},
          {"naive_error", nullable(p.naive_error)},

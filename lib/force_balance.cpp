@@ -1,19 +1,18 @@
 #include "force_balance.hpp"
 
-#include "contacts_fabric.hpp"
-#include "errors.hpp"
-#include "percolation.hpp"
-#include "stats.hpp"
-
 #include <ClpSimplex.hpp>
 #include <ClpSolve.hpp>
 #include <CoinPackedMatrix.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
+
+#include "contacts_fabric.hpp"
+#include "errors.hpp"
+#include "percolation.hpp"
+#include "stats.hpp"
 
 namespace sj {
 
@@ -362,7 +361,10 @@ int ForceBalanceLp::run(Solver& s, double mu, bool primal) {
   // other solves. Retry from the slack basis, then with the other simplex.
   for (int retry = 0; retry < 2 && status != 0 && status != 1; ++retry) {
     m.allSlackBasis(true);
-    if (primal != (retry == 1)) m.primal(); else m.dual();
+    if (primal != (retry == 1))
+      m.primal();
+    else
+      m.dual();
     status = m.status();
     work_.iterations += m.getIterationCount();
     work_.retries += 1;
@@ -390,7 +392,8 @@ bool ForceBalanceLp::solve(double mu, ConePolygon polygon, NetworkChoice choice)
   std::vector<double> row_lo((size_t)nrows, -balance_tol_), row_hi((size_t)nrows, balance_tol_);
   if (!frictionless_) {  // the torque rows are divided by rim s (matrix()): so is their tolerance
     const double torque_tol = balance_tol_ / (rim * rim_column_scale(rim));
-    for (int row = 3 * blocks_; row < 6 * blocks_; ++row) row_lo[(size_t)row] = -torque_tol, row_hi[(size_t)row] = torque_tol;
+    for (int row = 3 * blocks_; row < 6 * blocks_; ++row)
+      row_lo[(size_t)row] = -torque_tol, row_hi[(size_t)row] = torque_tol;
   }
   row_lo.back() = row_hi.back() = (double)lp_contacts_.size();  // mean normal force 1
   ClpSimplex& m = normalised_->model;

@@ -29,13 +29,13 @@
 // radius), so mu_min(circumscribed) = cos(pi/K) mu_min(inscribed) exactly; the true mu_min lies
 // between them.
 #pragma once
-#include "box.hpp"
-#include "vec.hpp"
-
 #include <array>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "box.hpp"
+#include "vec.hpp"
 
 class CoinPackedMatrix;
 

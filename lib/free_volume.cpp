@@ -1,14 +1,14 @@
 #include "free_volume.hpp"
 
-#include "errors.hpp"
-#include "neighbors.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <numeric>
 #include <sstream>
+
+#include "errors.hpp"
+#include "neighbors.hpp"
 
 namespace sj {
 namespace {
@@ -118,7 +118,7 @@ struct Poly {
     kept.reserve(faces.size() + 1);
     for (Face& f : faces) {
       bool has_in = false, has_out = false;
-      for (int k : f.loop) has_in |= side[(size_t)k] < 0, has_out |= side[(size_t)k] > 0;
+      for (int k : f.loop) has_in |= side[(size_t)k]<0, has_out |= side[(size_t)k]> 0;
       if (!has_in) continue;  // outside, or lying in the cutting plane
       if (!has_out) {
         kept.push_back(std::move(f));
@@ -489,7 +489,8 @@ struct FreeVolumeCalculator::Impl {
     const double tol = 1e-11 * d_max;
     std::vector<int> order(inst_pos.size());
     std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return inst_pos[(size_t)a][0] < inst_pos[(size_t)b][0]; });
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return inst_pos[(size_t)a][0] < inst_pos[(size_t)b][0]; });
     for (size_t a = 0; a < order.size(); ++a)
       for (size_t b = a + 1; b < order.size(); ++b) {
         const Vec3& pa = inst_pos[(size_t)order[a]];
@@ -744,8 +745,7 @@ struct FreeVolumeCalculator::Impl {
         }
         if (touches && !c.exact) more = true;
         for (size_t v = 0; v < c.inst.size(); ++v)
-          if (c.inst[v] >= 0 && uf.find(c.inst[v]) == root)
-            reach = std::max(reach, inst_pos[(size_t)c.inst[v]].norm());
+          if (c.inst[v] >= 0 && uf.find(c.inst[v]) == root) reach = std::max(reach, inst_pos[(size_t)c.inst[v]].norm());
       }
       out.extent = reach;
       if (reach > extent) return Outcome::open;
@@ -1003,7 +1003,8 @@ FreeVolumeFrame analyse_free_volumes(FreeVolumeCalculator& calc, const std::vect
         if (ct.status == CavityStatus::closed) change = std::abs(ct.volume / c.volume - 1);
       } catch (const DataError&) {
       }
-      if (!std::isnan(fr.translation_error) && !(change <= fr.translation_error)) fr.translation_error = change, fr.translation_worst = i;
+      if (!std::isnan(fr.translation_error) && !(change <= fr.translation_error))
+        fr.translation_error = change, fr.translation_worst = i;
     }
     if (check.outcome == CheckOutcome::checked) ++fr.checked;
   }

@@ -37,14 +37,14 @@
 // are supported as long as every centre lies inside its own power cell (always true for
 // equal spheres); otherwise NotDoneError.
 #pragma once
-#include "box.hpp"
-#include "stats.hpp"
-#include "vec.hpp"
-
 #include <limits>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "box.hpp"
+#include "stats.hpp"
+#include "vec.hpp"
 
 namespace sj {
 
@@ -60,13 +60,13 @@ enum class CavityStatus { closed, open };
 
 struct Cavity {
   CavityStatus status = CavityStatus::closed;
-  double volume = 0;           // v_f (infinite when open)
-  double surface = 0;          // s_f (infinite when open)
-  double surface_moment = 0;   // sum over boundary patches of s_j * area_j; = sigma s_f for equal spheres
-  int cells = 0;               // power cells the cavity touches
-  int pieces = 0;              // face components summed
-  double extent = 0;           // largest distance from r_i of a power-diagram vertex in the cavity
-                               // (a lower bound on the cavity's reach; what `max_extent` tests)
+  double volume = 0;          // v_f (infinite when open)
+  double surface = 0;         // s_f (infinite when open)
+  double surface_moment = 0;  // sum over boundary patches of s_j * area_j; = sigma s_f for equal spheres
+  int cells = 0;              // power cells the cavity touches
+  int pieces = 0;             // face components summed
+  double extent = 0;          // largest distance from r_i of a power-diagram vertex in the cavity
+                              // (a lower bound on the cavity's reach; what `max_extent` tests)
 };
 
 // Computes cavities of one configuration. Not thread safe (keeps scratch buffers).
@@ -113,9 +113,9 @@ struct VolumeHistogram {
   // UsageError (naming the options, with the numbers) for more than kMaxVolumeBins bins.
   VolumeHistogram(double v_min, double v_max, long per_decade);
   void add_sample(const std::vector<Cavity>& cavities);
-  std::vector<double> lo, hi;                      // bin edges
-  std::vector<std::vector<double>> density;        // per sample, per bin
-  std::vector<long> below, above;                  // closed cavities outside the range, per sample
+  std::vector<double> lo, hi;                // bin edges
+  std::vector<std::vector<double>> density;  // per sample, per bin
+  std::vector<long> below, above;            // closed cavities outside the range, per sample
   // Per bin: the mean density over the samples with its standard error.
   std::vector<Estimate> mean_density() const;
   long total_below() const;
@@ -145,8 +145,8 @@ double frame_diameter_scale(double closest, double requested, bool refuse_overla
 // spacings of doubles) truncates above kResolvableCheck (cavities below ~7e-15 sigma) is
 // `unresolved`, counted too: the translation measure covers it.
 struct FreeVolumeFrame {
-  std::vector<Cavity> cavities;  // in selection order
-  long closed = 0, cells = 0;    // closed cavities; power cells they touch, summed
+  std::vector<Cavity> cavities;                                    // in selection order
+  long closed = 0, cells = 0;                                      // closed cavities; power cells they touch, summed
   double mean_volume = std::numeric_limits<double>::quiet_NaN();   // <v_f> over closed cavities
   double mean_surface = std::numeric_limits<double>::quiet_NaN();  // <s_f>
   double mean_ratio = std::numeric_limits<double>::quiet_NaN();    // <surface_moment / v_f>
@@ -155,8 +155,8 @@ struct FreeVolumeFrame {
   double translation_error = 0;  // max relative change of v_f in the translated copy (if given)
   int translation_worst = -1;    // the particle of that maximum
   long checked = 0;
-  long at_transition = 0;        // cavities whose topology changes within every step tried
-  long unresolved = 0;           // cavities too small for the derivative check (rounding)
+  long at_transition = 0;  // cavities whose topology changes within every step tried
+  long unresolved = 0;     // cavities too small for the derivative check (rounding)
 };
 // The finite-difference step of the check, relative to the cavity size v_f^(1/3).
 constexpr double kCheckStep = 1e-4;

@@ -1,11 +1,11 @@
 #include "free_volume_survey.hpp"
 
-#include "stats.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
+
+#include "stats.hpp"
 
 namespace sj {
 
@@ -54,7 +54,8 @@ void FreeVolumeSurvey::add_frame(const ParticleData& data, size_t k, const std::
   Positions moved = f.position;  // the same packing, other roundings
   for (Vec3& x : moved) x = f.box.wrap(x + f.box.cartesian(kTranslation));
   FreeVolumeCalculator calc_moved(f.box, moved, data.diameter, req, where);
-  const FreeVolumeFrame fr = analyse_free_volumes(calc, selection, settings_.checks, req.diameter_scale * d_hi, &calc_moved);
+  const FreeVolumeFrame fr =
+      analyse_free_volumes(calc, selection, settings_.checks, req.diameter_scale * d_hi, &calc_moved);
   if (fr.translation_worst >= 0 && !std::isnan(translation_error_) && !(fr.translation_error <= translation_error_))
     translation_error_ = fr.translation_error, translation_worst_ = {where, (long)k, fr.translation_worst};
   for (size_t q = 0; q < selection.size(); ++q)
@@ -74,17 +75,27 @@ void FreeVolumeSurvey::add_frame(const ParticleData& data, size_t k, const std::
                       fr.mean_surface,
                       fr.closed && sigma > 0 ? fr.mean_ratio / sigma : NAN,
                       sigma > 0 ? 1 + fr.mean_ratio / 6 : NAN};
-  json row{{"file", where},    {"frame", k},         {"n", n}, {"selected", m}, {"closed", fr.closed},
-                     {"open", m - fr.closed}, {"diameter_scale", req.diameter_scale}};
-  for (size_t q = 0; q < kFrameScalars.size(); ++q) values_[kFrameScalars[q]].push_back(v[q]), row[kFrameScalars[q]] = v[q];
+  json row{{"file", where},
+           {"frame", k},
+           {"n", n},
+           {"selected", m},
+           {"closed", fr.closed},
+           {"open", m - fr.closed},
+           {"diameter_scale", req.diameter_scale}};
+  for (size_t q = 0; q < kFrameScalars.size(); ++q)
+    values_[kFrameScalars[q]].push_back(v[q]), row[kFrameScalars[q]] = v[q];
   per_frame_.push_back(row);
 }
 
 json FreeVolumeSurvey::scalars() const {
   const double max_extent = settings_.request.max_extent;
-  json s{{"files", files_}, {"samples", hist_.density.size()}, {"particles", particles_},
-                   {"closed", closed_}, {"open", open_}, {"diameter_scale_min", scale_min_},
-                   {"max_extent", max_extent > 0 ? json(max_extent) : json("half the smallest box width")}};
+  json s{{"files", files_},
+         {"samples", hist_.density.size()},
+         {"particles", particles_},
+         {"closed", closed_},
+         {"open", open_},
+         {"diameter_scale_min", scale_min_},
+         {"max_extent", max_extent > 0 ? json(max_extent) : json("half the smallest box width")}};
   for (const std::string& name : kFrameScalars) {
     const auto it = values_.find(name);
     const Estimate e = estimate(it == values_.end() ? std::vector<double>() : it->second);
@@ -119,17 +130,23 @@ json FreeVolumeSurvey::Place::to_json() const {
 }
 
 json FreeVolumeSurvey::error() const {
-  return {{"measure", "max relative |s_f + dv_f/dsigma| / s_f (one-sided second-order difference in every exclusion "
-                      "radius, step 1e-4 of the cavity size, or 1e-5 .. 1e-8 where a larger one crosses a change of "
-                      "the cavity's topology)"},
-          {"value", check_error_}, {"checked", checked_}, {"worst", check_worst_.to_json()},
+  return {{"measure",
+           "max relative |s_f + dv_f/dsigma| / s_f (one-sided second-order difference in every exclusion "
+           "radius, step 1e-4 of the cavity size, or 1e-5 .. 1e-8 where a larger one crosses a change of "
+           "the cavity's topology)"},
+          {"value", check_error_},
+          {"checked", checked_},
+          {"worst", check_worst_.to_json()},
           {"at_transition", at_transition_},
-          {"at_transition_meaning", "cavities with a window that opens within every step tried (v_f jumps there): "
-                                    "exact at the requested radius, not checked"},
+          {"at_transition_meaning",
+           "cavities with a window that opens within every step tried (v_f jumps there): "
+           "exact at the requested radius, not checked"},
           {"unresolved", unresolved_},
-          {"translation", translation_error_}, {"translation_worst", translation_worst_.to_json()},
+          {"translation", translation_error_},
+          {"translation_worst", translation_worst_.to_json()},
           {"translation_measure", "max relative change of v_f when the configuration is translated (rounding)"},
-          {"max_error", settings_.max_error}, {"diameter_scale_min", scale_min_}};
+          {"max_error", settings_.max_error},
+          {"diameter_scale_min", scale_min_}};
 }
 
 std::string FreeVolumeSurvey::worst_where() const {
@@ -141,8 +158,12 @@ std::string FreeVolumeSurvey::worst_where() const {
 }
 
 json FreeVolumeSurvey::work() const {
-  return {{"files", files_}, {"samples", hist_.density.size()}, {"particles", particles_},
-          {"closed", closed_}, {"open", open_}, {"compute_s", compute_s_},
+  return {{"files", files_},
+          {"samples", hist_.density.size()},
+          {"particles", particles_},
+          {"closed", closed_},
+          {"open", open_},
+          {"compute_s", compute_s_},
           {"cells_per_cavity", closed_ ? (double)cells_ / (double)closed_ : 0.0}};
 }
 

@@ -8,26 +8,26 @@
 // The survey only reads and sums; the tool decides what to write and whether an inaccurate
 // result is refused.
 #pragma once
-#include "free_volume.hpp"
-#include "particles.hpp"
-#include "table.hpp"
-
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "free_volume.hpp"
+#include "particles.hpp"
+#include "table.hpp"
+
 namespace sj {
 
 struct FreeVolumeSurveySettings {
-  FreeVolumeRequest request;               // max_extent; diameter_scale is chosen per frame
-  double diameter_scale = 0;               // > 0: this scale in every frame; 0: frame_diameter_scale's
-  bool refuse_overlaps = false;            // overlapping spheres: DataError instead of shrinking
-  std::optional<std::string> selection;    // --select text; none: every particle
-  bool all_frames = false;                 // every frame of each file, else its last
-  long checks = 8;                         // cavities per frame checked against -dv_f/dsigma
-  double max_error = 1e-2;                 // the largest error measure still called ok
-  double vf_min = 1e-27, vf_max = 1;       // the log bins of v_f
+  FreeVolumeRequest request;             // max_extent; diameter_scale is chosen per frame
+  double diameter_scale = 0;             // > 0: this scale in every frame; 0: frame_diameter_scale's
+  bool refuse_overlaps = false;          // overlapping spheres: DataError instead of shrinking
+  std::optional<std::string> selection;  // --select text; none: every particle
+  bool all_frames = false;               // every frame of each file, else its last
+  long checks = 8;                       // cavities per frame checked against -dv_f/dsigma
+  double max_error = 1e-2;               // the largest error measure still called ok
+  double vf_min = 1e-27, vf_max = 1;     // the log bins of v_f
   long per_decade = 4;
 };
 

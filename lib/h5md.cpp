@@ -1,8 +1,5 @@
 #include "h5md.hpp"
 
-#include "errors.hpp"
-#include "version.hpp"
-
 #include <hdf5.h>
 #include <hdf5_hl.h>
 
@@ -13,6 +10,9 @@
 #include <functional>
 #include <map>
 #include <new>
+
+#include "errors.hpp"
+#include "version.hpp"
 
 // Jenkins' lookup3 hash, HDF5's metadata checksum: exported by libhdf5 (H5private.h), not in
 // its public headers.
@@ -43,7 +43,6 @@ struct Silence {  // HDF5 prints error stacks by default; we report one line our
 };
 const Silence silence_once;
 
-
 // ---------- writing ----------
 
 // Units. The model is in reduced units (sigma = the sphere diameter, the paper's length;
@@ -64,23 +63,57 @@ const Unit kLength{"sigma"}, kTime{"tau"}, kNone{"1"}, kVelocity{"sigma tau-1"},
 
 const Unit* unit_of(const std::string& name) {
   static const std::map<std::string, const Unit*> table = {
-      {"position", &kLength}, {"velocity", &kVelocity}, {"angular_velocity", &kRate}, {"diameter", &kLength},
-      {"edges", &kLength}, {"shear_strain", &kNone}, {"contacts", &kNone}, {"free_volume", &kVolume},
-      {"free_surface", &kArea}, {"shear_stress", &kStress}, {"shear_stress_before", &kStress},
-      {"shear_stress_contact", &kStress}, {"pressure", &kStress}, {"pressure_before", &kStress},
-      {"reduced_pressure", &kNone}, {"energy", &kEnergy}, {"energy_before", &kEnergy},
-      {"kinetic_energy", &kEnergy}, {"rotational_energy", &kEnergy}, {"spring_energy", &kEnergy},
-      {"dissipated", &kEnergy}, {"energy_balance", &kNone}, {"contact_number", &kNone},
-      {"contact_number_geometric", &kNone}, {"sliding_fraction", &kNone}, {"surviving_contacts", &kNone},
-      {"max_overlap", &kLength}, {"residual_force", &kForce}, {"max_force", &kForce}, {"iterations", &kNone},
-      {"evaluations", &kNone}, {"phi", &kNone}, {"relative_growth", &kNone}, {"force", &kForce},
-      {"gap", &kLength}, {"overlap", &kLength}, {"normal_force", &kForce},
-      {"distance", &kLength}, {"packing_fraction", &kNone}, {"shear_stress_symmetric", &kStress},
-      {"shear_stress_zx", &kStress}, {"sliding", &kNone}, {"tangential_force", &kForce},
+      {"position", &kLength},
+      {"velocity", &kVelocity},
+      {"angular_velocity", &kRate},
+      {"diameter", &kLength},
+      {"edges", &kLength},
+      {"shear_strain", &kNone},
+      {"contacts", &kNone},
+      {"free_volume", &kVolume},
+      {"free_surface", &kArea},
+      {"shear_stress", &kStress},
+      {"shear_stress_before", &kStress},
+      {"shear_stress_contact", &kStress},
+      {"pressure", &kStress},
+      {"pressure_before", &kStress},
+      {"reduced_pressure", &kNone},
+      {"energy", &kEnergy},
+      {"energy_before", &kEnergy},
+      {"kinetic_energy", &kEnergy},
+      {"rotational_energy", &kEnergy},
+      {"spring_energy", &kEnergy},
+      {"dissipated", &kEnergy},
+      {"energy_balance", &kNone},
+      {"contact_number", &kNone},
+      {"contact_number_geometric", &kNone},
+      {"sliding_fraction", &kNone},
+      {"surviving_contacts", &kNone},
+      {"max_overlap", &kLength},
+      {"residual_force", &kForce},
+      {"max_force", &kForce},
+      {"iterations", &kNone},
+      {"evaluations", &kNone},
+      {"phi", &kNone},
+      {"relative_growth", &kNone},
+      {"force", &kForce},
+      {"gap", &kLength},
+      {"overlap", &kLength},
+      {"normal_force", &kForce},
+      {"distance", &kLength},
+      {"packing_fraction", &kNone},
+      {"shear_stress_symmetric", &kStress},
+      {"shear_stress_zx", &kStress},
+      {"sliding", &kNone},
+      {"tangential_force", &kForce},
       // force-balance's network is in units of its mean normal force (the LP's normalisation)
-      {"balance_normal_force", &kMeanForce}, {"balance_tangential_force", &kMeanForce},
-      {"balance_tangential_force_x", &kMeanForce}, {"balance_tangential_force_y", &kMeanForce},
-      {"balance_tangential_force_z", &kMeanForce}, {"balance_load", &kMeanForce}, {"balance_rattler", &kNone}};
+      {"balance_normal_force", &kMeanForce},
+      {"balance_tangential_force", &kMeanForce},
+      {"balance_tangential_force_x", &kMeanForce},
+      {"balance_tangential_force_y", &kMeanForce},
+      {"balance_tangential_force_z", &kMeanForce},
+      {"balance_load", &kMeanForce},
+      {"balance_rattler", &kNone}};
   auto it = table.find(name);
   return it == table.end() ? nullptr : it->second;
 }
@@ -109,7 +142,10 @@ TimeMeaning time_meaning(const ParticleData& data) {
 // else $USER, else "unknown". Looked up once per process.
 std::pair<std::string, std::string> author() {
   static const std::pair<std::string, std::string> who = [] {
-    auto env = [](const char* k) { const char* v = std::getenv(k); return std::string(v ? v : ""); };
+    auto env = [](const char* k) {
+      const char* v = std::getenv(k);
+      return std::string(v ? v : "");
+    };
     auto git = [](const char* key) {
       std::string out;
       if (FILE* p = popen((std::string("git config --get ") + key + " 2>/dev/null").c_str(), "r")) {
@@ -168,8 +204,8 @@ class Writer {
   // `extensible` (the step, time and value of a time-dependent element, whose first dimension
   // counts frames or rows): that dimension has no maximum, so another writer (h5py's resize,
   // MDAnalysis's H5MDWriter style) may append frames; such a dataset is chunked even if empty.
-  hid_t dataset(hid_t parent, const std::string& name, hid_t type, const std::vector<hsize_t>& dims,
-                const void* buf, bool extensible = false) {
+  hid_t dataset(hid_t parent, const std::string& name, hid_t type, const std::vector<hsize_t>& dims, const void* buf,
+                bool extensible = false) {
     Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
     check(H5Pset_obj_track_times(dcpl, 0), "disable dataset timestamps");
     size_t count = 1;
@@ -193,8 +229,7 @@ class Writer {
     }
     std::vector<hsize_t> maxdims = dims;
     if (extensible) maxdims[0] = H5S_UNLIMITED;
-    Handle space(dims.empty() ? H5Screate(H5S_SCALAR)
-                              : H5Screate_simple((int)dims.size(), dims.data(), maxdims.data()),
+    Handle space(dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple((int)dims.size(), dims.data(), maxdims.data()),
                  H5Sclose);
     hid_t ds = H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
     if (ds < 0) throw InternalError("HDF5 could not create dataset " + name);
@@ -359,7 +394,8 @@ std::vector<unsigned char> h5md_image(const ParticleData& data) {
         for (int k = 0; k < 3; ++k) buf[(f * n + i) * 3 + k] = get(data.frames[f], i, k);
     return w.element(all, name, steps, times, meaning, {t, n, 3}, buf.data(), unit_of(name));
   };
-  const hid_t position = per_particle_vectors("position", [](const Frame& f, size_t i, int k) { return f.position[i][k]; });
+  const hid_t position =
+      per_particle_vectors("position", [](const Frame& f, size_t i, int k) { return f.position[i][k]; });
   if (!data.frames[0].velocity.empty())
     per_particle_vectors("velocity", [](const Frame& f, size_t i, int k) { return f.velocity[i][k]; });
 
@@ -379,7 +415,8 @@ std::vector<unsigned char> h5md_image(const ParticleData& data) {
   // Angular velocity is one [N][3] element (dem-friction keeps it as three scalars in memory).
   const char* const omega[3] = {"angular_velocity_x", "angular_velocity_y", "angular_velocity_z"};
   const auto& first_scalars = data.frames[0].scalars;
-  const bool has_omega = first_scalars.count(omega[0]) && first_scalars.count(omega[1]) && first_scalars.count(omega[2]);
+  const bool has_omega =
+      first_scalars.count(omega[0]) && first_scalars.count(omega[1]) && first_scalars.count(omega[2]);
   for (const Frame& f : data.frames)
     for (const char* name : omega)
       if (has_omega && !f.scalars.count(name)) throw InternalError(std::string(name) + " missing in some frames");
@@ -407,7 +444,8 @@ std::vector<unsigned char> h5md_image(const ParticleData& data) {
     w.object_reference_attr(ds, "particles_group", "/particles/trajectory");
     if (!data.contacts.data.empty()) {
       hid_t cd = w.group(conn, "contact_data");
-      for (const auto& [name, v] : data.contacts.data) w.unit_attrs(w.doubles(cd, name, {v.size()}, v.data()), unit_of(name));
+      for (const auto& [name, v] : data.contacts.data)
+        w.unit_attrs(w.doubles(cd, name, {v.size()}, v.data()), unit_of(name));
     }
   }
 
@@ -497,7 +535,8 @@ class Reader {
     try {
       out.resize(count);
     } catch (const std::bad_alloc&) {
-      fail("dataset " + path + " claims " + std::to_string(count) + " elements, more than memory can hold (a corrupt header?)");
+      fail("dataset " + path + " claims " + std::to_string(count) +
+           " elements, more than memory can hold (a corrupt header?)");
     }
     if (count > 0 && H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
       fail(checksum_failed() ? "dataset " + path + " fails its Fletcher32 checksum (the file is corrupt)"
@@ -580,7 +619,8 @@ std::string particle_group(const Reader& r) {
   for (const char* group : {"/particles/trajectory", "/particles/all"})
     if (r.exists(r.file(), group)) return group;
   const auto names = r.children("/particles");
-  if (names.size() != 1) r.fail("no /particles/trajectory or /particles/all group, and not exactly one other particle group");
+  if (names.size() != 1)
+    r.fail("no /particles/trajectory or /particles/all group, and not exactly one other particle group");
   return "/particles/" + names[0];
 }
 
@@ -688,8 +728,8 @@ Shape read_frames(const Reader& r, const std::string& group, ParticleData& data)
 // element (files before 0.2 had three scalars, read with the others), as three scalars.
 void read_particle_scalars(const Reader& r, const std::string& group, Shape s, ParticleData& data) {
   const size_t t = s.t, n = s.n;
-  static const char* known[] = {"box", "position", "velocity", "diameter", "species", "image", "id", "mass",
-                                "force", "charge", "angular_velocity"};
+  static const char* known[] = {"box", "position", "velocity", "diameter", "species",         "image",
+                                "id",  "mass",     "force",    "charge",   "angular_velocity"};
   for (const std::string& name : r.children(group)) {
     bool skip = false;
     for (const char* k : known) skip |= name == k;
@@ -703,7 +743,8 @@ void read_particle_scalars(const Reader& r, const std::string& group, Shape s, P
   if (r.exists(r.file(), group + "/angular_velocity")) {
     std::vector<double> w;
     const auto d = r.element(group + "/angular_velocity", w);
-    if (d.size() != 3 || d[0] != t || d[1] != n || d[2] != 3) r.fail(group + "/angular_velocity is not a [T,N,3] array");
+    if (d.size() != 3 || d[0] != t || d[1] != n || d[2] != 3)
+      r.fail(group + "/angular_velocity is not a [T,N,3] array");
     for (size_t f = 0; f < t; ++f)
       for (int k = 0; k < 3; ++k) {
         std::vector<double>& col = data.frames[f].scalars[std::string("angular_velocity_") + "xyz"[k]];
@@ -724,7 +765,8 @@ void read_particle_set(const Reader& r, const std::string& group, Shape s, Parti
     if (d.size() != 2 || d[0] != t || d[1] != n) r.fail(group + "/id is not a [T,N] array like position");
     for (size_t f = 1; f < t; ++f)
       if (!std::equal(id.begin(), id.begin() + (long)n, id.begin() + (long)(f * n)))
-        r.fail("frame " + std::to_string(f) + " has other particles (" + group + "/id) than frame 0: one set of particles per file");
+        r.fail("frame " + std::to_string(f) + " has other particles (" + group +
+               "/id) than frame 0: one set of particles per file");
   }
   if (r.exists(r.file(), group + "/diameter")) {
     r.element(group + "/diameter", data.diameter);
@@ -734,7 +776,9 @@ void read_particle_set(const Reader& r, const std::string& group, Shape s, Parti
           r.fail("frame " + std::to_string(f) + " has other diameters than frame 0: one set of diameters per file");
       data.diameter.resize(n);
     }
-    if (data.diameter.size() != n) r.fail(group + "/diameter has " + std::to_string(data.diameter.size()) + " entries for " + std::to_string(n) + " particles");
+    if (data.diameter.size() != n)
+      r.fail(group + "/diameter has " + std::to_string(data.diameter.size()) + " entries for " + std::to_string(n) +
+             " particles");
   } else {
     data.diameter.assign(n, 1.0);
   }

@@ -34,10 +34,10 @@
 //
 // No timestamps are stored (object time tracking is off), so equal data gives equal bytes.
 #pragma once
-#include "particles.hpp"
-
 #include <string>
 #include <vector>
+
+#include "particles.hpp"
 
 namespace sj {
 

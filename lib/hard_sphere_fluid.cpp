@@ -1,18 +1,18 @@
 #include "hard_sphere_fluid.hpp"
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
 #include "bond_order.hpp"
 #include "errors.hpp"
 #include "event_md.hpp"
 #include "random.hpp"
 #include "stats.hpp"
 #include "time_series.hpp"
-
-#include <algorithm>
-#include <chrono>
-#include <cstdio>
-#include <cmath>
-#include <limits>
-#include <sstream>
 
 namespace sj {
 
@@ -22,9 +22,7 @@ Compression parse_compression(const std::string& name) {
   throw UsageError("--compress-method must be md or mc, not '" + name + "'");
 }
 
-double carnahan_starling(double phi) {
-  return (1 + phi + phi * phi - phi * phi * phi) / std::pow(1 - phi, 3);
-}
+double carnahan_starling(double phi) { return (1 + phi + phi * phi - phi * phi * phi) / std::pow(1 - phi, 3); }
 
 namespace {
 
@@ -68,9 +66,10 @@ std::optional<Positions> lattice_start(const Box& box, long n, uint64_t seed) {
     std::vector<Vec3> basis;
     double nn;  // nearest-neighbour distance in units of the cubic cell
   };
-  const Lattice lattices[] = {{{Vec3(0, 0, 0)}, 1.0},
-                              {{Vec3(0, 0, 0), Vec3(0.5, 0.5, 0.5)}, std::sqrt(3.0) / 2},
-                              {{Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)}, std::sqrt(0.5)}};
+  const Lattice lattices[] = {
+      {{Vec3(0, 0, 0)}, 1.0},
+      {{Vec3(0, 0, 0), Vec3(0.5, 0.5, 0.5)}, std::sqrt(3.0) / 2},
+      {{Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)}, std::sqrt(0.5)}};
   for (const Lattice& lat : lattices) {
     const long m = (long)std::floor(l * lat.nn / (1 + 1e-9));
     if (m < 1 || (long)lat.basis.size() * m * m * m < n) continue;
@@ -102,8 +101,8 @@ long mc_compress(HardSphereMC& mc, double phi, double acceptance, double& step, 
   while (mc.packing_fraction() < phi) {
     if (sweeps >= max_sweeps) {
       std::ostringstream m;
-      m << "MC compression stalled at phi = " << mc.packing_fraction() << " after " << sweeps
-        << " sweeps (target " << phi << "); jam with ls-compress and decompress with gen-hs --from PACKING";
+      m << "MC compression stalled at phi = " << mc.packing_fraction() << " after " << sweeps << " sweeps (target "
+        << phi << "); jam with ls-compress and decompress with gen-hs --from PACKING";
       throw NotDoneError(m.str());
     }
     const long acc = mc.sweep(step);
@@ -199,8 +198,8 @@ MdStageReport md_compress(HardSphereMC& mc, double phi, const MdCompression& opt
   return r;
 }
 
-FluidResult run_production(HardSphereMC& mc, long tune, long sweeps, long sample_every, double acceptance,
-                           double step, const ProgressFn& progress) {
+FluidResult run_production(HardSphereMC& mc, long tune, long sweeps, long sample_every, double acceptance, double step,
+                           const ProgressFn& progress) {
   const long n = (long)mc.positions().size();
   for (long k = 0; k < tune; ++k) step = tuned(step, mc.sweep(step), n, acceptance, step_cap(mc.box()));
   FluidResult r;
@@ -234,8 +233,8 @@ FluidResult run_production(HardSphereMC& mc, long tune, long sweeps, long sample
   return r;
 }
 
-FluidResult decompress_packing(const ParticleData& in, double phi, long sweeps, long sample_every,
-                               double acceptance, uint64_t seed, const ProgressFn& progress) {
+FluidResult decompress_packing(const ParticleData& in, double phi, long sweeps, long sample_every, double acceptance,
+                               uint64_t seed, const ProgressFn& progress) {
   check_no_overlaps(in, in.source);
   const double phi0 = packing_fraction(in.diameter, in.last().box);
   const double s = std::cbrt(phi0 / phi);
@@ -250,8 +249,8 @@ FluidResult decompress_packing(const ParticleData& in, double phi, long sweeps, 
   }
   HardSphereMC mc(in.last().box, in.last().position, in.diameter, seed);
   mc.rescale(s);
-  return run_production(mc, sweeps > 0 ? std::min<long>(100, sweeps / 10 + 1) : 0, sweeps, sample_every,
-                        acceptance, 0.1, progress);
+  return run_production(mc, sweeps > 0 ? std::min<long>(100, sweeps / 10 + 1) : 0, sweeps, sample_every, acceptance,
+                        0.1, progress);
 }
 
 FluidCost fluid_cost(const FluidRequest& req) {
@@ -273,13 +272,13 @@ void check_fluid_cost(const FluidRequest& req, double memory_bytes) {
   const FluidCost c = fluid_cost(req);
   const std::string n = "-n " + std::to_string(req.n);
   if (c.bytes > memory_bytes)
-    throw UsageError(n + " needs about " + num3(c.bytes / 1e9) + " GB of memory (" +
-                     num3(c.bytes / (double)req.n) + " bytes a sphere), more than this machine's " +
-                     num3(memory_bytes / 1e9) + " GB");
+    throw UsageError(n + " needs about " + num3(c.bytes / 1e9) + " GB of memory (" + num3(c.bytes / (double)req.n) +
+                     " bytes a sphere), more than this machine's " + num3(memory_bytes / 1e9) + " GB");
   if (c.moves > kMaxFluidMoves)
     throw UsageError(n + " with " + std::to_string(req.equil_sweeps) + " + " + std::to_string(req.sweeps) +
                      " sweeps is " + num3(c.moves) + " MC moves, about " + num3(c.moves * 400e-9 / 86400) +
-                     " days at 400 ns a move: more than " + num(kMaxFluidMoves) + " cannot be run (fewer spheres or sweeps)");
+                     " days at 400 ns a move: more than " + num(kMaxFluidMoves) +
+                     " cannot be run (fewer spheres or sweeps)");
 }
 
 FluidResult generate_fluid(const FluidRequest& req, const ProgressFn& progress) {

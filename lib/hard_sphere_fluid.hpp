@@ -19,27 +19,27 @@
 // the initial transient detected and a blocking error (time_series.hpp). Above kMaxMcPhi
 // we refuse and point to ls-compress + `gen-hs --from`.
 #pragma once
-#include "box.hpp"
-#include "hard_sphere_mc.hpp"
-#include "particles.hpp"
-
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
 
+#include "box.hpp"
+#include "hard_sphere_mc.hpp"
+#include "particles.hpp"
+
 namespace sj {
 
-constexpr double kMaxMcPhi = 0.60;        // MC compression of a monodisperse fluid: up to here
+constexpr double kMaxMcPhi = 0.60;            // MC compression of a monodisperse fluid: up to here
 constexpr double kRandomClosePacking = 0.64;  // no disordered monodisperse packing above
 
 enum class Compression { md, mc };
 Compression parse_compression(const std::string& name);  // "md" or "mc"; UsageError otherwise
 
 struct MdCompression {
-  double rate = 1e-3;   // LS growth rate g = (dR/dt) / v_rms of the compression
-  double msd = 1.0;     // relax at phi until the mean square displacement reaches this (D^2)
-  double min_collisions = 200;   // per sphere, at least
+  double rate = 1e-3;           // LS growth rate g = (dR/dt) / v_rms of the compression
+  double msd = 1.0;             // relax at phi until the mean square displacement reaches this (D^2)
+  double min_collisions = 200;  // per sphere, at least
   // Per sphere, at most (msd_reached is then false). Near 0.58 the msd target is out of
   // reach before the monodisperse fluid crystallises (N = 2000: Q6 0.09 after 3000
   // collisions per sphere, 0.31 after 10000): stop at 1000.
@@ -123,8 +123,8 @@ FluidResult decompress_packing(const ParticleData& packing, double phi, long swe
 
 // MC at fixed density from an existing state: `tune` sweeps adapting the step, then
 // `sweeps` production sweeps sampling the pressure every `sample_every`.
-FluidResult run_production(HardSphereMC& mc, long tune, long sweeps, long sample_every, double acceptance,
-                           double step, const ProgressFn& progress);
+FluidResult run_production(HardSphereMC& mc, long tune, long sweeps, long sample_every, double acceptance, double step,
+                           const ProgressFn& progress);
 
 // Compress (or expand) by MC to phi; returns the sweeps spent. Throws NotDoneError
 // after max_sweeps without reaching phi. Updates `step` (tuned towards `acceptance`).

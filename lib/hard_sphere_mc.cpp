@@ -1,12 +1,11 @@
 #include "hard_sphere_mc.hpp"
 
-#include "errors.hpp"
-#include "time_series.hpp"
-
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
+
+#include "errors.hpp"
+#include "time_series.hpp"
 
 namespace sj {
 

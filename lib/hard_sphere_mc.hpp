@@ -7,13 +7,13 @@
 // acceptance only outside the production phase (adapting it during sampling would
 // bias the averages).
 #pragma once
+#include <cstdint>
+#include <memory>
+
 #include "box.hpp"
 #include "neighbors.hpp"
 #include "particles.hpp"
 #include "random.hpp"
-
-#include <cstdint>
-#include <memory>
 
 namespace sj {
 
@@ -78,9 +78,9 @@ class ContactValueEstimator {
     double naive_error;       // of the pressure, as if samples were independent
     double inefficiency;      // samples per independent sample (blocking)
     int block_level;
-    bool plateau;             // the blocking analysis found uncorrelated blocks
-    double drift;             // last half minus first fifth of the retained samples, in errors
-    bool drifting;            // no start passed the drift test: not settled
+    bool plateau;   // the blocking analysis found uncorrelated blocks
+    double drift;   // last half minus first fifth of the retained samples, in errors
+    bool drifting;  // no start passed the drift test: not settled
   };
   // Needs at least one sample (errors NaN below 2 kMinBlocks samples).
   Estimate estimate() const;

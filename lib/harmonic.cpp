@@ -1,10 +1,10 @@
 #include "harmonic.hpp"
 
-#include "errors.hpp"
-#include "simd.hpp"
-
 #include <algorithm>
 #include <cmath>
+
+#include "errors.hpp"
+#include "simd.hpp"
 
 namespace sj {
 
@@ -210,15 +210,16 @@ double HarmonicSpheres::force_loop(const double* x, double* f) {
   for (int t = 0; t <= threads; ++t) {
     const int first = (int)((long)n_ * t / threads);
     ib[(size_t)t] = (size_t)(std::lower_bound(inner.begin(), inner.end(), first,
-                                              [](const InnerPair& p, int v) { return p.i < v; }) - inner.begin());
+                                              [](const InnerPair& p, int v) { return p.i < v; }) -
+                             inner.begin());
     ob[(size_t)t] = (size_t)(std::lower_bound(outer.begin(), outer.end(), first,
-                                              [](const OuterPair& p, int v) { return p.i < v; }) - outer.begin());
+                                              [](const OuterPair& p, int v) { return p.i < v; }) -
+                             outer.begin());
   }
   pool_->run([&](int t) {
     Scratch& sc = scratch_[(size_t)t];
     double* out = t == 0 ? f : sc.force.data();
-    sc.energy = force_chunk<kMono>(x, out, ib[(size_t)t], ib[(size_t)t + 1], ob[(size_t)t], ob[(size_t)t + 1],
-                                   sc);
+    sc.energy = force_chunk<kMono>(x, out, ib[(size_t)t], ib[(size_t)t + 1], ob[(size_t)t], ob[(size_t)t + 1], sc);
   });
   double energy = scratch_[0].energy;
   for (int t = 1; t < threads; ++t) {  // fixed order: deterministic for a given thread count
@@ -323,7 +324,7 @@ bool HarmonicSpheres::curvature(const double* x, const double* d, double& c) con
     const double ex = dj[0] - di[0], ey = dj[1] - di[1], ez = dj[2] - di[2];
     const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
     const double ne = (dx * ex + dy * ey + dz * ez) / r, ee = ex * ex + ey * ey + ez * ez;
-    const double stiffness = law_.eps * inv_sigma * inv_sigma;           // v''
+    const double stiffness = law_.eps * inv_sigma * inv_sigma;               // v''
     const double tension = -law_.eps * (1 - r * inv_sigma) * inv_sigma / r;  // v'/r < 0: compressed
     sum += stiffness * ne * ne + tension * (ee - ne * ne);
   };

@@ -11,14 +11,14 @@
 //   P = -tr(W) / (3V)   (athermal: no kinetic part; positive for compressed repulsion).
 // LAMMPS's pressure tensor has the opposite sign of W: sigma_xz = -pxz (LAMMPS).
 #pragma once
+#include <array>
+#include <memory>
+#include <vector>
+
 #include "box.hpp"
 #include "minimize.hpp"
 #include "pair_list.hpp"
 #include "parallel.hpp"
-
-#include <array>
-#include <memory>
-#include <vector>
 
 namespace sj {
 
@@ -34,13 +34,13 @@ struct HarmonicLaw {
 
 // Everything measured on one configuration in one pass.
 struct Measures {
-  double energy = 0;      // U, total
-  double pressure = 0;    // -tr(W) / 3V
+  double energy = 0;           // U, total
+  double pressure = 0;         // -tr(W) / 3V
   Mat3 stress = Mat3::Zero();  // W / V; shear stress is stress(0, 2)
-  long overlapping = 0;   // pairs with r < sigma_ij (force-bearing contacts)
-  long geometric = 0;     // pairs with r < sigma_ij + tol (the paper's contact neighbours)
-  double max_overlap = 0; // largest (sigma_ij - r) / sigma_ij
-  double force_scale = 0; // sqrt(sum of squared pair forces): sets the round-off floor
+  long overlapping = 0;        // pairs with r < sigma_ij (force-bearing contacts)
+  long geometric = 0;          // pairs with r < sigma_ij + tol (the paper's contact neighbours)
+  double max_overlap = 0;      // largest (sigma_ij - r) / sigma_ij
+  double force_scale = 0;      // sqrt(sum of squared pair forces): sets the round-off floor
 };
 
 class HarmonicSpheres : public Objective {
@@ -112,16 +112,16 @@ class HarmonicSpheres : public Objective {
   PairList list_;
   bool stale_ = true;
   long evaluations_ = 0;
-  struct Scratch {  // per thread
-    std::vector<int> touching;  // indices of the overlapping pairs
+  struct Scratch {                                  // per thread
+    std::vector<int> touching;                      // indices of the overlapping pairs
     std::vector<double> sigma, stiffness, overlap;  // theirs, from the batched contact law
-    std::vector<double> listed_r2;  // r^2 of every listed pair: the inner ones, then the outer ones
-    size_t touching_inner = 0, touching_all = 0;  // how many inner pairs, and all, of the last call
-    std::vector<double> force;  // partial forces (threads > 0)
+    std::vector<double> listed_r2;                  // r^2 of every listed pair: the inner ones, then the outer ones
+    size_t touching_inner = 0, touching_all = 0;    // how many inner pairs, and all, of the last call
+    std::vector<double> force;                      // partial forces (threads > 0)
     double energy = 0;
   };
   std::vector<Scratch> scratch_;
-  std::vector<double> padded_;  // positions, four doubles per sphere (x, y, z, 0)
+  std::vector<double> padded_;        // positions, four doubles per sphere (x, y, z, 0)
   std::vector<Mat3> inverse_blocks_;  // P_i^{-1} of the preconditioner
   std::unique_ptr<WorkerPool> pool_;
 };

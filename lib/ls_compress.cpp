@@ -1,12 +1,12 @@
 #include "ls_compress.hpp"
 
-#include "errors.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
 #include <sstream>
+
+#include "errors.hpp"
 
 namespace sj {
 
@@ -225,9 +225,8 @@ void label_state(const LsRequest& req, const LsProgress& progress, LsResult& res
 
 }  // namespace
 
-LsResult ls_compress(const Box& box, const Positions& position, std::vector<double> diameter,
-                     const Positions& velocity, const LsRequest& req, const std::string& where,
-                     const LsProgress& progress) {
+LsResult ls_compress(const Box& box, const Positions& position, std::vector<double> diameter, const Positions& velocity,
+                     const LsRequest& req, const std::string& where, const LsProgress& progress) {
   if (!(req.rate >= 0) || !std::isfinite(req.rate)) throw UsageError("--rate must be finite and >= 0");
   if (req.rate == 0 && req.cycles <= 0 && req.max_time <= 0 && req.max_collisions <= 0)
     throw UsageError("at rate 0 nothing jams: give --cycles, --time or --max-collisions");

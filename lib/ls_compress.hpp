@@ -45,16 +45,16 @@
 // Skoge's reference code at g = 0.1; and cycle rescales 5.5 times as often at g = 0.01
 // (every rescale re-predicts all N events): 2.8-3.5 s against 1.9-2.8 s of user time.
 #pragma once
+#include <functional>
+#include <optional>
+#include <string>
+
 #include "box.hpp"
 #include "contacts_fabric.hpp"
 #include "event_md.hpp"
 #include "particles.hpp"
 #include "rigidity.hpp"
 #include "stats.hpp"
-
-#include <functional>
-#include <optional>
-#include <string>
 
 namespace sj {
 
@@ -63,19 +63,19 @@ constexpr long long kMinCycle = 50;
 constexpr double kOutputMargin = 1e-15;
 
 struct LsRequest {
-  double rate = 0.01;          // g = (dR/dt) / v_rms
-  double max_pressure = 1e12;  // stop when the reduced pressure of a cycle exceeds this
-  double min_growth = 1e-15;   // stop when the relative growth over a cycle falls below this
-  double phi_target = 0;       // > 0: stop at this packing fraction (exactly)
-  long long cycles = 0;        // > 0: stop after this many cycles
-  double max_time = 0;         // > 0: stop at this simulation time
+  double rate = 0.01;            // g = (dR/dt) / v_rms
+  double max_pressure = 1e12;    // stop when the reduced pressure of a cycle exceeds this
+  double min_growth = 1e-15;     // stop when the relative growth over a cycle falls below this
+  double phi_target = 0;         // > 0: stop at this packing fraction (exactly)
+  long long cycles = 0;          // > 0: stop after this many cycles
+  double max_time = 0;           // > 0: stop at this simulation time
   long long max_collisions = 0;  // > 0: stop after this many collisions
   long long equil_cycles = 0;    // pressure average (g = 0) skips these
   RescaleSchedule rescale = RescaleSchedule::heating;
   double temperature_tol = 0.1;  // of the heating schedule
   double rigidity_eps = 1e-4;    // growth of the rigidity test (0: no test)
-  double shell = 0;            // neighbour shell / <D>; 0 = automatic
-  double contact_tol = 1e-9;   // contact gap tolerance relative to the mean diameter
+  double shell = 0;              // neighbour shell / <D>; 0 = automatic
+  double contact_tol = 1e-9;     // contact gap tolerance relative to the mean diameter
   bool shrink_overlaps = false;  // shrink diameters until the input has no overlap
   uint64_t seed = 1;
 };
@@ -95,10 +95,10 @@ struct LsResult {
   double sim_time = 0, wall_s = 0, collisions_per_s = 0;
   double phi_initial = 0, phi = 0, dphi_dt_initial = 0;
   double reduced_pressure = NAN, last_growth = NAN;  // of the last full cycle
-  Estimate pressure;                                // mean over cycles (the g = 0 equation of state)
-  double input_shrink = 0;   // relative diameter reduction that removed the input's overlaps
-  double output_shrink = 0;  // relative reduction of the final diameters (round-off overlaps)
-  double min_contact_ratio = NAN;  // of the output, independent check
+  Estimate pressure;                                 // mean over cycles (the g = 0 equation of state)
+  double input_shrink = 0;                           // relative diameter reduction that removed the input's overlaps
+  double output_shrink = 0;                          // relative reduction of the final diameters (round-off overlaps)
+  double min_contact_ratio = NAN;                    // of the output, independent check
   double max_displacement = 0;
   double mean_neighbours = 0, shell = 0;
   ContactAnalysis contacts;         // iterative rattler rule: the load-bearing backbone
@@ -115,8 +115,7 @@ struct LsResult {
 using LsProgress = std::function<void(const std::string&)>;
 
 // `where` names the input in error messages. Velocities may be empty (drawn from seed).
-LsResult ls_compress(const Box& box, const Positions& position, std::vector<double> diameter,
-                     const Positions& velocity, const LsRequest& req, const std::string& where,
-                     const LsProgress& progress = nullptr);
+LsResult ls_compress(const Box& box, const Positions& position, std::vector<double> diameter, const Positions& velocity,
+                     const LsRequest& req, const std::string& where, const LsProgress& progress = nullptr);
 
 }  // namespace sj

@@ -1,8 +1,8 @@
 #include "ls_report.hpp"
 
-#include "table.hpp"
-
 #include <cmath>
+
+#include "table.hpp"
 
 namespace sj {
 

@@ -2,10 +2,10 @@
 // contacts with their gaps, the recorded series; optionally in units of the mean diameter),
 // the work and error records of the run summary, and the --trace table.
 #pragma once
+#include <string>
+
 #include "ls_compress.hpp"
 #include "particles.hpp"
-
-#include <string>
 
 namespace sj {
 

@@ -1,11 +1,11 @@
 #include "minimize.hpp"
 
-#include "errors.hpp"
-#include "simd.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include "errors.hpp"
+#include "simd.hpp"
 
 namespace sj {
 
@@ -224,8 +224,12 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
   // precondition_every iterations; the line search is the same.
   const size_t n = obj.size();
   Evaluator eval{obj};
-  std::vector<double>&x = w.position, &x_trial = w.trial_position, &f = w.force, &f_trial = w.trial_force,
-  &d = w.direction, &z = w.preconditioned;
+  std::vector<double>& x = w.position;
+  std::vector<double>& x_trial = w.trial_position;
+  std::vector<double>& f = w.force;
+  std::vector<double>& f_trial = w.trial_force;
+  std::vector<double>& d = w.direction;
+  std::vector<double>& z = w.preconditioned;
   x.assign(x_out, x_out + n);
   for (auto* v : {&x_trial, &f, &f_trial, &d}) v->resize(n);
   MinimizeResult r;
@@ -331,7 +335,8 @@ MinimizeResult minimize_cg(Objective& obj, double* x_out, const MinimizeOptions&
 MinimizeResult minimize_fire(Objective& obj, double* x, const MinimizeOptions& o, MinimizeWorkspace& w) {
   const size_t n = obj.size();
   Evaluator eval{obj};
-  std::vector<double>&f = w.force, &v = w.velocity;
+  std::vector<double>& f = w.force;
+  std::vector<double>& v = w.velocity;
   f.resize(n);
   v.assign(n, 0.0);
   MinimizeResult r;

@@ -48,35 +48,36 @@ const char* method_name(Method m);
 
 struct MinimizeOptions {
   Method method = Method::cg;
-  double ftol = 1e-10;           // on |F|_2, the 2-norm of the 3N force vector
-  long max_iterations = 200000;  // iterations (CG line searches or FIRE steps)
-  double max_displacement = 0.1; // largest move of one particle per iteration
-  double line_tol = 0.1;         // CG: accept |g(a)| <= line_tol |g(0)|
+  double ftol = 1e-10;            // on |F|_2, the 2-norm of the 3N force vector
+  long max_iterations = 200000;   // iterations (CG line searches or FIRE steps)
+  double max_displacement = 0.1;  // largest move of one particle per iteration
+  double line_tol = 0.1;          // CG: accept |g(a)| <= line_tol |g(0)|
   // CG near jamming: when a minimisation is still going after this many iterations, the
   // landscape is nearly flat in some direction and conjugacy needs exact line searches:
   // the tolerance drops to tight_line_tol (0 keeps line_tol throughout).
   long tighten_after = 1000;
   double tight_line_tol = 0.01;
-  double fire_dt = 0.1;          // FIRE: initial time step (unit mass, eps = sigma = 1)
-  double fire_dt_max = 1.0;      // FIRE: largest time step
-  int fire_n_delay = 5;          // FIRE: steps before dt may grow, and without dt cuts at the start
-  double fire_f_inc = 1.1, fire_f_dec = 0.5;          // FIRE: dt growth and cut factors
+  double fire_dt = 0.1;                       // FIRE: initial time step (unit mass, eps = sigma = 1)
+  double fire_dt_max = 1.0;                   // FIRE: largest time step
+  int fire_n_delay = 5;                       // FIRE: steps before dt may grow, and without dt cuts at the start
+  double fire_f_inc = 1.1, fire_f_dec = 0.5;  // FIRE: dt growth and cut factors
   double fire_alpha_start = 0.25, fire_f_alpha = 0.99;  // FIRE: mixing and its decay
   // CG: start each line search at the Newton step -F.d / (d^T H d) where the objective
   // gives the curvature (PCG always does): near a minimum the search then needs one force
   // evaluation instead of about 1.5.
   bool newton_trial = false;
+  // PCG: the preconditioner P ~ H (the Hessian) is rebuilt every this many iterations.
   long precondition_every = 50;
   // PCG: plain CG until |F|_2 <= pcg_below, then PCG (infinity: PCG from the start; below
   // ftol: plain CG throughout). Not on the aqs-shear command line yet.
-  double pcg_below = std::numeric_limits<double>::infinity();  // PCG: rebuild the preconditioner every this many iterations
+  double pcg_below = std::numeric_limits<double>::infinity();
 };
 
 struct MinimizeResult {
   bool converged = false;
   long iterations = 0, evaluations = 0;
   double energy = 0, residual = 0, max_force = 0;  // residual = |F|_2 at the end
-  std::string stopped;                              // why it stopped
+  std::string stopped;                             // why it stopped
 };
 
 // Work vectors of the minimisers, kept between calls: AQS minimises every step, and

@@ -1,8 +1,8 @@
 #include "neighbors.hpp"
 
-#include "errors.hpp"
-
 #include <algorithm>
+
+#include "errors.hpp"
 
 namespace sj {
 
@@ -46,8 +46,8 @@ void CellGrid::layout(size_t n) {
               const int x = x0 + ox, y = y0 + oy, z = z0 + oz;
               const int sx = (int)std::floor((double)x / n_[0]), sy = (int)std::floor((double)y / n_[1]),
                         sz = (int)std::floor((double)z / n_[2]);
-              st.push_back({cell_index(x - sx * n_[0], y - sy * n_[1], z - sz * n_[2]), (int8_t)sx, (int8_t)sy,
-                            (int8_t)sz});
+              st.push_back(
+                  {cell_index(x - sx * n_[0], y - sy * n_[1], z - sz * n_[2]), (int8_t)sx, (int8_t)sy, (int8_t)sz});
             }
       }
 }

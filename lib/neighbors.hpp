@@ -11,18 +11,18 @@
 // not be wrapped; shifts stay valid while the particles move continuously, which is
 // what makes Verlet lists work under affine shear.
 #pragma once
-#include "box.hpp"
-#include "vec.hpp"
-
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
+#include "box.hpp"
+#include "vec.hpp"
+
 namespace sj {
 
 struct PairImage {
-  int i, j;   // i <= j (i == j only for a sphere and its own periodic image)
-  Int3 shift; // image of j: d = r_j - r_i + box.image(shift)
+  int i, j;    // i <= j (i == j only for a sphere and its own periodic image)
+  Int3 shift;  // image of j: d = r_j - r_i + box.image(shift)
 };
 
 // The grid's cells are laid out by assign(), which knows N: at most
@@ -68,7 +68,7 @@ class CellGrid {
   Box box_;
   double rc_, rc2_;
   int n_[3], range_[3];
-  size_t laid_out_for_ = (size_t)-1;  // the N of the current layout
+  size_t laid_out_for_ = (size_t)-1;       // the N of the current layout
   std::vector<std::vector<int>> members_;  // particle indices per cell
   std::vector<int> cell_of_, slot_of_;     // cell of particle, index inside that cell
   std::vector<Int3> wrap_of_;              // r_i = wrapped_i + H wrap_i
@@ -118,8 +118,7 @@ void CellGrid::for_each_pair(F&& f) const {
           for (int j : members_[cell_index(cx, cy, cz)]) {
             if (j < i) continue;
             // A sphere meets its own images in pairs +s and -s: keep one of them.
-            if (j == i && !(s[2] > 0 || (s[2] == 0 && (s[1] > 0 || (s[1] == 0 && s[0] > 0)))))
-              continue;
+            if (j == i && !(s[2] > 0 || (s[2] == 0 && (s[1] > 0 || (s[1] == 0 && s[0] > 0))))) continue;
             const Vec3 d = wrapped_[j] + offset;
             const double r2 = d.squaredNorm();
             if (r2 < rc2_) f(i, j, Int3(s - wrap_of_[j] + wrap_of_[i]), d, r2);

@@ -1,12 +1,12 @@
 #include "pair_list.hpp"
 
-#include "errors.hpp"
-#include "neighbors.hpp"
-#include "simd.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+
+#include "errors.hpp"
+#include "neighbors.hpp"
+#include "simd.hpp"
 
 namespace sj {
 

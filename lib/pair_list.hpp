@@ -12,20 +12,20 @@
 //    every bit of the result, does not depend on when the list was last rebuilt (this
 //    is what makes a resumed run identical to an uninterrupted one).
 #pragma once
+#include <vector>
+
 #include "box.hpp"
 #include "vec.hpp"
 
-#include <vector>
-
 namespace sj {
 
-// Pairs whose image is the one in the same cell (most of them) need no offset: keeping
-// them apart makes the list 8 bytes a pair instead of 40, which keeps the force loop's
-// working set in cache.
 // The largest squared displacement |x_i - ref_i|^2 of n spheres (3 numbers each): what a
 // Verlet list's skin is checked against (here and in lib/dem).
 double max_displacement2(const double* x, const double* ref, size_t n);
 
+// Pairs whose image is the one in the same cell (most of them) need no offset: keeping
+// them apart makes the list 8 bytes a pair instead of 40, which keeps the force loop's
+// working set in cache.
 struct InnerPair {
   int i, j;  // d = x_j - x_i
 };
@@ -70,7 +70,7 @@ class PairList {
   std::vector<InnerPair> inner_;
   std::vector<OuterPair> outer_;
   std::vector<Shift> shifts_;  // of the outer pairs
-  std::vector<double> ref_;  // positions at the build, moved along by affine steps
+  std::vector<double> ref_;    // positions at the build, moved along by affine steps
   double strain_since_build_ = 0;
 };
 

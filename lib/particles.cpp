@@ -1,11 +1,11 @@
 #include "particles.hpp"
 
-#include "errors.hpp"
-#include "neighbors.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+
+#include "errors.hpp"
+#include "neighbors.hpp"
 
 namespace sj {
 

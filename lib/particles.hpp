@@ -4,16 +4,15 @@
 // per-sphere diameters, an optional contact list for the last frame, observable time
 // series, and the provenance chain: one JSON record per tool that touched the data.
 #pragma once
-#include "box.hpp"
-#include "vec.hpp"
-
-#include <nlohmann/json.hpp>
-
 #include <array>
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "box.hpp"
+#include "vec.hpp"
 
 namespace sj {
 

@@ -1,10 +1,10 @@
 #include "percolation.hpp"
 
-#include "errors.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <map>
+
+#include "errors.hpp"
 
 namespace sj {
 
@@ -107,11 +107,16 @@ std::array<bool, 3> unbounded_axes(const Box& box, const std::vector<Int3>& wrap
 
 bool meets(WrapRequirement req, int rank, const std::array<bool, 3>& unbounded) {
   switch (req) {
-    case WrapRequirement::any: return rank >= 1;
-    case WrapRequirement::x: return unbounded[0];
-    case WrapRequirement::y: return unbounded[1];
-    case WrapRequirement::z: return unbounded[2];
-    case WrapRequirement::all: return rank == 3;
+    case WrapRequirement::any:
+      return rank >= 1;
+    case WrapRequirement::x:
+      return unbounded[0];
+    case WrapRequirement::y:
+      return unbounded[1];
+    case WrapRequirement::z:
+      return unbounded[2];
+    case WrapRequirement::all:
+      return rank == 3;
   }
   return false;
 }

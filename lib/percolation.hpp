@@ -11,14 +11,14 @@
 // axes along which it is unbounded do not depend on which lattice basis describes the
 // box, so a box flip (tilt xz -> xz - lx) gives the same answer.
 #pragma once
-#include "box.hpp"
-#include "contacts_fabric.hpp"
-#include "stats.hpp"
-
 #include <array>
 #include <map>
 #include <string>
 #include <vector>
+
+#include "box.hpp"
+#include "contacts_fabric.hpp"
+#include "stats.hpp"
 
 namespace sj {
 
@@ -37,7 +37,7 @@ class WrappingUnionFind {
   void add_wrap(int root, const Int3& w);
   std::vector<int> parent_, size_;
   std::vector<Int3> offset_;  // relative to parent: u_i = p_i + H (offset_i + offset of the parent chain)
-  struct WrapBasis {  // at most 3 independent vectors: no heap per sphere
+  struct WrapBasis {          // at most 3 independent vectors: no heap per sphere
     std::array<Int3, 3> v;
     int count = 0;
   };
@@ -67,11 +67,11 @@ struct ClusterReport {
 
 struct PercolationResult {
   int n = 0, selected = 0, clusters = 0;
-  ClusterReport largest;        // the largest cluster
-  ClusterReport best;           // the largest percolating cluster (size 0 if none)
+  ClusterReport largest;  // the largest cluster
+  ClusterReport best;     // the largest percolating cluster (size 0 if none)
   bool percolates = false;
   std::array<bool, 3> unbounded{{false, false, false}};  // union over percolating clusters
-  int wrap_rank = 0;            // the highest rank among clusters
+  int wrap_rank = 0;                                     // the highest rank among clusters
 };
 
 // Clusters of the selected spheres joined by the contacts between them.
@@ -87,7 +87,7 @@ bool meets(WrapRequirement requirement, int rank, const std::array<bool, 3>& unb
 // fractions, reduced to a probability with its binomial error and means with standard errors.
 struct PercolationGroup {
   long configurations = 0, percolating = 0;
-  std::array<long, 3> unbounded{{0, 0, 0}};  // configurations unbounded along x, y, z
+  std::array<long, 3> unbounded{{0, 0, 0}};    // configurations unbounded along x, y, z
   std::vector<double> largest, selected, phi;  // largest-cluster and selected fractions, phi
   void add(const PercolationResult& r, double packing_fraction);
   Estimate probability() const { return proportion(percolating, configurations); }

@@ -57,7 +57,8 @@ class Rng {
   // Standard normal (Box-Muller, one of the pair).
   double normal() {
     double u1;
-    do u1 = uniform(); while (u1 <= 0);
+    do u1 = uniform();
+    while (u1 <= 0);
     return std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * uniform());
   }
 

@@ -1,12 +1,12 @@
 #include "rdf.hpp"
 
-#include "errors.hpp"
-#include "neighbors.hpp"
-#include "stats.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "errors.hpp"
+#include "neighbors.hpp"
+#include "stats.hpp"
 
 namespace sj {
 
@@ -59,8 +59,7 @@ RdfAccumulator::RdfAccumulator(const RdfRequest& request) : req_(request) {
   if (req_.log_bins) {
     if (!(req_.log_min > 0) || !(req_.log_max > req_.log_min) || req_.per_decade < 1)
       throw UsageError("log bins need 0 < log_min < log_max and at least one bin per decade");
-    if (1 + req_.log_max > n_lin_ * req_.dr)
-      throw UsageError("log bins end at r/sigma = 1 + log_max, beyond r_max");
+    if (1 + req_.log_max > n_lin_ * req_.dr) throw UsageError("log bins end at r/sigma = 1 + log_max, beyond r_max");
     const double log_bins = std::ceil(req_.per_decade * std::log10(req_.log_max / req_.log_min) - 1e-9);
     if (!(log_bins <= kMaxRdfBins))
       throw UsageError("--per-decade " + num(req_.per_decade) + " over --log-min .. --log-max gives " + num(log_bins) +
@@ -82,8 +81,8 @@ void RdfAccumulator::add_frame(const Box& box, const Positions& pos, double sigm
   const double inv_sigma = 1 / sigma, inv_dr = 1 / req_.dr;
   const double log_scale = req_.per_decade / std::log(10.0), log_min = req_.log_min, log_max = req_.log_max;
   if (!(r_max * sigma <= 100 * box.perpendicular_widths().minCoeff()))
-    throw UsageError("--r-max " + num(req_.r_max) + " sigma = " + num(r_max * sigma) + " is more than 100 box widths (" +
-                     num(box.perpendicular_widths().minCoeff()) + ")");
+    throw UsageError("--r-max " + num(req_.r_max) + " sigma = " + num(r_max * sigma) +
+                     " is more than 100 box widths (" + num(box.perpendicular_widths().minCoeff()) + ")");
   CellGrid grid(box, r_max * sigma);
   grid.assign(pos);
   grid.for_each_pair([&](int, int, const Int3&, const Vec3&, double r2) {
@@ -180,7 +179,8 @@ std::pair<double, double> RdfAccumulator::contact_value(double width) const {
   std::vector<int> bins;
   for (int k = 0; k < n_lin_; ++k)
     if (k * req_.dr >= 1 - 1e-12 && (k + 1) * req_.dr <= 1 + width + 1e-12) bins.push_back(k);
-  if (bins.size() < 3) throw UsageError("the contact value needs at least 3 linear bins in [sigma, 1.1 sigma]: use dr <= 0.03");
+  if (bins.size() < 3)
+    throw UsageError("the contact value needs at least 3 linear bins in [sigma, 1.1 sigma]: use dr <= 0.03");
   std::vector<double> values;
   for (const Sample& s : samples_) {
     Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
@@ -233,8 +233,10 @@ ToleranceEstimate find_contact_tolerance(const RdfResult& r, double fit_lo, doub
   }
   t.fit = fit_power_law(centre, r.g_log.mean, err, fit_lo, fit_hi);
   t.method = "power law g = a x^b fitted over x = r/sigma - 1 in [" + std::to_string(fit_lo) + ", " +
-             std::to_string(fit_hi) + "]; tol = upper edge of the first of two consecutive lower bins whose g departs "
-             "from the fit by more than " + std::to_string(sigmas) + " standard errors and 20 %";
+             std::to_string(fit_hi) +
+             "]; tol = upper edge of the first of two consecutive lower bins whose g departs "
+             "from the fit by more than " +
+             std::to_string(sigmas) + " standard errors and 20 %";
   if (t.fit.points < 3) {
     t.method += " (not found: fewer than 3 populated bins in the fit window)";
     return t;

@@ -19,12 +19,12 @@
 // over samples (NaN with a single sample). Per-sample vectors are kept, so derived values
 // (contact value, Z(r)) get their errors from the same samples.
 #pragma once
-#include "box.hpp"
-#include "vec.hpp"
-
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "box.hpp"
+#include "vec.hpp"
 
 namespace sj {
 

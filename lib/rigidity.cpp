@@ -1,13 +1,13 @@
 #include "rigidity.hpp"
 
-#include "errors.hpp"
-#include "harmonic.hpp"
-#include "minimize.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
+
+#include "errors.hpp"
+#include "harmonic.hpp"
+#include "minimize.hpp"
 
 namespace sj {
 

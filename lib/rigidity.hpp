@@ -13,11 +13,11 @@
 // at P = 1e12) and small against the distance to other minima; the result says which eps
 // it used, and the verdict at a few eps is in bench/RESULTS.md.
 #pragma once
-#include "box.hpp"
-#include "vec.hpp"
-
 #include <string>
 #include <vector>
+
+#include "box.hpp"
+#include "vec.hpp"
 
 namespace sj {
 
@@ -31,14 +31,14 @@ struct RigidityOptions {
 
 struct RigidityResult {
   double eps = 0;
-  double pressure = 0;             // P of the relaxed grown packing (eps = spring constant 1)
+  double pressure = 0;  // P of the relaxed grown packing (eps = spring constant 1)
   double energy_per_sphere = 0;
-  double residual = 0;             // |F|_2 at the end
+  double residual = 0;  // |F|_2 at the end
   long iterations = 0, evaluations = 0;
-  long force_bearing = 0;          // overlapping pairs left (contacts that carry force)
-  double z_force_bearing = 0;      // 2 force_bearing / (spheres with at least one such contact)
+  long force_bearing = 0;      // overlapping pairs left (contacts that carry force)
+  double z_force_bearing = 0;  // 2 force_bearing / (spheres with at least one such contact)
   bool converged = false;
-  std::string verdict;             // "jammed", "unjammed" or "undecided"
+  std::string verdict;  // "jammed", "unjammed" or "undecided"
   double wall_s = 0;
 };
 

@@ -1,8 +1,8 @@
 #include "steady_state.hpp"
 
-#include "errors.hpp"
-
 #include <cmath>
+
+#include "errors.hpp"
 
 namespace sj {
 

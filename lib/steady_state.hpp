@@ -13,10 +13,10 @@
 // still in progress shows as a systematic difference between windows and fails the test;
 // a quantity that is exactly constant (no contacts at phi = 0.26) passes at once.
 #pragma once
-#include "stats.hpp"
-
 #include <string>
 #include <vector>
+
+#include "stats.hpp"
 
 namespace sj {
 

@@ -12,8 +12,8 @@
 // shows in the coarse levels first; without it a 0.45 fluid 500 sweeps from its lattice
 // start claimed +- 0.055 on a pressure 0.27 above CS, the 16-block error was 0.083). When no level
 // that has two coarser levels of at least kMinBlocks blocks above it passes, or a coarser
-// level's error is still larger beyond its noise, the series is too short for its correlation time: `plateau` is false and the
-// error is that of the coarsest level kept (a lower bound).
+// level's error is still larger beyond its noise, the series is too short for its correlation time: `plateau` is false
+// and the error is that of the coarsest level kept (a lower bound).
 //
 // Transient: a state just compressed relaxes over many samples, and including that
 // relaxation biases the mean far beyond the error (issue 12: 8 errors at phi = 0.5). The
@@ -24,8 +24,8 @@
 // transient: without the margin a transient over 300 of 8000 samples passed at t0 = 400
 // in 7 series of 12 and left biases of 1-4 errors). Choosing t0 as the one that
 // minimises the error was tried and drops too little: with a transient decaying over 300
-// of 8000 samples, 9 of 40 series ended more than 2 errors from the true mean (2 expected). If no t0 passes, T/2 is kept
-// and the estimate is flagged as drifting (the run has not settled).
+// of 8000 samples, 9 of 40 series ended more than 2 errors from the true mean (2 expected). If no t0 passes, T/2 is
+// kept and the estimate is flagged as drifting (the run has not settled).
 #pragma once
 #include <vector>
 
@@ -40,7 +40,7 @@ struct BlockingEstimate {
   double naive_error = 0;  // sqrt(var / n): right only for uncorrelated samples
   int level = 0;           // pairwise averagings applied (block length 2^level samples)
   long samples = 0;
-  bool plateau = false;    // a level passed the white-noise test
+  bool plateau = false;  // a level passed the white-noise test
   // Statistical inefficiency (error / naive error)^2: samples per independent sample.
   double inefficiency() const { return naive_error > 0 ? (error / naive_error) * (error / naive_error) : 1; }
 };

@@ -3,16 +3,16 @@
 // given strain or until the steady state is detected. Records the time series (stress
 // before and after minimisation, pressure, energy, contact numbers, minimiser work and
 // residual force) and snapshots; checkpoints to its output and resumes from it.
+#include <algorithm>
+#include <cmath>
+#include <csignal>
+
 #include "aqs.hpp"
 #include "aqs_run.hpp"
 #include "cli.hpp"
 #include "particle_io.hpp"
 #include "stats.hpp"
 #include "steady_state.hpp"
-
-#include <algorithm>
-#include <cmath>
-#include <csignal>
 
 using namespace sj;
 
@@ -38,9 +38,7 @@ int main(int argc, char** argv) {
           "written. Checkpoints go to OUT every\n"
           "--checkpoint-every seconds and on SIGTERM/SIGINT; --resume continues from OUT's state and\n"
           "gives the same result as an uninterrupted run.");
-  cli.positional("FILE", "input particle file (H5MD or extended XYZ); '-' for stdin")
-      .input_options()
-      .output_options();
+  cli.positional("FILE", "input particle file (H5MD or extended XYZ); '-' for stdin").input_options().output_options();
   aqs_run_options(cli)
       .option("series", "CSV", "", "also write the time series as CSV to this path ('-' for stdout)")
       .option("checkpoint-every", "SEC", "300", "seconds between checkpoints written to OUT (0: none)")
@@ -59,8 +57,8 @@ int main(int argc, char** argv) {
     const size_t n = in.size();
 
     // ---- settings, and the state to continue from when resuming ----
-    AqsRunStart start = aqs_run_start(in, cli.on("resume"), cli.effective(), physics,
-                                      [&](const std::string& k) { return cli.has(k); });
+    AqsRunStart start =
+        aqs_run_start(in, cli.on("resume"), cli.effective(), physics, [&](const std::string& k) { return cli.has(k); });
     ParticleData& base = start.base;
     const AqsRunSettings s = aqs_run_settings(start.options);
     const double checkpoint_every = cli.real("checkpoint-every");

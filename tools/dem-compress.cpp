@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   dem_model_options(cli)
       .option("growth-rate", "G", "1e-4", "d ln(sigma) / dt while growing")
       .option("pressure", "P", "1e-4", "contact pressure at which growth stops (units kn / sigma)")
-      .option("ke-tol", "R", "1e-4", "jammed once the translational kinetic energy < R x elastic energy, holding pressure")
+      .option("ke-tol", "R", "1e-4",
+              "jammed once the translational kinetic energy < R x elastic energy, holding pressure")
       .option("max-time", "T", "1e5", "give up (exit 1) after this time")
       .option("dt", "DT", "", "time step (default as dem-friction's; refused above the stability bound)")
       .option("record-every", "T", "10", "time between recorded rows")
@@ -80,7 +81,8 @@ int main(int argc, char** argv) {
         run.progress("t " + num(s.time()) + "  phi " + num(phi) + "  P " + num(pressure), -1), next_progress += 100;
       if (s.time() + 1e-12 < next_record) return;
       const std::vector<double> r = dem_row(s, (double)n);
-      for (size_t c = 0; c < dem_columns().size(); ++c) out.observables[dem_columns()[c]].push(s.steps(), s.time(), r[c]);
+      for (size_t c = 0; c < dem_columns().size(); ++c)
+        out.observables[dem_columns()[c]].push(s.steps(), s.time(), r[c]);
       out.observables["packing_fraction"].push(s.steps(), s.time(), phi);
       next_record += record_every;
     };
@@ -95,21 +97,23 @@ int main(int argc, char** argv) {
     out.frames.push_back(dem_frame(sys, rotation));
     out.contacts = dem_contacts(sys);
 
-    json work{{"n", n},
-              {"phi_j", r.phi},
-              {"pressure", r.pressure},
-              {"contact_number", r.contact_number},
-              {"time", r.time},
-              {"growth_time", r.growth_time},
-              {"steps", r.steps},
-              {"holds", r.holds},
-              {"dt", dt},
-              {"list_builds", sys.list_builds()},
-              {"rotation", rotation},
-              {"growth_rate", iso.growth_rate},
-              {"model", {{"normal_force", normal_force_name(p.clip_normal)}, {"sliding", sliding_rule_name(p.sliding)}}}};
+    json work{
+        {"n", n},
+        {"phi_j", r.phi},
+        {"pressure", r.pressure},
+        {"contact_number", r.contact_number},
+        {"time", r.time},
+        {"growth_time", r.growth_time},
+        {"steps", r.steps},
+        {"holds", r.holds},
+        {"dt", dt},
+        {"list_builds", sys.list_builds()},
+        {"rotation", rotation},
+        {"growth_rate", iso.growth_rate},
+        {"model", {{"normal_force", normal_force_name(p.clip_normal)}, {"sliding", sliding_rule_name(p.sliding)}}}};
     json error = dem_error_json(sys, dt, ts);
-    error["measure"] = "translational kinetic / elastic energy at the end (jammed below --ke-tol); energy balance of the integrator";
+    error["measure"] =
+        "translational kinetic / elastic energy at the end (jammed below --ke-tol); energy balance of the integrator";
     error["kinetic_ratio"] = r.kinetic_ratio;
     error["ke_tol"] = iso.ke_tol;
     run.stamp(out, &in, json{{"work", work}, {"error", error}});

@@ -4,6 +4,9 @@
 // a fixed Lees-Edwards box for --time. Records stress, pressure, Z, energies, dissipated
 // work and the surviving fraction of the initial contacts; ends with a jammed / unjammed
 // verdict and the energy-balance error against wall time.
+#include <cmath>
+#include <sstream>
+
 #include "cli.hpp"
 #include "dem.hpp"
 #include "dem_options.hpp"
@@ -11,29 +14,27 @@
 #include "particle_io.hpp"
 #include "stats.hpp"
 
-#include <cmath>
-#include <sstream>
-
 using namespace sj;
 
 int main(int argc, char** argv) {
-  Cli cli("dem-friction", "[options] [FILE] [-o OUT]",
-          "Frictional DEM test of a sheared state (the paper's SI): diameters x (1 + --compress), an affine\n"
-          "strain step --dgamma (x += dgamma z, the box tilt follows), then Newtonian dynamics from rest\n"
-          "at the fixed box for --time. Contacts are linear spring-dashpots: F_n = kn delta + m_eff zeta_n v_n,\n"
-          "clipped at 0 or not (--normal-force); tangential F_t = -(kt s + m_eff zeta_t v_t) with a\n"
-          "Cundall-Strack spring s, |F_t| <= mu F_n, the spring after a slip by --sliding; solvent drag -eta v.\n"
-          "Both choices are recorded (summary and provenance: work.model). Mass 1 per sphere, I = sigma^2/10,\n"
-          "m_eff = 1/2. mu = 0 has no tangential force, springs or rotation. Records stress (contact and\n"
-          "kinetic), pressure, Z, energies, dissipated work and the surviving fraction of the initial contacts\n"
-          "every --record-every; verdict jammed iff over the last tenth of the run the contact shear stress keeps\n"
-          ">= 0.1 of its initial value with its sign (the pressure when the initial shear stress is < 1e-3 of\n"
-          "the pressure) and Z >= 0.5 of the initial Z; --time must span >= 10 rows. Error measure: the energy balance\n"
-          "max_t |E(t) + W(t) - E(0)| / E(0). --dt defaults to 1/50 of the binary contact time pi/omega and 1/10\n"
-          "of the damping time (5-10x below where a jammed packing goes unstable); a --dt above the binary\n"
-          "stability bound is refused. A run whose energy balance exceeds --max-balance-error stops: at the\n"
-          "default step it is started again at half the step (up to 4 times; the summary's\n"
-          "error.default_step_halvings counts them), at a given --dt it is refused.");
+  Cli cli(
+      "dem-friction", "[options] [FILE] [-o OUT]",
+      "Frictional DEM test of a sheared state (the paper's SI): diameters x (1 + --compress), an affine\n"
+      "strain step --dgamma (x += dgamma z, the box tilt follows), then Newtonian dynamics from rest\n"
+      "at the fixed box for --time. Contacts are linear spring-dashpots: F_n = kn delta + m_eff zeta_n v_n,\n"
+      "clipped at 0 or not (--normal-force); tangential F_t = -(kt s + m_eff zeta_t v_t) with a\n"
+      "Cundall-Strack spring s, |F_t| <= mu F_n, the spring after a slip by --sliding; solvent drag -eta v.\n"
+      "Both choices are recorded (summary and provenance: work.model). Mass 1 per sphere, I = sigma^2/10,\n"
+      "m_eff = 1/2. mu = 0 has no tangential force, springs or rotation. Records stress (contact and\n"
+      "kinetic), pressure, Z, energies, dissipated work and the surviving fraction of the initial contacts\n"
+      "every --record-every; verdict jammed iff over the last tenth of the run the contact shear stress keeps\n"
+      ">= 0.1 of its initial value with its sign (the pressure when the initial shear stress is < 1e-3 of\n"
+      "the pressure) and Z >= 0.5 of the initial Z; --time must span >= 10 rows. Error measure: the energy balance\n"
+      "max_t |E(t) + W(t) - E(0)| / E(0). --dt defaults to 1/50 of the binary contact time pi/omega and 1/10\n"
+      "of the damping time (5-10x below where a jammed packing goes unstable); a --dt above the binary\n"
+      "stability bound is refused. A run whose energy balance exceeds --max-balance-error stops: at the\n"
+      "default step it is started again at half the step (up to 4 times; the summary's\n"
+      "error.default_step_halvings counts them), at a given --dt it is refused.");
   cli.positional("FILE", "input particle file (H5MD or extended XYZ), last frame; '-' for stdin")
       .input_options()
       .output_options();

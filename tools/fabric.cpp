@@ -1,14 +1,14 @@
 // fabric: contact statistics of sphere packings, the columns of the paper's Table I and
 // Fig. 4d: mean contact number Z, its distribution, rattlers, Z without rattlers, global
 // Q6, and the fabric tensor with its anisotropy, averaged over files with standard errors.
+#include <algorithm>
+#include <map>
+
 #include "cli.hpp"
 #include "contacts_fabric.hpp"
 #include "particle_io.hpp"
 #include "stats.hpp"
 #include "table.hpp"
-
-#include <algorithm>
-#include <map>
 
 using namespace sj;
 
@@ -27,7 +27,9 @@ int main(int argc, char** argv) {
   cli.positional("FILE", "particle files (H5MD or extended XYZ); '-' for stdin", true)
       .input_options()
       .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
-      .option("format", "FMT", "auto", "output format: auto (.json -> json, else csv), csv (quantity,mean,stderr,samples) or json (also per file)")
+      .option(
+          "format", "FMT", "auto",
+          "output format: auto (.json -> json, else csv), csv (quantity,mean,stderr,samples) or json (also per file)")
       .option("tol", "TOL", "", "contact tolerance beyond contact, in length units (required)")
       .option("rattlers", "RULE", "table1", "rattler rule: table1 (Table I's) or iterative (the rigid backbone)")
       .option("q6-cutoff", "R", "", "bond length for Q6 [default: the contact distance, mean diameter + TOL]")
@@ -45,7 +47,8 @@ int main(int argc, char** argv) {
     const std::vector<std::string> inputs = input_files(cli);
 
     // Per-sample values of every reported quantity, in report order.
-    std::vector<std::string> names = {"phi", "Z", "Z_non_rattler", "rattler_fraction", "Q6", "anisotropy", "C1", "C2", "C3"};
+    std::vector<std::string> names = {"phi", "Z", "Z_non_rattler", "rattler_fraction", "Q6", "anisotropy", "C1",
+                                      "C2",  "C3"};
     const bool local_q6 = cli.on("q6-local");
     std::map<std::string, std::vector<double>> values;
     std::vector<std::vector<double>> distributions;
@@ -59,8 +62,15 @@ int main(int argc, char** argv) {
         const Frame& f = data.frames[k];
         const ContactAnalysis a = analyse_contacts(f.box, f.position, data.diameter, tol, rule, q6_cutoff, local_q6);
         const double phi = packing_fraction(data.diameter, f.box);
-        const double v[] = {phi, a.z, a.z_non_rattler, a.rattler_fraction, a.q6, a.fabric.anisotropy,
-                            a.fabric.eigenvalues[0], a.fabric.eigenvalues[1], a.fabric.eigenvalues[2]};
+        const double v[] = {phi,
+                            a.z,
+                            a.z_non_rattler,
+                            a.rattler_fraction,
+                            a.q6,
+                            a.fabric.anisotropy,
+                            a.fabric.eigenvalues[0],
+                            a.fabric.eigenvalues[1],
+                            a.fabric.eigenvalues[2]};
         for (size_t q = 0; q < 9; ++q) values[names[q]].push_back(v[q]);
         if (local_q6) values["Q6_local"].push_back(a.q6_local);
         distributions.push_back(a.distribution);
@@ -106,17 +116,19 @@ int main(int argc, char** argv) {
       table.row({name, e.mean, e.error, e.samples});
       summary[name] = {{"mean", e.mean}, {"stderr", e.error}};
     }
-    const json document{{"samples", samples},
-             {"tol", tol},
-             {"rattler_rule", cli.str("rattlers")},
-             {"mean", summary},
-             {"mean_fabric_tensor", {{"eigenvalues", {mean_fabric.eigenvalues[0], mean_fabric.eigenvalues[1],
-                                                      mean_fabric.eigenvalues[2]}},
-                                     {"anisotropy", mean_fabric.anisotropy},
-                                     {"directions_columns", {{mean_fabric.directions(0, 0), mean_fabric.directions(0, 1), mean_fabric.directions(0, 2)},
-                                                             {mean_fabric.directions(1, 0), mean_fabric.directions(1, 1), mean_fabric.directions(1, 2)},
-                                                             {mean_fabric.directions(2, 0), mean_fabric.directions(2, 1), mean_fabric.directions(2, 2)}}}}},
-             {"per_file", per_file}};
+    const json document{
+        {"samples", samples},
+        {"tol", tol},
+        {"rattler_rule", cli.str("rattlers")},
+        {"mean", summary},
+        {"mean_fabric_tensor",
+         {{"eigenvalues", {mean_fabric.eigenvalues[0], mean_fabric.eigenvalues[1], mean_fabric.eigenvalues[2]}},
+          {"anisotropy", mean_fabric.anisotropy},
+          {"directions_columns",
+           {{mean_fabric.directions(0, 0), mean_fabric.directions(0, 1), mean_fabric.directions(0, 2)},
+            {mean_fabric.directions(1, 0), mean_fabric.directions(1, 1), mean_fabric.directions(1, 2)},
+            {mean_fabric.directions(2, 0), mean_fabric.directions(2, 1), mean_fabric.directions(2, 2)}}}}},
+        {"per_file", per_file}};
     write_table(cli.str("output"), format, table, document);
     json error{{"measure", "standard error of the mean over " + std::to_string(samples) + " samples" +
                                (samples < 2 ? " (one sample: no error bar)" : "")}};

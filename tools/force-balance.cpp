@@ -2,15 +2,15 @@
 // Coulomb friction mu, from the geometry alone? Feasibility at --mu, or the least mu
 // (--find-mu) bracketed between an inscribed and a circumscribed polygonal friction cone,
 // by linear programming (lib/force_balance, COIN-OR CLP; docs/force-balance.md).
+#include <cmath>
+#include <limits>
+#include <memory>
+
 #include "cli.hpp"
 #include "force_balance.hpp"
 #include "particle_io.hpp"
 #include "stats.hpp"
 #include "table.hpp"
-
-#include <cmath>
-#include <limits>
-#include <memory>
 
 using namespace sj;
 
@@ -63,7 +63,8 @@ ContactNetwork network_of(const ParticleData& data, size_t k, const std::string&
       throw DataError(where, "--contacts-from file: the file has no contact list (/connectivity/contacts)");
     if (!last)
       throw UsageError(
-          "--contacts-from file: the file's contacts belong to its last frame; use --frames last or --contacts-from geometric");
+          "--contacts-from file: the file's contacts belong to its last frame; use --frames last or --contacts-from "
+          "geometric");
     source = "file";
     return listed_network(f.box, f.position, data.diameter, data.contacts.pairs, where);
   }
@@ -283,7 +284,8 @@ int main(int argc, char** argv) {
       .option("mu-rtol", "R", "1e-2", "--find-mu: stop when hi / lo <= 1 + R")
       .option("mu-floor", "MU", "1e-4", "--find-mu: the smallest mu tried (feasible there: mu_min in (0, MU])")
       .option("mu-ceiling", "MU", "1e3", "--find-mu: the largest mu tried (infeasible there: verdict infeasible)")
-      .option("contacts-from", "FROM", "auto", "file (the file's contact list), geometric, or auto (file if it has one)")
+      .option("contacts-from", "FROM", "auto",
+              "file (the file's contact list), geometric, or auto (file if it has one)")
       .option("tol", "TOL", "", "contact tolerance beyond contact, in length units (required with geometric contacts)")
       .flag("backbone", "also find the load-bearing backbone (one more LP; rattlers by force balance)")
       .option("frames", "WHICH", "last", "frames to analyse: last or all (all: csv or json output only)")
@@ -297,7 +299,8 @@ int main(int argc, char** argv) {
 
       .example("force-balance --mu 0 jammed.h5md")
       .example("force-balance --find-mu --facets 32 --format json sheared.h5md -o mu.json")
-      .example("dem-compress --mu 1 --zeta-n 3 fluid.h5md | force-balance --contacts-from geometric --tol 1e-4 - -o mu.csv")
+      .example(
+          "dem-compress --mu 1 --zeta-n 3 fluid.h5md | force-balance --contacts-from geometric --tol 1e-4 - -o mu.csv")
       .example("force-balance --mu 0.5 --backbone --network least-friction jammed.h5md -o forces.h5md")
       .example("force-balance --contacts-from geometric --tol 1e-6 --frames all --find-mu run.h5md -o mu_min.csv");
   return run_tool(cli, argc, argv, [&](Run& run) {

@@ -29,18 +29,21 @@ int main(int argc, char** argv) {
   cli.positional("FILE", "particle files (H5MD or extended XYZ); '-' for stdin", true)
       .input_options()
       .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
-      .option("format", "FMT", "auto", "csv, json, h5md, xyz, or auto (.h5 -> h5md, .xyz -> xyz, .json -> json, else csv)")
+      .option("format", "FMT", "auto",
+              "csv, json, h5md, xyz, or auto (.h5 -> h5md, .xyz -> xyz, .json -> json, else csv)")
       .option("frames", "WHICH", "last", "frames to use from each file: last or all")
       .option("select", "LIST", "", "particles to compute, e.g. 0-99,150 [default: all]")
       .option("diameter-scale", "S", "", "exclusion diameter = S (d_i + d_j)/2 [default: 1, or below the closest pair]")
       .option("overlaps", "RULE", "shrink", "overlapping spheres: shrink (see above) or refuse (exit 65)")
-      .option("max-extent", "R", "", "cavities reaching farther than R from the centre are open [default: half box width]")
+      .option("max-extent", "R", "",
+              "cavities reaching farther than R from the centre are open [default: half box width]")
       .option("vf-min", "V", "1e-27", "lower edge of the log bins of v_f")
       .option("vf-max", "V", "1", "upper edge of the log bins of v_f")
       .option("per-decade", "K", "4", "log bins per decade")
       .option("check", "K", "8", "cavities per frame checked against -dv_f/dsigma (0: none)")
       .option("max-error", "E", "1e-2", "largest error measure still called ok")
-      .flag("accept-inaccurate", "write the result (status 'inaccurate', exit 0) when the error measure exceeds --max-error")
+      .flag("accept-inaccurate",
+            "write the result (status 'inaccurate', exit 0) when the error measure exceeds --max-error")
       .option("table", "PATH", "", "with a particle-file output: also write the CSV table here")
       .example("freevol packing.h5md -o freevol.csv")
       .example("freevol --format json steady-*.h5md -o pvf.json")
@@ -86,7 +89,8 @@ int main(int argc, char** argv) {
     }
     const Table table = survey.table(cli.command_line());
     if (particle_out) {
-      run.stamp(out_data, &out_data, json{{"work", work}, {"error", error}, {"diameter_scale", survey.diameter_scale_min()}});
+      run.stamp(out_data, &out_data,
+                json{{"work", work}, {"error", error}, {"diameter_scale", survey.diameter_scale_min()}});
       const Format pf = format == OutputFormat::xyz ? Format::extxyz : Format::h5md;
       if (cli.has("table"))
         write_particles_with_text(out_path, out_data, pf, cli.str("table"), table.csv());

@@ -2,13 +2,13 @@
 // frames of one or many files, with error bars; optionally log bins in r/sigma - 1 for the
 // near-contact power law, the cumulative neighbour number Z(r), the contact value
 // g(sigma+), and the contact tolerance read off the departure from the power law.
+#include <algorithm>
+
 #include "cli.hpp"
 #include "particle_io.hpp"
 #include "rdf.hpp"
 #include "stats.hpp"
 #include "table.hpp"
-
-#include <algorithm>
 
 using namespace sj;
 
@@ -17,8 +17,8 @@ namespace {
 double monodisperse_sigma(const ParticleData& d) {
   const auto [lo, hi] = std::minmax_element(d.diameter.begin(), d.diameter.end());
   if (*hi - *lo > 1e-12 * *hi)
-    throw DataError(display_name(d.source), "g(r) here is for monodisperse spheres; diameters range from " + num(*lo) +
-                                                " to " + num(*hi));
+    throw DataError(display_name(d.source),
+                    "g(r) here is for monodisperse spheres; diameters range from " + num(*lo) + " to " + num(*hi));
   return *hi;
 }
 
@@ -41,10 +41,10 @@ Table to_table(const RdfResult& r, const Cli& cli, const json& scalars) {
 
 json to_json(const RdfResult& r, const json& scalars) {
   json j = scalars;
-  j["linear"] = {{"r_lo", r.lin_lo}, {"r_hi", r.lin_hi}, {"g", r.g_lin.mean}, {"g_err", r.g_lin.error},
-                 {"z", r.z_lin.mean}, {"z_err", r.z_lin.error}};
+  j["linear"] = {{"r_lo", r.lin_lo},       {"r_hi", r.lin_hi},  {"g", r.g_lin.mean},
+                 {"g_err", r.g_lin.error}, {"z", r.z_lin.mean}, {"z_err", r.z_lin.error}};
   if (!r.log_lo.empty())
-    j["log"] = {{"x_lo", r.log_lo}, {"x_hi", r.log_hi}, {"g", r.g_log.mean}, {"g_err", r.g_log.error},
+    j["log"] = {{"x_lo", r.log_lo},  {"x_hi", r.log_hi},       {"g", r.g_log.mean},   {"g_err", r.g_log.error},
                 {"z", r.z_log.mean}, {"z_err", r.z_log.error}, {"pairs", r.log_pairs}};
   return j;
 }
@@ -110,19 +110,16 @@ int main(int argc, char** argv) {
       run.progress("file " + std::to_string(f + 1) + " of " + std::to_string(inputs.size()));
     }
     const RdfResult r = acc.result();
-    json scalars{{"files", inputs.size()},
-                 {"frames", r.frames},
-                 {"samples", r.samples},
-                 {"errors_over", over},
-                 {"z_at_contact", r.z_contact},
-                 {"z_at_contact_err", r.z_contact_error},
-                 {"z_overlap", r.z_overlap},
-                 {"min_r_over_sigma", r.min_ratio}};
+    json scalars{{"files", inputs.size()},      {"frames", r.frames},
+                 {"samples", r.samples},        {"errors_over", over},
+                 {"z_at_contact", r.z_contact}, {"z_at_contact_err", r.z_contact_error},
+                 {"z_overlap", r.z_overlap},    {"min_r_over_sigma", r.min_ratio}};
     if (req.log_bins) scalars["z_below_log_min"] = r.z_below_log;
     if (cli.has("contact-value")) {
       const auto [g, e] = acc.contact_value();
       scalars["g_contact"] = g, scalars["g_contact_err"] = e;
-      scalars["g_contact_method"] = "quadratic least squares in r over the linear bins in [sigma, 1.1 sigma], per sample";
+      scalars["g_contact_method"] =
+          "quadratic least squares in r over the linear bins in [sigma, 1.1 sigma], per sample";
     }
     if (cli.has("find-tol")) {
       const ToleranceEstimate t = find_contact_tolerance(r);

@@ -1,12 +1,12 @@
 // ls-compress: Lubachevsky-Stillinger jamming by event-driven MD of growing hard spheres
 // (the paper's Methods, "LS procedure"), in cubic or sheared (tilted) periodic boxes, and
 // plain hard-sphere EDMD at --rate 0. Writes the final packing with its contacts (gaps).
+#include <cmath>
+
 #include "cli.hpp"
 #include "ls_compress.hpp"
 #include "ls_report.hpp"
 #include "particle_io.hpp"
-
-#include <cmath>
 
 using namespace sj;
 
@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
           "0.3 at 0.48, 1 at 0.35; --accept-arrest keeps such a quench).");
   cli.positional("INPUT", "hard-sphere packing or fluid (H5MD or extended XYZ); '-' for stdin")
       .option("rate", "G", "0.01", "compression rate g = (dR/dt)/v_rms (0: no growth)")
-      .option("rate-unit", "U", "vrms", "unit of --rate: vrms (dR/dt over v_rms) or thermal (over sqrt(kT/m) = v_rms/sqrt(3))")
+      .option("rate-unit", "U", "vrms",
+              "unit of --rate: vrms (dR/dt over v_rms) or thermal (over sqrt(kT/m) = v_rms/sqrt(3))")
       .option("max-pressure", "P", "1e12", "stop when the reduced pressure P/(rho kT) of a cycle exceeds P")
       .option("min-growth", "X", "1e-15", "stop when the diameters grow by less than X (relative) in a cycle")
       .option("phi", "PHI", "", "stop when the packing fraction reaches PHI (compress to a density)")
@@ -38,15 +39,19 @@ int main(int argc, char** argv) {
       .option("time", "T", "", "stop at simulation time T")
       .option("max-collisions", "K", "", "stop after K collisions")
       .option("equil-cycles", "K", "0", "cycles left out of the mean pressure (rate 0)")
-      .option("rescale", "HOW", "heating", "velocity rescaling to v_rms = 1: heating (when K grew by --temperature-tol) or cycle (once per N/2 collisions, Skoge et al.)")
+      .option("rescale", "HOW", "heating",
+              "velocity rescaling to v_rms = 1: heating (when K grew by --temperature-tol) or cycle (once per N/2 "
+              "collisions, Skoge et al.)")
       .option("temperature-tol", "X", "0.1", "heating: rescale when the kinetic energy grew by this fraction")
-      .option("rigidity-eps", "EPS", "1e-4", "rigidity test of a diverged state: grow by 1 + EPS, relax harmonically (0: none)")
+      .option("rigidity-eps", "EPS", "1e-4",
+              "rigidity test of a diverged state: grow by 1 + EPS, relax harmonically (0: none)")
       .option("shell", "D", "0", "neighbour-list shell radius in mean diameters (0: automatic)")
       .option("contact-tol", "TOL", "1e-9", "contact gap tolerance relative to the mean diameter")
       .flag("shrink-overlaps", "shrink the diameters by the smallest factor that removes every overlap first")
       .flag("unit-diameter", "rescale lengths in the output so that the mean diameter is 1")
       .flag("velocities", "write the final velocities")
-      .flag("accept-arrest", "write a state arrested below the freezing density 0.494 (a quench that outran the collisions)")
+      .flag("accept-arrest",
+            "write a state arrested below the freezing density 0.494 (a quench that outran the collisions)")
       .option("trace", "FILE", "", "CSV of the recorded cycles with wall time (for error against run time)")
       .option("seed", "S", "1", "random seed of the initial velocities (when the input has none)")
       .input_options()

@@ -3,14 +3,14 @@
 // configurations, grouped by N: the percolation probability with its binomial error, so
 // thresholds can be read from the crossing of curves for several N (the paper's Fig. 3d,
 // SI Fig. 6).
+#include <algorithm>
+#include <map>
+
 #include "cli.hpp"
 #include "particle_io.hpp"
 #include "percolation.hpp"
 #include "stats.hpp"
 #include "table.hpp"
-
-#include <algorithm>
-#include <map>
 
 using namespace sj;
 
@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   cli.positional("FILE", "particle files (H5MD or extended XYZ); '-' for stdin", true)
       .input_options()
       .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
-      .option("format", "FMT", "auto", "output format: auto (.json -> json, else csv), csv (one row per N) or json (also per configuration)")
+      .option("format", "FMT", "auto",
+              "output format: auto (.json -> json, else csv), csv (one row per N) or json (also per configuration)")
       .option("tol", "TOL", "", "contact tolerance beyond contact, in length units (required)")
       .option("rule", "RULE", "z6", "selection rule: z6 or stable4")
       .option("wrap", "WHAT", "any", "what percolating means: any, x, y, z or all")
@@ -54,10 +55,17 @@ int main(int argc, char** argv) {
         const PercolationResult r = analyse_clusters(f.box, n, contacts, sel, wrap);
         PercolationGroup& g = groups[n];
         g.add(r, packing_fraction(data.diameter, f.box));
-        per_config.push_back({{"file", display_name(path)}, {"frame", k}, {"n", n}, {"phi", g.phi.back()},
-                              {"selected", r.selected}, {"clusters", r.clusters}, {"largest", r.largest.size},
-                              {"largest_wrap_rank", r.largest.wrap_rank}, {"percolates", r.percolates},
-                              {"percolating_size", r.best.size}, {"wrap_rank", r.wrap_rank},
+        per_config.push_back({{"file", display_name(path)},
+                              {"frame", k},
+                              {"n", n},
+                              {"phi", g.phi.back()},
+                              {"selected", r.selected},
+                              {"clusters", r.clusters},
+                              {"largest", r.largest.size},
+                              {"largest_wrap_rank", r.largest.wrap_rank},
+                              {"percolates", r.percolates},
+                              {"percolating_size", r.best.size},
+                              {"wrap_rank", r.wrap_rank},
                               {"unbounded_xyz", {r.unbounded[0], r.unbounded[1], r.unbounded[2]}}});
       }
       run.progress(display_name(path));
@@ -70,18 +78,28 @@ int main(int argc, char** argv) {
     table.comment("contacts: r < (d_i + d_j)/2 + " + num(tol) + "; rule " + cli.str("rule") + "; percolating: wraps (" +
                   cli.str("wrap") + "); unbounded_* = fraction of configurations with a percolating cluster " +
                   "unbounded along that Cartesian axis");
-    json by_n = json::array(), error{{"measure", "binomial standard error of the probability; standard errors of means"}};
+    json by_n = json::array(),
+         error{{"measure", "binomial standard error of the probability; standard errors of means"}};
     for (const auto& [n, g] : groups) {
       const Estimate p = g.probability(), l = g.largest_fraction(), s = g.selected_fraction(), phi = g.mean_phi();
       table.row({n, g.configurations, g.percolating, p.mean, p.error, l.mean, l.error, s.mean, s.error, phi.mean,
                  g.unbounded_fraction(0), g.unbounded_fraction(1), g.unbounded_fraction(2)});
-      by_n.push_back({{"n", n}, {"configurations", g.configurations}, {"probability", p.mean},
-                      {"probability_err", p.error}, {"largest_fraction", l.mean}, {"largest_fraction_err", l.error},
-                      {"selected_fraction", s.mean}, {"selected_fraction_err", s.error}, {"phi", phi.mean}});
+      by_n.push_back({{"n", n},
+                      {"configurations", g.configurations},
+                      {"probability", p.mean},
+                      {"probability_err", p.error},
+                      {"largest_fraction", l.mean},
+                      {"largest_fraction_err", l.error},
+                      {"selected_fraction", s.mean},
+                      {"selected_fraction_err", s.error},
+                      {"phi", phi.mean}});
     }
     error["by_n"] = by_n;
     write_table(cli.str("output"), format, table,
-                json{{"tol", tol}, {"rule", cli.str("rule")}, {"wrap", cli.str("wrap")}, {"by_n", by_n},
+                json{{"tol", tol},
+                     {"rule", cli.str("rule")},
+                     {"wrap", cli.str("wrap")},
+                     {"by_n", by_n},
                      {"per_configuration", per_config}});
     run.summary(json{{"files", inputs.size()}, {"configurations", per_config.size()}}, error);
   });

@@ -2,6 +2,11 @@
 // gradient, the stress is (1/V) dU/dgamma, box flips change nothing, FIRE and CG agree
 // on a jammed minimum, strain steps of 5e-12 give linear stress response, dilute states
 // cost one force evaluation per step, and the steady-state rule does what it says.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
 #include "aqs.hpp"
 #include "errors.hpp"
 #include "harmonic.hpp"
@@ -9,11 +14,6 @@
 #include "pair_list.hpp"
 #include "random.hpp"
 #include "steady_state.hpp"
-
-#include <gtest/gtest.h>
-
-#include <algorithm>
-#include <cmath>
 
 using namespace sj;
 

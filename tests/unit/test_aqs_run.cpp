@@ -1,11 +1,11 @@
 // The bookkeeping of aqs-shear runs (lib/aqs_run): step counts computed once and refused
 // when they cannot be run, --resume taking exactly the physics options from the file, the
 // state record, and the option table of the command line (physics marking, aliases).
+#include <gtest/gtest.h>
+
 #include "aqs_run.hpp"
 #include "cli.hpp"
 #include "errors.hpp"
-
-#include <gtest/gtest.h>
 
 using namespace sj;
 
@@ -42,11 +42,11 @@ ParticleData interrupted(bool complete) {
   f.position = {Vec3(0, 0, 0), Vec3(1.5, 0, 0)};
   d.frames = {f, f};
   d.source = "part.h5";
-  d.provenance = json::array({json{{"tool", "gen-hs"}},
-                              json{{"tool", "aqs-shear"},
-                                   {"options", {{"dgamma", "1e-4"}, {"threads", "2"}, {"max-iterations", "5"},
-                                                {"checkpoint-every", "7"}}},
-                                   {"result", {{"state", aqs_state(complete, "signal", 10, 40, 0.5, 0.501)}}}}});
+  d.provenance = json::array(
+      {json{{"tool", "gen-hs"}},
+       json{{"tool", "aqs-shear"},
+            {"options", {{"dgamma", "1e-4"}, {"threads", "2"}, {"max-iterations", "5"}, {"checkpoint-every", "7"}}},
+            {"result", {{"state", aqs_state(complete, "signal", 10, 40, 0.5, 0.501)}}}}});
   return d;
 }
 
@@ -59,15 +59,15 @@ TEST(AqsRun, ResumeTakesExactlyThePhysicsOptionsFromTheFile) {
   const auto none = [](const std::string&) { return false; };
   const AqsRunStart st = aqs_run_start(interrupted(false), true, kGiven, kPhysics, none);
   EXPECT_TRUE(st.resumed);
-  EXPECT_EQ(st.options["dgamma"], "1e-4");          // physics: from the file
-  EXPECT_EQ(st.options["threads"], "2");            // physics: from the file
-  EXPECT_EQ(st.options["checkpoint-every"], "300"); // not physics: this run's
-  EXPECT_EQ(st.options["max-iterations"], "5");     // kept unless given again
+  EXPECT_EQ(st.options["dgamma"], "1e-4");             // physics: from the file
+  EXPECT_EQ(st.options["threads"], "2");               // physics: from the file
+  EXPECT_EQ(st.options["checkpoint-every"], "300");    // not physics: this run's
+  EXPECT_EQ(st.options["max-iterations"], "5");        // kept unless given again
   EXPECT_FALSE(st.options.contains("snapshot-from"));  // not in either: not invented
   EXPECT_EQ(st.step0, 10);
   EXPECT_DOUBLE_EQ(st.strain0, 0.5);
-  EXPECT_EQ(st.base.frames.size(), 1u);       // the checkpoint frame is dropped
-  EXPECT_EQ(st.base.provenance.size(), 1u);   // so is the interrupted run's record
+  EXPECT_EQ(st.base.frames.size(), 1u);      // the checkpoint frame is dropped
+  EXPECT_EQ(st.base.provenance.size(), 1u);  // so is the interrupted run's record
   AqsRunSettings s;
   s.strain = 1, s.dgamma = 1e-4;
   EXPECT_EQ(st.chain_steps(s), 40);  // the stored count, not strain / dgamma
@@ -93,10 +93,25 @@ TEST(AqsRun, ResumeTakesExactlyThePhysicsOptionsFromTheFile) {
 }
 
 TEST(AqsRun, SettingsRefuseValuesOutOfRangeNamingTheOption) {
-  json v = {{"dgamma", "5e-5"}, {"strain", "1"}, {"eps", "1"}, {"skin", "0.05"}, {"threads", "1"},
-            {"record-every-steps", "1"}, {"snapshot-every", "0"}, {"snapshot-from", "0"}, {"until-steady", false},
-            {"contacts", ""}, {"contact-forces", "relaxed"}, {"tol", "1e-5"}, {"min", "cg"}, {"ftol", "1e-10"}, {"max-iterations", "200000"},
-            {"fire-dt", "0.1"}, {"line-tol", "0.1"}, {"fire-dt-max", "1"}, {"steady-window", "0.25"},
+  json v = {{"dgamma", "5e-5"},
+            {"strain", "1"},
+            {"eps", "1"},
+            {"skin", "0.05"},
+            {"threads", "1"},
+            {"record-every-steps", "1"},
+            {"snapshot-every", "0"},
+            {"snapshot-from", "0"},
+            {"until-steady", false},
+            {"contacts", ""},
+            {"contact-forces", "relaxed"},
+            {"tol", "1e-5"},
+            {"min", "cg"},
+            {"ftol", "1e-10"},
+            {"max-iterations", "200000"},
+            {"fire-dt", "0.1"},
+            {"line-tol", "0.1"},
+            {"fire-dt-max", "1"},
+            {"steady-window", "0.25"},
             {"steady-passes", "2"}};
   const AqsRunSettings s = aqs_run_settings(v);
   EXPECT_DOUBLE_EQ(s.aqs.dgamma, 5e-5);
@@ -105,9 +120,13 @@ TEST(AqsRun, SettingsRefuseValuesOutOfRangeNamingTheOption) {
   EXPECT_EQ(s.aqs.min.max_iterations, 200000);
   v["dgamma"] = 1e-4;  // numbers (older records) are read too
   EXPECT_DOUBLE_EQ(aqs_run_settings(v).dgamma, 1e-4);
-  for (const auto& [k, bad] : std::vector<std::pair<std::string, std::string>>{
-           {"strain", "-1"}, {"tol", "0.5"}, {"threads", "0"}, {"skin", "2"}, {"ftol", "nan"}, {"eps", "x"},
-           {"contact-forces", "both"}}) {
+  for (const auto& [k, bad] : std::vector<std::pair<std::string, std::string>>{{"strain", "-1"},
+                                                                               {"tol", "0.5"},
+                                                                               {"threads", "0"},
+                                                                               {"skin", "2"},
+                                                                               {"ftol", "nan"},
+                                                                               {"eps", "x"},
+                                                                               {"contact-forces", "both"}}) {
     json w = v;
     w[k] = bad;
     try {
@@ -138,8 +157,10 @@ std::vector<char*> argv_of(std::vector<std::string>& args) {
 
 TEST(CliTable, PhysicsMarkingAliasesAndDoubleDeclarations) {
   Cli cli("t", "", "");
-  cli.physics_option("dgamma", "DG", "5e-5", "step").option("checkpoint-every", "S", "300", "")
-      .physics_flag("until-steady", "").alias("strain-step", "dgamma");
+  cli.physics_option("dgamma", "DG", "5e-5", "step")
+      .option("checkpoint-every", "S", "300", "")
+      .physics_flag("until-steady", "")
+      .alias("strain-step", "dgamma");
   EXPECT_EQ(cli.physics_options(), (std::vector<std::string>{"dgamma", "until-steady"}));
   std::vector<std::string> args = {"t", "--strain-step", "1e-3"};
   std::vector<char*> argv = argv_of(args);

@@ -1,16 +1,16 @@
 // Physics tests of contacts, bond order and fabric (lib/contacts_fabric, lib/bond_order,
 // behind fabric): crystal Q6 and fabric, built anisotropy, random bonds, rattler rules on
 // hand-made cases, local Q6.
-#include "bond_order.hpp"
-#include "contacts_fabric.hpp"
-#include "lattices.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <random>
+
+#include "bond_order.hpp"
+#include "contacts_fabric.hpp"
+#include "lattices.hpp"
 
 using namespace sj;
 using namespace sj::fixtures;
@@ -96,11 +96,11 @@ TEST(Rattlers, HalfSpaceRuleOnHandMadeCases) {
   const Vec3 x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
   const double s = 1 / std::sqrt(3.0);
   const std::vector<Vec3> tetra = {Vec3(s, s, s), Vec3(s, -s, -s), Vec3(-s, s, -s), Vec3(-s, -s, s)};
-  EXPECT_FALSE(in_one_half_space(tetra));                           // caged by four
-  EXPECT_TRUE(in_one_half_space({tetra[0], tetra[1], tetra[2]}));   // three never cage
-  EXPECT_FALSE(in_one_half_space({x, -x, y, -y, z, -z}));           // simple cubic
-  EXPECT_TRUE(in_one_half_space({x, -x, y, -y, z}));                // free to move along -z
-  EXPECT_TRUE(in_one_half_space({x, -x, y, -y}));                   // coplanar: free along z
+  EXPECT_FALSE(in_one_half_space(tetra));                          // caged by four
+  EXPECT_TRUE(in_one_half_space({tetra[0], tetra[1], tetra[2]}));  // three never cage
+  EXPECT_FALSE(in_one_half_space({x, -x, y, -y, z, -z}));          // simple cubic
+  EXPECT_TRUE(in_one_half_space({x, -x, y, -y, z}));               // free to move along -z
+  EXPECT_TRUE(in_one_half_space({x, -x, y, -y}));                  // coplanar: free along z
   // Four in the upper hemisphere, however spread.
   EXPECT_TRUE(in_one_half_space({Vec3(1, 0, 0.1).normalized(), Vec3(-1, 0, 0.1).normalized(),
                                  Vec3(0, 1, 0.1).normalized(), Vec3(0, -1, 0.1).normalized()}));

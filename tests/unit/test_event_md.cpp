@@ -2,16 +2,16 @@
 // (ls_compress.hpp): analytic collision times for two and three bodies with and without
 // growth, conservation laws, the Carnahan-Starling pressure, no overlaps ever, jamming in
 // cubic and tilted boxes, and the extreme cases (tiny N, already at contact, overlaps).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
 #include "errors.hpp"
 #include "event_md.hpp"
 #include "event_queue.hpp"
 #include "hard_sphere_fluid.hpp"
 #include "ls_compress.hpp"
 #include "random.hpp"
-
-#include <gtest/gtest.h>
-
-#include <cmath>
 
 using namespace sj;
 
@@ -127,7 +127,7 @@ TEST(EventMD, TwoBodiesHeadOnWithAndWithoutGrowth) {
     md.on_collision = [&](const CollisionRecord& c) { hits.push_back(c); };
     md.run(1);
     ASSERT_EQ(hits.size(), 1u);
-    const double a = 2 * g;  // d(sigma)/dt for unit diameters
+    const double a = 2 * g;        // d(sigma)/dt for unit diameters
     const double t = 2 / (2 + a);  // 3 - 2t = 1 + a t
     EXPECT_NEAR(hits[0].time, t, 1e-14) << "g = " << g;
     // LS rule: normal relative velocity -2 -> 2a + 2; each sphere gets 1 + a back.
@@ -141,8 +141,7 @@ TEST(EventMD, TwoBodiesAtRestMeetByGrowthAlone) {
   // Two spheres at rest 3 apart, diameters 1 + 2 g t: contact at t = 1 / g. A single
   // sphere would have no frame to move in; two at rest keep v = 0 (nothing to rescale).
   const double g = 0.5;
-  EventMD md(Box::cubic(20), {Vec3(5, 10, 10), Vec3(8, 10, 10)}, {1, 1}, {Vec3::Zero(), Vec3::Zero()},
-             no_rescale(g));
+  EventMD md(Box::cubic(20), {Vec3(5, 10, 10), Vec3(8, 10, 10)}, {1, 1}, {Vec3::Zero(), Vec3::Zero()}, no_rescale(g));
   double when = -1;
   md.on_collision = [&](const CollisionRecord& c) { when = c.time; };
   md.run(1);
@@ -238,8 +237,7 @@ TEST(EventMD, CarnahanStarlingPressureAtZeroGrowth) {
   EXPECT_EQ(r.stop_reason, "cycles");
   EXPECT_NEAR(r.phi, 0.45, 1e-12);
   EXPECT_LT(r.pressure.error, 0.05);
-  EXPECT_NEAR(r.pressure.mean, carnahan_starling(0.45), 3 * r.pressure.error)
-      << "+- " << r.pressure.error;
+  EXPECT_NEAR(r.pressure.mean, carnahan_starling(0.45), 3 * r.pressure.error) << "+- " << r.pressure.error;
 }
 
 TEST(EventMD, JamsNearRandomCloseWithoutOverlap) {

@@ -3,13 +3,13 @@
 // (balanced without friction), zig-zag chains (mu_min = tan(beta), a two-force member),
 // crystals at contact, a finite cluster (never balanced: it does not wrap the box), the
 // polygon bracket and its 1/K^2 gap, the rattler rules and the backbone.
-#include "force_balance.hpp"
-#include "errors.hpp"
-#include "lattices.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "errors.hpp"
+#include "force_balance.hpp"
+#include "lattices.hpp"
 
 using namespace sj;
 using namespace sj::fixtures;

@@ -3,18 +3,18 @@
 // the grid shrinks, s_f against -dv_f/dsigma, invariance under box flips and relabelling,
 // open cavities at low density, tiny cavities near close packing, soft-sphere overlaps,
 // and the geometric equation of state against Carnahan-Starling.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <deque>
+
 #include "errors.hpp"
 #include "free_volume.hpp"
 #include "hard_sphere_fluid.hpp"
 #include "neighbors.hpp"
 #include "particle_io.hpp"
 #include "random.hpp"
-
-#include <gtest/gtest.h>
-
-#include <cmath>
-#include <cstdio>
-#include <deque>
 
 using namespace sj;
 
@@ -153,7 +153,8 @@ TEST(FreeVolGeometry, FccCavityAgainstDirectionalQuadratureAtSeveralDensities) {
       const Cavity cav = calc.cavity(i);
       ASSERT_EQ(cav.status, CavityStatus::closed) << r_nn;
       EXPECT_NEAR(cav.volume / ref.first, 1, 2e-5) << "r_nn " << r_nn << " v " << cav.volume << " ref " << ref.first;
-      EXPECT_NEAR(cav.surface / ref.second, 1, 2e-5) << "r_nn " << r_nn << " s " << cav.surface << " ref " << ref.second;
+      EXPECT_NEAR(cav.surface / ref.second, 1, 2e-5)
+          << "r_nn " << r_nn << " s " << cav.surface << " ref " << ref.second;
     }
     // A coarse flood fill agrees too (it does not assume a star-shaped cavity).
     const double size = std::cbrt(ref.first);

@@ -2,12 +2,12 @@
 // every sphere has the same cavity: per-frame rows and means against the calculator's own
 // cavity, a translated frame giving the same row, the histogram of two identical frames
 // against one, the frame choice, the selection, per-particle output and the error verdict.
-#include "free_volume_survey.hpp"
-#include "lattices.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "free_volume_survey.hpp"
+#include "lattices.hpp"
 
 using namespace sj;
 
@@ -16,7 +16,8 @@ namespace {
 // FCC with nearest-neighbour distance r_nn (unit diameters), 2^3 cubic cells: 32 spheres.
 ParticleData fcc_file(double r_nn, int frames) {
   const double a = r_nn * std::sqrt(2.0);
-  const fixtures::Lattice l = fixtures::crystal({a, a, a}, {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}}, 2, 2, 2);
+  const fixtures::Lattice l =
+      fixtures::crystal({a, a, a}, {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}}, 2, 2, 2);
   ParticleData data;
   data.diameter = l.diameter;
   for (int k = 0; k < frames; ++k) {

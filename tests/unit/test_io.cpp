@@ -1,5 +1,10 @@
 // Particle files: H5MD and extended XYZ round trips are exact, bytes are reproducible,
 // strain survives box flips, and damaged input is refused with a DataError.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+
 #include "errors.hpp"
 #include "extxyz.hpp"
 #include "h5md.hpp"
@@ -7,11 +12,6 @@
 #include "particle_io.hpp"
 #include "particles.hpp"
 #include "random.hpp"
-
-#include <gtest/gtest.h>
-
-#include <algorithm>
-#include <cstring>
 
 using namespace sj;
 
@@ -73,9 +73,7 @@ TEST(H5md, RoundTripIsExact) {
   EXPECT_EQ(back.provenance, d.provenance);
 }
 
-TEST(H5md, BytesAreReproducible) {
-  EXPECT_EQ(h5md_image(sample()), h5md_image(sample()));
-}
+TEST(H5md, BytesAreReproducible) { EXPECT_EQ(h5md_image(sample()), h5md_image(sample())); }
 
 TEST(H5md, TruncatedOrForeignBytesAreDataErrors) {
   auto img = h5md_image(sample());
@@ -116,7 +114,8 @@ TEST(H5md, FlippedDataByteIsAChecksumError) {
 TEST(H5md, CompletenessOfTheStateIsExposed) {
   ParticleData d = sample();
   EXPECT_EQ(state_status(d).completeness, Completeness::not_recorded);
-  d.provenance.push_back(json{{"tool", "aqs-shear"}, {"result", {{"state", {{"complete", false}, {"stopped", "checkpoint"}}}}}});
+  d.provenance.push_back(
+      json{{"tool", "aqs-shear"}, {"result", {{"state", {{"complete", false}, {"stopped", "checkpoint"}}}}}});
   d.provenance.push_back(json{{"tool", "sj-convert"}, {"result", {{"work", {{"n", 50}}}}}});
   const StateStatus st = state_status(h5md_parse(h5md_image(d), "mem"));
   EXPECT_EQ(st.completeness, Completeness::incomplete);
@@ -182,8 +181,9 @@ TEST(Extxyz, GeneralLatticeIsRotatedToRestrictedForm) {
   // one at a corner: distances must survive the rotation.
   const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
   std::string text = "2\nLattice=\"" + std::to_string(2 * c) + " " + std::to_string(2 * s) + " 0 " +
-                     std::to_string(-2 * s) + " " + std::to_string(2 * c) + " 0 0 0 2\" Properties=species:S:1:pos:R:3\n" +
-                     "X 0 0 0\nX " + std::to_string(c - s) + " " + std::to_string(s + c) + " 1\n";
+                     std::to_string(-2 * s) + " " + std::to_string(2 * c) +
+                     " 0 0 0 2\" Properties=species:S:1:pos:R:3\n" + "X 0 0 0\nX " + std::to_string(c - s) + " " +
+                     std::to_string(s + c) + " 1\n";
   const ParticleData d = extxyz_parse(text, "rot");
   const Box& b = d.last().box;
   EXPECT_NEAR(b.lx(), 2, 1e-5);
@@ -193,10 +193,10 @@ TEST(Extxyz, GeneralLatticeIsRotatedToRestrictedForm) {
 
 TEST(Extxyz, BadInputIsRefused) {
   const std::string lat = "Lattice=\"3 0 0 0 3 0 0 0 3\" Properties=species:S:1:pos:R:3\n";
-  EXPECT_THROW(extxyz_parse("3\n" + lat + "X 0 0 0\nX 1 1 1\n", "t"), DataError);        // truncated
-  EXPECT_THROW(extxyz_parse("1\n" + lat + "X nan 0 0\n", "t"), DataError);              // NaN
-  EXPECT_THROW(extxyz_parse("1\n" + lat + "X inf 0 0\n", "t"), DataError);              // infinite
-  EXPECT_THROW(extxyz_parse("-2\n" + lat, "t"), DataError);                             // negative count
+  EXPECT_THROW(extxyz_parse("3\n" + lat + "X 0 0 0\nX 1 1 1\n", "t"), DataError);              // truncated
+  EXPECT_THROW(extxyz_parse("1\n" + lat + "X nan 0 0\n", "t"), DataError);                     // NaN
+  EXPECT_THROW(extxyz_parse("1\n" + lat + "X inf 0 0\n", "t"), DataError);                     // infinite
+  EXPECT_THROW(extxyz_parse("-2\n" + lat, "t"), DataError);                                    // negative count
   EXPECT_THROW(extxyz_parse("1\nProperties=species:S:1:pos:R:3\nX 0 0 0\n", "t"), DataError);  // no box
   EXPECT_THROW(extxyz_parse("1\n" + lat + "X 0 zero 0\n", "t"), DataError);
 }
@@ -208,9 +208,10 @@ TEST(Extxyz, ACountTheFileCannotHoldIsRefusedBeforeAnyAllocation) {
     FAIL() << "a count of 1e9 in a 3-line file was accepted";
   } catch (const DataError& e) {
     EXPECT_EQ(e.where(), "big.xyz");
-    EXPECT_STREQ(e.what(), "line 1: the particle count 1000000000 cannot be right (a wrong count, or the file is "
-                           "truncated): 1000000000 lines of 4 columns "
-                           "need at least 7999999999 bytes, and the file has 8 left");
+    EXPECT_STREQ(e.what(),
+                 "line 1: the particle count 1000000000 cannot be right (a wrong count, or the file is "
+                 "truncated): 1000000000 lines of 4 columns "
+                 "need at least 7999999999 bytes, and the file has 8 left");
   }
   // The smallest lines that can hold the count (the last without its newline) are enough.
   EXPECT_EQ(extxyz_parse("2\n" + lat + "X 0 0 0\nX 2 2 2", "t").size(), 2u);
@@ -262,9 +263,9 @@ TEST(Validate, ImpossibleGeometryIsRefusedByTheSharedCheck) {
 TEST(Validate, UnfinishedStatesAreNamed) {
   ParticleData d = sample(50, 1);
   EXPECT_EQ(incomplete_state(d), "");
-  d.provenance.push_back(json{{"tool", "aqs-shear"},
-                              {"result", {{"state", {{"complete", false}, {"stopped", "signal"},
-                                                     {"steps_done", 10}, {"steps_total", 40}}}}}});
+  d.provenance.push_back(json{
+      {"tool", "aqs-shear"},
+      {"result", {{"state", {{"complete", false}, {"stopped", "signal"}, {"steps_done", 10}, {"steps_total", 40}}}}}});
   EXPECT_EQ(incomplete_state(d), "an unfinished aqs-shear state (marked incomplete; stopped: signal; step 10 of 40)");
   d.provenance.back()["result"]["state"]["complete"] = true;
   EXPECT_EQ(incomplete_state(d), "");

@@ -1,15 +1,15 @@
 // Hard-sphere Monte Carlo: exact small cases (detailed balance), bond-order references
 // for ideal crystals, and the fluid generator (no overlaps, no crystal).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
 #include "bond_order.hpp"
 #include "errors.hpp"
 #include "hard_sphere_fluid.hpp"
 #include "hard_sphere_mc.hpp"
 #include "random.hpp"
 #include "time_series.hpp"
-
-#include <gtest/gtest.h>
-
-#include <cmath>
 
 using namespace sj;
 
@@ -63,7 +63,8 @@ TEST(BondOrder, IdealCrystalsGiveReferenceQ6) {
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < ny; ++j)
       for (int k = 0; k < nz; ++k)
-        for (const Vec3& b : {Vec3(0, 0, 0), Vec3(0.5, ly / 2, 0), Vec3(0.5, ly / 6, c / 2), Vec3(0, 2 * ly / 3, c / 2)})
+        for (const Vec3& b :
+             {Vec3(0, 0, 0), Vec3(0.5, ly / 2, 0), Vec3(0.5, ly / 6, c / 2), Vec3(0, 2 * ly / 3, c / 2)})
           hcp.push_back(Vec3(i, j * ly, k * c) + b);
   EXPECT_NEAR(global_bond_order(Box(nx, ny * ly, nz * c), hcp, 1.1).q, 0.48476, 1e-5);
 }
@@ -142,14 +143,15 @@ TEST(HardSphereFluid, RequestsThatCannotFitOrEndAreRefusedWithTheNumbers) {
   EXPECT_NO_THROW(check_fluid_cost(req, 8e9));  // the paper's N on an 8 GB machine
   const FluidCost c = fluid_cost(req);
   EXPECT_DOUBLE_EQ(c.bytes, 2000 * kFluidBytesPerSphereMd);  // phi > phi_start: the md route
-  EXPECT_DOUBLE_EQ(c.moves, 2000.0 * 2000);                 // 1000 + 1000 sweeps
-  req.n = 100000000;  // gen-hs -n 1e8 allocated for minutes
+  EXPECT_DOUBLE_EQ(c.moves, 2000.0 * 2000);                  // 1000 + 1000 sweeps
+  req.n = 100000000;                                         // gen-hs -n 1e8 allocated for minutes
   try {
     check_fluid_cost(req, 23e9);
     FAIL() << "-n 1e8 accepted on a 23 GB machine";
   } catch (const UsageError& e) {
-    EXPECT_STREQ(e.what(), "-n 100000000 needs about 130 GB of memory (1.3e+03 bytes a sphere), more than this "
-                           "machine's 23 GB");
+    EXPECT_STREQ(e.what(),
+                 "-n 100000000 needs about 130 GB of memory (1.3e+03 bytes a sphere), more than this "
+                 "machine's 23 GB");
   }
   req.n = 9223372036854775807;
   EXPECT_THROW(check_fluid_cost(req, 1e15), UsageError);

@@ -1,14 +1,14 @@
 // Physics tests of g(r) (lib/rdf, behind gofr): an ideal gas and FCC, box flips, a
 // synthetic near-contact power law, the contact tolerance and the contact value.
-#include "lattices.hpp"
-#include "rdf.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <random>
+
+#include "lattices.hpp"
+#include "rdf.hpp"
 
 using namespace sj;
 using namespace sj::fixtures;
@@ -41,7 +41,8 @@ TEST(Rdf, IdealGasIsOneWithinError) {
       chi2 += z * z, ++bins;
     }
     EXPECT_NEAR(chi2 / bins, 1.0, 0.5) << "tilt " << tilt;
-    RecordProperty(tilt == 0 ? "chi2_per_bin_cubic" : "chi2_per_bin_sheared", std::to_string(chi2 / bins));  // errors are right, not just g
+    RecordProperty(tilt == 0 ? "chi2_per_bin_cubic" : "chi2_per_bin_sheared",
+                   std::to_string(chi2 / bins));  // errors are right, not just g
   }
 }
 
@@ -122,7 +123,8 @@ TEST(Rdf, SyntheticPowerLawRecoveredOverFiveDecades) {
   std::vector<double> x;
   for (size_t k = 0; k < r.log_lo.size(); ++k) x.push_back(std::sqrt(r.log_lo[k] * r.log_hi[k]));
   std::vector<double> poisson;
-  for (size_t k = 0; k < r.log_lo.size(); ++k) poisson.push_back(r.g_log.mean[k] / std::sqrt(std::max(1.0, r.log_pairs[k])));
+  for (size_t k = 0; k < r.log_lo.size(); ++k)
+    poisson.push_back(r.g_log.mean[k] / std::sqrt(std::max(1.0, r.log_pairs[k])));
   const PowerLaw p = fit_power_law(x, r.g_log.mean, poisson, 1e-7, 1e-2);
   EXPECT_EQ(p.points, 25);  // five decades at 5 bins per decade
   EXPECT_NEAR(p.exponent, -alpha, 0.01);

@@ -5,18 +5,18 @@
 // the whole binary. An H5MD case that is read must give exactly the original data: every
 // array is checksummed (Fletcher32), so a flip that is accepted may only have hit padding,
 // metadata or provenance, never a number a tool computes with.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <optional>
+
 #include "errors.hpp"
 #include "extxyz.hpp"
 #include "h5md.hpp"
 #include "particle_io.hpp"
 #include "random.hpp"
-
-#include <gtest/gtest.h>
-
-#include <cstdio>
-#include <fstream>
-#include <optional>
-#include <unistd.h>
 
 using namespace sj;
 

@@ -1,9 +1,9 @@
 // What ls-compress and gen-hs write of their results (lib/ls_report, lib/fluid_report): the
 // output files' contents and the summaries' error records, reached without running a tool.
+#include <gtest/gtest.h>
+
 #include "fluid_report.hpp"
 #include "ls_report.hpp"
-
-#include <gtest/gtest.h>
 
 using namespace sj;
 

@@ -1,8 +1,8 @@
 // The one table writer and the one output-format rule of the tools (lib/table).
+#include <gtest/gtest.h>
+
 #include "errors.hpp"
 #include "table.hpp"
-
-#include <gtest/gtest.h>
 
 using namespace sj;
 using json = nlohmann::json;
