@@ -40,8 +40,11 @@ CLP_LIBS   ?= $(or $(shell $(PKG_CONFIG) --libs clp 2>/dev/null),-lClp -lCoinUti
 # they link are a separate object set (build/check/) with assertions on (Eigen's included).
 RELEASE  := -DNDEBUG
 # -fno-math-errno: sqrt inlines and vectorises (nothing here reads errno); -fopenmp-simd: the
-# `#pragma omp simd` loops (no OpenMP runtime).
-STD      := -std=c++17 -fno-math-errno -fopenmp-simd
+# `#pragma omp simd` loops (no OpenMP runtime); -ffp-contract=off: no a * b + c fused into one
+# rounding anywhere, so a build for a processor with FMA (-march=native, CXXFLAGS=-march=...)
+# gives the bits of the default one (GCC contracts by default where the target has FMA; the
+# vector clones have it off in any case, lib/simd.hpp).
+STD      := -std=c++17 -fno-math-errno -fopenmp-simd -ffp-contract=off
 
 TOOLS    := $(notdir $(basename $(wildcard tools/*.cpp)))
 LIB_SRC  := $(wildcard lib/*.cpp)
@@ -52,7 +55,7 @@ CHECK_LIB_OBJ := $(LIB_SRC:lib/%.cpp=build/check/lib/%.o)
 # Microbenchmarks (bench/NAME.cpp -> bin/bench-NAME), built by `make bench` only.
 BENCH    := $(patsubst bench/%.cpp,bin/bench-%,$(wildcard bench/*.cpp))
 
-.PHONY: all test unit bats deps clean format validate bench demo study install uninstall
+.PHONY: all test unit bats deps clean format validate bench demo study install uninstall variant
 all: $(TOOLS:%=bin/%)
 
 # The git revision goes into one generated header, rewritten only when it changes,
@@ -88,6 +91,23 @@ build/libshearjam.a: $(LIB_OBJ)
 bin/%: build/tools/%.o build/libshearjam.a
 	@mkdir -p bin
 	$(CXX) $(CXXFLAGS) $< build/libshearjam.a $(LDLIBS) -o $@
+
+# Determinism across clones and compilers (tests/determinism.bats): the files with vector lanes
+# rebuilt alone as one variant, NAME, with VARIANT_CXX (default: $(CXX)) and VARIANT_FLAGS (e.g.
+# -DSJ_NO_CLONES -march=x86-64-v3: the AVX2 clone only), linked with the rest of the library
+# into build/variant/NAME/{aqs-shear,dem-friction,ls-compress}.
+SIMD_SRC := lib/dem.cpp lib/event_md.cpp lib/harmonic.cpp lib/minimize.cpp lib/pair_list.cpp
+VARIANT_TOOLS := aqs-shear dem-friction ls-compress
+VARIANT_CXX ?= $(CXX)
+# (No prerequisites, so that variants build in parallel: `make all` first.)
+variant:
+	@test -n "$(NAME)" || { echo "make variant NAME=... [VARIANT_CXX=...] [VARIANT_FLAGS=...]"; exit 2; }
+	@test -f build/libshearjam.a || { echo "make all first"; exit 2; }
+	@mkdir -p build/variant/$(NAME)
+	@for f in $(SIMD_SRC); do \
+	  $(VARIANT_CXX) $(STD) $(CXXFLAGS) $(CPPFLAGS) $(RELEASE) $(VARIANT_FLAGS) -c $$f -o build/variant/$(NAME)/$$(basename $$f .cpp).o || exit 1; done
+	@for t in $(VARIANT_TOOLS); do \
+	  $(CXX) $(CXXFLAGS) build/tools/$$t.o build/variant/$(NAME)/*.o build/libshearjam.a $(LDLIBS) -o build/variant/$(NAME)/$$t || exit 1; done
 
 build/bench/%.o: bench/%.cpp
 	@mkdir -p $(dir $@)

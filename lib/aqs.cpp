@@ -31,7 +31,7 @@ AqsShear::AqsShear(HarmonicSpheres& system, Positions& x, const AqsOptions& opti
 }
 
 void AqsShear::minimise_and_measure() {
-  double* x = x_[0].data();
+  double* x = flat(x_);
   last_.min = minimize(system_, x, options_.min, work_);
   last_.after = system_.measure(x, options_.contact_tol);
   if (!last_.min.converged) {
@@ -48,7 +48,7 @@ const AqsStep& AqsShear::relax() {
   last_ = AqsStep{};
   last_.step = step_;
   last_.strain = system_.box().shear_strain();
-  last_.before = system_.measure(x_[0].data(), options_.contact_tol);
+  last_.before = system_.measure(flat(x_), options_.contact_tol);
   minimise_and_measure();
   return last_;
 }
@@ -59,7 +59,7 @@ const AqsStep& AqsShear::step() {
   last_.step = step_;
   last_.strain = strain_of(step_);
   system_.shear_to(last_.strain, x_);
-  last_.before = system_.measure(x_[0].data(), options_.contact_tol);
+  last_.before = system_.measure(flat(x_), options_.contact_tol);
   minimise_and_measure();
   return last_;
 }

@@ -311,7 +311,7 @@ json steady_state_json(const SteadyStateDetector& steady) {
 ClosingContacts closing_contacts(HarmonicSpheres& system, Positions& x, double tol, const MinimizeOptions& min,
                                  const std::vector<double>& diameter, bool relaxed) {
   const size_t n = diameter.size();
-  const Measures before = system.measure(x[0].data(), std::max(tol, 0.0));
+  const Measures before = system.measure(flat(x), std::max(tol, 0.0));
   system.scale_diameters(1 + tol);
   // Relaxed: the minimiser's residual is the error measure. Rescaled: no minimisation, the
   // forces are those of the scaled configuration, and |F|_2 says how far it is from a
@@ -319,17 +319,17 @@ ClosingContacts closing_contacts(HarmonicSpheres& system, Positions& x, double t
   double residual = 0;
   long evaluations = 0;
   if (relaxed) {
-    const MinimizeResult m = minimize(system, x[0].data(), min);
+    const MinimizeResult m = minimize(system, flat(x), min);
     if (!m.converged) throw NotDoneError("contact minimisation did not reach --ftol: " + m.stopped);
     residual = m.residual, evaluations = m.evaluations;
   } else {
     std::vector<double> f(3 * n);
-    system.energy_forces(x[0].data(), f.data());
+    system.energy_forces(flat(x), f.data());
     double f2 = 0;
     for (double v : f) f2 += v * v;
     residual = std::sqrt(f2), evaluations = 1;
   }
-  const HarmonicSpheres::ContactList c = system.contacts(x[0].data());
+  const HarmonicSpheres::ContactList c = system.contacts(flat(x));
   ClosingContacts out;
   out.diameter = system.diameter();
   out.contacts.pairs = c.pairs;

@@ -247,7 +247,7 @@ void DemSystem::grow(double factor) {
   rc_ *= factor;
   if (box_.perpendicular_widths().minCoeff() <= rc_)
     throw DataError("", "grown to a diameter wider than the box (a sphere would touch its own image)");
-  maybe_rebuild(max_displacement2(x_[0].data(), x_ref_[0].data(), x_.size()));
+  maybe_rebuild(max_displacement2(flat(x_), flat(x_ref_), x_.size()));
   evaluate(false);
   e0_ += measure().energy() - before;
 }
@@ -351,7 +351,7 @@ SJ_VECTOR_CLONES void contact_law(const Law& law, const BlockIn& in, size_t m, B
     const double vn = vx * nx + vy * ny + vz * nz;  // d(delta)/dt
     const double fspring = kn * delta;
     double fn = fspring + cn * vn;
-    fn = clip & (fn < 0) ? 0 : fn;
+    fn = (clip & (fn < 0)) ? 0 : fn;
     out.u_normal[b] = 0.5 * fspring * delta;
     double fix = -fn * nx, fiy = -fn * ny, fiz = -fn * nz;
     const double fdn = fspring - fn;  // the non-spring part of the normal force (dashpot, clip)
@@ -678,7 +678,7 @@ SJ_VECTOR_CLONES KickSums second_kick(size_t m, double scale0, const double* sca
     w0 += (g_old[k] + g[k]) * (0.5 * (v_old[k] + v[k]));
     s0 += kPerComponent ? weight[k] * (v[k] * v[k]) : v[k] * v[k];
   }
-  return {(w0 + w1) + (w2 + w3), (s0 + s1) + (s2 + s3)};
+  return {fixed_sum(w0, w1, w2, w3), fixed_sum(s0, s1, s2, s3)};
 }
 
 // sum weight v^2 over m numbers (weight 1 without kWeighted), in second_kick's four partial
@@ -695,11 +695,8 @@ SJ_VECTOR_CLONES double sum_squares(size_t m, const double* v, const double* wei
   }
   double s0 = square[0], s1 = square[1], s2 = square[2], s3 = square[3];
   for (; k < m; ++k) s0 += kWeighted ? weight[k] * (v[k] * v[k]) : v[k] * v[k];
-  return (s0 + s1) + (s2 + s3);
+  return fixed_sum(s0, s1, s2, s3);
 }
-
-double* flat(Positions& x) { return x[0].data(); }
-const double* flat(const Positions& x) { return x[0].data(); }
 
 }  // namespace
 

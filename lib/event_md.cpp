@@ -91,7 +91,11 @@ EventMD::EventMD(const Box& box, const Positions& position, const std::vector<do
       p.v = velocity[(size_t)i];
     } else {
       Rng rng(seed, "ls-velocities", (uint64_t)i);
-      p.v = Vec3(rng.normal(), rng.normal(), rng.normal());
+      // Drawn in sequence: the order in which a call's arguments are evaluated is unspecified
+      // (GCC: last first, Clang: first first), so three draws as arguments gave the two
+      // compilers different velocities. z, y, x is the order of the GCC builds before.
+      const double vz = rng.normal(), vy = rng.normal(), vx = rng.normal();
+      p.v = Vec3(vx, vy, vz);
     }
     total += p.v;
   }

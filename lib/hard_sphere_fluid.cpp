@@ -46,7 +46,9 @@ Positions insert_randomly(const Box& box, long n, uint64_t seed) {
   while ((long)pos.size() < n) {
     if (++attempts > max_attempts)
       throw InternalError("random insertion did not place all spheres; lower the insertion density");
-    const Vec3 r = box.cartesian(Vec3(rng.uniform(), rng.uniform(), rng.uniform()));
+    // In sequence (argument order is unspecified: see EventMD's velocities); z, y, x as GCC did.
+    const double sz = rng.uniform(), sy = rng.uniform(), sx = rng.uniform();
+    const Vec3 r = box.cartesian(Vec3(sx, sy, sz));
     bool overlap = false;
     grid.for_each_near(r, -1, [&](int, const Vec3&, double) { overlap = true; });
     if (overlap) continue;

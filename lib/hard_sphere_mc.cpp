@@ -31,8 +31,10 @@ long HardSphereMC::sweep(double max_step) {
   long accepted = 0;
   for (int attempt = 0; attempt < n; ++attempt) {
     const int i = (int)rng.below((uint64_t)n);
-    const Vec3 trial = pos_[i] + Vec3(rng.uniform(-max_step, max_step), rng.uniform(-max_step, max_step),
-                                      rng.uniform(-max_step, max_step));
+    // In sequence (argument order is unspecified: see EventMD's velocities); z, y, x as GCC did.
+    const double dz = rng.uniform(-max_step, max_step), dy = rng.uniform(-max_step, max_step),
+                 dx = rng.uniform(-max_step, max_step);
+    const Vec3 trial = pos_[i] + Vec3(dx, dy, dz);
     bool overlap = false;
     const double di = diam_[i];
     grid_->for_each_near(trial, i, [&](int j, const Vec3&, double r2) {

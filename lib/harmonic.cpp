@@ -76,12 +76,14 @@ __attribute__((always_inline)) inline void squared(const double* x4, const Outer
   load4(x4 + 4 * p.i, a), load4(x4 + 4 * p.j, b), load4(&p.ox, offset);  // (ox, oy, oz, 0)
   s = (b - a + offset) * (b - a + offset);
 }
-// Four vectors of squares -> their four sums (s[0] + s[1]) + (s[2] + s[3]).
+// Four vectors of squares -> their four sums, each in fixed_sum()'s order (s[0] + s[1]) + (s[2] + s[3]).
 __attribute__((always_inline)) inline void sum_lanes(const Lanes4& s0, const Lanes4& s1, const Lanes4& s2,
                                                      const Lanes4& s3, double* out) {
-  const Lanes4 u01 = __builtin_shuffle(s0, s1, Index4{0, 4, 2, 6}) + __builtin_shuffle(s0, s1, Index4{1, 5, 3, 7});
-  const Lanes4 u23 = __builtin_shuffle(s2, s3, Index4{0, 4, 2, 6}) + __builtin_shuffle(s2, s3, Index4{1, 5, 3, 7});
-  store4(out, __builtin_shuffle(u01, u23, Index4{0, 1, 4, 5}) + __builtin_shuffle(u01, u23, Index4{2, 3, 6, 7}));
+  Lanes4 a, b, u01, u23;
+  shuffle4<0, 4, 2, 6>(s0, s1, a), shuffle4<1, 5, 3, 7>(s0, s1, b), u01 = a + b;  // (s0 01, s1 01, s0 23, s1 23)
+  shuffle4<0, 4, 2, 6>(s2, s3, a), shuffle4<1, 5, 3, 7>(s2, s3, b), u23 = a + b;
+  shuffle4<0, 1, 4, 5>(u01, u23, a), shuffle4<2, 3, 6, 7>(u01, u23, b);
+  store4(out, a + b);
 }
 template <class Pair>
 __attribute__((always_inline)) inline void squared_distances(const Pair* pairs, size_t count, const double* x4,
@@ -96,7 +98,7 @@ __attribute__((always_inline)) inline void squared_distances(const Pair* pairs, 
   for (; k < count; ++k) {
     Lanes4 s;
     squared(x4, pairs[k], s);
-    r2[k] = (s[0] + s[1]) + (s[2] + s[3]);
+    r2[k] = fixed_sum(s);
   }
 }
 // x (three numbers per sphere) -> x4 (four, the fourth 0), four spheres per round: three
@@ -107,10 +109,15 @@ SJ_VECTOR_CLONES void pad_positions(const double* x, size_t n, double* x4) {
   for (; i + 4 <= n; i += 4) {
     Lanes4 a, b, c;  // (x0 y0 z0 x1), (y1 z1 x2 y2), (z2 x3 y3 z3)
     load4(x + 3 * i, a), load4(x + 3 * i + 4, b), load4(x + 3 * i + 8, c);
-    store4(x4 + 4 * i, __builtin_shuffle(a, zero, Index4{0, 1, 2, 4}));
-    store4(x4 + 4 * i + 4, __builtin_shuffle(__builtin_shuffle(a, b, Index4{3, 4, 5, 4}), zero, Index4{0, 1, 2, 4}));
-    store4(x4 + 4 * i + 8, __builtin_shuffle(__builtin_shuffle(b, c, Index4{2, 3, 4, 4}), zero, Index4{0, 1, 2, 4}));
-    store4(x4 + 4 * i + 12, __builtin_shuffle(c, zero, Index4{1, 2, 3, 4}));
+    Lanes4 t, u;
+    shuffle4<0, 1, 2, 4>(a, zero, t);
+    store4(x4 + 4 * i, t);
+    shuffle4<3, 4, 5, 4>(a, b, u), shuffle4<0, 1, 2, 4>(u, zero, t);
+    store4(x4 + 4 * i + 4, t);
+    shuffle4<2, 3, 4, 4>(b, c, u), shuffle4<0, 1, 2, 4>(u, zero, t);
+    store4(x4 + 4 * i + 8, t);
+    shuffle4<1, 2, 3, 4>(c, zero, t);
+    store4(x4 + 4 * i + 12, t);
   }
   for (; i < n; ++i)
     x4[4 * i] = x[3 * i], x4[4 * i + 1] = x[3 * i + 1], x4[4 * i + 2] = x[3 * i + 2], x4[4 * i + 3] = 0;

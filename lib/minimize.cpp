@@ -36,7 +36,7 @@ SJ_VECTOR_CLONES double dot(const double* a, const double* b, size_t n) {
   }
   double s0 = s[0], s1 = s[1], s2 = s[2], s3 = s[3];
   for (; k < n; ++k) s0 += a[k] * b[k];
-  return (s0 + s1) + (s2 + s3);
+  return fixed_sum(s0, s1, s2, s3);
 }
 double dot(const std::vector<double>& a, const std::vector<double>& b) { return dot(a.data(), b.data(), a.size()); }
 
@@ -57,7 +57,7 @@ SJ_VECTOR_CLONES TrialDots trial_dots(const double* t, const double* d, const do
   double b0 = b[0], b1 = b[1], b2 = b[2], b3 = b[3];
   double c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3];
   for (; k < n; ++k) a0 += t[k] * d[k], b0 += t[k] * t[k], c0 += t[k] * f[k];
-  return {(a0 + a1) + (a2 + a3), (b0 + b1) + (b2 + b3), (c0 + c1) + (c2 + c3)};
+  return {fixed_sum(a0, a1, a2, a3), fixed_sum(b0, b1, b2, b3), fixed_sum(c0, c1, c2, c3)};
 }
 
 // The new CG direction d = s + beta d, and in the same pass -f.d (the next line search's
@@ -91,7 +91,7 @@ SJ_VECTOR_CLONES double update_direction(const double* s, double beta, double* d
   }
   for (; k < n; ++k) s0 += f[k] * d[k];
   dmax = std::sqrt(m);
-  return -((s0 + s1) + (s2 + s3));
+  return -fixed_sum(s0, s1, s2, s3);
 }
 
 // y = x + a d.
