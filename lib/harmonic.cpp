@@ -40,25 +40,25 @@ void HarmonicSpheres::ensure_list(const double* x) {
 namespace {
 // The contact law over the overlapping pairs, in a loop of its own so that it runs 2-8
 // pairs wide: the square root and the division dominate a contact's cost, and their
-// throughput in vector registers is several times the scalar one. Lane for lane these
-// are HarmonicLaw::evaluate's operations, so the results are the same to the last bit.
+// throughput in vector registers is several times the scalar one. Lane for lane these are
+// HarmonicLaw's operations (inlined), so the results are those of one pair at a time.
 SJ_VECTOR_CLONES void harmonic_batch(size_t m, const int* hit, size_t first, const double* pair_r2, const double* sigma,
-                                     double inv_sigma0, double eps, double* stiffness, double* overlap) {
+                                     double inv_sigma0, const HarmonicLaw law, double* stiffness, double* overlap) {
   // pair_r2[hit[c] - first] is contact c's r^2; sigma (mixed sizes) is per contact.
   if (sigma) {
 #pragma omp simd
     for (size_t c = 0; c < m; ++c) {
       const double inv_sigma = 1 / sigma[c];
-      const double r = std::sqrt(pair_r2[(size_t)hit[c] - first]), ov = 1 - r * inv_sigma;
+      const double r = std::sqrt(pair_r2[(size_t)hit[c] - first]), ov = HarmonicLaw::overlap(r, inv_sigma);
       overlap[c] = ov;
-      stiffness[c] = eps * ov * inv_sigma / r;
+      stiffness[c] = law.stiffness(ov, inv_sigma, r);
     }
   } else {
 #pragma omp simd
     for (size_t c = 0; c < m; ++c) {
-      const double r = std::sqrt(pair_r2[(size_t)hit[c] - first]), ov = 1 - r * inv_sigma0;
+      const double r = std::sqrt(pair_r2[(size_t)hit[c] - first]), ov = HarmonicLaw::overlap(r, inv_sigma0);
       overlap[c] = ov;
-      stiffness[c] = eps * ov * inv_sigma0 / r;
+      stiffness[c] = law.stiffness(ov, inv_sigma0, r);
     }
   }
 }
@@ -170,17 +170,16 @@ double HarmonicSpheres::force_chunk(const double* x, double* f, size_t inner_beg
   outer_r2(outer.data() + outer_begin, outer_end - outer_begin, padded_.data(), outer_r2s);
   for (size_t k = outer_begin; k < outer_end; ++k) found(k, outer[k].i, outer[k].j, outer_r2s[k - outer_begin]);
   sc.touching_inner = m_inner, sc.touching_all = m;
-  harmonic_batch(m_inner, hit, inner_begin, inner_r2s, kMono ? nullptr : hit_sigma, inv_sigma0, law_.eps,
+  harmonic_batch(m_inner, hit, inner_begin, inner_r2s, kMono ? nullptr : hit_sigma, inv_sigma0, law_,
                  sc.stiffness.data(), sc.overlap.data());
   harmonic_batch(m - m_inner, hit + m_inner, outer_begin, outer_r2s, kMono ? nullptr : hit_sigma + m_inner, inv_sigma0,
-                 law_.eps, sc.stiffness.data() + m_inner, sc.overlap.data() + m_inner);
+                 law_, sc.stiffness.data() + m_inner, sc.overlap.data() + m_inner);
   std::fill(f, f + 3 * n_, 0.0);
   double energy = 0;
   const double* stiffness = sc.stiffness.data();
   const double* overlap = sc.overlap.data();
-  const double half_eps = 0.5 * law_.eps;
   auto pair = [&](size_t c, int i, int j, double dx, double dy, double dz) {
-    energy += half_eps * overlap[c] * overlap[c];
+    energy += law_.energy(overlap[c]);
     const double k = stiffness[c];
     double* fi = f + 3 * i;
     double* fj = f + 3 * j;
@@ -267,10 +266,11 @@ Measures HarmonicSpheres::measure(const double* x, double tol) {
     if (r2 < (sigma + tol) * (sigma + tol)) ++m.geometric;
     if (r2 >= sigma * sigma) return;
     ++m.overlapping;
-    const double k = law_.evaluate(r2, sigma, 1 / sigma, m.energy);
+    const double inv_sigma = 1 / sigma;
+    const double k = law_.evaluate(r2, inv_sigma, m.energy);
     w -= k * d * d.transpose();  // v'(r)/r = -k
     f2 += k * k * r2;
-    m.max_overlap = std::max(m.max_overlap, 1 - std::sqrt(r2) / sigma);
+    m.max_overlap = std::max(m.max_overlap, HarmonicLaw::overlap(std::sqrt(r2), inv_sigma));
   });
   const double v = box_.volume();
   m.stress = w / v;
@@ -290,7 +290,8 @@ HarmonicSpheres::ContactList HarmonicSpheres::contacts(const double* x) {
     if (r >= sigma) return;
     c.pairs.push_back({i, j});
     c.distance.push_back(r);
-    c.force.push_back(law_.eps * (1 - r / sigma) / sigma);
+    const double inv_sigma = 1 / sigma;
+    c.force.push_back(law_.force(HarmonicLaw::overlap(r, inv_sigma), inv_sigma));
   });
   return c;
 }
@@ -308,7 +309,7 @@ bool HarmonicSpheres::build_preconditioner(const double* x) {
     const Vec3 d(xj[0] - xi[0] + ox, xj[1] - xi[1] + oy, xj[2] - xi[2] + oz);
     const double sigma = 0.5 * (diameter_[(size_t)i] + diameter_[(size_t)j]), r2 = d.squaredNorm();
     if (r2 >= sigma * sigma) return;
-    const Mat3 k = (law_.eps / (sigma * sigma * r2)) * d * d.transpose();  // v'' n n^T
+    const Mat3 k = (law_.curvature(1 / sigma) / r2) * d * d.transpose();  // v'' n n^T
     b[(size_t)i] += k;
     b[(size_t)j] += k;
   });
@@ -331,8 +332,8 @@ bool HarmonicSpheres::curvature(const double* x, const double* d, double& c) con
     const double ex = dj[0] - di[0], ey = dj[1] - di[1], ez = dj[2] - di[2];
     const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
     const double ne = (dx * ex + dy * ey + dz * ez) / r, ee = ex * ex + ey * ey + ez * ez;
-    const double stiffness = law_.eps * inv_sigma * inv_sigma;               // v''
-    const double tension = -law_.eps * (1 - r * inv_sigma) * inv_sigma / r;  // v'/r < 0: compressed
+    const double stiffness = law_.curvature(inv_sigma);                                        // v''
+    const double tension = -law_.stiffness(HarmonicLaw::overlap(r, inv_sigma), inv_sigma, r);  // v'/r < 0: compressed
     sum += stiffness * ne * ne + tension * (ee - ne * ne);
   };
   for (const Scratch& sc : scratch_) {

@@ -22,13 +22,23 @@
 
 namespace sj {
 
+// The pair law, the one place it is written: every loop over pairs (the vector batch of the
+// force evaluation, measure(), contacts(), the preconditioner, the curvature along a
+// direction) calls these, so the law's arithmetic, and its bits, are the same everywhere.
+// With ov = 1 - r / sigma (computed as 1 - r * inv_sigma) for r < sigma:
 struct HarmonicLaw {
   double eps = 1;
-  // For r2 < sigma^2: adds the pair energy; returns -v'(r)/r (the force on j is +that * d).
-  double evaluate(double r2, double sigma, double inv_sigma, double& energy) const {
-    const double r = std::sqrt(r2), overlap = 1 - r * inv_sigma;
-    energy += 0.5 * eps * overlap * overlap;
-    return eps * overlap * inv_sigma / r;
+  static double overlap(double r, double inv_sigma) { return 1 - r * inv_sigma; }
+  double energy(double ov) const { return 0.5 * eps * ov * ov; }                    // v(r)
+  double force(double ov, double inv_sigma) const { return eps * ov * inv_sigma; }  // |v'(r)|
+  // -v'(r) / r: the force on j is this times d = x_j - x_i
+  double stiffness(double ov, double inv_sigma, double r) const { return eps * ov * inv_sigma / r; }
+  double curvature(double inv_sigma) const { return eps * inv_sigma * inv_sigma; }  // v''(r)
+  // For r2 < sigma^2: adds the pair energy; returns stiffness().
+  double evaluate(double r2, double inv_sigma, double& u) const {
+    const double r = std::sqrt(r2), ov = overlap(r, inv_sigma);
+    u += energy(ov);
+    return stiffness(ov, inv_sigma, r);
   }
 };
 
