@@ -1,23 +1,25 @@
 #include "particle_io.hpp"
 
-#include "errors.hpp"
-#include "extxyz.hpp"
-#include "h5md.hpp"
-#include "lammps_io.hpp"
-#include "stats.hpp"
-#include "table.hpp"
+#include <dirent.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <csignal>
-#include <dirent.h>
 #include <cstdio>
 #include <cstring>
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <sstream>
-#include <unistd.h>
+
+#include "errors.hpp"
+#include "extxyz.hpp"
+#include "gsd.hpp"
+#include "h5md.hpp"
+#include "lammps_io.hpp"
+#include "stats.hpp"
+#include "table.hpp"
 
 namespace sj {
 
@@ -59,6 +61,11 @@ ParticleData read_particles(const std::string& path) {
   const std::vector<unsigned char> bytes = read_all(path);
   static const unsigned char hdf5_signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
   if (bytes.size() >= 8 && std::memcmp(bytes.data(), hdf5_signature, 8) == 0) return h5md_parse(bytes, name);
+  if (looks_like_gsd(bytes) || begins_like_gsd(bytes)) {
+    ParticleData d = gsd_parse(bytes, name, notes_);
+    d.notes.swap(notes_);
+    return d;
+  }
   const std::string head(bytes.begin(), bytes.begin() + (long)std::min<size_t>(bytes.size(), 4096));
   auto text = [&] { return std::string(bytes.begin(), bytes.end()); };
   if (looks_like_lammps_dump(head)) {
@@ -81,7 +88,10 @@ ParticleData read_particles(const std::string& path) {
   if (k < bytes.size() && (std::isdigit(bytes[k]) || bytes[k] == '-' || bytes[k] == '+'))
     return extxyz_parse(text(), name);
   if (bytes.size() < 8 && bytes[0] == 0x89) throw DataError(name, "truncated HDF5 file");
-  throw DataError(name, "not an HDF5 (H5MD), extended XYZ or LAMMPS data/dump file");
+  // Told by content alone; a .gsd name only explains the refusal (a damaged magic number).
+  const bool gsd_name = name.size() > 4 && name.compare(name.size() - 4, 4, ".gsd") == 0;
+  throw DataError(name, std::string("not an HDF5 (H5MD), GSD, extended XYZ or LAMMPS data/dump file") +
+                            (gsd_name ? " (named .gsd, but without GSD's magic number 0x65DF65DF65DF65DF)" : ""));
 }
 
 std::string incomplete_state(const ParticleData& data) {
@@ -105,22 +115,33 @@ std::string incomplete_state(const ParticleData& data) {
   return why + ")";
 }
 
-Format output_format(const std::string& path, const std::string& requested) {
-  switch (choose_output_format(requested, path, {OutputFormat::h5md, OutputFormat::xyz, OutputFormat::lammps_data},
-                               OutputFormat::h5md)) {
-    case OutputFormat::xyz: return Format::extxyz;
-    case OutputFormat::lammps_data: return Format::lammps_data;
-    default: return Format::h5md;
+Format output_format(const std::string& path, const std::string& requested, bool allow_gsd) {
+  const OutputFormat format =
+      allow_gsd
+          ? choose_output_format(requested, path,
+                                 {OutputFormat::h5md, OutputFormat::xyz, OutputFormat::lammps_data, OutputFormat::gsd},
+                                 OutputFormat::h5md)
+          : choose_output_format(requested, path, {OutputFormat::h5md, OutputFormat::xyz, OutputFormat::lammps_data},
+                                 OutputFormat::h5md);
+  switch (format) {
+    case OutputFormat::xyz:
+      return Format::extxyz;
+    case OutputFormat::lammps_data:
+      return Format::lammps_data;
+    case OutputFormat::gsd:
+      return Format::gsd;
+    default:
+      return Format::h5md;
   }
 }
 
 void write_particles(const std::string& path, const ParticleData& data, Format format) {
-  if (format == Format::h5md) {
-    const auto image = h5md_image(data);
-    write_output(path, image.data(), image.size(), true);
+  if (format == Format::h5md || format == Format::gsd) {
+    const auto image = format == Format::h5md ? h5md_image(data) : gsd_image(data);
+    write_output(path, image.data(), image.size(), format == Format::h5md ? "HDF5" : "GSD");
   } else {
     const std::string text = format == Format::extxyz ? extxyz_text(data) : lammps_data_text(data);
-    write_output(path, text.data(), text.size(), false);
+    write_output(path, text.data(), text.size(), "");
   }
 }
 
@@ -299,9 +320,9 @@ void write_special(const std::string& path, const void* bytes, size_t size) {
   if (::close(fd) != 0) throw OutputError(path, std::string("close failed: ") + std::strerror(errno));
 }
 
-void check_terminal(const std::string& path, bool binary) {
-  if (is_stdout(path) && binary && isatty(1))
-    throw UsageError("refusing to write binary HDF5 to a terminal (use -o FILE, a pipe, or --format xyz)");
+void check_terminal(const std::string& path, const std::string& binary) {
+  if (is_stdout(path) && !binary.empty() && isatty(1))
+    throw UsageError("refusing to write binary " + binary + " to a terminal (use -o FILE, a pipe, or --format xyz)");
 }
 
 }  // namespace
@@ -325,19 +346,19 @@ void write_outputs(const std::vector<OutputPart>& parts) {
 }
 
 OutputPart particles_part(const std::string& path, const ParticleData& data, Format format) {
-  if (format == Format::h5md) {
-    const auto image = h5md_image(data);
-    return OutputPart{path, std::string(image.begin(), image.end()), true};
+  if (format == Format::h5md || format == Format::gsd) {
+    const auto image = format == Format::h5md ? h5md_image(data) : gsd_image(data);
+    return OutputPart{path, std::string(image.begin(), image.end()), format == Format::h5md ? "HDF5" : "GSD"};
   }
-  return OutputPart{path, format == Format::extxyz ? extxyz_text(data) : lammps_data_text(data), false};
+  return OutputPart{path, format == Format::extxyz ? extxyz_text(data) : lammps_data_text(data), ""};
 }
 
 void write_particles_with_text(const std::string& path, const ParticleData& data, Format format,
                                const std::string& text_path, const std::string& text) {
-  write_outputs({OutputPart{text_path, text, false}, particles_part(path, data, format)});
+  write_outputs({OutputPart{text_path, text, ""}, particles_part(path, data, format)});
 }
 
-void write_output(const std::string& path, const void* bytes, size_t size, bool binary) {
+void write_output(const std::string& path, const void* bytes, size_t size, const std::string& binary) {
   check_terminal(path, binary);
   if (is_stdout(path)) {
     std::fflush(stdout);

@@ -1,19 +1,19 @@
 // Reading and writing particle files by path, where "-" is stdin / stdout.
 //
-// The input format is recognised by its first bytes (the HDF5 signature, a particle count
-// line for extended XYZ, "ITEM:" for a LAMMPS dump, an "N atoms" header line for a LAMMPS
-// data file), never by its name, so pipes work. Output goes through a
+// The input format is recognised by its first bytes (the HDF5 signature, GSD's magic number,
+// a particle count line for extended XYZ, "ITEM:" for a LAMMPS dump, an "N atoms" header line
+// for a LAMMPS data file), never by its name, so pipes work. Output goes through a
 // temporary file beside the target that is renamed on success: a failed run leaves no
 // partial file.
 #pragma once
-#include "particles.hpp"
-
 #include <string>
 #include <vector>
 
+#include "particles.hpp"
+
 namespace sj {
 
-enum class Format { h5md, extxyz, lammps_data };
+enum class Format { h5md, extxyz, lammps_data, gsd };
 
 // All bytes of a file or of stdin ("-"). Throws NoInputError / DataError (empty).
 std::vector<unsigned char> read_all(const std::string& path);
@@ -28,13 +28,16 @@ ParticleData read_particles(const std::string& path);
 std::string incomplete_state(const ParticleData& data);
 
 // Format from an explicit request ("h5md", "xyz", "lammps-data", or "auto": by extension
-// (.xyz/.extxyz, .data/.lmp), else h5md).
-Format output_format(const std::string& path, const std::string& requested);
+// (.xyz/.extxyz, .data/.lmp), else h5md). GSD ("gsd", .gsd) only when `allow_gsd`: it keeps
+// positions in float32, so only sj-convert, asked for it, writes it; other tools refuse a .gsd
+// name instead of writing HDF5 into it.
+Format output_format(const std::string& path, const std::string& requested, bool allow_gsd = false);
 void write_particles(const std::string& path, const ParticleData& data, Format format);
 
 // Atomic write (temporary name + rename), or stdout for "-"; checks every write and
-// the final close. `binary` output is refused on a terminal.
-void write_output(const std::string& path, const void* bytes, size_t size, bool binary);
+// the final close. `binary` names a binary format ("HDF5", "GSD"; "" for text): such output is
+// refused on a terminal.
+void write_output(const std::string& path, const void* bytes, size_t size, const std::string& binary);
 
 // The observables `columns` as CSV rows (step, time_name, columns...; the steps and times of the
 // first column), under a "# comment" line: the --series output of the time-stepping tools.
@@ -48,7 +51,7 @@ std::string observables_csv(const ParticleData& data, const std::vector<std::str
 struct OutputPart {
   std::string path;  // "-" for stdout
   std::string bytes;
-  bool binary = false;  // refused on a terminal
+  std::string binary;  // the binary format ("HDF5", "GSD"), refused on a terminal; "" for text
 };
 void write_outputs(const std::vector<OutputPart>& parts);
 OutputPart particles_part(const std::string& path, const ParticleData& data, Format format);

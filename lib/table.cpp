@@ -1,11 +1,11 @@
 #include "table.hpp"
 
+#include <algorithm>
+#include <sstream>
+
 #include "errors.hpp"
 #include "particle_io.hpp"
 #include "stats.hpp"
-
-#include <algorithm>
-#include <sstream>
 
 namespace sj {
 
@@ -18,11 +18,18 @@ bool ends_with(const std::string& s, const char* tail) {
 
 const char* format_name(OutputFormat f) {
   switch (f) {
-    case OutputFormat::h5md: return "h5md";
-    case OutputFormat::xyz: return "xyz";
-    case OutputFormat::lammps_data: return "lammps-data";
-    case OutputFormat::csv: return "csv";
-    case OutputFormat::json_doc: return "json";
+    case OutputFormat::h5md:
+      return "h5md";
+    case OutputFormat::xyz:
+      return "xyz";
+    case OutputFormat::lammps_data:
+      return "lammps-data";
+    case OutputFormat::gsd:
+      return "gsd";
+    case OutputFormat::csv:
+      return "csv";
+    case OutputFormat::json_doc:
+      return "json";
   }
   return "?";
 }
@@ -38,6 +45,8 @@ OutputFormat choose_output_format(const std::string& requested, const std::strin
       by_name = OutputFormat::xyz;
     else if (ends_with(path, ".data") || ends_with(path, ".lmp"))
       by_name = OutputFormat::lammps_data;
+    else if (ends_with(path, ".gsd"))
+      by_name = OutputFormat::gsd;
     else if (ends_with(path, ".json"))
       by_name = OutputFormat::json_doc;
     else if (ends_with(path, ".csv"))
@@ -46,7 +55,7 @@ OutputFormat choose_output_format(const std::string& requested, const std::strin
     // it; a particle file named .csv got HDF5) is refused: --format says so when meant.
     const bool recognised = ends_with(path, ".h5") || ends_with(path, ".h5md") || ends_with(path, ".xyz") ||
                             ends_with(path, ".extxyz") || ends_with(path, ".data") || ends_with(path, ".lmp") ||
-                            ends_with(path, ".json") || ends_with(path, ".csv");
+                            ends_with(path, ".gsd") || ends_with(path, ".json") || ends_with(path, ".csv");
     if (recognised && !ok(by_name)) {
       std::string names;
       for (OutputFormat f : allowed) names += std::string(names.empty() ? "" : ", ") + format_name(f);
@@ -106,7 +115,7 @@ std::string table_text(OutputFormat format, const Table& table, const nlohmann::
 
 void write_table(const std::string& path, OutputFormat format, const Table& table, const nlohmann::json& document) {
   const std::string text = table_text(format, table, document);
-  write_output(path, text.data(), text.size(), false);
+  write_output(path, text.data(), text.size(), "");
 }
 
 }  // namespace sj

@@ -6,26 +6,26 @@
 // whose integers are plain integers. The JSON form of a tool's output is the tool's own
 // document; write_table() writes whichever of the two --format chose, atomically.
 #pragma once
-#include <nlohmann/json.hpp>
-
 #include <initializer_list>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 namespace sj {
 
-// Every kind of file a tool writes: particle files (H5MD, extended XYZ) and tables.
-enum class OutputFormat { h5md, xyz, lammps_data, csv, json_doc };  // json_doc: a JSON document
+// Every kind of file a tool writes: particle files (H5MD, extended XYZ, LAMMPS data, GSD) and tables.
+enum class OutputFormat { h5md, xyz, lammps_data, gsd, csv, json_doc };  // json_doc: a JSON document
 
-// The one format rule. `requested` is a format name (h5md or h5, xyz or extxyz, csv, json)
-// or "auto"; auto goes by the extension of `path` (.h5 .h5md, .xyz .extxyz, .csv, .json)
+// The one format rule. `requested` is a format name (h5md or h5, xyz or extxyz, lammps-data,
+// gsd, csv, json) or "auto"; auto goes by the extension of `path` (.h5 .h5md, .xyz .extxyz,
+// .data .lmp, .gsd, .csv, .json)
 // when that format is one of `allowed`, else `fallback`. A name not in `allowed` is a
 // UsageError naming --format and the allowed names.
 OutputFormat choose_output_format(const std::string& requested, const std::string& path,
                                   std::initializer_list<OutputFormat> allowed, OutputFormat fallback);
 const char* format_name(OutputFormat f);
 inline bool is_particle_format(OutputFormat f) {
-  return f == OutputFormat::h5md || f == OutputFormat::xyz || f == OutputFormat::lammps_data;
+  return f == OutputFormat::h5md || f == OutputFormat::xyz || f == OutputFormat::lammps_data || f == OutputFormat::gsd;
 }
 
 // One cell of a row: a double (shortest round-trip text), an integer, or text as it is.

@@ -1,33 +1,42 @@
-// sj-convert: particle files between H5MD, extended XYZ (for OVITO and ASE) and LAMMPS data
-// files, and a quick look at what a file holds. Every tool reads H5MD, extended XYZ and LAMMPS
-// data and dump files; this one writes H5MD, extended XYZ and LAMMPS data (atom_style sphere).
+// sj-convert: particle files between H5MD, extended XYZ (for OVITO and ASE), LAMMPS data
+// files and HOOMD-blue's GSD, and a quick look at what a file holds. Every tool reads H5MD,
+// extended XYZ, LAMMPS data and dump files and GSD; this one writes H5MD, extended XYZ, LAMMPS
+// data (atom_style sphere) and GSD (float32 positions: the one lossy format, so only here).
+#include <iostream>
+
 #include "cli.hpp"
 #include "particle_io.hpp"
-
-#include <iostream>
 
 using namespace sj;
 
 int main(int argc, char** argv) {
   Cli cli("sj-convert", "[options] [IN] [-o OUT]",
           "Read a particle file (H5MD, extended XYZ, LAMMPS data file with atom_style sphere or atomic,\n"
-          "or LAMMPS `dump custom` with id, x y z / xu yu zu / xs ys zs and radius or diameter; recognised\n"
-          "by its first bytes; '-' or nothing for stdin) and write it as extended XYZ (default), H5MD or\n"
-          "a LAMMPS data file (--format lammps-data, or OUT ending in .data: atom_style sphere, masses 1,\n"
-          "one frame, the last unless --frame). A file without diameters gets d = 1, with a warning.\n"
-          "Provenance is kept (H5MD) and this conversion appended. --info prints N, packing fraction, box,\n"
-          "strain, whether the state is complete, and provenance instead (an unfinished state is described,\n"
-          "with a warning; converting one needs --allow-incomplete). Formats: h5md, xyz, lammps-data.");
+          "LAMMPS `dump custom` with id, x y z / xu yu zu / xs ys zs and radius or diameter, or a\n"
+          "HOOMD-blue GSD trajectory; recognised by its first bytes; '-' or nothing for stdin) and write it\n"
+          "as extended XYZ (default), H5MD, a LAMMPS data file (--format lammps-data, or OUT ending in\n"
+          ".data: atom_style sphere, masses 1, one frame, the last unless --frame) or GSD (--format gsd, or\n"
+          "OUT ending in .gsd: every frame, HOOMD's schema). GSD stores positions and velocities in float32\n"
+          "(~1e-7 of the box, a warning says so): the box, strain, time, diameters and provenance are kept\n"
+          "exactly in log/shearjam/ chunks, contacts and per-particle values are left out; use H5MD for\n"
+          "exact states. A file without diameters gets d = 1, with a warning. Provenance is kept (H5MD,\n"
+          "GSD) and this conversion appended. --info prints N, packing fraction, box, strain, whether the\n"
+          "state is complete, and provenance instead (an unfinished state is described, with a warning;\n"
+          "converting one needs --allow-incomplete). Formats: h5md, xyz, lammps-data, gsd.");
   cli.positional("IN", "input particle file, '-' for stdin")
       .input_options()
-      .output_options()
+      .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
+      .option("format", "FMT", "auto",
+              "output format: h5md, xyz (extended XYZ), lammps-data (atom_style sphere), gsd (HOOMD-blue; "
+              "float32 positions), or auto (by extension: .xyz, .data/.lmp, .gsd, else h5md; xyz on stdout)")
       .option("frame", "K", "all", "write only frame K (0-based; negative counts from the end)")
       .flag("info", "print a JSON description of the file on stdout instead of converting")
       .example("gen-hs -n 500 --phi 0.45 | sj-convert > fluid.xyz")
       .example("sj-convert fluid.xyz -o fluid.h5md")
       .example("sj-convert --info sheared.h5md")
       .example("sj-convert steady.h5md --format lammps-data -o steady.data   # then read_data in LAMMPS")
-      .example("sj-convert dump.lammpstrj -o from-lammps.h5md");
+      .example("sj-convert dump.lammpstrj -o from-lammps.h5md")
+      .example("sj-convert sheared.h5md -o sheared.gsd   # HOOMD-blue, OVITO, freud (float32 positions)");
   return run_tool(cli, argc, argv, [&](Run& run) {
     ParticleData data = read_particles(cli.input());
     for (const std::string& note : data.notes) run.log("warning: " + note);
@@ -38,7 +47,9 @@ int main(int argc, char** argv) {
       long long k = cli.integer("frame");
       const long long t = (long long)data.frames.size();
       if (k < 0) k += t;
-      if (k < 0 || k >= t) throw UsageError("--frame " + cli.str("frame") + " is out of range (file has " + std::to_string(t) + " frames)");
+      if (k < 0 || k >= t)
+        throw UsageError("--frame " + cli.str("frame") + " is out of range (file has " + std::to_string(t) +
+                         " frames)");
       Frame f = data.frames[(size_t)k];
       data.frames = {f};
     }
@@ -47,8 +58,8 @@ int main(int argc, char** argv) {
     if (cli.has("info")) {
       json info = work;
       info["source"] = data.source;
-      info["box"] = {{"lx", box.lx()}, {"ly", box.ly()}, {"lz", box.lz()}, {"xy", box.xy()}, {"xz", box.xz()},
-                     {"yz", box.yz()}};
+      info["box"] = {{"lx", box.lx()}, {"ly", box.ly()}, {"lz", box.lz()},
+                     {"xy", box.xy()}, {"xz", box.xz()}, {"yz", box.yz()}};
       info["shear_strain"] = box.shear_strain();
       info["has_velocity"] = !data.last().velocity.empty();
       json scalars = json::array();
@@ -59,9 +70,10 @@ int main(int argc, char** argv) {
       for (const auto& o : data.observables) obs.push_back(o.first);
       info["observables"] = obs;
       const StateStatus st = state_status(data);
-      info["state"] = {{"complete", st.completeness == Completeness::not_recorded ? json(nullptr) : json(st.complete())},
-                       {"recorded_by", st.tool},
-                       {"stopped", st.stopped}};
+      info["state"] = {
+          {"complete", st.completeness == Completeness::not_recorded ? json(nullptr) : json(st.complete())},
+          {"recorded_by", st.tool},
+          {"stopped", st.stopped}};
       if (!unfinished.empty()) {
         info["state"]["unfinished"] = unfinished;
         run.log("warning: " + display_name(cli.input()) + ": " + unfinished);
@@ -75,11 +87,19 @@ int main(int argc, char** argv) {
     const std::string requested = cli.str("format");
     const Format format = requested == "auto" && (out_path == "-" || out_path.empty())
                               ? Format::extxyz
-                              : output_format(out_path, requested);
+                              : output_format(out_path, requested, true);
     ParticleData out = data;
     out.source = out_path;
-    run.stamp(out, &data, json{{"work", work}});
+    json result{{"work", work}};
+    // What the reader said of the input (float32 GSD positions, coarse LAMMPS digits, d = 1 taken)
+    // stays with the output: the warnings on stderr are gone after the run.
+    if (!data.notes.empty()) result["input_notes"] = data.notes;
+    run.stamp(out, &data, result);
+    if (format == Format::gsd)
+      run.log("warning: GSD stores float32: positions to ~1e-7 of the box; use H5MD for exact states");
     write_particles(out_path, out, format);
-    run.summary(work, json{{"measure", "none (format conversion is exact: 17 significant digits)"}});
+    run.summary(work, json{{"measure", format == Format::gsd
+                                           ? "float32 positions and velocities (GSD): ~1e-7 of the box; the rest exact"
+                                           : "none (format conversion is exact: 17 significant digits)"}});
   });
 }
