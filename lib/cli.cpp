@@ -1,7 +1,7 @@
 #include "cli.hpp"
 
-#include "particle_io.hpp"
-#include "version.hpp"
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -11,8 +11,9 @@
 #include <cstdlib>
 #include <iostream>
 #include <new>
-#include <sys/stat.h>
-#include <unistd.h>
+
+#include "particle_io.hpp"
+#include "version.hpp"
 
 namespace sj {
 
@@ -23,8 +24,9 @@ Cli::Cli(std::string tool, std::string synopsis, std::string description)
   option("log-format", "FMT", "text", "stderr log lines as 'text' or 'jsonl'");
   flag("progress", "show progress even when stderr is not a terminal");
   flag("no-progress", "never show progress");
-  flag("reproducible", "leave wall-clock times out of the output file, so equal runs give equal bytes "
-                       "(also when SOURCE_DATE_EPOCH is set)");
+  flag("reproducible",
+       "leave wall-clock times out of the output file, so equal runs give equal bytes "
+       "(also when SOURCE_DATE_EPOCH is set)");
 }
 
 Cli& Cli::option(const std::string& name, const std::string& metavar, const std::string& def, const std::string& help,
@@ -91,7 +93,9 @@ Cli& Cli::positional(const std::string& metavar, const std::string& help, bool m
 }
 Cli& Cli::output_options() {
   option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o');
-  option("format", "FMT", "auto", "output format: h5md, xyz (extended XYZ), lammps-data (atom_style sphere), or auto (by extension: .xyz, .data/.lmp, else h5md)");
+  option("format", "FMT", "auto",
+         "output format: h5md, xyz (extended XYZ), lammps-data (atom_style sphere), or auto (by extension: .xyz, "
+         ".data/.lmp, else h5md)");
   return *this;
 }
 
@@ -165,7 +169,8 @@ bool Cli::parse(int argc, char** argv) {
     return false;
   }
   const size_t max_pos = many_positionals_ ? (size_t)-1 : positionals_.size();
-  if (args_.size() > max_pos) throw UsageError("unexpected argument '" + args_[max_pos] + "' (see " + tool_ + " --help)");
+  if (args_.size() > max_pos)
+    throw UsageError("unexpected argument '" + args_[max_pos] + "' (see " + tool_ + " --help)");
   const std::string lf = str("log-format");
   if (lf != "text" && lf != "jsonl") throw UsageError("--log-format must be text or jsonl");
   return true;
@@ -334,8 +339,7 @@ void Cli::print_help() const {
                "  2 usage error; 65 bad input data; 66 cannot open input; 70 internal error;\n"
                "  73 cannot create output; 74 cannot write output.\n"
                "  Errors are one line on stderr: '"
-            << tool_
-            << ": error: FILE: what'. On success the last stderr line is a JSON run summary.\n";
+            << tool_ << ": error: FILE: what'. On success the last stderr line is a JSON run summary.\n";
   if (!examples_.empty()) {
     std::cout << "\nExamples:\n";
     for (const auto& e : examples_) std::cout << "  " << e << "\n";
@@ -384,9 +388,12 @@ namespace {
 std::string duration(double s) {
   char buf[32];
   const long t = std::lround(s);
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, t / 60 % 60);
-  else if (t >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
-  else std::snprintf(buf, sizeof buf, "%lds", t);
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, t / 60 % 60);
+  else if (t >= 60)
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%lds", t);
   return buf;
 }
 }  // namespace
@@ -460,8 +467,7 @@ void Run::summary(const json& work, const json& error, const std::string& status
   const bool tty = isatty(2);
   if (progress_ && tty) std::cerr << "\r\033[K";  // clear the progress line (terminals only)
   // On a terminal, the result in words first; the JSON line stays last for scripts.
-  if (tty)
-    std::cerr << in_words(cli_.tool(), status, wall_seconds(), work, error) << "\n";
+  if (tty) std::cerr << in_words(cli_.tool(), status, wall_seconds(), work, error) << "\n";
   json s;
   s["tool"] = cli_.tool();
   s["version"] = version_string();

@@ -3,13 +3,13 @@
 // --reproducible, one-line errors, exit codes from errors.hpp, and the one-line JSON
 // run summary on stderr. A tool declares its options, then calls run_tool().
 #pragma once
-#include "errors.hpp"
-#include "particles.hpp"
-
 #include <chrono>
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "errors.hpp"
+#include "particles.hpp"
 
 namespace sj {
 

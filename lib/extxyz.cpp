@@ -1,10 +1,6 @@
 #include "extxyz.hpp"
 
-#include "errors.hpp"
-#include "stats.hpp"
-
 #include <Eigen/QR>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -13,6 +9,9 @@
 #include <map>
 #include <set>
 #include <sstream>
+
+#include "errors.hpp"
+#include "stats.hpp"
 
 namespace sj {
 
@@ -150,7 +149,8 @@ ParticleData extxyz_parse(const std::string& text, const std::string& where) {
     ++lineno;
     const auto kv = parse_header(line, where, lineno);
     auto lat = kv.find("lattice");
-    if (lat == kv.end()) throw DataError(where, "line " + std::to_string(lineno) + ": no Lattice= (a periodic box is required)");
+    if (lat == kv.end())
+      throw DataError(where, "line " + std::to_string(lineno) + ": no Lattice= (a periodic box is required)");
     std::istringstream ls(lat->second);
     Mat3 rows;
     for (int k = 0; k < 9; ++k) {
@@ -181,12 +181,13 @@ ParticleData extxyz_parse(const std::string& text, const std::string& where) {
         const bool reserved = p.name == "box" || p.name == "position" || p.name == "velocity" || p.name == "image" ||
                               p.name == "species" || p.name == "id" || p.name == "angular_velocity" ||
                               p.name.rfind("angular_velocity_", 0) == 0;
-        const bool bad_name = p.name.empty() || p.name == "." || p.name == ".." ||
-                              p.name.find_first_of("/.") != std::string::npos;
+        const bool bad_name =
+            p.name.empty() || p.name == "." || p.name == ".." || p.name.find_first_of("/.") != std::string::npos;
         if (p.count == 1 && (reserved || bad_name))
-          throw DataError(where, "line " + std::to_string(lineno) + ": the column '" + p.name +
-                                     "' cannot be kept (" + (bad_name ? "not a name HDF5 groups can have" :
-                                     "a name the particle files use for their own data") + "): rename it");
+          throw DataError(where, "line " + std::to_string(lineno) + ": the column '" + p.name + "' cannot be kept (" +
+                                     (bad_name ? "not a name HDF5 groups can have"
+                                               : "a name the particle files use for their own data") +
+                                     "): rename it");
         if (p.count != 1 && !warned_columns.count(p.name)) {
           warned_columns.insert(p.name);
           data.notes.push_back(where + ": column '" + p.name + "' (" + std::to_string(p.count) +
@@ -203,9 +204,10 @@ ParticleData extxyz_parse(const std::string& text, const std::string& where) {
       const long long left = at < 0 ? 0 : (long long)text.size() - at;
       if (n > (left + 1) / (2 * columns))
         throw DataError(where, "line " + std::to_string(count_line) + ": the particle count " + std::to_string(n) +
-                                   " cannot be right (a wrong count, or the file is truncated): " + std::to_string(n) + " lines of " + std::to_string(columns) +
-                                   " columns need at least " + num(2.0 * (double)n * (double)columns - 1) +
-                                   " bytes, and the file has " + std::to_string(left) + " left");
+                                   " cannot be right (a wrong count, or the file is truncated): " + std::to_string(n) +
+                                   " lines of " + std::to_string(columns) + " columns need at least " +
+                                   num(2.0 * (double)n * (double)columns - 1) + " bytes, and the file has " +
+                                   std::to_string(left) + " left");
     }
     Frame f;
     f.position.resize((size_t)n);
@@ -215,7 +217,8 @@ ParticleData extxyz_parse(const std::string& text, const std::string& where) {
     if (has_vel) f.velocity.resize((size_t)n);
     for (long long i = 0; i < n; ++i) {
       if (!std::getline(in, line))
-        throw DataError(where, "truncated: expected " + std::to_string(n) + " particle lines, found " + std::to_string(i));
+        throw DataError(where,
+                        "truncated: expected " + std::to_string(n) + " particle lines, found " + std::to_string(i));
       ++lineno;
       std::istringstream cs(line);
       for (const Property& p : props) {
@@ -224,10 +227,14 @@ ParticleData extxyz_parse(const std::string& text, const std::string& where) {
           if (!(cs >> tok)) throw DataError(where, "line " + std::to_string(lineno) + ": too few columns");
           if (p.type == 'S' || p.type == 'L') continue;
           const double v = to_double(tok, where, lineno);
-          if (p.name == "pos") f.position[i][c] = v;
-          else if (p.name == "radius") diameter[i] = 2 * v;
-          else if (p.name == "diameter") diameter[i] = v;
-          else if (has_vel && (p.name == "vel" || p.name == "velo" || p.name == "velocities")) f.velocity[i][c] = v;
+          if (p.name == "pos")
+            f.position[i][c] = v;
+          else if (p.name == "radius")
+            diameter[i] = 2 * v;
+          else if (p.name == "diameter")
+            diameter[i] = v;
+          else if (has_vel && (p.name == "vel" || p.name == "velo" || p.name == "velocities"))
+            f.velocity[i][c] = v;
           else if (p.count == 1) {
             auto& col = f.scalars[p.name];
             col.resize((size_t)n);
@@ -258,7 +265,8 @@ ParticleData extxyz_parse(const std::string& text, const std::string& where) {
       data.diameter = diameter;
     else if ((size_t)n != data.size())
       throw DataError(where, frame + " (line " + std::to_string(count_line) + ") has " + std::to_string(n) +
-                                 " particles, frame 0 has " + std::to_string(data.size()) + ": one set of particles per file");
+                                 " particles, frame 0 has " + std::to_string(data.size()) +
+                                 ": one set of particles per file");
     else if (diameter != data.diameter)
       throw DataError(where, frame + " (line " + std::to_string(count_line) +
                                  ") has other diameters than frame 0: one set of diameters per file");

@@ -8,9 +8,9 @@
 // Species is "X" (ASE accepts only chemical symbols; X is its dummy atom). Numbers use
 // 17 significant digits, so a round trip through text is exact.
 #pragma once
-#include "particles.hpp"
-
 #include <string>
+
+#include "particles.hpp"
 
 namespace sj {
 

@@ -1,15 +1,15 @@
 #include "lammps_io.hpp"
 
-#include "errors.hpp"
-#include "stats.hpp"
-#include "version.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <sstream>
+
+#include "errors.hpp"
+#include "stats.hpp"
+#include "version.hpp"
 
 namespace sj {
 namespace {
@@ -137,8 +137,7 @@ void precision_note(const Parser& p, const ParticleData& data, std::vector<std::
   for (double d : data.diameter) mean_d += d / (double)data.size();
   if (!(p.coarsest_resolution() > kCoarsestResolution * mean_d)) return;
   notes.push_back("positions in " + p.where() + " carry only " + num(p.coarsest_resolution()) + " (" +
-                  std::to_string(p.significant_digits()) + " significant digits), above " +
-                  num(kCoarsestResolution) +
+                  std::to_string(p.significant_digits()) + " significant digits), above " + num(kCoarsestResolution) +
                   " of a diameter: contacts at a tolerance of 1e-5 are not resolved; write dumps with "
                   "dump_modify format float %.17g");
 }
@@ -190,7 +189,7 @@ ParticleData lammps_data_parse(const std::string& text, const std::string& where
       lb.xy = p.real(w[0], k), lb.xz = p.real(w[1], k), lb.yz = p.real(w[2], k);
     } else if (std::isalpha((unsigned char)w[0][0])) {
       break;  // a section: Masses, Atoms, Velocities, ...
-    }  // other header lines (atom types, bonds, ...) are of no concern here
+    }         // other header lines (atom types, bonds, ...) are of no concern here
   }
   if (natoms <= 0) throw DataError(where, "LAMMPS data file without a positive 'N atoms' line");
   if (!have[0] || !have[1] || !have[2]) throw DataError(where, "LAMMPS data file without xlo xhi, ylo yhi and zlo zhi");
@@ -219,12 +218,14 @@ ParticleData lammps_data_parse(const std::string& text, const std::string& where
     if (section == "Atoms") {
       style = hint;
       for (auto& [ln, r] : rows) {
-        if (style.empty()) style = r.size() == 5 || r.size() == 8 ? "atomic" : r.size() == 7 || r.size() == 10 ? "sphere" : "";
+        if (style.empty())
+          style = r.size() == 5 || r.size() == 8 ? "atomic" : r.size() == 7 || r.size() == 10 ? "sphere" : "";
         if (style != "atomic" && style != "sphere")
           p.fail(ln, "atom_style '" + style + "' is not supported (sphere or atomic)");
         const size_t want = style == "sphere" ? 7 : 5;
         if (r.size() != want && r.size() != want + 3)
-          p.fail(ln, "expected " + std::to_string(want) + " or " + std::to_string(want + 3) + " columns for atom_style " + style);
+          p.fail(ln, "expected " + std::to_string(want) + " or " + std::to_string(want + 3) +
+                         " columns for atom_style " + style);
         const long long id = p.integer(r[0], ln);
         if (index.count(id)) p.fail(ln, "atom id " + r[0] + " appears twice");
         index[id] = 0;
@@ -244,7 +245,8 @@ ParticleData lammps_data_parse(const std::string& text, const std::string& where
     }  // other sections (Bonds, Ellipsoids, ...) carry nothing we use
   }
   if (atoms.size() != n)
-    throw DataError(where, "the Atoms section has " + std::to_string(atoms.size()) + " lines for " + std::to_string(n) + " atoms");
+    throw DataError(
+        where, "the Atoms section has " + std::to_string(atoms.size()) + " lines for " + std::to_string(n) + " atoms");
   std::sort(ids.begin(), ids.end());
   for (size_t i = 0; i < n; ++i) index[ids[i]] = i;
 
@@ -329,13 +331,15 @@ ParticleData lammps_dump_parse(const std::string& text, const std::string& where
         for (int a = 0; a < 3; ++a) {
           if (k + 1 + a >= lines.size()) p.fail(k, "BOX BOUNDS needs three lines");
           const auto w = words(lines[k + 1 + a]);
-          if (w.size() != (triclinic ? 3u : 2u)) p.fail(k + 1 + a, "BOX BOUNDS lines need lo hi" + std::string(triclinic ? " tilt" : ""));
+          if (w.size() != (triclinic ? 3u : 2u))
+            p.fail(k + 1 + a, "BOX BOUNDS lines need lo hi" + std::string(triclinic ? " tilt" : ""));
           bound_lo[a] = p.real(w[0], k + 1 + a), bound_hi[a] = p.real(w[1], k + 1 + a);
           if (triclinic) tilt[a] = p.real(w[2], k + 1 + a);
         }
         lb.xy = tilt[0], lb.xz = tilt[1], lb.yz = tilt[2];
         // The bounds are those of the cell's bounding box (LAMMPS dump documentation).
-        const double xmin = std::min({0.0, lb.xy, lb.xz, lb.xy + lb.xz}), xmax = std::max({0.0, lb.xy, lb.xz, lb.xy + lb.xz});
+        const double xmin = std::min({0.0, lb.xy, lb.xz, lb.xy + lb.xz}),
+                     xmax = std::max({0.0, lb.xy, lb.xz, lb.xy + lb.xz});
         lb.lo[0] = bound_lo[0] - xmin, lb.hi[0] = bound_hi[0] - xmax;
         lb.lo[1] = bound_lo[1] - std::min(0.0, lb.yz), lb.hi[1] = bound_hi[1] - std::max(0.0, lb.yz);
         lb.lo[2] = bound_lo[2], lb.hi[2] = bound_hi[2];
@@ -376,7 +380,8 @@ ParticleData lammps_dump_parse(const std::string& text, const std::string& where
     }
     std::sort(order.begin(), order.end());
     for (size_t i = 1; i < n; ++i)
-      if (order[i].first == order[i - 1].first) p.fail(order[i].second, "atom id " + std::to_string(order[i].first) + " appears twice");
+      if (order[i].first == order[i - 1].first)
+        p.fail(order[i].second, "atom id " + std::to_string(order[i].first) + " appears twice");
     std::vector<double> diameter(n, 1.0);
     f.box = box;
     f.position.resize(n);
@@ -387,23 +392,29 @@ ParticleData lammps_dump_parse(const std::string& text, const std::string& where
       auto at = [&](const std::string& name) { return p.real(w[col[name]], ln); };
       const std::string sfx = kind.substr(1);
       // Scaled coordinates are fractions of the box: their resolution in lengths is times its edges.
-      auto coord = [&](const std::string& name, double edge) { return p.coordinate(w[col[name]], ln, scaled ? edge : 1); };
+      auto coord = [&](const std::string& name, double edge) {
+        return p.coordinate(w[col[name]], ln, scaled ? edge : 1);
+      };
       Vec3 x(coord(kind, box.lx()), coord("y" + sfx, box.ly()), coord("z" + sfx, box.lz()));
       if (scaled) x = box.cartesian(x) + Vec3(lb.lo[0], lb.lo[1], lb.lo[2]);
       if (images) x += box.image(Int3((int)at("ix"), (int)at("iy"), (int)at("iz")));
       f.position[i] = to_ours(box, lb, x);
       if (vel) f.velocity[i] = Vec3(at("vx"), at("vy"), at("vz"));
-      if (has_diameter) diameter[i] = at("diameter");
-      else if (has_radius) diameter[i] = 2 * at("radius");
+      if (has_diameter)
+        diameter[i] = at("diameter");
+      else if (has_radius)
+        diameter[i] = 2 * at("radius");
     }
     if (!has_radius && !has_diameter) radius_note = true;
     if (data.frames.empty()) {
       data.diameter = diameter;
     } else {
       if (f.position.size() != data.size())
-        p.fail(k, "snapshot at step " + std::to_string(f.step) + " has " + std::to_string(n) + " atoms, the first " + std::to_string(data.size()));
+        p.fail(k, "snapshot at step " + std::to_string(f.step) + " has " + std::to_string(n) + " atoms, the first " +
+                      std::to_string(data.size()));
       if (diameter != data.diameter)
-        p.fail(k, "snapshot at step " + std::to_string(f.step) + " has other diameters than the first (one set of diameters per file)");
+        p.fail(k, "snapshot at step " + std::to_string(f.step) +
+                      " has other diameters than the first (one set of diameters per file)");
     }
     data.frames.push_back(std::move(f));
     k += n;
@@ -426,8 +437,8 @@ std::string lammps_data_text(const ParticleData& data) {
     return std::string(buf);
   };
   std::string out = "LAMMPS data file from shearjam " + std::string(version_number()) +
-                    ", atom_style sphere, step = " + std::to_string(f.step) + ", shear_strain = " + num(b.shear_strain()) +
-                    "\n\n";
+                    ", atom_style sphere, step = " + std::to_string(f.step) +
+                    ", shear_strain = " + num(b.shear_strain()) + "\n\n";
   out += std::to_string(n) + " atoms\n1 atom types\n\n";
   out += "0 " + num(b.lx()) + " xlo xhi\n0 " + num(b.ly()) + " ylo yhi\n0 " + num(b.lz()) + " zlo zhi\n";
   if (!b.is_orthorhombic()) out += num(b.xy()) + " " + num(b.xz()) + " " + num(b.yz()) + " xy xz yz\n";
@@ -445,7 +456,8 @@ std::string lammps_data_text(const ParticleData& data) {
     const bool rot = wx != f.scalars.end() && wy != f.scalars.end() && wz != f.scalars.end();
     out += "\nVelocities\n\n";
     for (size_t i = 0; i < n; ++i) {
-      out += std::to_string(i + 1) + " " + num(f.velocity[i][0]) + " " + num(f.velocity[i][1]) + " " + num(f.velocity[i][2]);
+      out += std::to_string(i + 1) + " " + num(f.velocity[i][0]) + " " + num(f.velocity[i][1]) + " " +
+             num(f.velocity[i][2]);
       // atom_style sphere reads six columns: the angular velocity (zero when there is none).
       for (const auto* w : {&wx, &wy, &wz}) out += " " + num(rot ? (*w)->second[i] : 0.0);
       out += "\n";

@@ -19,10 +19,10 @@
 // Notes for the caller (e.g. no diameters in the file: d = 1 taken) are returned in
 // `notes`; sj-convert prints them as warnings.
 #pragma once
-#include "particles.hpp"
-
 #include <string>
 #include <vector>
+
+#include "particles.hpp"
 
 namespace sj {
 
