@@ -9,7 +9,27 @@ setup_file() {
   export FIX="$BATS_FILE_TMPDIR/fix"
   make_fixtures "$FIX"
 }
-setup() { load helpers; }
+setup() { load helpers; UNWRITABLE=(); }
+teardown() {
+  local d
+  for d in "${UNWRITABLE[@]}"; do chattr -i "$d" 2>/dev/null || true; chmod 0700 "$d" 2>/dev/null || true; done
+}
+
+# A directory that refuses new files. The tests may run as root, who ignores mode 0500 but not
+# the immutable flag (chattr +i: EPERM for everyone; ext4, xfs, btrfs, tmpfs since Linux 6.0);
+# mode 0500 as anyone else. lock_command prints the command; unwritable DIR applies it and
+# checks that a file cannot be made there (skips where root has no immutable flag); teardown
+# and unlock undo it.
+lock_command() { if [[ $EUID -eq 0 ]]; then echo "chattr +i"; else echo "chmod 0500"; fi; }
+unwritable() {
+  UNWRITABLE+=("$1")
+  $(lock_command) "$1" 2>/dev/null || skip "cannot make $1 unwritable to root here (no chattr +i)"
+  ! touch "$1/.probe" 2>/dev/null || { rm -f "$1/.probe"; skip "$1 is still writable after $(lock_command)"; }
+}
+unlock() { chattr -i "$1" 2>/dev/null || true; chmod 0700 "$1"; }
+# Everything under DIR: type and path, and a file's size (a left temporary or a replaced
+# directory shows).
+listing() { (cd "$1" && find . \( -type f -printf 'f %p %s\n' \) -o -printf '%y %p\n' | LC_ALL=C sort); }
 
 @test "every tool has --help with synopsis, options, exit status and an example" {
   for tool in $(all_tools); do
@@ -68,8 +88,67 @@ bad_input() {  # $1 fixture name, $2 expected exit code, $3 text expected in the
 }
 
 @test "a directory or unwritable output gives exit 73 and no partial file" {
-  run -73 --separate-stderr t sj-convert "$FIX/fluid.h5" -o /nonexistent-dir/out.xyz
-  assert_one_line_error sj-convert "/nonexistent-dir/out.xyz"
+  # Every tool, -o an existing directory (holding a file), a path in an unwritable directory,
+  # and a path under a directory that does not exist: exit 73, one line naming the path and
+  # why, and nothing under place/ changed (the directory still a directory with its file, no
+  # temporary PATH.tmp.PID.XXXXXX beside any of them).
+  cd "$BATS_TEST_TMPDIR"
+  mkdir -p place/out.h5 place/ro
+  echo kept > place/out.h5/kept
+  unwritable place/ro
+  local before tool
+  before=$(listing place)
+  [[ $before == "$(printf '%s\n' 'd .' 'd ./out.h5' 'd ./ro' 'f ./out.h5/kept 5')" ]]
+  for tool in $(all_tools); do
+    run --separate-stderr t $(invoke_on_input "$tool" "$FIX/fluid.h5" "$PWD/place/out.h5")
+    [[ $status -eq 73 ]] || { echo "$tool -o a directory: exit $status, expected 73; stderr: $stderr"; return 1; }
+    assert_one_line_error "$tool" "$PWD/place/out.h5: is a directory"
+    run --separate-stderr t $(invoke_on_input "$tool" "$FIX/fluid.h5" "$PWD/place/ro/out.h5")
+    [[ $status -eq 73 ]] || { echo "$tool -o in an unwritable directory: exit $status, expected 73; stderr: $stderr"; return 1; }
+    assert_one_line_error "$tool" "$PWD/place/ro/out.h5: directory $PWD/place/ro is not writable"
+    run --separate-stderr t $(invoke_on_input "$tool" "$FIX/fluid.h5" "$PWD/place/none/out.h5")
+    [[ $status -eq 73 ]] || { echo "$tool -o under a missing directory: exit $status, expected 73; stderr: $stderr"; return 1; }
+    assert_one_line_error "$tool" "$PWD/place/none/out.h5: directory $PWD/place/none does not exist"
+    [[ $(listing place) == "$before" ]] || { echo "$tool changed place/:"; diff <(echo "$before") <(listing place); return 1; }
+  done
+}
+
+@test "issue 31.8: an output that turns into a directory or unwritable after the checks: exit 73, the temporaries removed" {
+  # The checks before the work cannot see this; the write itself must fail cleanly. The input
+  # comes through a FIFO, which the tool opens after checking its outputs: the writer's open
+  # returns then, and the place is changed before the data goes in.
+  cd "$BATS_TEST_TMPDIR"
+  mkdir -p place/ro
+  unwritable place/ro && unlock place/ro   # it can be locked; unlocked until the tool has checked it
+  mkfifo in.fifo
+  local pid rc lock
+  lock=$(lock_command)
+  # The temporary place/out.xyz.tmp.PID.XXXXXX is written, then the rename onto what is now a
+  # directory fails ("Is a directory", the system's word: not the early check's).
+  timeout 60 sj-convert in.fifo -o place/out.xyz 2> err 3>&- &
+  pid=$!
+  timeout 60 bash -c '{ mkdir place/out.xyz && echo kept > place/out.xyz/kept && cat "$1"; } > in.fifo' _ "$FIX/fluid.xyz"
+  rc=0 && wait "$pid" || rc=$?
+  stderr=$(< err)
+  [[ $rc -eq 73 ]] || { echo "exit $rc, expected 73; stderr: $stderr"; return 1; }
+  assert_one_line_error sj-convert "place/out.xyz: Is a directory"
+  run -0 listing place
+  assert_output "$(printf '%s\n' 'd .' 'd ./out.xyz' 'd ./ro' 'f ./out.xyz/kept 5')"
+  # Two outputs: the table's temporary place/t.csv.tmp.PID.XXXXXX is written first, then the
+  # particle file cannot be created in place/ro (locked meanwhile): neither output, nor the
+  # table's temporary, is left.
+  timeout 60 freevol in.fifo --table place/t.csv -o place/ro/out.h5 2> err 3>&- &
+  pid=$!
+  timeout 60 bash -c '{ $2 place/ro && cat "$1"; } > in.fifo' _ "$FIX/fluid.xyz" "$lock"
+  rc=0 && wait "$pid" || rc=$?
+  stderr=$(< err)
+  [[ $rc -eq 73 ]] || { echo "exit $rc, expected 73; stderr: $stderr"; return 1; }
+  assert_one_line_error freevol "place/ro/out.h5: "
+  [[ $stderr == *"Operation not permitted" || $stderr == *"Permission denied" ]] || { echo "not the system's refusal: $stderr"; return 1; }
+  assert_no_output place/t.csv
+  assert_no_output place/ro/out.h5
+  run -0 listing place
+  assert_output "$(printf '%s\n' 'd .' 'd ./out.xyz' 'd ./ro' 'f ./out.xyz/kept 5')"
 }
 
 @test "a closed pipe downstream is a write error, not silent truncation" {
@@ -83,7 +162,9 @@ bad_input() {  # $1 fixture name, $2 expected exit code, $3 text expected in the
   (( BASH_REMATCH[1] > 150 && BASH_REMATCH[2] == $(ls "$REPO"/tools/*.cpp | wc -l) ))
   # A misspelt lookup in a tool, in a lib/ helper a tool calls, and a helper called without the
   # option it needs are each found, with the tool, the name and the line.
-  for case in "tools/fabric.cpp|cli.on(\"q6-local\")|cli.on(\"q6-locale\")|fabric: --q6-locale looked up at tools/fabric.cpp:49" \
+  local line
+  line=$(grep -n 'cli.on("q6-local")' "$REPO/tools/fabric.cpp" | head -1 | cut -d: -f1)
+  for case in "tools/fabric.cpp|cli.on(\"q6-local\")|cli.on(\"q6-locale\")|fabric: --q6-locale looked up at tools/fabric.cpp:$line" \
               "lib/aqs_run.cpp|real(\"ftol\")|real(\"ftl\")|aqs-shear: --ftl looked up at lib/aqs_run.cpp:" \
               "tools/gofr.cpp|.input_options()||gofr: --allow-incomplete looked up at lib/cli.cpp:"; do
     IFS='|' read -r file from to want <<< "$case"

@@ -32,13 +32,13 @@ import h5py, json, numpy as np
 f = h5py.File("chain.h5", "r")
 assert list(f["h5md"].attrs["version"]) == [1, 1]
 assert f["h5md/creator"].attrs["name"] == b"shearjam"   # fixed-length ASCII (H5MD 1.1)
-edges = f["particles/all/box/edges/value"][-1]
-pos = f["particles/all/position/value"][-1]
+edges = f["particles/trajectory/box/edges/value"][-1]
+pos = f["particles/trajectory/position/value"][-1]
 assert pos.shape == (80, 3) and pos.dtype == np.float64
 assert edges.shape == (3, 3)
 phi = 80 * np.pi / 6 / abs(np.linalg.det(edges))
 assert abs(phi - 0.26) < 1e-12, phi
-assert np.all(f["particles/all/diameter"][()] == 1.0)
+assert np.all(f["particles/trajectory/diameter"][()] == 1.0)
 prov = json.loads(f["parameters/provenance"][()])
 assert [r["tool"] for r in prov] == ["gen-hs", "gen-hs"], prov
 assert prov[0]["options"]["seed"] == "9" and prov[1]["options"]["from"] == "-"
@@ -61,7 +61,7 @@ PY
   (cd r4 && SOURCE_DATE_EPOCH=0 gen-hs -n 50 --phi 0.35 --seed 5 -o out.h5 2>/dev/null)
   cmp r3/out.h5 r4/out.h5
   (cd r5 && ${cmd/--seed 5/--seed 6} 2>/dev/null)
-  ! cmp -s r1/out.h5 r5/out.h5   # a different seed must change the data
+  run -1 cmp -s r1/out.h5 r5/out.h5   # a different seed must change the data
 }
 
 @test "without --reproducible the file records the wall time of the run" {
@@ -77,8 +77,8 @@ PY
   diff <(grep -v Lattice x1.xyz) <(grep -v Lattice x3.xyz)
   run -0 $PY -c "
 import h5py, numpy as np
-a = h5py.File('$FIX/fluid.h5')['particles/all/position/value'][()]
-b = h5py.File('x2.h5')['particles/all/position/value'][()]
+a = h5py.File('$FIX/fluid.h5')['particles/trajectory/position/value'][()]
+b = h5py.File('x2.h5')['particles/trajectory/position/value'][()]
 print(np.array_equal(a, b))"
   assert_output "True"
 }
@@ -87,30 +87,97 @@ print(np.array_equal(a, b))"
   # strain 0.8 in a box of side 4: tilt 3.2 reduced to -0.8, the strain still 0.8
   printf '2\nLattice="4 0 0 0 4 0 -0.8 0 4" Properties=species:S:1:pos:R:3 shear_strain=0.8\nX 0.5 0.5 0.5\nX 2 2 2\n' > s.xyz
   sj-convert s.xyz -o s.h5 2>/dev/null
-  run -0 $PY -c "import h5py; f=h5py.File('s.h5'); print(f['particles/all/box/shear_strain/value'][-1], f['particles/all/box/edges/value'][-1][2][0])"
+  run -0 $PY -c "import h5py; f=h5py.File('s.h5'); print(f['particles/trajectory/box/shear_strain/value'][-1], f['particles/trajectory/box/edges/value'][-1][2][0])"
   assert_output "0.8 -0.8"
   run -0 --separate-stderr sj-convert --info s.h5
   assert_output --partial '"shear_strain": 0.8'
+  # and back to extended XYZ: the strain and the reduced tilt as they came in
+  sj-convert s.h5 -o back.xyz 2>/dev/null
+  $PY -c "import re; c = open('back.xyz').read().split(chr(10))[1]
+lat = [float(x) for x in re.search(r'Lattice=\"([^\"]*)\"', c).group(1).split()]
+strain = float(re.search(r'shear_strain=(\S+)', c).group(1))
+assert lat == [4, 0, 0, 0, 4, 0, -0.8, 0, 4] and strain == 0.8, (lat, strain)"
   # a strain that does not match the tilt is refused
   printf '2\nLattice="4 0 0 0 4 0 -0.8 0 4" Properties=species:S:1:pos:R:3 shear_strain=0.5\nX 0.5 0.5 0.5\nX 2 2 2\n' > bad.xyz
   run -65 --separate-stderr sj-convert bad.xyz -o bad.h5
   assert_one_line_error sj-convert "bad.xyz"
+  assert_no_output bad.h5
 }
 
 @test "formats are recognised by their first bytes, not their names" {
+  # The fluid as HDF5 named .xyz, as extended XYZ named .h5md and as a LAMMPS data file named
+  # .h5, and each on stdin (no name at all): read as what the bytes are, the same description
+  # (N, phi, box, strain, provenance, observables) and the same coordinates as the rightly
+  # named file.
+  sj-convert "$FIX/fluid.h5" -o fluid.data 2>/dev/null
   cp "$FIX/fluid.h5" really-hdf5.xyz
-  cp "$FIX/fluid.xyz" really-xyz.h5
-  run -0 --separate-stderr sj-convert --info really-hdf5.xyz
-  run -0 --separate-stderr sj-convert --info really-xyz.h5
-  cat "$FIX/fluid.h5" | sj-convert --info - > /dev/null 2>&1
+  cp "$FIX/fluid.xyz" really-xyz.h5md
+  cp fluid.data really-lammps.h5
+  info() { sj-convert --info "$1" 2>/dev/null | $PY -c 'import json, sys; d = json.load(sys.stdin); d.pop("source"); print(json.dumps(d, sort_keys=True))'; }
+  local right wrong a b c
+  for pair in "$FIX/fluid.h5 really-hdf5.xyz" "$FIX/fluid.xyz really-xyz.h5md" "fluid.data really-lammps.h5"; do
+    read -r right wrong <<< "$pair"
+    a=$(info "$right")
+    b=$(info "$wrong")
+    c=$(info - < "$wrong")
+    [[ $b == "$a" ]] || { echo "$wrong is described as $b, $right as $a"; return 1; }
+    [[ $c == "$a" ]] || { echo "$wrong on stdin is described as $c, $right as $a"; return 1; }
+    # The fluid it is: 64 unit spheres at phi 0.30 in a cube.
+    $PY -c "import json, sys; d = json.loads(sys.argv[1]); b = d['box']
+assert d['n'] == 64 and abs(d['phi'] - 0.30) < 1e-12 and b['lx'] == b['ly'] == b['lz'] and b['xz'] == 0, d" "$b"
+    sj-convert "$right" -o right.xyz 2>/dev/null
+    sj-convert "$wrong" -o wrong.xyz 2>/dev/null
+    cmp right.xyz wrong.xyz
+  done
+  # Read as HDF5, not as text that happened to parse: the provenance and the observables only
+  # the H5MD file holds.
+  $PY -c "import json, sys; d = json.loads(sys.argv[1])
+assert [r['tool'] for r in d['provenance']] == ['gen-hs'] and d['observables'] == ['reduced_pressure'], d" "$(info really-hdf5.xyz)"
+  $PY -c "import json, sys; d = json.loads(sys.argv[1]); assert d['provenance'] == [] and d['observables'] == [], d" "$(info really-xyz.h5md)"
+
+  # Writing, the format is the one -o's extension names (whatever the input was), or --format's
+  # over the name: seen in the first bytes, and each output reads back as the fluid.
+  local ext
+  for ext in h5 h5md xyz extxyz data lmp; do sj-convert really-xyz.h5md -o "out.$ext" 2>/dev/null; done
+  sj-convert really-hdf5.xyz --format xyz -o forced.h5 2>/dev/null
+  sj-convert really-lammps.h5 --format h5md -o forced.xyz 2>/dev/null
+  run -0 $PY - <<'PY'
+HDF5 = b"\x89HDF\r\n\x1a\n"
+def head(name):
+    return open(name, "rb").read()
+for name in ["out.h5", "out.h5md", "forced.xyz"]:
+    assert head(name)[:8] == HDF5, (name, head(name)[:8])
+for name in ["out.xyz", "out.extxyz", "forced.h5"]:
+    lines = head(name).split(b"\n")
+    assert lines[0] == b"64" and lines[1].startswith(b"Lattice="), (name, lines[:2])
+for name in ["out.data", "out.lmp"]:
+    text = head(name)
+    assert text.startswith(b"LAMMPS data file") and b"\n64 atoms\n" in text and b"Atoms # sphere" in text, (name, text[:80])
+print("ok")
+PY
+  assert_output "ok"
+  local f
+  for f in out.h5 out.h5md out.xyz out.extxyz out.data out.lmp forced.h5 forced.xyz; do
+    $PY -c "import json, sys; a, b = (json.loads(x) for x in sys.argv[1:])
+assert all(a[k] == b[k] for k in ('n', 'phi', 'box', 'shear_strain')), (a, b)" "$(info "$f")" "$(info "$FIX/fluid.h5")"
+  done
 }
 
-@test "every run ends with a one-line JSON summary on stderr" {
+@test "every successful run ends with a one-line JSON summary on stderr" {
   run -0 --separate-stderr gen-hs -n 30 --phi 0.3 --equil-sweeps 5 --sweeps 50 -o a.h5
   [[ $(summary_field 'd["tool"]') == gen-hs ]]
   [[ $(summary_field 'd["status"]') == ok ]]
   [[ $(summary_field '"wall_s" in d and "work" in d and "error" in d') == True ]]
   [[ $(summary_field 'd["work"]["sweeps"] > 0') == True ]]
+  # Every tool in bin/ on a valid file: the last stderr line is one JSON object naming the
+  # tool, with its status, wall time, work and error (a failed run ends with one error line
+  # instead: tests/contract.bats).
+  local tool
+  for tool in $(all_tools); do
+    run -0 --separate-stderr t $(invoke_on_input "$tool" "$FIX/fluid.h5" "$BATS_TEST_TMPDIR/$tool.out.h5")
+    [[ $(summary_field "d['tool'] == '$tool' and d['status'] == 'ok' and d['wall_s'] >= 0 and isinstance(d['work'], dict) and isinstance(d['error'], dict)") == True ]] ||
+      { echo "$tool: last stderr line: $(printf '%s\n' "$stderr" | tail -n 1)"; return 1; }
+  done
 }
 
 @test "issue 30.2: extended XYZ columns are read as declared or refused, never dropped in silence" {
@@ -138,7 +205,7 @@ print(np.array_equal(a, b))"
   printf '2\nLattice="4 0 0 0 4 0 0 0 4" Properties=species:S:1:pos:R:3:force:R:3:charge:R:1\nA 1 1 1 0 0 1 0.5\nA 2 2 2 0 0 1 -0.5\n' > f.xyz
   run -0 --separate-stderr sj-convert f.xyz -o f.h5
   [[ $stderr == *"sj-convert: warning: f.xyz: column 'force' (3 components) is not kept"* ]]
-  $PY -c "import h5py; f = h5py.File('f.h5'); assert list(f['particles/all/charge/value'][0]) == [0.5, -0.5]"
+  $PY -c "import h5py; f = h5py.File('f.h5'); assert list(f['particles/trajectory/charge/value'][0]) == [0.5, -0.5]"
 }
 
 @test "issue 30.2: a cube whose Lattice is tilted by exactly 10 box lengths is the cube" {

@@ -1,14 +1,15 @@
 // Box geometry and neighbour search: cell lists against brute force at many tilts,
 // exactly at a box flip, in tiny boxes; Verlet lists under shear; strain bookkeeping.
-#include "box.hpp"
-#include "neighbors.hpp"
-#include "random.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <tuple>
+
+#include "box.hpp"
+#include "neighbors.hpp"
+#include "random.hpp"
 
 using namespace sj;
 
@@ -94,7 +95,7 @@ TEST(Neighbors, CellListEqualsBruteForce) {
       {Box(8, 8, 8, 0, -4.0, 0), 300, 1.0},  // the other side of it
       {Box(8, 8, 8, 0, 6.5, 0), 300, 1.0},   // unreduced tilt, still correct
       {Box(7, 9, 6, 1.5, -2.0, 0.8), 250, 1.3},
-      {Box::cubic(1.6), 2, 1.0},             // box smaller than 2 rc: images within rc
+      {Box::cubic(1.6), 2, 1.0},  // box smaller than 2 rc: images within rc
       {Box(1.5, 1.5, 1.5, 0, 0.75, 0), 4, 1.0},
       {Box::cubic(2.4), 13, 1.0},
       {Box(10, 10, 10, 0, 3, 0), 200, 3.4},  // few cells
@@ -117,8 +118,9 @@ TEST(Neighbors, FlipGivesIdenticalPairDistances) {
   EXPECT_TRUE(da == db);
 }
 
-TEST(Neighbors, CostIsLinearInN) {
-  // Pairs per particle at fixed density must not grow with N (no hidden O(N^2)).
+TEST(Neighbors, PairsPerParticleDoNotGrowWithN) {
+  // At fixed density the list holds ~ (rho/2)(4 pi/3) rc^3 pairs per particle whatever N
+  // (no pair counted twice, no image beyond the minimum one): 5.65 at rho 0.8, rc 1.5.
   std::vector<double> per;
   for (int n : {500, 4000}) {
     const Box b = Box::cubic(std::cbrt(n / 0.8));
@@ -126,6 +128,31 @@ TEST(Neighbors, CostIsLinearInN) {
     per.push_back((double)neighbor_pairs(b, pos, 1.5).size() / n);
   }
   EXPECT_NEAR(per[0], per[1], 0.1 * per[1]);
+  const double expected = 0.5 * 0.8 * 4 * M_PI / 3 * 1.5 * 1.5 * 1.5;
+  EXPECT_NEAR(per[1], expected, 0.1 * expected);
+}
+
+TEST(Neighbors, BuildTimeIsLinearInN) {
+  // The cost itself: building the list at N = 2000 and 16000 at the same density (best of 3
+  // each, against the noise of a busy machine), the time per particle may not grow by 3
+  // (about 1 for a cell list; 8 for the O(N^2) search over every pair).
+  auto best_seconds_per_particle = [](int n) {
+    const Box b = Box::cubic(std::cbrt(n / 0.8));
+    const auto pos = random_positions(b, n, 2);
+    double best = 1e300;
+    size_t pairs = 0;
+    for (int run = 0; run < 3; ++run) {
+      const auto start = std::chrono::steady_clock::now();
+      pairs += neighbor_pairs(b, pos, 1.5).size();
+      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    EXPECT_GT(pairs, (size_t)n);  // the list was really built
+    return best / n;
+  };
+  const double small = best_seconds_per_particle(2000), large = best_seconds_per_particle(16000);
+  RecordProperty("time_ratio_per_particle", std::to_string(large / small));
+  EXPECT_LT(large / small, 3.0) << "per particle: " << small * 1e9 << " ns at N = 2000, " << large * 1e9
+                                << " ns at N = 16000";
 }
 
 TEST(Random, StreamsAreReproducibleAndDistinct) {

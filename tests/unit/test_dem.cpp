@@ -2,15 +2,15 @@
 // duration of the linear spring-dashpot, energy is conserved without damping with an error
 // falling as dt^2, Coulomb sliding sits exactly at mu F_n while a stuck contact stays below,
 // mu = 0 has no tangential force and no springs, momentum is conserved in a periodic box,
-// the LAMMPS sliding rule closes the balance too, overdamped contacts and mu = 100 run stably, the stability bound is where a contact really
-// goes unstable, and the contact shear stress is (1/V) dU/dgamma across Lees-Edwards images.
-#include "dem.hpp"
-#include "errors.hpp"
-#include "random.hpp"
-
+// the LAMMPS sliding rule closes the balance too, overdamped contacts and mu = 100 run stably, the stability bound is
+// where a contact really goes unstable, and the contact shear stress is (1/V) dU/dgamma across Lees-Edwards images.
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "dem.hpp"
+#include "errors.hpp"
+#include "random.hpp"
 
 using namespace sj;
 
@@ -341,16 +341,26 @@ TEST(Dem, MomentumIsConservedInATiltedPeriodicBox) {
   EXPECT_NEAR(t.momentum()[0], 100 * 0.1 * std::exp(-1.0), 1e-3);
 }
 
-TEST(Dem, TheStabilityBoundIsWhereABinaryContactGoesUnstable) {
-  EXPECT_NEAR(stability_bound(1, 0), 2, 1e-9);
-  EXPECT_NEAR(stability_bound(0, 1), 1, 1e-9);
-  EXPECT_LT(stability_bound(1, 0.5), 1.3);
+// With friction and rotation the fastest mode of a contact is the tangential one with the
+// spheres' spin (omega^2 = 7 kt / m = 14, rate 3.5 zeta_t = 52.5; the normal one has omega 2,
+// rate 30): time_scales names it, takes its bound, and puts the default step ~10 times below.
+TEST(Dem, TimeScalesNameTheLimitingContactAndKeepTheDefaultStepWellBelowItsBound) {
   DemParams p;
   p.zeta_n = 30, p.zeta_t = 15, p.mu = 1;
   const TimeScales ts = time_scales(p);
   EXPECT_EQ(ts.limiting, "tangential contact with rotation");
   EXPECT_NEAR(ts.bound, stability_bound(std::sqrt(14.0), 52.5), 1e-15);
   EXPECT_LT(ts.default_dt, 0.11 * ts.bound);
+}
+
+TEST(Dem, TheStabilityBoundIsWhereABinaryContactGoesUnstable) {
+  // The integrator's bound for one damped mode: 2/omega undamped (omega = 1: 2), 1 for
+  // damping alone at rate 1, lower once both act.
+  EXPECT_NEAR(stability_bound(1, 0), 2, 1e-9);
+  EXPECT_NEAR(stability_bound(0, 1), 1, 1e-9);
+  EXPECT_LT(stability_bound(1, 0.5), 1.3);
+  DemParams p;
+  p.zeta_n = 30, p.zeta_t = 15, p.mu = 1;
   // Overdamped normal contacts (zeta_n = 30, no friction): two spheres on a ring (box 1.9
   // along x), so each touches the other on both sides; the relative coordinate is the mode
   // omega^2 = 2 kn / m_eff, rate 2 zeta_n. Just below its bound it relaxes to rest (both
@@ -460,8 +470,26 @@ TEST(Dem, InitialContactsAreCountedUntilTheyOpen) {
   EXPECT_EQ(s.initial_contacts(), 1);
   EXPECT_EQ(s.surviving(), 1);
   for (int k = 0; k < 500; ++k) s.step();  // the pair springs apart and does not come back
+  EXPECT_TRUE(s.contacts().empty());
+  EXPECT_EQ(s.initial_contacts(), 1);  // still the count at the mark
   EXPECT_EQ(s.surviving(), 0);
+}
+
+// A sphere wider than the periodic box would touch its own images: the configuration is
+// refused as bad data (exit 65 in the tools), not run. The same sphere in a box wider than it
+// is accepted.
+TEST(Dem, ABoxNarrowerThanASphereIsADataError) {
+  DemParams p;
   EXPECT_THROW(DemSystem(Box::cubic(0.9), {Vec3(0, 0, 0)}, {1.0}, p, 1e-2), DataError);
+  EXPECT_NO_THROW(DemSystem(Box::cubic(1.1), {Vec3(0, 0, 0)}, {1.0}, p, 1e-2));
+}
+
+// A negative friction coefficient is a bad request (exit 2), refused before any run; mu = 0
+// (frictionless) is allowed.
+TEST(Dem, ANegativeFrictionCoefficientIsAUsageError) {
+  DemParams p;
+  p.mu = 0;
+  EXPECT_NO_THROW(check_params(p));
   p.mu = -1;
   EXPECT_THROW(check_params(p), UsageError);
 }
@@ -498,13 +526,13 @@ TEST(Dem, VerdictNeedsTheStressKeptWithItsSignAndTheContacts) {
     return s;
   };
   EXPECT_TRUE(jamming_verdict(t, flat(1e-2, 0.5e-2), p, z).jammed);
-  EXPECT_TRUE(jamming_verdict(t, flat(-1e-2, -0.5e-2), p, z).jammed);    // negative, kept
-  EXPECT_FALSE(jamming_verdict(t, flat(1e-2, -0.5e-2), p, z).jammed);    // flipped
-  EXPECT_FALSE(jamming_verdict(t, flat(1e-2, 0.05e-2), p, z).jammed);    // decayed below 0.1
+  EXPECT_TRUE(jamming_verdict(t, flat(-1e-2, -0.5e-2), p, z).jammed);  // negative, kept
+  EXPECT_FALSE(jamming_verdict(t, flat(1e-2, -0.5e-2), p, z).jammed);  // flipped
+  EXPECT_FALSE(jamming_verdict(t, flat(1e-2, 0.05e-2), p, z).jammed);  // decayed below 0.1
   std::vector<double> z_lost = z;
   z_lost[9] = z_lost[10] = 0;  // the window: the last tenth of the rows, 9 and 10
   EXPECT_FALSE(jamming_verdict(t, flat(1e-2, 0.5e-2), p, z_lost).jammed);  // Z 4 -> 0 in the window
-  EXPECT_FALSE(jamming_verdict({0}, {1e-2}, {1.0}, {4.0}).jammed);       // only the start
+  EXPECT_FALSE(jamming_verdict({0}, {1e-2}, {1.0}, {4.0}).jammed);         // only the start
   // Initial shear stress 1e-6 of the pressure: judged by the pressure.
   const Verdict kept = jamming_verdict(t, flat(1e-6, 0), p, z);
   EXPECT_TRUE(kept.jammed);

@@ -1,15 +1,19 @@
 // Physics tests of wrapping clusters (lib/percolation, behind percolate): 3D site
-// percolation on a simple cubic lattice, straddling clusters, sheared boxes, selection rules.
-#include "contacts_fabric.hpp"
-#include "lattices.hpp"
-#include "percolation.hpp"
-
+// percolation on a simple cubic lattice (the full lattice wraps in x, y and z, a plane in its
+// two directions, a line in one, nothing in none; the wrapping threshold p_c = 0.3116 from
+// the crossing of two sizes), straddling clusters, sheared boxes, selection rules.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <random>
+
+#include "contacts_fabric.hpp"
+#include "lattices.hpp"
+#include "percolation.hpp"
 
 using namespace sj;
 using namespace sj::fixtures;
@@ -54,6 +58,70 @@ double first_wrap_fraction(int l, std::mt19937_64& rng) {
   return 1.0;
 }
 }  // namespace
+
+TEST(Percolation, SimpleCubicLatticeWrapsInTheDirectionsItsSitesSpan) {
+  // Sites of the L^3 simple cubic lattice (spacing sigma: every bond a contact), occupied by
+  // a rule: the whole lattice is one cluster wrapping in x, y and z; an empty one has no
+  // cluster; a plane wraps in its two directions and is bounded across; a line in one; a
+  // plane cut by a missing row along y wraps along y only (touching both x faces is not
+  // wrapping in x).
+  const int l = 5;
+  const Lattice s = sc(l);
+  const int n = (int)s.pos.size();
+  const std::vector<Contact> c = find_contacts(s.box, s.pos, s.diameter, 1e-6);
+  ASSERT_EQ((int)c.size(), 3 * n);  // 6 bonds a site, each counted once
+  using Site = std::array<int, 3>;  // integer coordinates
+  auto site = [&](int i) {
+    const Vec3& r = s.pos[(size_t)i];
+    return Site{{(int)std::lround(r[0]), (int)std::lround(r[1]), (int)std::lround(r[2])}};
+  };
+  using Rule = std::function<bool(const Site&)>;
+  const Rule all = [](const Site&) { return true; };
+  const Rule none = [](const Site&) { return false; };
+  const Rule plane_z2 = [](const Site& q) { return q[2] == 2; };
+  const Rule plane_x3 = [](const Site& q) { return q[0] == 3; };
+  const Rule line_y = [](const Site& q) { return q[0] == 1 && q[2] == 4; };
+  const Rule cut_plane = [](const Site& q) { return q[2] == 2 && q[0] != 0; };
+  struct Case {
+    const char* name;
+    Rule occupied;
+    int clusters, size, rank;
+    std::array<bool, 3> unbounded;
+  };
+  const std::vector<Case> cases = {
+      {"full", all, 1, l * l * l, 3, {{true, true, true}}},
+      {"empty", none, 0, 0, 0, {{false, false, false}}},
+      {"plane z = 2", plane_z2, 1, l * l, 2, {{true, true, false}}},
+      {"plane x = 3", plane_x3, 1, l * l, 2, {{false, true, true}}},
+      {"line along y", line_y, 1, l, 1, {{false, true, false}}},
+      {"plane z = 2 without the row x = 0", cut_plane, 1, l * (l - 1), 1, {{false, true, false}}},
+  };
+  for (const Case& k : cases) {
+    std::vector<char> sel((size_t)n, 0);
+    for (int i = 0; i < n; ++i) sel[(size_t)i] = k.occupied(site(i));
+    const PercolationResult r = analyse_clusters(s.box, n, c, sel, WrapRequirement::any);
+    EXPECT_EQ(r.clusters, k.clusters) << k.name;
+    EXPECT_EQ(r.largest.size, k.size) << k.name;
+    EXPECT_EQ(r.wrap_rank, k.rank) << k.name;
+    EXPECT_EQ(r.percolates, k.rank > 0) << k.name;
+    EXPECT_EQ(r.unbounded, k.unbounded) << k.name;
+    EXPECT_EQ(r.largest.unbounded, k.unbounded) << k.name;
+    // Each requirement asks for what it names.
+    const std::array<WrapRequirement, 3> axis = {WrapRequirement::x, WrapRequirement::y, WrapRequirement::z};
+    for (size_t a = 0; a < 3; ++a)
+      EXPECT_EQ(analyse_clusters(s.box, n, c, sel, axis[a]).percolates, k.unbounded[a]) << k.name << " axis " << a;
+    EXPECT_EQ(analyse_clusters(s.box, n, c, sel, WrapRequirement::all).percolates, k.rank == 3) << k.name;
+  }
+  // The Newman-Ziff helper of the threshold test on the same lattice: it finds the wrap
+  // before the last site goes in (the lattice less one site still wraps; 1.0 means it never
+  // saw one), and not before a path around the box has its l sites.
+  std::mt19937_64 rng(5);
+  for (int t = 0; t < 20; ++t) {
+    const double f = first_wrap_fraction(l, rng);
+    EXPECT_LT(f, 1.0);
+    EXPECT_GE(f, (double)l / n);
+  }
+}
 
 TEST(Percolation, SimpleCubicSiteThresholdFromCrossing) {
   // Wrapping probabilities R_L(p) of two sizes (8 and 16) cross near p_c = 0.3116 (Lorenz & Ziff).
@@ -164,16 +232,34 @@ TEST(Percolation, SelectionRules) {
   // neighbours have 5 contacts in a closed half space, dropped by both.
   const Lattice f = fcc(3);
   const std::vector<Contact> cf = find_contacts(f.box, f.pos, f.diameter, 1e-6);
+  for (int z : contact_numbers((int)f.pos.size(), cf)) ASSERT_EQ(z, 12);
   for (SelectionRule rule : {SelectionRule::z6, SelectionRule::stable4}) {
     const std::vector<char> sel = select_spheres((int)f.pos.size(), cf, rule);
     EXPECT_EQ(std::count(sel.begin(), sel.end(), 1), (long)f.pos.size());
   }
-  Lattice s = sc(5);
-  s.pos.erase(s.pos.begin()), s.diameter.pop_back();
-  const std::vector<Contact> cs = find_contacts(s.box, s.pos, s.diameter, 1e-6);
+  const Lattice full = sc(5);
+  const std::vector<Contact> cfull = find_contacts(full.box, full.pos, full.diameter, 1e-6);
+  for (int z : contact_numbers((int)full.pos.size(), cfull)) ASSERT_EQ(z, 6);
   for (SelectionRule rule : {SelectionRule::z6, SelectionRule::stable4}) {
-    const std::vector<char> sel = select_spheres((int)s.pos.size(), cs, rule);
-    EXPECT_EQ(std::count(sel.begin(), sel.end(), 1), (long)s.pos.size() - 6);
+    const std::vector<char> sel = select_spheres((int)full.pos.size(), cfull, rule);
+    EXPECT_EQ(std::count(sel.begin(), sel.end(), 1), (long)full.pos.size());
+  }
+  Lattice s = sc(5);
+  const Vec3 vacancy = s.pos.front();
+  s.pos.erase(s.pos.begin()), s.diameter.pop_back();
+  const int n = (int)s.pos.size();
+  const std::vector<Contact> cs = find_contacts(s.box, s.pos, s.diameter, 1e-6);
+  const std::vector<int> zs = contact_numbers(n, cs);
+  std::vector<char> neighbour((size_t)n, 0);  // the six sites one bond from the vacancy
+  for (int i = 0; i < n; ++i)
+    neighbour[(size_t)i] = std::abs(s.box.minimum_image(s.pos[(size_t)i] - vacancy).norm() - 1) < 1e-9;
+  ASSERT_EQ(std::count(neighbour.begin(), neighbour.end(), 1), 6);
+  for (int i = 0; i < n; ++i) EXPECT_EQ(zs[(size_t)i], neighbour[(size_t)i] ? 5 : 6) << i;
+  for (SelectionRule rule : {SelectionRule::z6, SelectionRule::stable4}) {
+    const std::vector<char> sel = select_spheres(n, cs, rule);
+    EXPECT_EQ(std::count(sel.begin(), sel.end(), 1), (long)n - 6);
+    for (int i = 0; i < n; ++i)
+      EXPECT_EQ(sel[(size_t)i], !neighbour[(size_t)i]) << "sphere " << i;  // exactly the six dropped
   }
 }
 
