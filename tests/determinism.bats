@@ -72,34 +72,30 @@ PY
   assert_output "True True"
 }
 
-@test "the SSE2 baseline alone gives the same bits" {
-  [[ -x $V/base/aqs-shear ]] || { cat "$BATS_FILE_TMPDIR/base.log"; false; }
-  runs "$REPO/bin" ref && runs "$V/base" got
+# The variant $1 (built in setup_file) writes bin/'s numbers, bit for bit.
+same_bits_as_bin() {
+  [[ -x $V/$1/aqs-shear ]] || { cat "$BATS_FILE_TMPDIR/$1.log"; false; }
+  runs "$REPO/bin" ref && runs "$V/$1" got
   run -0 differing ref got
   assert_output none
 }
 
+@test "the SSE2 baseline alone gives the same bits" {
+  same_bits_as_bin base
+}
+
 @test "the AVX2 (x86-64-v3) target alone gives the same bits" {
-  [[ -x $V/v3/aqs-shear ]] || { cat "$BATS_FILE_TMPDIR/v3.log"; false; }
-  runs "$REPO/bin" ref && runs "$V/v3" got
-  run -0 differing ref got
-  assert_output none
+  same_bits_as_bin v3
 }
 
 @test "the AVX-512 (x86-64-v4) target alone gives the same bits" {
   grep -qw avx512f /proc/cpuinfo || skip "this processor has no AVX-512"
-  [[ -x $V/v4/aqs-shear ]] || { cat "$BATS_FILE_TMPDIR/v4.log"; false; }
-  runs "$REPO/bin" ref && runs "$V/v4" got
-  run -0 differing ref got
-  assert_output none
+  same_bits_as_bin v4
 }
 
 @test "Clang's build of the vector code gives the same bits" {
   command -v clang++ >/dev/null || skip "clang++ is not installed"
-  [[ -x $V/clang/aqs-shear ]] || { cat "$BATS_FILE_TMPDIR/clang.log"; false; }
-  runs "$REPO/bin" ref && runs "$V/clang" got
-  run -0 differing ref got
-  assert_output none
+  same_bits_as_bin clang
 }
 
 @test "control: fused multiply-adds outside the clones (-ffp-contract=fast on AVX2) change the DEM's last bits" {
