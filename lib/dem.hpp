@@ -230,7 +230,7 @@ class DemSystem {
   long steps_ = 0, builds_ = 0;
   std::vector<Pair> pairs_;
   std::vector<Vec3> spring_;     // per listed pair, only with history
-  std::vector<int> initial_id_;  // per listed pair: index into initial_open_, or -1
+  std::vector<int> initial_id_;  // per listed pair: its initial contact's index into initial_alive_flag_, or -1
   std::vector<char> initial_alive_flag_;
   long initial_total_ = 0, initial_alive_ = 0, peak_springs_ = 0;
   mutable std::vector<DemContact> contacts_;  // a cache of the touching pairs
