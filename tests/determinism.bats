@@ -1,25 +1,26 @@
 #!/usr/bin/env bats
 # Issue 31.4: the same bits whichever vector clone runs and whichever compiler built it. The
 # files with vector lanes (lib/simd.hpp's SJ_VECTOR_CLONES) are rebuilt as variants (make
-# variant): the SSE2 baseline alone, the AVX2 target alone, the AVX-512 target alone (when this
-# processor has it), and Clang's build with its clones; aqs-shear (CG and FIRE), dem-friction
-# and ls-compress linked with each must write the numbers bin/ writes, bit for bit. A control
-# variant that lets GCC fuse a * b + c (-ffp-contract=fast on an FMA target) must differ:
-# the comparison sees a last-bit change.
+# variant): the SSE2 baseline alone, the AVX2 target alone, the AVX-512 target alone (each
+# when this processor has it), and Clang's build (one version: Clang 14 clones no templates);
+# aqs-shear (CG and FIRE), dem-friction and ls-compress linked with each must write the
+# numbers bin/ writes, bit for bit. A control variant that lets GCC fuse a * b + c
+# (-ffp-contract=fast on an FMA target) must differ: the comparison sees a last-bit change.
 bats_require_minimum_version 1.5.0
 
 setup_file() {
   load helpers
   export V="$REPO/build/variant"
+  has() { grep -qw "$1" /proc/cpuinfo; }
   make -s -C "$REPO" all >/dev/null
   local jobs=()
   build() { make -s -C "$REPO" variant NAME="$1" VARIANT_CXX="$2" VARIANT_FLAGS="$3" > "$BATS_FILE_TMPDIR/$1.log" 2>&1; }
   build base g++ "-DSJ_NO_CLONES" & jobs+=($!)
-  build v3 g++ "-DSJ_NO_CLONES -march=x86-64-v3" & jobs+=($!)
+  if has avx2 && has fma; then build v3 g++ "-DSJ_NO_CLONES -march=x86-64-v3" & jobs+=($!); fi
   wait "${jobs[@]}"
   jobs=()
-  if grep -qw avx512f /proc/cpuinfo; then build v4 g++ "-DSJ_NO_CLONES -march=x86-64-v4" & jobs+=($!); fi
-  build fma g++ "-DSJ_NO_CLONES -march=x86-64-v3 -ffp-contract=fast" & jobs+=($!)
+  if has avx512f; then build v4 g++ "-DSJ_NO_CLONES -march=x86-64-v4" & jobs+=($!); fi
+  if has avx2 && has fma; then build fma g++ "-DSJ_NO_CLONES -march=x86-64-v3 -ffp-contract=fast" & jobs+=($!); fi
   wait "${jobs[@]}"
   if command -v clang++ >/dev/null; then build clang clang++ ""; fi
   # fixed inputs: a jammed random packing (AQS, DEM) and a hard-sphere fluid (LS)
@@ -30,6 +31,8 @@ setup_file() {
   aqs-shear --strain 0 "$W/rc.xyz" -o "$W/jammed.h5md" 2>/dev/null
 }
 setup() { load helpers; cd "$BATS_TEST_TMPDIR"; }
+# This processor has the instruction set extension $1 (a variant for a target it lacks cannot run).
+has() { grep -qw "$1" /proc/cpuinfo; }
 
 # Every run of one binary directory ($1) into directory $2.
 runs() {
@@ -85,11 +88,12 @@ same_bits_as_bin() {
 }
 
 @test "the AVX2 (x86-64-v3) target alone gives the same bits" {
+  has avx2 && has fma || skip "this processor has no AVX2/FMA"
   same_bits_as_bin v3
 }
 
 @test "the AVX-512 (x86-64-v4) target alone gives the same bits" {
-  grep -qw avx512f /proc/cpuinfo || skip "this processor has no AVX-512"
+  has avx512f || skip "this processor has no AVX-512"
   same_bits_as_bin v4
 }
 
@@ -99,6 +103,7 @@ same_bits_as_bin() {
 }
 
 @test "control: fused multiply-adds outside the clones (-ffp-contract=fast on AVX2) change the DEM's last bits" {
+  has avx2 && has fma || skip "this processor has no AVX2/FMA"
   [[ -x $V/fma/dem-friction ]] || { cat "$BATS_FILE_TMPDIR/fma.log"; false; }
   runs "$REPO/bin" ref && runs "$V/fma" got
   run -0 differing ref got
