@@ -46,7 +46,7 @@ TOL = config["analysis"]["tol"]
 
 # Route of the initial states (Methods): MC compression of the fluid up to ls_above, LS
 # jamming of a fluid at LS_FROM then decompression (gen-hs --from) above it.
-LS_ABOVE = float(config["initial_states"].get("ls_above", 0.60))
+LS_ABOVE = float(config["initial_states"]["ls_above"])  # its default: config/schema.yaml (validate fills it in)
 LS_FROM = "0.45"
 MC_PHIS = [p for p in PHIS if float(p) <= LS_ABOVE]
 LS_PHIS = [p for p in PHIS if float(p) > LS_ABOVE]
@@ -385,13 +385,15 @@ def balance_options(wc):
     grid row with mu > 0): one feasibility test at the run's own mu on the file's contact list,
     balanced to force_balance.dem_balance_tol (a --find-mu there costs ~10 tests: an hour and
     more at N = 2000, and the check needs only the one)."""
-    b = BALANCE or {}
+    if BALANCE is None:
+        raise ValueError("%s: the config has no force_balance section (config/schema.yaml)" % wc.path)
+    b = BALANCE  # its keys' defaults: config/schema.yaml (validate fills them in)
     mu = re.search(r"(?:^|/)mu~([^/]+)/", wc.path)
     if wc.kind == "shear" and mu and mu.group(1) != "0":
         return "--mu %s --facets %d --contacts-from file --balance-tol %g" % (
-            mu.group(1), b.get("facets", 16), b.get("dem_balance_tol", 0))
+            mu.group(1), b["facets"], b["dem_balance_tol"])
     return "--find-mu --facets %d --mu-rtol %g --mu-ceiling %g --contacts-from geometric --tol %g" % (
-        b.get("facets", 16), b.get("mu_rtol", 1e-2), b.get("mu_ceiling", 1e3), TOL)
+        b["facets"], b["mu_rtol"], b["mu_ceiling"], TOL)
 
 def balance_n(wc):
     """N of a force_balance job (its path starts with n~N)."""

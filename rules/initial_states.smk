@@ -10,7 +10,7 @@ rule jammed:  # LS jamming of the 0.45 fluid (Methods: packings at phi_j)
     output: "results/jammed/N{n}/seed{seed}.h5md"
     log: "logs/jammed/N{n}/seed{seed}.log"
     benchmark: "benchmarks/jammed/N{n}/seed{seed}.tsv"
-    params: rate=config["initial_states"].get("ls_rate", 0.01)
+    params: rate=config["initial_states"]["ls_rate"]  # default: config/schema.yaml
     resources:
         runtime=lambda wc: max(10, int(int(wc.n) / 2000 * 10)),
         mem_mb=lambda wc: 200 + int(wc.n) // 10,

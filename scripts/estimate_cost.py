@@ -44,6 +44,15 @@ import yaml
 
 AQS_EXP = 1.1
 
+SCHEMA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config", "schema.yaml")
+
+
+def schema_default(section, key):
+    """The default of config section.key, from config/schema.yaml: the one place defaults are
+    written (Snakemake fills them in when it validates; this script reads configs unvalidated)."""
+    with open(SCHEMA) as f:
+        return yaml.safe_load(f)["properties"][section]["properties"][key]["default"]
+
 
 def read_benchmarks(root):
     """{rule: [(n, path-derived keys, seconds)]} from benchmarks/<rule>/...tsv. Two path styles:
@@ -138,7 +147,8 @@ def estimate(bench_all, measured, target, n0=None):
     r = n1 / n0
     raq = r ** AQS_EXP
     seeds = ti["seeds"]
-    ls_above = float(ti.get("ls_above", 0.60))
+    ls_above = float(ti.get("ls_above", schema_default("initial_states", "ls_above")))
+    ls_above_measured = float(mi.get("ls_above", schema_default("initial_states", "ls_above")))
     mc = [p for p in ti["phi"] if float(p) <= ls_above]
     ls = [p for p in ti["phi"] if float(p) > ls_above]
     rows = []
@@ -146,7 +156,7 @@ def estimate(bench_all, measured, target, n0=None):
     def add(rule, jobs, seconds, how, n_for=None):
         rows.append((rule, jobs, seconds / 3600.0, how, n_for or n1))
 
-    fl = [e for e in bench.get("fluid", []) if float(e[1]["phi"]) <= float(mi.get("ls_above", 0.60))]
+    fl = [e for e in bench.get("fluid", []) if float(e[1]["phi"]) <= ls_above_measured]
     if fl and mc:
         t = per_phi(fl)
         sw = (ti["equil_sweeps"] + ti["sweeps"]) / (mi["equil_sweeps"] + mi["sweeps"])
@@ -154,7 +164,7 @@ def estimate(bench_all, measured, target, n0=None):
     if ls:
         tj = mean([s for _, _, s in bench.get("jammed", [])]) if bench.get("jammed") else 1.0
         add("jammed", seeds, tj * r * seeds, "t x N")
-        flls = [e[2] for e in bench.get("fluid", []) if float(e[1]["phi"]) > float(mi.get("ls_above", 0.60))]
+        flls = [e[2] for e in bench.get("fluid", []) if float(e[1]["phi"]) > ls_above_measured]
         add("fluid (LS route)", len(ls) * seeds, (mean(flls) if flls else 0.1) * r * len(ls) * seeds, "t x N")
 
     ms, ts = measured["shear"], target["shear"]
