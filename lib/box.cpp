@@ -63,6 +63,13 @@ Vec3 Box::perpendicular_widths() const {
   return {v / b.cross(c).norm(), v / c.cross(a).norm(), v / a.cross(b).norm()};
 }
 
+Vec3 Box::wrap_if_outside(const Vec3& r) const {
+  const Vec3 s = h_inv_ * r;
+  for (int k = 0; k < 3; ++k)
+    if (!(s[k] >= 0 && s[k] < 1)) return wrap(r);
+  return r;
+}
+
 Vec3 Box::wrap(const Vec3& r) const {
   Vec3 s = h_inv_ * r;
   for (int k = 0; k < 3; ++k) {

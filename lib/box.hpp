@@ -58,6 +58,10 @@ class Box {
 
   // Position mapped into the primary cell, fractional coordinates in [0, 1).
   Vec3 wrap(const Vec3& r) const;
+  // r itself when it is already inside the primary cell, else wrap(r): wrapping is not
+  // bit-idempotent (H (H^-1 r) != r in the last bits), so a position read from a file that is
+  // inside stays exactly as written (the LAMMPS and GSD readers).
+  Vec3 wrap_if_outside(const Vec3& r) const;
   // Shortest periodic image of a displacement. Valid at any tilt: it works in the
   // reduced lattice basis and checks the 27 images around the rounded one.
   Vec3 minimum_image(const Vec3& d) const;

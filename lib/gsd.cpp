@@ -414,14 +414,6 @@ class GsdReader {
   uint64_t frames_ = 0;
 };
 
-// r itself when it is inside the cell (wrapping is not bit-idempotent), else r wrapped.
-Vec3 inside(const Box& box, const Vec3& r) {
-  const Vec3 s = box.fractional(r);
-  for (int k = 0; k < 3; ++k)
-    if (!(s[k] >= 0 && s[k] < 1)) return box.wrap(r);
-  return r;
-}
-
 // a agrees with b to float32 rounding (2^-24 relative, with room for a tilt factor times a
 // length) on the scale `scale`.
 bool agrees(double a, double b, double scale) { return std::abs(a - b) <= 1e-6 * scale; }
@@ -512,7 +504,7 @@ ParticleData gsd_parse(const std::vector<unsigned char>& bytes, const std::strin
       const Vec3 r(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
       if (!r.allFinite()) g.fail(frame + ": particle " + std::to_string(i) + " has a NaN or infinite position");
       largest = std::max(largest, r.cwiseAbs().maxCoeff());
-      f.position[i] = inside(cell, r + half);
+      f.position[i] = cell.wrap_if_outside(r + half);
     }
     f.box = cell;
 
@@ -528,7 +520,7 @@ ParticleData gsd_parse(const std::vector<unsigned char>& bytes, const std::strin
             f.box.yz() == 0) {
           // The tilt from the exact strain and the float32 lz: the same lattice to float32 rounding.
           f.box = sheared, kept = true;
-          for (Vec3& r : f.position) r = inside(f.box, r);
+          for (Vec3& r : f.position) r = f.box.wrap_if_outside(r);
         }
       }
       if (!kept && !noted_strain) {

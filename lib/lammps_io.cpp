@@ -113,18 +113,9 @@ double strain_in_title(const std::string& title) {
   return std::strtod(title.c_str() + k + 15, nullptr);
 }
 
-// r itself when it is inside the cell (wrapping is not bit-idempotent: H (H^-1 r) != r in the
-// last bits), else r wrapped into the cell.
-Vec3 inside(const Box& box, const Vec3& r) {
-  const Vec3 s = box.fractional(r);
-  for (int k = 0; k < 3; ++k)
-    if (!(s[k] >= 0 && s[k] < 1)) return box.wrap(r);
-  return r;
-}
-
 // Position in our box (origin 0) from a LAMMPS position, wrapped into the cell.
 Vec3 to_ours(const Box& box, const LammpsBox& lb, const Vec3& r) {
-  return inside(box, Vec3(r[0] - lb.lo[0], r[1] - lb.lo[1], r[2] - lb.lo[2]));
+  return box.wrap_if_outside(Vec3(r[0] - lb.lo[0], r[1] - lb.lo[1], r[2] - lb.lo[2]));
 }
 
 // Positions written with too few digits cannot resolve contacts: the paper's tolerance is
@@ -446,7 +437,7 @@ std::string lammps_data_text(const ParticleData& data) {
   out += "\nAtoms # sphere\n\n";
   for (size_t i = 0; i < n; ++i) {
     const double d = data.diameter[i];
-    const Vec3 x = inside(b, f.position[i]);
+    const Vec3 x = b.wrap_if_outside(f.position[i]);
     out += std::to_string(i + 1) + " 1 " + num(d) + " " + num(6 / (M_PI * d * d * d)) + " " + num(x[0]) + " " +
            num(x[1]) + " " + num(x[2]) + "\n";
   }
