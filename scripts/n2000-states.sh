@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Fig. 4's N = 2000 steady states (issue 26), one state at a time, each copied into the
+# repository as soon as it exists, so that a session that ends (or a machine that changes) keeps
+# every state that finished. Run it in a run directory (a clone of this repository: Snakemake's
+# results/ there), give it the repository that keeps the states:
+#   scripts/n2000-states.sh DEST [PHI...]
+#     DEST   e.g. /path/to/shearjam/validation/n2000/states
+#     PHI    densities in the order to run them (default: config/fig4-n2000.yaml's shear.phi)
+# SEEDS (default "1 2 3") are run seed-major: every density's seed 1 before any seed 2, so a
+# partial run covers every density. Each state is the 5e-5 run to strain 2 and its continuation
+# at 1e-5 for 0.2, the DEM's input (config/fig4-n2000.yaml; the same files as
+# config/reference.yaml's seeds). Copied: both files, as
+#   DEST/phi~PHI/seed~S/dgamma~5e-5.h5md and DEST/phi~PHI/seed~S/dgamma~1e-5.h5md
+# with the job's wall time appended to DEST/cost.tsv. A state already in DEST is not rerun.
+set -euo pipefail
+dest=${1:?usage: scripts/n2000-states.sh DEST [PHI...]}
+shift
+config=config/fig4-n2000.yaml
+if [[ $# -eq 0 ]]; then
+  read -r -a phis < <(/usr/bin/python3 -c 'import yaml,sys; print(" ".join(yaml.safe_load(open(sys.argv[1]))["shear"]["phi"]))' "$config")
+else
+  phis=("$@")
+fi
+mkdir -p "$dest"
+[[ -f "$dest/cost.tsv" ]] || printf 'phi\tseed\tseconds\tcommit\n' > "$dest/cost.tsv"
+for seed in ${SEEDS:-1 2 3}; do
+  for phi in "${phis[@]}"; do
+    out="$dest/phi~$phi/seed~$seed"
+    [[ -f "$out/dgamma~1e-5.h5md" ]] && continue
+    state="results/shear/n~2000/phi~$phi/dgamma~%s/mu~0/damping~0/seed~$seed.h5md"
+    start=$(date +%s)
+    # shellcheck disable=SC2059
+    if /usr/bin/snakemake -c1 --configfile "$config" --rerun-triggers mtime --rerun-incomplete \
+        -- "$(printf "$state" 1e-5)" > "logs/n2000-states-phi$phi-seed$seed.log" 2>&1; then
+      mkdir -p "$out"
+      for dg in 5e-5 1e-5; do
+        cp "$(printf "$state" "$dg")" "$out/.dgamma~$dg.h5md.tmp"
+        mv "$out/.dgamma~$dg.h5md.tmp" "$out/dgamma~$dg.h5md"
+      done
+      printf '%s\t%s\t%s\t%s\n' "$phi" "$seed" "$(( $(date +%s) - start ))" "$(git rev-parse --short=12 HEAD)" >> "$dest/cost.tsv"
+      echo "n2000-states: phi $phi seed $seed done in $(( $(date +%s) - start )) s" >&2
+    else
+      echo "n2000-states: phi $phi seed $seed failed (logs/n2000-states-phi$phi-seed$seed.log)" >&2
+    fi
+  done
+done
