@@ -2,23 +2,18 @@
 //
 // The input format is recognised by its first bytes (the HDF5 signature, GSD's magic number,
 // a particle count line for extended XYZ, "ITEM:" for a LAMMPS dump, an "N atoms" header line
-// for a LAMMPS data file), never by its name, so pipes work. Output goes through a
-// temporary file beside the target that is renamed on success: a failed run leaves no
-// partial file.
+// for a LAMMPS data file), never by its name, so pipes work. Output goes through file_io's
+// atomic writes (a temporary file beside the target, renamed on success): a failed run leaves
+// no partial file.
 #pragma once
 #include <string>
 #include <vector>
 
+#include "file_format.hpp"
+#include "file_io.hpp"
 #include "particles.hpp"
 
 namespace sj {
-
-enum class Format { h5md, extxyz, lammps_data, gsd };
-
-// All bytes of a file or of stdin ("-"). Throws NoInputError / DataError (empty).
-std::vector<unsigned char> read_all(const std::string& path);
-// Name used in messages: the path, or "<stdin>" / "<stdout>".
-std::string display_name(const std::string& path, bool output = false);
 
 ParticleData read_particles(const std::string& path);
 
@@ -32,28 +27,15 @@ std::string incomplete_state(const ParticleData& data);
 // positions in float32, so only sj-convert, asked for it, writes it; other tools refuse a .gsd
 // name instead of writing HDF5 into it.
 Format output_format(const std::string& path, const std::string& requested, bool allow_gsd = false);
+// `format` must be a particle format (is_particle_format; InternalError otherwise).
 void write_particles(const std::string& path, const ParticleData& data, Format format);
-
-// Atomic write (temporary name + rename), or stdout for "-"; checks every write and
-// the final close. `binary` names a binary format ("HDF5", "GSD"; "" for text): such output is
-// refused on a terminal.
-void write_output(const std::string& path, const void* bytes, size_t size, const std::string& binary);
 
 // The observables `columns` as CSV rows (step, time_name, columns...; the steps and times of the
 // first column), under a "# comment" line: the --series output of the time-stepping tools.
 std::string observables_csv(const ParticleData& data, const std::vector<std::string>& columns,
                             const std::string& time_name, const std::string& comment);
 
-// Several outputs of one run committed together (a particle file and its side tables):
-// every file is written under a temporary name beside its target, then stdout parts are
-// written, then the files are renamed into place. A failure before the renames leaves every
-// target as it was (an existing file is neither replaced nor removed).
-struct OutputPart {
-  std::string path;  // "-" for stdout
-  std::string bytes;
-  std::string binary;  // the binary format ("HDF5", "GSD"), refused on a terminal; "" for text
-};
-void write_outputs(const std::vector<OutputPart>& parts);
+// The particle file as one part of a write_outputs commit.
 OutputPart particles_part(const std::string& path, const ParticleData& data, Format format);
 
 // A particle file and a side text file (a CSV series) as one unit (write_outputs): the text

@@ -41,8 +41,8 @@ int main(int argc, char** argv) {
     const double tol = contact_tolerance(cli);
     const RattlerRule rule = parse_rattler_rule(cli.str("rattlers"));
     const double q6_cutoff = cli.has("q6-cutoff") ? positive_real(cli, "q6-cutoff") : 0;
-    const OutputFormat format = choose_output_format(cli.str("format"), cli.str("output"),
-                                                     {OutputFormat::csv, OutputFormat::json_doc}, OutputFormat::csv);
+    const Format format =
+        choose_output_format(cli.str("format"), cli.str("output"), {Format::csv, Format::json_doc}, Format::csv);
     const bool all_frames = use_all_frames(cli);
     const std::vector<std::string> inputs = input_files(cli);
 

@@ -339,9 +339,8 @@ int main(int argc, char** argv) {
     if (cli.has("tol") && !(tol >= 0 && std::isfinite(tol))) throw UsageError("--tol must be finite and non-negative");
     const bool all_frames = use_all_frames(cli);
     const std::string out_path = cli.str("output");
-    const OutputFormat format = choose_output_format(
-        cli.str("format"), out_path, {OutputFormat::csv, OutputFormat::json_doc, OutputFormat::h5md, OutputFormat::xyz},
-        OutputFormat::csv);
+    const Format format = choose_output_format(
+        cli.str("format"), out_path, {Format::csv, Format::json_doc, Format::h5md, Format::extxyz}, Format::csv);
     if (is_particle_format(format) && all_frames)
       throw UsageError("--frames all: a particle output holds one frame's forces; use csv or json (or --frames last)");
 
@@ -441,7 +440,7 @@ int main(int argc, char** argv) {
       ParticleData out = with_forces(in, results.back());
       out.source = out_path;
       run.stamp(out, &in, json{{"work", work_json}, {"error", error_json}, {"frame", frames.back()}});
-      write_particles(out_path, out, format == OutputFormat::xyz ? Format::extxyz : Format::h5md);
+      write_particles(out_path, out, format);
     } else {
       write_table(out_path, format, table,
                   json{{"file", where}, {"facets", q.facets}, {"cone", cone}, {"frames", frames}});

@@ -50,9 +50,8 @@ int main(int argc, char** argv) {
       .example("gen-hs -n 500 --phi 0.5 | freevol - -o with-free-volumes.h5md");
   return run_tool(cli, argc, argv, [&](Run& run) {
     const std::string out_path = cli.str("output"), overlaps = cli.str("overlaps");
-    const OutputFormat format = choose_output_format(
-        cli.str("format"), out_path, {OutputFormat::csv, OutputFormat::json_doc, OutputFormat::h5md, OutputFormat::xyz},
-        OutputFormat::csv);
+    const Format format = choose_output_format(
+        cli.str("format"), out_path, {Format::csv, Format::json_doc, Format::h5md, Format::extxyz}, Format::csv);
     FreeVolumeSurveySettings s;
     s.all_frames = use_all_frames(cli);
     if (overlaps != "shrink" && overlaps != "refuse") throw UsageError("--overlaps must be shrink or refuse");
@@ -91,11 +90,10 @@ int main(int argc, char** argv) {
     if (particle_out) {
       run.stamp(out_data, &out_data,
                 json{{"work", work}, {"error", error}, {"diameter_scale", survey.diameter_scale_min()}});
-      const Format pf = format == OutputFormat::xyz ? Format::extxyz : Format::h5md;
       if (cli.has("table"))
-        write_particles_with_text(out_path, out_data, pf, cli.str("table"), table.csv());
+        write_particles_with_text(out_path, out_data, format, cli.str("table"), table.csv());
       else
-        write_particles(out_path, out_data, pf);
+        write_particles(out_path, out_data, format);
     } else {
       write_table(out_path, format, table, survey.document());
     }

@@ -76,8 +76,8 @@ int main(int argc, char** argv) {
       .example("gofr --log-bins --find-tol sheared-*.h5md -o gofr.csv")
       .example("gen-hs -n 500 --phi 0.45 | gofr --r-max 2.5");
   return run_tool(cli, argc, argv, [&](Run& run) {
-    const OutputFormat format = choose_output_format(cli.str("format"), cli.str("output"),
-                                                     {OutputFormat::csv, OutputFormat::json_doc}, OutputFormat::csv);
+    const Format format =
+        choose_output_format(cli.str("format"), cli.str("output"), {Format::csv, Format::json_doc}, Format::csv);
     const bool all_frames = use_all_frames(cli);
     if (cli.has("find-tol") && !cli.has("log-bins")) throw UsageError("--find-tol needs --log-bins");
     RdfRequest req;

@@ -37,8 +37,8 @@ int main(int argc, char** argv) {
     const double tol = contact_tolerance(cli);
     const SelectionRule rule = parse_selection_rule(cli.str("rule"));
     const WrapRequirement wrap = parse_wrap_requirement(cli.str("wrap"));
-    const OutputFormat format = choose_output_format(cli.str("format"), cli.str("output"),
-                                                     {OutputFormat::csv, OutputFormat::json_doc}, OutputFormat::csv);
+    const Format format =
+        choose_output_format(cli.str("format"), cli.str("output"), {Format::csv, Format::json_doc}, Format::csv);
     const bool all_frames = use_all_frames(cli);
     const std::vector<std::string> inputs = input_files(cli);
 
