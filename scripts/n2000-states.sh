@@ -9,13 +9,16 @@
 # SEEDS (default "1 2 3") are run seed-major: every density's seed 1 before any seed 2, so a
 # partial run covers every density. Each state is the 5e-5 run to strain 2 and its continuation
 # at 1e-5 for 0.2, the DEM's input (config/fig4-n2000.yaml; the same files as
-# config/reference.yaml's seeds). Copied: both files, as
+# config/reference.yaml's seeds). Kept: every snapshot of both runs (11 and 6 frames, contacts,
+# provenance) without their per-step series (sj-convert --no-series: 0.9 MB a state instead of
+# 20 MB), as
 #   DEST/phi~PHI/seed~S/dgamma~5e-5.h5md and DEST/phi~PHI/seed~S/dgamma~1e-5.h5md
 # with the job's wall time appended to DEST/cost.tsv. A state already in DEST is not rerun.
 set -euo pipefail
 dest=${1:?usage: scripts/n2000-states.sh DEST [PHI...]}
 shift
 config=config/fig4-n2000.yaml
+export PATH="$PWD/bin:$PATH"   # the run directory's tools (sj-convert below; Snakemake adds them too)
 if [[ $# -eq 0 ]]; then
   read -r -a phis < <(/usr/bin/python3 -c 'import yaml,sys; print(" ".join(yaml.safe_load(open(sys.argv[1]))["shear"]["phi"]))' "$config")
 else
@@ -34,8 +37,8 @@ for seed in ${SEEDS:-1 2 3}; do
         -- "$(printf "$state" 1e-5)" > "logs/n2000-states-phi$phi-seed$seed.log" 2>&1; then
       mkdir -p "$out"
       for dg in 5e-5 1e-5; do
-        cp "$(printf "$state" "$dg")" "$out/.dgamma~$dg.h5md.tmp"
-        mv "$out/.dgamma~$dg.h5md.tmp" "$out/dgamma~$dg.h5md"
+        # shellcheck disable=SC2059
+        sj-convert --no-series "$(printf "$state" "$dg")" -o "$out/dgamma~$dg.h5md" 2>/dev/null
       done
       printf '%s\t%s\t%s\t%s\n' "$phi" "$seed" "$(( $(date +%s) - start ))" "$(git rev-parse --short=12 HEAD)" >> "$dest/cost.tsv"
       echo "n2000-states: phi $phi seed $seed done in $(( $(date +%s) - start )) s" >&2

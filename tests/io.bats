@@ -217,3 +217,38 @@ assert all(a[k] == b[k] for k in ('n', 'phi', 'box', 'shear_strain')), (a, b)" "
   # The same pair distances as the cube (it was refused as 0.398 wide).
   diff <(gofr --format csv tilt.xyz 2>/dev/null | grep -v '^#') <(gofr --format csv cube.xyz 2>/dev/null | grep -v '^#')
 }
+
+@test "sj-convert --frame -1 --no-series: the last state alone, bit for bit, that a DEM run starts from as from the original" {
+  $PY "$REPO/scripts/random_centres.py" 40 0.66 1 rc.xyz
+  aqs-shear --strain 0.006 --dgamma 1e-3 --snapshot-every 0.002 --contacts 1e-5 rc.xyz -o aqs.h5md 2>/dev/null
+  run -0 --separate-stderr sj-convert --frame -1 --no-series aqs.h5md -o last.h5md
+  [[ $(summary_field "d['work']['series_left_out']") -gt 3 ]]
+  run -0 $PY - <<'PY'
+import h5py, numpy as np
+a, b = h5py.File("aqs.h5md"), h5py.File("last.h5md")
+ga, gb = a["particles/trajectory"], b["particles/trajectory"]
+assert gb["position/value"].shape[0] == 1 and ga["position/value"].shape[0] == 3
+assert np.array_equal(ga["position/value"][-1], gb["position/value"][0])
+assert np.array_equal(ga["box/edges/value"][-1], gb["box/edges/value"][0])
+assert np.array_equal(ga["diameter"][()], gb["diameter"][()])
+# The per-step series are gone; /observables keeps only the strain of the frame (the rest of
+# /observables is derived from the series at the frames' steps).
+assert len(a["series"]) > 3 and len(b.get("series", {})) == 0, list(b.get("series", {}))
+assert list(b["observables"]) == ["shear_strain"], list(b["observables"])
+assert "connectivity" in b
+print("ok")
+PY
+  assert_output "ok"
+  # The provenance keeps the run that made the state, and adds the conversion.
+  run -0 --separate-stderr sj-convert --info last.h5md
+  run -0 $PY -c "import json,sys; p=json.loads(sys.argv[1])['provenance']; print(','.join(r['tool'] for r in p))" "$output"
+  [[ "$output" == *aqs-shear*sj-convert* ]]
+  dem-friction --mu 0.5 --time 1 --record-every 0.1 --reproducible aqs.h5md -o d1.h5md 2>/dev/null
+  dem-friction --mu 0.5 --time 1 --record-every 0.1 --reproducible last.h5md -o d2.h5md 2>/dev/null
+  run -0 $PY -c "
+import h5py, numpy as np
+x = [h5py.File(f)['particles/trajectory/position/value'][-1] for f in ('d1.h5md', 'd2.h5md')]
+assert np.array_equal(x[0], x[1]); print('same')"
+  assert_output "same"
+  run -2 sj-convert --no-series --info aqs.h5md
+}

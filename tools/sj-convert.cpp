@@ -30,12 +30,16 @@ int main(int argc, char** argv) {
               "output format: h5md, xyz (extended XYZ), lammps-data (atom_style sphere), gsd (HOOMD-blue; "
               "float32 positions), or auto (by extension: .xyz, .data/.lmp, .gsd, else h5md; xyz on stdout)")
       .option("frame", "K", "all", "write only frame K (0-based; negative counts from the end)")
+      .flag("no-series",
+            "leave out the observables' time series (the frames, contacts and provenance alone: a state to "
+            "archive or to start from; an AQS run's per-step series is most of its file)")
       .flag("info", "print a JSON description of the file on stdout instead of converting")
       .example("gen-hs -n 500 --phi 0.45 | sj-convert > fluid.xyz")
       .example("sj-convert fluid.xyz -o fluid.h5md")
       .example("sj-convert --info sheared.h5md")
       .example("sj-convert steady.h5md --format lammps-data -o steady.data   # then read_data in LAMMPS")
       .example("sj-convert dump.lammpstrj -o from-lammps.h5md")
+      .example("sj-convert --frame -1 --no-series sheared.h5md -o final.h5md   # the last state alone")
       .example("sj-convert sheared.h5md -o sheared.gsd   # HOOMD-blue, OVITO, freud (float32 positions)");
   return run_tool(cli, argc, argv, [&](Run& run) {
     ParticleData data = read_particles(cli.input());
@@ -55,6 +59,11 @@ int main(int argc, char** argv) {
     }
     const Box& box = data.last().box;
     json work{{"n", data.size()}, {"frames", data.frames.size()}, {"phi", packing_fraction(data.diameter, box)}};
+    if (cli.has("no-series")) {
+      if (cli.has("info")) throw UsageError("--no-series converts a file; --info describes it: give one of them");
+      work["series_left_out"] = data.observables.size();
+      data.observables.clear();
+    }
     if (cli.has("info")) {
       json info = work;
       info["source"] = data.source;
