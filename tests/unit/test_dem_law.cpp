@@ -5,8 +5,17 @@
 // advanced or only re-evaluated, capped or LAMMPS sliding).
 #include <gtest/gtest.h>
 
+#include <climits>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
+#include <map>
 #include <random>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "dem_contact_law.hpp"
 
@@ -132,4 +141,180 @@ TEST(DemLaw, ASlidingContactIsAtTheCoulombLimitAndItsSpringCapped) {
     }
   }
   EXPECT_GT(slid, 0u);
+}
+
+// A golden file of the law, as LAMMPS's force-style tests keep one per pair style
+// (unittest/force-styles/tests/*.yaml): twelve contacts chosen for what they exercise, their
+// inputs and every output row (forces, torques, springs, energies, the sliding flag) of the
+// six full-law variants the models run, stored as hexadecimal floats (exact). The inputs are
+// read from the file, so the check does not depend on the random numbers of a standard
+// library. A change of the law's arithmetic shows as the rows that moved and by how many ulps;
+// a change meant to move them rewrites the file:
+//   SJ_WRITE_GOLDEN=1 bin/unit-tests --gtest_filter='DemLaw.Golden*'
+namespace {
+
+const char* const kGoldenPath = "tests/data/dem_law_golden.txt";
+constexpr size_t kGoldenContacts = 12;
+
+// The contacts: 0-5 ordinary (overlap up to 1e-3, velocities ~1e-4, a spring of ~1e-5 in the
+// tangent plane of a normal turned by ~1e-4), 6 turned by a large angle (0.2), 7 a spring far
+// beyond mu F_n / kt (slides), 8 head-on (the spring along the normal: dropped), 9 no spring
+// and a tangential velocity whose dashpot alone exceeds mu F_n (LAMMPS: slides without force),
+// 10 separating fast (the normal dashpot pulls: clipped to 0), 11 unequal radii.
+BlockIn golden_contacts() {
+  BlockIn in = random_block(11, kGoldenContacts);
+  for (size_t b : {7u}) {
+    in.sx[b] *= 500, in.sy[b] *= 500, in.sz[b] *= 500;
+  }
+  auto normal = [&](size_t b, double& nx, double& ny, double& nz) {
+    const double r = std::sqrt(in.dx[b] * in.dx[b] + in.dy[b] * in.dy[b] + in.dz[b] * in.dz[b]);
+    nx = in.dx[b] / r, ny = in.dy[b] / r, nz = in.dz[b] / r;
+  };
+  double nx, ny, nz;
+  normal(6, nx, ny, nz);
+  {  // spring of 6 in the plane of a normal turned by 0.2
+    const double mx = nx + 0.2, my = ny - 0.1, mz = nz;
+    double sx = 1e-5, sy = 2e-5, sz = -1e-5;
+    const double mm = mx * mx + my * my + mz * mz, sm = (sx * mx + sy * my + sz * mz) / mm;
+    in.sx[6] = sx - sm * mx, in.sy[6] = sy - sm * my, in.sz[6] = sz - sm * mz;
+  }
+  normal(8, nx, ny, nz);
+  in.sx[8] = 1e-22 * nx, in.sy[8] = 1e-22 * ny, in.sz[8] = 1e-22 * nz;
+  normal(9, nx, ny, nz);
+  in.sx[9] = in.sy[9] = in.sz[9] = 0;
+  {  // a tangential velocity of 0.1: ct |v_t| = 2e-3 > mu F_n ~ 5e-4
+    double tx = -ny, ty = nx, tz = 0;
+    const double t = std::sqrt(tx * tx + ty * ty);
+    in.vx[9] = 0.1 * tx / t, in.vy[9] = 0.1 * ty / t, in.vz[9] = tz;
+    in.ux[9] = in.vx[9], in.uy[9] = in.vy[9], in.uz[9] = 0;
+  }
+  normal(10, nx, ny, nz);
+  in.vx[10] = -0.1 * nx, in.vy[10] = -0.1 * ny, in.vz[10] = -0.1 * nz;
+  in.ri[11] = 0.6, in.rj[11] = 0.4;
+  return in;
+}
+
+struct GoldenVariant {
+  const char* name;
+  void (*law)(const Law&, const BlockIn&, size_t, BlockOut&);
+};
+const GoldenVariant kGoldenVariants[] = {
+    {"normal-only", contact_law<false, false, false, false, false>},
+    {"tangential-dashpot", contact_law<true, false, false, false, false>},
+    {"history-capped-reevaluated", contact_law<true, true, false, false, false>},
+    {"history-lammps-reevaluated", contact_law<true, true, false, true, false>},
+    {"history-capped-advanced", contact_law<true, true, true, false, false>},
+    {"history-lammps-advanced", contact_law<true, true, true, true, false>},
+};
+
+std::string hex(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%a", x);
+  return buf;
+}
+
+// ulps between two doubles of the same sign (a large number otherwise).
+long long ulps(double a, double b) {
+  long long ia, ib;
+  std::memcpy(&ia, &a, 8), std::memcpy(&ib, &b, 8);
+  if ((ia < 0) != (ib < 0)) return a == b ? 0 : LLONG_MAX;
+  return ia > ib ? ia - ib : ib - ia;
+}
+
+}  // namespace
+
+TEST(DemLaw, GoldenFileOfForcesTorquesAndSprings) {
+  if (std::getenv("SJ_WRITE_GOLDEN")) {
+    const BlockIn in = golden_contacts();
+    std::ofstream f(kGoldenPath);
+    f << "# The DEM contact law on 12 contacts (tests/unit/test_dem_law.cpp, DemLaw.Golden*): the law's\n"
+         "# constants, the inputs (one BlockIn row a line) and every output row of six variants,\n"
+         "# hexadecimal floats. Rewritten only by SJ_WRITE_GOLDEN=1, when the law is meant to change.\n";
+    f << "law " << hex(kLaw.kn) << " " << hex(kLaw.kt) << " " << hex(kLaw.mu) << " " << hex(kLaw.h) << " "
+      << hex(kLaw.cn) << " " << hex(kLaw.ct) << " " << kLaw.clip << "\n";
+    for (size_t r = 0; r < std::size(kInRows); ++r) {
+      f << "in " << r;
+      for (size_t b = 0; b < kGoldenContacts; ++b) f << " " << hex((in.*kInRows[r])[b]);
+      f << "\n";
+    }
+    for (const GoldenVariant& v : kGoldenVariants) {
+      BlockOut out{};
+      v.law(kLaw, in, kGoldenContacts, out);
+      for (size_t r = 0; r < std::size(kOutRows); ++r) {
+        f << "out " << v.name << " " << r;
+        for (size_t b = 0; b < kGoldenContacts; ++b) f << " " << hex((out.*kOutRows[r])[b]);
+        f << "\n";
+      }
+    }
+    ASSERT_TRUE(f.good()) << kGoldenPath;
+    GTEST_SKIP() << "wrote " << kGoldenPath;
+  }
+  std::ifstream f(kGoldenPath);
+  ASSERT_TRUE(f.good()) << "cannot read " << kGoldenPath << " (run the unit tests from the repository root)";
+  Law law{};
+  BlockIn in{};
+  std::map<std::string, std::vector<std::vector<double>>> expected;
+  std::string line;
+  size_t in_rows = 0;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    std::string kind, word;
+    s >> kind;
+    auto read = [&](size_t count) {
+      std::vector<double> v;
+      for (size_t k = 0; k < count && s >> word; ++k) v.push_back(std::strtod(word.c_str(), nullptr));
+      return v;
+    };
+    if (kind == "law") {
+      const std::vector<double> c = read(6);
+      int clip = 0;
+      s >> clip;
+      ASSERT_EQ(c.size(), 6u);
+      law = Law{c[0], c[1], c[2], c[3], c[4], c[5], clip != 0};
+    } else if (kind == "in") {
+      size_t r = 0;
+      s >> r;
+      const std::vector<double> v = read(kGoldenContacts);
+      ASSERT_LT(r, std::size(kInRows));
+      ASSERT_EQ(v.size(), kGoldenContacts) << line;
+      for (size_t b = 0; b < kGoldenContacts; ++b) (in.*kInRows[r])[b] = v[b];
+      ++in_rows;
+    } else if (kind == "out") {
+      std::string name;
+      size_t r = 0;
+      s >> name >> r;
+      auto& rows = expected[name];
+      rows.resize(std::size(kOutRows));
+      ASSERT_LT(r, rows.size());
+      rows[r] = read(kGoldenContacts);
+      ASSERT_EQ(rows[r].size(), kGoldenContacts) << line;
+    }
+  }
+  ASSERT_EQ(in_rows, std::size(kInRows));
+  // The file has the cases it promises: one contact slides (capped), the head-on spring is
+  // dropped, the separating contact is clipped.
+  size_t checked = 0;
+  for (const GoldenVariant& v : kGoldenVariants) {
+    ASSERT_TRUE(expected.count(v.name)) << v.name << " missing from " << kGoldenPath;
+    BlockOut out{};
+    v.law(law, in, kGoldenContacts, out);
+    for (size_t r = 0; r < std::size(kOutRows); ++r)
+      for (size_t b = 0; b < kGoldenContacts; ++b) {
+        const double got = (out.*kOutRows[r])[b], want = expected[v.name][r][b];
+        EXPECT_TRUE(same_bits(got, want)) << v.name << ", output row " << r << ", contact " << b << ": " << hex(got)
+                                          << " against " << hex(want) << " (" << ulps(got, want) << " ulps)";
+        ++checked;
+      }
+  }
+  EXPECT_EQ(checked, std::size(kGoldenVariants) * std::size(kOutRows) * kGoldenContacts);
+  const auto& capped = expected["history-capped-advanced"];
+  const size_t sliding_row = std::size(kOutRows) - 1, fn_row = std::size(kOutRows) - 5;
+  EXPECT_EQ(capped[sliding_row][7], 1.0) << "contact 7 should slide";
+  EXPECT_EQ(capped[sliding_row][0], 0.0) << "contact 0 should stick";
+  EXPECT_EQ(capped[fn_row][10], 0.0) << "contact 10 should be clipped";
+  const auto& lammps = expected["history-lammps-reevaluated"];  // (advanced, the step gives it a spring)
+  EXPECT_EQ(lammps[sliding_row][9], 1.0) << "contact 9 should slide on its dashpot";
+  for (size_t r = fn_row + 1; r <= fn_row + 3; ++r) EXPECT_EQ(lammps[r][9], 0.0) << "contact 9: no tangential force";
+  EXPECT_GT(capped[fn_row - 1][8], 0.0) << "contact 8: the head-on spring's energy is booked as lost";
 }
