@@ -65,12 +65,81 @@ constexpr double (BlockOut::*kOutRows[])[kBlock] = {
     &BlockOut::sx,  &BlockOut::sy,  &BlockOut::sz,  &BlockOut::u_normal, &BlockOut::u_tangential, &BlockOut::loss,
     &BlockOut::fn,  &BlockOut::ftx, &BlockOut::fty, &BlockOut::ftz,      &BlockOut::sliding};
 
-// The spring kept at its length when rotated into the new tangent plane: after removing the
-// normal part sn n from s (|s|^2 = s2), the length is restored by 1/sqrt(1 - c), c = sn^2/s2.
-// c is the squared angle the normal turned in one step (~1e-10 in a packing): the series to
-// c^3 is exact to round-off below 1e-4 and saves a square root.
+// The law's parts, one physical step each, as LAMMPS splits its granular models into normal
+// and tangential sub-models (GRANULAR/gran_sub_mod_*.cpp): each decides one scalar of a contact
+// (a force, a factor, whether it slides), and the block loop below applies it to the contact's
+// vectors. They take and return only doubles and structs of at most 16 bytes: a larger struct
+// is passed through memory, and a local of the omp simd loop whose address is taken becomes a
+// per-lane array (OpenMP lowering runs before inlining), which stops the loop from being
+// vectorised. Inlined (SJ_LANE), they cost what one body cost, and their arithmetic is the
+// law's, term for term (tests/data/dem_law_golden.txt holds its bits).
+#define SJ_LANE __attribute__((always_inline)) inline
+
+// Normal force: Hooke's spring kn delta and the dashpot m_eff zeta_n d(delta)/dt, where
+// vn = d(delta)/dt; with law.clip never attractive (a separating contact whose dashpot would
+// pull gets 0).
+struct NormalForce {
+  double fn, fspring;
+};
+SJ_LANE NormalForce normal_force(double kn, double cn, bool clip, double delta, double vn) {
+  const double fspring = kn * delta;
+  const double fn = fspring + cn * vn;
+  return {(clip & (fn < 0)) ? 0 : fn, fspring};
+}
+
+// Spring rotation: the stored spring s turned rigidly into the current tangent plane, its
+// length kept (no energy change): after removing the normal part sn n from s (|s|^2 = s2), the
+// length is restored by 1/sqrt(1 - c), c = sn^2/s2. c is the squared angle the normal turned in
+// one step (~1e-10 in a packing): the series to c^3 is exact to round-off below 1e-4 and saves
+// a square root. The fast law takes the series only, and marks a contact beyond it (redo).
+// A spring (almost) along the normal has no tangential direction to keep: a round-off
+// spring of a head-on contact (|s| ~ 1e-22). It is dropped (keep false) and its energy
+// counted as lost (the balance stays closed). A zero spring is "dropped" too, losing nothing.
 constexpr double kSeriesLimit = 1e-4;
-inline double keep_length_series(double c) { return 1 + c * (0.5 + c * (0.375 + c * 0.3125)); }
+SJ_LANE double keep_length_series(double c) { return 1 + c * (0.5 + c * (0.375 + c * 0.3125)); }
+SJ_LANE bool spring_kept(double s2, double sn) { return sn * sn < (1 - 1e-6) * s2; }
+SJ_LANE double turn_angle2(double s2, double sn, bool keep) { return sn * sn / (keep ? s2 : 1); }
+template <bool kFast>
+SJ_LANE double keep_length_factor(double c) {
+  const double series = keep_length_series(c);
+  if constexpr (kFast) {
+    return series;
+  } else {
+    const double exact = 1 / std::sqrt(1 - c);
+    return c < kSeriesLimit ? series : exact;
+  }
+}
+
+// Spring advance: the tangential displacement of one step is h times the tangential part of
+// the half-step relative velocity of the contact point (applied in the loop, component by
+// component: h (u - (u.n) n)).
+
+// Coulomb's cap: a tangential force above mu |F_n| (f2 = |F_t|^2, limit = mu |F_n|) is scaled
+// to the limit, its direction kept. The fast law scales nothing: a contact that slides is
+// marked for the full law instead.
+SJ_LANE bool beyond_coulomb(double f2, double limit) { return f2 > limit * limit; }
+SJ_LANE double coulomb_scale(double f2, double limit) {
+  const double to_limit = limit / std::sqrt(f2);  // computed in every lane, used where it slides
+  return beyond_coulomb(f2, limit) ? to_limit : 1;
+}
+
+// The spring after a slip, by the sliding rule (SlidingRule).
+// Capped: the spring is rescaled to the Coulomb limit (kt |s| <= mu |F_n|: |s| <= smax =
+// limit / kt, s2 = |s|^2); below the limit (the dashpot made the excess) it is kept.
+SJ_LANE bool spring_beyond_cap(bool slides, double s2, double smax) { return slides & (s2 > smax * smax); }
+SJ_LANE double spring_cap_factor(bool reset, double s2, double smax) {
+  const double to_cap = smax / std::sqrt(s2);
+  return reset ? to_cap : 1;
+}
+// LAMMPS gran/hooke/history (written out in the loop, three components): the spring is set
+// so that spring and dashpot together give the Coulomb force, s = -(F_t + m_eff zeta_t v_t) /
+// kt; a contact with no spring at all slides without a tangential force.
+
+// What a slip dissipated: the work done on the spring over the step, kt (s_start + s_end)/2 . ds
+// (the trapezoid that Verlet's kinetic energy registers; work = that dot product / 2), minus the
+// change of its energy (change = (|s_end|^2 - |s_start|^2) / 2; negative when the LAMMPS rule
+// stores energy taken from the dashpot).
+SJ_LANE double slip_loss(double kt, double work, double change) { return kt * (work - change); }
 
 // The contact law of the m contacts of a block, every contact in its own vector lane: no
 // branch, each "if" of the law is a select between both outcomes (so clipping and the
@@ -103,9 +172,8 @@ SJ_VECTOR_CLONES void contact_law(const Law& law, const BlockIn& in, size_t m, B
       vx += ay * nz - az * ny, vy += az * nx - ax * nz, vz += ax * ny - ay * nx;
     }
     const double vn = vx * nx + vy * ny + vz * nz;  // d(delta)/dt
-    const double fspring = kn * delta;
-    double fn = fspring + cn * vn;
-    fn = (clip & (fn < 0)) ? 0 : fn;
+    const NormalForce normal = normal_force(kn, cn, clip, delta, vn);
+    const double fspring = normal.fspring, fn = normal.fn;
     out.u_normal[b] = 0.5 * fspring * delta;
     double fix = -fn * nx, fiy = -fn * ny, fiz = -fn * nz;
     const double fdn = fspring - fn;  // the non-spring part of the normal force (dashpot, clip)
@@ -118,26 +186,17 @@ SJ_VECTOR_CLONES void contact_law(const Law& law, const BlockIn& in, size_t m, B
       if constexpr (kHistory) {
         sx = in.sx[b], sy = in.sy[b], sz = in.sz[b];
         if constexpr (kAdvance) {
-          // Rigid rotation into the current tangent plane, its length kept (no energy change):
-          // the normal part sn n removed, the rest scaled by |s| / |s - sn n|.
+          // Spring rotation into the current tangent plane (spring_kept, keep_length_factor).
           const double s2 = sx * sx + sy * sy + sz * sz, sn = sx * nx + sy * ny + sz * nz;
-          // A spring (almost) along the normal has no tangential direction to keep: a round-off
-          // spring of a head-on contact (|s| ~ 1e-22). It is dropped and its energy counted as
-          // lost (the balance stays closed). A zero spring is "dropped" too, losing nothing.
-          const bool keep = sn * sn < (1 - 1e-6) * s2;
-          const double c = sn * sn / (keep ? s2 : 1), series = keep_length_series(c);
-          double factor = series;
-          if constexpr (kFast) {
-            redo = (keep ? c : 0) >= kSeriesLimit ? 1 : 0;
-          } else {
-            const double exact = 1 / std::sqrt(1 - c);
-            factor = c < kSeriesLimit ? series : exact;
-          }
+          const bool keep = spring_kept(s2, sn);
+          const double c = turn_angle2(s2, sn, keep), factor = keep_length_factor<kFast>(c);
+          if constexpr (kFast) redo = (keep ? c : 0) >= kSeriesLimit ? 1 : 0;
           sx = keep ? (sx - sn * nx) * factor : 0, sy = keep ? (sy - sn * ny) * factor : 0,
           sz = keep ? (sz - sn * nz) * factor : 0;
           loss = keep ? 0 : 0.5 * kt * s2;
           s0x = sx, s0y = sy, s0z = sz;
-          // The tangential displacement of this step, from the half-step velocities.
+          // Spring advance: the tangential displacement of this step, from the half-step
+          // velocities u + (R_i w_i + R_j w_j) x n.
           double ux = in.ux[b], uy = in.uy[b], uz = in.uz[b];
           const double ax = in.bx[b], ay = in.by[b], az = in.bz[b];
           ux += ay * nz - az * ny, uy += az * nx - ax * nz, uz += ax * ny - ay * nx;
@@ -149,31 +208,25 @@ SJ_VECTOR_CLONES void contact_law(const Law& law, const BlockIn& in, size_t m, B
       } else {
         ftx = -ct * vtx, fty = -ct * vty, ftz = -ct * vtz;
       }
-      // Coulomb: above mu |F_n| the force is scaled to the limit, its direction kept.
+      // Coulomb's cap (beyond_coulomb, coulomb_scale).
       const double limit = mu * std::fabs(fn), f2 = ftx * ftx + fty * fty + ftz * ftz;
-      bool slides = f2 > limit * limit;
+      bool slides = beyond_coulomb(f2, limit);
       if constexpr (kFast) {
         redo = slides ? 1 : redo;
         slides = false;
       } else {
-        const double to_limit = limit / std::sqrt(f2);  // computed in every lane, used where it slides
-        const double scale = slides ? to_limit : 1;
+        const double scale = coulomb_scale(f2, limit);
         ftx *= scale, fty *= scale, ftz *= scale;
       }
       slide = slides ? 1 : 0;
       double fdtx = ftx, fdty = fty, fdtz = ftz;  // the non-spring part of the tangential force
       if constexpr (kHistory) {
-        // The spring after a slip (SlidingRule), then what sliding dissipated: the work done on
-        // the spring over the step, kt (s_start + s_end)/2 . ds (the trapezoid that Verlet's
-        // kinetic energy registers), minus the change of its energy (zero for a stuck step;
-        // negative when the LAMMPS rule stores energy taken from the dashpot).
+        // The spring after a slip (SlidingRule), then what sliding dissipated (slip_loss).
         bool reset = false;
         if constexpr (kFast) {
           // (nothing slides)
         } else if constexpr (kLammpsRule) {
-          // LAMMPS gran/hooke/history: the spring is set so that spring and dashpot together
-          // give the Coulomb force, -(kt s + m_eff zeta_t v_t) = F_t; a contact with no spring
-          // at all slides without a tangential force.
+          // LAMMPS's reset (see above spring_cap); no spring at all: no tangential force.
           const bool empty = (sx == 0) & (sy == 0) & (sz == 0), none = slides & empty, set = slides & !empty;
           ftx = none ? 0 : ftx, fty = none ? 0 : fty, ftz = none ? 0 : ftz;
           const double rx = -(ftx + ct * vtx) / kt, ry = -(fty + ct * vty) / kt, rz = -(ftz + ct * vtz) / kt;
@@ -181,18 +234,17 @@ SJ_VECTOR_CLONES void contact_law(const Law& law, const BlockIn& in, size_t m, B
           fdtx = ftx, fdty = fty, fdtz = ftz;
           reset = slides;
         } else {
-          // Capped: the spring is rescaled to the Coulomb limit (kt |s| <= mu |F_n|); below the
-          // limit (the dashpot made the excess) it is kept.
+          // Capped (spring_beyond_cap, spring_cap_factor).
           const double s2 = sx * sx + sy * sy + sz * sz, smax = limit / kt;
-          reset = slides & (s2 > smax * smax);
-          const double to_cap = smax / std::sqrt(s2), g = reset ? to_cap : 1;
+          reset = spring_beyond_cap(slides, s2, smax);
+          const double g = spring_cap_factor(reset, s2, smax);
           sx *= g, sy *= g, sz *= g;
         }
         const double s2 = sx * sx + sy * sy + sz * sz;
         if constexpr (kAdvance) {  // (a re-evaluation without a step dissipates nothing: it is not counted)
           const double work = 0.5 * ((s0x + sx) * dsx + (s0y + sy) * dsy + (s0z + sz) * dsz);
           const double change = 0.5 * (s2 - (s0x * s0x + s0y * s0y + s0z * s0z));
-          loss += reset ? kt * (work - change) : 0;
+          loss += reset ? slip_loss(kt, work, change) : 0;
         }
         out.sx[b] = sx, out.sy[b] = sy, out.sz[b] = sz;
         out.u_tangential[b] = 0.5 * kt * s2;
@@ -218,6 +270,8 @@ SJ_VECTOR_CLONES void contact_law(const Law& law, const BlockIn& in, size_t m, B
     if constexpr (kFast) out.redo[b] = redo;
   }
 }
+
+#undef SJ_LANE
 
 }  // namespace
 }  // namespace sj
