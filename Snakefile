@@ -11,7 +11,17 @@
 #   snakemake -c2 results/eos/eos.png            # one target pulls only its ancestors
 #   results/report.html                          # offline HTML report (rule report_html)
 #   snakemake --report results/snakemake-report.html   # Snakemake's own (needs network)
-from snakemake.utils import validate
+import os
+
+from snakemake.utils import min_version, validate
+
+min_version("7.21")  # Debian 12's; profiles/slurm/config.v8+.yaml for Snakemake 8 and 9
+
+# The rules' scripts import their helpers (scripts/sjio.py) from here: Snakemake runs a copy of
+# each script from .snakemake/scripts, whose own directory has no sjio. (Set, not required:
+# envvars, which the lint suggests for os.environ[...], asserts a variable the user must give.)
+_pythonpath = [os.path.abspath("scripts"), os.environ.get("PYTHONPATH", "")]
+os.environ.update(PYTHONPATH=os.pathsep.join(p for p in _pythonpath if p))
 
 # The tools of this checkout (make builds them into bin/) come first on every job's PATH, also
 # on a cluster node (jobs start in the working directory); Snakemake's own strict-mode prefix kept.

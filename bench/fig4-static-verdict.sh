@@ -11,6 +11,12 @@
 # The static test gets LIMIT seconds (default 60); beyond, its verdict is "timeout".
 # Usage: bench/fig4-static-verdict.sh [N] [PHIS] [MUS] [DAMPINGS] [TIMES] [SEEDS]
 #   e.g. bench/fig4-static-verdict.sh 256 "0.58 0.61" "1 10" "0 3" "10 20 50 200" "1 2 3"
+# STATES=validation/n2000/states: start from the committed N = 2000 states instead
+# (STATES/phi~PHI/seed~S/dgamma~FROM.h5md, FROM = 1e-5 by default: the DEM's input of
+# config/reference.yaml), for whatever (phi, seed) has one; the others are skipped.
+# Columns beyond the verdicts: stress_ratio and z_ratio (dem-friction's criterion: the last
+# tenth's stress over the initial stress, final Z over Z0), surviving_fraction (contacts of the
+# start still touching at the end), kinetic_per_sphere (translational + rotational, final).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="$PWD/bin:$PATH"
@@ -18,11 +24,16 @@ N=${1:-256} PHIS=${2:-"0.58 0.61"} MUS=${3:-"1 10"} DAMPINGS=${4:-"0 3"} TIMES=$
 PY=/usr/bin/python3
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-printf 'n\tphi\tseed\tzeta_n\tmu\ttime\tdem_verdict\tstatic_verdict\tcontacts\tkinetic_over_elastic\tdem_s\tstatic_s\n'
+printf 'n\tphi\tseed\tzeta_n\tmu\ttime\tdem_verdict\tstatic_verdict\tcontacts\tkinetic_over_elastic\tstress_ratio\tz_ratio\tsurviving_fraction\tkinetic_per_sphere\tdem_s\tstatic_s\n'
 for phi in $PHIS; do
   for seed in $SEEDS; do
-    ss=results/shear/n~$N/phi~$phi/dgamma~5e-5/mu~0/damping~0/seed~$seed.h5md
-    [[ -f $ss ]] || { echo "missing $ss (run make study)" >&2; exit 66; }
+    if [[ -n ${STATES:-} ]]; then
+      ss=$STATES/phi~$phi/seed~$seed/dgamma~${FROM:-1e-5}.h5md
+      [[ -f $ss ]] || { echo "skipped: no $ss" >&2; continue; }
+    else
+      ss=results/shear/n~$N/phi~$phi/dgamma~5e-5/mu~0/damping~0/seed~$seed.h5md
+      [[ -f $ss ]] || { echo "missing $ss (run make study)" >&2; exit 66; }
+    fi
     sj-convert --frame -1 --format h5md "$ss" -o "$dir/start.h5" 2>/dev/null
     for z in $DAMPINGS; do
       for mu in $MUS; do
@@ -46,9 +57,13 @@ n, phi, seed, z, mu, T, t0, t1, t2 = sys.argv[3:]
 rec = [r for r in json.loads(d["parameters/provenance"][()]) if r.get("tool") == "dem-friction"][-1]
 ke = d["series/kinetic_energy/value"][-1] + d["series/rotational_energy/value"][-1]
 el = d["series/energy/value"][-1] - ke
-print("\t".join([n, phi, seed, z, mu, T, rec["result"]["work"]["verdict"], b["verdict"], str(b["contacts"]),
-                 "%.3g" % (ke / el if el > 0 else float("nan")), "%.1f" % (float(t1) - float(t0)),
-                 "%.2f" % (float(t2) - float(t1))]))
+w = rec["result"]["work"]
+c = w["criterion"]
+ratio = lambda a, b: "%.4g" % (a / b) if b else "nan"
+print("\t".join([n, phi, seed, z, mu, T, w["verdict"], b["verdict"], str(b["contacts"]),
+                 "%.3g" % (ke / el if el > 0 else float("nan")), ratio(c["stress_final"], c["stress_initial"]),
+                 ratio(c["z_final"], c["z_initial"]), ratio(w["surviving_contacts"], w["initial_contacts"]),
+                 "%.3g" % (ke / w["n"]), "%.1f" % (float(t1) - float(t0)), "%.2f" % (float(t2) - float(t1))]))
 PY
         done
       done

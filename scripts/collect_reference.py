@@ -40,7 +40,6 @@ import shutil
 import subprocess
 import sys
 
-sys.path.insert(0, os.path.dirname(__file__))
 from crossing import crossing  # noqa: E402
 from fabric_stats import quoted_error  # noqa: E402
 import powerlaw  # noqa: E402

@@ -2,10 +2,9 @@
 """Equation of state of the initial states: mean reduced pressure per density over seeds,
 its standard error, and Carnahan-Starling beside it. Run by Snakemake (rule eos_table)."""
 import csv, collections, h5py, json, math
-import sys
+import sjio
 
-if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
-    sys.stderr = open(snakemake.log[0], "w")
+sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 
 def carnahan_starling(phi):
     return (1 + phi + phi**2 - phi**3) / (1 - phi) ** 3

@@ -40,7 +40,6 @@ import os
 import random
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from crossing import crossing as shared_crossing  # noqa: E402
 
 VAL = sys.argv[1] if len(sys.argv) > 1 else "validation/n2000"

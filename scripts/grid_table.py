@@ -7,20 +7,15 @@ initial_states.n and shear.dgamma; this table also holds Fig. 3d's other sizes a
 extra points of the config's `points` table."""
 import csv
 import json
-import os
-import sys
 
-sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
-import sjio  # noqa: E402
+import sjio
 
-if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
-    sys.stderr = open(snakemake.log[0], "w")
+sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 
 nan = float("nan")
 
 
-def num(x):
-    return nan if x is None else x
+num = sjio.none_to_nan
 
 
 quantities = ["phi", "Z", "Q6", "rattler_fraction", "Z_non_rattler"]

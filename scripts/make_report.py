@@ -18,6 +18,7 @@ import subprocess
 import sys
 
 import yaml
+import sjio
 
 
 def rst_to_html(text, config=None):
@@ -158,8 +159,7 @@ def build(figures, captions, table1_md, grid_csv, summary_md, config, output, ro
 
 
 if "snakemake" in globals():
-    if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
-        sys.stderr = open(snakemake.log[0], "w")
+    sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
     figs = list(snakemake.input.figures)
     caps = {os.path.splitext(os.path.basename(f))[0]: os.path.join("report", os.path.splitext(os.path.basename(f))[0] + ".rst")
             for f in figs}

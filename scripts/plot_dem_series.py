@@ -1,19 +1,15 @@
 #!/usr/bin/python3
 """SI Figs. 3-5: contact shear stress and Z against time after the strain step, one curve per
 friction coefficient (mean over seeds), at one density and normal damping (dem.series)."""
-import os
-import sys
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sjio
 
-if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
-    sys.stderr = open(snakemake.log[0], "w")
+sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 
 P = snakemake.params
 fig, ax = plt.subplots(1, 2, figsize=(10, 4))

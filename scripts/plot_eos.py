@@ -1,14 +1,13 @@
 #!/usr/bin/python3
 """Figure: reduced pressure of the MC initial states against Carnahan-Starling."""
 import csv
-import sys
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+import sjio
 
-if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
-    sys.stderr = open(snakemake.log[0], "w")
+sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 
 rows = list(csv.DictReader(open(snakemake.input[0])))
 phi = np.array([float(r["phi"]) for r in rows])

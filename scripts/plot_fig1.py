@@ -6,24 +6,19 @@ distribution P(v_f); gamma = 0 is the hard-sphere initial state. The nearly jamm
 (thick green): the LS-jammed packings of rule jammed. Each curve: all seeds at that strain."""
 import csv
 import json
-import os
-import sys
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
-import sjio  # noqa: E402
+import sjio
 
-if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
-    sys.stderr = open(snakemake.log[0], "w")
+sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 
 nan = float("nan")
 
 
-def num(x):
-    return nan if x is None else x
+num = sjio.none_to_nan
 
 
 def rows(path):

@@ -7,27 +7,20 @@ tail's fit line over the fixed window of scripts/powerlaw.py and its exponent in
 import csv
 import json
 import math
-import os
-import sys
 
 nan = float("nan")
-
-
-def num(x):
-    """fabric writes null where a mean or error is undefined (no non-rattlers, one sample)."""
-    return nan if x is None else x
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
-import sjio  # noqa: E402
-import powerlaw  # noqa: E402
+import powerlaw
+import sjio
 
-if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
-    sys.stderr = open(snakemake.log[0], "w")
+num = sjio.none_to_nan
+
+sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 
 fig, ax = plt.subplots(1, 4, figsize=(14, 3.4))
 # The nearly jammed reference (the paper's thick green lines): the LS-jammed packings.

@@ -6,26 +6,19 @@ to RCP at Z = 6); Silbert, Soft Matter 6, 2918 (2010): only its end points (mu =
 phi ~ 0.64, Z = 6; mu -> infinity: phi ~ 0.55, Z ~ 4) are drawn."""
 import csv
 import json
-import os
-import sys
 
 nan = float("nan")
-
-
-def num(x):
-    """fabric writes null where a mean or error is undefined (no non-rattlers, one sample)."""
-    return nan if x is None else x
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
-import sjio  # noqa: E402
+import sjio
 
-if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
-    sys.stderr = open(snakemake.log[0], "w")
+num = sjio.none_to_nan
+
+sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 
 phi = np.array([float(p) for p in snakemake.params.phis])
 d = [json.load(open(sjio.one(snakemake.input.fabric, phi=p))) for p in snakemake.params.phis]   # by each path's phi~

@@ -17,20 +17,16 @@ Writes the histograms (output.csv) and, per protocol and density, what the paper
 force-bearing Z, the mode of the linear histogram, P near f = 0 over the peak height, and
 the weight of the tail f > 2 <f>."""
 import csv
-import os
-import sys
 
 import numpy as np
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sjio
 from force_stats import LIN_EDGES, MIN_CONTACTS, forces_of, shape
 
-if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
-    sys.stderr = open(snakemake.log[0], "w")
+sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 
 phis, seeds = snakemake.params.phis, snakemake.params.seeds
 protocols = list(getattr(snakemake.params, "protocols", None) or ["relaxed"])

@@ -5,18 +5,15 @@ Each point: the final frame of a sheared state, overlaps removed by the smallest
 shrink (ls-compress --shrink-overlaps), then LS growth at the rate until jammed (Methods).
 Also writes the table behind the figure (CSV)."""
 import csv
-import os
-import sys
 
 import numpy as np
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
-import sjio  # noqa: E402
+import sjio
 
-sys.stderr = open(snakemake.log[0], "w")
+sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 rates, phis = snakemake.params.rates, snakemake.params.phis
 table = []
 for rate in rates:

@@ -6,18 +6,16 @@ in one half space. Where the curves of the smallest and largest N cross (linear
 interpolation of their difference), a dotted line marks the threshold estimate. Also writes
 the table behind the figure (output.csv: n, phi, probability, error, configurations)."""
 import csv
-import os
-import sys
 from collections import defaultdict
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
 from sjio import path_parameters  # noqa: E402
+import sjio
 
 RULE = {"z6": r"$Z \geq 6$", "stable4": r"$Z \geq 4$, not in a half space"}[snakemake.params.rule]
-sys.stderr = open(snakemake.log[0], "w")
+sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 curves = defaultdict(list)
 for path in snakemake.input:   # each table's (n, phi) from its path: the input order does not matter
     pt = path_parameters(path)

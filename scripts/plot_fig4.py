@@ -26,18 +26,15 @@ the DEM verdict; the check: every DEM run called jammed must leave a final state
 at its own mu, mu_min <= mu; only a header without force_balance)."""
 import csv
 import json
-import os
-import sys
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
-import sjio  # noqa: E402
+import sjio
 
-sys.stderr = open(snakemake.log[0], "w")
+sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 P = snakemake.params
 
 

@@ -5,17 +5,13 @@ d_gamma at the first refine density: the departure from the power law moves with
 refine density: its plateau is the contact number. Steady states (d_gamma = shear.dgamma)
 continued by refine.steps' strain at each d_gamma; one curve: all seeds' final states."""
 import csv
-import os
-import sys
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
-import sjio  # noqa: E402
+import sjio
 
-if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
-    sys.stderr = open(snakemake.log[0], "w")
+sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 
 phis, dgs = snakemake.params.phis, snakemake.params.dgs
 

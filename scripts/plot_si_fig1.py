@@ -1,19 +1,15 @@
 #!/usr/bin/python3
 """SI Fig. 1: (a) geometric contact number Z and (b) shear stress before minimisation
 against strain, per density, averaged over seeds."""
-import os
-import sys
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sjio
 
-if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
-    sys.stderr = open(snakemake.log[0], "w")
+sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 
 phis, seeds = snakemake.params.phis, snakemake.params.seeds
 fig, (a, b) = plt.subplots(1, 2, figsize=(8, 3.4))

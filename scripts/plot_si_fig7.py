@@ -6,19 +6,15 @@ the verdict in every seed, open: not). Once Delta gamma exceeds d_gamma the stre
 linearly (slope: a shear modulus); below, it sits on the plateau set by the (1 + tol)
 compression. Table: results/si_fig7.csv."""
 import csv
-import os
-import sys
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sjio
 
-if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
-    sys.stderr = open(snakemake.log[0], "w")
+sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 
 P = snakemake.params
 rows = []

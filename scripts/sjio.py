@@ -24,6 +24,7 @@ attribute names its unit (see the README, "Particle files"); there are no `unit`
 Needs h5py and numpy; ase only for State.atoms.
 """
 import json
+import sys
 import math
 import re
 from collections import namedtuple
@@ -247,3 +248,14 @@ def group_by(paths, key):
         if v is not None:
             out.setdefault(v, []).append(p)
     return out
+
+
+def log_to_rule(smk):
+    """A rule's script: its warnings and tracebacks into the rule's log file (when it has one)."""
+    if getattr(smk, "log", None):
+        sys.stderr = open(smk.log[0], "w")
+
+
+def none_to_nan(x):
+    """fabric writes null where a mean or error is undefined (no non-rattlers, one sample)."""
+    return float("nan") if x is None else x

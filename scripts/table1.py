@@ -5,22 +5,16 @@ the number of configurations behind it, beside the paper's values (N = 2000, 50-
 configurations)."""
 import csv
 import json
-import os
-import sys
 
-sys.path.insert(0, os.path.abspath("scripts"))  # Snakemake runs a copy from .snakemake/scripts
-import sjio  # noqa: E402
+import sjio
 from fabric_stats import pooled_error, seed_error  # noqa: E402
 
-if getattr(snakemake, "log", None):   # warnings and tracebacks into the rule's log file
-    sys.stderr = open(snakemake.log[0], "w")
+sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 
 nan = float("nan")
 
 
-def num(x):
-    """fabric writes null where a mean or error is undefined (no non-rattlers, one sample)."""
-    return nan if x is None else x
+num = sjio.none_to_nan
 
 
 paper = {r["phi"]: r for r in csv.DictReader(l for l in open(snakemake.input.paper) if not l.startswith("#"))}

@@ -3,6 +3,8 @@
 # path (scripts/sjio.py: select), so the order of a rule's inputs cannot mislabel a figure; the
 # reference collection (scripts/collect_reference.py) computes its thresholds correctly.
 load helpers
+# The rules' scripts import sjio from scripts/, which the Snakefile puts on PYTHONPATH.
+setup() { export PYTHONPATH="$REPO/scripts"; }
 
 @test "figure scripts select by the grid point of each path: the order of a rule's inputs does not matter" {
   run -0 $PY - <<'PY'
@@ -125,7 +127,7 @@ for smk in glob.glob(repo + "/rules/*.smk"):
         script = re.search(r'^\s+script:\s*"\.\./(scripts/[^"]+)"', rule, re.M)
         if script and re.search(r"^\s+log:", rule, re.M) and script.group(1) not in pending:
             text = open(repo + "/" + script.group(1)).read()
-            assert re.search(r"sys\.stderr = open\(snakemake\.log\[0\]", text), (rule.split(":")[0], script.group(1))
+            assert re.search(r"^\s*sjio\.log_to_rule\(snakemake\)", text, re.M), (rule.split(":")[0], script.group(1))
             seen += 1
 assert seen >= 17, seen   # every figure and table script
 print("ok")
