@@ -158,7 +158,7 @@ int max_coordination(const Box& box, const Positions& x, const std::vector<doubl
 
 DemSystem::DemSystem(const Box& box, Positions x, std::vector<double> diameter, const DemParams& params, double dt,
                      double skin)
-    : box_(box), p_(params), dt_(dt), skin_(skin) {
+    : box_(box), p_(params), dt_(dt), skin_(skin), list_(params.history()) {
   check_params(p_);
   const size_t n = x.size();
   if (n == 0 || diameter.size() != n) throw InternalError("DemSystem: diameters and positions differ in size");
@@ -188,7 +188,7 @@ void DemSystem::set_velocities(const Positions& v, const Positions& omega) {
   if (!omega.empty() && p_.tangential())
     for (size_t a = 0; a < n; ++a) w_[a] = omega[(size_t)order_[a]];
   wp_ = w_;
-  for (Vec3& s : spring_) s.setZero();
+  list_.clear_springs();
   work_ = DemWork{};
   evaluate(false);
   const DemMeasures m = measure();
@@ -197,40 +197,8 @@ void DemSystem::set_velocities(const Positions& v, const Positions& omega) {
 }
 
 void DemSystem::build_list() {
-  std::vector<PairImage> found = neighbor_pairs(box_, x_, rc_ + skin_);
-  found.erase(std::remove_if(found.begin(), found.end(), [](const PairImage& q) { return q.i == q.j; }), found.end());
-  std::sort(found.begin(), found.end(),
-            [](const PairImage& a, const PairImage& b) { return pair_less(a.i, a.j, a.shift, b.i, b.j, b.shift); });
-  std::vector<Pair> next;
-  next.reserve(found.size());
-  for (const PairImage& q : found) next.push_back({q.i, q.j, q.shift, box_.image(q.shift)});
-  // Carry the per-pair state over (both lists sorted). A pair that left the list was not in
-  // contact (it moved beyond the skin), so its spring was already zero.
-  std::vector<Vec3> spring(p_.history() ? next.size() : 0, Vec3::Zero());
-  std::vector<int> initial(next.size(), -1);
-  std::vector<int> moved(pairs_.size(), -1);  // old index -> new index
-  size_t a = 0;
-  for (size_t b = 0; b < next.size(); ++b) {
-    while (a < pairs_.size() &&
-           pair_less(pairs_[a].i, pairs_[a].j, pairs_[a].shift, next[b].i, next[b].j, next[b].shift))
-      ++a;
-    if (a < pairs_.size() && pairs_[a].i == next[b].i && pairs_[a].j == next[b].j && pairs_[a].shift == next[b].shift) {
-      if (!spring.empty() && !spring_.empty()) spring[b] = spring_[a];
-      if (!initial_id_.empty()) initial[b] = initial_id_[a];
-      moved[a] = (int)b;
-    }
-  }
-  // The touching pairs of the last evaluation keep their place in the new list (in order).
-  size_t kept = 0;
-  for (int k : last_touching_)
-    if (moved[(size_t)k] >= 0) last_touching_[kept++] = moved[(size_t)k];
-  last_touching_.resize(kept);
-  pairs_ = std::move(next);
-  spring_ = std::move(spring);
-  initial_id_ = std::move(initial);
-  x_ref_ = x_;
+  list_.rebuild(box_, x_, rc_ + skin_);
   rc_listed_ = rc_;
-  ++builds_;
 }
 
 void DemSystem::maybe_rebuild(double umax2) {
@@ -248,7 +216,7 @@ void DemSystem::grow(double factor) {
   rc_ *= factor;
   if (box_.perpendicular_widths().minCoeff() <= rc_)
     throw DataError("", "grown to a diameter wider than the box (a sphere would touch its own image)");
-  maybe_rebuild(max_displacement2(flat(x_), flat(x_ref_), x_.size()));
+  maybe_rebuild(max_displacement2(flat(x_), flat(list_.reference_positions()), x_.size()));
   evaluate(false);
   e0_ += measure().energy() - before;
 }
@@ -262,39 +230,16 @@ template <bool kTangential, bool kHistory>
 SJ_VECTOR_CLONES void DemSystem::pair_loop(bool advance_springs) {
   double u_normal = 0, u_tangential = 0, slip_loss = 0;
   long sliding = 0;
-  // Pass 1, over every listed pair: which ones touch (their indices, in list order, go to
-  // touching_.k). No branch on "touching" that the processor must guess (about a third of the
-  // listed pairs do not touch, in no pattern).
-  const size_t np = pairs_.size();
-  if (touching_.size() < np) touching_.resize(np);
+  // Pass 1: which listed pairs touch (their indices, in list order, go to touching_.k); the
+  // contacts that opened since the last evaluation lose their springs' energy, and an initial
+  // contact among them is counted as open.
+  const std::vector<Pair>& pairs = list_.pairs();
+  std::vector<Vec3>& spring = list_.springs();
+  if (touching_.size() < pairs.size()) touching_.resize(pairs.size());
   Touching& t = touching_;
   int* hit = t.k.data();
-  size_t nc = 0;
-  for (size_t k = 0; k < np; ++k) {
-    const Pair& q = pairs_[k];
-    const size_t i = (size_t)q.i, j = (size_t)q.j;
-    const Vec3 d = x_[j] - x_[i] + q.offset;
-    const double sigma = 0.5 * (diameter_[i] + diameter_[j]);
-    const bool touch = d.squaredNorm() < sigma * sigma;
-    hit[nc] = (int)k;
-    nc += touch;
-  }
-  // The contacts that opened since the last evaluation (touching then, not now; both lists
-  // are sorted): the energy of a spring is lost, and an initial contact is counted as open.
-  // (Only a pair that touched can hold a spring or be a surviving initial contact, so the
-  // pairs that did not touch need no look at their state.)
-  size_t now = 0;
-  for (int k : last_touching_) {
-    while (now < nc && hit[now] < k) ++now;
-    if (now < nc && hit[now] == k) continue;
-    if constexpr (kHistory) {
-      slip_loss += 0.5 * p_.kt * spring_[(size_t)k].squaredNorm();
-      spring_[(size_t)k].setZero();
-    }
-    const int id = initial_id_[(size_t)k];
-    if (id >= 0 && initial_alive_flag_[(size_t)id]) initial_alive_flag_[(size_t)id] = 0, --initial_alive_;
-  }
-  last_touching_.assign(hit, hit + nc);
+  const size_t nc = list_.find_touching(x_, diameter_, hit);
+  slip_loss += list_.open_contacts(hit, nc, p_.kt);
   // Pass 2, block by block: the contacts' inputs gathered, the contact law in vector lanes
   // (contact_law), then its forces and torques added to the spheres. The list is sorted by i:
   // sphere i's sums are kept locally over the run of its contacts (across blocks too) and
@@ -309,7 +254,7 @@ SJ_VECTOR_CLONES void DemSystem::pair_loop(bool advance_springs) {
   for (size_t c0 = 0; c0 < nc; c0 += kBlock) {
     const size_t m = std::min(kBlock, nc - c0);
     for (size_t b = 0; b < m; ++b) {
-      const Pair& q = pairs_[(size_t)hit[c0 + b]];
+      const Pair& q = pairs[(size_t)hit[c0 + b]];
       const size_t i = (size_t)q.i, j = (size_t)q.j;
       const Vec3 d = x_[j] - x_[i] + q.offset, dv = vp_[i] - vp_[j];
       const double ri = 0.5 * diameter_[i], rj = 0.5 * diameter_[j];
@@ -320,7 +265,7 @@ SJ_VECTOR_CLONES void DemSystem::pair_loop(bool advance_springs) {
         in.ax[b] = a[0], in.ay[b] = a[1], in.az[b] = a[2];
       }
       if constexpr (kHistory) {
-        const Vec3& s = spring_[(size_t)hit[c0 + b]];
+        const Vec3& s = spring[(size_t)hit[c0 + b]];
         in.sx[b] = s[0], in.sy[b] = s[1], in.sz[b] = s[2];
         if (advance_springs) {
           const Vec3 u = v_[i] - v_[j], a = ri * w_[i] + rj * w_[j];
@@ -360,7 +305,7 @@ SJ_VECTOR_CLONES void DemSystem::pair_loop(bool advance_springs) {
     }
     for (size_t b = 0; b < m; ++b) {
       const size_t k = (size_t)hit[c0 + b];
-      const size_t i = (size_t)pairs_[k].i, j = (size_t)pairs_[k].j;
+      const size_t i = (size_t)pairs[k].i, j = (size_t)pairs[k].j;
       if (i != cur) {
         if (cur != (size_t)-1) {
           f_[cur] += f_i, fd_[cur] += fd_i;
@@ -375,7 +320,7 @@ SJ_VECTOR_CLONES void DemSystem::pair_loop(bool advance_springs) {
         t_i += Vec3(out.tix[b], out.tiy[b], out.tiz[b]), torque_[j] += Vec3(out.tjx[b], out.tjy[b], out.tjz[b]);
         td_i += Vec3(out.dix[b], out.diy[b], out.diz[b]), td_[j] += Vec3(out.djx[b], out.djy[b], out.djz[b]);
       }
-      if constexpr (kHistory) spring_[k] = Vec3(out.sx[b], out.sy[b], out.sz[b]);
+      if constexpr (kHistory) spring[k] = Vec3(out.sx[b], out.sy[b], out.sz[b]);
       u_normal += out.u_normal[b], u_tangential += out.u_tangential[b], slip_loss += out.loss[b];
       sliding += out.sliding[b] != 0;
     }
@@ -504,7 +449,7 @@ void DemSystem::step() {
   fd_.swap(fd_old_), td_.swap(td_old_), fs_.swap(fs_old_);
   kick_drift(m, h, half, inv_m, flat(f_), flat(v_), flat(v_old_), flat(x_), flat(vp_));
   if (rotation) kick_rotation(m, half, flat(torque_), inv_inertia3_.data(), flat(w_), flat(w_old_), flat(wp_));
-  maybe_rebuild(max_displacement2(flat(x_), flat(x_ref_), n));
+  maybe_rebuild(max_displacement2(flat(x_), flat(list_.reference_positions()), n));
   evaluate(true);
   // Velocity Verlet changes the kinetic energy by exactly (dt/2) sum (F(t) + F(t+dt)).vbar,
   // vbar the mean of the velocities at both ends (the same for torques): the part of that
@@ -554,7 +499,7 @@ DemMeasures DemSystem::measure() const {
   Mat3 virial = Mat3::Zero();
   const Touching& t = touching_;
   for (size_t c = 0; c < touching_count_; ++c) {
-    const Pair& q = pairs_[(size_t)t.k[c]];
+    const Pair& q = list_.pairs()[(size_t)t.k[c]];
     const Vec3 d = x_[(size_t)q.j] - x_[(size_t)q.i] + q.offset;
     const Vec3 f = -t.fn[c] * d / d.norm() + Vec3(t.ftx[c], t.fty[c], t.ftz[c]);
     virial += f * d.transpose();
@@ -594,8 +539,8 @@ const std::vector<DemContact>& DemSystem::contacts() const {
     contacts_.clear();
     const Touching& t = touching_;
     for (size_t c = 0; c < touching_count_; ++c) {
-      const Pair& q = pairs_[(size_t)t.k[c]];
-      const Vec3 s = spring_.empty() ? Vec3::Zero() : spring_[(size_t)t.k[c]];
+      const Pair& q = list_.pairs()[(size_t)t.k[c]];
+      const Vec3 s = list_.springs().empty() ? Vec3::Zero() : list_.springs()[(size_t)t.k[c]];
       const double r = (x_[(size_t)q.j] - x_[(size_t)q.i] + q.offset).norm();
       const double sigma = 0.5 * (diameter_[(size_t)q.i] + diameter_[(size_t)q.j]);
       DemContact dc{
@@ -624,14 +569,8 @@ Vec3 DemSystem::momentum() const {
 
 void DemSystem::mark_initial_contacts() {
   // The contacts of the last force evaluation (the state has not moved since): the pairs whose
-  // opening pass 2 of pair_loop detects, from the same list.
-  initial_id_.assign(pairs_.size(), -1);
-  initial_alive_flag_.clear();
-  for (size_t c = 0; c < touching_count_; ++c) {
-    initial_id_[(size_t)touching_.k[c]] = (int)initial_alive_flag_.size();
-    initial_alive_flag_.push_back(1);
-  }
-  initial_total_ = initial_alive_ = (long)initial_alive_flag_.size();
+  // opening pass 1 of pair_loop detects, from the same list.
+  list_.mark_initial(touching_.k.data(), touching_count_);
 }
 
 DemStart prepare_start(const Box& box, const Positions& x, const std::vector<double>& diameter, double compress,

@@ -45,6 +45,7 @@
 #include <vector>
 
 #include "box.hpp"
+#include "dem_contact_list.hpp"
 #include "vec.hpp"
 
 namespace sj {
@@ -196,19 +197,15 @@ class DemSystem {
   // The contacts of the current state become "initial"; surviving() counts those that have
   // stayed closed at every step since.
   void mark_initial_contacts();
-  long initial_contacts() const { return initial_total_; }
-  long surviving() const { return initial_alive_; }
+  long initial_contacts() const { return list_.initial_contacts(); }
+  long surviving() const { return list_.surviving(); }
 
-  long list_builds() const { return builds_; }
-  size_t spring_slots() const { return spring_.size(); }  // storage (0 without history)
-  long peak_springs() const { return peak_springs_; }     // most contacts holding a spring at once
+  long list_builds() const { return list_.builds(); }
+  size_t spring_slots() const { return list_.springs().size(); }  // storage (0 without history)
+  long peak_springs() const { return peak_springs_; }             // most contacts holding a spring at once
 
  private:
-  struct Pair {
-    int i, j;
-    Int3 shift;
-    Vec3 offset;
-  };
+  using Pair = DemContactList::Pair;
   Positions in_caller_order(const Positions& internal) const;
   void build_list();
   void maybe_rebuild(double max_displacement2);
@@ -219,7 +216,7 @@ class DemSystem {
 
   Box box_;
   std::vector<int> order_;  // internal index -> the caller's (cells in Morton order)
-  Positions x_, v_, w_, f_, torque_, vp_, wp_, x_ref_, v_old_, w_old_;
+  Positions x_, v_, w_, f_, torque_, vp_, wp_, v_old_, w_old_;
   Positions fd_, td_, fs_, fd_old_, td_old_, fs_old_;  // dissipative forces, torques, solvent
   std::vector<double> diameter_, inv_inertia_;
   std::vector<double> inv_inertia3_, half_inv_inertia3_, inertia3_;  // 1/I, (dt/2)/I, I per component
@@ -227,12 +224,8 @@ class DemSystem {
   DemParams p_;
   double dt_, skin_, rc_;
   double rc_listed_ = 0;  // rc_ when the list was built (growth eats into the skin)
-  long steps_ = 0, builds_ = 0;
-  std::vector<Pair> pairs_;
-  std::vector<Vec3> spring_;     // per listed pair, only with history
-  std::vector<int> initial_id_;  // per listed pair: its initial contact's index into initial_alive_flag_, or -1
-  std::vector<char> initial_alive_flag_;
-  long initial_total_ = 0, initial_alive_ = 0, peak_springs_ = 0;
+  long steps_ = 0, peak_springs_ = 0;
+  DemContactList list_;                       // pairs within rc_ + skin_, their springs and initial contacts
   mutable std::vector<DemContact> contacts_;  // a cache of the touching pairs
   mutable bool contacts_stale_ = true;
   // The listed pairs in contact at the last force evaluation and their forces, one array per
@@ -240,7 +233,7 @@ class DemSystem {
   // (Their geometry is recomputed from the positions when asked: they do not move between
   // an evaluation and the next step.)
   struct Touching {
-    std::vector<int> k;                 // index into pairs_
+    std::vector<int> k;                 // index into list_.pairs()
     std::vector<double> fn;             // normal force
     std::vector<double> ftx, fty, ftz;  // tangential force on i
     std::vector<double> sliding;        // 1 at the Coulomb limit this step, else 0
@@ -248,7 +241,6 @@ class DemSystem {
     void resize(size_t n);
   };
   Touching touching_;
-  std::vector<int> last_touching_;  // the touching pairs of the last evaluation (sorted)
   size_t touching_count_ = 0;
   // From the last force evaluation.
   double u_normal_ = 0, u_tangential_ = 0, slip_loss_ = 0;
