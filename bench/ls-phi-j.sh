@@ -3,7 +3,7 @@
 # reference study's five phi = 0.45 fluids, in both rate units, against Skoge et al.'s 0.601 (g = 0.1) and
 # 0.6376 (g = 0.01). Usage: bench/ls-phi-j.sh [FLUID_DIR] > ls_phi_j.csv   (docs/fidelity.md "phi_J")
 set -euo pipefail
-dir=${1:-/work/ref/results/fluid/N2000}; bin=$(dirname "$0")/../bin; tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+dir=${1:-/work/ref/results/fluid/n~2000}; bin=$(dirname "$0")/../bin; tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 echo "rate,unit,seed,phi_J,z,verdict,collisions_per_s"
 for s in 1 2 3 4 5; do
   for ru in "0.1 vrms" "0.1 thermal" "0.01 vrms" "0.01 thermal"; do

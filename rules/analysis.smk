@@ -67,9 +67,9 @@ rule figure_2:  # Fig. 2 (a-d): g(r) near contact, second peak, P(Z), P(v_f) in 
         gofr=per_phi("gofr.csv"),
         fabric=per_phi("fabric.json"),
         freevol=per_phi("freevol.csv"),
-        jammed_gofr=expand("results/jammed/N{n}/gofr.csv", n=N),
-        jammed_fabric=expand("results/jammed/N{n}/fabric.json", n=N),
-        jammed_freevol=expand("results/jammed/N{n}/freevol.csv", n=N),
+        jammed_gofr=expand("results/jammed/n~{n}/gofr.csv", n=N),
+        jammed_fabric=expand("results/jammed/n~{n}/fabric.json", n=N),
+        jammed_freevol=expand("results/jammed/n~{n}/freevol.csv", n=N),
     output:
         png=report("results/figures/fig2.png", caption="../report/fig2.rst", category="Figures"),
         pdf="results/figures/fig2.pdf",

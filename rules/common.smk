@@ -317,7 +317,7 @@ FREEVOL_MAX_ERROR = 0.1
 # --- Initial states (rules/initial_states.smk): the route by density
 
 def initial_route_input(wc):
-    return ["results/jammed/N{n}/seed{seed}.h5md".format(n=wc.n, seed=wc.seed)] if float(wc.phi) > LS_ABOVE else []
+    return ["results/jammed/n~{n}/seed~{seed}.h5md".format(n=wc.n, seed=wc.seed)] if float(wc.phi) > LS_ABOVE else []
 
 def initial_route_command(wc, input):
     if float(wc.phi) > LS_ABOVE:
@@ -337,14 +337,14 @@ def point_frames(wc):
 
 def strain_frame_input(wc):
     if float(wc.gamma) == 0:
-        return "results/fluid/N{n}/phi{phi}_seed{seed}.h5md".format(**wc)
-    return "results/strain/N{n}/phi{phi}_seed{seed}/series.h5md".format(**wc)
+        return "results/fluid/n~{n}/phi~{phi}/seed~{seed}.h5md".format(**wc)
+    return "results/strain/n~{n}/phi~{phi}/seed~{seed}/series.h5md".format(**wc)
 
 def strain_frames(wc):
-    return expand("results/strain/N{n}/phi{phi}_seed{seed}/gamma{gamma}.h5md", n=wc.n, phi=wc.phi, seed=SEEDS, gamma=wc.gamma)
+    return expand("results/strain/n~{n}/phi~{phi}/seed~{seed}/gamma~{gamma}.h5md", n=wc.n, phi=wc.phi, seed=SEEDS, gamma=wc.gamma)
 
 def fig1_inputs(kind):
-    return expand("results/strain/N{n}/phi{phi}/gamma{gamma}/%s" % kind, n=N, phi=FIG1_PHI, gamma=FIG1_STRAINS) if FIG1 else []
+    return expand("results/strain/n~{n}/phi~{phi}/gamma~{gamma}/%s" % kind, n=N, phi=FIG1_PHI, gamma=FIG1_STRAINS) if FIG1 else []
 
 # --- Frictional DEM (rules/dem.smk)
 

@@ -47,7 +47,7 @@ rule dem_solvent:
 # contact and solvent damping until it holds dem.iso.pressure at rest (dem-compress), then its
 # fabric. Not a grid row: it has no steady state, d_gamma or seed of the shear study.
 rule iso:
-    input: lambda wc: "results/fluid/N%s/phi%s_seed%s.h5md" % (wc.n, ISO_PHI, wc.seed)
+    input: lambda wc: "results/fluid/n~%s/phi~%s/seed~%s.h5md" % (wc.n, ISO_PHI, wc.seed)
     output: "results/iso/n~{n}/mu~{mu}/seed~{seed}.h5md"
     log: "logs/iso/n~{n}/mu~{mu}/seed~{seed}.log"
     benchmark: "benchmarks/iso/n~{n}/mu~{mu}/seed~{seed}.tsv"

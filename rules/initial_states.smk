@@ -6,10 +6,10 @@
 # Both write results/fluid/..., so the shear and analysis rules do not care which route ran.
 
 rule jammed:  # LS jamming of the 0.45 fluid (Methods: packings at phi_j)
-    input: "results/fluid/N{n}/phi%s_seed{seed}.h5md" % LS_FROM
-    output: "results/jammed/N{n}/seed{seed}.h5md"
-    log: "logs/jammed/N{n}/seed{seed}.log"
-    benchmark: "benchmarks/jammed/N{n}/seed{seed}.tsv"
+    input: "results/fluid/n~{n}/phi~%s/seed~{seed}.h5md" % LS_FROM
+    output: "results/jammed/n~{n}/seed~{seed}.h5md"
+    log: "logs/jammed/n~{n}/seed~{seed}.log"
+    benchmark: "benchmarks/jammed/n~{n}/seed~{seed}.tsv"
     params: rate=config["initial_states"]["ls_rate"]  # default: config/schema.yaml
     resources:
         runtime=lambda wc: max(10, int(int(wc.n) / 2000 * 10)),
@@ -18,9 +18,9 @@ rule jammed:  # LS jamming of the 0.45 fluid (Methods: packings at phi_j)
 
 rule fluid:
     input: initial_route_input
-    output: "results/fluid/N{n}/phi{phi}_seed{seed}.h5md"
-    log: "logs/fluid/N{n}/phi{phi}_seed{seed}.log"
-    benchmark: "benchmarks/fluid/N{n}/phi{phi}_seed{seed}.tsv"
+    output: "results/fluid/n~{n}/phi~{phi}/seed~{seed}.h5md"
+    log: "logs/fluid/n~{n}/phi~{phi}/seed~{seed}.log"
+    benchmark: "benchmarks/fluid/n~{n}/phi~{phi}/seed~{seed}.tsv"
     params: cmd=initial_route_command
     resources:
         # MC: ~(equil + sweeps) N moves; a few minutes at N = 2000 (benchmarks/fluid).
@@ -29,13 +29,13 @@ rule fluid:
     shell: "{params.cmd} -o {output} 2> {log}"
 
 rule export_xyz:
-    input: "results/fluid/N{n}/phi{phi}_seed{seed}.h5md"
-    output: "results/fluid/N{n}/phi{phi}_seed{seed}.xyz"
-    log: "logs/export/N{n}/phi{phi}_seed{seed}.log"
+    input: "results/fluid/n~{n}/phi~{phi}/seed~{seed}.h5md"
+    output: "results/fluid/n~{n}/phi~{phi}/seed~{seed}.xyz"
+    log: "logs/export/n~{n}/phi~{phi}/seed~{seed}.log"
     shell: "sj-convert {input} -o {output} 2> {log}"
 
 rule eos_table:  # the MC-route states only: the LS route has no production sweeps
-    input: expand("results/fluid/N{n}/phi{phi}_seed{seed}.h5md", n=N, phi=MC_PHIS, seed=SEEDS)
+    input: expand("results/fluid/n~{n}/phi~{phi}/seed~{seed}.h5md", n=N, phi=MC_PHIS, seed=SEEDS)
     output: "results/eos/eos.csv"
     log: "logs/eos/eos_table.log"
     script: "../scripts/eos_table.py"

@@ -6,7 +6,7 @@
 FRESH_DGAMMAS = "|".join(sorted(set(GRID.dataframe.dgamma) - set(CONTINUED))).replace(".", r"\.") or "none"
 
 rule shear:
-    input: "results/fluid/N{n}/phi{phi}_seed{seed}.h5md"
+    input: "results/fluid/n~{n}/phi~{phi}/seed~{seed}.h5md"
     output: "results/shear/%s.h5md" % STATE
     log: "logs/shear/%s.log" % STATE
     benchmark: "benchmarks/shear/%s.tsv" % STATE

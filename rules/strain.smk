@@ -4,10 +4,10 @@
 # then the usual analyses per strain over seeds.
 
 rule strain_series:
-    input: "results/fluid/N{n}/phi{phi}_seed{seed}.h5md"
-    output: "results/strain/N{n}/phi{phi}_seed{seed}/series.h5md"
-    log: "logs/strain/N{n}/phi{phi}_seed{seed}_series.log"
-    benchmark: "benchmarks/strain/N{n}/phi{phi}_seed{seed}_series.tsv"
+    input: "results/fluid/n~{n}/phi~{phi}/seed~{seed}.h5md"
+    output: "results/strain/n~{n}/phi~{phi}/seed~{seed}/series.h5md"
+    log: "logs/strain/n~{n}/phi~{phi}/seed~{seed}/series.log"
+    benchmark: "benchmarks/strain/n~{n}/phi~{phi}/seed~{seed}/series.tsv"
     params:
         c=config["shear"],
         every=FIG1["snapshot_every"] if FIG1 else 0,
@@ -21,29 +21,29 @@ rule strain_series:
 
 rule strain_frame:
     input: strain_frame_input
-    output: "results/strain/N{n}/phi{phi}_seed{seed}/gamma{gamma}.h5md"
-    log: "logs/strain/N{n}/phi{phi}_seed{seed}_gamma{gamma}.log"
+    output: "results/strain/n~{n}/phi~{phi}/seed~{seed}/gamma~{gamma}.h5md"
+    log: "logs/strain/n~{n}/phi~{phi}/seed~{seed}/gamma~{gamma}.log"
     params: frame=lambda wc: 0 if float(wc.gamma) == 0 else strain_frame_index(wc.gamma)
     shell: "sj-convert --frame {params.frame} --format h5md {input} -o {output} 2> {log}"
 
 rule strain_fabric:
     input: strain_frames
-    output: "results/strain/N{n}/phi{phi}/gamma{gamma}/fabric.json"
-    log: "logs/strain/N{n}/phi{phi}/gamma{gamma}_fabric.log"
+    output: "results/strain/n~{n}/phi~{phi}/gamma~{gamma}/fabric.json"
+    log: "logs/strain/n~{n}/phi~{phi}/gamma~{gamma}/fabric.log"
     params: tol=TOL
     shell: "fabric --tol {params.tol} --rattlers table1 --frames all --format json {input} -o {output} 2> {log}"
 
 rule strain_gofr:
     input: strain_frames
-    output: "results/strain/N{n}/phi{phi}/gamma{gamma}/gofr.csv"
-    log: "logs/strain/N{n}/phi{phi}/gamma{gamma}_gofr.log"
+    output: "results/strain/n~{n}/phi~{phi}/gamma~{gamma}/gofr.csv"
+    log: "logs/strain/n~{n}/phi~{phi}/gamma~{gamma}/gofr.log"
     shell: "gofr --log-bins --frames all {input} -o {output} 2> {log}"
 
 rule strain_freevol:
     input: strain_frames
-    output: "results/strain/N{n}/phi{phi}/gamma{gamma}/freevol.csv"
-    log: "logs/strain/N{n}/phi{phi}/gamma{gamma}_freevol.log"
-    benchmark: "benchmarks/strain/N{n}/phi{phi}/gamma{gamma}_freevol.tsv"
+    output: "results/strain/n~{n}/phi~{phi}/gamma~{gamma}/freevol.csv"
+    log: "logs/strain/n~{n}/phi~{phi}/gamma~{gamma}/freevol.log"
+    benchmark: "benchmarks/strain/n~{n}/phi~{phi}/gamma~{gamma}/freevol.tsv"
     params: max_error=FREEVOL_MAX_ERROR
     shell: "freevol --frames all --max-error {params.max_error} --format csv {input} -o {output} 2> {log}"
 
@@ -52,9 +52,9 @@ rule figure_1:  # Fig. 1 (a-d): g(r) near contact, second peak, P(Z), P(v_f) alo
         gofr=fig1_inputs("gofr.csv"),
         fabric=fig1_inputs("fabric.json"),
         freevol=fig1_inputs("freevol.csv"),
-        jammed_gofr=expand("results/jammed/N{n}/gofr.csv", n=N),
-        jammed_fabric=expand("results/jammed/N{n}/fabric.json", n=N),
-        jammed_freevol=expand("results/jammed/N{n}/freevol.csv", n=N),
+        jammed_gofr=expand("results/jammed/n~{n}/gofr.csv", n=N),
+        jammed_fabric=expand("results/jammed/n~{n}/fabric.json", n=N),
+        jammed_freevol=expand("results/jammed/n~{n}/freevol.csv", n=N),
     output:
         png=report("results/figures/fig1.png", caption="../report/fig1.rst", category="Figures"),
         pdf="results/figures/fig1.pdf",
@@ -65,21 +65,21 @@ rule figure_1:  # Fig. 1 (a-d): g(r) near contact, second peak, P(Z), P(v_f) alo
 # The nearly jammed reference of Figs. 1 and 2 (the paper's thick green lines at 0.639): the
 # LS-jammed packings of rule jammed, analysed like the steady states.
 rule jammed_fabric:
-    input: expand("results/jammed/N{{n}}/seed{seed}.h5md", seed=SEEDS)
-    output: "results/jammed/N{n}/fabric.json"
-    log: "logs/jammed/N{n}_fabric.log"
+    input: expand("results/jammed/n~{{n}}/seed~{seed}.h5md", seed=SEEDS)
+    output: "results/jammed/n~{n}/fabric.json"
+    log: "logs/jammed/n~{n}/fabric.log"
     params: tol=TOL
     shell: "fabric --tol {params.tol} --rattlers table1 --format json {input} -o {output} 2> {log}"
 
 rule jammed_gofr:
-    input: expand("results/jammed/N{{n}}/seed{seed}.h5md", seed=SEEDS)
-    output: "results/jammed/N{n}/gofr.csv"
-    log: "logs/jammed/N{n}_gofr.log"
+    input: expand("results/jammed/n~{{n}}/seed~{seed}.h5md", seed=SEEDS)
+    output: "results/jammed/n~{n}/gofr.csv"
+    log: "logs/jammed/n~{n}/gofr.log"
     shell: "gofr --log-bins {input} -o {output} 2> {log}"
 
 rule jammed_freevol:
-    input: expand("results/jammed/N{{n}}/seed{seed}.h5md", seed=SEEDS)
-    output: "results/jammed/N{n}/freevol.csv"
-    log: "logs/jammed/N{n}_freevol.log"
+    input: expand("results/jammed/n~{{n}}/seed~{seed}.h5md", seed=SEEDS)
+    output: "results/jammed/n~{n}/freevol.csv"
+    log: "logs/jammed/n~{n}/freevol.log"
     params: max_error=FREEVOL_MAX_ERROR
     shell: "freevol --max-error {params.max_error} --format csv {input} -o {output} 2> {log}"

@@ -57,7 +57,7 @@ def schema_default(section, key):
 def read_benchmarks(root):
     """{rule: [(n, path-derived keys, seconds)]} from benchmarks/<rule>/...tsv. Two path styles:
     grid states and points (n~256/phi~0.58/.../seed~1[/rate~0.1|/dg~1e-5][/fabric]) and the
-    initial states' (N256/phi0.58_seed1)."""
+    layout the initial states had before 0.3 (N256/phi0.58_seed1; scripts/migrate-paths.py)."""
     out = collections.defaultdict(list)
     for path in glob.glob(os.path.join(root, "**", "*.tsv"), recursive=True):
         rel = os.path.relpath(path, root)

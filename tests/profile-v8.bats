@@ -104,8 +104,8 @@ print(p['default-resources'], p['set-resources']['freevol'], p['retries'], p['jo
   cp -r "$REPO/Snakefile" "$REPO/rules" "$REPO/config" "$REPO/scripts" "$REPO/report" "$REPO/profiles" "$W/"
   cd "$W"
   # config.yaml's cluster settings, not config.v8+.yaml's executor (unknown to Snakemake 7)
-  run -0 /usr/bin/snakemake -n results/fluid/N64/phi0.30_seed1.xyz --profile profiles/slurm --configfile config/test.yaml
+  run -0 /usr/bin/snakemake -n results/fluid/n~64/phi~0.30/seed~1.xyz --profile profiles/slurm --configfile config/test.yaml
   rm profiles/slurm/config.yaml
-  run -1 /usr/bin/snakemake -n results/fluid/N64/phi0.30_seed1.xyz --profile profiles/slurm --configfile config/test.yaml
+  run -1 /usr/bin/snakemake -n results/fluid/n~64/phi~0.30/seed~1.xyz --profile profiles/slurm --configfile config/test.yaml
   assert_output --partial "no config.yaml found"
 }

@@ -81,7 +81,7 @@ setup() {
 
 @test "slurm: the tiny config's states through profiles/slurm (sbatch jobs, status.py, a local rule)" {
   run -0 timeout 120 /usr/bin/snakemake --profile profiles/slurm --configfile config/test.yaml \
-    --latency-wait 5 --jobs 4 results/fluid/N64/phi0.30_seed1.xyz results/fluid/N64/phi0.45_seed2.xyz
+    --latency-wait 5 --jobs 4 results/fluid/n~64/phi~0.30/seed~1.xyz results/fluid/n~64/phi~0.45/seed~2.xyz
   # the MC states went through sbatch (one SLURM log each), the export was a local rule
   [[ $(ls logs/slurm/*.out | wc -l) -eq 2 ]]
   [[ $output == *"Submitted job"*"with external jobid"* ]]
@@ -90,8 +90,8 @@ setup() {
   [[ $output != *"JobName=sj-export_xyz"* ]]   # localrules: not queued
   run -0 $PY -c "
 import ase.io, numpy as np
-for phi, name in [(0.30, 'phi0.30_seed1'), (0.45, 'phi0.45_seed2')]:
-    a = ase.io.read('results/fluid/N64/%s.xyz' % name)
+for phi, name in [(0.30, 'phi~0.30/seed~1'), (0.45, 'phi~0.45/seed~2')]:
+    a = ase.io.read('results/fluid/n~64/%s.xyz' % name)
     assert len(a) == 64 and abs(64 * np.pi / 6 / a.cell.volume - phi) < 1e-12
 print('ok')"
   assert_output ok

@@ -196,13 +196,13 @@ print('ok')"
 }
 
 @test "a single target pulls only its own ancestors" {
-  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/fluid/N64/phi0.30_seed1.xyz
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/fluid/n~64/phi~0.30/seed~1.xyz
   assert_jobs fluid 1
   refute_output --partial "eos_table"
   refute_output --partial "shear"
   refute_output --partial "jammed"
   # The LS route: phi = 0.61 > ls_above needs the jammed 0.45 fluid of the same seed.
-  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/fluid/N64/phi0.61_seed1.h5md
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/fluid/n~64/phi~0.61/seed~1.h5md
   assert_jobs fluid 2
   assert_jobs jammed 1
   # Table I needs the sheared states and fabric, not g(r), percolation or the EOS.
@@ -314,10 +314,10 @@ f = h5py.File('results/shear/n~64/phi~0.50/dgamma~1e-3/mu~0/damping~0/seed~1.h5m
 assert abs(f['particles/trajectory/box/shear_strain/value'][-1] - 0.2) < 1e-12
 assert len(f['series/shear_stress_before/value']) == 201
 # The LS route: a jammed packing (unit mean diameter) decompressed to exactly 0.61.
-j = h5py.File('results/jammed/N64/seed1.h5md', 'r')
+j = h5py.File('results/jammed/n~64/seed~1.h5md', 'r')
 assert 0.60 < j['series/phi/value'][-1] < 0.66
 import json, subprocess
-phi = json.loads(subprocess.run(['bin/sj-convert', '--info', 'results/fluid/N64/phi0.61_seed1.h5md'], capture_output=True, text=True).stdout)['phi']
+phi = json.loads(subprocess.run(['bin/sj-convert', '--info', 'results/fluid/n~64/phi~0.61/seed~1.h5md'], capture_output=True, text=True).stdout)['phi']
 assert abs(phi - 0.61) < 1e-9, phi
 # The grid table: every point once, the extra point of config/test-points.tsv sheared at its own step.
 g = list(csv.DictReader(open('results/grid.csv')))
@@ -388,7 +388,7 @@ assert [(r['rate'], r['phi']) for r in c] == [(a, b) for a in ['0.1', '0.01'] fo
 assert all(float(r['phi']) - 1e-6 <= float(r['phi_jammed']) < 0.66 and r['configurations'] == '2' for r in c), c
 # Fig. 1 frames: strain 0 is the initial state, the others the series' snapshots.
 for g in ['0.05', '0.1']:
-    s = h5py.File('results/strain/N64/phi0.50_seed1/gamma%s.h5md' % g, 'r')
+    s = h5py.File('results/strain/n~64/phi~0.50/seed~1/gamma~%s.h5md' % g, 'r')
     assert abs(s['particles/trajectory/box/shear_strain/value'][-1] - float(g)) < 1e-9, g
 # SI Fig. 2: refined states went the requested extra strain; Z(r) is monotone.
 r = h5py.File('results/refine/n~64/phi~0.50/dgamma~1e-3/mu~0/damping~0/seed~1/dg~1e-5.h5md', 'r')
@@ -439,19 +439,19 @@ for r in rows:
     assert abs(p - cs) / cs < 0.15, (p, cs)   # 32 spheres, 2000 sweeps: a loose check
 print('ok')"
   assert_output "ok"
-  ls benchmarks/fluid/N64/*.tsv benchmarks/shear/n~64/phi~*/dgamma~*/mu~0/damping~0/seed~*.tsv benchmarks/lsjam/n~64/*/*/*/*/*/rate~*.tsv benchmarks/refine/n~64/*/*/*/*/*/dg~*.tsv >/dev/null
+  ls benchmarks/fluid/n~64/phi~*/seed~*.tsv benchmarks/shear/n~64/phi~*/dgamma~*/mu~0/damping~0/seed~*.tsv benchmarks/lsjam/n~64/*/*/*/*/*/rate~*.tsv benchmarks/refine/n~64/*/*/*/*/*/dg~*.tsv >/dev/null
   # Nothing to do the second time.
   run -0 /usr/bin/snakemake -n -q --configfile config/test.yaml
   refute_output --partial "fluid"
   refute_output --partial "shear"
   # Touching a file is no change (Snakemake 7.21 compares checksums): nothing to do.
-  sleep 1; touch results/fluid/N64/phi0.61_seed2.h5md
+  sleep 1; touch results/fluid/n~64/phi~0.61/seed~2.h5md
   run -0 /usr/bin/snakemake -n -q --configfile config/test.yaml
   assert_output --partial "Nothing to be done"
   # Change one initial state (a rewrite adds a provenance record): only its descendants are
   # rebuilt (0.61 seed 2: neither in Fig. 1 nor in SI Fig. 2).
-  bin/sj-convert --format h5md results/fluid/N64/phi0.61_seed2.h5md -o new.h5md 2>/dev/null
-  mv new.h5md results/fluid/N64/phi0.61_seed2.h5md
+  bin/sj-convert --format h5md results/fluid/n~64/phi~0.61/seed~2.h5md -o new.h5md 2>/dev/null
+  mv new.h5md results/fluid/n~64/phi~0.61/seed~2.h5md
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml
   assert_jobs shear 1
   assert_jobs ls_jam 2

@@ -70,13 +70,13 @@ for i, phi in enumerate(phis):
     for j, dg in enumerate(dgs):
         gofr("res/refine/%s/dg~%s_gofr.csv" % (point(phi)[13:], dg), 1 + i + 3 * j)
 for i, g in enumerate(strains):
-    d = "res/strain/N64/phi0.58/gamma%s/" % g
+    d = "res/strain/n~64/phi~0.58/gamma~%s/" % g
     gofr(d + "gofr.csv", 2 + i), fabric(d + "fabric.json", 2 + i), freevol(d + "freevol.csv", 2 + i)
-gofr("res/jammed/N64/gofr.csv", 9), fabric("res/jammed/N64/fabric.json", 9), freevol("res/jammed/N64/freevol.csv", 9)
-jam = dict(jammed_gofr=["res/jammed/N64/gofr.csv"], jammed_fabric=["res/jammed/N64/fabric.json"],
-           jammed_freevol=["res/jammed/N64/freevol.csv"])
+gofr("res/jammed/n~64/gofr.csv", 9), fabric("res/jammed/n~64/fabric.json", 9), freevol("res/jammed/n~64/freevol.csv", 9)
+jam = dict(jammed_gofr=["res/jammed/n~64/gofr.csv"], jammed_fabric=["res/jammed/n~64/fabric.json"],
+           jammed_freevol=["res/jammed/n~64/freevol.csv"])
 per_phi = lambda name: [point(p) + "/" + name for p in phis]
-fig1 = lambda name: ["res/strain/N64/phi0.58/gamma%s/%s" % (g, name) for g in strains]
+fig1 = lambda name: ["res/strain/n~64/phi~0.58/gamma~%s/%s" % (g, name) for g in strains]
 points = [dict(n=n, phi=p, dgamma="5e-5", mu="0", damping="0") for n in (64, 128) for p in phis]
 for pt in points[3:]:
     fabric(point(pt["phi"], 128) + "/fabric.json", 5 + phis.index(pt["phi"]))
@@ -438,4 +438,41 @@ LOG
   run -0 /usr/bin/python3 "$REPO/scripts/failure_report.py" ok.log none.md
   assert_output ""
   [ ! -e none.md ]
+}
+
+@test "scripts/migrate-paths.py moves a run directory's old-style paths to key~value, mtimes kept, nothing overwritten" {
+  cd "$BATS_TEST_TMPDIR"
+  old=(results/fluid/N64/phi0.30_seed1.h5md logs/fluid/N64/phi0.30_seed1.log benchmarks/fluid/N64/phi0.30_seed1.tsv
+       results/fluid/N64/phi0.30_seed1.xyz logs/export/N64/phi0.30_seed1.log
+       results/jammed/N64/seed2.h5md logs/jammed/N64/seed2.log results/jammed/N64/gofr.csv logs/jammed/N64_fabric.log
+       results/strain/N64/phi0.58_seed1/series.h5md results/strain/N64/phi0.58_seed1/gamma0.05.h5md
+       logs/strain/N64/phi0.58_seed1_series.log logs/strain/N64/phi0.58_seed1_gamma0.05.log
+       benchmarks/strain/N64/phi0.58_seed1_series.tsv results/strain/N64/phi0.58/gamma0.05/fabric.json
+       logs/strain/N64/phi0.58/gamma0.05_gofr.log benchmarks/strain/N64/phi0.58/gamma0.05_freevol.tsv
+       results/shear/n~64/phi~0.30/dgamma~1e-3/mu~0/damping~0/seed~1.h5md)
+  new=(results/fluid/n~64/phi~0.30/seed~1.h5md logs/fluid/n~64/phi~0.30/seed~1.log benchmarks/fluid/n~64/phi~0.30/seed~1.tsv
+       results/fluid/n~64/phi~0.30/seed~1.xyz logs/export/n~64/phi~0.30/seed~1.log
+       results/jammed/n~64/seed~2.h5md logs/jammed/n~64/seed~2.log results/jammed/n~64/gofr.csv logs/jammed/n~64/fabric.log
+       results/strain/n~64/phi~0.58/seed~1/series.h5md results/strain/n~64/phi~0.58/seed~1/gamma~0.05.h5md
+       logs/strain/n~64/phi~0.58/seed~1/series.log logs/strain/n~64/phi~0.58/seed~1/gamma~0.05.log
+       benchmarks/strain/n~64/phi~0.58/seed~1/series.tsv results/strain/n~64/phi~0.58/gamma~0.05/fabric.json
+       logs/strain/n~64/phi~0.58/gamma~0.05/gofr.log benchmarks/strain/n~64/phi~0.58/gamma~0.05/freevol.tsv
+       results/shear/n~64/phi~0.30/dgamma~1e-3/mu~0/damping~0/seed~1.h5md)
+  for f in "${old[@]}"; do mkdir -p "$(dirname "$f")"; echo "$f" > "$f"; touch -d '2026-01-02 03:04:05' "$f"; done
+  # A target that exists already is not overwritten.
+  mkdir -p results/jammed/n~64 && echo keep > results/jammed/n~64/gofr.csv
+  run -0 --separate-stderr /usr/bin/python3 "$REPO/scripts/migrate-paths.py" --dry-run .
+  [[ -f results/fluid/N64/phi0.30_seed1.h5md ]]
+  run -0 --separate-stderr /usr/bin/python3 "$REPO/scripts/migrate-paths.py" .
+  for k in "${!new[@]}"; do
+    [[ ${new[$k]} == results/jammed/n~64/gofr.csv ]] && continue
+    [[ -f ${new[$k]} ]] || { echo "missing ${new[$k]}"; false; }
+    [[ $(cat "${new[$k]}") == "${old[$k]}" ]]
+    [[ $(stat -c %Y "${new[$k]}") == $(date -d '2026-01-02 03:04:05' +%s) ]]
+  done
+  [[ $(cat results/jammed/n~64/gofr.csv) == keep && -f results/jammed/N64/gofr.csv ]]
+  [[ "$stderr" == *"results/jammed/n~64/gofr.csv exists"* ]]
+  # The layout the rules write now is the one the migration makes (a dry run names the new paths).
+  cd "$REPO"
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/fluid/n~64/phi~0.30/seed~1.xyz
 }
