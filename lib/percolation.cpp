@@ -70,7 +70,8 @@ void WrappingUnionFind::unite(int i, int j, const Int3& shift) {
 SelectionRule parse_selection_rule(const std::string& name) {
   if (name == "z6") return SelectionRule::z6;
   if (name == "stable4") return SelectionRule::stable4;
-  throw UsageError("unknown selection rule '" + name + "' (z6 or stable4)");
+  if (name == "stable4-nr") return SelectionRule::stable4_nr;
+  throw UsageError("unknown selection rule '" + name + "' (z6, stable4 or stable4-nr)");
 }
 
 WrapRequirement parse_wrap_requirement(const std::string& name) {
@@ -90,7 +91,13 @@ std::vector<char> select_spheres(int n, const std::vector<Contact>& contacts, Se
     return sel;
   }
   std::vector<std::vector<Vec3>> dirs((size_t)n);
-  for (const Contact& c : contacts) dirs[(size_t)c.i].push_back(c.u), dirs[(size_t)c.j].push_back(-c.u);
+  std::vector<int> z;
+  if (rule == SelectionRule::stable4_nr) z = contact_numbers(n, contacts);
+  const auto counted = [&](const Contact& c) {
+    return rule != SelectionRule::stable4_nr || (z[(size_t)c.i] > 3 && z[(size_t)c.j] > 3);
+  };
+  for (const Contact& c : contacts)
+    if (counted(c)) dirs[(size_t)c.i].push_back(c.u), dirs[(size_t)c.j].push_back(-c.u);
   for (int i = 0; i < n; ++i) sel[(size_t)i] = dirs[(size_t)i].size() >= 4 && !in_one_half_space(dirs[(size_t)i]);
   return sel;
 }

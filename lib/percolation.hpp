@@ -49,8 +49,12 @@ class WrappingUnionFind {
 enum class SelectionRule {
   z6,       // Z >= 2D = 6 (the paper's Fig. 3d)
   stable4,  // Z >= D + 1 = 4 with contacts not all in one half space (SI Fig. 6)
+  // stable4 counting only contacts with non-rattlers: the contacts of spheres with Z <= D = 3
+  // (which cannot be balanced) are dropped first, once (issue 28: not recursively, which
+  // would empty even 0.59), then the stable4 test on what is left.
+  stable4_nr,
 };
-SelectionRule parse_selection_rule(const std::string& name);  // "z6" or "stable4"
+SelectionRule parse_selection_rule(const std::string& name);  // "z6", "stable4" or "stable4-nr"
 std::vector<char> select_spheres(int n, const std::vector<Contact>& contacts, SelectionRule rule);
 
 // What counts as percolating: wrapping in any direction, along one Cartesian axis, or

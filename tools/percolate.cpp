@@ -19,7 +19,9 @@ int main(int argc, char** argv) {
           "Clusters of spheres selected by --rule, joined by their contacts (r < (d_i + d_j)/2 + TOL).\n"
           "A cluster percolates when it wraps the periodic box (a loop of bonds around it; touching\n"
           "both faces is not enough). Rules: z6, Z >= 6; stable4, Z >= 4 with contacts not all in one\n"
-          "half space. --wrap chooses what counts: any wrapping, unbounded along Cartesian x, y or z, or\n"
+          "half space; stable4-nr, stable4 counting only contacts between spheres of Z >= 4 (the contacts\n"
+          "of rattlers, Z <= 3, dropped once before the test). --wrap chooses what counts: any wrapping, unbounded "
+          "along Cartesian x, y or z, or\n"
           "all (wrapping in three dimensions). Output per N: probability with binomial standard error,\n"
           "mean largest-cluster fraction and selected fraction with standard errors.");
   cli.positional("FILE", "particle files (H5MD or extended XYZ); '-' for stdin", true)
@@ -28,7 +30,7 @@ int main(int argc, char** argv) {
       .option("format", "FMT", "auto",
               "output format: auto (.json -> json, else csv), csv (one row per N) or json (also per configuration)")
       .option("tol", "TOL", "", "contact tolerance beyond contact, in length units (required)")
-      .option("rule", "RULE", "z6", "selection rule: z6 or stable4")
+      .option("rule", "RULE", "z6", "selection rule: z6, stable4 or stable4-nr")
       .option("wrap", "WHAT", "any", "what percolating means: any, x, y, z or all")
       .option("frames", "WHICH", "last", "frames to use from each file: last or all")
       .example("percolate --tol 1e-5 jammed-*.h5md")

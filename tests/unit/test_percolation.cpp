@@ -263,6 +263,41 @@ TEST(Percolation, SelectionRules) {
   }
 }
 
+TEST(Percolation, Stable4NrDropsTheContactsOfRattlersOnceBeforeTheTest) {
+  // Sphere 0 at the centre of a tetrahedron of spheres 1-4 (4 contacts, no closed half
+  // space): stable4 selects it. Spheres 1-4 touch only sphere 0 and 2, 3, 4 are rattlers
+  // (Z = 1). Built from the contact list alone (select_spheres reads the directions, not the
+  // positions).
+  const double a = 1 / std::sqrt(3.0);
+  const Vec3 tet[4] = {Vec3(a, a, a), Vec3(a, -a, -a), Vec3(-a, a, -a), Vec3(-a, -a, a)};
+  std::vector<Contact> c;
+  for (int k = 0; k < 4; ++k) c.push_back({0, 1 + k, Int3(0, 0, 0), tet[k], 0.0});
+  const std::vector<char> s4 = select_spheres(5, c, SelectionRule::stable4);
+  const std::vector<char> nr = select_spheres(5, c, SelectionRule::stable4_nr);
+  EXPECT_EQ(s4[0], 1);  // four contacts spanning every direction
+  EXPECT_EQ(nr[0], 0);  // all four are with rattlers (Z = 1): none counts
+  // Give three of the four neighbours three more contacts each (Z = 4, with directions that
+  // span): sphere 0 keeps 3 counted contacts, below D + 1: still not selected; the fourth
+  // neighbour too, and it is selected again. Only one pass: the neighbours' own rattler
+  // contacts do not make them rattlers after the drop.
+  int next = 5;
+  // Neighbour 1 + k sees sphere 0 along -tet[k]; its other three contacts along -tet[m],
+  // m != k, complete a tetrahedron of directions.
+  auto cage = [&](int k) {
+    for (int m = 0; m < 4; ++m)
+      if (m != k) c.push_back({1 + k, next++, Int3(0, 0, 0), -tet[m], 0.0});
+  };
+  for (int k = 0; k < 3; ++k) cage(k);
+  std::vector<char> sel = select_spheres(next, c, SelectionRule::stable4_nr);
+  EXPECT_EQ(sel[0], 0);
+  cage(3);
+  sel = select_spheres(next, c, SelectionRule::stable4_nr);
+  EXPECT_EQ(sel[0], 1);
+  EXPECT_EQ(sel[1], 0);  // sphere 1: contacts to 0 (Z = 4) and three rattlers (Z = 1): one counted
+  EXPECT_EQ(select_spheres(next, c, SelectionRule::stable4)[1], 1);
+  EXPECT_EQ(parse_selection_rule("stable4-nr"), SelectionRule::stable4_nr);
+}
+
 TEST(Percolation, GroupsByNReduceToProbabilityAndMeans) {
   PercolationByN groups;
   PercolationResult yes, no;
