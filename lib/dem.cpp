@@ -25,12 +25,6 @@ std::string fmt(double v) {
   return s.str();
 }
 
-bool pair_less(int ai, int aj, const Int3& as, int bi, int bj, const Int3& bs) {
-  if (ai != bi) return ai < bi;
-  if (aj != bj) return aj < bj;
-  return std::lexicographical_compare(as.data(), as.data() + 3, bs.data(), bs.data() + 3);
-}
-
 // Spectral radius of the integrator's one-step map for x'' = -w^2 x - c x'. The state is
 // (x, v, a): the force of a step was computed with the predicted velocity, not with v.
 double spectral_radius(double w2, double c, double h) {

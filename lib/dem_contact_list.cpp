@@ -6,13 +6,11 @@
 
 namespace sj {
 
-namespace {
 bool pair_less(int ai, int aj, const Int3& as, int bi, int bj, const Int3& bs) {
   if (ai != bi) return ai < bi;
   if (aj != bj) return aj < bj;
   return std::lexicographical_compare(as.data(), as.data() + 3, bs.data(), bs.data() + 3);
 }
-}  // namespace
 
 void DemContactList::rebuild(const Box& box, const Positions& x, double cutoff) {
   std::vector<PairImage> found = neighbor_pairs(box, x, cutoff);

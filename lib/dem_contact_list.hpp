@@ -12,6 +12,9 @@
 
 namespace sj {
 
+// The list's order (and DemSystem::contacts()'s): by i, then j, then the image of j.
+bool pair_less(int ai, int aj, const Int3& as, int bi, int bj, const Int3& bs);
+
 class DemContactList {
  public:
   struct Pair {
