@@ -335,6 +335,12 @@ CoinPackedMatrix ForceBalanceLp::matrix(double rim, Closure closure) const {
                           nullptr);
 }
 
+void ForceBalanceLp::throw_time_limit(double mu) const {
+  throw NotDoneError("no verdict within --time-limit " + num(strategy_.time_limit) + " s of LP solving (at mu " +
+                     num(mu) + ", " + std::to_string(lp_contacts_.size()) + " contacts, " +
+                     std::to_string(work_.iterations) + " simplex iterations): give it more time, or fewer --facets");
+}
+
 // One simplex run on the loaded model, from its last basis when there is one; returns CLP's
 // status (0 optimal, 1 primal infeasible) and keeps the final basis.
 int ForceBalanceLp::run(Solver& s, double mu, bool primal) {
@@ -342,6 +348,12 @@ int ForceBalanceLp::run(Solver& s, double mu, bool primal) {
   const size_t size = (size_t)(m.numberRows() + m.numberColumns());
   const bool warm = strategy_.warm_start && s.basis.size() == size;
   if (warm) m.copyinStatus(s.basis.data());
+  // The time limit is for all the solves of this network (a frame): each gets what the earlier left.
+  if (strategy_.time_limit > 0) {
+    const double left = strategy_.time_limit - work_.seconds;
+    if (left <= 0) throw_time_limit(mu);
+    m.setMaximumSeconds(left);
+  }
   if (warm || !strategy_.presolve) {
     // Presolve would throw the basis away: a warm start runs on the model as it is.
     if (primal)
@@ -356,6 +368,7 @@ int ForceBalanceLp::run(Solver& s, double mu, bool primal) {
   }
   int status = m.status();
   work_.iterations += m.getIterationCount();
+  if (status == 3 && strategy_.time_limit > 0 && m.hitMaximumIterations()) throw_time_limit(mu);
   // CLP can stop without a verdict (status 4: numerical trouble) from a warm basis where a cold
   // start does not: at mu = 0.1 on an N = 256 steady state at 0.61, K = 16, after the bisection's
   // other solves. Retry from the slack basis, then with the other simplex.

@@ -134,6 +134,7 @@ struct LpStrategy {
   enum Method { dual, primal } method = dual;
   bool presolve = false;   // cold starts only (presolve throws a basis away)
   bool warm_start = true;  // each solve from the last basis of the same LP
+  double time_limit = 0;   // seconds of LP solving per network (frame; 0: none); beyond, NotDoneError
 };
 LpStrategy::Method parse_lp_method(const std::string& name);  // "dual" or "primal"
 
@@ -204,6 +205,7 @@ class ForceBalanceLp {
   enum class Closure { mean_force, backbone };
   CoinPackedMatrix matrix(double rim, Closure closure) const;
   int run(Solver& s, double mu, bool primal);
+  [[noreturn]] void throw_time_limit(double mu) const;
   void extract(const double* lambda, double mu, ConePolygon polygon);
   const ContactNetwork& net_;
   bool frictionless_;

@@ -174,3 +174,20 @@ assert fr['contact_source'] == 'file' and fr['contacts'] == 0 and fr['verdict'] 
 print('ok')"
   assert_output "ok"
 }
+
+@test "--time-limit: a network the LP cannot decide in time is refused (exit 1, named, nothing written); in time, the same answer as without" {
+  # The jammed 256-sphere packing with friction and 64 facets: seconds of simplex here; 1 ms is not enough.
+  run -1 --separate-stderr force-balance --mu 0.5 --facets 64 --time-limit 0.001 --format json "$D/jammed.h5" -o tl.json
+  assert_one_line_error force-balance
+  [[ "$stderr" == *"no verdict within --time-limit 0.001 s of LP solving"*"contacts"* ]]
+  [[ ! -e tl.json ]]
+  run -0 --separate-stderr force-balance --mu 0.5 --facets 8 --format json "$D/jammed.h5" -o free.json
+  run -0 --separate-stderr force-balance --mu 0.5 --facets 8 --time-limit 600 --format json "$D/jammed.h5" -o limited.json
+  run -0 $PY -c "
+import json
+a, b = (json.load(open(f))['frames'][0] for f in ('free.json', 'limited.json'))
+assert a['verdict'] == b['verdict'] and a['contacts'] == b['contacts'], (a, b)
+print(a['verdict'])"
+  assert_output feasible
+  run -2 --separate-stderr force-balance --mu 0.5 --time-limit -1 "$D/jammed.h5" -o x.json
+}

@@ -294,6 +294,8 @@ int main(int argc, char** argv) {
       .option("lp-method", "M", "dual", "CLP simplex: dual or primal (performance only)")
       .flag("presolve", "use CLP's presolve on cold starts (performance only)")
       .flag("no-warm-start", "start every LP solve from scratch (performance only)")
+      .option("time-limit", "S", "0",
+              "give up after S seconds of LP solving on a frame's network (exit 1, nothing written; 0: no limit)")
       .option("balance-tol", "EPS", "0",
               "accept net forces and torques/radius up to EPS x the mean normal force (not with --backbone)")
 
@@ -326,6 +328,9 @@ int main(int argc, char** argv) {
     q.backbone = cli.on("backbone");
     q.strategy.method = parse_lp_method(cli.str("lp-method"));
     q.strategy.presolve = cli.on("presolve"), q.strategy.warm_start = !cli.on("no-warm-start");
+    q.strategy.time_limit = cli.real("time-limit");
+    if (!(q.strategy.time_limit >= 0) || !std::isfinite(q.strategy.time_limit))
+      throw UsageError("--time-limit must be a non-negative number of seconds, not '" + cli.str("time-limit") + "'");
     q.search.choice = parse_network_choice(cli.str("network"));
     q.balance_tol = cli.real("balance-tol");
     if (!(q.balance_tol >= 0 && q.balance_tol < 1)) throw UsageError("--balance-tol must be in [0, 1)");
