@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Moves a run directory's initial states, LS packings and Fig. 1 strain series from the old
 path style (results/fluid/N2000/phi0.58_seed1.h5md) to the key~value style every other rule
-uses (results/fluid/n~2000/phi~0.58/seed~1.h5md), with their logs and benchmarks, so that
+uses (results/fluid/n~2000/phi~0.58/seed~1.h5md), with their logs and benchmarks, and every
+particle file of results/ from the old extension .h5 to .h5md (0.2.0 wrote .h5), so that
 Snakemake finds them instead of remaking them (and, with --rerun-triggers mtime, everything
 after them). A rename keeps the files' modification times. Nothing is overwritten: a target
 that exists is reported and left alone.
@@ -33,11 +34,16 @@ def strain_target(m):
 
 
 def target(rel):
+    new = None
     for pattern, repl in RULES:
         m = re.match(pattern, rel)
         if m:
-            return strain_target(m) if repl is None else m.expand(repl)
-    return None
+            new = strain_target(m) if repl is None else m.expand(repl)
+            break
+    path = new or rel
+    if path.startswith("results/") and path.endswith(".h5"):  # every HDF5 file the rules wrote
+        path += "md"
+    return path if path != rel else None
 
 
 def main(argv):

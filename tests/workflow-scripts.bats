@@ -440,7 +440,7 @@ LOG
   [ ! -e none.md ]
 }
 
-@test "scripts/migrate-paths.py moves a run directory's old-style paths to key~value, mtimes kept, nothing overwritten" {
+@test "scripts/migrate-paths.py moves a run directory's old-style paths to key~value and .h5 to .h5md, mtimes kept, nothing overwritten" {
   cd "$BATS_TEST_TMPDIR"
   old=(results/fluid/N64/phi0.30_seed1.h5md logs/fluid/N64/phi0.30_seed1.log benchmarks/fluid/N64/phi0.30_seed1.tsv
        results/fluid/N64/phi0.30_seed1.xyz logs/export/N64/phi0.30_seed1.log
@@ -449,7 +449,9 @@ LOG
        logs/strain/N64/phi0.58_seed1_series.log logs/strain/N64/phi0.58_seed1_gamma0.05.log
        benchmarks/strain/N64/phi0.58_seed1_series.tsv results/strain/N64/phi0.58/gamma0.05/fabric.json
        logs/strain/N64/phi0.58/gamma0.05_gofr.log benchmarks/strain/N64/phi0.58/gamma0.05_freevol.tsv
-       results/shear/n~64/phi~0.30/dgamma~1e-3/mu~0/damping~0/seed~1.h5md)
+       results/shear/n~64/phi~0.30/dgamma~1e-3/mu~0/damping~0/seed~1.h5md
+       results/fluid/N64/phi0.45_seed1.h5 results/shear/n~64/phi~0.45/dgamma~1e-3/mu~0/damping~0/seed~1.h5
+       logs/shear/n~64/phi~0.45/dgamma~1e-3/mu~0/damping~0/seed~1.h5)
   new=(results/fluid/n~64/phi~0.30/seed~1.h5md logs/fluid/n~64/phi~0.30/seed~1.log benchmarks/fluid/n~64/phi~0.30/seed~1.tsv
        results/fluid/n~64/phi~0.30/seed~1.xyz logs/export/n~64/phi~0.30/seed~1.log
        results/jammed/n~64/seed~2.h5md logs/jammed/n~64/seed~2.log results/jammed/n~64/gofr.csv logs/jammed/n~64/fabric.log
@@ -457,7 +459,9 @@ LOG
        logs/strain/n~64/phi~0.58/seed~1/series.log logs/strain/n~64/phi~0.58/seed~1/gamma~0.05.log
        benchmarks/strain/n~64/phi~0.58/seed~1/series.tsv results/strain/n~64/phi~0.58/gamma~0.05/fabric.json
        logs/strain/n~64/phi~0.58/gamma~0.05/gofr.log benchmarks/strain/n~64/phi~0.58/gamma~0.05/freevol.tsv
-       results/shear/n~64/phi~0.30/dgamma~1e-3/mu~0/damping~0/seed~1.h5md)
+       results/shear/n~64/phi~0.30/dgamma~1e-3/mu~0/damping~0/seed~1.h5md
+       results/fluid/n~64/phi~0.45/seed~1.h5md results/shear/n~64/phi~0.45/dgamma~1e-3/mu~0/damping~0/seed~1.h5md
+       logs/shear/n~64/phi~0.45/dgamma~1e-3/mu~0/damping~0/seed~1.h5)
   for f in "${old[@]}"; do mkdir -p "$(dirname "$f")"; echo "$f" > "$f"; touch -d '2026-01-02 03:04:05' "$f"; done
   # A target that exists already is not overwritten.
   mkdir -p results/jammed/n~64 && echo keep > results/jammed/n~64/gofr.csv
