@@ -54,16 +54,25 @@ Frame dem_frame(const DemSystem& s, bool rotation) {
   return f;
 }
 
-Contacts dem_contacts(const DemSystem& s) {
+// Per contact: overlap, normal_force, tangential_force (|F_t|) and sliding; with friction also
+// the vector tangential_force_x/_y/_z, the tangential force on the pair's second sphere j from
+// i (the convention of force-balance's balance_* data), which force-balance --start dem takes
+// as its initial guess.
+Contacts dem_contacts(const DemSystem& s, bool tangential_vector) {
   Contacts out;
   out.listed = true;  // also when every contact has opened: the list is then empty
   for (const char* name : {"overlap", "normal_force", "tangential_force", "sliding"}) out.data[name];
+  if (tangential_vector)
+    for (const char* name : {"tangential_force_x", "tangential_force_y", "tangential_force_z"}) out.data[name];
   for (const DemContact& c : s.contacts()) {
     out.pairs.push_back({c.i, c.j});
     out.data["overlap"].push_back(c.overlap);
     out.data["normal_force"].push_back(c.normal_force);
     out.data["tangential_force"].push_back(c.tangential_force.norm());
     out.data["sliding"].push_back(c.sliding);
+    if (tangential_vector)  // DemContact holds the force on i: j receives its opposite
+      for (int a = 0; a < 3; ++a)
+        out.data[std::string("tangential_force_") + "xyz"[a]].push_back(-c.tangential_force[a]);
   }
   return out;
 }

@@ -25,8 +25,9 @@ std::vector<double> dem_row(const DemSystem& s, double n);
 // The state now as a frame: wrapped positions, velocities and, with rotation, the angular
 // velocities as per-particle scalars angular_velocity_x/y/z.
 Frame dem_frame(const DemSystem& s, bool rotation);
-// The contacts now: pairs with overlap, normal force, |tangential force| and sliding.
-Contacts dem_contacts(const DemSystem& s);
+// The contacts now: pairs with overlap, normal force, |tangential force| and sliding; with
+// tangential_vector (friction on) also the tangential force on j, tangential_force_x/_y/_z.
+Contacts dem_contacts(const DemSystem& s, bool tangential_vector);
 
 // The dynamics of one run: DemSystem from `start` at step dt (rounded to whole steps of
 // `duration`), the start frame and a row every `record_every` into out.frames and

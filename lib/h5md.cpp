@@ -106,6 +106,9 @@ const Unit* unit_of(const std::string& name) {
       {"shear_stress_zx", &kStress},
       {"sliding", &kNone},
       {"tangential_force", &kForce},
+      {"tangential_force_x", &kForce},
+      {"tangential_force_y", &kForce},
+      {"tangential_force_z", &kForce},
       // force-balance's network is in units of its mean normal force (the LP's normalisation)
       {"balance_normal_force", &kMeanForce},
       {"balance_tangential_force", &kMeanForce},

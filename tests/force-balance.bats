@@ -61,11 +61,17 @@ PY
   # The certificate, outside our code: the harmonic forces balance every sphere.
   read -r fres tres < <(balance_py "$D/jammed.h5" force)
   $PY -c "assert $fres < 1e-6, $fres"
-  run -0 --separate-stderr t force-balance --mu 0 --format json "$D/jammed.h5" -o fb.json
+  run -0 --separate-stderr t force-balance --mu 0 --guess none --format json "$D/jammed.h5" -o fb.json
   check --json fb.json --summary "$stderr" "js['frames'][0]['verdict'] == 'feasible'" \
     "js['frames'][0]['contact_source'] == 'file'" "js['frames'][0]['lp_solves'] == 1" \
     "js['frames'][0]['wrap_rank'] == 3" "summary['error']['residual_force'] < 1e-9" \
-    "summary['work']['verdict'] == 'feasible'"
+    "summary['work']['verdict'] == 'feasible'" "js['frames'][0]['witness'] is None"
+  # From the file's harmonic forces (--guess auto): the balanced network nearest them, no LP.
+  run -0 --separate-stderr t force-balance --mu 0 --format json "$D/jammed.h5" -o near.json
+  check --json near.json --summary "$stderr" "js['frames'][0]['verdict'] == 'feasible'" \
+    "js['frames'][0]['lp_solves'] == 0" "js['frames'][0]['witness']['found']" \
+    "js['frames'][0]['witness']['guess_residual_force'] < 1e-6" "summary['error']['residual_force'] < 1e-12" \
+    "summary['work']['witnesses_found'] == 1" "js['frames'][0]['wrap_rank'] == 3"
   # mu_min = 0 exactly: the frictionless LP answers first.
   run -0 --separate-stderr t force-balance --find-mu --format json "$D/jammed.h5" -o mu.json
   check --json mu.json "js['frames'][0]['mu'] == 0" "js['frames'][0]['inscribed']['hi'] == 0" \
@@ -129,8 +135,8 @@ print(len(np.unique(p[f['connectivity/contact_data/force'][:] > 0])))")
 }
 
 @test "reads a pipe, writes CSV to stdout, ends with a JSON summary with work and error parts" {
-  run -0 --separate-stderr bash -c "cat '$D/jammed.h5' | force-balance --mu 0 -"
-  [[ ${lines[0]} == "# force-balance --mu 0 -" ]]
+  run -0 --separate-stderr bash -c "cat '$D/jammed.h5' | force-balance --mu 0 --guess none -"
+  [[ ${lines[0]} == "# force-balance --mu 0 --guess none -" ]]
   assert_line --regexp '^frame,n,contacts,contact_source,'
   check --summary "$stderr" "summary['tool'] == 'force-balance'" "summary['work']['lp_solves'] == 1" \
     "summary['work']['iterations'] > 0" "'lp_seconds' in summary['work']" \
@@ -177,12 +183,12 @@ print('ok')"
 
 @test "--time-limit: a network the LP cannot decide in time is refused (exit 1, named, nothing written); in time, the same answer as without" {
   # The jammed 256-sphere packing with friction and 64 facets: seconds of simplex here; 1 ms is not enough.
-  run -1 --separate-stderr force-balance --mu 0.5 --facets 64 --time-limit 0.001 --format json "$D/jammed.h5" -o tl.json
+  run -1 --separate-stderr force-balance --mu 0.5 --facets 64 --time-limit 0.001 --guess none --format json "$D/jammed.h5" -o tl.json
   assert_one_line_error force-balance
   [[ "$stderr" == *"no verdict within --time-limit 0.001 s of LP solving"*"contacts"* ]]
   [[ ! -e tl.json ]]
-  run -0 --separate-stderr force-balance --mu 0.5 --facets 8 --format json "$D/jammed.h5" -o free.json
-  run -0 --separate-stderr force-balance --mu 0.5 --facets 8 --time-limit 600 --format json "$D/jammed.h5" -o limited.json
+  run -0 --separate-stderr force-balance --mu 0.5 --facets 8 --guess none --format json "$D/jammed.h5" -o free.json
+  run -0 --separate-stderr force-balance --mu 0.5 --facets 8 --guess none --time-limit 600 --format json "$D/jammed.h5" -o limited.json
   run -0 $PY -c "
 import json
 a, b = (json.load(open(f))['frames'][0] for f in ('free.json', 'limited.json'))
@@ -190,4 +196,39 @@ assert a['verdict'] == b['verdict'] and a['contacts'] == b['contacts'], (a, b)
 print(a['verdict'])"
   assert_output feasible
   run -2 --separate-stderr force-balance --mu 0.5 --time-limit -1 "$D/jammed.h5" -o x.json
+}
+
+@test "a DEM final state: the balanced network nearest its own forces, without an LP, agrees with the LP at every mu" {
+  # dem-friction writes the tangential force vector (on j), so its forces can be checked here,
+  # outside our code: they balance to the state's kinetic residue. Then force-balance --guess
+  # file finds a balanced network near them wherever it can; it may fail to find one (the LP
+  # then decides), but must never find one where the LP says there is none.
+  t dem-friction --mu 1 --zeta-n 3 --time 50 "$D/jammed.h5" -o dem.h5 2>/dev/null
+  read -r fres tres < <(balance_py dem.h5 normal_force tangential_force)
+  $PY -c "assert $fres < 1e-4 and $tres < 1e-4, ($fres, $tres)"
+  t dem-compress --mu 1 --zeta-n 3 "$D/fluid045.h5" -o compressed.h5 2>/dev/null
+  found=0
+  for f in dem compressed; do
+    for mu in 0.05 0.2 1; do
+      force-balance --mu "$mu" --guess file --facets 8 --format json "$f.h5" -o near.json 2>/dev/null
+      force-balance --mu "$mu" --guess none --facets 8 --format json "$f.h5" -o lp.json 2>/dev/null
+      found=$((found + $($PY - <<'PY'
+import json
+near, lp = (json.load(open(f))["frames"][0] for f in ("near.json", "lp.json"))
+w = near["witness"]
+if w["found"]:  # a certificate: the LP (inscribed or circumscribed polygon) agrees
+    assert lp["verdict"] in ("feasible", "undecided"), (near, lp)
+    assert near["verdict"] == "feasible" and near["lp_solves"] == 0 and near["residual_force"] < 1e-12, near
+    assert near["friction_ratio_max"] <= near["mu"] * (1 + 1e-12), near
+else:
+    assert near["verdict"] == lp["verdict"], (near, lp)
+print(int(w["found"]))
+PY
+)))
+    done
+  done
+  # At its own mu the DEM state's network is found (its forces are inside the cone already).
+  force-balance --mu 1 --format json dem.h5 -o own.json 2>/dev/null
+  check --json own.json "js['frames'][0]['witness']['found']" "js['frames'][0]['witness']['rounds'] <= 5"
+  [[ $found -ge 2 ]]
 }

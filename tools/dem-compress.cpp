@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
     }();
     out.diameter = sys.diameter();
     out.frames.push_back(dem_frame(sys, rotation));
-    out.contacts = dem_contacts(sys);
+    out.contacts = dem_contacts(sys, rotation);
 
     json work{
         {"n", n},

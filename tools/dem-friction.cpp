@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
     const long steps = traj.steps;
     const double dt = sys.dt();
     out.frames.push_back(dem_frame(sys, rotation));
-    out.contacts = dem_contacts(sys);
+    out.contacts = dem_contacts(sys, rotation);
 
     const Series& t = out.observables.at("shear_stress_contact");
     const Verdict v = jamming_verdict(t.time, t.value, out.observables.at("pressure").value,

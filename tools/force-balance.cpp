@@ -8,6 +8,7 @@
 
 #include "cli.hpp"
 #include "force_balance.hpp"
+#include "force_witness.hpp"
 #include "particle_io.hpp"
 #include "stats.hpp"
 #include "table.hpp"
@@ -29,6 +30,8 @@ struct Request {
   bool backbone = false;
   double balance_tol = 0;
   LpStrategy strategy;
+  std::string guess = "auto";  // --guess: file, none or auto
+  WitnessSettings witness;
 };
 
 // One frame's answer.
@@ -49,8 +52,36 @@ struct FrameResult {
   BalanceResidual residual;
   ContactNetwork network;
   ContactForces forces;
-  std::vector<char> rattler;  // geometric rattler, or (with --backbone) outside the backbone
+  std::vector<char> rattler;   // geometric rattler, or (with --backbone) outside the backbone
+  std::string guess = "none";  // the file's forces tried as a witness first (--guess), or none
+  Witness witness;
 };
+
+// The file's own contact forces as the LP's initial guess (--guess): dem-friction's
+// normal_force with tangential_force_x/_y/_z (the force on j), or aqs-shear's harmonic
+// `force` (normal only). Only for the file's own contact list, whose order the network keeps.
+// Empty when the file has no forces.
+ContactForces file_guess(const ParticleData& data, size_t contacts, std::string& kind) {
+  ContactForces g;
+  const auto& d = data.contacts.data;
+  auto column = [&](const char* name) -> const std::vector<double>* {
+    auto it = d.find(name);
+    return it != d.end() && it->second.size() == contacts ? &it->second : nullptr;
+  };
+  const std::vector<double>* fn = column("normal_force");
+  if (!fn) fn = column("force");
+  if (!fn) return g;
+  const std::vector<double>*fx = column("tangential_force_x"), *fy = column("tangential_force_y"),
+        *fz = column("tangential_force_z");
+  const bool tangential = fx && fy && fz;
+  kind = tangential ? "file normal and tangential forces" : "file normal forces";
+  g.normal.resize(contacts), g.tangential.assign(contacts, Vec3::Zero());
+  for (size_t c = 0; c < contacts; ++c) {
+    g.normal[c] = std::isfinite((*fn)[c]) ? std::max((*fn)[c], 0.0) : 0.0;  // a stretched contact pulls: no load
+    if (tangential) g.tangential[c] = Vec3((*fx)[c], (*fy)[c], (*fz)[c]);
+  }
+  return g;
+}
 
 // The contact network of a frame: the file's list (last frame only) or geometric.
 ContactNetwork network_of(const ParticleData& data, size_t k, const std::string& which, double tol,
@@ -82,6 +113,11 @@ FrameResult analyse_frame(const ParticleData& data, size_t k, const Request& q, 
   r.network = network_of(data, k, which, tol, where, r.contact_source);
   const ContactNetwork& net = r.network;
   r.spheres = net.spheres, r.contacts = (long)net.contacts.size();
+  ContactForces guess;
+  if (q.guess != "none" && r.contact_source == "file") guess = file_guess(data, net.contacts.size(), r.guess);
+  if (q.guess == "file" && guess.normal.empty())
+    throw DataError(where, "--guess file: the file's contact list has no forces (normal_force or force)");
+
   const double shrink = std::cos(kPi / q.facets);  // circumscribed(mu) = inscribed(mu / shrink)
 
   // The LPs, built when first needed: frictionless (its own rattler rule) and frictional.
@@ -105,7 +141,22 @@ FrameResult analyse_frame(const ParticleData& data, size_t k, const Request& q, 
   // The LP whose network is returned, and at which mu / polygon.
   ForceBalanceLp* chosen = nullptr;
   ConePolygon chosen_polygon = ConePolygon::inscribed;
-  if (!q.find_mu && q.mu == 0) {
+  // --mu with the file's forces: first the balanced network near them (lib/force_witness), in
+  // the true cone |f_t| <= mu f_n. Found, it is the answer (feasible) and no LP runs; else the LP decides.
+  if (!q.find_mu && !guess.normal.empty()) {
+    ForceBalanceLp& l = q.mu == 0 ? frictionless_lp() : frictional_lp();
+    r.witness = balanced_network_near(net, q.mu == 0 ? *rattlers0 : *rattlers, guess, q.mu, q.witness);
+    if (r.witness.found) {
+      chosen = &l;
+      r.verdict = "feasible", r.mu = q.mu, r.solution_cone = "exact", r.forces = r.witness.forces;
+      // Inside the circumscribed polygon; inside the inscribed one only if mu = 0 (no polygon).
+      if (q.circumscribed) r.circumscribed_feasible = 1;
+      if (q.mu == 0) r.inscribed_feasible = 1;
+    }
+  }
+  if (r.witness.found) {
+    // answered above
+  } else if (!q.find_mu && q.mu == 0) {
     chosen = &frictionless_lp();
     const bool ok = chosen->solve(0, ConePolygon::inscribed);
     r.verdict = ok ? "feasible" : "infeasible";
@@ -206,6 +257,15 @@ json frame_json(const FrameResult& r) {
               {"backbone_fraction", r.backbone < 0 ? json(nullptr) : json((double)r.backbone / (double)r.spheres)},
               {"backbone_wrap_rank", r.backbone_wrap_rank < 0 ? json(nullptr) : json(r.backbone_wrap_rank)},
               {"wrap_rank", r.wrap_rank},
+              {"guess", r.guess},
+              {"witness", r.guess == "none" ? json(nullptr)
+                                            : json{{"found", r.witness.found},
+                                                   {"stopped", r.witness.stopped},
+                                                   {"rounds", r.witness.rounds},
+                                                   {"seconds", r.witness.seconds},
+                                                   {"guess_residual_force", r.witness.guess_residual_force},
+                                                   {"guess_residual_torque", r.witness.guess_residual_torque},
+                                                   {"cone_violation", r.witness.cone_violation}}},
               {"lp_solves", r.work.solves},
               {"iterations", r.work.iterations},
               {"lp_retries", r.work.retries},
@@ -266,7 +326,10 @@ int main(int argc, char** argv) {
           "finds the spheres that some balanced network loads (the others are rattlers by force balance).\n"
           "The returned network (particle outputs; at mu, or for --find-mu at the bracket's upper end) is\n"
           "the LP's vertex (a minimal network), or with --network least-friction the one minimising the total\n"
-          "|f_t| (frictionless if the geometry allows). LP: COIN-OR CLP, dual simplex, warm-started.\n"
+          "|f_t| (frictionless if the geometry allows). LP: COIN-OR CLP, dual simplex, warm-started. With --mu\n"
+          "and forces in the file (dem-friction's; --guess), first the balanced network nearest them in the\n"
+          "true cone (alternating projections on the balance equations and the cones): found, it is the answer\n"
+          "(a certificate: feasible) and no LP runs; not found, the LP decides.\n"
           "Output: csv or json, a row per frame (verdict, brackets, rattlers, backbone, LP solves, time,\n"
           "residuals), or h5md / xyz: the frame with per-contact balance_normal_force, balance_tangential_force\n"
           "(and _x _y _z; H5MD only) and per-sphere balance_load, balance_rattler. Forces in units of the mean\n"
@@ -291,6 +354,11 @@ int main(int argc, char** argv) {
       .option("frames", "WHICH", "last", "frames to analyse: last or all (all: csv or json output only)")
       .option("network", "WHICH", "vertex",
               "the network returned: vertex (the LP's basic solution) or least-friction (min total |f_t|: more LPs)")
+      .option("guess", "G", "auto",
+              "--mu: before the LP, look for a balanced network near the file's contact forces (dem-friction's, "
+              "aqs-shear's); found, it is the answer: file, none, or auto (file when the contacts are the file's "
+              "and carry forces)")
+      .option("witness-rounds", "R", "200", "--guess: the most alternating projections tried before the LP")
       .option("lp-method", "M", "dual", "CLP simplex: dual or primal (performance only)")
       .flag("presolve", "use CLP's presolve on cold starts (performance only)")
       .flag("no-warm-start", "start every LP solve from scratch (performance only)")
@@ -331,6 +399,13 @@ int main(int argc, char** argv) {
     q.strategy.time_limit = cli.real("time-limit");
     if (!(q.strategy.time_limit >= 0) || !std::isfinite(q.strategy.time_limit))
       throw UsageError("--time-limit must be a non-negative number of seconds, not '" + cli.str("time-limit") + "'");
+    q.guess = cli.str("guess");
+    const long long rounds = cli.integer("witness-rounds");
+    if (rounds < 1 || rounds > 100000)
+      throw UsageError("--witness-rounds must be in [1, 100000], not " + cli.str("witness-rounds"));
+    q.witness.max_rounds = (int)rounds;
+    if (q.guess != "auto" && q.guess != "file" && q.guess != "none")
+      throw UsageError("--guess must be file, none or auto, not '" + q.guess + "'");
     q.search.choice = parse_network_choice(cli.str("network"));
     q.balance_tol = cli.real("balance-tol");
     if (!(q.balance_tol >= 0 && q.balance_tol < 1)) throw UsageError("--balance-tol must be in [0, 1)");
@@ -362,6 +437,8 @@ int main(int argc, char** argv) {
     }
 
     LpWork work;
+    long witnesses_found = 0;
+    double witness_seconds = 0;
     double gap = kNaN, residual_force = 0, residual_torque = 0;
     json frames = json::array();
     Table table({"frame",
@@ -387,13 +464,16 @@ int main(int argc, char** argv) {
                  "lp_seconds",
                  "residual_force",
                  "residual_torque",
-                 "friction_ratio_max"});
+                 "friction_ratio_max",
+                 "witness",
+                 "witness_seconds"});
     table.comment(cli.command_line());
     table.comment("facets " + std::to_string(q.facets) + ", cone " + cone + (q.find_mu ? "" : ", mu " + num(q.mu)) +
                   "; forces in units of the mean normal force; verdict for the true Coulomb cone; mu: of the " +
                   "returned network; true mu_min in [circumscribed_lo, inscribed_hi]");
     for (const FrameResult& r : results) {
       work += r.work;
+      witnesses_found += r.witness.found, witness_seconds += r.witness.seconds;
       if (!std::isnan(r.gap)) gap = std::isnan(gap) ? r.gap : std::max(gap, r.gap);
       residual_force = std::max(residual_force, r.residual.force);
       residual_torque = std::max(residual_torque, r.residual.torque);
@@ -421,7 +501,9 @@ int main(int argc, char** argv) {
                  r.work.seconds,
                  r.residual.force,
                  r.residual.torque,
-                 r.residual.friction_ratio});
+                 r.residual.friction_ratio,
+                 r.guess == "none" ? std::string("none") : std::string(r.witness.found ? "found" : "not found"),
+                 r.witness.seconds});
     }
     const json work_json{{"frames", results.size()},
                          {"n", in.size()},
@@ -429,6 +511,8 @@ int main(int argc, char** argv) {
                          {"iterations", work.iterations},
                          {"lp_retries", work.retries},
                          {"lp_seconds", work.seconds},
+                         {"witness_seconds", witness_seconds},
+                         {"witnesses_found", witnesses_found},
                          {"facets", q.facets},
                          {"mode", q.find_mu ? "find-mu" : "mu"},
                          {"verdict", results.back().verdict},

@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "errors.hpp"
 #include "force_balance.hpp"
+#include "force_witness.hpp"
 #include "lattices.hpp"
 
 using namespace sj;
@@ -284,5 +286,115 @@ TEST(ForceBalance, ListedContactsFindTheirImagesAndRefuseNonsense) {
     FAIL() << "a pair two diameters apart was taken as a contact";
   } catch (const DataError& e) {
     EXPECT_NE(e.line().find("far.h5"), std::string::npos);
+  }
+}
+
+// ---------------------------------------------------------------- a witness near given forces
+
+namespace {
+
+// The zig-zag chain's only balanced network: f on j along the chord (x), pushing j away from i.
+ContactForces zigzag_forces(const ContactNetwork& net) {
+  ContactForces f;
+  for (const BranchContact& c : net.contacts) {
+    const Vec3 force = (c.n[0] > 0 ? 1.0 : -1.0) * Vec3::UnitX();
+    f.normal.push_back(force.dot(c.n));
+    f.tangential.push_back(force - force.dot(c.n) * c.n);
+  }
+  return f;
+}
+
+// A guess off by up to `noise` (relative, uniform, per component), as a DEM state at finite
+// kinetic energy is. A fixed generator and a hand-rolled map to [-1, 1): the same numbers on
+// every standard library.
+ContactForces perturbed(ContactForces f, double noise, unsigned seed) {
+  std::mt19937_64 gen(seed);
+  auto u = [&]() { return 2.0 * (double)(gen() >> 11) * 0x1.0p-53 - 1.0; };
+  for (size_t c = 0; c < f.normal.size(); ++c) {
+    f.normal[c] *= 1 + noise * u();
+    for (int a = 0; a < 3; ++a) f.tangential[c][a] += noise * u();
+  }
+  return f;
+}
+
+Witness witness(const ContactNetwork& net, const ContactForces& guess, double rho) {
+  const Witness w = balanced_network_near(net, find_geometric_rattlers(net, rho == 0), guess, rho);
+  if (w.found) {  // a certificate: balanced in double, inside the cone, mean normal force 1, wrapping
+    const BalanceResidual r = balance_residual(net, w.forces);
+    EXPECT_LT(r.force, 1e-9);
+    EXPECT_LT(r.torque, 1e-9);
+    EXPECT_LE(r.friction_ratio, rho * (1 + 1e-12));
+    double mean = 0;
+    for (double fn : w.forces.normal) {
+      EXPECT_GE(fn, 0.0);
+      mean += fn;
+    }
+    EXPECT_NEAR(mean / (double)w.contacts, 1.0, 1e-12);
+    EXPECT_GE(loaded_wrap_rank(net, w.forces), 1);
+  }
+  return w;
+}
+
+}  // namespace
+
+TEST(ForceWitness, ZigZagIsFoundJustAboveTanBetaAndNeverBelow) {
+  // Its balanced networks are one ray (a two-force member per sphere), so the projection of a
+  // noisy guess on the balance equations is that network: |f_t| / f_n = tan(beta) exactly.
+  for (double beta : {0.25, 0.4, 0.55}) {
+    const ContactNetwork net = zigzag(beta, 0.7, 1.0, 0.8).network();
+    const ContactForces guess = perturbed(zigzag_forces(net), 0.1, 7);
+    const Witness above = witness(net, guess, 1.01 * std::tan(beta));
+    ASSERT_TRUE(above.found) << beta << ": " << above.stopped;
+    EXPECT_LE(above.rounds, 2);
+    for (size_t c = 0; c < net.contacts.size(); ++c) {
+      EXPECT_NEAR(above.forces.normal[c], 1.0, 1e-12);
+      EXPECT_NEAR(above.forces.tangential[c].norm(), std::tan(beta), 1e-12);
+    }
+    EXPECT_GT(above.guess_residual_force, 0.01);  // the guess itself was not balanced
+    // Below tan(beta) no network exists: whatever the guess, none is found.
+    for (unsigned seed : {1u, 2u, 3u})
+      EXPECT_FALSE(witness(net, perturbed(guess, 0.3, seed), 0.99 * std::tan(beta)).found);
+    // Without friction every sphere is a rattler: nothing to balance.
+    EXPECT_FALSE(witness(net, guess, 0).found);
+  }
+}
+
+TEST(ForceWitness, CrystalsFromNoisyGuessesWithAndWithoutFriction) {
+  // FCC at contact, hyperstatic: uniform normal forces balance; the guess is them with 20 %
+  // noise on f_n and tangential forces up to 0.2 (frictional) or none (frictionless).
+  const Lattice l = fcc(3);
+  const ContactNetwork net = geometric_network(l.box, l.pos, l.diameter, 1e-6);
+  ContactForces uniform;
+  uniform.normal.assign(net.contacts.size(), 1.0);
+  uniform.tangential.assign(net.contacts.size(), Vec3::Zero());
+  const Witness f = witness(net, perturbed(uniform, 0.2, 11), 0.5);
+  EXPECT_TRUE(f.found) << f.stopped;
+  ContactForces normal_only = perturbed(uniform, 0.2, 12);
+  for (Vec3& t : normal_only.tangential) t = Vec3::Zero();
+  const Witness f0 = witness(net, normal_only, 0);
+  EXPECT_TRUE(f0.found) << f0.stopped;
+  // The straight chain without friction: its one network, all f_n = 1.
+  const ContactNetwork chain = straight_chain(5, 2, 1.5).network();
+  ContactForces g;
+  for (size_t c = 0; c < chain.contacts.size(); ++c)
+    g.normal.push_back(1 + 0.3 * (double)c), g.tangential.push_back(Vec3::Zero());
+  const Witness w = witness(chain, g, 0);
+  ASSERT_TRUE(w.found) << w.stopped;
+  for (double fn : w.forces.normal) EXPECT_NEAR(fn, 1.0, 1e-12);
+}
+
+TEST(ForceWitness, AFiniteClusterHasNoWitnessAtAnyFriction) {
+  const ContactNetwork net = cuboctahedron().network();
+  ContactForces g;
+  g.normal.assign(net.contacts.size(), 1.0);
+  g.tangential.assign(net.contacts.size(), Vec3::Zero());
+  for (double rho : {0.0, 1.0, 1e3}) {
+    const Witness w = witness(net, perturbed(g, 0.2, 5), rho);
+    EXPECT_FALSE(w.found) << rho;
+    // Its balanced networks all pull somewhere (self-stresses with f_n < 0; at mu = 0 there is
+    // none at all): the projections stall or vanish, and the search says so well before its
+    // round limit.
+    EXPECT_TRUE(w.stopped == "no progress" || w.stopped == "the balanced part of the guess vanishes") << w.stopped;
+    EXPECT_LT(w.rounds, 100) << rho;
   }
 }

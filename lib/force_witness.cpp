@@ -1,0 +1,202 @@
+#include "force_witness.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "errors.hpp"
+#include "stats.hpp"
+
+namespace sj {
+
+namespace {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;
+using Vector = Eigen::VectorXd;
+
+// The equilibrium matrix of the contacts in the LP: per sphere block b 3 force rows and
+// (frictional) 3 torque rows divided by the radius; per contact 3 columns, the force f on j
+// (frictional), or 1 column, f_n (frictionless). Sphere j receives +f and the torque / radius
+// -n x f, sphere i -f and -n x f (docs/force-balance.md, "The problem").
+SparseMatrix equilibrium_matrix(const ContactNetwork& net, const std::vector<int>& contacts,
+                                const std::vector<int>& block, int blocks, bool frictionless) {
+  const int rows = blocks * (frictionless ? 3 : 6), torque0 = 3 * blocks, per = frictionless ? 1 : 3;
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(contacts.size() * (frictionless ? 6 : 24));
+  for (size_t k = 0; k < contacts.size(); ++k) {
+    const BranchContact& c = net.contacts[(size_t)contacts[k]];
+    const int bi = block[(size_t)c.i], bj = block[(size_t)c.j], col = (int)k * per;
+    const Vec3& n = c.n;
+    if (frictionless) {
+      for (int a = 0; a < 3; ++a) t.emplace_back(3 * bj + a, col, n[a]), t.emplace_back(3 * bi + a, col, -n[a]);
+      continue;
+    }
+    // -n x f as a matrix: -[n]x.
+    const double cross[3][3] = {{0, n[2], -n[1]}, {-n[2], 0, n[0]}, {n[1], -n[0], 0}};
+    for (int a = 0; a < 3; ++a) {
+      t.emplace_back(3 * bj + a, col + a, 1.0), t.emplace_back(3 * bi + a, col + a, -1.0);
+      for (int b = 0; b < 3; ++b)
+        if (cross[a][b] != 0)
+          t.emplace_back(torque0 + 3 * bj + a, col + b, cross[a][b]),
+              t.emplace_back(torque0 + 3 * bi + a, col + b, cross[a][b]);
+    }
+  }
+  SparseMatrix a(rows, (int)contacts.size() * per);
+  a.setFromTriplets(t.begin(), t.end());  // i and j in the same block cannot happen: no self-contacts
+  return a;
+}
+
+// Per contact, the nearest point (Euclidean) of the cone |t| <= rho f_n, f = f_n n + t.
+void project_on_cone(double* f, const Vec3& n, double rho) {
+  const Vec3 v(f[0], f[1], f[2]);
+  const double fn = v.dot(n);
+  const Vec3 t = v - fn * n;
+  const double tn = t.norm();
+  if (tn <= rho * fn) return;
+  Vec3 out = Vec3::Zero();
+  if (rho * tn > -fn) {  // not in the polar cone: onto the boundary ray (1, rho t/|t|)
+    const double s = (fn + rho * tn) / (1 + rho * rho);
+    if (tn > 0) out = s * n + (s * rho / tn) * t;
+  }
+  f[0] = out[0], f[1] = out[1], f[2] = out[2];
+}
+
+}  // namespace
+
+Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers& rattlers, const ContactForces& guess,
+                              double rho, const WitnessSettings& s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (guess.normal.size() != net.contacts.size() || guess.tangential.size() != net.contacts.size())
+    throw InternalError("force witness: the guess must have a force per contact of the network");
+  if (!(rho >= 0 && std::isfinite(rho))) throw InternalError("force witness: the cone radius must be finite, >= 0");
+  const bool frictionless = rho == 0;
+  Witness w;
+  w.forces.normal.assign(net.contacts.size(), 0.0);
+  w.forces.tangential.assign(net.contacts.size(), Vec3::Zero());
+  std::vector<int> block((size_t)net.spheres, -1), contacts;
+  int blocks = 0;
+  for (int i = 0; i < net.spheres; ++i)
+    if (!rattlers.removed[(size_t)i]) block[(size_t)i] = blocks++;
+  for (size_t c = 0; c < net.contacts.size(); ++c)
+    if (rattlers.contact_kept[c]) contacts.push_back((int)c);
+  w.spheres = blocks, w.contacts = (long)contacts.size();
+  auto done = [&]() {
+    w.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return w;
+  };
+  if (contacts.empty()) return done();
+
+  const int per = frictionless ? 1 : 3;
+  Vector f((Eigen::Index)(contacts.size() * (size_t)per));
+  double guess_mean = 0;
+  for (size_t k = 0; k < contacts.size(); ++k) {
+    const size_t c = (size_t)contacts[k];
+    const Vec3& n = net.contacts[c].n;
+    guess_mean += std::max(guess.normal[c], 0.0);
+    if (frictionless) {
+      f[(Eigen::Index)k] = guess.normal[c];
+    } else {
+      const Vec3 v = guess.normal[c] * n + guess.tangential[c];
+      for (int a = 0; a < 3; ++a) f[(Eigen::Index)(3 * k + (size_t)a)] = v[a];
+    }
+  }
+  guess_mean /= (double)contacts.size();
+  if (!(guess_mean > 0) || !f.allFinite()) return done();
+
+  const SparseMatrix a = equilibrium_matrix(net, contacts, block, blocks, frictionless);
+  {
+    const Vector r = a * f;
+    for (int b = 0; b < blocks; ++b) {
+      w.guess_residual_force = std::max(w.guess_residual_force, r.segment(3 * b, 3).norm() / guess_mean);
+      if (!frictionless)
+        w.guess_residual_torque =
+            std::max(w.guess_residual_torque, r.segment(3 * blocks + 3 * b, 3).norm() / guess_mean);
+    }
+  }
+  // A A^T is singular (the sum of all force rows vanishes identically: 3 global translations,
+  // and a sphere with two contacts adds more): a shift of 1e-12 of its diagonal makes it
+  // definite, and each projection is repeated from its own residual (iterative refinement),
+  // which removes the shift's error on the range of A, where every A f lies.
+  SparseMatrix m = a * SparseMatrix(a.transpose());
+  double diag = 0;
+  for (int r = 0; r < m.rows(); ++r) diag = std::max(diag, m.coeff(r, r));
+  for (int r = 0; r < m.rows(); ++r) m.coeffRef(r, r) += 1e-12 * diag;
+  Eigen::SimplicialLDLT<SparseMatrix> chol(m);
+  if (chol.info() != Eigen::Success) {
+    w.stopped = "the factorisation of A A^T failed";
+    return done();
+  }
+  auto balance = [&](Vector& x) {
+    for (int pass = 0; pass < 3; ++pass) {
+      const Vector r = a * x;
+      x -= a.transpose() * chol.solve(r);
+    }
+  };
+  const double shrunk = rho * (1 - s.margin);
+  std::vector<double> history;  // cone violation per round
+  for (w.rounds = 1; w.rounds <= s.max_rounds; ++w.rounds) {
+    balance(f);
+    // In the cone? (f_n >= 0 and |f_t| <= rho f_n, to 1e-12 of the mean normal force.)
+    double mean = 0, violation = 0;
+    for (size_t k = 0; k < contacts.size(); ++k) {
+      const Vec3& n = net.contacts[(size_t)contacts[k]].n;
+      if (frictionless) {
+        mean += std::max(f[(Eigen::Index)k], 0.0), violation = std::max(violation, -f[(Eigen::Index)k]);
+        continue;
+      }
+      const Vec3 v(f[(Eigen::Index)(3 * k)], f[(Eigen::Index)(3 * k + 1)], f[(Eigen::Index)(3 * k + 2)]);
+      const double fn = v.dot(n), ft = (v - fn * n).norm();
+      mean += std::max(fn, 0.0);
+      violation = std::max({violation, -fn, ft - rho * fn});
+    }
+    mean /= (double)contacts.size();
+    if (!(mean > 1e-6 * guess_mean)) {  // the balanced part of the guess is (nearly) the zero network
+      w.stopped = "the balanced part of the guess vanishes";
+      return done();
+    }
+    w.cone_violation = violation / mean;
+    history.push_back(w.cone_violation);
+    if (w.cone_violation > 1e-12 && history.size() > 20 &&
+        w.cone_violation > 0.9 * history[history.size() - 21]) {  // less than 10 % in 20 rounds
+      w.stopped = "no progress";
+      return done();
+    }
+    if (w.cone_violation <= 1e-12) {
+      for (size_t k = 0; k < contacts.size(); ++k) {
+        const size_t c = (size_t)contacts[k];
+        const Vec3& n = net.contacts[c].n;
+        if (frictionless) {
+          w.forces.normal[c] = std::max(f[(Eigen::Index)k], 0.0) / mean;
+          continue;
+        }
+        const Vec3 v =
+            Vec3(f[(Eigen::Index)(3 * k)], f[(Eigen::Index)(3 * k + 1)], f[(Eigen::Index)(3 * k + 2)]) / mean;
+        const double fn = std::max(v.dot(n), 0.0);
+        w.forces.normal[c] = fn, w.forces.tangential[c] = v - v.dot(n) * n;
+      }
+      w.residual = balance_residual(net, w.forces);
+      w.found = w.residual.force <= s.accept && w.residual.torque <= s.accept;
+      w.stopped =
+          w.found ? "found" : "the network balances only to " + num(std::max(w.residual.force, w.residual.torque));
+      if (!w.found) {
+        std::fill(w.forces.normal.begin(), w.forces.normal.end(), 0.0);
+        std::fill(w.forces.tangential.begin(), w.forces.tangential.end(), Vec3::Zero());
+      }
+      return done();
+    }
+    for (size_t k = 0; k < contacts.size(); ++k) {
+      if (frictionless) {
+        f[(Eigen::Index)k] = std::max(f[(Eigen::Index)k], 0.0);
+      } else {
+        project_on_cone(f.data() + 3 * k, net.contacts[(size_t)contacts[k]].n, shrunk);
+      }
+    }
+  }
+  w.rounds = std::min(w.rounds, s.max_rounds);
+  w.stopped = "--witness-rounds reached";
+  return done();
+}
+
+}  // namespace sj

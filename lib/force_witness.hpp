@@ -1,0 +1,50 @@
+// A balanced force network found near given forces: the paper's "we solve the force balance
+// equations for the steady state configurations using the DEM generated forces as initial
+// guesses" (tools/force-balance --guess; docs/force-balance.md, "A witness from the file's
+// forces").
+//
+// The guess (per contact, e.g. the forces a DEM run ends with) balances only approximately
+// (to ~1e-4 of the mean force at kinetic / elastic energy 1e-3) and may have sliding contacts
+// exactly on the Coulomb cone. The witness is the point where alternating projections meet:
+//   f <- P_balance(f): the nearest network (Euclidean, over the 3 force components of every
+//        contact in the LP) with zero net force and torque / radius on every sphere, by one
+//        sparse Cholesky factorisation of A A^T (A the 6 B x 3 C equilibrium matrix),
+//   f <- P_cone(f):    per contact the nearest force in the cone |f_t| <= rho' f_n, rho' a
+//        little inside the target cone (so the limit is strictly inside it),
+// from the guess, stopping at the first balanced f that lies in the cone |f_t| <= rho f_n
+// (f_n >= 0). It is a certificate, not a verdict: found means "feasible", checked in double
+// (balance_residual); not found means nothing, and the LP decides. Balance is homogeneous, so
+// the network is scaled to mean normal force 1 over the contacts in the LP, as the LP's.
+#pragma once
+#include <string>
+
+#include "force_balance.hpp"
+
+namespace sj {
+
+struct WitnessSettings {
+  int max_rounds = 200;  // alternating projections
+  double margin = 1e-3;  // the cone projected on has radius rho (1 - margin)
+  double accept = 1e-9;  // largest net force and torque / radius accepted, over the mean normal force
+};
+
+struct Witness {
+  bool found = false;
+  ContactForces forces;  // per contact of the network (zero outside the LP), mean f_n 1; zero unless found
+  int rounds = 0;        // projections onto the balance equations made
+  double guess_residual_force = 0, guess_residual_torque = 0;  // of the guess on the LP's spheres, over its mean f_n
+  double cone_violation = 0;  // last balanced iterate: max over contacts of (|f_t| - rho f_n)+ over the mean f_n
+  BalanceResidual residual;   // of the returned network (found) or the last balanced iterate
+  long spheres = 0, contacts = 0;
+  double seconds = 0;
+  std::string stopped = "no contacts in the LP";  // why the search ended ("found" when found)
+};
+
+// rho = 0: the frictionless problem (normal forces only, force rows only); otherwise the cone
+// |f_t| <= rho f_n (the true Coulomb cone at rho = mu, the disc inside the inscribed K-gon at
+// rho = mu cos(pi/K)). `rattlers` as for the LP (find_geometric_rattlers): their contacts
+// are left out and their spheres carry no balance rows.
+Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers& rattlers, const ContactForces& guess,
+                              double rho, const WitnessSettings& s = WitnessSettings());
+
+}  // namespace sj
