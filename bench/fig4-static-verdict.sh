@@ -16,7 +16,9 @@
 # config/reference.yaml), for whatever (phi, seed) has one; the others are skipped.
 # Columns beyond the verdicts: stress_ratio and z_ratio (dem-friction's criterion: the last
 # tenth's stress over the initial stress, final Z over Z0), surviving_fraction (contacts of the
-# start still touching at the end), kinetic_per_sphere (translational + rotational, final).
+# start still touching at the end), kinetic_per_sphere (translational + rotational, final),
+# witness (force-balance --guess: found = a balanced network near the DEM's own forces, the
+# verdict without an LP; not found = the LP decided) and its seconds. GUESS=none: LP only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="$PWD/bin:$PATH"
@@ -24,7 +26,7 @@ N=${1:-256} PHIS=${2:-"0.58 0.61"} MUS=${3:-"1 10"} DAMPINGS=${4:-"0 3"} TIMES=$
 PY=/usr/bin/python3
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-printf 'n\tphi\tseed\tzeta_n\tmu\ttime\tdem_verdict\tstatic_verdict\tcontacts\tkinetic_over_elastic\tstress_ratio\tz_ratio\tsurviving_fraction\tkinetic_per_sphere\tdem_s\tstatic_s\n'
+printf 'n\tphi\tseed\tzeta_n\tmu\ttime\tdem_verdict\tstatic_verdict\tcontacts\tkinetic_over_elastic\tstress_ratio\tz_ratio\tsurviving_fraction\tkinetic_per_sphere\tdem_s\tstatic_s\twitness\twitness_s\n'
 for phi in $PHIS; do
   for seed in $SEEDS; do
     if [[ -n ${STATES:-} ]]; then
@@ -45,7 +47,7 @@ for phi in $PHIS; do
           t1=$(date +%s.%N)
           rm -f "$dir/b.json"
           # A near-degenerate LP can take minutes: give up after LIMIT s (default 60), "timeout".
-          timeout "${LIMIT:-60}" force-balance --mu "$mu" --contacts-from file --format json "$dir/d.h5" -o "$dir/b.json" \
+          timeout "${LIMIT:-60}" force-balance --mu "$mu" --contacts-from file --guess "${GUESS:-auto}" --format json "$dir/d.h5" -o "$dir/b.json" \
             2>/dev/null || true
           t2=$(date +%s.%N)
           $PY - "$dir/d.h5" "$dir/b.json" "$N" "$phi" "$seed" "$z" "$mu" "$T" "$t0" "$t1" "$t2" <<'PY'
@@ -63,7 +65,9 @@ ratio = lambda a, b: "%.4g" % (a / b) if b else "nan"
 print("\t".join([n, phi, seed, z, mu, T, w["verdict"], b["verdict"], str(b["contacts"]),
                  "%.3g" % (ke / el if el > 0 else float("nan")), ratio(c["stress_final"], c["stress_initial"]),
                  ratio(c["z_final"], c["z_initial"]), ratio(w["surviving_contacts"], w["initial_contacts"]),
-                 "%.3g" % (ke / w["n"]), "%.1f" % (float(t1) - float(t0)), "%.2f" % (float(t2) - float(t1))]))
+                 "%.3g" % (ke / w["n"]), "%.1f" % (float(t1) - float(t0)), "%.2f" % (float(t2) - float(t1)),
+                 ("found" if b["witness"]["found"] else "not found") if b.get("witness") else "none",
+                 "%.2f" % b["witness"]["seconds"] if b.get("witness") else "nan"]))
 PY
         done
       done
