@@ -9,7 +9,11 @@
 #   larger N: one feasibility test at --mu TEST_MU (default 2, feasible), one run each (they
 #     take minutes), and the frictionless test of a jammed harmonic packing of the same N
 #     (random centres at phi 0.66 minimised by aqs-shear), the issue's reference case.
+# And the witness (--guess, lib/force_witness) against the LP on a DEM final state: the jammed
+# harmonic packing run by dem-friction (mu = 1, zeta_n = 3, T = 50), tested at its own mu from
+# its own forces (rounds of alternating projections, seconds) and by the LP alone (--guess none).
 # Usage: bench/bench-force-balance.sh [SIZES] [RUNS]    e.g. bench/bench-force-balance.sh "256 2000" 3
+# CASES (default "polygon jammed dem"): which rows to run.
 # Markdown on stdout. STATES=DIR keeps the generated states there (a second run reuses them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -35,6 +39,11 @@ jammed() {  # N -> a jammed harmonic packing (frictionless reference)
   fi
   echo "$f"
 }
+dem_final() {  # N -> the DEM final state of the jammed harmonic packing
+  local n=$1 f="$dir/dem-final-n$1.h5"
+  [[ -f $f ]] || dem-friction --mu 1 --zeta-n 3 --time 50 "$(jammed "$n")" -o "$f" 2>/dev/null
+  echo "$f"
+}
 # Runs force-balance RUNS times with the given options; prints one Markdown row (median wall).
 row() {
   local label=$1 runs=$2; shift 2
@@ -44,23 +53,35 @@ import json, statistics, sys
 r = [json.loads(l) for l in sys.stdin if l.startswith('{')]
 fr = json.load(open('$dir/out.json'))['frames'][0]
 g = lambda x: '-' if x is None else '%.4g' % x
-print('| $label | %d | %d | %s | %s | %s | %s | %d | %d | %.2f |' % (fr['n'], fr['lp_contacts'], fr['verdict'],
+w = fr.get('witness')
+print('| $label | %d | %d | %s | %s | %s | %s | %d | %d | %s | %.2f |' % (fr['n'], fr['lp_contacts'], fr['verdict'],
       g(fr['circumscribed']['lo']), g(fr['inscribed']['hi']), g(fr['mu_min_relative_gap']), fr['lp_solves'],
-      fr['iterations'], statistics.median(x['wall_s'] for x in r)))"
+      fr['iterations'], '-' if not w else ('%d rounds, %.1e' % (w['rounds'], fr['residual_force']) if w['found'] else 'not found'),
+      statistics.median(x['wall_s'] for x in r)))"
 }
 
 echo "### force-balance: polygon gap against wall time ($(date -u +%F), $(nproc) cores, load $(cut -d' ' -f1 /proc/loadavg); CLP $(pkg-config --modversion clp 2>/dev/null || echo '?'))"
 echo
-echo "| case | N | LP contacts | verdict | circ. lo | insc. hi | rel. gap | LP solves | iterations | wall s (median) |"
-echo "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|"
+echo "| case | N | LP contacts | verdict | circ. lo | insc. hi | rel. gap | LP solves | iterations | witness (residual) | wall s (median) |"
+echo "|---|---:|---:|---|---:|---:|---:|---:|---:|---|---:|"
+CASES=${CASES:-polygon jammed dem}
 for n in $SIZES; do
   s=$(state "$n")
+  runs=$(( n <= FIND_MAX ? RUNS : 1 ))
   for k in 4 8 16 32 64; do
+    [[ " $CASES " == *" polygon "* ]] || break
     if (( n <= FIND_MAX )); then
       row "find-mu, K = $k" "$RUNS" --find-mu --mu-rtol 1e-3 --facets "$k" --contacts-from geometric --tol 1e-4 "$s"
     else
       row "mu = $TEST_MU, K = $k" 1 --mu "$TEST_MU" --facets "$k" --contacts-from geometric --tol 1e-4 "$s"
     fi
   done
-  row "jammed, mu = 0" "$(( n <= FIND_MAX ? RUNS : 1 ))" --mu 0 "$(jammed "$n")"
+  if [[ " $CASES " == *" jammed "* ]]; then
+    row "jammed, mu = 0, LP" "$runs" --mu 0 --guess none "$(jammed "$n")"
+    row "jammed, mu = 0, from its harmonic forces" "$runs" --mu 0 --guess file "$(jammed "$n")"
+  fi
+  if [[ " $CASES " == *" dem "* ]]; then
+    row "DEM final, mu = 1, LP K = 16" "$runs" --mu 1 --guess none "$(dem_final "$n")"
+    row "DEM final, mu = 1, from its forces" "$runs" --mu 1 --guess file "$(dem_final "$n")"
+  fi
 done

@@ -136,9 +136,30 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
   };
   const double shrunk = rho * (1 - s.margin);
   std::vector<double> history;  // cone violation per round
+  // P_K: per contact onto the cone of radius rho (1 - margin), a little inside the true cone in
+  // |f_t|. (Not in f_n: some balanced networks need contacts that carry exactly nothing, and an
+  // apex shifted to f_n = 1e-3 or 1e-6 of the mean excluded every network of a jammed N = 2000
+  // DEM state; the iterates then reach f_n >= 0 to 1e-10, the acceptance below.)
+  auto project_cones = [&](Vector& x) {
+    for (size_t k = 0; k < contacts.size(); ++k) {
+      if (frictionless) {
+        x[(Eigen::Index)k] = std::max(x[(Eigen::Index)k], 0.0);
+      } else {
+        project_on_cone(x.data() + 3 * k, net.contacts[(size_t)contacts[k]].n, shrunk);
+      }
+    }
+  };
+
+  // Douglas-Rachford splitting for a point of S (balance) and K (the cones): y = P_S(z), then
+  // z += P_K(2 y - z) - y. On these problems it needs 2-10x fewer rounds than alternating
+  // projections (z <- P_K(P_S(z))): on a jammed N = 2000 DEM state 2 against 3 (margin as
+  // here) or 17 (no apex shift); where S and K do not meet, y stalls at a finite violation.
+  Vector z = f;
   for (w.rounds = 1; w.rounds <= s.max_rounds; ++w.rounds) {
+    f = z;
     balance(f);
-    // In the cone? (f_n >= 0 and |f_t| <= rho f_n, to 1e-12 of the mean normal force.)
+    // In the cone? (f_n >= 0 and |f_t| <= rho f_n, to 1e-10 of the mean normal force; the network
+    // returned is then clipped into the cone, and its balance checked in double against `accept`.)
     double mean = 0, violation = 0;
     for (size_t k = 0; k < contacts.size(); ++k) {
       const Vec3& n = net.contacts[(size_t)contacts[k]].n;
@@ -158,12 +179,16 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
     }
     w.cone_violation = violation / mean;
     history.push_back(w.cone_violation);
-    if (w.cone_violation > 1e-12 && history.size() > 20 &&
-        w.cone_violation > 0.9 * history[history.size() - 21]) {  // less than 10 % in 20 rounds
-      w.stopped = "no progress";
-      return done();
+    // Douglas-Rachford is not monotone: judged by the best of the last 50 rounds against the
+    // best before them, which must be 10 % lower.
+    if (w.cone_violation > 1e-10 && history.size() >= 100 && history.size() % 50 == 0) {
+      const auto mid = history.end() - 50;
+      if (*std::min_element(mid, history.end()) > 0.9 * *std::min_element(history.begin(), mid)) {
+        w.stopped = "no progress";
+        return done();
+      }
     }
-    if (w.cone_violation <= 1e-12) {
+    if (w.cone_violation <= 1e-10) {
       for (size_t k = 0; k < contacts.size(); ++k) {
         const size_t c = (size_t)contacts[k];
         const Vec3& n = net.contacts[c].n;
@@ -171,10 +196,12 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
           w.forces.normal[c] = std::max(f[(Eigen::Index)k], 0.0) / mean;
           continue;
         }
-        const Vec3 v =
-            Vec3(f[(Eigen::Index)(3 * k)], f[(Eigen::Index)(3 * k + 1)], f[(Eigen::Index)(3 * k + 2)]) / mean;
-        const double fn = std::max(v.dot(n), 0.0);
-        w.forces.normal[c] = fn, w.forces.tangential[c] = v - v.dot(n) * n;
+        double v[3] = {f[(Eigen::Index)(3 * k)] / mean, f[(Eigen::Index)(3 * k + 1)] / mean,
+                       f[(Eigen::Index)(3 * k + 2)] / mean};
+        project_on_cone(v, n, rho);  // a move of at most 1e-10 (the violation)
+        const Vec3 x(v[0], v[1], v[2]);
+        const double fn = std::max(x.dot(n), 0.0);
+        w.forces.normal[c] = fn, w.forces.tangential[c] = x - x.dot(n) * n;
       }
       w.residual = balance_residual(net, w.forces);
       w.found = w.residual.force <= s.accept && w.residual.torque <= s.accept;
@@ -186,13 +213,9 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
       }
       return done();
     }
-    for (size_t k = 0; k < contacts.size(); ++k) {
-      if (frictionless) {
-        f[(Eigen::Index)k] = std::max(f[(Eigen::Index)k], 0.0);
-      } else {
-        project_on_cone(f.data() + 3 * k, net.contacts[(size_t)contacts[k]].n, shrunk);
-      }
-    }
+    Vector x = 2 * f - z;
+    project_cones(x);
+    z += x - f;
   }
   w.rounds = std::min(w.rounds, s.max_rounds);
   w.stopped = "--witness-rounds reached";

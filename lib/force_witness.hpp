@@ -4,17 +4,18 @@
 // forces").
 //
 // The guess (per contact, e.g. the forces a DEM run ends with) balances only approximately
-// (to ~1e-4 of the mean force at kinetic / elastic energy 1e-3) and may have sliding contacts
-// exactly on the Coulomb cone. The witness is the point where alternating projections meet:
-//   f <- P_balance(f): the nearest network (Euclidean, over the 3 force components of every
-//        contact in the LP) with zero net force and torque / radius on every sphere, by one
-//        sparse Cholesky factorisation of A A^T (A the 6 B x 3 C equilibrium matrix),
-//   f <- P_cone(f):    per contact the nearest force in the cone |f_t| <= rho' f_n, rho' a
-//        little inside the target cone (so the limit is strictly inside it),
-// from the guess, stopping at the first balanced f that lies in the cone |f_t| <= rho f_n
-// (f_n >= 0). It is a certificate, not a verdict: found means "feasible", checked in double
-// (balance_residual); not found means nothing, and the LP decides. Balance is homogeneous, so
-// the network is scaled to mean normal force 1 over the contacts in the LP, as the LP's.
+// (to ~1e-6 of the mean force at rest, ~1e-2 after T = 200 of a sheared state) and may have
+// sliding contacts exactly on the Coulomb cone. Sought: a point of
+//   S: networks with zero net force and torque / radius on every sphere (3 force components
+//      per contact in the LP); P_S(f) = f - A^T (A A^T)^-1 A f, the nearest such network, by one
+//      sparse Cholesky factorisation of A A^T (A the 6 B x 3 C equilibrium matrix), and
+//   K: per contact the cone |f_t| <= rho (1 - margin) f_n: inside the true cone in |f_t|,
+// by Douglas-Rachford splitting from z = guess: y = P_S(z), z += P_K(2 y - z) - y, stopping at
+// the first balanced y inside the cone |f_t| <= rho f_n, f_n >= 0 to 1e-10 of the mean normal
+// force (then clipped into it and checked for balance to `accept`). It is a certificate, not a
+// verdict: found means "feasible", checked in double (balance_residual); not found means
+// nothing, and the LP decides. Balance is homogeneous, so the network is scaled to mean normal
+// force 1 over the contacts in the LP, as the LP's.
 #pragma once
 #include <string>
 
@@ -23,15 +24,15 @@
 namespace sj {
 
 struct WitnessSettings {
-  int max_rounds = 200;  // alternating projections
-  double margin = 1e-3;  // the cone projected on has radius rho (1 - margin)
-  double accept = 1e-9;  // largest net force and torque / radius accepted, over the mean normal force
+  int max_rounds = 1000;  // Douglas-Rachford rounds
+  double margin = 1e-3;   // K: radius rho (1 - margin)
+  double accept = 1e-9;   // largest net force and torque / radius accepted, over the mean normal force
 };
 
 struct Witness {
   bool found = false;
   ContactForces forces;  // per contact of the network (zero outside the LP), mean f_n 1; zero unless found
-  int rounds = 0;        // projections onto the balance equations made
+  int rounds = 0;        // Douglas-Rachford rounds (projections onto S) made
   double guess_residual_force = 0, guess_residual_torque = 0;  // of the guess on the LP's spheres, over its mean f_n
   double cone_violation = 0;  // last balanced iterate: max over contacts of (|f_t| - rho f_n)+ over the mean f_n
   BalanceResidual residual;   // of the returned network (found) or the last balanced iterate

@@ -218,7 +218,7 @@ near, lp = (json.load(open(f))["frames"][0] for f in ("near.json", "lp.json"))
 w = near["witness"]
 if w["found"]:  # a certificate: the LP (inscribed or circumscribed polygon) agrees
     assert lp["verdict"] in ("feasible", "undecided"), (near, lp)
-    assert near["verdict"] == "feasible" and near["lp_solves"] == 0 and near["residual_force"] < 1e-12, near
+    assert near["verdict"] == "feasible" and near["lp_solves"] == 0 and near["residual_force"] < 1e-9, near
     assert near["friction_ratio_max"] <= near["mu"] * (1 + 1e-12), near
 else:
     assert near["verdict"] == lp["verdict"], (near, lp)

@@ -107,7 +107,7 @@ ContactNetwork network_of(const ParticleData& data, size_t k, const std::string&
 }
 
 FrameResult analyse_frame(const ParticleData& data, size_t k, const Request& q, const std::string& which, double tol,
-                          const std::string& where) {
+                          const std::string& where, const Run& run) {
   FrameResult r;
   r.frame = k;
   r.network = network_of(data, k, which, tol, where, r.contact_source);
@@ -146,6 +146,10 @@ FrameResult analyse_frame(const ParticleData& data, size_t k, const Request& q, 
   if (!q.find_mu && !guess.normal.empty()) {
     ForceBalanceLp& l = q.mu == 0 ? frictionless_lp() : frictional_lp();
     r.witness = balanced_network_near(net, q.mu == 0 ? *rattlers0 : *rattlers, guess, q.mu, q.witness);
+    run.progress("frame " + std::to_string(k) + ": witness " + r.witness.stopped + " after " +
+                 std::to_string(r.witness.rounds) + " rounds, " + num(r.witness.seconds) + " s (guess balanced to " +
+                 num(r.witness.guess_residual_force) + " of its mean force)" +
+                 (r.witness.found ? "" : "; the LP decides"));
     if (r.witness.found) {
       chosen = &l;
       r.verdict = "feasible", r.mu = q.mu, r.solution_cone = "exact", r.forces = r.witness.forces;
@@ -309,32 +313,33 @@ ParticleData with_forces(const ParticleData& in, const FrameResult& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  Cli cli("force-balance", "[--mu MU | --find-mu] [options] [FILE] [-o OUT]",
-          "Can the contacts carry forces in static equilibrium with Coulomb friction mu, from geometry alone?\n"
-          "Unknowns per contact: f_n >= 0 along the branch vector and f_t perpendicular to it, |f_t| <= mu f_n;\n"
-          "zero net force and torque on every sphere (contact points on the surfaces); mean f_n = 1. In a\n"
-          "periodic box a balanced network must wrap the box, so feasible means a system-spanning\n"
-          "load-bearing network. The cone |f_t| <= mu f_n becomes a K-gon (--facets): inscribed (feasible in it\n"
-          "=> feasible) or circumscribed (infeasible in it => infeasible); the verdict for the true cone is\n"
-          "feasible, infeasible or undecided (between the two). mu = 0 is exact (no polygon). --find-mu: the\n"
-          "least mu by bisection in log mu to --mu-rtol, as brackets [lo, hi] for both polygons (they differ\n"
-          "by the factor cos(pi/K)); the true mu_min is between circumscribed lo and inscribed hi. Neither\n"
-          "--mu nor --find-mu: --find-mu.\n"
-          "Contacts: the file's list (aqs-shear --contacts, dem-friction; last frame) or geometric,\n"
-          "r < (d_i + d_j)/2 + --tol. Spheres with fewer than 2 contacts (and at mu = 0 those whose 2 or 3\n"
-          "contact normals cannot balance) are rattlers, removed recursively before the LP; --backbone also\n"
-          "finds the spheres that some balanced network loads (the others are rattlers by force balance).\n"
-          "The returned network (particle outputs; at mu, or for --find-mu at the bracket's upper end) is\n"
-          "the LP's vertex (a minimal network), or with --network least-friction the one minimising the total\n"
-          "|f_t| (frictionless if the geometry allows). LP: COIN-OR CLP, dual simplex, warm-started. With --mu\n"
-          "and forces in the file (dem-friction's; --guess), first the balanced network nearest them in the\n"
-          "true cone (alternating projections on the balance equations and the cones): found, it is the answer\n"
-          "(a certificate: feasible) and no LP runs; not found, the LP decides.\n"
-          "Output: csv or json, a row per frame (verdict, brackets, rattlers, backbone, LP solves, time,\n"
-          "residuals), or h5md / xyz: the frame with per-contact balance_normal_force, balance_tangential_force\n"
-          "(and _x _y _z; H5MD only) and per-sphere balance_load, balance_rattler. Forces in units of the mean\n"
-          "normal force. Error measure: the relative gap (hi_inscribed - lo_circumscribed) / hi_inscribed and\n"
-          "the returned network's largest net force and torque/radius over the mean normal force.");
+  Cli cli(
+      "force-balance", "[--mu MU | --find-mu] [options] [FILE] [-o OUT]",
+      "Can the contacts carry forces in static equilibrium with Coulomb friction mu, from geometry alone?\n"
+      "Unknowns per contact: f_n >= 0 along the branch vector and f_t perpendicular to it, |f_t| <= mu f_n;\n"
+      "zero net force and torque on every sphere (contact points on the surfaces); mean f_n = 1. In a\n"
+      "periodic box a balanced network must wrap the box, so feasible means a system-spanning\n"
+      "load-bearing network. The cone |f_t| <= mu f_n becomes a K-gon (--facets): inscribed (feasible in it\n"
+      "=> feasible) or circumscribed (infeasible in it => infeasible); the verdict for the true cone is\n"
+      "feasible, infeasible or undecided (between the two). mu = 0 is exact (no polygon). --find-mu: the\n"
+      "least mu by bisection in log mu to --mu-rtol, as brackets [lo, hi] for both polygons (they differ\n"
+      "by the factor cos(pi/K)); the true mu_min is between circumscribed lo and inscribed hi. Neither\n"
+      "--mu nor --find-mu: --find-mu.\n"
+      "Contacts: the file's list (aqs-shear --contacts, dem-friction; last frame) or geometric,\n"
+      "r < (d_i + d_j)/2 + --tol. Spheres with fewer than 2 contacts (and at mu = 0 those whose 2 or 3\n"
+      "contact normals cannot balance) are rattlers, removed recursively before the LP; --backbone also\n"
+      "finds the spheres that some balanced network loads (the others are rattlers by force balance).\n"
+      "The returned network (particle outputs; at mu, or for --find-mu at the bracket's upper end) is\n"
+      "the LP's vertex (a minimal network), or with --network least-friction the one minimising the total\n"
+      "|f_t| (frictionless if the geometry allows). LP: COIN-OR CLP, dual simplex, warm-started. With --mu\n"
+      "and forces in the file (dem-friction's; --guess), first the balanced network nearest them in the\n"
+      "true cone (Douglas-Rachford splitting between the balance equations and the cones): found, it is the answer\n"
+      "(a certificate: feasible) and no LP runs; not found, the LP decides.\n"
+      "Output: csv or json, a row per frame (verdict, brackets, rattlers, backbone, LP solves, time,\n"
+      "residuals), or h5md / xyz: the frame with per-contact balance_normal_force, balance_tangential_force\n"
+      "(and _x _y _z; H5MD only) and per-sphere balance_load, balance_rattler. Forces in units of the mean\n"
+      "normal force. Error measure: the relative gap (hi_inscribed - lo_circumscribed) / hi_inscribed and\n"
+      "the returned network's largest net force and torque/radius over the mean normal force.");
   cli.positional("FILE", "input particle file (H5MD or extended XYZ); '-' for stdin")
       .input_options()
       .option("output", "PATH", "-", "output file; '-' or absent means stdout", 'o')
@@ -358,7 +363,7 @@ int main(int argc, char** argv) {
               "--mu: before the LP, look for a balanced network near the file's contact forces (dem-friction's, "
               "aqs-shear's); found, it is the answer: file, none, or auto (file when the contacts are the file's "
               "and carry forces)")
-      .option("witness-rounds", "R", "200", "--guess: the most alternating projections tried before the LP")
+      .option("witness-rounds", "R", "1000", "--guess: the most Douglas-Rachford rounds tried before the LP")
       .option("lp-method", "M", "dual", "CLP simplex: dual or primal (performance only)")
       .flag("presolve", "use CLP's presolve on cold starts (performance only)")
       .flag("no-warm-start", "start every LP solve from scratch (performance only)")
@@ -432,7 +437,7 @@ int main(int argc, char** argv) {
     std::vector<FrameResult> results;
     const size_t first = all_frames ? 0 : in.frames.size() - 1;
     for (size_t k = first; k < in.frames.size(); ++k) {
-      results.push_back(analyse_frame(in, k, q, which, tol, where));
+      results.push_back(analyse_frame(in, k, q, which, tol, where, run));
       run.progress("frame " + std::to_string(k), (double)(k + 1 - first) / (double)(in.frames.size() - first));
     }
 
