@@ -6,7 +6,9 @@
 # bracket, for a DEM final state one test at the run's mu.
 # Contacts: a frictionless state (a mu~0 grid row, or a refined state of Fig. 3b) by the
 # paper's definition, r < sigma + analysis.tol; a DEM final state (mu > 0) by its own list, as
-# dem-friction wrote it, balanced exactly (force_balance.dem_balance_tol: 0 unless set).
+# dem-friction wrote it, balanced exactly (force_balance.dem_balance_tol: 0 unless set); its
+# forces are the witness's guess (force-balance --guess auto): a jammed final state is decided
+# from them in seconds at N = 2000, without an LP; the others go to the LP.
 # Fig. 4 (a) draws mu_min of the steady states beside the DEM thresholds and checks that each
 # jammed DEM run's final state balances at the run's mu (results/fig4_balance.csv); Fig. 3b
 # gets P(f) of the networks of the refined states as a third reading ("balanced").
