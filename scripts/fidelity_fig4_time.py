@@ -3,7 +3,7 @@
 bench/fig4-static-verdict.sh run on the committed states (validation/n2000/fig4_time.tsv):
 writes validation/n2000/fig4_time.csv (the issue's columns first: phi, zeta_n, mu, seed, T,
 stress_ratio, z_ratio, surviving_fraction, kinetic_per_sphere, verdict; then the static
-verdict and the run times) and validation/n2000/figures/fig4_time.png: per damping, the
+verdict, the run times, and whether force-balance's witness from the DEM forces decided it) and validation/n2000/figures/fig4_time.png: per damping, the
 stress ratio and the Z ratio of each density against T, filled where dem-friction's rule says
 jammed. Prints, per (phi, zeta_n), whether the verdict changes between the T values.
 Run from the repository root: /usr/bin/python3 scripts/fidelity_fig4_time.py"""
@@ -19,14 +19,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 src = sys.argv[1] if len(sys.argv) > 1 else "validation/n2000/fig4_time.tsv"
 rows = list(csv.DictReader(open(src), delimiter="\t"))
 cols = ["phi", "zeta_n", "mu", "seed", "T", "stress_ratio", "z_ratio", "surviving_fraction", "kinetic_per_sphere",
-        "verdict", "static_verdict", "static_contacts", "dem_s", "static_s"]
+        "verdict", "static_verdict", "static_contacts", "dem_s", "static_s", "witness", "witness_s"]
 with open("validation/n2000/fig4_time.csv", "w", newline="") as f:
     w = csv.writer(f)
     w.writerow(cols)
     for r in rows:
         w.writerow([r["phi"], r["zeta_n"], r["mu"], r["seed"], r["time"], r["stress_ratio"], r["z_ratio"],
                     r["surviving_fraction"], r["kinetic_per_sphere"], r["dem_verdict"], r["static_verdict"],
-                    r["contacts"], r["dem_s"], r["static_s"]])
+                    r["contacts"], r["dem_s"], r["static_s"], r.get("witness", "none"), r.get("witness_s", "nan")])
 
 series = defaultdict(list)
 for r in rows:
