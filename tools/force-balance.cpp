@@ -57,7 +57,7 @@ struct FrameResult {
   Witness witness;
 };
 
-// The file's own contact forces as the LP's initial guess (--guess): dem-friction's
+// The file's own contact forces as the witness's guess (--guess): dem-friction's
 // normal_force with tangential_force_x/_y/_z (the force on j), or aqs-shear's harmonic
 // `force` (normal only). Only for the file's own contact list, whose order the network keeps.
 // Empty when the file has no forces.
@@ -142,8 +142,9 @@ FrameResult analyse_frame(const ParticleData& data, size_t k, const Request& q, 
   ForceBalanceLp* chosen = nullptr;
   ConePolygon chosen_polygon = ConePolygon::inscribed;
   // --mu with the file's forces: first the balanced network near them (lib/force_witness), in
-  // the true cone |f_t| <= mu f_n. Found, it is the answer (feasible) and no LP runs; else the LP decides.
-  if (!q.find_mu && !guess.normal.empty()) {
+  // the true cone |f_t| <= mu f_n. Found, it is the answer (feasible) and no LP runs; else the LP
+  // decides. Not with --network least-friction: that asks for one particular network, the LP's.
+  if (!q.find_mu && !guess.normal.empty() && q.search.choice == NetworkChoice::vertex) {
     ForceBalanceLp& l = q.mu == 0 ? frictionless_lp() : frictional_lp();
     r.witness = balanced_network_near(net, q.mu == 0 ? *rattlers0 : *rattlers, guess, q.mu, q.witness);
     run.progress("frame " + std::to_string(k) + ": witness " + r.witness.stopped + " after " +
@@ -358,7 +359,8 @@ int main(int argc, char** argv) {
       .flag("backbone", "also find the load-bearing backbone (one more LP; rattlers by force balance)")
       .option("frames", "WHICH", "last", "frames to analyse: last or all (all: csv or json output only)")
       .option("network", "WHICH", "vertex",
-              "the network returned: vertex (the LP's basic solution) or least-friction (min total |f_t|: more LPs)")
+              "the network returned: vertex (the LP's basic solution, or the witness's network when --guess finds "
+              "one) or least-friction (min total |f_t|: more LPs, no witness)")
       .option("guess", "G", "auto",
               "--mu: before the LP, look for a balanced network near the file's contact forces (dem-friction's, "
               "aqs-shear's); found, it is the answer: file, none, or auto (file when the contacts are the file's "
