@@ -480,3 +480,57 @@ LOG
   cd "$REPO"
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/fluid/n~64/phi~0.30/seed~1.xyz
 }
+
+@test "bench/q6_estimators.py: FCC gives 0.5745 by every estimator, in any cell; random bonds give Q6^2 = 1/bonds and no coherent part" {
+  # Perfect FCC (N = 256, nearest distance sigma) in an orthogonal and in a tilted (sheared)
+  # cell: contacts, particle-averaged, 12 nearest and area-weighted Voronoi neighbours all give
+  # FCC's 0.5745 (plain Voronoi neighbours do not: FCC's Delaunay is degenerate, which is why
+  # the area weighting exists). Three identical crystals are all coherent part, no varying
+  # part. Ideal-gas configurations with bonds up to 1.2 sigma have random bond directions:
+  # E[Q6^2] = 1 / bonds, and their lab-frame coherent part is ~0.
+  cd "$BATS_TEST_TMPDIR"
+  run -0 $PY -c "
+import h5py, json, numpy as np, os
+a = np.sqrt(2.0); m = 4
+base = np.array([[0, 0, 0], [.5, .5, 0], [.5, 0, .5], [0, .5, .5]])
+fcc = np.array([(np.array([i, j, k]) + b) * a for i in range(m) for j in range(m) for k in range(m) for b in base])
+rng = np.random.default_rng(3)
+def write(path, x, h, d):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with h5py.File(path, 'w') as f:
+        p = f.create_group('particles/trajectory')
+        p['position/value'] = x[None]; p['box/edges/value'] = h[None]; p['diameter'] = d
+for s in (1, 2, 3):
+    h = np.eye(3) * a * m
+    if s == 2: h[2, 0] = a          # the same lattice in a sheared cell
+    write('fcc/phi~0.74/seed~%d.h5md' % s, fcc, h, np.full(len(fcc), 1 - 1e-9))
+    write('gas/phi~0.05/seed~%d.h5md' % s, rng.uniform(0, 12, (256, 3)), np.eye(3) * 12, np.full(256, 1.2))
+print('ok')"
+  assert_output "ok"
+  run -0 --separate-stderr $PY "$REPO/bench/q6_estimators.py" fcc/phi~0.74/seed~*.h5md
+  run -0 $PY -c "
+import csv, sys
+rows = {r['estimator']: r for r in csv.DictReader(sys.stdin)}
+for e in ('contacts', 'contacts_pa', 'nn12', 'voronoi_area'):
+    r = rows[e]
+    assert abs(float(r['q6']) - 0.5745) < 1e-4 and abs(float(r['coherent']) - 0.5745) < 1e-4, r
+    assert float(r['varying']) < 1e-3 and r['configurations'] == '3' and r['seeds'] == '3', r
+assert abs(float(rows['voronoi']['q6']) - 0.5745) > 0.05, rows['voronoi']
+print('ok')" <<<"$output"
+  assert_output "ok"
+  run -0 --separate-stderr $PY "$REPO/bench/q6_estimators.py" --tol 0 gas/phi~0.05/seed~*.h5md
+  run -0 $PY -c "
+import csv, h5py, numpy as np, sys
+rows = {r['estimator']: r for r in csv.DictReader(sys.stdin)}
+pairs = []
+for s in (1, 2, 3):
+    x = h5py.File('gas/phi~0.05/seed~%d.h5md' % s)['particles/trajectory/position/value'][0]
+    r = x[:, None] - x[None]; r -= 12 * np.round(r / 12)
+    pairs.append(((np.sqrt((r ** 2).sum(-1)) < 1.2).sum() - len(x)) / 2)
+want = np.mean([1 / np.sqrt(p) for p in pairs])
+r = rows['contacts']
+assert 0.5 * want < float(r['q6']) < 1.5 * want, (r, want)
+assert float(r['coherent']) < 0.5 * want, (r, want)
+print('ok')" <<<"$output"
+  assert_output "ok"
+}
