@@ -66,3 +66,4 @@ forces:                   # Fig. 3b: steady states refined with a small strain s
   dgamma: "5e-7"          # CHEAP STAND-IN for the paper's 5e-12 (config/paper.yaml); = a refine step
   strain: 5.0e-4
   ftol: 1.0e-12
+  dem: {mu: 10, damping: 3}   # a 4th reading: normal forces of the jammed DEM final states there (Fig. 4's runs)

@@ -78,3 +78,4 @@ forces:                   # Fig. 3b: the paper's d_gamma = 5e-12 (the last refin
   dgamma: "5e-12"
   strain: 1.0e-8
   ftol: 1.0e-14
+  dem: {mu: 10, damping: 3}   # a 4th reading: normal forces of the jammed DEM final states there (Fig. 4's runs)

@@ -111,8 +111,16 @@ properties:
       protocols:
         type: array
         minItems: 1
-        items: {type: string, enum: [relaxed, rescaled, balanced]}
-        description: "contact forces after the scaling by 1 + tol: relaxed (minimised again) and/or rescaled (of the scaled state as it is; aqs-shear --contact-forces), and/or balanced (force-balance's network at the least mu; needs force_balance). Default: relaxed, rescaled, and balanced with a force_balance section"
+        items: {type: string, enum: [relaxed, rescaled, balanced, dem]}
+        description: "contact forces after the scaling by 1 + tol: relaxed (minimised again) and/or rescaled (of the scaled state as it is; aqs-shear --contact-forces), and/or balanced (force-balance's network at the least mu; needs force_balance), and/or dem (the normal forces of the jammed DEM final states at forces.dem; needs forces.dem and dem). Default: relaxed, rescaled, balanced with a force_balance section, dem with forces.dem"
+      dem:
+        type: object
+        description: "Fig. 3b's dem reading: the DEM runs of the grid (a point of dem.mu x dem.damping) whose final states' normal forces are pooled, over the runs dem-friction judges jammed"
+        properties:
+          mu: {type: number, exclusiveMinimum: 0}
+          damping: {type: number, minimum: 0}
+        required: [mu, damping]
+        additionalProperties: false
     required: [phi, dgamma, strain, ftol]
     additionalProperties: false
   force_balance:

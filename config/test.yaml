@@ -68,3 +68,4 @@ forces:
   dgamma: "1e-5"          # = the second refine step (reused at 0.50)
   strain: 1.0e-4
   ftol: 1.0e-12
+  dem: {mu: 1, damping: 3}   # a 4th reading: normal forces of the jammed DEM final states there (Fig. 4's runs)

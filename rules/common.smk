@@ -210,6 +210,23 @@ if DEM:
             _rows += _grid_rows([N], DEM_PHIS, DEM_DGAMMA, DEM_SEEDS, m, z)
 else:
     DEM_PHIS, DEM_MUS, DEM_DAMPINGS, DEM_SEEDS, DEM_DGAMMA = [], [], [], [], DGAMMA
+# Fig. 3b's "dem" reading (issue 28, experiment 2): the normal forces the DEM runs at
+# (forces.dem.mu, forces.dem.damping) end with, at the densities of forces.phi that dem.phi
+# also has; only the runs dem-friction judges jammed are pooled (an unjammed final state holds
+# collisions, not a network). The runs are Fig. 4's own: nothing extra is computed.
+FORCES_DEM = (FORCES or {}).get("dem")
+if FORCES and "protocols" not in FORCES and FORCES_DEM:
+    FORCES_PROTOCOLS = FORCES_PROTOCOLS + ["dem"]
+if FORCES and "dem" in FORCES_PROTOCOLS:
+    if not (FORCES_DEM and DEM):
+        raise ValueError("config: forces.protocols has 'dem', which needs forces.dem {mu, damping} and a dem section")
+    FORCES_DEM_POINT = (fmt_coef(FORCES_DEM["mu"]), fmt_coef(FORCES_DEM["damping"]))
+    if FORCES_DEM_POINT[0] not in DEM_MUS or FORCES_DEM_POINT[1] not in DEM_DAMPINGS:
+        raise ValueError("config: forces.dem (mu %s, damping %s) must be a point of dem.mu %s x dem.damping %s"
+                         % (FORCES_DEM_POINT + (DEM_MUS, DEM_DAMPINGS)))
+    FORCES_DEM_PHIS = [p for p in FORCES_PHIS if p in DEM_PHIS]
+else:
+    FORCES_DEM_POINT, FORCES_DEM_PHIS = None, []
 # Fig. 4 (d) ISO: isotropic frictional jammed packings grown from a fluid (dem.iso; rule iso).
 ISO = (DEM or {}).get("iso")
 ISO_PHI = fmt_phi(ISO["phi"]) if ISO else ""

@@ -8,7 +8,9 @@
 
 # Fig. 3b's inputs: every protocol x density x seed.
 FORCES_FILES = [state_of(N, p, s, FORCES_UNDER[how], "dg~%s" % FORCES_DG)
-                for how in FORCES_PROTOCOLS for p in FORCES_PHIS for s in SEEDS] if FORCES else []
+                for how in FORCES_PROTOCOLS if how != "dem" for p in FORCES_PHIS for s in SEEDS] if FORCES else []
+# and the "dem" reading: Fig. 4's DEM final states at forces.dem's (mu, damping)
+FORCES_FILES += dem_states([FORCES_DEM_POINT[0]], [FORCES_DEM_POINT[1]], FORCES_DEM_PHIS) if FORCES_DEM_PHIS else []
 
 rule contacts:
     input: "results/refine/%s/dg~{dg}.h5md" % STATE
@@ -47,4 +49,5 @@ rule figure_3b:  # Fig. 3b: P(f/<f>) per density, log-log and linear panels
         n=N, phis=FORCES_PHIS if FORCES else [], seeds=len(SEEDS), tol=TOL,
         protocols=FORCES_PROTOCOLS if FORCES else [],
         dgamma=FORCES_DG if FORCES else "", paper_dgamma="5e-12",
+        dem_point=FORCES_DEM_POINT, dem_seeds=len(DEM_SEEDS),
     script: "../scripts/plot_fig3b.py"

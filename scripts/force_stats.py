@@ -20,9 +20,10 @@ MIN_CONTACTS = 20
 
 def contact_forces(path):
     """The positive contact forces of one file, in the file's units: aqs-shear --contacts' force,
-    or force-balance's balance_normal_force (the network it returns)."""
+    force-balance's balance_normal_force (the network it returns), or dem-friction's
+    normal_force (a DEM final state's)."""
     data = sjio.State(path).contacts()[1]
-    f = data.get("force", data.get("balance_normal_force", np.zeros(0)))
+    f = next((data[k] for k in ("force", "balance_normal_force", "normal_force") if k in data), np.zeros(0))
     return f[f > 0]
 
 

@@ -9,7 +9,10 @@ readings. A third reading, "balanced" (with a force_balance section, rules/balan
 network force-balance returns for the contacts r < sigma + tol of the refined state at the
 least mu that balances them (the upper end of its bracket, where the balanced networks shrink
 to about one: a well-defined network, not one of many), normal forces only. <f> is the mean over the contacts of each configuration; the histogram pools the
-seeds. Left: log-log with logarithmic bins; right: linear. A density with fewer than
+seeds. A fourth reading, "dem" (with forces.dem {mu, damping}): the normal forces of the final
+states of Fig. 4's DEM runs at that (mu, zeta_n), pooled over the runs dem-friction judges
+jammed (an unjammed final state holds collisions, not a force network), at the densities that
+dem.phi also has. Left: log-log with logarithmic bins; right: linear. A density with fewer than
 MIN_CONTACTS force-bearing contacts is listed, not drawn.
 
 Writes the histograms (output.csv) and, per protocol and density, what the paper's sentence
@@ -31,15 +34,25 @@ sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 phis, seeds = snakemake.params.phis, snakemake.params.seeds
 protocols = list(getattr(snakemake.params, "protocols", None) or ["relaxed"])
 UNDER = {"relaxed": "/forces/", "rescaled": "/forces_rescaled/", "balanced": "/balance/refine/"}
+dem_point = getattr(snakemake.params, "dem_point", None)
+if dem_point:
+    UNDER["dem"] = "/mu~%s/damping~%s/" % tuple(dem_point)
 LOG_EDGES = np.logspace(-4, 1.5, 34)
 TITLES = {"relaxed": "relaxed: diameters $\\times (1 + %s)$, minimised again",
           "rescaled": "rescaled: diameters $\\times (1 + %s)$, not minimised",
-          "balanced": "balanced: force-balance, $r < \\sigma + %s$, least $\\mu$"}
+          "balanced": "balanced: force-balance, $r < \\sigma + %s$, least $\\mu$",
+          "dem": "dem: final states of the DEM runs that jam, $\\mu = %s$, $\\zeta_n = %s$"}
 
 
 def tex(dg):
     m, e = dg.split("e") if "e" in dg else (dg, None)
     return m if e is None else r"%s \times 10^{%d}" % (m, int(e))
+
+
+def dem_verdict(path):
+    """dem-friction's verdict on its own run (the file's last dem-friction record)."""
+    rec = [r for r in sjio.State(path).provenance if r.get("tool") == "dem-friction"][-1]
+    return rec["result"]["work"]["verdict"]
 
 
 rows, summary = [], []
@@ -49,12 +62,20 @@ for r, how in enumerate(protocols):
     chosen = [p for p in snakemake.input if UNDER[how] in p]
     for i, phi in enumerate(phis):
         paths = sjio.select(chosen, phi=phi)   # by the phi~ of each path, not by position
-        assert len(paths) == seeds, (how, phi, paths)
+        runs = len(paths)
+        if how == "dem":
+            if not paths:   # dem.phi has no run at this density
+                ax[0].plot([], [], " ", label=r"$\phi = %s$: no DEM run" % phi)
+                continue
+            assert runs == snakemake.params.dem_seeds, (how, phi, paths)
+            paths = [p for p in paths if dem_verdict(p) == "jammed"]
+        else:
+            assert runs == seeds, (how, phi, paths)
         x, confs, contacts, spheres = forces_of(paths)
         mode, p0, tail = shape(x)
-        summary.append([how, phi, confs, contacts, "%.4f" % (2.0 * contacts / spheres),
-                        "%.4g" % mode, "%.4g" % p0, "%.4g" % tail])
-        label = r"$\phi = %s$ (%d contacts)" % (phi, contacts)
+        summary.append([how, phi, confs, contacts, "%.4f" % (2.0 * contacts / spheres) if spheres else "nan",
+                        "%.4g" % mode, "%.4g" % p0, "%.4g" % tail, runs])
+        label = r"$\phi = %s$ (%d contacts%s)" % (phi, contacts, ", %d of %d runs" % (confs, runs) if how == "dem" else "")
         for kind, edges in (("log", LOG_EDGES), ("linear", LIN_EDGES)):
             p, _ = np.histogram(x, bins=edges, density=False)
             p = p / (len(x) * np.diff(edges)) if len(x) else np.zeros(len(edges) - 1)
@@ -70,9 +91,10 @@ for r, how in enumerate(protocols):
                 ax[0].loglog(mid[ok], p[ok], ".-", color="C%d" % i, ms=4, lw=0.8, label=label)
             else:
                 ax[1].plot(mid, p, ".-", color="C%d" % i, ms=4, lw=0.8, label=label)
-    for a, t in zip(ax, ["(a) log-log", "(b) linear"]):
+    for a, t in zip(ax, ["(%s) log-log" % "abcdefgh"[2 * r], "(%s) linear" % "abcdefgh"[2 * r + 1]]):
         a.set_xlabel(r"$f / \langle f \rangle$"), a.set_ylabel(r"$P(f / \langle f \rangle)$")
-        a.set_title("%s; %s" % (t, TITLES[how] % tex("%g" % snakemake.params.tol)), fontsize=8)
+        what = TITLES[how] % (tuple(dem_point) if how == "dem" else tex("%g" % snakemake.params.tol))
+        a.set_title("%s; %s" % (t, what), fontsize=8)
     ax[1].set_xlim(0, 5)
     ax[0].legend(frameon=False, fontsize=7)
 with open(snakemake.output.csv, "w") as f:
@@ -83,7 +105,7 @@ if getattr(snakemake.output, "summary", None):
     with open(snakemake.output.summary, "w") as f:
         w = csv.writer(f)
         w.writerow(["forces", "phi", "configurations", "contacts", "z_force_bearing", "mode",
-                    "p_first_bin_over_peak", "tail_above_2"])
+                    "p_first_bin_over_peak", "tail_above_2", "runs"])
         w.writerows(summary)
 note = "" if snakemake.params.dgamma == snakemake.params.paper_dgamma else \
     " (paper: $%s$; this is a cheaper stand-in)" % tex(snakemake.params.paper_dgamma)

@@ -263,6 +263,7 @@ print('ok')"
   assert_jobs refine 4
   assert_jobs contacts 4
   assert_jobs contacts_rescaled 4  # forces.protocols: both readings by default
+  assert_jobs dem 2                # forces.dem: the (mu 1, zeta_n 3) runs at forces.phi x dem.phi, 1 seed
   refute_output --regexp "fabric|percolate|ls_jam|refine_gofr|strain_"
   # Fig. 1: the strain series at figure1.phi, not the steady-state shear.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig1.png
@@ -286,6 +287,11 @@ print('ok')"
   run /usr/bin/snakemake -n --configfile config/test.yaml bad.yaml
   [[ $status -ne 0 ]]
   assert_output --partial "is also a refine step"
+  # Fig. 3b's dem reading reads Fig. 4's runs: its (mu, damping) must be a point of that grid.
+  printf 'forces:\n  phi: ["0.50", "0.61"]\n  dgamma: "1e-5"\n  strain: 1.0e-4\n  ftol: 1.0e-12\n  dem: {mu: 10, damping: 3}\n' > bad.yaml
+  run /usr/bin/snakemake -n --configfile config/test.yaml bad.yaml
+  [[ $status -ne 0 ]]
+  assert_output --partial "forces.dem (mu 10, damping 3) must be a point of dem.mu"
 }
 
 @test "every report caption exists" {
@@ -407,8 +413,19 @@ c = h5py.File('results/forces/n~64/phi~0.61/dgamma~1e-3/mu~0/damping~0/seed~1/dg
 f = c['connectivity/contact_data/force'][...]
 assert len(f) > 0 and (f > 0).all() and len(c['connectivity/contacts']) == len(f), f
 h = list(csv.DictReader(open('results/fig3b.csv')))
-assert sorted(set(r['phi'] for r in h)) == ['0.50', '0.61'] and all(r['configurations'] == '2' for r in h)
-assert sorted(set(r['forces'] for r in h)) == ['balanced', 'relaxed', 'rescaled'], set(r['forces'] for r in h)
+assert sorted(set(r['phi'] for r in h)) == ['0.50', '0.61']
+assert all(r['configurations'] == '2' for r in h if r['forces'] != 'dem'), h
+assert sorted(set(r['forces'] for r in h)) == ['balanced', 'dem', 'relaxed', 'rescaled'], set(r['forces'] for r in h)
+# The dem reading (forces.dem: mu 1, zeta_n 3): the normal forces of the final states of the
+# runs that jam, no others; its contact count is theirs, recounted here.
+import json
+for phi in ['0.50', '0.61']:
+    runs = ['results/shear/n~64/phi~%s/dgamma~1e-3/mu~1/damping~3/seed~1.h5md' % phi]
+    jammed = [p for p in runs if [r for r in json.loads(h5py.File(p, 'r')['parameters/provenance'][()])
+                                  if r['tool'] == 'dem-friction'][-1]['result']['work']['verdict'] == 'jammed']
+    bearing = sum(int((h5py.File(p, 'r')['connectivity/contact_data/normal_force'][...] > 0).sum()) for p in jammed)
+    d = [r for r in h if r['forces'] == 'dem' and r['phi'] == phi]
+    assert d and all(r['configurations'] == str(len(jammed)) and r['contacts'] == str(bearing) for r in d), (phi, d[:1], bearing)
 for kind in ['log', 'linear']:
     b = [r for r in h if r['phi'] == '0.61' and r['kind'] == kind and r['forces'] == 'relaxed']
     s = sum(float(r['P']) * (float(r['f_hi']) - float(r['f_lo'])) for r in b)
@@ -416,6 +433,7 @@ for kind in ['log', 'linear']:
 # The rescaled state's forces are all its neighbours within tol: at least as many as the
 # relaxed state keeps after minimising.
 u = {(r['forces'], r['phi']): r for r in csv.DictReader(open('results/fig3b_summary.csv'))}
+assert u['dem', '0.61']['runs'] == '1', u['dem', '0.61']
 for phi in ['0.50', '0.61']:
     a, b = u['relaxed', phi], u['rescaled', phi]
     assert int(b['contacts']) >= int(a['contacts']) > 0 or phi == '0.50', (a, b)
