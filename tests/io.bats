@@ -252,3 +252,37 @@ assert np.array_equal(x[0], x[1]); print('same')"
   assert_output "same"
   run -2 sj-convert --no-series --info aqs.h5md
 }
+
+@test "sj-convert --series-every K: every K-th row of each series, the frames' rows and the last; frames exact; /observables intact" {
+  $PY "$REPO/scripts/random_centres.py" 40 0.66 1 rc.xyz
+  aqs-shear --strain 0.05 --dgamma 1e-3 --snapshot-every 0.007 --contacts 1e-5 rc.xyz -o aqs.h5md 2>/dev/null
+  run -0 --separate-stderr sj-convert --series-every 10 aqs.h5md -o thin.h5md
+  [[ $(summary_field "d['work']['series_every']") -eq 10 ]]
+  run -0 $PY - <<'PY'
+import h5py, numpy as np
+a, b = h5py.File("aqs.h5md"), h5py.File("thin.h5md")
+for k in ("position/value", "box/edges/value", "diameter"):
+    assert np.array_equal(a["particles/trajectory/" + k][()], b["particles/trajectory/" + k][()]), k
+frames = set(a["particles/trajectory/position/step"][()])
+assert len(a["series"]) == len(b["series"]) > 3
+for name in a["series"]:
+    sa, sb = a["series/" + name], b["series/" + name]
+    steps = sa["step"][()]
+    keep = [k for k in range(len(steps)) if k % 10 == 0 or k == len(steps) - 1 or steps[k] in frames]
+    assert np.array_equal(sb["step"][()], steps[keep]), name
+    assert np.array_equal(sb["value"][()], sa["value"][()][keep]), name
+    assert np.array_equal(sb["time"][()], sa["time"][()][keep]), name
+    assert len(keep) < len(steps) / 3, (name, len(keep), len(steps))
+# /observables (one row per frame, derived from the series at the frames' steps) is unchanged.
+assert sorted(a["observables"]) == sorted(b["observables"]) and len(a["observables"]) > 3
+for name in a["observables"]:
+    assert np.array_equal(a["observables/%s/value" % name][()], b["observables/%s/value" % name][()]), name
+print("ok")
+PY
+  assert_output "ok"
+  run -2 sj-convert --series-every 0 aqs.h5md -o x.h5md
+  assert_output --partial "--series-every 0: must be a count >= 1"
+  run -2 sj-convert --series-every 5 --no-series aqs.h5md -o x.h5md
+  run -2 sj-convert --series-every 5 --info aqs.h5md
+  [[ ! -e x.h5md ]]
+}

@@ -3,11 +3,31 @@
 // extended XYZ, LAMMPS data and dump files and GSD; this one writes H5MD, extended XYZ, LAMMPS
 // data (atom_style sphere) and GSD (float32 positions: the one lossy format, so only here).
 #include <iostream>
+#include <set>
 
 #include "cli.hpp"
 #include "particle_io.hpp"
 
 using namespace sj;
+
+namespace {
+
+// Keep rows 0, every, 2 every, ..., each row recorded at a frame's step (so /observables still
+// has a row per frame) and the last row; returns the rows kept.
+size_t thin_series(Series& s, long long every, const std::set<int64_t>& frame_steps) {
+  Series out;
+  out.width = s.width;
+  const size_t w = (size_t)s.width;
+  for (size_t k = 0; k < s.size(); ++k) {
+    if (k % (size_t)every != 0 && k + 1 != s.size() && !frame_steps.count(s.step[k])) continue;
+    out.step.push_back(s.step[k]), out.time.push_back(s.time[k]);
+    out.value.insert(out.value.end(), s.value.begin() + (long)(k * w), s.value.begin() + (long)((k + 1) * w));
+  }
+  s = std::move(out);
+  return s.size();
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   Cli cli("sj-convert", "[options] [IN] [-o OUT]",
@@ -33,6 +53,9 @@ int main(int argc, char** argv) {
       .flag("no-series",
             "leave out the observables' time series (the frames, contacts and provenance alone: a state to "
             "archive or to start from; an AQS run's per-step series is most of its file)")
+      .option("series-every", "K", "1",
+              "keep every K-th row of each time series (and every row at a frame's step, and the last): a "
+              "thinned record for plots beside exact frames; 1 keeps them all")
       .flag("info", "print a JSON description of the file on stdout instead of converting")
       .example("gen-hs -n 500 --phi 0.45 | sj-convert > fluid.xyz")
       .example("sj-convert fluid.xyz -o fluid.h5md")
@@ -61,8 +84,21 @@ int main(int argc, char** argv) {
     json work{{"n", data.size()}, {"frames", data.frames.size()}, {"phi", packing_fraction(data.diameter, box)}};
     if (cli.has("no-series")) {
       if (cli.has("info")) throw UsageError("--no-series converts a file; --info describes it: give one of them");
+      if (cli.str("series-every") != "1")
+        throw UsageError("--no-series leaves the series out; --series-every thins them: give one of them");
       work["series_left_out"] = data.observables.size();
       data.observables.clear();
+    }
+    const long long every = cli.integer("series-every");
+    if (every < 1) throw UsageError("--series-every " + cli.str("series-every") + ": must be a count >= 1");
+    if (every > 1) {
+      if (cli.has("info")) throw UsageError("--series-every converts a file; --info describes it: give one of them");
+      std::set<int64_t> frame_steps;
+      for (const Frame& f : data.frames) frame_steps.insert(f.step);
+      size_t kept = 0;
+      for (auto& entry : data.observables) kept += thin_series(entry.second, every, frame_steps);
+      work["series_every"] = every;
+      work["series_rows_kept"] = kept;
     }
     if (cli.has("info")) {
       json info = work;
