@@ -19,6 +19,7 @@ shear:
   ftol: 1.0e-10
   snapshot_every: 0.1
   snapshot_from: 1.0      # 11 snapshots per run, strain 1.0 .. 2.0
+  restore: {n: 2000, dir: validation/n2000/states}   # the committed states (scripts/n2000-states.sh): no AQS where one exists
   continued:              # the same states continued at d_gamma = 1e-5 (Fig. 4 (c)'s caption; Z vs d_gamma)
     - {dgamma: 1.0e-5, strain: 0.2, ftol: 1.0e-10, snapshot_every: 0.02, snapshot_from: 0.1}
 dem:                      # Fig. 4: mu from 0.01 to 100 in factors of 10, zeta_n = 0, 3, 30

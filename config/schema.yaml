@@ -44,6 +44,14 @@ properties:
             phi: {$ref: "#/definitions/phi_list"}
           required: [dgamma, strain, ftol, snapshot_every, snapshot_from]
           additionalProperties: false
+      restore:
+        type: object
+        description: "steady states from a committed archive (DIR/phi~PHI/seed~S/dgamma~D.h5md, scripts/n2000-states.sh) at N = n instead of AQS runs, where the archive has them; checked against this recipe"
+        properties:
+          n: {type: integer, minimum: 1}
+          dir: {type: string}
+        required: [n, dir]
+        additionalProperties: false
     required: [phi, dgamma, strain, ftol, snapshot_every, snapshot_from]
     additionalProperties: false
   analysis:

@@ -343,6 +343,15 @@ def initial_route_command(wc, input):
     return "gen-hs -n %s --phi %s --seed %s --equil-sweeps %s --sweeps %s" % (
         wc.n, wc.phi, wc.seed, c["equil_sweeps"], c["sweeps"])
 
+# --- Archived steady states (rules/shear.smk: restore_state)
+
+RESTORE = config["shear"].get("restore")
+
+def restored_state(wc):
+    """The archive's file for this state; a path that does not exist when the archive lacks it,
+    so that Snakemake takes rule shear (or shear_continue) instead."""
+    return os.path.join(RESTORE["dir"], "phi~%s" % wc.phi, "seed~%s" % wc.seed, "dgamma~%s.h5md" % wc.dgamma)
+
 # --- Per-point analyses (rules/analysis.smk)
 
 def point_frames(wc):

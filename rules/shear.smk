@@ -47,3 +47,27 @@ rule shear_continue:
         " | aqs-shear --dgamma {wildcards.dgamma} --strain {params.c[strain]} --ftol {params.c[ftol]}"
         " --snapshot-every {params.c[snapshot_every]} --snapshot-from {params.c[snapshot_from]}"
         " --checkpoint-every 0 - -o {output} 2>> {log}"
+
+# A steady state from the committed archive (shear.restore {n, dir}: validation/n2000/states,
+# one file per density, seed and strain step, made by scripts/n2000-states.sh) where the archive
+# has it: no AQS, and none of its ancestors (fluid, LS jamming) are pulled. Where it has not,
+# rule shear or shear_continue runs as without the key. scripts/restore_state.py checks that the
+# archived state was made by this config's recipe and fails naming the option otherwise.
+if RESTORE:
+    ruleorder: restore_state > shear
+    ruleorder: restore_state > shear_continue
+
+    rule restore_state:
+        input: restored_state
+        output: "results/shear/%s.h5md" % STATE
+        log: "logs/restore/%s.log" % STATE
+        wildcard_constraints:
+            n=str(RESTORE["n"]),
+            mu="0",
+            damping="0",
+        params:
+            recipe=lambda wc: dict(CONTINUED.get(wc.dgamma) or config["shear"], dgamma=wc.dgamma),
+        resources:
+            runtime=5,
+            mem_mb=200,
+        script: "../scripts/restore_state.py"

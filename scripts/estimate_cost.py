@@ -118,6 +118,17 @@ def canon(x):
 measured_dgamma = None
 
 
+def fmt_phi(phi):
+    """A density as the paths spell it (rules/config.smk): "0.50", "0.61", "0.627"."""
+    return ("%.6f" % float(phi)).rstrip("0").ljust(4, "0")
+
+
+def fmt_dg(x):
+    """A strain step as the paths spell it: "5e-5", "2.5e-5"."""
+    m, e = ("%.12e" % float(x)).split("e")
+    return "%se%d" % (m.rstrip("0").rstrip("."), int(e))
+
+
 def mean(xs):
     return sum(xs) / len(xs) if xs else float("nan")
 
@@ -172,8 +183,28 @@ def estimate(bench_all, measured, target, n0=None):
     sh = per_phi(bench.get("shear", []))
     if sh:
         per_step = {p: t / steps0 for p, t in sh.items()}
-        add("shear", len(ts["phi"]) * seeds, sum(nearest(per_step, p) for p in ts["phi"]) * steps1 * raq * seeds,
+        # shear.restore: the archive's states cost a copy (rule restore_state), the rest an AQS run;
+        # the continued steps (shear.continued) likewise, at their own strain / d_gamma.
+        restore = ts.get("restore") if ts.get("restore") and int(ts["restore"]["n"]) == int(ti["n"]) else None
+
+        def archived(p, seed, dg):
+            return restore is not None and os.path.exists(os.path.join(
+                restore["dir"], "phi~%s" % fmt_phi(p), "seed~%d" % seed, "dgamma~%s.h5md" % fmt_dg(dg)))
+        runs = [(p, k) for p in ts["phi"] for k in range(1, seeds + 1) if not archived(p, k, ts["dgamma"])]
+        add("shear", len(runs), sum(nearest(per_step, p) for p, _ in runs) * steps1 * raq,
             "t/step(phi) x N^%.1f x steps" % AQS_EXP)
+        for c in ts.get("continued", []):
+            runs_c = [(p, k) for p in c.get("phi", ts["phi"]) for k in range(1, seeds + 1)
+                      if not archived(p, k, c["dgamma"])]
+            add("shear_continue (d_gamma %s)" % fmt_dg(c["dgamma"]), len(runs_c),
+                sum(nearest(per_step, p) for p, _ in runs_c) * c["strain"] / float(c["dgamma"]) * raq,
+                "t/step(phi) x N^%.1f x steps (per step as at shear.dgamma)" % AQS_EXP)
+        if restore is not None:
+            kept = len(ts["phi"]) * seeds - len(runs) + sum(
+                len(c.get("phi", ts["phi"])) * seeds for c in ts.get("continued", [])) - sum(
+                1 for c in ts.get("continued", []) for p in c.get("phi", ts["phi"]) for k in range(1, seeds + 1)
+                if not archived(p, k, c["dgamma"]))
+            add("restore_state (%s)" % restore["dir"], kept, 0.0, "a copy of the archived state, no AQS")
         if target.get("figure1") and measured.get("figure1") and bench.get("strain_series"):
             f0, f1 = measured["figure1"], target["figure1"]
             st0 = max(float(g) for g in f0["strains"]) / ms["dgamma"]

@@ -10,10 +10,12 @@
 # partial run covers every density. Each state is the 5e-5 run to strain 2 and its continuation
 # at 1e-5 for 0.2, the DEM's input (config/fig4-n2000.yaml; the same files as
 # config/reference.yaml's seeds). Kept: every snapshot of both runs (11 and 6 frames, contacts,
-# provenance) without their per-step series (sj-convert --no-series: 0.9 MB a state instead of
-# 20 MB), as
+# provenance) and every 400th row of their per-step series (sj-convert --series-every 400, rows at
+# the frames kept too: 1.0 MB a state instead of 20 MB; SI Fig. 1 plots them), as
 #   DEST/phi~PHI/seed~S/dgamma~5e-5.h5md and DEST/phi~PHI/seed~S/dgamma~1e-5.h5md
-# with the job's wall time appended to DEST/cost.tsv. A state already in DEST is not rerun.
+# with the job's wall time appended to DEST/cost.tsv. A state already in DEST is not rerun;
+# with REPACK=1 it is converted again from this run directory's full run if that exists (how
+# the archive of session 17 got its thinned series: the states before had none).
 set -euo pipefail
 dest=${1:?usage: scripts/n2000-states.sh DEST [PHI...]}
 shift
@@ -29,8 +31,18 @@ mkdir -p "$dest"
 for seed in ${SEEDS:-1 2 3}; do
   for phi in "${phis[@]}"; do
     out="$dest/phi~$phi/seed~$seed"
-    [[ -f "$out/dgamma~1e-5.h5md" ]] && continue
     state="results/shear/n~2000/phi~$phi/dgamma~%s/mu~0/damping~0/seed~$seed.h5md"
+    if [[ -f "$out/dgamma~1e-5.h5md" ]]; then
+      if [[ -n ${REPACK:-} ]]; then
+        for dg in 5e-5 1e-5; do
+          # shellcheck disable=SC2059
+          src=$(printf "$state" "$dg")
+          [[ -f $src ]] && sj-convert --series-every 400 "$src" -o "$out/dgamma~$dg.h5md" 2>/dev/null \
+            && echo "n2000-states: phi $phi seed $seed $dg repacked" >&2
+        done
+      fi
+      continue
+    fi
     start=$(date +%s)
     # shellcheck disable=SC2059
     if /usr/bin/snakemake -c1 --configfile "$config" --rerun-triggers mtime --rerun-incomplete \
@@ -38,7 +50,7 @@ for seed in ${SEEDS:-1 2 3}; do
       mkdir -p "$out"
       for dg in 5e-5 1e-5; do
         # shellcheck disable=SC2059
-        sj-convert --no-series "$(printf "$state" "$dg")" -o "$out/dgamma~$dg.h5md" 2>/dev/null
+        sj-convert --series-every 400 "$(printf "$state" "$dg")" -o "$out/dgamma~$dg.h5md" 2>/dev/null
       done
       printf '%s\t%s\t%s\t%s\n' "$phi" "$seed" "$(( $(date +%s) - start ))" "$(git rev-parse --short=12 HEAD)" >> "$dest/cost.tsv"
       echo "n2000-states: phi $phi seed $seed done in $(( $(date +%s) - start )) s" >&2

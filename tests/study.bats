@@ -294,6 +294,31 @@ print('ok')"
   assert_output --partial "forces.dem (mu 10, damping 3) must be a point of dem.mu"
 }
 
+@test "shear.restore: an archived steady state stands in for its AQS run (bit for bit, no ancestors); a state of another recipe is refused naming the option" {
+  # Two archived states made by hand with the tools: seed 1 at 0.50 by test.yaml's recipe, seed 2
+  # with another strain. Seed 1 restores without its fluid; seed 2 fails naming --strain.
+  mkdir -p archive/phi~0.50/seed~1 archive/phi~0.50/seed~2
+  for s in 1 2; do
+    strain=$([[ $s == 1 ]] && echo 0.2 || echo 0.15)
+    gen-hs -n 64 --phi 0.50 --seed $s --equil-sweeps 300 --sweeps 1000 2>/dev/null \
+      | aqs-shear --dgamma 1e-3 --strain $strain --ftol 1e-10 --snapshot-every 0.05 --snapshot-from 0.1 - \
+          -o archive/phi~0.50/seed~$s/dgamma~1e-3.h5md 2>/dev/null
+  done
+  printf 'shear:\n  restore: {n: 64, dir: archive}\n' > restore.yaml
+  state=results/shear/n~64/phi~0.50/dgamma~1e-3/mu~0/damping~0
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml restore.yaml -- $state/seed~1.h5md $state/seed~2.h5md \
+    results/shear/n~64/phi~0.45/dgamma~1e-3/mu~0/damping~0/seed~1.h5md
+  assert_jobs restore_state 2
+  assert_jobs shear 1     # 0.45 is not in the archive: its AQS runs
+  assert_jobs fluid 1     # and only its fluid
+  run -0 /usr/bin/snakemake -c1 -q --configfile config/test.yaml restore.yaml -- $state/seed~1.h5md
+  cmp $state/seed~1.h5md archive/phi~0.50/seed~1/dgamma~1e-3.h5md
+  [[ ! -e results/fluid/n~64/phi~0.50/seed~1.h5md ]]
+  run /usr/bin/snakemake -c1 -q --configfile config/test.yaml restore.yaml -- $state/seed~2.h5md
+  [[ $status -ne 0 && ! -e $state/seed~2.h5md ]]
+  grep -q "archive/phi~0.50/seed~2/dgamma~1e-3.h5md: made with aqs-shear --strain 0.15, the config asks 0.2" logs/restore/n~64/phi~0.50/dgamma~1e-3/mu~0/damping~0/seed~2.log
+}
+
 @test "every report caption exists" {
   for c in $(grep -ho 'caption="[^"]*"' rules/*.smk | sed 's/caption="..\/\(.*\)"/\1/') report/workflow.rst; do
     [[ -s $c ]] || { echo "missing caption $c"; return 1; }
