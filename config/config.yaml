@@ -19,6 +19,7 @@ dem:                      # Fig. 4, SI Figs. 3-5: steady states under friction (
   phi: ["0.54", "0.58", "0.61"]
   mu: [0.1, 1, 10, 100]
   damping: [0, 3]         # zeta_n (zeta_t = zeta_n / 2)
+  verdict: static         # jammed = the final contacts balance at the run's mu (force-balance); clock: dem-friction's stress/Z rule
   seeds: 3
   strain_step: 5.0e-5     # Delta gamma before the dynamics (the paper's)
   time: 200

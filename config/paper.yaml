@@ -32,6 +32,7 @@ dem:           # Fig. 4, SI Figs. 3-5: mu from 0.01 to 100 in factors of 10, zet
   phi: ["0.54", "0.56", "0.58", "0.59", "0.61", "0.627"]
   mu: [0.01, 0.1, 1, 10, 100]
   damping: [0, 3, 30]
+  verdict: static         # jammed = the final contacts balance at the run's mu (force-balance); clock: dem-friction's stress/Z rule
   seeds: 10
   strain_step: 5.0e-5
   time: 1000

@@ -141,6 +141,8 @@ properties:
                 description: "bisection stop, hi / lo <= 1 + mu_rtol"}
       mu_ceiling: {type: number, exclusiveMinimum: 0, default: 1000,
                    description: "infeasible at this mu: the verdict is infeasible (no mu_min)"}
+      steady_states: {type: boolean, default: true,
+                      description: "also --find-mu on the frictionless steady states (Fig. 4 (a)'s mu_min) and Fig. 3b's balanced reading; false: only the DEM final states (one test each, seconds at N = 2000 with their own forces)"}
       dem_balance_tol: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0,
                         description: "DEM final states: net force and torque/radius accepted up to this fraction of the mean normal force"}
     additionalProperties: false
@@ -153,6 +155,8 @@ properties:
       damping: {type: array, minItems: 1, items: {type: number, minimum: 0}}
       seeds: {type: integer, minimum: 1}
       strain_step: {type: number, minimum: 0}
+      verdict: {type: string, enum: [clock, static], default: clock,
+                description: "Fig. 4's jammed verdict per run: clock (dem-friction: stress >= 0.1 of its start and Z >= 0.5 Z0 over the last tenth of the run) or static (force-balance: the final contacts carry a balanced network with |f_t| <= mu f_n at the run's mu; needs force_balance)"}
       normal_force: {type: string, enum: [linear, clipped], default: linear,
                      description: "linear: the SI's equation (and LAMMPS); clipped: F_n >= 0 (dem-friction --normal-force)"}
       sliding: {type: string, enum: [lammps, cap], default: lammps,

@@ -18,6 +18,7 @@ dem:
   phi: ["0.50", "0.61"]
   mu: [1]
   damping: [0, 3]
+  verdict: static         # jammed = the final contacts balance at the run's mu (force-balance); clock: dem-friction's stress/Z rule
   seeds: 1
   strain_step: 5.0e-5
   time: 20

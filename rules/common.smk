@@ -97,7 +97,8 @@ FORCES = config.get("forces")
 BALANCE = config.get("force_balance")
 if FORCES:
     FORCES_PHIS = [fmt_phi(p) for p in FORCES["phi"]]
-    FORCES_PROTOCOLS = FORCES.get("protocols", ["relaxed", "rescaled"] + (["balanced"] if BALANCE else []))
+    FORCES_PROTOCOLS = FORCES.get("protocols", ["relaxed", "rescaled"] + (
+        ["balanced"] if BALANCE and BALANCE.get("steady_states", True) else []))
     FORCES_UNDER = {"relaxed": "results/forces", "rescaled": "results/forces_rescaled",
                     "balanced": "results/balance/refine"}
     if "balanced" in FORCES_PROTOCOLS and not BALANCE:
@@ -210,6 +211,12 @@ if DEM:
             _rows += _grid_rows([N], DEM_PHIS, DEM_DGAMMA, DEM_SEEDS, m, z)
 else:
     DEM_PHIS, DEM_MUS, DEM_DAMPINGS, DEM_SEEDS, DEM_DGAMMA = [], [], [], [], DGAMMA
+# Fig. 4's verdict (dem.verdict): clock, dem-friction's stress-and-Z rule over the last tenth of
+# the run, or static, force-balance's test of the final state at the run's mu (docs/fidelity.md,
+# "A verdict that does not depend on T"); static needs the force_balance section.
+DEM_VERDICT = (DEM or {}).get("verdict", "clock")
+if DEM_VERDICT == "static" and not BALANCE:
+    raise ValueError("config: dem.verdict static tests each DEM final state with force-balance: the config needs a force_balance section")
 # Fig. 3b's "dem" reading (issue 28, experiment 2): the normal forces the DEM runs at
 # (forces.dem.mu, forces.dem.damping) end with, at the densities of forces.phi that dem.phi
 # also has; only the runs dem-friction judges jammed are pooled (an unjammed final state holds
@@ -425,6 +432,9 @@ def balance_n(wc):
     """N of a force_balance job (its path starts with n~N)."""
     return int(re.match(r"n~(\d+)", wc.path).group(1))
 
-def balance_states(states):
-    """The force-balance outputs of state files results/<kind>/<path>.h5md (none without force_balance)."""
-    return ["results/balance/%s" % s[len("results/"):] for s in states] if BALANCE else []
+def balance_states(states, steady=False):
+    """The force-balance outputs of state files results/<kind>/<path>.h5md (none without
+    force_balance; frictionless steady states, steady=True, none with steady_states: false)."""
+    if not BALANCE or (steady and not BALANCE.get("steady_states", True)):
+        return []
+    return ["results/balance/%s" % s[len("results/"):] for s in states]

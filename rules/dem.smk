@@ -80,7 +80,7 @@ rule figure_4:  # Fig. 4 (a-d): threshold mu against phi per damping; surviving 
         solvent=solvent_states(),
         # force-balance (rules/balance.smk): the steady states' mu_min, and the DEM final states'
         balance_ss=balance_states(["results/shear/%s/seed~%s.h5md" % (point_of(N, p, DEM_DGAMMA), s)
-                                   for p in DEM_PHIS for s in DEM_SEEDS]),
+                                   for p in DEM_PHIS for s in DEM_SEEDS], steady=True),
         balance_dem=balance_states(dem_states()),
     output:
         png=report("results/figures/fig4.png", caption="../report/fig4.rst", category="Figures"),
@@ -90,7 +90,8 @@ rule figure_4:  # Fig. 4 (a-d): threshold mu against phi per damping; surviving 
         solvent_csv="results/fig4_solvent.csv",
         balance_csv="results/fig4_balance.csv",
     log: "logs/figures/fig4.log"
-    params: n=N, phis=DEM_PHIS, mus=DEM_MUS, dampings=DEM_DAMPINGS, seeds=len(DEM_SEEDS), solvent=SOLVENT or {}
+    params: n=N, phis=DEM_PHIS, mus=DEM_MUS, dampings=DEM_DAMPINGS, seeds=len(DEM_SEEDS), solvent=SOLVENT or {},
+            verdict=DEM_VERDICT
     script: "../scripts/plot_fig4.py"
 
 # SI Figs. 3-5: stress and Z against time for every mu at one (phi, damping) each.

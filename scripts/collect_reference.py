@@ -187,7 +187,9 @@ def percolation_threshold(rule, dgamma=None, table=None):
 
 def dem_thresholds():
     """Threshold mu per (phi, damping): the smallest mu at which at least half the seeds are
-    jammed (the rule of plot_fig4.py), from the DEM states' recorded verdicts."""
+    jammed (the rule of plot_fig4.py), from the DEM states' recorded verdicts: dem-friction's,
+    the clock verdict of config/reference.yaml (dem.verdict; its static verdicts at N = 2000
+    are bench/fig4-static-verdict.sh's, validation/n2000/fig4_*.tsv)."""
     try:
         import h5py
     except ImportError:
@@ -207,7 +209,7 @@ def dem_thresholds():
         jam = [m for m in mus if sum(by_mu[m]) >= 0.5 * len(by_mu[m])]
         rows.append({"quantity": "threshold mu, phi = %s, zeta_n = %s" % (phi, z), "paper": "",
                      "ours": jam[0] if jam else ">%s" % mus[-1], "ours_err": "",
-                     "verdict": "bracket %s (mu tried: %s; seeds jammed: %s)" % (
+                     "verdict": "bracket %s (mu tried: %s; seeds jammed by the clock verdict: %s)" % (
                          "(%s, %s]" % (mus[mus.index(jam[0]) - 1] if mus.index(jam[0]) else "0", jam[0]) if jam else "none",
                          " ".join(mus), " ".join("%d/%d" % (sum(by_mu[m]), len(by_mu[m])) for m in mus))})
     return rows

@@ -24,6 +24,7 @@ The tables behind it: results/fig4.csv (one row per phi, damping, mu), results/f
 row per steady state and per DEM final state: force-balance's verdict and mu_min bracket beside
 the DEM verdict; the check: every DEM run called jammed must leave a final state that balances
 at its own mu, mu_min <= mu; only a header without force_balance)."""
+import collections
 import csv
 import json
 
@@ -38,10 +39,40 @@ sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 P = snakemake.params
 
 
+# The verdict that counts a run as jammed (dem.verdict, named in every panel title and table):
+#   clock:  dem-friction's own, the shear stress and Z stay finite over the last tenth of the run
+#           (how long the run is watched enters: docs/fidelity.md, "The verdict against
+#           observation time");
+#   static: the final state's contacts carry a balanced network with |f_t| <= mu f_n at the run's
+#           mu (force-balance, rules/balance.smk): a property of the state alone. Undecided
+#           (between the inscribed and the circumscribed cone) counts as not jammed and is
+#           tallied. A run without a balance file (the solvent runs) keeps the clock verdict.
+RULE = getattr(P, "verdict", "clock")
+RULE_TEXT = {"clock": "jammed: stress and Z finite over the last tenth of the run (dem-friction)",
+             "static": "jammed: the final contacts balance with $|f_t| \\leq \\mu f_n$ (force-balance)"}
+static_of = {}
+for path in getattr(snakemake.input, "balance_dem", []):
+    static_of[path.split("results/balance/", 1)[1]] = sjio.State(path).record("force-balance")["result"]["frame"]["verdict"]
+if RULE == "static" and not static_of:
+    raise ValueError("dem.verdict static: no force-balance verdicts of the DEM final states (the config needs force_balance)")
+Run = collections.namedtuple("Run", "jammed obs clock static")
+
+
 def read(path):
     s = sjio.State(path)
     obs = {k: s.series(k)[1:] for k in ["contact_number", "surviving_contacts", "shear_stress_contact"]}
-    return s.record("dem-friction")["result"]["work"]["verdict"] == "jammed", obs
+    clock = s.record("dem-friction")["result"]["work"]["verdict"] == "jammed"
+    static = static_of.get(path.split("results/", 1)[1])
+    return Run(static == "feasible" if RULE == "static" and static is not None else clock, obs, clock, static)
+
+
+def wilson(k, n, z=1.0):
+    """The Wilson score interval of k successes in n trials (z = 1: one standard error)."""
+    if n == 0:
+        return float("nan"), float("nan")
+    p, d = k / n, 1 + z * z / n
+    c, h = (p + z * z / (2 * n)) / d, z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return max(0.0, c - h), min(1.0, c + h)
 
 
 runs = {}
@@ -51,18 +82,27 @@ for phi in P.phis:
             # each run's (phi, mu, damping) from its path, not its position in the list
             runs[(phi, mu, z)] = [read(p) for p in sjio.select(snakemake.input.dem, phi=phi, mu=mu, damping=z)]
 
-SUMMARY_COLUMNS = ["seeds", "jammed_fraction", "z_initial", "z_final", "stress_initial", "stress_final",
-                   "surviving_final"]
+SUMMARY_COLUMNS = ["seeds", "verdict", "jammed_fraction", "jammed_lo", "jammed_hi", "jammed_clock",
+                   "jammed_static", "undecided_static", "z_initial", "z_final", "stress_initial",
+                   "stress_final", "surviving_final"]
 
 
 def summary(rs):
-    """The seed averages of a set of runs (read()'s (jammed, series) pairs) for the tables."""
-    zc = [o["contact_number"][1] for _, o in rs]
-    st = [o["shear_stress_contact"][1] for _, o in rs]
-    return {"seeds": len(rs), "jammed_fraction": sum(j for j, _ in rs) / len(rs),
+    """The seed averages of a set of runs (read()'s Runs) for the tables: the fraction jammed by
+    the rule in use with its Wilson interval (one standard error), and the counts by each rule."""
+    zc = [r.obs["contact_number"][1] for r in rs]
+    st = [r.obs["shear_stress_contact"][1] for r in rs]
+    k = sum(r.jammed for r in rs)
+    lo, hi = wilson(k, len(rs))
+    has_static = any(r.static is not None for r in rs)
+    return {"seeds": len(rs), "verdict": RULE if has_static or RULE == "clock" else "clock",
+            "jammed_fraction": "%.4g" % (k / len(rs)), "jammed_lo": "%.4g" % lo, "jammed_hi": "%.4g" % hi,
+            "jammed_clock": sum(r.clock for r in rs),
+            "jammed_static": sum(r.static == "feasible" for r in rs) if has_static else "",
+            "undecided_static": sum(r.static == "undecided" for r in rs) if has_static else "",
             "z_initial": np.mean([c[0] for c in zc]), "z_final": np.mean([c[-1] for c in zc]),
             "stress_initial": np.mean([s[0] for s in st]), "stress_final": np.mean([s[-1] for s in st]),
-            "surviving_final": np.mean([o["surviving_contacts"][1][-1] for _, o in rs])}
+            "surviving_final": np.mean([r.obs["surviving_contacts"][1][-1] for r in rs])}
 
 
 rows = [dict({"phi": phi, "damping": z, "mu": mu}, **summary(rs)) for (phi, mu, z), rs in runs.items()]
@@ -76,7 +116,7 @@ def threshold(phi, z):
     """Smallest mu of the list with at least half the seeds jammed (None: none)."""
     for mu in sorted(P.mus, key=float):
         rs = runs[(phi, mu, z)]
-        if sum(j for j, _ in rs) >= 0.5 * len(rs):
+        if sum(r.jammed for r in rs) >= 0.5 * len(rs):
             return mu
     return None
 
@@ -148,18 +188,19 @@ ax[0].axhline(top, color="0.7", lw=0.5, ls=":")
 ax[0].set_yscale("log")
 ax[0].set_ylim(min(float(m) for m in P.mus) / 3, 4 * top * 1.25 ** len(P.dampings))
 ax[0].set_xlabel(r"$\phi$"), ax[0].set_ylabel(r"$\mu_c$")
-ax[0].set_title(r"(a) threshold $\mu$ (open: unjammed at every $\mu \leq %g$)" % top + balance_note, fontsize=8)
+ax[0].set_title(r"(a) threshold $\mu$ (open: unjammed at every $\mu \leq %g$)" % top + "\n" + RULE_TEXT[RULE]
+                + balance_note, fontsize=8)
 ax[0].legend(frameon=False, fontsize=7, loc="center left")
 
 z0 = P.dampings[0]
 for phi in P.phis:
     mu = threshold(phi, z0) or max(P.mus, key=float)
     rs = runs[(phi, mu, z0)]
-    t = rs[0][1]["surviving_contacts"][0]
-    s = np.mean([o["surviving_contacts"][1] for _, o in rs], axis=0)
+    t = rs[0].obs["surviving_contacts"][0]
+    s = np.mean([r.obs["surviving_contacts"][1] for r in rs], axis=0)
     ax[1].plot(t, s, label=r"$\phi = %s$, $\mu = %s$" % (phi, mu))
 ax[1].set_xscale("symlog", linthresh=1)
-ax[1].set_xlabel("time"), ax[1].set_ylabel("surviving fraction of initial contacts")
+ax[1].set_xlabel(r"time (units $m = \sigma = 1$, $k_n = 2$)"), ax[1].set_ylabel("surviving fraction of initial contacts")
 ax[1].set_title(r"(b) $\zeta_n = %s$" % z0, fontsize=9)
 ax[1].legend(frameon=False, fontsize=7)
 
@@ -230,8 +271,8 @@ ax[3].set_xlabel(r"$\phi$"), ax[3].set_ylabel("fabric anisotropy")
 ax[3].set_title("(d) steady (SS), shear-jammed (SJ), isotropic frictional (ISO)", fontsize=9)
 ax[3].legend(frameon=False, fontsize=7)
 model = sjio.State(snakemake.input.dem[0]).record("dem-friction")["result"]["work"].get("model", {})
-fig.suptitle("Frictional DEM of sheared steady states, N = %s, %d seeds per point; normal force %s, sliding rule %s"
-             % (P.n, P.seeds, model.get("normal_force", "?"), model.get("sliding", "?")), fontsize=10)
+fig.suptitle("Frictional DEM of sheared steady states, N = %s, %d seeds per point; normal force %s, sliding rule %s; "
+             "verdict: %s" % (P.n, P.seeds, model.get("normal_force", "?"), model.get("sliding", "?"), RULE), fontsize=10)
 fig.tight_layout()
 fig.savefig(snakemake.output.png, dpi=150)
 fig.savefig(snakemake.output.pdf)

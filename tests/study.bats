@@ -265,6 +265,15 @@ print('ok')"
   assert_jobs contacts_rescaled 4  # forces.protocols: both readings by default
   assert_jobs dem 2                # forces.dem: the (mu 1, zeta_n 3) runs at forces.phi x dem.phi, 1 seed
   refute_output --regexp "fabric|percolate|ls_jam|refine_gofr|strain_"
+  # force_balance.steady_states false: Fig. 4's static verdicts test the 4 DEM final states, no
+  # --find-mu on the 2 steady states; Fig. 3b has no balanced reading (no force_balance job).
+  printf 'force_balance:\n  steady_states: false\n' > ss.yaml
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml ss.yaml -- results/figures/fig4.png
+  assert_jobs force_balance 4
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig4.png
+  assert_jobs force_balance 6
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml ss.yaml -- results/figures/fig3b.png
+  refute_output --partial "force_balance"
   # Fig. 1: the strain series at figure1.phi, not the steady-state shear.
   run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml -- results/figures/fig1.png
   assert_jobs strain_series 2
@@ -292,6 +301,11 @@ print('ok')"
   run /usr/bin/snakemake -n --configfile config/test.yaml bad.yaml
   [[ $status -ne 0 ]]
   assert_output --partial "forces.dem (mu 10, damping 3) must be a point of dem.mu"
+  # Fig. 4's static verdict is force-balance's: without a force_balance section it is refused.
+  printf 'dem:\n  verdict: static\n' > bad.yaml
+  run /usr/bin/snakemake -n --configfile config/reference.yaml bad.yaml
+  [[ $status -ne 0 ]]
+  assert_output --partial "dem.verdict static tests each DEM final state with force-balance: the config needs a force_balance section"
 }
 
 @test "shear.restore: an archived steady state stands in for its AQS run (bit for bit, no ancestors); a state of another recipe is refused naming the option" {
@@ -390,6 +404,16 @@ for r in b:
     if r['state'] == 'steady' and r['balance_verdict'] == 'feasible':   # DEM rows: one test at mu, no bracket
         lo, hi = float(r['mu_min_lo']), float(r['mu_min_hi'])
         assert 0 <= lo <= hi and (hi - lo) / hi <= 1 - math.cos(math.pi / 8) + 0.06, r
+# dem.verdict static (test.yaml): Fig. 4's jammed fraction is force-balance's verdict on each
+# final state, the clock's count kept beside it; each with its Wilson interval around it.
+for r in d:
+    fin = [x for x in b if x['state'] == 'dem_final' and (x['phi'], x['damping'], x['mu']) == (r['phi'], r['damping'], r['mu'])]
+    assert r['verdict'] == 'static' and len(fin) == 1, (r, fin)
+    assert float(r['jammed_fraction']) == (fin[0]['balance_verdict'] == 'feasible'), (r, fin)
+    assert int(r['jammed_static']) == (fin[0]['balance_verdict'] == 'feasible'), (r, fin)
+    assert int(r['jammed_clock']) == (fin[0]['dem_verdict'] == 'jammed'), (r, fin)
+    assert 0 <= float(r['jammed_lo']) <= float(r['jammed_fraction']) <= float(r['jammed_hi']) <= 1, r
+    assert float(r['jammed_hi']) - float(r['jammed_lo']) > 0.3, r   # one seed says little
 fb = h5py.File('results/balance/shear/n~64/phi~0.61/dgamma~1e-3/mu~0/damping~0/seed~1.h5md', 'r')
 rec = [r for r in json.loads(fb['parameters/provenance'][()]) if r.get('tool') == 'force-balance'][-1]
 assert rec['options']['contacts-from'] == 'geometric' and rec['options']['tol'] == '1e-05', rec['options']
