@@ -179,11 +179,13 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
     }
     w.cone_violation = violation / mean;
     history.push_back(w.cone_violation);
-    // Douglas-Rachford is not monotone: judged by the best of the last 50 rounds against the
-    // best before them, which must be 10 % lower.
-    if (w.cone_violation > 1e-10 && history.size() >= 100 && history.size() % 50 == 0) {
-      const auto mid = history.end() - 50;
-      if (*std::min_element(mid, history.end()) > 0.9 * *std::min_element(history.begin(), mid)) {
+    // Douglas-Rachford is not monotone: it plateaus, even rises, for tens of rounds, then drops
+    // by decades. Judged by the best of the last 100 rounds against the best before them, which
+    // must be half of it. (A window of 50 and 10 % stopped a jammed N = 2000 DEM state at mu =
+    // 100 after 500 rounds at 8e-9; it was found at 526: bench/RESULTS.md, session 17.)
+    if (w.cone_violation > 1e-10 && history.size() >= 200 && history.size() % 100 == 0) {
+      const auto mid = history.end() - 100;
+      if (*std::min_element(mid, history.end()) > 0.5 * *std::min_element(history.begin(), mid)) {
         w.stopped = "no progress";
         return done();
       }
