@@ -134,6 +134,32 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
       x -= a.transpose() * chol.solve(r);
     }
   };
+  // The load: S itself contains the zero network, and Douglas-Rachford can drift there (on a
+  // jammed N = 2000 DEM state, 0.58 seed 2 at zeta_n = 30, the balanced part of the guess
+  // vanished after 40 rounds). So the search is on S' = S with the total normal force fixed to
+  // the guess's, c . f = C (c: the contact normals, a single dense row). The cones are scale
+  // invariant, so S' meets K exactly when a network that carries load exists. Projection onto
+  // S': y = P_S(x) + (C - c . P_S(x)) u / |u|^2 with u = P_S(c), one extra solve in all.
+  Vector c_load((Eigen::Index)(contacts.size() * (size_t)per));
+  for (size_t k = 0; k < contacts.size(); ++k) {
+    const Vec3& n = net.contacts[(size_t)contacts[k]].n;
+    if (frictionless)
+      c_load[(Eigen::Index)k] = 1;
+    else
+      for (int d = 0; d < 3; ++d) c_load[(Eigen::Index)(3 * k + (size_t)d)] = n[d];
+  }
+  const double load = guess_mean * (double)contacts.size();
+  Vector u_load = c_load;
+  balance(u_load);
+  const double uu = u_load.squaredNorm();
+  if (!(uu > 1e-20 * c_load.squaredNorm())) {  // every balanced network has sum f_n = 0: only zero
+    w.stopped = "no balanced network carries a load";
+    return done();
+  }
+  auto balance_loaded = [&](Vector& x) {
+    balance(x);
+    x += ((load - c_load.dot(x)) / uu) * u_load;
+  };
   const double shrunk = rho * (1 - s.margin);
   std::vector<double> history;  // cone violation per round
   // P_K: per contact onto the cone of radius rho (1 - margin), a little inside the true cone in
@@ -157,7 +183,7 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
   Vector z = f;
   for (w.rounds = 1; w.rounds <= s.max_rounds; ++w.rounds) {
     f = z;
-    balance(f);
+    balance_loaded(f);
     // In the cone? (f_n >= 0 and |f_t| <= rho f_n, to 1e-10 of the mean normal force; the network
     // returned is then clipped into the cone, and its balance checked in double against `accept`.)
     double mean = 0, violation = 0;
@@ -180,12 +206,20 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
     w.cone_violation = violation / mean;
     history.push_back(w.cone_violation);
     // Douglas-Rachford is not monotone: it plateaus, even rises, for tens of rounds, then drops
-    // by decades. Judged by the best of the last 100 rounds against the best before them, which
-    // must be half of it. (A window of 50 and 10 % stopped a jammed N = 2000 DEM state at mu =
-    // 100 after 500 rounds at 8e-9; it was found at 526: bench/RESULTS.md, session 17.)
-    if (w.cone_violation > 1e-10 && history.size() >= 200 && history.size() % 100 == 0) {
-      const auto mid = history.end() - 100;
-      if (*std::min_element(mid, history.end()) > 0.5 * *std::min_element(history.begin(), mid)) {
+    // by decades; on some jammed states it creeps down for thousands of rounds after an early
+    // dip. Judged by the trend: the median violation of the last 100 rounds against that of the
+    // 100 before, which must be 0.5 % lower; where S' and K do not meet, y settles at a fixed
+    // violation. (Rules on the best so far stopped jammed N = 2000 DEM states found later: 50
+    // rounds and 10 % at round 500 and 8e-9, found at 526; 100 rounds and 50 % at round 200 and
+    // 0.04, found at 2,250, the violation falling 1-20 % per 100 rounds: docs/force-balance.md.)
+    if (w.cone_violation > 1e-10 && history.size() >= 400 && history.size() % 100 == 0) {
+      auto median = [](std::vector<double> v) {
+        std::nth_element(v.begin(), v.begin() + (long)v.size() / 2, v.end());
+        return v[v.size() / 2];
+      };
+      const double recent = median(std::vector<double>(history.end() - 100, history.end()));
+      const double before = median(std::vector<double>(history.end() - 200, history.end() - 100));
+      if (recent > 0.995 * before) {
         w.stopped = "no progress";
         return done();
       }

@@ -24,7 +24,7 @@
 namespace sj {
 
 struct WitnessSettings {
-  int max_rounds = 1000;  // Douglas-Rachford rounds
+  int max_rounds = 3000;  // Douglas-Rachford rounds (~30 ms each at N = 2000)
   double margin = 1e-3;   // K: radius rho (1 - margin)
   double accept = 1e-9;   // largest net force and torque / radius accepted, over the mean normal force
 };

@@ -365,7 +365,8 @@ int main(int argc, char** argv) {
               "--mu: before the LP, look for a balanced network near the file's contact forces (dem-friction's, "
               "aqs-shear's); found, it is the answer: file, none, or auto (file when the contacts are the file's "
               "and carry forces)")
-      .option("witness-rounds", "R", "1000", "--guess: the most Douglas-Rachford rounds tried before the LP")
+      .option("witness-rounds", "R", "3000",
+              "--guess: the most Douglas-Rachford rounds tried before the LP (~30 ms each at N = 2000)")
       .option("lp-method", "M", "dual", "CLP simplex: dual or primal (performance only)")
       .flag("presolve", "use CLP's presolve on cold starts (performance only)")
       .flag("no-warm-start", "start every LP solve from scratch (performance only)")

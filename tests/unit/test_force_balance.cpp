@@ -392,9 +392,10 @@ TEST(ForceWitness, AFiniteClusterHasNoWitnessAtAnyFriction) {
     const Witness w = witness(net, perturbed(g, 0.2, 5), rho);
     EXPECT_FALSE(w.found) << rho;
     // Its balanced networks all pull somewhere (self-stresses with f_n < 0; at mu = 0 there is
-    // none at all): the projections stall or vanish, and the search says so well before its
-    // round limit.
-    EXPECT_TRUE(w.stopped == "no progress" || w.stopped == "the balanced part of the guess vanishes") << w.stopped;
-    EXPECT_LT(w.rounds, 100) << rho;
+    // none at all). More: in a finite cluster the virial of a balanced network vanishes, sum
+    // f_n |r_ij| = 0, and all its contacts have one length, so no balanced network carries a
+    // load (sum f_n > 0): the search says so before its first round.
+    EXPECT_EQ(w.stopped, "no balanced network carries a load") << rho;
+    EXPECT_LT(w.rounds, 2) << rho;
   }
 }
