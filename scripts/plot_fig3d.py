@@ -1,10 +1,14 @@
 #!/usr/bin/python3
 """Fig. 3d (params.rule = z6): probability that spheres with Z >= 6 form a cluster wrapping
-the box, against phi, one curve per system size N, with binomial error bars. SI Fig. 6
+the box, against phi, one curve per system size N, with Wilson score intervals (one standard
+error, n = the point's configurations: nonzero at P = 0 and 1, unlike the binomial error; the
+snapshots of one run are correlated, so even these are too narrow: docs/fidelity.md, "Errors with
+the run as the unit"). SI Fig. 6
 (params.rule = stable4): the same for spheres with Z >= D + 1 = 4 whose contacts are not all
 in one half space. Where the curves of the smallest and largest N cross (linear
 interpolation of their difference), a dotted line marks the threshold estimate. Also writes
-the table behind the figure (output.csv: n, phi, probability, error, configurations)."""
+the table behind the figure (output.csv: n, phi, probability, error, configurations, and the
+Wilson interval)."""
 import csv
 from collections import defaultdict
 import matplotlib
@@ -22,12 +26,24 @@ for path in snakemake.input:   # each table's (n, phi) from its path: the input 
     for r in csv.DictReader(l for l in open(path) if not l.startswith("#")):
         curves[int(pt["n"])].append((float(pt["phi"]), float(r["probability"]), float(r["probability_err"]),
                                      int(r["configurations"])))
+
+
+def wilson(p, n, z=1.0):
+    """Wilson score interval of a fraction p of n trials."""
+    if n == 0:
+        return float("nan"), float("nan")
+    d = 1 + z * z / n
+    c, h = (p + z * z / (2 * n)) / d, z * (p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5 / d
+    return max(0.0, c - h), min(1.0, c + h)
+
+
 with open(snakemake.output.csv, "w") as f:
     w = csv.writer(f)
-    w.writerow(["rule", "n", "phi", "probability", "probability_err", "configurations"])
+    w.writerow(["rule", "n", "phi", "probability", "probability_err", "configurations", "wilson_lo", "wilson_hi"])
     for n, pts in sorted(curves.items()):
         for p in sorted(pts):
-            w.writerow([snakemake.params.rule, n, "%g" % p[0], "%.6g" % p[1], "%.6g" % p[2], p[3]])
+            lo, hi = wilson(p[1], p[3])
+            w.writerow([snakemake.params.rule, n, "%g" % p[0], "%.6g" % p[1], "%.6g" % p[2], p[3], "%.4g" % lo, "%.4g" % hi])
 
 
 def crossing(a, b):
@@ -45,7 +61,10 @@ fig, ax = plt.subplots(figsize=(4.8, 3.7))
 for n, pts in sorted(curves.items()):
     pts.sort()
     confs = sorted(set(p[3] for p in pts))
-    ax.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=[p[2] for p in pts], fmt="o-", ms=4, capsize=2,
+    iv = [wilson(p[1], p[3]) for p in pts]
+    ax.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=[[p[1] - lo for p, (lo, _) in zip(pts, iv)],
+                                                               [hi - p[1] for p, (_, hi) in zip(pts, iv)]],
+                fmt="o-", ms=4, capsize=2,
                 label="N = %d (%s configs per point)" % (n, "/".join(map(str, confs))))
 title = "%s: percolation of %s" % (snakemake.params.panel, RULE)
 if len(curves) > 1:
