@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """SI Figs. 3-5: contact shear stress and Z against time after the strain step, one curve per
-friction coefficient (mean over seeds), at one density and normal damping (dem.series)."""
+friction coefficient (mean over seeds), at one density and normal damping (dem.series). Curves
+that coincide (e.g. mu = 10 and 100 above threshold, where friction is never fully mobilised)
+are told apart by line style and marker, so none hides another."""
 
 import matplotlib
 matplotlib.use("Agg")
@@ -13,7 +15,9 @@ sjio.log_to_rule(snakemake)  # warnings and tracebacks into the rule's log file
 
 P = snakemake.params
 fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-for mu in P.mus:
+STYLES = ["-", "--", "-.", ":"]
+MARKERS = ["o", "s", "^", "v", "D", "x"]
+for i, mu in enumerate(P.mus):
     series = []
     paths = sjio.select(snakemake.input, mu=mu, phi=P.phi, damping=P.damping)   # by each path's mu~, phi~, damping~
     assert len(paths) == P.seeds, (mu, paths)
@@ -22,10 +26,12 @@ for mu in P.mus:
         series.append({k: st.series(k)[1:] for k in ["shear_stress_contact", "contact_number"]})
     t = series[0]["contact_number"][0]
     for a, k in zip(ax, ["shear_stress_contact", "contact_number"]):
-        a.plot(t, np.mean([s[k][1] for s in series], axis=0), label=r"$\mu = %s$" % mu)
+        a.plot(t, np.mean([s[k][1] for s in series], axis=0), ls=STYLES[i % len(STYLES)],
+               marker=MARKERS[i % len(MARKERS)], markevery=max(1, len(t) // 12), ms=4, mfc="none",
+               label=r"$\mu = %s$" % mu)
 ax[0].set_ylabel(r"$\sigma_{xz}$ (contacts)"), ax[1].set_ylabel(r"$Z$")
 for a in ax:
-    a.set_xlabel("time")
+    a.set_xlabel(r"time (units $m = \sigma = 1$, $k_n = 2$)")
     a.set_xscale("symlog", linthresh=1)
 ax[0].set_yscale("symlog", linthresh=1e-8)
 ax[1].legend(frameon=False, fontsize=8)
