@@ -13,7 +13,9 @@ seeds. A fourth reading, "dem" (with forces.dem {mu, damping}): the normal force
 states of Fig. 4's DEM runs at that (mu, zeta_n), pooled over the runs dem-friction judges
 jammed (an unjammed final state holds collisions, not a force network), at the densities that
 dem.phi also has. Left: log-log with logarithmic bins; right: linear. A density with fewer than
-MIN_CONTACTS force-bearing contacts is listed, not drawn.
+MIN_CONTACTS force-bearing contacts is listed, not drawn; one with fewer than FEW is binned by
+count (PER_BIN forces a bin), so that a handful of forces does not draw a zig-zag of 0, 1, 2
+per bin; the legend gives every density's number of contacts.
 
 Writes the histograms (output.csv) and, per protocol and density, what the paper's sentence
 "a peak at finite values above phi = 0.55" can be checked against (output.summary): the
@@ -49,6 +51,20 @@ def tex(dg):
     return m if e is None else r"%s \times 10^{%d}" % (m, int(e))
 
 
+FEW = 400          # below this many forces a density's histogram has bins of PER_BIN forces each
+PER_BIN = 20
+
+
+def count_edges(x, kind):
+    """Bin edges holding PER_BIN forces each (quantiles of x), spanning all of x; for the log
+    panel from the smallest positive force."""
+    x = np.sort(x[x > 0]) if kind == "log" else np.sort(x)
+    k = max(2, len(x) // PER_BIN)
+    edges = np.quantile(x, np.linspace(0, 1, k + 1))
+    edges[0], edges[-1] = (x[0] * 0.999 if kind == "log" else 0.0), x[-1] * 1.001
+    return np.unique(edges)
+
+
 def dem_verdict(path):
     """dem-friction's verdict on its own run (the file's last dem-friction record)."""
     rec = [r for r in sjio.State(path).provenance if r.get("tool") == "dem-friction"][-1]
@@ -77,6 +93,8 @@ for r, how in enumerate(protocols):
                         "%.4g" % mode, "%.4g" % p0, "%.4g" % tail, runs])
         label = r"$\phi = %s$ (%d contacts%s)" % (phi, contacts, ", %d of %d runs" % (confs, runs) if how == "dem" else "")
         for kind, edges in (("log", LOG_EDGES), ("linear", LIN_EDGES)):
+            if MIN_CONTACTS <= len(x) < FEW:   # few forces: bins of equal count, not a zig-zag of 0, 1, 2
+                edges = count_edges(x, kind)
             p, _ = np.histogram(x, bins=edges, density=False)
             p = p / (len(x) * np.diff(edges)) if len(x) else np.zeros(len(edges) - 1)
             mid = np.sqrt(edges[1:] * edges[:-1]) if kind == "log" else 0.5 * (edges[1:] + edges[:-1])
