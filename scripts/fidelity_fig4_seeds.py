@@ -14,7 +14,6 @@ damping and mu, Wilson bars; the paper's lower limits marked); prints the lowest
 at least half the seeds jam, per damping, mu and rule.
 Run from the repository root: /usr/bin/python3 scripts/fidelity_fig4_seeds.py"""
 import csv
-import math
 import os
 from collections import defaultdict
 
@@ -23,17 +22,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+import sjio  # noqa: E402
+
 D = "validation/n2000"
 SOURCES = ["fig4_time.tsv", "fig4_time_seeds23.tsv", "fig4_seeds.tsv"]
 PAPER_LIMIT = {"0": 0.59, "3": 0.58, "30": 0.57}   # main text: jammed above 0.58 (thresholds "for phi >= 0.59") at zeta_n = 0, down to 0.58 and 0.57 at 3 and 30
-
-
-def wilson(k, n, z=1.96):
-    if n == 0:
-        return float("nan"), float("nan")
-    p, d = k / n, 1 + z * z / n
-    c, h = (p + z * z / (2 * n)) / d, z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
-    return max(0.0, c - h), min(1.0, c + h)
 
 
 runs = {}
@@ -56,8 +49,8 @@ for (phi, z, mu), rs in sorted(points.items(), key=lambda kv: (float(kv[0][2]), 
     decided = [r for r in rs if r["static_verdict"] in ("feasible", "infeasible")]
     static = sum(r["static_verdict"] == "feasible" for r in rs)
     disagree = sum((r["static_verdict"] == "feasible") != (r["dem_verdict"] == "jammed") for r in decided)
-    lo_c, hi_c = wilson(clock, n)
-    lo_s, hi_s = wilson(static, len(decided))
+    lo_c, hi_c = sjio.wilson(clock, n, 1.96)
+    lo_s, hi_s = sjio.wilson(static, len(decided), 1.96)
     rows.append({"phi": phi, "zeta_n": z, "mu": mu, "seeds": n, "jammed_clock": clock,
                  "clock_fraction": "%.3f" % (clock / n), "clock_lo": "%.3f" % lo_c, "clock_hi": "%.3f" % hi_c,
                  "static_decided": len(decided), "jammed_static": static,

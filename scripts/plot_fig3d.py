@@ -28,21 +28,12 @@ for path in snakemake.input:   # each table's (n, phi) from its path: the input 
                                      int(r["configurations"])))
 
 
-def wilson(p, n, z=1.0):
-    """Wilson score interval of a fraction p of n trials."""
-    if n == 0:
-        return float("nan"), float("nan")
-    d = 1 + z * z / n
-    c, h = (p + z * z / (2 * n)) / d, z * (p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5 / d
-    return max(0.0, c - h), min(1.0, c + h)
-
-
 with open(snakemake.output.csv, "w") as f:
     w = csv.writer(f)
     w.writerow(["rule", "n", "phi", "probability", "probability_err", "configurations", "wilson_lo", "wilson_hi"])
     for n, pts in sorted(curves.items()):
         for p in sorted(pts):
-            lo, hi = wilson(p[1], p[3])
+            lo, hi = sjio.wilson(p[1] * p[3], p[3])
             w.writerow([snakemake.params.rule, n, "%g" % p[0], "%.6g" % p[1], "%.6g" % p[2], p[3], "%.4g" % lo, "%.4g" % hi])
 
 
@@ -61,7 +52,7 @@ fig, ax = plt.subplots(figsize=(4.8, 3.7))
 for n, pts in sorted(curves.items()):
     pts.sort()
     confs = sorted(set(p[3] for p in pts))
-    iv = [wilson(p[1], p[3]) for p in pts]
+    iv = [sjio.wilson(p[1] * p[3], p[3]) for p in pts]
     ax.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=[[p[1] - lo for p, (lo, _) in zip(pts, iv)],
                                                                [hi - p[1] for p, (_, hi) in zip(pts, iv)]],
                 fmt="o-", ms=4, capsize=2,

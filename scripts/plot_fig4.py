@@ -66,15 +66,6 @@ def read(path):
     return Run(static == "feasible" if RULE == "static" and static is not None else clock, obs, clock, static)
 
 
-def wilson(k, n, z=1.0):
-    """The Wilson score interval of k successes in n trials (z = 1: one standard error)."""
-    if n == 0:
-        return float("nan"), float("nan")
-    p, d = k / n, 1 + z * z / n
-    c, h = (p + z * z / (2 * n)) / d, z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
-    return max(0.0, c - h), min(1.0, c + h)
-
-
 runs = {}
 for phi in P.phis:
     for mu in P.mus:
@@ -93,7 +84,7 @@ def summary(rs):
     zc = [r.obs["contact_number"][1] for r in rs]
     st = [r.obs["shear_stress_contact"][1] for r in rs]
     k = sum(r.jammed for r in rs)
-    lo, hi = wilson(k, len(rs))
+    lo, hi = sjio.wilson(k, len(rs))
     has_static = any(r.static is not None for r in rs)
     return {"seeds": len(rs), "verdict": RULE if has_static or RULE == "clock" else "clock",
             "jammed_fraction": "%.4g" % (k / len(rs)), "jammed_lo": "%.4g" % lo, "jammed_hi": "%.4g" % hi,

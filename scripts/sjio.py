@@ -259,3 +259,14 @@ def log_to_rule(smk):
 def none_to_nan(x):
     """fabric writes null where a mean or error is undefined (no non-rattlers, one sample)."""
     return float("nan") if x is None else x
+
+
+def wilson(k, n, z=1.0):
+    """The Wilson score interval (lo, hi) of k successes in n trials, z standard errors wide
+    (z = 1: one standard error; 1.96: 95 %). Unlike the binomial error it is not empty at k = 0
+    or k = n. NaNs for n = 0."""
+    if n == 0:
+        return float("nan"), float("nan")
+    p, d = k / n, 1 + z * z / n
+    c, h = (p + z * z / (2 * n)) / d, z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return max(0.0, c - h), min(1.0, c + h)
