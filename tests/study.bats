@@ -282,30 +282,28 @@ print('ok')"
   refute_output --partial "ls_jam"
 }
 
+# refused BASE_CONFIG OVERRIDE_YAML MESSAGE: a dry run with the override refuses, saying MESSAGE.
+refused() {
+  printf '%b' "$2" > bad.yaml
+  run /usr/bin/snakemake -n --configfile "$1" bad.yaml
+  [[ $status -ne 0 ]] || { echo "not refused: $2"; return 1; }
+  assert_output --partial "$3"
+}
+
 @test "a shear density outside the initial states is refused with a clear message" {
-  printf 'shear:\n  phi: ["0.44"]\n  dgamma: 1.0e-3\n  strain: 0.1\n  ftol: 1.0e-10\n  snapshot_every: 0.05\n  snapshot_from: 0\n' > bad.yaml
-  run /usr/bin/snakemake -n --configfile config/test.yaml bad.yaml
-  [[ $status -ne 0 ]]
-  assert_output --partial "must be a subset"
-  printf 'figure1:\n  phi: "0.50"\n  snapshot_every: 0.05\n  strains: ["0.07"]\n' > bad.yaml
-  run /usr/bin/snakemake -n --configfile config/test.yaml bad.yaml
-  [[ $status -ne 0 ]]
-  assert_output --partial "not a multiple of snapshot_every"
+  refused config/test.yaml 'shear:\n  phi: ["0.44"]\n  dgamma: 1.0e-3\n  strain: 0.1\n  ftol: 1.0e-10\n  snapshot_every: 0.05\n  snapshot_from: 0\n' \
+    "must be a subset"
+  refused config/test.yaml 'figure1:\n  phi: "0.50"\n  snapshot_every: 0.05\n  strains: ["0.07"]\n' \
+    "not a multiple of snapshot_every"
   # Fig. 3b's strain step, when also a refine step, must be the same recipe (one file per d_gamma).
-  printf 'forces:\n  phi: ["0.50"]\n  dgamma: "1e-5"\n  strain: 1.0\n  ftol: 1.0e-12\n' > bad.yaml
-  run /usr/bin/snakemake -n --configfile config/test.yaml bad.yaml
-  [[ $status -ne 0 ]]
-  assert_output --partial "is also a refine step"
+  refused config/test.yaml 'forces:\n  phi: ["0.50"]\n  dgamma: "1e-5"\n  strain: 1.0\n  ftol: 1.0e-12\n' \
+    "is also a refine step"
   # Fig. 3b's dem reading reads Fig. 4's runs: its (mu, damping) must be a point of that grid.
-  printf 'forces:\n  phi: ["0.50", "0.61"]\n  dgamma: "1e-5"\n  strain: 1.0e-4\n  ftol: 1.0e-12\n  dem: {mu: 10, damping: 3}\n' > bad.yaml
-  run /usr/bin/snakemake -n --configfile config/test.yaml bad.yaml
-  [[ $status -ne 0 ]]
-  assert_output --partial "forces.dem (mu 10, damping 3) must be a point of dem.mu"
+  refused config/test.yaml 'forces:\n  phi: ["0.50", "0.61"]\n  dgamma: "1e-5"\n  strain: 1.0e-4\n  ftol: 1.0e-12\n  dem: {mu: 10, damping: 3}\n' \
+    "forces.dem (mu 10, damping 3) must be a point of dem.mu"
   # Fig. 4's static verdict is force-balance's: without a force_balance section it is refused.
-  printf 'dem:\n  verdict: static\n' > bad.yaml
-  run /usr/bin/snakemake -n --configfile config/reference.yaml bad.yaml
-  [[ $status -ne 0 ]]
-  assert_output --partial "dem.verdict static tests each DEM final state with force-balance: the config needs a force_balance section"
+  refused config/reference.yaml 'dem:\n  verdict: static\n' \
+    "dem.verdict static tests each DEM final state with force-balance: the config needs a force_balance section"
 }
 
 @test "shear.restore: an archived steady state stands in for its AQS run (bit for bit, no ancestors); a state of another recipe is refused naming the option" {
