@@ -9,15 +9,32 @@
 namespace sj {
 
 const std::vector<std::string>& dem_columns() {
-  static const std::vector<std::string> columns = {
-      "shear_stress",   "shear_stress_contact", "shear_stress_zx",  "shear_stress_symmetric",
-      "pressure",       "contact_number",       "sliding_fraction", "surviving_contacts",
-      "kinetic_energy", "rotational_energy",    "spring_energy",    "energy",
-      "dissipated",     "energy_balance"};
+  static const std::vector<std::string> columns = {"shear_stress",
+                                                   "shear_stress_contact",
+                                                   "shear_stress_zx",
+                                                   "shear_stress_symmetric",
+                                                   "pressure",
+                                                   "contact_number",
+                                                   "sliding_fraction",
+                                                   "surviving_contacts",
+                                                   "kinetic_energy",
+                                                   "rotational_energy",
+                                                   "spring_energy",
+                                                   "energy",
+                                                   "dissipated",
+                                                   "energy_balance",
+                                                   "msd"};
   return columns;
 }
 
-std::vector<double> dem_row(const DemSystem& s, double n) {
+double mean_squared_displacement(const DemSystem& s, const Positions& x0) {
+  const Positions x = s.positions();  // unwrapped: DemSystem never maps a sphere back into the cell
+  double sum = 0;
+  for (size_t i = 0; i < x.size(); ++i) sum += (x[i] - x0[i]).squaredNorm();
+  return x.empty() ? 0.0 : sum / (double)x.size();
+}
+
+std::vector<double> dem_row(const DemSystem& s, double n, const Positions& x0) {
   const DemMeasures m = s.measure();
   const double e0 = s.initial_energy(), w = s.dissipated().total();
   const Mat3 total = m.stress_contact + m.stress_kinetic;
@@ -34,7 +51,8 @@ std::vector<double> dem_row(const DemSystem& s, double n) {
           (m.normal_spring + m.tangential_spring) / n,
           m.energy() / n,
           w / n,
-          e0 > 0 ? std::abs(m.energy() + w - e0) / e0 : 0.0};
+          e0 > 0 ? std::abs(m.energy() + w - e0) / e0 : 0.0,
+          mean_squared_displacement(s, x0)};
 }
 
 Frame dem_frame(const DemSystem& s, bool rotation) {
@@ -133,8 +151,9 @@ DemTrajectory integrate_dem(const DemStart& start, const DemParams& params, doub
   const double n = (double)start.x.size();
   out.frames.assign(1, dem_frame(sys, rotation));
   out.observables.clear();
+  const Positions x0 = sys.positions();  // the start: after the strain step, before any dynamics
   auto record = [&]() {
-    const std::vector<double> r = dem_row(sys, n);
+    const std::vector<double> r = dem_row(sys, n, x0);
     for (size_t c = 0; c < dem_columns().size(); ++c)
       out.observables[dem_columns()[c]].push(sys.steps(), sys.time(), r[c]);
   };

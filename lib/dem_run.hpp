@@ -19,9 +19,13 @@ constexpr double kMaxDemSteps = 1e9;
 // and dissipated work per particle; stresses in the convention of aqs-shear (positive in
 // steady shear): shear_stress = S_xz = (1/V) sum F_x d_z + kinetic, its contact part, the
 // transposed component S_zx = (1/V) sum F_z d_x + kinetic (= -pxz of LAMMPS) and the
-// symmetric (S_xz + S_zx)/2; they differ by the contacts' total torque (DemMeasures).
+// symmetric (S_xz + S_zx)/2; they differ by the contacts' total torque (DemMeasures). msd is the
+// mean squared displacement of the spheres since x0, the start of the dynamics (after the affine
+// strain step, so it is the non-affine motion; the box is fixed during the run), in sigma^2: the
+// paper's "mean squared displacements less than 1e-4".
 const std::vector<std::string>& dem_columns();
-std::vector<double> dem_row(const DemSystem& s, double n);
+std::vector<double> dem_row(const DemSystem& s, double n, const Positions& x0);
+double mean_squared_displacement(const DemSystem& s, const Positions& x0);
 // The state now as a frame: wrapped positions, velocities and, with rotation, the angular
 // velocities as per-particle scalars angular_velocity_x/y/z.
 Frame dem_frame(const DemSystem& s, bool rotation);

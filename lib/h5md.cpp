@@ -89,6 +89,7 @@ const Unit* unit_of(const std::string& name) {
       {"contact_number_geometric", &kNone},
       {"sliding_fraction", &kNone},
       {"surviving_contacts", &kNone},
+      {"msd", &kArea},
       {"max_overlap", &kLength},
       {"residual_force", &kForce},
       {"max_force", &kForce},

@@ -16,6 +16,12 @@ are not in the repository. So:
                   normal redraws of every Z within its quoted error, random.Random(1)); its
                   inputs' errors are already seed-aware. Also the crossing of the paper's own
                   Table I (no error), and Z(0.55) - 4 in units of our error.
+  crossing_fit    the same crossing read off a weighted least-squares polynomial through more
+                  than two densities (scripts/crossing.py fit_crossing: the root in the fitted
+                  range, its error from 2000 redraws of every Z and a refit, chi^2 per degree of
+                  freedom): a line through 0.54-0.58 (4 densities), a quadratic through
+                  0.50-0.59 (6), a cubic through 0.45-0.627 (all 9); their spread is the model
+                  error the two-point interpolation hides.
   perc rows       for every percolation point with 0 < P < 1: the binomial error (committed)
                   and the smallest and largest standard error of the mean over the 5 seed
                   means that the committed count allows (k = P x configurations percolating
@@ -40,7 +46,7 @@ import os
 import random
 import sys
 
-from crossing import crossing as shared_crossing  # noqa: E402
+from crossing import crossing as shared_crossing, fit_crossing  # noqa: E402
 
 VAL = sys.argv[1] if len(sys.argv) > 1 else "validation/n2000"
 SEEDS = 5
@@ -82,6 +88,14 @@ for name, dg in [("table1.csv", "5e-5"), ("table1_dg1e-5.csv", "1e-5")]:
     out.append({"kind": "crossing", "quantity": "phi where Z = 4", "dgamma": dg, "n": 2000, "phi": "",
                 "value": "%.4f" % x, "error": "%.4f" % e, "error_model": "Z_err as committed (max of pooled and seed)",
                 "note": "from %s; %.2f of the redraws cross; (x - 0.55)/error = %+.1f" % (name, frac, (x - 0.55) / e)})
+    for lo, hi, degree in [(0.54, 0.58, 1), (0.50, 0.59, 2), (0.45, 0.627, 3)]:
+        sel = [i for i, v in enumerate(xs) if lo - 1e-9 <= v <= hi + 1e-9]
+        fx, fe, chi2 = fit_crossing([xs[i] for i in sel], [ys[i] for i in sel], [es[i] for i in sel], 4.0, degree)
+        out.append({"kind": "crossing_fit", "quantity": "phi where Z = 4, polynomial fit", "dgamma": dg, "n": 2000,
+                    "phi": "%g-%g" % (lo, hi), "value": "%.4f" % fx, "error": "%.4f" % fe,
+                    "error_model": "Z_err as committed; redraw and refit",
+                    "note": "degree %d through %d densities, chi2/dof %.2f; (x - 0.55)/error = %+.1f"
+                            % (degree, len(sel), chi2, (fx - 0.55) / fe)})
     z55 = [r for r in t if r["phi"] == "0.55"][0]
     z, ze = float(z55["Z"]), float(z55["Z_err"])
     out.append({"kind": "crossing", "quantity": "Z(0.55) - 4", "dgamma": dg, "n": 2000, "phi": "0.55",

@@ -65,6 +65,26 @@ print(len(t), t[0], t[-1], f['series/surviving_contacts/value'][0])"
   done
 }
 
+@test "dem-friction: msd is the mean squared non-affine displacement: summary, series and the frames agree" {
+  # The dilute state flies apart a little (its overlaps push), a jammed one barely moves: the
+  # summary's msd must be the mean of |x(T) - x(0)|^2 over the file's first and last frames
+  # (minimum image; frame 0 is the start after the strain step), the series must start at 0.
+  for state in sheared045 jammed066; do
+    run -0 --separate-stderr t dem-friction --mu 1 --time 20 "$FIX/$state.h5" -o $state-out.h5
+    msd=$(summary_field "d['work']['msd']['final']")
+    run -0 h5 $state-out.h5 "
+a = f['particles/trajectory']
+x, H = a['position/value'][:], a['box/edges/value'][-1]
+s = (x[-1] - x[0]) @ np.linalg.inv(H)
+d = (s - np.round(s)) @ H
+m = f['series/msd/value'][:]
+direct = float((d ** 2).sum(1).mean())
+print(direct > 1e-13 and abs(direct - $msd) <= 1e-9 * direct, m[0] == 0, abs(m[-1] - $msd) <= 1e-15 * $msd, '%.1e' % direct)"
+    assert_line --index 0 --regexp "^True True True "
+    echo "$state: $output" >&3
+  done
+}
+
 @test "dem-friction: mu = 0 keeps no tangential history and no rotation; mu > 0 does" {
   run -0 --separate-stderr t dem-friction --mu 0 --time 5 "$FIX/jammed066.h5" -o frictionless.h5
   [ "$(summary_field "d['work']['tangential_springs']")" = 0 ]

@@ -298,6 +298,39 @@ PY
   assert_output "ok"
 }
 
+@test "scripts/crossing.py fit_crossing: the root of a known polynomial, an error that scales with the data's, chi2 near 1" {
+  # y = 4 + 15 (x - 0.552) + 40 (x - 0.552)^2 crosses 4 at 0.552 exactly. Without noise every fit
+  # of degree >= 2 finds it; a line (degree 1) through curved points does not, and its chi^2
+  # says so. With noise sigma the crossing's error is ~ sigma / (slope sqrt(points)), and
+  # points redrawn within their errors give chi^2/dof near 1.
+  cd "$BATS_TEST_TMPDIR"
+  run -0 $PY -c "
+import sys
+sys.path.insert(0, '$REPO/scripts')
+import numpy as np
+from crossing import fit_crossing
+x = np.array([0.50, 0.52, 0.54, 0.55, 0.56, 0.58, 0.59])
+y = 4 + 15 * (x - 0.552) + 40 * (x - 0.552) ** 2
+e = np.full(len(x), 1e-9)
+r, err, chi2 = fit_crossing(x, y, e, 4.0, 2)
+assert abs(r - 0.552) < 1e-9 and err < 1e-9 and chi2 < 1e-3, (r, err, chi2)
+r, err, chi2 = fit_crossing(x, y, e, 4.0, 1)
+assert chi2 > 1e6, chi2                                       # a line misfits the curve
+assert fit_crossing(x, y, e, 10.0, 2)[0] is None              # no root in the fitted range
+rng = np.random.default_rng(3)
+sig = 0.01
+chis, roots = [], []
+for k in range(200):
+    r, err, chi2 = fit_crossing(x, y + rng.normal(0, sig, len(x)), np.full(len(x), sig), 4.0, 2, draws=200)
+    chis.append(chi2); roots.append(r)
+spread = np.std(roots, ddof=1)
+assert 0.7 < np.mean(chis) < 1.3, np.mean(chis)               # chi^2/dof of a right model ~ 1
+assert 0.7 < err / spread < 1.4, (err, spread)                # the quoted error is the true scatter
+assert abs(np.mean(roots) - 0.552) < 3 * spread / np.sqrt(200), np.mean(roots)
+print('ok')"
+  assert_output "ok"
+}
+
 @test "bench/decorrelation.py: the integrated correlation strain of an AR(1) series is its known value" {
   # x_{k+1} = a x_k + noise has C(k) = a^k, so gamma_int = d_gamma (1/2 + a / (1 - a)):
   # a = 0.9, d_gamma = 1e-3: 0.0095. 4 runs x 20,000 steps: Sokal's error ~5 %.

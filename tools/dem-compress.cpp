@@ -76,11 +76,12 @@ int main(int argc, char** argv) {
     out.observables.clear();
     const bool rotation = p.tangential();
     double next_record = 0, next_progress = 0;
+    const Positions x0 = sys.positions();  // msd: the rearrangement the compression takes
     auto record = [&](const DemSystem& s, double phi, double pressure) {
       if (s.time() >= next_progress)
         run.progress("t " + num(s.time()) + "  phi " + num(phi) + "  P " + num(pressure), -1), next_progress += 100;
       if (s.time() + 1e-12 < next_record) return;
-      const std::vector<double> r = dem_row(s, (double)n);
+      const std::vector<double> r = dem_row(s, (double)n, x0);
       for (size_t c = 0; c < dem_columns().size(); ++c)
         out.observables[dem_columns()[c]].push(s.steps(), s.time(), r[c]);
       out.observables["packing_fraction"].push(s.steps(), s.time(), phi);
@@ -110,6 +111,7 @@ int main(int argc, char** argv) {
         {"list_builds", sys.list_builds()},
         {"rotation", rotation},
         {"growth_rate", iso.growth_rate},
+        {"msd", mean_squared_displacement(sys, x0)},  // sigma^2, from the input to the jammed packing
         {"model", {{"normal_force", normal_force_name(p.clip_normal)}, {"sliding", sliding_rule_name(p.sliding)}}}};
     json error = dem_error_json(sys, dt, ts);
     error["measure"] =

@@ -4,6 +4,7 @@
 // a fixed Lees-Edwards box for --time. Records stress, pressure, Z, energies, dissipated
 // work and the surviving fraction of the initial contacts; ends with a jammed / unjammed
 // verdict and the energy-balance error against wall time.
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -26,8 +27,10 @@ int main(int argc, char** argv) {
       "Cundall-Strack spring s, |F_t| <= mu F_n, the spring after a slip by --sliding; solvent drag -eta v.\n"
       "Both choices are recorded (summary and provenance: work.model). Mass 1 per sphere, I = sigma^2/10,\n"
       "m_eff = 1/2. mu = 0 has no tangential force, springs or rotation. Records stress (contact and\n"
-      "kinetic), pressure, Z, energies, dissipated work and the surviving fraction of the initial contacts\n"
-      "every --record-every; verdict jammed iff over the last tenth of the run the contact shear stress keeps\n"
+      "kinetic), pressure, Z, energies, dissipated work, the surviving fraction of the initial contacts and\n"
+      "msd, the mean squared displacement since the start (after the strain step: non-affine; summary\n"
+      "work.msd: final and max) every --record-every; verdict jammed iff over the last tenth of the run the contact "
+      "shear stress keeps\n"
       ">= 0.1 of its initial value with its sign (the pressure when the initial shear stress is < 1e-3 of\n"
       "the pressure) and Z >= 0.5 of the initial Z; --time must span >= 10 rows. Error measure: the energy balance\n"
       "max_t |E(t) + W(t) - E(0)| / E(0). --dt defaults to 1/50 of the binary contact time pi/omega and 1/10\n"
@@ -119,6 +122,8 @@ int main(int argc, char** argv) {
                                       out.observables.at("contact_number").value);
     json error = dem_error_json(sys, dt, ts), work = dem_work_json(sys, n, steps, dt, rotation, v);
     error["default_step_halvings"] = traj.halvings;
+    const std::vector<double>& msd = out.observables.at("msd").value;
+    work["msd"] = {{"final", msd.back()}, {"max", *std::max_element(msd.begin(), msd.end())}};
     work["model"] = {{"normal_force", normal_force_name(p.clip_normal)}, {"sliding", sliding_rule_name(p.sliding)}};
     run.stamp(out, &in, json{{"work", work}, {"error", error}});
     if (cli.has("series")) {
