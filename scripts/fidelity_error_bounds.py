@@ -37,6 +37,11 @@ are not in the repository. So:
                   redraws that cross at all between the two densities (the others are
                   dropped, as collect_reference.py drops them).
 
+  perc_block      where validation/n2000/percolation_seeds.csv exists (bench/percolation_seeds.py,
+                  the per-seed counts made again from the states): P with the standard error of
+                  the seed fractions, and perc_crossing_block, the N = 500 / 2000 crossing with
+                  its error and 95 % range from resampling the seeds.
+
 Usage: /usr/bin/python3 scripts/fidelity_error_bounds.py [VALIDATION_DIR]  (default
 validation/n2000); writes VALIDATION_DIR/error_bounds.csv. Runs in well under a second."""
 import csv
@@ -167,6 +172,68 @@ for model, errs in [("binomial (committed)", [math.hypot(a[ph][1], b[ph][1]) or 
                 "n": "500/2000", "phi": " ".join(common), "value": "%.4f" % x, "error": "%.4f" % e, "error_model": model,
                 "note": "P differences %s with errors %s; %.2f of the redraws cross; (x - 0.585)/error = %+.1f"
                         % (" ".join("%+.3f" % d for d in diff), " ".join("%.4f" % v for v in errs), frac, (x - 0.585) / e)})
+
+# --- percolation with the seed as the unit, from the per-seed counts ------------------------
+# validation/n2000/percolation_seeds.csv (bench/percolation_seeds.py: one row per run, how many
+# of its snapshots percolate), where it has been made: P with the standard error of the seed
+# fractions, and the N = 500 / N = 2000 crossing with its error from resampling the seeds
+# (with replacement, within each N and density; 2000 resamples, random.Random(1)).
+seeds_path = os.path.join(VAL, "percolation_seeds.csv")
+per_seed = {}
+for r in (rows(seeds_path) if os.path.exists(seeds_path) else []):
+    per_seed.setdefault((r["rule"], r["dgamma"], r["n"], r["phi"]), []).append(
+        (int(r["percolating"]), int(r["configurations"])))
+
+
+def pooled(runs):
+    return sum(k for k, _ in runs) / sum(c for _, c in runs)
+
+
+for (rule, dg, n, ph), runs in sorted(per_seed.items(), key=lambda kv: (kv[0][0], kv[0][1], int(kv[0][2]), float(kv[0][3]))):
+    f = [k / c for k, c in runs]
+    m = sum(f) / len(f)
+    se = math.sqrt(sum((v - m) ** 2 for v in f) / (len(f) - 1) / len(f)) if len(f) > 1 else float("nan")
+    P, conf = pooled(runs), sum(c for _, c in runs)
+    out.append({"kind": "perc_block", "quantity": "P(%s)" % rule, "dgamma": dg, "n": n, "phi": ph, "value": "%.4f" % P,
+                "error": "%.4f" % se, "error_model": "seed blocks (%d seeds)" % len(runs),
+                "note": "%d of %d configurations; per seed %s; binomial error %.4f"
+                        % (sum(k for k, _ in runs), conf, " ".join("%d/%d" % kc for kc in runs),
+                           math.sqrt(P * (1 - P) / conf))})
+
+rng = random.Random(1)
+for rule, dg in sorted({(k[0], k[1]) for k in per_seed}):
+    phs = sorted({k[3] for k in per_seed if k[:2] == (rule, dg) and (rule, dg, "500", k[3]) in per_seed
+                  and (rule, dg, "2000", k[3]) in per_seed}, key=float)
+    if len(phs) < 2:
+        continue
+
+    def first_sign_change(diffs):
+        for i in range(len(phs) - 1):
+            a, b = diffs[i], diffs[i + 1]
+            if a > 0 and b < 0:
+                return float(phs[i]) + (float(phs[i + 1]) - float(phs[i])) * a / (a - b)
+        return None
+
+    best = first_sign_change([pooled(per_seed[(rule, dg, "500", ph)]) - pooled(per_seed[(rule, dg, "2000", ph)]) for ph in phs])
+    got = []
+    for _ in range(2000):
+        diffs = []
+        for ph in phs:
+            a, b = per_seed[(rule, dg, "500", ph)], per_seed[(rule, dg, "2000", ph)]
+            diffs.append(pooled([rng.choice(a) for _ in a]) - pooled([rng.choice(b) for _ in b]))
+        c = first_sign_change(diffs)
+        if c is not None:
+            got.append(c)
+    m = sum(got) / len(got) if got else float("nan")
+    e = math.sqrt(sum((g - m) ** 2 for g in got) / (len(got) - 1)) if len(got) > 1 else float("nan")
+    got.sort()
+    lo, hi = (got[int(0.025 * len(got))], got[int(0.975 * len(got)) - 1]) if got else (float("nan"),) * 2
+    out.append({"kind": "perc_crossing_block", "quantity": "%s: N = 500 and 2000 curves cross" % rule, "dgamma": dg,
+                "n": "500/2000", "phi": " ".join(phs), "value": "none" if best is None else "%.4f" % best,
+                "error": "%.4f" % e, "error_model": "seed bootstrap (2000 resamples)",
+                "note": "%.2f of the resamples cross between these densities; their 95 %% range %.4f-%.4f; seeds %s"
+                        % (len(got) / 2000, lo, hi, " ".join("%s:%d/%d" % (ph, len(per_seed[(rule, dg, "500", ph)]),
+                                                                         len(per_seed[(rule, dg, "2000", ph)])) for ph in phs))})
 
 path = os.path.join(VAL, "error_bounds.csv")
 with open(path, "w", newline="") as f:

@@ -331,6 +331,38 @@ print('ok')"
   assert_output "ok"
 }
 
+@test "fidelity_error_bounds: per-seed percolation counts give the seed-block error and a bootstrap crossing" {
+  # Two densities, N = 500 and 2000, 5 seeds of 6 snapshots. At 0.59, N = 2000 has 6, 6, 6, 0, 0
+  # percolating: the seed fractions 1, 1, 1, 0, 0 have a standard error of the mean of
+  # sqrt(0.3 / 5) = 0.2449, against a binomial 0.0894 for 18 of 30. The pooled differences
+  # P(500) - P(2000) are +1/6 at 0.58 and 0.5 - 0.6 = -0.1 at 0.59: the curves cross at
+  # 0.58 + 0.01 (1/6) / (1/6 + 0.1) = 0.58625.
+  val="$BATS_TEST_TMPDIR/val"
+  mkdir -p "$val"
+  cp "$REPO"/validation/n2000/{table1.csv,table1_dg1e-5.csv,percolation.csv} "$val/"
+  {
+    $PY "$REPO/bench/percolation_seeds.py" --header-only
+    for s in 1 2 3 4 5; do echo "z6,1e-5,500,0.58,$s,6,1,0.2"; echo "z6,1e-5,2000,0.58,$s,6,0,0.2"; done
+    for s in 1 2 3 4 5; do echo "z6,1e-5,500,0.59,$s,6,3,0.3"; done
+    s=0
+    for k in 6 6 6 0 0; do s=$((s + 1)); echo "z6,1e-5,2000,0.59,$s,6,$k,0.3"; done
+  } > "$val/percolation_seeds.csv"
+  cd "$REPO"
+  run -0 $PY scripts/fidelity_error_bounds.py "$val"
+  run -0 $PY -c "
+import csv
+rows = list(csv.DictReader(l for l in open('$val/error_bounds.csv') if not l.startswith('#')))
+b = [r for r in rows if r['kind'] == 'perc_block' and r['n'] == '2000' and r['phi'] == '0.59'][0]
+assert (b['value'], b['error']) == ('0.6000', '0.2449') and 'binomial error 0.0894' in b['note'], b
+z = [r for r in rows if r['kind'] == 'perc_block' and r['n'] == '500' and r['phi'] == '0.58'][0]
+assert z['error'] == '0.0000', z
+c = [r for r in rows if r['kind'] == 'perc_crossing_block'][0]
+assert c['value'] == '0.5862' or c['value'] == '0.5863', c
+assert float(c['error']) > 0 and 'of the resamples cross' in c['note'], c
+print('ok')"
+  assert_output "ok"
+}
+
 @test "bench/decorrelation.py: the integrated correlation strain of an AR(1) series is its known value" {
   # x_{k+1} = a x_k + noise has C(k) = a^k, so gamma_int = d_gamma (1/2 + a / (1 - a)):
   # a = 0.9, d_gamma = 1e-3: 0.0095. 4 runs x 20,000 steps: Sokal's error ~5 %.
