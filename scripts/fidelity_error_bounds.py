@@ -200,6 +200,25 @@ for (rule, dg, n, ph), runs in sorted(per_seed.items(), key=lambda kv: (kv[0][0]
                         % (sum(k for k, _ in runs), conf, " ".join("%d/%d" % kc for kc in runs),
                            math.sqrt(P * (1 - P) / conf))})
 
+def block_se(runs):
+    f = [k / c for k, c in runs]
+    m = sum(f) / len(f)
+    return math.sqrt(sum((v - m) ** 2 for v in f) / (len(f) - 1) / len(f)) if len(f) > 1 else float("nan")
+
+
+for (rule, dg, n, ph), runs in sorted(per_seed.items(), key=lambda kv: (kv[0][0], kv[0][1], float(kv[0][3]))):
+    other = per_seed.get((rule, dg, "2000", ph))
+    if n != "500" or other is None:
+        continue
+    a, b = pooled(runs), pooled(other)
+    if a == b and a in (0.0, 1.0):
+        continue
+    e = math.hypot(block_se(runs), block_se(other))
+    out.append({"kind": "perc_difference_block", "quantity": "P(%s, N = 500) - P(N = 2000)" % rule, "dgamma": dg,
+                "n": "500/2000", "phi": ph, "value": "%+.4f" % (a - b), "error": "%.4f" % e,
+                "error_model": "seed blocks (%d / %d seeds)" % (len(runs), len(other)),
+                "note": "difference/error = %+.1f; > 0: below the threshold, < 0: above" % ((a - b) / e if e else float("inf"))})
+
 rng = random.Random(1)
 for rule, dg in sorted({(k[0], k[1]) for k in per_seed}):
     phs = sorted({k[3] for k in per_seed if k[:2] == (rule, dg) and (rule, dg, "500", k[3]) in per_seed

@@ -1,0 +1,89 @@
+#!/usr/bin/python3
+"""Fig. 4 at N = 2000 beyond the study's start (issue 26.3-26.4), from the committed rows of
+bench/fig4_start_variants.sh and bench/dem_msd.sh (clock verdict, T = 200):
+
+  fig4_start_variants.tsv  the start variants (caption / methods / gr_tol / no_step / small_step)
+                           at mu = 10, zeta_n = 0, 3, 30, seeds 1-10 at 0.57-0.59
+  fig4_mu_refine.tsv       the caption start on a finer mu grid between the bracketing decades
+  dem_msd.tsv              mean squared displacements of the DEM (and of ISO jamming)
+
+The caption variant's mu = 10 rows at T = 200 also come from fig4_seeds.tsv (the same runs,
+bench/fig4-static-verdict.sh) where the variant file has none.
+
+Writes validation/n2000/fig4_variants.csv: per (variant, phi, zeta_n, mu) the seeds, the
+number jammed, the fraction with its 95 % Wilson interval, the mean Z0 (Z of the start after
+the compression and the strain step) and the mean final Z of the jammed runs, the mean surviving
+fraction of the jammed runs; and, per (phi, zeta_n) of the refined grid, the threshold mu where
+the fraction jammed first reaches 1/2 (interpolated in log mu between the grid points). Prints a
+summary. Run from the repository root: /usr/bin/python3 scripts/fidelity_fig4_variants.py"""
+import csv
+import math
+import os
+from collections import defaultdict
+
+import sjio
+
+D = "validation/n2000"
+
+
+def read(name):
+    path = os.path.join(D, name)
+    return list(csv.DictReader(open(path), delimiter="\t")) if os.path.exists(path) else []
+
+
+runs = {}
+for r in read("fig4_seeds.tsv"):   # the caption start at mu 10 and 100 (T = 200)
+    if r["time"] == "200":
+        runs[("caption", r["phi"], r["seed"], r["zeta_n"], r["mu"])] = {
+            "verdict": r["dem_verdict"], "z_initial": None, "z_final": None,
+            "surviving_fraction": r["surviving_fraction"]}
+for name in ["fig4_mu_refine.tsv", "fig4_start_variants.tsv"]:
+    for r in read(name):
+        runs[(r["variant"], r["phi"], r["seed"], r["zeta_n"], "%g" % float(r["mu"]))] = r
+
+points = defaultdict(list)
+for (v, phi, seed, z, mu), r in runs.items():
+    points[(v, phi, z, "%g" % float(mu))].append(r)
+
+
+def mean(xs):
+    xs = [float(x) for x in xs if x not in (None, "")]
+    return sum(xs) / len(xs) if xs else float("nan")
+
+
+rows = []
+for (v, phi, z, mu), rs in sorted(points.items(), key=lambda kv: (kv[0][0], float(kv[0][1]), float(kv[0][2]), float(kv[0][3]))):
+    n, k = len(rs), sum(r["verdict"] == "jammed" for r in rs)
+    lo, hi = sjio.wilson(k, n, 1.96)
+    jam = [r for r in rs if r["verdict"] == "jammed"]
+    rows.append({"variant": v, "phi": phi, "zeta_n": z, "mu": mu, "seeds": n, "jammed": k,
+                 "fraction": "%.3f" % (k / n), "lo": "%.3f" % lo, "hi": "%.3f" % hi,
+                 "z_initial": "%.3f" % mean(r["z_initial"] for r in rs),
+                 "z_final_jammed": "%.3f" % mean(r["z_final"] for r in jam),
+                 "surviving_jammed": "%.3f" % mean(r["surviving_fraction"] for r in jam),
+                 "threshold_mu": ""})
+
+# The threshold on the refined grid: the first mu where the fraction reaches 1/2, interpolated
+# in log mu from the grid point below (each (phi, zeta_n) of fig4_mu_refine.tsv).
+refined = {(r["phi"], r["zeta_n"]) for r in read("fig4_mu_refine.tsv")}
+for phi, z in sorted(refined, key=lambda t: (float(t[0]), float(t[1]))):
+    pts = sorted((float(r["mu"]), r["jammed"] / r["seeds"], r) for r in rows
+                 if r["variant"] == "caption" and r["phi"] == phi and r["zeta_n"] == z)
+    thr = None
+    for (m0, f0, _), (m1, f1, r1) in zip(pts, pts[1:]):
+        if f0 < 0.5 <= f1:
+            thr = math.exp(math.log(m0) + (math.log(m1) - math.log(m0)) * (0.5 - f0) / (f1 - f0))
+            r1["threshold_mu"] = "%.3g in (%g, %g]" % (thr, m0, m1)
+            break
+    print("threshold mu, phi %s, zeta_n %s: %s   (%s)" % (phi, z, "%.3g" % thr if thr else "none on the grid",
+          ", ".join("%g: %d/%d" % (m, r["jammed"], r["seeds"]) for m, _, r in pts)))
+
+with open(os.path.join(D, "fig4_variants.csv"), "w", newline="") as f:
+    w = csv.DictWriter(f, fieldnames=list(rows[0]))
+    w.writeheader()
+    w.writerows(rows)
+for r in rows:
+    if r["variant"] != "caption" or r["mu"] == "10":
+        print("%-10s phi %-5s zeta_n %-2s mu %-4s %2d/%-2d jammed  Z0 %s  Z final (jammed) %s  surviving %s"
+              % (r["variant"], r["phi"], r["zeta_n"], r["mu"], r["jammed"], r["seeds"], r["z_initial"],
+                 r["z_final_jammed"], r["surviving_jammed"]))
