@@ -81,6 +81,7 @@ rule figure_3a:  # Fig. 3a: Z against phi, with the frictional reference relatio
     input:
         fabric=per_phi("fabric.json"),
         paper="config/reference/table1-paper.csv",
+        iso=iso_states("fabric"),   # frictional packings by Silbert's protocol (Fig. 4 (d)'s ISO)
     output:
         png=report("results/figures/fig3a.png", caption="../report/fig3a.rst", category="Figures"),
         pdf="results/figures/fig3a.pdf",

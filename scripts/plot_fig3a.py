@@ -3,7 +3,10 @@
 phi, beside the paper's Table I and the frictional reference relations we can source:
 Song, Wang & Makse, Nature 453, 629 (2008), phi = Z / (Z + 2 sqrt(3)) (from RLP at Z = 4
 to RCP at Z = 6); Silbert, Soft Matter 6, 2918 (2010): only its end points (mu = 0:
-phi ~ 0.64, Z = 6; mu -> infinity: phi ~ 0.55, Z ~ 4) are drawn."""
+phi ~ 0.64, Z = 6; mu -> infinity: phi ~ 0.55, Z ~ 4) are drawn. Beside them the frictional
+packings of this study, made by Silbert's protocol (isotropic growth under friction,
+dem-compress: Fig. 4 (d)'s ISO packings, input `iso`), one point per mu at (phi_J, Z) with Z
+counted as for the sheared states (fabric, r < sigma + tol), mean over the seeds."""
 import csv
 import json
 
@@ -35,6 +38,14 @@ ax.plot([float(r["phi"]) for r in paper], [float(r["Z_non_rattler"]) for r in pa
 zz = np.linspace(4, 6, 50)
 ax.plot(zz / (zz + 2 * np.sqrt(3)), zz, "g--", lw=1, label="Song et al. 2008")
 ax.plot([0.64, 0.55], [6, 4], "rv", ms=6, label=r"Silbert 2010, $\mu = 0$ and $\mu \to \infty$")
+iso = {}
+for path in getattr(snakemake.input, "iso", []):   # by each path's mu~
+    m = json.load(open(path))["mean"]
+    iso.setdefault(float(sjio.path_parameters(path)["mu"]), []).append((num(m["phi"]["mean"]), num(m["Z"]["mean"])))
+if iso:
+    mus = sorted(iso)
+    pz = np.array([np.mean(iso[m], axis=0) for m in mus])
+    ax.plot(pz[:, 0], pz[:, 1], "r^-", ms=5, lw=0.8, label=r"ISO (dem-compress), $\mu$ = " + ", ".join("%g" % m for m in mus))
 ax.set_xlabel(r"$\phi$"), ax.set_ylabel(r"$Z$")
 ax.legend(frameon=False, fontsize=7)
 fig.tight_layout()

@@ -78,6 +78,9 @@ jam = dict(jammed_gofr=["res/jammed/n~64/gofr.csv"], jammed_fabric=["res/jammed/
 per_phi = lambda name: [point(p) + "/" + name for p in phis]
 fig1 = lambda name: ["res/strain/n~64/phi~0.58/gamma~%s/%s" % (g, name) for g in strains]
 points = [dict(n=n, phi=p, dgamma="5e-5", mu="0", damping="0") for n in (64, 128) for p in phis]
+iso_paths = ["res/analysis/iso/n~64/mu~%s/seed~%d/fabric.json" % (m, s) for m in ("0.1", "1", "10") for s in (1, 2)]
+for k, pth in enumerate(iso_paths):
+    fabric(pth, 1 + k)
 for pt in points[3:]:
     fabric(point(pt["phi"], 128) + "/fabric.json", 5 + phis.index(pt["phi"]))
 cases = {
@@ -87,7 +90,8 @@ cases = {
                      ns(n=64, phi="0.58", strains=strains, seeds=2), ["png"]),
     "plot_fig2.py": (None, dict(gofr=per_phi("gofr.csv"), fabric=per_phi("fabric.json"), freevol=per_phi("freevol.csv"), **jam),
                      ns(n=64, phis=phis, seeds=2), ["png"]),
-    "plot_fig3a.py": (None, dict(fabric=per_phi("fabric.json"), paper=repo + "/config/reference/table1-paper.csv"),
+    "plot_fig3a.py": (None, dict(fabric=per_phi("fabric.json"), paper=repo + "/config/reference/table1-paper.csv",
+                                 iso=iso_paths),
                       ns(n=64, phis=phis), ["png"]),
     "table1.py": (None, dict(fabric=per_phi("fabric.json"), paper=repo + "/config/reference/table1-paper.csv"),
                   ns(n=64, phis=phis), ["csv", "md"]),
