@@ -9,21 +9,13 @@
 namespace sj {
 
 const std::vector<std::string>& dem_columns() {
-  static const std::vector<std::string> columns = {"shear_stress",
-                                                   "shear_stress_contact",
-                                                   "shear_stress_zx",
-                                                   "shear_stress_symmetric",
-                                                   "pressure",
-                                                   "contact_number",
-                                                   "sliding_fraction",
-                                                   "surviving_contacts",
-                                                   "kinetic_energy",
-                                                   "rotational_energy",
-                                                   "spring_energy",
-                                                   "energy",
-                                                   "dissipated",
-                                                   "energy_balance",
-                                                   "msd"};
+  // clang-format off
+  static const std::vector<std::string> columns = {
+      "shear_stress",   "shear_stress_contact", "shear_stress_zx",  "shear_stress_symmetric",
+      "pressure",       "contact_number",       "sliding_fraction", "surviving_contacts",
+      "kinetic_energy", "rotational_energy",    "spring_energy",    "energy",
+      "dissipated",     "energy_balance",       "msd"};
+  // clang-format on
   return columns;
 }
 
