@@ -13,6 +13,9 @@
 # dem-friction as Fig. 4 runs it otherwise (from rest, T = 200, --normal-force linear --sliding
 # lammps), the clock verdict (it agreed with the static test in 206 of 206 decided N = 2000
 # states, fidelity "Up to 10 configurations per point"). One row per run, TSV on stdout.
+# STATIC=1 adds the static verdict too (force-balance --mu MU on the final state's contacts,
+# witness first, LIMIT seconds, default 240; bench/fig4-static-verdict.sh's rule) as a last
+# column static_verdict (feasible / infeasible / timeout).
 # Usage: bench/fig4_start_variants.sh [PHIS] [SEEDS] [MUS] [DAMPINGS] [VARIANTS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,7 +36,8 @@ else:
     sys.exit('no g(r) cutoff for phi $1 at 5e-5 in validation/n2000/gofr_power_law.csv')"
 }
 field() { tail -1 "$dir/err" | /usr/bin/python3 -c "import sys, json; d = json.load(sys.stdin); print($1)"; }
-printf 'variant\tphi\tseed\tmu\tzeta_n\tstate_dgamma\tdgamma\tcompress\tverdict\tz_initial\tz_final\tstress_ratio\tsurviving_fraction\tmsd_final\tseconds\n'
+printf 'variant\tphi\tseed\tmu\tzeta_n\tstate_dgamma\tdgamma\tcompress\tverdict\tz_initial\tz_final\tstress_ratio\tsurviving_fraction\tmsd_final\tseconds%s\n' \
+  "$([[ -n ${STATIC:-} ]] && printf '\tstatic_verdict')"
 for phi in $PHIS; do
   for seed in $SEEDS; do
     for v in $VARIANTS; do
@@ -57,7 +61,14 @@ for phi in $PHIS; do
             "$(field "d['work']['criterion']['z_final']")" \
             "$(field "d['work']['criterion']['stress_final'] / d['work']['criterion']['stress_initial'] if d['work']['criterion']['stress_initial'] else 0")" \
             "$(field "d['work']['surviving_contacts'] / max(1, d['work']['initial_contacts'])")" \
-            "$(field "d['work']['msd']['final']")" "$(/usr/bin/python3 -c "print($(date +%s.%N) - $t0)")"
+            "$(field "d['work']['msd']['final']")" "$(/usr/bin/python3 -c "print($(date +%s.%N) - $t0)")" | tr -d '\n'
+          if [[ -n ${STATIC:-} ]]; then
+            rm -f "$dir/b.json"
+            timeout "${LIMIT:-240}" force-balance --mu "$mu" --contacts-from file --guess auto --format json "$dir/d.h5" \
+              -o "$dir/b.json" 2> /dev/null || true
+            printf '\t%s' "$( [[ -s $dir/b.json ]] && /usr/bin/python3 -c "import json; print(json.load(open('$dir/b.json'))['frames'][0]['verdict'])" || echo timeout)"
+          fi
+          printf '\n'
         done
       done
     done

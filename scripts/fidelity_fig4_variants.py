@@ -7,11 +7,13 @@ bench/fig4_start_variants.sh and bench/dem_msd.sh (clock verdict, T = 200):
   fig4_mu_refine.tsv       the caption start on a finer mu grid between the bracketing decades
   dem_msd.tsv              mean squared displacements of the DEM (and of ISO jamming)
 
-The caption variant's mu = 10 rows at T = 200 also come from fig4_seeds.tsv (the same runs,
-bench/fig4-static-verdict.sh) where the variant file has none.
+The caption variant's rows at mu = 10 and 100, T = 200, also come from fig4_time.tsv,
+fig4_time_seeds23.tsv and fig4_seeds.tsv (the same runs by bench/fig4-static-verdict.sh, with
+both verdicts; they have no Z0).
 
 Writes validation/n2000/fig4_variants.csv: per (variant, phi, zeta_n, mu) the seeds, the
-number jammed, the fraction with its 95 % Wilson interval, the mean Z0 (Z of the start after
+number jammed by the clock, the fraction with its 95 % Wilson interval, the same by the static
+test where the rows have it (static_verdict: feasible / infeasible; timeouts undecided), the mean Z0 (Z of the start after
 the compression and the strain step) and the mean final Z of the jammed runs, the mean surviving
 fraction of the jammed runs; and, per (phi, zeta_n) of the refined grid, the threshold mu where
 the fraction jammed first reaches 1/2 (interpolated in log mu between the grid points). Prints a
@@ -32,14 +34,28 @@ def read(name):
 
 
 runs = {}
-for r in read("fig4_seeds.tsv"):   # the caption start at mu 10 and 100 (T = 200)
-    if r["time"] == "200":
-        runs[("caption", r["phi"], r["seed"], r["zeta_n"], r["mu"])] = {
-            "verdict": r["dem_verdict"], "z_initial": None, "z_final": None,
-            "surviving_fraction": r["surviving_fraction"]}
+for name in ["fig4_time.tsv", "fig4_time_seeds23.tsv", "fig4_seeds.tsv"]:   # the caption start (T = 200)
+    for r in read(name):
+        if r["time"] == "200":
+            runs[("caption", r["phi"], r["seed"], r["zeta_n"], "%g" % float(r["mu"]))] = {
+                "verdict": r["dem_verdict"], "static_verdict": r["static_verdict"], "z_initial": None,
+                "z_final": None, "surviving_fraction": r["surviving_fraction"]}
 for name in ["fig4_mu_refine.tsv", "fig4_start_variants.tsv"]:
     for r in read(name):
         runs[(r["variant"], r["phi"], r["seed"], r["zeta_n"], "%g" % float(r["mu"]))] = r
+
+# Z0 of the caption start depends on the state only (not on mu or zeta_n): where a row lacks
+# it, it is taken from another run of that state (dem_msd.tsv, the refined grid).
+z0 = {}
+for r in read("dem_msd.tsv"):
+    if r["run"] == "dem":
+        z0[(r["phi"], r["seed"])] = r["z_initial"]
+for (v, phi, seed, z, mu), r in runs.items():
+    if v == "caption" and r.get("z_initial"):
+        z0[(phi, seed)] = r["z_initial"]
+for (v, phi, seed, z, mu), r in runs.items():
+    if v == "caption" and not r.get("z_initial"):
+        r["z_initial"] = z0.get((phi, seed))
 
 points = defaultdict(list)
 for (v, phi, seed, z, mu), r in runs.items():
@@ -56,8 +72,14 @@ for (v, phi, z, mu), rs in sorted(points.items(), key=lambda kv: (kv[0][0], floa
     n, k = len(rs), sum(r["verdict"] == "jammed" for r in rs)
     lo, hi = sjio.wilson(k, n, 1.96)
     jam = [r for r in rs if r["verdict"] == "jammed"]
+    dec = [r for r in rs if r.get("static_verdict") in ("feasible", "infeasible")]
+    ks = sum(r["static_verdict"] == "feasible" for r in dec)
+    slo, shi = sjio.wilson(ks, len(dec), 1.96)
     rows.append({"variant": v, "phi": phi, "zeta_n": z, "mu": mu, "seeds": n, "jammed": k,
                  "fraction": "%.3f" % (k / n), "lo": "%.3f" % lo, "hi": "%.3f" % hi,
+                 "static_decided": len(dec), "static_jammed": ks,
+                 "static_fraction": "%.3f" % (ks / len(dec)) if dec else "",
+                 "static_lo": "%.3f" % slo if dec else "", "static_hi": "%.3f" % shi if dec else "",
                  "z_initial": "%.3f" % mean(r["z_initial"] for r in rs),
                  "z_final_jammed": "%.3f" % mean(r["z_final"] for r in jam),
                  "surviving_jammed": "%.3f" % mean(r["surviving_fraction"] for r in jam),
@@ -84,6 +106,7 @@ with open(os.path.join(D, "fig4_variants.csv"), "w", newline="") as f:
     w.writerows(rows)
 for r in rows:
     if r["variant"] != "caption" or r["mu"] == "10":
-        print("%-10s phi %-5s zeta_n %-2s mu %-4s %2d/%-2d jammed  Z0 %s  Z final (jammed) %s  surviving %s"
-              % (r["variant"], r["phi"], r["zeta_n"], r["mu"], r["jammed"], r["seeds"], r["z_initial"],
-                 r["z_final_jammed"], r["surviving_jammed"]))
+        print("%-10s phi %-5s zeta_n %-2s mu %-4s clock %2d/%-2d static %s  Z0 %s  Z final (jammed) %s  surviving %s"
+              % (r["variant"], r["phi"], r["zeta_n"], r["mu"], r["jammed"], r["seeds"],
+                 "%d/%d" % (r["static_jammed"], r["static_decided"]) if r["static_decided"] else "-",
+                 r["z_initial"], r["z_final_jammed"], r["surviving_jammed"]))
