@@ -25,15 +25,20 @@ PHIS=${1:-"0.57 0.58 0.59"} SEEDS=${2:-"1 2 3 4 5 6 7 8"} MUS=${3:-10} DAMPINGS=
 VARIANTS=${5:-"caption methods gr_tol no_step small_step"}
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-# The g(r) cutoff of the 5e-5 states per density (the x where g(r) leaves its power law).
+# The g(r) cutoff of the 5e-5 states per density (the x where g(r) leaves its power law); a
+# density without its own reading (0.57) gets the log-linear interpolation of its neighbours.
 gr_tol() {
   /usr/bin/python3 -c "
-import csv, sys
-for r in csv.DictReader(l for l in open('validation/n2000/gofr_power_law.csv') if not l.startswith('#')):
-    if r['phi'] == '$1' and r['dgamma'] == '5e-5':
-        print(r['tol_from_gofr']); break
+import csv, math, sys
+t = {float(r['phi']): float(r['tol_from_gofr']) for r in csv.DictReader(l for l in open('validation/n2000/gofr_power_law.csv')
+     if not l.startswith('#')) if r['dgamma'] == '5e-5'}
+p = $1
+if p in t:
+    print(t[p])
 else:
-    sys.exit('no g(r) cutoff for phi $1 at 5e-5 in validation/n2000/gofr_power_law.csv')"
+    lo, hi = max(x for x in t if x < p), min(x for x in t if x > p)
+    print('%.4g' % math.exp(math.log(t[lo]) + (math.log(t[hi]) - math.log(t[lo])) * (p - lo) / (hi - lo)))
+    print('fig4_start_variants: no g(r) cutoff at phi %g; interpolated between %g and %g' % (p, lo, hi), file=sys.stderr)"
 }
 field() { tail -1 "$dir/err" | /usr/bin/python3 -c "import sys, json; d = json.load(sys.stdin); print($1)"; }
 printf 'variant\tphi\tseed\tmu\tzeta_n\tstate_dgamma\tdgamma\tcompress\tverdict\tz_initial\tz_final\tstress_ratio\tsurviving_fraction\tmsd_final\tseconds%s\n' \

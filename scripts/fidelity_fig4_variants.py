@@ -110,3 +110,40 @@ for r in rows:
               % (r["variant"], r["phi"], r["zeta_n"], r["mu"], r["jammed"], r["seeds"],
                  "%d/%d" % (r["static_jammed"], r["static_decided"]) if r["static_decided"] else "-",
                  r["z_initial"], r["z_final_jammed"], r["surviving_jammed"]))
+
+# The figure: fraction jammed per start variant at each (phi, zeta_n) the variants ran (mu = 10),
+# by the static test where it decided (the clock where no row has it), 95 % Wilson bars.
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ORDER = ["caption", "small_step", "no_step", "methods", "gr_tol"]
+pairs = sorted({(r["phi"], r["zeta_n"]) for r in rows if r["variant"] != "caption" and r["mu"] == "10"},
+               key=lambda t: (float(t[1]), float(t[0])))
+if pairs:
+    fig, ax = plt.subplots(figsize=(7.5, 3.4))
+    width = 0.8 / len(ORDER)
+    for k, v in enumerate(ORDER):
+        xs, ys, lo, hi = [], [], [], []
+        for i, (phi, z) in enumerate(pairs):
+            r = [r for r in rows if (r["variant"], r["phi"], r["zeta_n"], r["mu"]) == (v, phi, z, "10")]
+            if not r:
+                continue
+            r = r[0]
+            f, a, b = ((r["static_fraction"], r["static_lo"], r["static_hi"]) if r["static_decided"]
+                       else (r["fraction"], r["lo"], r["hi"]))
+            xs.append(i + (k - (len(ORDER) - 1) / 2) * width), ys.append(float(f))
+            lo.append(float(f) - float(a)), hi.append(float(b) - float(f))
+            k_n = (r["static_jammed"], r["static_decided"]) if r["static_decided"] else (r["jammed"], r["seeds"])
+            ax.text(xs[-1], 0.01, "%d/%d" % k_n, ha="center", va="bottom", fontsize=5, rotation=90)
+        ax.bar(xs, ys, width * 0.9, yerr=[lo, hi], capsize=2, label=v)
+    ax.axhline(0.5, color="k", lw=0.6, ls=":")
+    ax.set_xticks(range(len(pairs)))
+    ax.set_xticklabels([r"$\phi$ = %s, $\zeta_n$ = %s" % p for p in pairs], fontsize=7)
+    ax.set_ylabel("fraction jammed (static test)")
+    ax.set_ylim(0, 1.05)
+    ax.set_title(r"Fig. 4 start variants at N = 2000, $\mu$ = 10, T = 200 (95 % Wilson intervals)", fontsize=8)
+    ax.legend(frameon=False, fontsize=7, ncol=5, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(os.path.join(D, "figures", "fig4_start_variants.png"), dpi=150)
