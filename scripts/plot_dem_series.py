@@ -24,9 +24,12 @@ for i, mu in enumerate(P.mus):
     for path in paths:
         st = sjio.State(path)
         series.append({k: st.series(k)[1:] for k in ["shear_stress_contact", "contact_number"]})
-    t = series[0]["contact_number"][0]
+    # The seeds' rows need not fall at the same times: the default time step follows each
+    # state's largest coordination, and the rows every --record-every round to whole steps (200
+    # or 202 rows to T = 200). The mean is taken on the first seed's times.
+    t = np.asarray(series[0]["contact_number"][0])
     for a, k in zip(ax, ["shear_stress_contact", "contact_number"]):
-        a.plot(t, np.mean([s[k][1] for s in series], axis=0), ls=STYLES[i % len(STYLES)],
+        a.plot(t, np.mean([np.interp(t, s[k][0], s[k][1]) for s in series], axis=0), ls=STYLES[i % len(STYLES)],
                marker=MARKERS[i % len(MARKERS)], markevery=max(1, len(t) // 12), ms=4, mfc="none",
                label=r"$\mu = %s$" % mu)
 ax[0].set_ylabel(r"$\sigma_{xz}$ (contacts)"), ax[1].set_ylabel(r"$Z$")

@@ -254,6 +254,10 @@ for mu in sorted(iso, key=float):
                    label=r"ISO, $\mu = %g$" % mu)
     iso_rows.append({"mu": "%g" % mu, "phi_j": v[:, 0].mean(), "phi_j_err": err[0], "anisotropy": v[:, 1].mean(),
                      "anisotropy_err": err[1], "seeds": len(v)})
+if iso_rows:  # (a) beside the thresholds: the isotropic frictional jamming line phi_J(mu) (Silbert's comparison)
+    ax[0].plot([r["phi_j"] for r in iso_rows], [float(r["mu"]) for r in iso_rows], "k^--", ms=4, lw=0.8,
+               label=r"ISO $\phi_J(\mu)$ (dem-compress)")
+    ax[0].legend(frameon=False, fontsize=7, loc="center left")
 with open(snakemake.output.iso_csv, "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=["mu", "phi_j", "phi_j_err", "anisotropy", "anisotropy_err", "seeds"])
     w.writeheader()

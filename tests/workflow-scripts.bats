@@ -367,6 +367,44 @@ print('ok')"
   assert_output "ok"
 }
 
+@test "plot_dem_series (SI Figs. 3-5): seeds whose rows fall at different times are averaged on one time axis" {
+  # Two seeds of one mu, 200 and 202 rows to T = 200 (the default step follows each state's
+  # largest coordination): Z = 4 and 2 everywhere, so the mean drawn must be 3 at every time.
+  cd "$BATS_TEST_TMPDIR"
+  run -0 $PY - "$REPO" <<'PY'
+import os, runpy, sys, types
+import h5py, numpy as np
+repo = sys.argv[1]
+paths = []
+for seed, rows, z in [(1, 200, 4.0), (2, 202, 2.0)]:
+    p = "res/n~64/phi~0.58/dgamma~1e-5/mu~10/damping~3/seed~%d.h5md" % seed
+    os.makedirs(os.path.dirname(p), exist_ok=True)
+    with h5py.File(p, "w") as f:
+        f["particles/trajectory/position/value"] = np.zeros((1, 4, 3))
+        t = np.linspace(0, 200, rows)
+        for k, v in [("contact_number", z), ("shear_stress_contact", 1e-5 * z)]:
+            f["series/%s/step" % k], f["series/%s/time" % k], f["series/%s/value" % k] = np.arange(rows), t, np.full(rows, v)
+    paths.append(os.path.abspath(p))
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+drawn = []
+real_plot = plt.Axes.plot
+def spy(self, *a, **k):
+    drawn.append(np.asarray(a[1]))
+    return real_plot(self, *a, **k)
+plt.Axes.plot = spy
+ns = types.SimpleNamespace
+os.chdir(repo)
+runpy.run_path(repo + "/scripts/plot_dem_series.py", init_globals={"snakemake": ns(
+    input=paths, output=ns(png=os.environ["BATS_TEST_TMPDIR"] + "/s.png", pdf=os.environ["BATS_TEST_TMPDIR"] + "/s.pdf"),
+    params=ns(mus=["10"], phi="0.58", damping="3", seeds=2, n=64), log=[])})
+assert len(drawn) == 2 and np.allclose(drawn[1], 3.0) and np.allclose(drawn[0], 3e-5), drawn
+print("ok")
+PY
+  assert_output "ok"
+}
+
 @test "bench/decorrelation.py: the integrated correlation strain of an AR(1) series is its known value" {
   # x_{k+1} = a x_k + noise has C(k) = a^k, so gamma_int = d_gamma (1/2 + a / (1 - a)):
   # a = 0.9, d_gamma = 1e-3: 0.0095. 4 runs x 20,000 steps: Sokal's error ~5 %.
