@@ -92,6 +92,11 @@ for phi, z in sorted(refined, key=lambda t: (float(t[0]), float(t[1]))):
     pts = sorted((float(r["mu"]), r["jammed"] / r["seeds"], r) for r in rows
                  if r["variant"] == "caption" and r["phi"] == phi and r["zeta_n"] == z)
     thr = None
+    if pts and pts[0][1] >= 0.5:   # already at the grid's smallest mu: only an upper bound
+        pts[0][2]["threshold_mu"] = "<= %g" % pts[0][0]
+        print("threshold mu, phi %s, zeta_n %s: <= %g (at least half jam at the grid's smallest mu)   (%s)"
+              % (phi, z, pts[0][0], ", ".join("%g: %d/%d" % (m, r["jammed"], r["seeds"]) for m, _, r in pts)))
+        continue
     for (m0, f0, _), (m1, f1, r1) in zip(pts, pts[1:]):
         if f0 < 0.5 <= f1:
             thr = math.exp(math.log(m0) + (math.log(m1) - math.log(m0)) * (0.5 - f0) / (f1 - f0))
