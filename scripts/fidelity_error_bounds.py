@@ -189,22 +189,21 @@ def pooled(runs):
     return sum(k for k, _ in runs) / sum(c for _, c in runs)
 
 
-for (rule, dg, n, ph), runs in sorted(per_seed.items(), key=lambda kv: (kv[0][0], kv[0][1], int(kv[0][2]), float(kv[0][3]))):
+def block_se(runs):
+    """The standard error of the mean of the runs' fractions k / c (the seed as the unit)."""
     f = [k / c for k, c in runs]
     m = sum(f) / len(f)
-    se = math.sqrt(sum((v - m) ** 2 for v in f) / (len(f) - 1) / len(f)) if len(f) > 1 else float("nan")
+    return math.sqrt(sum((v - m) ** 2 for v in f) / (len(f) - 1) / len(f)) if len(f) > 1 else float("nan")
+
+
+for (rule, dg, n, ph), runs in sorted(per_seed.items(), key=lambda kv: (kv[0][0], kv[0][1], int(kv[0][2]), float(kv[0][3]))):
+    se = block_se(runs)
     P, conf = pooled(runs), sum(c for _, c in runs)
     out.append({"kind": "perc_block", "quantity": "P(%s)" % rule, "dgamma": dg, "n": n, "phi": ph, "value": "%.4f" % P,
                 "error": "%.4f" % se, "error_model": "seed blocks (%d seeds)" % len(runs),
                 "note": "%d of %d configurations; per seed %s; binomial error %.4f"
                         % (sum(k for k, _ in runs), conf, " ".join("%d/%d" % kc for kc in runs),
                            math.sqrt(P * (1 - P) / conf))})
-
-def block_se(runs):
-    f = [k / c for k, c in runs]
-    m = sum(f) / len(f)
-    return math.sqrt(sum((v - m) ** 2 for v in f) / (len(f) - 1) / len(f)) if len(f) > 1 else float("nan")
-
 
 for (rule, dg, n, ph), runs in sorted(per_seed.items(), key=lambda kv: (kv[0][0], kv[0][1], float(kv[0][3]))):
     other = per_seed.get((rule, dg, "2000", ph))
