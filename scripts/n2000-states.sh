@@ -19,7 +19,7 @@
 set -euo pipefail
 dest=${1:?usage: scripts/n2000-states.sh DEST [PHI...]}
 shift
-config=config/fig4-n2000.yaml
+config=${CONFIG:-config/fig4-n2000.yaml}   # CONFIG=config/reference.yaml for the Table I densities
 export PATH="$PWD/bin:$PATH"   # the run directory's tools (sj-convert below; Snakemake adds them too)
 if [[ $# -eq 0 ]]; then
   read -r -a phis < <(/usr/bin/python3 -c 'import yaml,sys; print(" ".join(yaml.safe_load(open(sys.argv[1]))["shear"]["phi"]))' "$config")
