@@ -4,8 +4,9 @@ states of the reference study (config/reference.yaml). Each experiment changes o
 reports <Z> (r < sigma + tol unless said otherwise) with its error over seeds:
 
   dgamma       the strain step: full runs at 2.5e-5, 5e-5, 1e-4, 2e-4 (grid points), the
-               5e-5 states continued at 1e-5 (shear.continued), and the refined states at
-               5e-7 ... 5e-12 (rule refine), all at phi = 0.58
+               5e-5 states continued at 1e-5 (shear.continued), the refined states at
+               5e-7 ... 5e-12 (rule refine), and the ladder rungs of bench/dgamma-ladder.sh
+               (RESULTS/ladder/: the 1e-5 states continued at 2.5e-6), at each --phi
   tol          the contact tolerance: 1e-5 (the paper's), 2.5e-5, 1e-4, 3e-4, and the one
                `gofr --find-tol` reads off g(r) at each density
   compression  the paper's compression by 1 + tol: force-bearing contacts after compressing and
@@ -13,8 +14,10 @@ reports <Z> (r < sigma + tol unless said otherwise) with its error over seeds:
                (equal, by construction, to the contacts of the rescaled configuration itself)
   window       the strain window of the snapshots (first and second half of the steady part)
 
-Usage: bench/z_offset.py RESULTS_DIR OUT.csv [--phi 0.58 ...]  (tools from bin/ on PATH).
-Writes one row per (experiment, phi, variant): experiment, phi, variant, Z, Z_err, configs, note."""
+Usage: bench/z_offset.py RESULTS_DIR OUT.csv [--phi 0.58 ...] [--tol-only 0.50 ...]
+(tools from bin/ on PATH). --tol-only densities get the g(r) tolerance row only.
+Writes one row per (experiment, phi, variant): experiment, phi, variant, Z, Z_err, configs, note.
+Every row of validation/n2000/z_offset.csv comes from this script (validation/n2000/README.md)."""
 import argparse
 import csv
 import glob
@@ -31,6 +34,10 @@ TOL = 1e-5
 
 def point(phi, dg):
     return "n~%s/phi~%s/dgamma~%s/mu~0/damping~0" % (ARGS.n, phi, dg)
+
+
+def dgamma_key(path):
+    return float(re.search(r"dgamma~([^/]+)", path).group(1))
 
 
 def seed_mean_err(per_file, key="Z", frames=None):
@@ -54,6 +61,17 @@ def fabric(paths, tol, frames="all"):
     return json.loads(out)
 
 
+def provenance(path):
+    """The file's provenance chain: one entry per tool that made it, the last one last."""
+    import h5py
+    with h5py.File(path, "r") as f:
+        return json.loads(f["parameters/provenance"][()])
+
+
+def shear_entries(path):
+    return [e for e in provenance(path) if e["command"].split()[0].endswith("aqs-shear")]
+
+
 def states(res, phi, dg):
     return sorted(glob.glob(os.path.join(res, "shear", point(phi, dg), "seed~*.h5md")))
 
@@ -63,11 +81,20 @@ def main():
     ap.add_argument("results")
     ap.add_argument("out")
     ap.add_argument("--phi", nargs="+", default=["0.58"])
+    ap.add_argument("--tol-only", nargs="*", default=[], help="densities with the g(r) tolerance row only")
     ap.add_argument("--n", default="2000")
     ap.add_argument("--dgamma", default="5e-5", help="the main strain step (the states of Table I)")
     global ARGS
     a = ARGS = ap.parse_args()
     rows = []
+
+    def gofr_tol_row(phi, main_states):
+        g = subprocess.run(["gofr", "--log-bins", "--find-tol"] + main_states, capture_output=True, text=True)
+        found = json.loads(g.stderr.strip().splitlines()[-1])["error"] if g.returncode == 0 else {}
+        if found.get("tol_found"):
+            tol = found["tol"]
+            z, e, k = seed_mean_err(fabric(main_states, tol)["per_file"])
+            add("tol", phi, "tol from g(r) = %.3g" % tol, z, e, k, "gofr --find-tol")
 
     def add(exp, phi, variant, z, e, k, note=""):
         rows.append({"experiment": exp, "phi": phi, "variant": variant, "Z": "%.4f" % z, "Z_err": "%.4f" % e,
@@ -75,19 +102,44 @@ def main():
         print("%-12s %s %-28s Z = %.4f +- %.4f (%d) %s" % (exp, phi, variant, z, e, k, note), file=sys.stderr)
 
     for phi in a.phi:
-        # d_gamma: every grid point at this phi, and the refined states below the 5e-5 ones.
-        for p in sorted(glob.glob(os.path.join(a.results, "shear", point(phi, "*")))):
+        # d_gamma: every grid point at this phi (a full run from the fluid, or a continuation of
+        # the main states: its provenance has two aqs-shear entries), the ladder rungs, and the
+        # refined states below the main ones.
+        for p in sorted(glob.glob(os.path.join(a.results, "shear", point(phi, "*"))), key=dgamma_key):
             dg = re.search(r"dgamma~([^/]+)", p).group(1)
             s = states(a.results, phi, dg)
-            if s:
-                z, e, k = seed_mean_err(fabric(s, TOL)["per_file"])
-                add("dgamma", phi, "d_gamma = %s" % dg, z, e, k, "steady snapshots")
+            if not s:
+                continue
+            runs = shear_entries(s[0])
+            if len(runs) > 1:
+                how = "the %s states continued, strain %s" % (a.dgamma, runs[-1]["options"]["strain"])
+            else:
+                how = "full run from the fluid" + (", the paper's step" if dg == a.dgamma else "")
+            z, e, k = seed_mean_err(fabric(s, TOL)["per_file"])
+            add("dgamma", phi, "d_gamma = %s (%s)" % (dg, how), z, e, k, "steady snapshots, %d seeds" % len(s))
+        for p in sorted(glob.glob(os.path.join(a.results, "ladder", "n~%s" % a.n, "phi~%s" % phi, "from~*",
+                                               "dgamma~*"))):
+            s = sorted(glob.glob(os.path.join(p, "seed~*.h5md")))
+            if not s:
+                continue
+            frm, dg = re.search(r"from~([^/]+)/dgamma~([^/]+)$", p).groups()
+            opts = shear_entries(s[0])[-1]["options"]
+            pf = fabric(s, TOL)["per_file"]
+            z, e, k = seed_mean_err(pf)
+            more = ", ".join("%s %.4f +- %.4f" % ((name,) + seed_mean_err(pf, key)[:2])
+                             for key, name in [("rattler_fraction", "rattler fraction"), ("Z_non_rattler", "Z_NR"),
+                                               ("Q6", "Q6")])
+            add("dgamma", phi, "d_gamma = %s (the %s states continued, strain %s)" % (dg, frm, opts["strain"]), z, e,
+                k, "bench/dgamma-ladder.sh, %d seeds; snapshots from %s every %s; %s"
+                % (len(s), opts["snapshot-from"], opts["snapshot-every"], more))
         refined = {}
-        for p in glob.glob(os.path.join(a.results, "refine", point(phi, a.dgamma), "seed~*", "dg~*.h5")):
-            refined.setdefault(re.search(r"dg~([^/]+)\.h5$", p).group(1), []).append(p)
+        for p in glob.glob(os.path.join(a.results, "refine", point(phi, a.dgamma), "seed~*", "dg~*.h5md")):
+            refined.setdefault(re.search(r"dg~([^/]+)\.h5md$", p).group(1), []).append(p)
         for dg, ps in sorted(refined.items(), key=lambda kv: -float(kv[0])):
+            strain = shear_entries(ps[0])[-1]["options"]["strain"]
             z, e, k = seed_mean_err(fabric(sorted(ps), TOL, "last")["per_file"])
-            add("dgamma", phi, "refined to d_gamma = %s" % dg, z, e, k, "final state of the refinement")
+            add("refine", phi, "refined to d_gamma = %s for strain %s (config refine)" % (dg, strain), z, e, k,
+                "final frame per seed")
         main_states = states(a.results, phi, a.dgamma)
         if not main_states:
             continue
@@ -95,12 +147,7 @@ def main():
         for tol in [1e-5, 2.5e-5, 1e-4, 3e-4]:
             z, e, k = seed_mean_err(fabric(main_states, tol)["per_file"])
             add("tol", phi, "tol = %g" % tol, z, e, k)
-        g = subprocess.run(["gofr", "--log-bins", "--find-tol"] + main_states, capture_output=True, text=True)
-        found = json.loads(g.stderr.strip().splitlines()[-1])["error"] if g.returncode == 0 else {}
-        if found.get("tol_found"):
-            tol = found["tol"]
-            z, e, k = seed_mean_err(fabric(main_states, tol)["per_file"])
-            add("tol", phi, "tol from g(r) = %.3g" % tol, z, e, k, "gofr --find-tol")
+        gofr_tol_row(phi, main_states)
         # Compression by 1 + tol: geometric neighbours vs force-bearing contacts after re-minimising.
         with tempfile.TemporaryDirectory() as tmp:
             fb, geo = [], []
@@ -121,10 +168,16 @@ def main():
         for name, fr in [("first half of the snapshots", range(0, nf // 2)), ("second half", range(nf // 2, nf))]:
             z, e, k = seed_mean_err(pf, frames=set(fr))
             add("window", phi, name, z, e, k)
-    with open(a.out, "w", newline="") as f:
+    for phi in a.tol_only:
+        main_states = states(a.results, phi, a.dgamma)
+        if main_states:
+            gofr_tol_row(phi, main_states)
+    tmp = a.out + ".tmp"
+    with open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=["experiment", "phi", "variant", "Z", "Z_err", "configs", "note"])
         w.writeheader()
         w.writerows(rows)
+    os.replace(tmp, a.out)
 
 
 main()
