@@ -66,7 +66,7 @@ print("\t".join([n, phi, seed, z, mu, T, w["verdict"], b["verdict"], str(b["cont
                  "%.3g" % (ke / el if el > 0 else float("nan")), ratio(c["stress_final"], c["stress_initial"]),
                  ratio(c["z_final"], c["z_initial"]), ratio(w["surviving_contacts"], w["initial_contacts"]),
                  "%.3g" % (ke / w["n"]), "%.1f" % (float(t1) - float(t0)), "%.2f" % (float(t2) - float(t1)),
-                 ("found" if b["witness"]["found"] else "not found") if b.get("witness") else "none",
+                 ("found" if b["witness"]["found"] else "certified" if b["witness"].get("infeasible") else "not found") if b.get("witness") else "none",
                  "%.2f" % b["witness"]["seconds"] if b.get("witness") else "nan"]))
 PY
         done

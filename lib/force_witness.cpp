@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "errors.hpp"
 #include "stats.hpp"
@@ -134,6 +135,34 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
       x -= a.transpose() * chol.solve(r);
     }
   };
+  // The infeasibility certificate (the header) along e: y from A A^T y = A e with two refinement
+  // passes, g = A^T y recomputed from y, both signs of g tried. True (and recorded) when it holds.
+  auto certify = [&](const Vector& e) {
+    ++w.certificate_tries;
+    const Vector rhs = a * e;
+    Vector y = chol.solve(rhs);
+    for (int pass = 0; pass < 2; ++pass) y += chol.solve(rhs - a * (a.transpose() * y));
+    const Vector g = a.transpose() * y;
+    double scale = 0, plus = std::numeric_limits<double>::infinity(), minus = plus;
+    for (size_t k = 0; k < contacts.size(); ++k) {
+      double gn, gt;
+      if (frictionless) {
+        gn = g[(Eigen::Index)k], gt = 0;
+      } else {
+        const Vec3& n = net.contacts[(size_t)contacts[k]].n;
+        const Vec3 v(g[(Eigen::Index)(3 * k)], g[(Eigen::Index)(3 * k + 1)], g[(Eigen::Index)(3 * k + 2)]);
+        gn = v.dot(n), gt = (v - gn * n).norm();
+      }
+      scale = std::max(scale, std::hypot(gn, gt));
+      plus = std::min(plus, gn - rho * gt), minus = std::min(minus, -gn - rho * gt);
+    }
+    if (!(scale > 0)) return false;
+    w.certificate_margin = std::max(w.certificate_margin, std::max(plus, minus) / scale);
+    if (!(w.certificate_margin > s.certificate_margin)) return false;
+    w.infeasible = true;
+    w.stopped = "infeasible: a virtual motion opens every contact by more than mu |slip|";
+    return true;
+  };
   // The load: S itself contains the zero network, and Douglas-Rachford can drift there (on a
   // jammed N = 2000 DEM state, 0.58 seed 2 at zeta_n = 30, the balanced part of the guess
   // vanished after 40 rounds). So the search is on S' = S with the total normal force fixed to
@@ -154,11 +183,21 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
   const double uu = u_load.squaredNorm();
   if (!(uu > 1e-20 * c_load.squaredNorm())) {  // every balanced network has sum f_n = 0: only zero
     w.stopped = "no balanced network carries a load";
+    // Then c = A^T y: the motion y opens every contact by 1 without slip, the certificate with
+    // margin 1 (a network that does not span the box: its parts move apart).
+    if (s.certificate_every > 0 && certify(c_load)) w.stopped = "infeasible: no balanced network carries a load";
     return done();
   }
   auto balance_loaded = [&](Vector& x) {
     balance(x);
     x += ((load - c_load.dot(x)) / uu) * u_load;
+  };
+  // The certificate from a Douglas-Rachford step d: along e = d - t c, t = u . P_S(d) / |u|^2
+  // (d's component along the load row after balance; v = A^T y0 + t c for the gap vector v).
+  auto try_certificate = [&](const Vector& d) {
+    Vector ps = d;
+    balance(ps);
+    return certify(d - (u_load.dot(ps) / uu) * c_load);
   };
   const double shrunk = rho * (1 - s.margin);
   std::vector<double> history;  // cone violation per round
@@ -180,8 +219,10 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
   // z += P_K(2 y - z) - y. On these problems it needs 2-10x fewer rounds than alternating
   // projections (z <- P_K(P_S(z))): on a jammed N = 2000 DEM state 2 against 3 (margin as
   // here) or 17 (no apex shift); where S and K do not meet, y stalls at a finite violation.
-  Vector z = f;
+  Vector z = f, step = Vector::Zero(f.size());
   for (w.rounds = 1; w.rounds <= s.max_rounds; ++w.rounds) {
+    if (s.certificate_every > 0 && w.rounds > 1 && (w.rounds - 1) % s.certificate_every == 0 && try_certificate(step))
+      return done();
     f = z;
     balance_loaded(f);
     // In the cone? (f_n >= 0 and |f_t| <= rho f_n, to 1e-10 of the mean normal force; the network
@@ -221,6 +262,7 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
       const double before = median(std::vector<double>(history.end() - 200, history.end() - 100));
       if (recent > 0.995 * before) {
         w.stopped = "no progress";
+        if (s.certificate_every > 0) try_certificate(step);
         return done();
       }
     }
@@ -251,10 +293,12 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
     }
     Vector x = 2 * f - z;
     project_cones(x);
-    z += x - f;
+    step = x - f;
+    z += step;
   }
   w.rounds = std::min(w.rounds, s.max_rounds);
   w.stopped = "--witness-rounds reached";
+  if (s.certificate_every > 0) try_certificate(step);
   return done();
 }
 

@@ -16,6 +16,19 @@
 // verdict: found means "feasible", checked in double (balance_residual); not found means
 // nothing, and the LP decides. Balance is homogeneous, so the network is scaled to mean normal
 // force 1 over the contacts in the LP, as the LP's.
+//
+// Where no network exists the same iterates give the opposite certificate (Farkas): where S'
+// (S with the total normal force fixed) and K do not meet, Douglas-Rachford's step z_{k+1} - z_k
+// tends to the gap vector v between them, and v = A^T y0 + t c (c the load row). From it
+// y = -y0 / t is a virtual motion of the spheres (a displacement and a rotation times the radius
+// per sphere; the relative motion at contact c is g_c = (A^T y)_c) with
+//   g_c . n_c > rho |g_c - (g_c . n_c) n_c|   at every contact in the LP:
+// every contact opens by more than rho times its slip. For a balanced network f in the cones,
+// sum_c g_c . f_c = y . (A f) = 0, while each term is >= f_n (g_n - rho |g_t|) >= 0 and one is
+// positive unless f = 0: no network exists. The test is made on g = A^T y computed from y, in
+// double, with a margin of 1e-9 of max |g_c| (rounding is ~1e-16 of it); it is a verdict
+// ("infeasible"), not a search result, and the LP is not needed. It is tried every
+// `certificate_every` rounds and where the search stops without a network.
 #pragma once
 #include <string>
 
@@ -24,13 +37,18 @@
 namespace sj {
 
 struct WitnessSettings {
-  int max_rounds = 3000;  // Douglas-Rachford rounds (~30 ms each at N = 2000)
-  double margin = 1e-3;   // K: radius rho (1 - margin)
-  double accept = 1e-9;   // largest net force and torque / radius accepted, over the mean normal force
+  int max_rounds = 3000;             // Douglas-Rachford rounds (~30 ms each at N = 2000)
+  double margin = 1e-3;              // K: radius rho (1 - margin)
+  double accept = 1e-9;              // largest net force and torque / radius accepted, over the mean normal force
+  int certificate_every = 25;        // rounds between tries of the infeasibility certificate (0: never)
+  double certificate_margin = 1e-9;  // min_c (g_n - rho |g_t|) required, over max_c |g_c|
 };
 
 struct Witness {
   bool found = false;
+  bool infeasible = false;         // a virtual motion opening every contact by more than rho |slip|: no network
+  double certificate_margin = -1;  // the best certificate tried: min_c (g_n - rho |g_t|) / max_c |g_c|
+  int certificate_tries = 0;
   ContactForces forces;  // per contact of the network (zero outside the LP), mean f_n 1; zero unless found
   int rounds = 0;        // Douglas-Rachford rounds (projections onto S) made
   double guess_residual_force = 0, guess_residual_torque = 0;  // of the guess on the LP's spheres, over its mean f_n
@@ -38,7 +56,7 @@ struct Witness {
   BalanceResidual residual;   // of the returned network (found) or the last balanced iterate
   long spheres = 0, contacts = 0;
   double seconds = 0;
-  std::string stopped = "no contacts in the LP";  // why the search ended ("found" when found)
+  std::string stopped = "no contacts in the LP";  // why the search ended ("found", or "infeasible ..." when certified)
 };
 
 // rho = 0: the frictionless problem (normal forces only, force rows only); otherwise the cone

@@ -198,7 +198,7 @@ print(a['verdict'])"
   run -2 --separate-stderr force-balance --mu 0.5 --time-limit -1 "$D/jammed.h5" -o x.json
 }
 
-@test "a DEM final state: the balanced network nearest its own forces, without an LP, agrees with the LP at every mu" {
+@test "a DEM final state: the balanced network nearest its own forces, or the certificate that none exists, agrees with the LP at every mu" {
   # dem-friction writes the tangential force vector (on j), so its forces can be checked here,
   # outside our code: they balance to the state's kinetic residue. Then force-balance --guess
   # file finds a balanced network near them wherever it can; it may fail to find one (the LP
@@ -207,12 +207,12 @@ print(a['verdict'])"
   read -r fres tres < <(balance_py dem.h5 normal_force tangential_force)
   $PY -c "assert $fres < 1e-4 and $tres < 1e-4, ($fres, $tres)"
   t dem-compress --mu 1 --zeta-n 3 "$D/fluid045.h5" -o compressed.h5 2>/dev/null
-  found=0
+  found=0 certified=0
   for f in dem compressed; do
     for mu in 0.05 0.2 1; do
       force-balance --mu "$mu" --guess file --facets 8 --format json "$f.h5" -o near.json 2>/dev/null
       force-balance --mu "$mu" --guess none --facets 8 --format json "$f.h5" -o lp.json 2>/dev/null
-      found=$((found + $($PY - <<'PY'
+      read -r a b < <($PY - <<'PY'
 import json
 near, lp = (json.load(open(f))["frames"][0] for f in ("near.json", "lp.json"))
 w = near["witness"]
@@ -220,15 +220,22 @@ if w["found"]:  # a certificate: the LP (inscribed or circumscribed polygon) agr
     assert lp["verdict"] in ("feasible", "undecided"), (near, lp)
     assert near["verdict"] == "feasible" and near["lp_solves"] == 0 and near["residual_force"] < 1e-9, near
     assert near["friction_ratio_max"] <= near["mu"] * (1 + 1e-12), near
+elif w["infeasible"]:  # the opposite certificate (a motion opening every contact): the LP agrees
+    assert lp["verdict"] in ("infeasible", "undecided"), (near, lp)
+    assert near["verdict"] == "infeasible" and near["lp_solves"] == 0 and w["certificate_margin"] > 1e-9, near
 else:
     assert near["verdict"] == lp["verdict"], (near, lp)
-print(int(w["found"]))
+print(int(w["found"]), int(w["infeasible"]))
 PY
-)))
+)
+      found=$((found + a)) certified=$((certified + b))
     done
   done
   # At its own mu the DEM state's network is found (its forces are inside the cone already).
   force-balance --mu 1 --format json dem.h5 -o own.json 2>/dev/null
   check --json own.json "js['frames'][0]['witness']['found']" "js['frames'][0]['witness']['rounds'] <= 5"
   [[ $found -ge 2 ]]
+  # The frictional packing (Z ~ 4.5) at mu = 0.05 and 0.2 has no network: the search's steps
+  # certify it without the LP (a virtual motion opening every contact by more than mu |slip|).
+  [[ $certified -ge 1 ]]
 }

@@ -150,7 +150,15 @@ FrameResult analyse_frame(const ParticleData& data, size_t k, const Request& q, 
     run.progress("frame " + std::to_string(k) + ": witness " + r.witness.stopped + " after " +
                  std::to_string(r.witness.rounds) + " rounds, " + num(r.witness.seconds) + " s (guess balanced to " +
                  num(r.witness.guess_residual_force) + " of its mean force)" +
-                 (r.witness.found ? "" : "; the LP decides"));
+                 (r.witness.found || r.witness.infeasible ? "" : "; the LP decides"));
+    if (r.witness.infeasible) {
+      // The opposite certificate (lib/force_witness.hpp): no network in the true cone, so none in
+      // the inscribed polygon either; the circumscribed one is not decided by it.
+      chosen = &l;
+      r.verdict = "infeasible", r.mu = q.mu, r.forces = r.witness.forces;  // zero
+      if (q.inscribed || q.mu == 0) r.inscribed_feasible = 0;
+      if (q.mu == 0) r.circumscribed_feasible = 0;
+    }
     if (r.witness.found) {
       chosen = &l;
       r.verdict = "feasible", r.mu = q.mu, r.solution_cone = "exact", r.forces = r.witness.forces;
@@ -159,7 +167,7 @@ FrameResult analyse_frame(const ParticleData& data, size_t k, const Request& q, 
       if (q.mu == 0) r.inscribed_feasible = 1;
     }
   }
-  if (r.witness.found) {
+  if (r.witness.found || r.witness.infeasible) {
     // answered above
   } else if (!q.find_mu && q.mu == 0) {
     chosen = &frictionless_lp();
@@ -270,7 +278,10 @@ json frame_json(const FrameResult& r) {
                                                    {"seconds", r.witness.seconds},
                                                    {"guess_residual_force", r.witness.guess_residual_force},
                                                    {"guess_residual_torque", r.witness.guess_residual_torque},
-                                                   {"cone_violation", r.witness.cone_violation}}},
+                                                   {"cone_violation", r.witness.cone_violation},
+                                                   {"infeasible", r.witness.infeasible},
+                                                   {"certificate_margin", r.witness.certificate_margin},
+                                                   {"certificate_tries", r.witness.certificate_tries}}},
               {"lp_solves", r.work.solves},
               {"iterations", r.work.iterations},
               {"lp_retries", r.work.retries},
@@ -335,7 +346,9 @@ int main(int argc, char** argv) {
       "|f_t| (frictionless if the geometry allows). LP: COIN-OR CLP, dual simplex, warm-started. With --mu\n"
       "and forces in the file (dem-friction's; --guess), first the balanced network nearest them in the\n"
       "true cone (Douglas-Rachford splitting between the balance equations and the cones): found, it is the answer\n"
-      "(a certificate: feasible) and no LP runs; not found, the LP decides.\n"
+      "(a certificate: feasible) and no LP runs. Where none exists its steps give the opposite certificate,\n"
+      "a virtual motion opening every contact by more than mu |slip| (Farkas): infeasible, no LP either.\n"
+      "Neither, the LP decides.\n"
       "Output: csv or json, a row per frame (verdict, brackets, rattlers, backbone, LP solves, time,\n"
       "residuals), or h5md / xyz: the frame with per-contact balance_normal_force, balance_tangential_force\n"
       "(and _x _y _z; H5MD only) and per-sphere balance_load, balance_rattler. Forces in units of the mean\n"
@@ -417,6 +430,7 @@ int main(int argc, char** argv) {
     q.search.choice = parse_network_choice(cli.str("network"));
     q.balance_tol = cli.real("balance-tol");
     if (!(q.balance_tol >= 0 && q.balance_tol < 1)) throw UsageError("--balance-tol must be in [0, 1)");
+    if (q.balance_tol > 0) q.witness.certificate_every = 0;  // the certificate is for exact balance only
     if (q.backbone && q.balance_tol > 0) throw UsageError("--backbone needs exact balance (--balance-tol 0)");
     const std::string which = cli.str("contacts-from");
     if (which != "auto" && which != "file" && which != "geometric")
@@ -445,7 +459,7 @@ int main(int argc, char** argv) {
     }
 
     LpWork work;
-    long witnesses_found = 0;
+    long witnesses_found = 0, infeasibility_certificates = 0;
     double witness_seconds = 0;
     double gap = kNaN, residual_force = 0, residual_torque = 0;
     json frames = json::array();
@@ -482,6 +496,7 @@ int main(int argc, char** argv) {
     for (const FrameResult& r : results) {
       work += r.work;
       witnesses_found += r.witness.found, witness_seconds += r.witness.seconds;
+      infeasibility_certificates += r.witness.infeasible;
       if (!std::isnan(r.gap)) gap = std::isnan(gap) ? r.gap : std::max(gap, r.gap);
       residual_force = std::max(residual_force, r.residual.force);
       residual_torque = std::max(residual_torque, r.residual.torque);
@@ -510,7 +525,10 @@ int main(int argc, char** argv) {
                  r.residual.force,
                  r.residual.torque,
                  r.residual.friction_ratio,
-                 r.guess == "none" ? std::string("none") : std::string(r.witness.found ? "found" : "not found"),
+                 r.guess == "none"      ? std::string("none")
+                 : r.witness.found      ? std::string("found")
+                 : r.witness.infeasible ? std::string("certified infeasible")
+                                        : std::string("not found"),
                  r.witness.seconds});
     }
     const json work_json{{"frames", results.size()},
@@ -521,6 +539,7 @@ int main(int argc, char** argv) {
                          {"lp_seconds", work.seconds},
                          {"witness_seconds", witness_seconds},
                          {"witnesses_found", witnesses_found},
+                         {"infeasibility_certificates", infeasibility_certificates},
                          {"facets", q.facets},
                          {"mode", q.find_mu ? "find-mu" : "mu"},
                          {"verdict", results.back().verdict},

@@ -319,6 +319,7 @@ ContactForces perturbed(ContactForces f, double noise, unsigned seed) {
 
 Witness witness(const ContactNetwork& net, const ContactForces& guess, double rho) {
   const Witness w = balanced_network_near(net, find_geometric_rattlers(net, rho == 0), guess, rho);
+  EXPECT_FALSE(w.found && w.infeasible);
   if (w.found) {  // a certificate: balanced in double, inside the cone, mean normal force 1, wrapping
     const BalanceResidual r = balance_residual(net, w.forces);
     EXPECT_LT(r.force, 1e-9);
@@ -351,9 +352,16 @@ TEST(ForceWitness, ZigZagIsFoundJustAboveTanBetaAndNeverBelow) {
       EXPECT_NEAR(above.forces.tangential[c].norm(), std::tan(beta), 1e-12);
     }
     EXPECT_GT(above.guess_residual_force, 0.01);  // the guess itself was not balanced
-    // Below tan(beta) no network exists: whatever the guess, none is found.
-    for (unsigned seed : {1u, 2u, 3u})
-      EXPECT_FALSE(witness(net, perturbed(guess, 0.3, seed), 0.99 * std::tan(beta)).found);
+    // Below tan(beta) no network exists: whatever the guess, none is found, and the search's
+    // steps certify it (a virtual motion opening every contact by more than mu |slip|).
+    for (unsigned seed : {1u, 2u, 3u}) {
+      for (double below : {0.99, 0.5}) {
+        const Witness w = witness(net, perturbed(guess, 0.3, seed), below * std::tan(beta));
+        EXPECT_FALSE(w.found);
+        EXPECT_TRUE(w.infeasible) << beta << " " << below << ": " << w.stopped << ", margin " << w.certificate_margin;
+      }
+    }
+    EXPECT_FALSE(above.infeasible);
     // Without friction every sphere is a rattler: nothing to balance.
     EXPECT_FALSE(witness(net, guess, 0).found);
   }
@@ -394,8 +402,11 @@ TEST(ForceWitness, AFiniteClusterHasNoWitnessAtAnyFriction) {
     // Its balanced networks all pull somewhere (self-stresses with f_n < 0; at mu = 0 there is
     // none at all). More: in a finite cluster the virial of a balanced network vanishes, sum
     // f_n |r_ij| = 0, and all its contacts have one length, so no balanced network carries a
-    // load (sum f_n > 0): the search says so before its first round.
-    EXPECT_EQ(w.stopped, "no balanced network carries a load") << rho;
+    // load (sum f_n > 0): the search says so before its first round, and proves it: the load
+    // row is then A^T y, a motion (here the cluster's expansion) opening every contact by 1.
+    EXPECT_EQ(w.stopped, "infeasible: no balanced network carries a load") << rho;
+    EXPECT_TRUE(w.infeasible) << rho;
+    EXPECT_GT(w.certificate_margin, 0.5) << rho;
     EXPECT_LT(w.rounds, 2) << rho;
   }
 }
