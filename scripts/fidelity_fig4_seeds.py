@@ -5,6 +5,8 @@ the committed states (validation/n2000/states):
   fig4_time.tsv          seed 1, mu 10 (its T = 200 rows)
   fig4_time_seeds23.tsv  seeds 2-3, mu 10
   fig4_seeds.tsv         seeds 1-3 at mu 100, seeds 4-10 at mu 10 and 100
+  fig4_redecided.tsv     the static verdicts left undecided above, decided again with the
+                         infeasibility certificate (bench/fig4_redecide.py)
 A (phi, seed, zeta_n, mu) run twice keeps its last row. Verdicts: clock (dem-friction: stress and
 Z over the last tenth of the run) and static (force-balance on the final state at the run's mu;
 timeout / undecided = not decided). Writes validation/n2000/fig4_seeds.csv (per point: seeds,
@@ -25,7 +27,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import sjio  # noqa: E402
 
 D = "validation/n2000"
-SOURCES = ["fig4_time.tsv", "fig4_time_seeds23.tsv", "fig4_seeds.tsv"]
+SOURCES = ["fig4_time.tsv", "fig4_time_seeds23.tsv", "fig4_seeds.tsv", "fig4_redecided.tsv"]
 PAPER_LIMIT = {"0": 0.59, "3": 0.58, "30": 0.57}   # main text: jammed above 0.58 (thresholds "for phi >= 0.59") at zeta_n = 0, down to 0.58 and 0.57 at 3 and 30
 
 

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Fig. 4's verdict against observation time at N = 2000 (issue 26), from the rows of
-bench/fig4-static-verdict.sh run on the committed states (validation/n2000/fig4_time.tsv):
+bench/fig4-static-verdict.sh run on the committed states (validation/n2000/fig4_time.tsv, with
+the rows of fig4_redecided.tsv in place of the undecided ones it decides again):
 writes validation/n2000/fig4_time.csv (the issue's columns first: phi, zeta_n, mu, seed, T,
 stress_ratio, z_ratio, surviving_fraction, kinetic_per_sphere, verdict; then the static
 verdict, the run times, and whether force-balance's witness from the DEM forces decided it) and validation/n2000/figures/fig4_time.png: per damping, the
@@ -18,6 +19,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 src = sys.argv[1] if len(sys.argv) > 1 else "validation/n2000/fig4_time.tsv"
 rows = list(csv.DictReader(open(src), delimiter="\t"))
+# The static verdicts left undecided there and decided again since (bench/fig4_redecide.py).
+REDECIDED = "validation/n2000/fig4_redecided.tsv"
+KEY = ("phi", "seed", "zeta_n", "mu", "time")
+try:
+    again = {tuple(r[k] for k in KEY): r for r in csv.DictReader(open(REDECIDED), delimiter="\t")}
+except FileNotFoundError:
+    again = {}
+rows = [again.get(tuple(r[k] for k in KEY), r) for r in rows]
 cols = ["phi", "zeta_n", "mu", "seed", "T", "stress_ratio", "z_ratio", "surviving_fraction", "kinetic_per_sphere",
         "verdict", "static_verdict", "static_contacts", "dem_s", "static_s", "witness", "witness_s"]
 with open("validation/n2000/fig4_time.csv", "w", newline="") as f:

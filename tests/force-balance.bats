@@ -152,6 +152,8 @@ print(len(np.unique(p[f['connectivity/contact_data/force'][:] > 0])))")
   assert_one_line_error force-balance "--facets"
   run -2 --separate-stderr t force-balance --cone round "$D/jammed.h5"
   assert_one_line_error force-balance "--cone"
+  run -2 --separate-stderr t force-balance --certificate-every -1 "$D/jammed.h5"
+  assert_one_line_error force-balance "--certificate-every"
   run -2 --separate-stderr t force-balance --backbone --balance-tol 1e-3 "$D/jammed.h5"
   assert_one_line_error force-balance "--balance-tol"
   run -2 --separate-stderr t force-balance --frames all "$D/jammed.h5" -o out.h5
@@ -238,4 +240,8 @@ PY
   # The frictional packing (Z ~ 4.5) at mu = 0.05 and 0.2 has no network: the search's steps
   # certify it without the LP (a virtual motion opening every contact by more than mu |slip|).
   [[ $certified -ge 1 ]]
+  # --certificate-every 0: the same verdict from the LP.
+  force-balance --mu 0.05 --guess file --certificate-every 0 --facets 8 --format json compressed.h5 -o off.json 2>/dev/null
+  check --json off.json "js['frames'][0]['verdict'] == 'infeasible'" "not js['frames'][0]['witness']['infeasible']" \
+    "js['frames'][0]['lp_solves'] >= 1" "js['frames'][0]['witness']['certificate_tries'] == 0"
 }

@@ -380,6 +380,8 @@ int main(int argc, char** argv) {
               "and carry forces)")
       .option("witness-rounds", "R", "3000",
               "--guess: the most Douglas-Rachford rounds tried before the LP (~30 ms each at N = 2000)")
+      .option("certificate-every", "R", "25",
+              "--guess: rounds between tries of the infeasibility certificate (one round's cost each); 0: never")
       .option("lp-method", "M", "dual", "CLP simplex: dual or primal (performance only)")
       .flag("presolve", "use CLP's presolve on cold starts (performance only)")
       .flag("no-warm-start", "start every LP solve from scratch (performance only)")
@@ -425,6 +427,10 @@ int main(int argc, char** argv) {
     if (rounds < 1 || rounds > 100000)
       throw UsageError("--witness-rounds must be in [1, 100000], not " + cli.str("witness-rounds"));
     q.witness.max_rounds = (int)rounds;
+    const long long every = cli.integer("certificate-every");
+    if (every < 0 || every > 100000)
+      throw UsageError("--certificate-every must be in [0, 100000], not " + cli.str("certificate-every"));
+    q.witness.certificate_every = (int)every;
     if (q.guess != "auto" && q.guess != "file" && q.guess != "none")
       throw UsageError("--guess must be file, none or auto, not '" + q.guess + "'");
     q.search.choice = parse_network_choice(cli.str("network"));
