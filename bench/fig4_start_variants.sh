@@ -10,6 +10,9 @@
 #                                         validation/n2000/gofr_power_law.csv's cutoff per density)
 #   no_step    1e-5 state, 0,    1e-5   (compression alone)
 #   small_step 1e-5 state, 1e-5, 1e-5
+#   ladder     2.5e-6 state, 5e-5, 1e-5 (the 1e-5 state sheared on at 2.5e-6 for 0.1,
+#                                        bench/dgamma-ladder.sh, STATES/.../ladder~2.5e-6.h5md:
+#                                        does the state's own d_gamma move the limit?)
 # dem-friction as Fig. 4 runs it otherwise (from rest, T = 200, --normal-force linear --sliding
 # lammps), the clock verdict (it agreed with the static test in 206 of 206 decided N = 2000
 # states, fidelity "Up to 10 configurations per point"). One row per run, TSV on stdout.
@@ -46,15 +49,17 @@ printf 'variant\tphi\tseed\tmu\tzeta_n\tstate_dgamma\tdgamma\tcompress\tverdict\
 for phi in $PHIS; do
   for seed in $SEEDS; do
     for v in $VARIANTS; do
+      file=
       case $v in
         caption) sd=1e-5 dg=5e-05 c=1e-05 ;;
         methods) sd=5e-5 dg=5e-05 c=1e-05 ;;
         gr_tol) sd=5e-5 dg=5e-05 c=$(gr_tol "$phi") ;;
         no_step) sd=1e-5 dg=0 c=1e-05 ;;
         small_step) sd=1e-5 dg=1e-05 c=1e-05 ;;
+        ladder) sd=2.5e-6 dg=5e-05 c=1e-05 file=ladder~2.5e-6 ;;
         *) echo "fig4_start_variants: unknown variant $v" >&2; exit 64 ;;
       esac
-      ss=$STATES/phi~$phi/seed~$seed/dgamma~$sd.h5md
+      ss=$STATES/phi~$phi/seed~$seed/${file:-dgamma~$sd}.h5md
       [[ -f $ss ]] || { echo "fig4_start_variants: skipped, no $ss" >&2; continue; }
       for z in $DAMPINGS; do
         for mu in $MUS; do
