@@ -49,6 +49,18 @@ SparseMatrix equilibrium_matrix(const ContactNetwork& net, const std::vector<int
   return a;
 }
 
+// Contact k's part along its normal n and the length of the rest, in x: the column itself
+// (frictionless, one per contact) or the 3-vector's components along n and across it.
+struct NormalTangential {
+  double normal, tangential;
+};
+NormalTangential split(const Vector& x, size_t k, const Vec3& n, bool frictionless) {
+  if (frictionless) return {x[(Eigen::Index)k], 0.0};
+  const Vec3 v(x[(Eigen::Index)(3 * k)], x[(Eigen::Index)(3 * k + 1)], x[(Eigen::Index)(3 * k + 2)]);
+  const double along = v.dot(n);
+  return {along, (v - along * n).norm()};
+}
+
 // Per contact, the nearest point (Euclidean) of the cone |t| <= rho f_n, f = f_n n + t.
 void project_on_cone(double* f, const Vec3& n, double rho) {
   const Vec3 v(f[0], f[1], f[2]);
@@ -145,16 +157,9 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
     const Vector g = a.transpose() * y;
     double scale = 0, plus = std::numeric_limits<double>::infinity(), minus = plus;
     for (size_t k = 0; k < contacts.size(); ++k) {
-      double gn, gt;
-      if (frictionless) {
-        gn = g[(Eigen::Index)k], gt = 0;
-      } else {
-        const Vec3& n = net.contacts[(size_t)contacts[k]].n;
-        const Vec3 v(g[(Eigen::Index)(3 * k)], g[(Eigen::Index)(3 * k + 1)], g[(Eigen::Index)(3 * k + 2)]);
-        gn = v.dot(n), gt = (v - gn * n).norm();
-      }
-      scale = std::max(scale, std::hypot(gn, gt));
-      plus = std::min(plus, gn - rho * gt), minus = std::min(minus, -gn - rho * gt);
+      const NormalTangential p = split(g, k, net.contacts[(size_t)contacts[k]].n, frictionless);
+      scale = std::max(scale, std::hypot(p.normal, p.tangential));
+      plus = std::min(plus, p.normal - rho * p.tangential), minus = std::min(minus, -p.normal - rho * p.tangential);
     }
     if (!(scale > 0)) return false;
     w.certificate_margin = std::max(w.certificate_margin, std::max(plus, minus) / scale);
@@ -229,15 +234,9 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
     // returned is then clipped into the cone, and its balance checked in double against `accept`.)
     double mean = 0, violation = 0;
     for (size_t k = 0; k < contacts.size(); ++k) {
-      const Vec3& n = net.contacts[(size_t)contacts[k]].n;
-      if (frictionless) {
-        mean += std::max(f[(Eigen::Index)k], 0.0), violation = std::max(violation, -f[(Eigen::Index)k]);
-        continue;
-      }
-      const Vec3 v(f[(Eigen::Index)(3 * k)], f[(Eigen::Index)(3 * k + 1)], f[(Eigen::Index)(3 * k + 2)]);
-      const double fn = v.dot(n), ft = (v - fn * n).norm();
-      mean += std::max(fn, 0.0);
-      violation = std::max({violation, -fn, ft - rho * fn});
+      const NormalTangential p = split(f, k, net.contacts[(size_t)contacts[k]].n, frictionless);
+      mean += std::max(p.normal, 0.0);
+      violation = std::max({violation, -p.normal, p.tangential - rho * p.normal});
     }
     mean /= (double)contacts.size();
     if (!(mean > 1e-6 * guess_mean)) {  // the balanced part of the guess is (nearly) the zero network
