@@ -13,6 +13,7 @@
 #   ladder     2.5e-6 state, 5e-5, 1e-5 (the 1e-5 state sheared on at 2.5e-6 for 0.1,
 #                                        bench/dgamma-ladder.sh, STATES/.../ladder~2.5e-6.h5md:
 #                                        does the state's own d_gamma move the limit?)
+#   ladder_no_step  2.5e-6 state, 0, 1e-5 (the same without the opening strain step)
 # dem-friction as Fig. 4 runs it otherwise (from rest, T = 200, --normal-force linear --sliding
 # lammps), the clock verdict (it agreed with the static test in 206 of 206 decided N = 2000
 # states, fidelity "Up to 10 configurations per point"). One row per run, TSV on stdout.
@@ -57,6 +58,7 @@ for phi in $PHIS; do
         no_step) sd=1e-5 dg=0 c=1e-05 ;;
         small_step) sd=1e-5 dg=1e-05 c=1e-05 ;;
         ladder) sd=2.5e-6 dg=5e-05 c=1e-05 file=ladder~2.5e-6 ;;
+        ladder_no_step) sd=2.5e-6 dg=0 c=1e-05 file=ladder~2.5e-6 ;;
         *) echo "fig4_start_variants: unknown variant $v" >&2; exit 64 ;;
       esac
       ss=$STATES/phi~$phi/seed~$seed/${file:-dgamma~$sd}.h5md

@@ -2,9 +2,11 @@
 """Fig. 4 at N = 2000 beyond the study's start (issue 26.3-26.4), from the committed rows of
 bench/fig4_start_variants.sh and bench/dem_msd.sh (clock verdict, T = 200):
 
-  fig4_start_variants.tsv  the start variants (caption / methods / gr_tol / no_step / small_step)
-                           at mu = 10, zeta_n = 0, 3, 30, seeds 1-10 at 0.57-0.59
+  fig4_start_variants.tsv  the start variants (caption / methods / gr_tol / no_step / small_step /
+                           ladder / ladder_no_step) at mu = 10, zeta_n = 0, 3, 30, seeds 1-10 at
+                           0.57-0.59 (the ladder ones: seeds 1-5 at 0.57-0.58)
   fig4_mu_refine.tsv       the caption start on a finer mu grid between the bracketing decades
+  fig4_mu_refine_static.tsv  the same runs again with the static verdict too (session 19: 0.627)
   dem_msd.tsv              mean squared displacements of the DEM (and of ISO jamming)
 
 The caption variant's rows at mu = 10 and 100, T = 200, also come from fig4_time.tsv,
@@ -16,7 +18,9 @@ number jammed by the clock, the fraction with its 95 % Wilson interval, the same
 test where the rows have it (static_verdict: feasible / infeasible; timeouts undecided), the mean Z0 (Z of the start after
 the compression and the strain step) and the mean final Z of the jammed runs, the mean surviving
 fraction of the jammed runs; and, per (phi, zeta_n) of the refined grid, the threshold mu where
-the fraction jammed first reaches 1/2 (interpolated in log mu between the grid points). Prints a
+the fraction jammed first reaches 1/2 (interpolated in log mu between the grid points), by the
+clock (threshold_mu) and, where two grid points have static verdicts, by the static test
+(threshold_mu_static). Prints a
 summary. Run from the repository root: /usr/bin/python3 scripts/fidelity_fig4_variants.py"""
 import csv
 import math
@@ -34,15 +38,22 @@ def read(name):
 
 
 runs = {}
-for name in ["fig4_time.tsv", "fig4_time_seeds23.tsv", "fig4_seeds.tsv"]:   # the caption start (T = 200)
+for name in ["fig4_time.tsv", "fig4_time_seeds23.tsv", "fig4_seeds.tsv", "fig4_redecided.tsv"]:   # the caption start (T = 200)
     for r in read(name):
         if r["time"] == "200":
             runs[("caption", r["phi"], r["seed"], r["zeta_n"], "%g" % float(r["mu"]))] = {
                 "verdict": r["dem_verdict"], "static_verdict": r["static_verdict"], "z_initial": None,
                 "z_final": None, "surviving_fraction": r["surviving_fraction"]}
-for name in ["fig4_mu_refine.tsv", "fig4_start_variants.tsv"]:
+DECIDED = ("feasible", "infeasible")
+for name in ["fig4_mu_refine.tsv", "fig4_mu_refine_static.tsv", "fig4_start_variants.tsv"]:
     for r in read(name):
-        runs[(r["variant"], r["phi"], r["seed"], r["zeta_n"], "%g" % float(r["mu"]))] = r
+        key = (r["variant"], r["phi"], r["seed"], r["zeta_n"], "%g" % float(r["mu"]))
+        # The same run (the DEM is deterministic) tested again: a static verdict decided before
+        # stands against a later timeout or a row without one.
+        old = runs.get(key, {}).get("static_verdict")
+        if old in DECIDED and r.get("static_verdict") not in DECIDED:
+            r = dict(r, static_verdict=old)
+        runs[key] = r
 
 # Z0 of the caption start depends on the state only (not on mu or zeta_n): where a row lacks
 # it, it is taken from another run of that state (dem_msd.tsv, the refined grid).
@@ -83,27 +94,45 @@ for (v, phi, z, mu), rs in sorted(points.items(), key=lambda kv: (kv[0][0], floa
                  "z_initial": "%.3f" % mean(r["z_initial"] for r in rs),
                  "z_final_jammed": "%.3f" % mean(r["z_final"] for r in jam),
                  "surviving_jammed": "%.3f" % mean(r["surviving_fraction"] for r in jam),
-                 "threshold_mu": ""})
+                 "threshold_mu": "", "threshold_mu_static": ""})
 
 # The threshold on the refined grid: the first mu where the fraction reaches 1/2, interpolated
 # in log mu from the grid point below (each (phi, zeta_n) of fig4_mu_refine.tsv).
 refined = {(r["phi"], r["zeta_n"]) for r in read("fig4_mu_refine.tsv")}
-for phi, z in sorted(refined, key=lambda t: (float(t[0]), float(t[1]))):
-    pts = sorted((float(r["mu"]), r["jammed"] / r["seeds"], r) for r in rows
-                 if r["variant"] == "caption" and r["phi"] == phi and r["zeta_n"] == z)
-    thr = None
+
+
+def threshold(phi, z, rule):
+    """The first mu where the fraction jammed by `rule` (clock: the run's verdict; static: among
+    the runs the static test decided) reaches 1/2, log-interpolated from the grid point below."""
+    col = "threshold_mu" if rule == "clock" else "threshold_mu_static"
+    frac = ((lambda r: r["jammed"] / r["seeds"]) if rule == "clock"
+            else (lambda r: r["static_jammed"] / r["static_decided"] if r["static_decided"] else None))
+    pts = sorted((float(r["mu"]), frac(r), r) for r in rows
+                 if r["variant"] == "caption" and r["phi"] == phi and r["zeta_n"] == z and frac(r) is not None)
+    counts = ", ".join("%g: %d/%d" % (m, (r["jammed"], r["static_jammed"])[rule == "static"],
+                                      (r["seeds"], r["static_decided"])[rule == "static"]) for m, _, r in pts)
+    if rule == "static" and len(pts) < 2:
+        return
     if pts and pts[0][1] >= 0.5:   # already at the grid's smallest mu: only an upper bound
-        pts[0][2]["threshold_mu"] = "<= %g" % pts[0][0]
-        print("threshold mu, phi %s, zeta_n %s: <= %g (at least half jam at the grid's smallest mu)   (%s)"
-              % (phi, z, pts[0][0], ", ".join("%g: %d/%d" % (m, r["jammed"], r["seeds"]) for m, _, r in pts)))
-        continue
+        pts[0][2][col] = "<= %g" % pts[0][0]
+        print("threshold mu (%s), phi %s, zeta_n %s: <= %g (at least half jam at the grid's smallest mu)   (%s)"
+              % (rule, phi, z, pts[0][0], counts))
+        return
+    thr = None
     for (m0, f0, _), (m1, f1, r1) in zip(pts, pts[1:]):
         if f0 < 0.5 <= f1:
             thr = math.exp(math.log(m0) + (math.log(m1) - math.log(m0)) * (0.5 - f0) / (f1 - f0))
-            r1["threshold_mu"] = "%.3g in (%g, %g]" % (thr, m0, m1)
+            r1[col] = "%.3g in (%g, %g]" % (thr, m0, m1)
             break
-    print("threshold mu, phi %s, zeta_n %s: %s   (%s)" % (phi, z, "%.3g" % thr if thr else "none on the grid",
-          ", ".join("%g: %d/%d" % (m, r["jammed"], r["seeds"]) for m, _, r in pts)))
+    print("threshold mu (%s), phi %s, zeta_n %s: %s   (%s)" % (rule, phi, z, "%.3g" % thr if thr else "none on the grid",
+                                                             counts))
+
+
+refined_static = {(r["phi"], r["zeta_n"]) for r in read("fig4_mu_refine_static.tsv")}
+for phi, z in sorted(refined, key=lambda t: (float(t[0]), float(t[1]))):
+    threshold(phi, z, "clock")
+    if (phi, z) in refined_static:   # the static test on the refined grid itself, not only at 10 and 100
+        threshold(phi, z, "static")
 
 with open(os.path.join(D, "fig4_variants.csv"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(rows[0]))
@@ -123,7 +152,7 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-ORDER = ["caption", "small_step", "no_step", "methods", "gr_tol"]
+ORDER = ["caption", "small_step", "no_step", "methods", "gr_tol", "ladder", "ladder_no_step"]
 pairs = sorted({(r["phi"], r["zeta_n"]) for r in rows if r["variant"] != "caption" and r["mu"] == "10"},
                key=lambda t: (float(t[1]), float(t[0])))
 if pairs:
@@ -149,6 +178,6 @@ if pairs:
     ax.set_ylabel("fraction jammed (static test)")
     ax.set_ylim(0, 1.05)
     ax.set_title(r"Fig. 4 start variants at N = 2000, $\mu$ = 10, T = 200 (95 % Wilson intervals)", fontsize=8)
-    ax.legend(frameon=False, fontsize=7, ncol=5, loc="upper left")
+    ax.legend(frameon=False, fontsize=6, ncol=4, loc="upper left")
     fig.tight_layout()
     fig.savefig(os.path.join(D, "figures", "fig4_start_variants.png"), dpi=150)
