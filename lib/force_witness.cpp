@@ -99,7 +99,10 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
     w.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return w;
   };
-  if (contacts.empty()) return done();
+  if (contacts.empty()) {  // every sphere a rattler: nothing can carry a load (the LP's verdict too)
+    if (s.certificate_every > 0) w.infeasible = true, w.stopped = "infeasible: no contacts in the LP";
+    return done();
+  }
 
   const int per = frictionless ? 1 : 3;
   Vector f((Eigen::Index)(contacts.size() * (size_t)per));
