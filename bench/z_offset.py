@@ -29,6 +29,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
+import sjio  # noqa: E402
+
 TOL = 1e-5
 
 
@@ -61,15 +64,9 @@ def fabric(paths, tol, frames="all"):
     return json.loads(out)
 
 
-def provenance(path):
-    """The file's provenance chain: one entry per tool that made it, the last one last."""
-    import h5py
-    with h5py.File(path, "r") as f:
-        return json.loads(f["parameters/provenance"][()])
-
-
 def shear_entries(path):
-    return [e for e in provenance(path) if e["command"].split()[0].endswith("aqs-shear")]
+    """The aqs-shear records of the file's provenance chain (scripts/sjio.py), oldest first."""
+    return [e for e in sjio.State(path).provenance if e.get("tool") == "aqs-shear"]
 
 
 def states(res, phi, dg):
