@@ -127,7 +127,7 @@ json dem_work_json(const DemSystem& s, size_t n, long steps, double dt, bool rot
 }
 
 DemTrajectory integrate_dem(const DemStart& start, const DemParams& params, double dt_try, const DemRunSettings& s,
-                            ParticleData& out, const DemProgress& progress) {
+                            ParticleData& out, const DemProgress& progress, const DemSnapshot& snapshot) {
   const double steps_needed = std::ceil(s.duration / dt_try - 1e-9);
   if (!(steps_needed <= kMaxDemSteps))
     throw UsageError("--time " + num(s.duration) + " / dt " + num(dt_try) + " = " + num(steps_needed) +
@@ -150,9 +150,27 @@ DemTrajectory integrate_dem(const DemStart& start, const DemParams& params, doub
       out.observables[dem_columns()[c]].push(sys.steps(), sys.time(), r[c]);
   };
   record();
+  std::vector<std::pair<long, size_t>> looks;  // (step, index into snapshot_times), ascending
+  for (size_t i = 0; i < s.snapshot_times.size(); ++i)
+    looks.emplace_back(std::clamp(std::lround(s.snapshot_times[i] / dt), 1L, std::max(1L, steps)), i);
+  std::sort(looks.begin(), looks.end());
+  size_t next_look = 0;
   for (long k = 1; k <= steps; ++k) {
     sys.step();
-    if (k % stride == 0 || k == steps) record();
+    const bool row = k % stride == 0 || k == steps;
+    if (row) record();
+    if (next_look < looks.size() && looks[next_look].first == k) {
+      // A snapshot ends with a row at its own time, as a run of that --time would; the run's
+      // own rows do not keep it (they are the same with or without snapshots).
+      if (!row) record();
+      for (; next_look < looks.size() && looks[next_look].first == k; ++next_look)
+        if (snapshot) snapshot(looks[next_look].second, sys, out);
+      if (!row)
+        for (const std::string& c : dem_columns()) {
+          Series& se = out.observables[c];
+          se.step.pop_back(), se.time.pop_back(), se.value.pop_back();
+        }
+    }
     if (k % 1000 == 0) progress(sys, (double)k / (double)steps);
   }
   return run;
@@ -160,11 +178,12 @@ DemTrajectory integrate_dem(const DemStart& start, const DemParams& params, doub
 
 DemTrajectory integrate_dem_default_step(const DemStart& start, const DemParams& params, double default_dt,
                                          const DemRunSettings& s, ParticleData& out, const DemProgress& progress,
-                                         const std::function<void(const std::string&)>& log, int max_halvings) {
+                                         const std::function<void(const std::string&)>& log,
+                                         const DemSnapshot& snapshot, int max_halvings) {
   for (int halvings = 0;; ++halvings) {
     const double dt = default_dt / std::ldexp(1.0, halvings);
     try {
-      DemTrajectory run = integrate_dem(start, params, dt, s, out, progress);
+      DemTrajectory run = integrate_dem(start, params, dt, s, out, progress, snapshot);
       run.halvings = halvings;
       return run;
     } catch (const NotDoneError& e) {

@@ -36,9 +36,17 @@ Contacts dem_contacts(const DemSystem& s, bool tangential_vector);
 // The dynamics of one run: DemSystem from `start` at step dt (rounded to whole steps of
 // `duration`), the start frame and a row every `record_every` into out.frames and
 // out.observables (replacing what they held), `progress(system, fraction)` every 1000 steps.
+// `snapshot_times`: the run is also looked at at these times (each rounded to the nearest step,
+// in (0, duration]): `snapshot(i, system, out)` is called there (i: the index into
+// snapshot_times) with out as it stands, the start frame and the rows up to now ending with one
+// at that time (not kept in the run's own rows). At the same dt, that is the file a run of
+// --time t would end with, bit for bit: one long run watched at several t (dem-friction
+// --snapshot-at).
 struct DemRunSettings {
   double duration = 100, record_every = 0.5, skin = 0.1, balance_limit = 1e-2;
+  std::vector<double> snapshot_times;
 };
+using DemSnapshot = std::function<void(size_t index, const DemSystem&, const ParticleData& so_far)>;
 struct DemTrajectory {
   DemSystem system;
   long steps = 0;
@@ -46,7 +54,7 @@ struct DemTrajectory {
 };
 using DemProgress = std::function<void(const DemSystem&, double fraction)>;
 DemTrajectory integrate_dem(const DemStart& start, const DemParams& params, double dt, const DemRunSettings& s,
-                            ParticleData& out, const DemProgress& progress);
+                            ParticleData& out, const DemProgress& progress, const DemSnapshot& snapshot = {});
 // integrate_dem at the default step, halved and started again when the energy balance (or the
 // dynamics) refuses it (NotDoneError), at most max_halvings times; `log` hears of each restart.
 // Where the Cundall-Strack springs hold far more than the Coulomb force (--sliding lammps with
@@ -54,7 +62,8 @@ DemTrajectory integrate_dem(const DemStart& start, const DemParams& params, doub
 // fixed fraction of the contact time anticipates. A step the user gave is never changed.
 DemTrajectory integrate_dem_default_step(const DemStart& start, const DemParams& params, double default_dt,
                                          const DemRunSettings& s, ParticleData& out, const DemProgress& progress,
-                                         const std::function<void(const std::string&)>& log, int max_halvings = 4);
+                                         const std::function<void(const std::string&)>& log,
+                                         const DemSnapshot& snapshot = {}, int max_halvings = 4);
 
 // The error record (energy balance, time step against the stability bounds) and the work
 // record (steps, dissipation, the verdict and its criterion) of a finished run.

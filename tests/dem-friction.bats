@@ -262,3 +262,54 @@ EOF
   run -0 --separate-stderr t dem-friction --help
   assert_output --partial "(also --strain-step)"
 }
+
+@test "dem-friction: --snapshot-at is the file a shorter run ends with, bit for bit; the run's own file does not change" {
+  # sheared045 unjams (chaotic: any difference in the dynamics grows), so equality is a strong test.
+  opts="--mu 1 --zeta-n 3 --record-every 0.25 --reproducible"
+  run -0 --separate-stderr t dem-friction $opts --time 4 "$FIX/sheared045.h5" -o short.h5
+  dt=$(summary_field "d['error']['dt']")
+  run -0 --separate-stderr t dem-friction $opts --time 8 --dt "$dt" "$FIX/sheared045.h5" -o plain.h5
+  run -0 --separate-stderr t dem-friction $opts --time 8 --dt "$dt" --snapshot-at 4,6.1 --snapshot 'snap{T}.h5' \
+    "$FIX/sheared045.h5" -o long.h5
+  run -0 $PY - short.h5 snap4.h5 plain.h5 long.h5 snap6.1.h5 <<'PY'
+import h5py, json, sys
+import numpy as np
+short, snap, plain, long, snap61 = (h5py.File(p, "r") for p in sys.argv[1:])
+def same(a, b, what):
+    for k in ("particles/trajectory/position/value", "particles/trajectory/velocity/value",
+              "connectivity/contacts", "connectivity/contact_data/normal_force",
+              "connectivity/contact_data/tangential_force_x"):
+        if k in a or k in b:
+            assert np.array_equal(a[k][()], b[k][()]), (what, k)
+    for c in a["series"]:
+        assert np.array_equal(a["series/" + c + "/value"][()], b["series/" + c + "/value"][()]), (what, c)
+        assert np.array_equal(a["series/" + c + "/time"][()], b["series/" + c + "/time"][()]), (what, c)
+work = lambda f: json.loads(f["parameters/provenance"][()])[-1]["result"]["work"]
+same(short, snap, "snapshot at 4 against --time 4")
+same(plain, long, "the run with snapshots against the run without")
+ws, wn = work(short), work(snap)
+assert ws["verdict"] == wn["verdict"] and ws["criterion"] == wn["criterion"], (ws, wn)
+assert wn["snapshot"]["asked"] == 4 and wn["snapshot"]["of_run"] == 8 and abs(wn["time"] - 4) < 1e-12, wn
+w61 = work(snap61)
+t = snap61["series/energy/time"][()]
+# 6.1 is between rows: the snapshot ends with a row at its own step, the run's rows do not keep it.
+assert abs(t[-1] - 6.1) <= 0.5 * w61["dt"] + 1e-12 and w61["snapshot"]["asked"] == 6.1, (t[-3:], w61)
+assert t[-1] not in long["series/energy/time"][()] and t[-2] in long["series/energy/time"][()], t[-3:]
+print("ok", ws["verdict"], len(short["series/energy/time"][()]))
+PY
+  assert_output --partial "ok unjammed 17"
+}
+
+@test "dem-friction: --snapshot-at refuses times it cannot give, a pattern without {T}, and leaves no file" {
+  for bad in "--snapshot-at 1 --snapshot s{T}.h5" "--snapshot-at 30 --snapshot s{T}.h5" "--snapshot-at 6,6 --snapshot s{T}.h5" \
+    "--snapshot-at 6,8 --snapshot s.h5" "--snapshot-at 6" "--snapshot s{T}.h5" "--snapshot-at 6,x --snapshot s{T}.h5" \
+    "--snapshot-at 6 --snapshot -"; do
+    run -2 --separate-stderr t dem-friction --time 20 $bad "$FIX/jammed066.h5" -o out.h5
+    assert_one_line_error dem-friction "snapshot"
+    assert_no_output out.h5
+  done
+  run -73 --separate-stderr t dem-friction --time 20 --snapshot-at 6 --snapshot /nonexistent/s{T}.h5 "$FIX/jammed066.h5" -o out.h5
+  assert_one_line_error dem-friction "/nonexistent"
+  assert_no_output out.h5
+  [ -z "$(ls s*.h5 2>/dev/null)" ]
+}

@@ -4,6 +4,8 @@
 // a fixed Lees-Edwards box for --time. Records stress, pressure, Z, energies, dissipated
 // work and the surviving fraction of the initial contacts; ends with a jammed / unjammed
 // verdict and the energy-balance error against wall time.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -16,6 +18,59 @@
 #include "stats.hpp"
 
 using namespace sj;
+
+namespace {
+
+// The verdict of the rows recorded so far (dem-friction's rule, lib/dem.hpp).
+Verdict verdict_of(const ParticleData& d) {
+  const Series& t = d.observables.at("shear_stress_contact");
+  return jamming_verdict(t.time, t.value, d.observables.at("pressure").value, d.observables.at("contact_number").value);
+}
+
+json msd_json(const ParticleData& d) {
+  const std::vector<double>& msd = d.observables.at("msd").value;
+  return {{"final", msd.back()}, {"max", *std::max_element(msd.begin(), msd.end())}};
+}
+
+json model_json(const DemParams& p) {
+  return {{"normal_force", normal_force_name(p.clip_normal)}, {"sliding", sliding_rule_name(p.sliding)}};
+}
+
+// --snapshot-at as given (the {T} of --snapshot), each checked: a number in
+// [10 --record-every, --time] (the verdict reads the last tenth of >= 10 rows), no time twice,
+// and a --snapshot pattern with {T} (or one time) to name the files.
+std::vector<std::string> snapshot_times(const Cli& cli, double duration, double record_every) {
+  const std::string list = cli.str("snapshot-at"), pattern = cli.str("snapshot");
+  if (list.empty() != pattern.empty()) throw UsageError("--snapshot-at and --snapshot go together");
+  std::vector<std::string> times;
+  if (list.empty()) return times;
+  std::stringstream in(list);
+  std::vector<double> seen;
+  for (std::string t; std::getline(in, t, ',');) {
+    char* end = nullptr;
+    const double x = std::strtod(t.c_str(), &end);
+    if (t.empty() || *end != '\0' || !std::isfinite(x))
+      throw UsageError("--snapshot-at: '" + t + "' is not a finite number");
+    if (x < 10 * record_every || x > duration)
+      throw UsageError("--snapshot-at " + t + " is outside [10 --record-every, --time] = [" + num(10 * record_every) +
+                       ", " + num(duration) + "]");
+    if (std::find(seen.begin(), seen.end(), x) != seen.end()) throw UsageError("--snapshot-at lists " + t + " twice");
+    seen.push_back(x), times.push_back(t);
+  }
+  if (times.empty()) throw UsageError("--snapshot-at: no time given");
+  if (times.size() > 1 && pattern.find("{T}") == std::string::npos)
+    throw UsageError("--snapshot " + pattern + " has no {T}: the " + std::to_string(times.size()) +
+                     " snapshots would share one file");
+  if (pattern == "-") throw UsageError("--snapshot cannot be stdout ('-'): it names one file per time");
+  // Checked before the run, as check_outputs checks -o: a file that cannot be written would
+  // otherwise fail after the run, with some snapshots written.
+  const size_t slash = pattern.rfind('/');
+  const std::string dir = slash == std::string::npos ? "." : pattern.substr(0, std::max<size_t>(slash, 1));
+  if (::access(dir.c_str(), W_OK) != 0) throw CantCreateError(pattern, "directory " + dir + " is not writable");
+  return times;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   Cli cli(
@@ -53,8 +108,15 @@ int main(int argc, char** argv) {
       .option("max-balance-error", "E", "1e-2",
               "stop (exit 1, no output) once |E + W - E(0)| > E x E(0): the step is unstable for this packing")
       .option("series", "CSV", "", "also write the recorded rows as CSV to this path ('-' for stdout)")
+      .option("snapshot-at", "T1,T2,..", "",
+              "also write the run as it stands at these times (each >= 10 --record-every, <= --time): the file a "
+              "run of --time T would end with (frames, rows to T, contacts, verdict at T), one run watched at "
+              "several T")
+      .option("snapshot", "PATTERN", "", "path of each --snapshot-at file, {T} replaced by the time as given")
       .example("aqs-shear --strain 0 --contacts 1e-5 steady.h5md | dem-friction --mu 10 --zeta-n 3 - -o dem.h5md")
-      .example("dem-friction --mu 0.1 --time 50 --series rows.csv steady.h5md -o dem.h5md");
+      .example("dem-friction --mu 0.1 --time 50 --series rows.csv steady.h5md -o dem.h5md")
+      .example(
+          "dem-friction --mu 10 --time 1000 --snapshot-at 20,200 --snapshot 'dem-T{T}.h5md' steady.h5md -o dem.h5md");
   return run_tool(cli, argc, argv, [&](Run& run) {
     const DemParams p = dem_model(cli);
     const double compress = cli.real("compress"), dgamma = cli.real("dgamma"), duration = cli.real("time");
@@ -70,6 +132,8 @@ int main(int argc, char** argv) {
     // The verdict averages the last tenth of the rows: it needs rows to average.
     if (duration < 10 * record_every)
       throw UsageError("--time must span at least 10 --record-every intervals (the verdict reads the last tenth)");
+
+    const std::vector<std::string> snapshot_at = snapshot_times(cli, duration, record_every);
 
     const std::string out_path = cli.str("output");
     const ParticleData in = read_input(cli, cli.input());
@@ -98,15 +162,31 @@ int main(int argc, char** argv) {
     const bool rotation = p.tangential();
     ParticleData out = in;
     out.diameter = st.diameter;
-    const DemRunSettings settings{duration, record_every, skin, balance_limit};
+    DemRunSettings settings{duration, record_every, skin, balance_limit, {}};
+    for (const std::string& t : snapshot_at) settings.snapshot_times.push_back(std::stod(t));
     auto progress = [&](const DemSystem& sys, double fraction) {
       run.progress("t " + num(sys.time()) + "  Z " + num(2.0 * (double)sys.contacts().size() / n), fraction);
     };
     auto log = [&](const std::string& line) { run.log(line); };
+    // Snapshots are kept until the run has ended well (a default step refused and started again
+    // replaces them; a refused run writes none), then written as the final file is.
+    std::vector<ParticleData> snapshots(snapshot_at.size());
+    auto snapshot = [&](size_t i, const DemSystem& sys, const ParticleData& so_far) {
+      ParticleData& snap = snapshots[i];
+      snap = so_far;
+      snap.diameter = st.diameter;
+      snap.frames.push_back(dem_frame(sys, rotation));
+      snap.contacts = dem_contacts(sys, rotation);
+      json work = dem_work_json(sys, n, sys.steps(), sys.dt(), rotation, verdict_of(snap));
+      work["msd"] = msd_json(snap);
+      work["model"] = model_json(p);
+      work["snapshot"] = {{"time", sys.time()}, {"asked", std::stod(snapshot_at[i])}, {"of_run", duration}};
+      run.stamp(snap, &in, json{{"work", work}, {"error", dem_error_json(sys, sys.dt(), ts)}});
+    };
     DemTrajectory traj = [&]() {
       try {
-        return dt_given ? integrate_dem(st, p, dt_asked, settings, out, progress)
-                        : integrate_dem_default_step(st, p, dt_asked, settings, out, progress, log);
+        return dt_given ? integrate_dem(st, p, dt_asked, settings, out, progress, snapshot)
+                        : integrate_dem_default_step(st, p, dt_asked, settings, out, progress, log, snapshot);
       } catch (const DataError& e) {
         throw DataError(display_name(cli.input()), e.what());
       }
@@ -117,15 +197,17 @@ int main(int argc, char** argv) {
     out.frames.push_back(dem_frame(sys, rotation));
     out.contacts = dem_contacts(sys, rotation);
 
-    const Series& t = out.observables.at("shear_stress_contact");
-    const Verdict v = jamming_verdict(t.time, t.value, out.observables.at("pressure").value,
-                                      out.observables.at("contact_number").value);
-    json error = dem_error_json(sys, dt, ts), work = dem_work_json(sys, n, steps, dt, rotation, v);
+    json error = dem_error_json(sys, dt, ts), work = dem_work_json(sys, n, steps, dt, rotation, verdict_of(out));
     error["default_step_halvings"] = traj.halvings;
-    const std::vector<double>& msd = out.observables.at("msd").value;
-    work["msd"] = {{"final", msd.back()}, {"max", *std::max_element(msd.begin(), msd.end())}};
-    work["model"] = {{"normal_force", normal_force_name(p.clip_normal)}, {"sliding", sliding_rule_name(p.sliding)}};
+    work["msd"] = msd_json(out);
+    work["model"] = model_json(p);
     run.stamp(out, &in, json{{"work", work}, {"error", error}});
+    const std::string pattern = cli.str("snapshot");
+    for (size_t i = 0; i < snapshots.size(); ++i) {
+      std::string path = pattern;
+      if (const size_t at = path.find("{T}"); at != std::string::npos) path.replace(at, 3, snapshot_at[i]);
+      write_particles(path, snapshots[i], output_format(path, "auto"));
+    }
     if (cli.has("series")) {
       write_particles_with_text(out_path, out, format, cli.str("series"),
                                 observables_csv(out, dem_columns(), "time", cli.command_line()));
