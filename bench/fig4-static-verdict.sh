@@ -57,7 +57,7 @@ d = h5py.File(sys.argv[1], "r")
 b = json.load(open(sys.argv[2]))["frames"][0] if os.path.exists(sys.argv[2]) else {"verdict": "timeout", "contacts": -1}
 n, phi, seed, z, mu, T, t0, t1, t2 = sys.argv[3:]
 rec = [r for r in json.loads(d["parameters/provenance"][()]) if r.get("tool") == "dem-friction"][-1]
-ke = d["series/kinetic_energy/value"][-1] + d["series/rotational_energy/value"][-1]
+ke = d["series/kinetic_energy/value"][-1] + d["series/rotational_energy/value"][-1]  # per sphere already (lib/dem_run.hpp)
 el = d["series/energy/value"][-1] - ke
 w = rec["result"]["work"]
 c = w["criterion"]
@@ -65,7 +65,7 @@ ratio = lambda a, b: "%.4g" % (a / b) if b else "nan"
 print("\t".join([n, phi, seed, z, mu, T, w["verdict"], b["verdict"], str(b["contacts"]),
                  "%.3g" % (ke / el if el > 0 else float("nan")), ratio(c["stress_final"], c["stress_initial"]),
                  ratio(c["z_final"], c["z_initial"]), ratio(w["surviving_contacts"], w["initial_contacts"]),
-                 "%.3g" % (ke / w["n"]), "%.1f" % (float(t1) - float(t0)), "%.2f" % (float(t2) - float(t1)),
+                 "%.3g" % ke, "%.1f" % (float(t1) - float(t0)), "%.2f" % (float(t2) - float(t1)),
                  ("found" if b["witness"]["found"] else "certified" if b["witness"].get("infeasible") else "not found") if b.get("witness") else "none",
                  "%.2f" % b["witness"]["seconds"] if b.get("witness") else "nan"]))
 PY
