@@ -1,0 +1,138 @@
+#!/usr/bin/python3
+"""Fig. 4's verdict against observation time (issue 26.1), one DEM run per point: for each (phi,
+zeta_n, mu, seed) whose committed N = 2000 state exists (STATES/phi~PHI/seed~S/dgamma~1e-5.h5md,
+the DEM input of config/reference.yaml), dem-friction as the study runs it (diameters x (1 +
+1e-5), strain step 5e-5, from rest, rows every 0.5) for the longest T, with --snapshot-at the
+shorter ones: each snapshot is the file a run of --time T ends with (the same rows up to T, the
+state and the contacts at T, dem-friction's verdict over the last tenth of those rows). Then both
+verdicts at every T:
+  clock:  dem-friction's (stress over the last tenth >= 0.1 of the initial, Z >= 0.5 Z0);
+  static: force-balance --mu MU on the snapshot's own contacts (witness from the DEM forces,
+          infeasibility certificate, then the LP; LIMIT seconds, default 30, else "timeout").
+One TSV row per (phi, zeta_n, mu, seed, T), appended to OUT as each point finishes; a rerun skips
+the points OUT holds. The run's rows, thinned to about 60 log-spaced times, go to SERIES (CSV,
+appended): the series of every run kept.
+Usage (from the repository root):
+  STATES=validation/n2000/states /usr/bin/python3 bench/fig4_time_grid.py OUT.tsv SERIES.csv \\
+      "PHIS" "DAMPINGS" "MUS" "SEEDS" ["TIMES"]
+  e.g. ... fig4_time_grid.tsv fig4_time_series.csv "0.57 0.58" "0 3" "10 100" "1" "10 20 50 100 200 500 1000"
+scripts/fidelity_fig4_time.py reads OUT and SERIES."""
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+
+out, series_out = sys.argv[1], sys.argv[2]
+phis, dampings, mus, seeds = (a.split() for a in sys.argv[3:7])
+times = (sys.argv[7] if len(sys.argv) > 7 else "10 20 50 100 200 500 1000").split()
+times.sort(key=float)
+STATES = os.environ.get("STATES", "validation/n2000/states")
+LIMIT = float(os.environ.get("LIMIT", "30"))
+BIN = os.path.abspath("bin")
+COLS = ["phi", "zeta_n", "mu", "seed", "T", "stress_ratio", "z_ratio", "surviving_fraction", "kinetic_per_sphere",
+        "verdict", "static_verdict", "static_contacts", "witness", "static_s", "dem_s", "dem_steps", "energy_balance"]
+SERIES_COLS = ["phi", "zeta_n", "mu", "seed", "time", "stress_ratio", "z_ratio", "surviving_fraction",
+               "kinetic_per_sphere", "sliding_fraction"]
+
+done = set()
+if os.path.exists(out):
+    for r in csv.DictReader(open(out), delimiter="\t"):
+        done.add((r["phi"], r["zeta_n"], r["mu"], r["seed"]))
+else:
+    with open(out, "w") as f:
+        f.write("\t".join(COLS) + "\n")
+if not os.path.exists(series_out):
+    with open(series_out, "w") as f:
+        f.write(",".join(SERIES_COLS) + "\n")
+
+
+def static(path, mu):
+    """force-balance on the file's own contacts at the run's mu: (verdict, contacts, witness, seconds)."""
+    t0 = time.time()
+    js = path + ".json"
+    try:
+        subprocess.run([BIN + "/force-balance", "--mu", mu, "--contacts-from", "file", "--guess", "auto", "--format",
+                        "json", path, "-o", js], check=True, capture_output=True, timeout=LIMIT)
+        b = json.load(open(js))["frames"][0]
+    except subprocess.TimeoutExpired:
+        return "timeout", "-1", "none", "%.1f" % (time.time() - t0)
+    w = b.get("witness") or {}
+    how = "found" if w.get("found") else "certified" if w.get("infeasible") else "lp" if w else "none"
+    return b["verdict"], str(b["contacts"]), how, "%.2f" % (time.time() - t0)
+
+
+def point(phi, z, mu, seed, state, tmp):
+    snaps = [t for t in times[:-1]]
+    cmd = [BIN + "/dem-friction", "--mu", mu, "--zeta-n", z, "--compress", "1e-05", "--dgamma", "5e-05", "--time",
+           times[-1], "--record-every", "0.5", "--normal-force", "linear", "--sliding", "lammps", state,
+           "-o", tmp + "/T" + times[-1] + ".h5md"]
+    if snaps:
+        cmd += ["--snapshot-at", ",".join(snaps), "--snapshot", tmp + "/T{T}.h5md"]
+    t0 = time.time()
+    subprocess.run(cmd, check=True, capture_output=True)
+    dem_s = time.time() - t0
+    rows = []
+    for T in times:
+        path = tmp + "/T" + T + ".h5md"
+        with h5py.File(path, "r") as d:
+            rec = [r for r in json.loads(d["parameters/provenance"][()]) if r.get("tool") == "dem-friction"][-1]
+            w, e = rec["result"]["work"], rec["result"]["error"]
+            c = w["criterion"]
+            obs = d["series"]
+            ke = obs["kinetic_energy/value"][-1] + obs["rotational_energy/value"][-1]
+            if T == times[-1]:
+                keep_series(phi, z, mu, seed, obs, c)
+        verdict, contacts, how, st = static(path, mu)
+        ratio = lambda a, b: "%.4g" % (a / b) if b else "nan"
+        rows.append([phi, z, mu, seed, T, ratio(c["stress_final"], c["stress_initial"]),
+                     ratio(c["z_final"], c["z_initial"]), ratio(w["surviving_contacts"], w["initial_contacts"]),
+                     "%.3g" % ke, w["verdict"], verdict, contacts, how, st, "%.1f" % dem_s, str(w["steps"]),
+                     "%.3g" % e["energy_balance"]])
+    return rows
+
+
+def keep_series(phi, z, mu, seed, obs, c):
+    """The run's rows at ~60 log-spaced times (and the first), as ratios to the start."""
+    t = obs["shear_stress_contact/time"][()]
+    s = obs["shear_stress_contact/value"][()] if c["stress_by"] == "shear stress" else obs["pressure/value"][()]
+    zz, surv = obs["contact_number/value"][()], obs["surviving_contacts/value"][()]
+    ke = obs["kinetic_energy/value"][()] + obs["rotational_energy/value"][()]
+    sl = obs["sliding_fraction/value"][()]
+    picks, last = [0], -1
+    for k in range(1, 61):
+        target = 0.5 * (t[-1] / 0.5) ** (k / 60.0)
+        i = min(range(len(t)), key=lambda j: abs(t[j] - target))
+        if i != last and i != 0:
+            picks.append(i)
+            last = i
+    with open(series_out, "a") as f:
+        for i in picks:
+            f.write(",".join([phi, z, mu, seed, "%g" % t[i], "%.4g" % (s[i] / s[0]) if s[0] else "nan",
+                              "%.4g" % (zz[i] / zz[0]) if zz[0] else "nan", "%.4g" % surv[i], "%.3g" % ke[i],
+                              "%.3g" % sl[i]]) + "\n")
+
+
+for mu in mus:
+    for z in dampings:
+        for phi in phis:
+            for seed in seeds:
+                if (phi, z, mu, seed) in done:
+                    continue
+                state = "%s/phi~%s/seed~%s/dgamma~1e-5.h5md" % (STATES, phi, seed)
+                if not os.path.exists(state):
+                    print("fig4_time_grid: no %s, skipped" % state, file=sys.stderr)
+                    continue
+                with tempfile.TemporaryDirectory() as tmp:
+                    rows = point(phi, z, mu, seed, state, tmp)
+                with open(out, "a") as f:
+                    for r in rows:
+                        f.write("\t".join(r) + "\n")
+                print("fig4_time_grid: phi %s zeta_n %s mu %s seed %s: %s (DEM %s s)" % (
+                    phi, z, mu, seed, " ".join("%s%s/%s" % (r[4], r[9][0].upper(), r[10][:3]) for r in rows),
+                    rows[0][14]), file=sys.stderr, flush=True)
