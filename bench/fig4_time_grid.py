@@ -16,6 +16,10 @@ Usage (from the repository root):
   STATES=validation/n2000/states /usr/bin/python3 bench/fig4_time_grid.py OUT.tsv SERIES.csv \\
       "PHIS" "DAMPINGS" "MUS" "SEEDS" ["TIMES"]
   e.g. ... fig4_time_grid.tsv fig4_time_series.csv "0.57 0.58" "0 3" "10 100" "1" "10 20 50 100 200 500 1000"
+REDECIDE=1: instead, every point OUT holds with a static verdict "timeout" is run again (the DEM
+is deterministic: the same states) and force-balance given LIMIT seconds on those T only; their
+rows are appended to OUT again (scripts/fidelity_fig4_time.py keeps the last row per key), the
+series not.
 scripts/fidelity_fig4_time.py reads OUT and SERIES."""
 import csv
 import json
@@ -40,10 +44,17 @@ COLS = ["phi", "zeta_n", "mu", "seed", "T", "stress_ratio", "z_ratio", "survivin
 SERIES_COLS = ["phi", "zeta_n", "mu", "seed", "time", "stress_ratio", "z_ratio", "surviving_fraction",
                "kinetic_per_sphere", "sliding_fraction"]
 
-done = set()
+REDECIDE = os.environ.get("REDECIDE") == "1"
+done, last = set(), {}
 if os.path.exists(out):
     for r in csv.DictReader(open(out), delimiter="\t"):
         done.add((r["phi"], r["zeta_n"], r["mu"], r["seed"]))
+        last[(r["phi"], r["zeta_n"], r["mu"], r["seed"], r["T"])] = r["static_verdict"]
+# REDECIDE: the T still undecided per point.
+open_times = {}
+for (phi, z, mu, seed, T), v in last.items():
+    if v == "timeout":
+        open_times.setdefault((phi, z, mu, seed), set()).add(T)
 else:
     with open(out, "w") as f:
         f.write("\t".join(COLS) + "\n")
@@ -67,7 +78,7 @@ def static(path, mu):
     return b["verdict"], str(b["contacts"]), how, "%.2f" % (time.time() - t0)
 
 
-def point(phi, z, mu, seed, state, tmp):
+def point(phi, z, mu, seed, state, tmp, only=None):
     snaps = [t for t in times[:-1]]
     cmd = [BIN + "/dem-friction", "--mu", mu, "--zeta-n", z, "--compress", "1e-05", "--dgamma", "5e-05", "--time",
            times[-1], "--record-every", "0.5", "--normal-force", "linear", "--sliding", "lammps", state,
@@ -79,6 +90,8 @@ def point(phi, z, mu, seed, state, tmp):
     dem_s = time.time() - t0
     rows = []
     for T in times:
+        if only is not None and T not in only:
+            continue
         path = tmp + "/T" + T + ".h5md"
         with h5py.File(path, "r") as d:
             rec = [r for r in json.loads(d["parameters/provenance"][()]) if r.get("tool") == "dem-friction"][-1]
@@ -86,7 +99,7 @@ def point(phi, z, mu, seed, state, tmp):
             c = w["criterion"]
             obs = d["series"]
             ke = obs["kinetic_energy/value"][-1] + obs["rotational_energy/value"][-1]
-            if T == times[-1]:
+            if T == times[-1] and only is None:
                 keep_series(phi, z, mu, seed, obs, c)
         verdict, contacts, how, st = static(path, mu)
         ratio = lambda a, b: "%.4g" % (a / b) if b else "nan"
@@ -122,14 +135,15 @@ for mu in mus:
     for z in dampings:
         for phi in phis:
             for seed in seeds:
-                if (phi, z, mu, seed) in done:
+                key = (phi, z, mu, seed)
+                if REDECIDE != (key in done) or (REDECIDE and key not in open_times):
                     continue
                 state = "%s/phi~%s/seed~%s/dgamma~1e-5.h5md" % (STATES, phi, seed)
                 if not os.path.exists(state):
                     print("fig4_time_grid: no %s, skipped" % state, file=sys.stderr)
                     continue
                 with tempfile.TemporaryDirectory() as tmp:
-                    rows = point(phi, z, mu, seed, state, tmp)
+                    rows = point(phi, z, mu, seed, state, tmp, open_times.get(key) if REDECIDE else None)
                 with open(out, "a") as f:
                     for r in rows:
                         f.write("\t".join(r) + "\n")
