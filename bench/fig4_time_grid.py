@@ -86,8 +86,15 @@ def point(phi, z, mu, seed, state, tmp, only=None):
     if snaps:
         cmd += ["--snapshot-at", ",".join(snaps), "--snapshot", tmp + "/T{T}.h5md"]
     t0 = time.time()
-    subprocess.run(cmd, check=True, capture_output=True)
+    r = subprocess.run(cmd, capture_output=True, text=True)
     dem_s = time.time() - t0
+    if r.returncode != 0:
+        # dem-friction refused the run (e.g. an energy balance it cannot hold at any halving of the
+        # default step): a row per T saying so, its message on stderr.
+        print("fig4_time_grid: phi %s zeta_n %s mu %s seed %s refused: %s" % (phi, z, mu, seed, r.stderr.strip()),
+              file=sys.stderr)
+        return [[phi, z, mu, seed, T] + ["nan"] * 4 + ["refused", "-", "-1", "none", "nan", "%.1f" % dem_s, "0", "nan"]
+                for T in times if only is None or T in only]
     rows = []
     for T in times:
         if only is not None and T not in only:
