@@ -55,7 +55,7 @@ open_times = {}
 for (phi, z, mu, seed, T), v in last.items():
     if v == "timeout":
         open_times.setdefault((phi, z, mu, seed), set()).add(T)
-else:
+if not os.path.exists(out):  # never opened for writing otherwise: rows are only appended
     with open(out, "w") as f:
         f.write("\t".join(COLS) + "\n")
 if not os.path.exists(series_out):
