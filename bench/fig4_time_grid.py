@@ -73,6 +73,9 @@ def static(path, mu):
         b = json.load(open(js))["frames"][0]
     except subprocess.TimeoutExpired:
         return "timeout", "-1", "none", "%.1f" % (time.time() - t0)
+    except subprocess.CalledProcessError as e:  # a refusal: its message on stderr, the grid goes on
+        print("fig4_time_grid: force-balance refused %s: %s" % (path, e.stderr.decode().strip()), file=sys.stderr)
+        return "error", "-1", "none", "%.1f" % (time.time() - t0)
     w = b.get("witness") or {}
     how = "found" if w.get("found") else "certified" if w.get("infeasible") else "lp" if w else "none"
     return b["verdict"], str(b["contacts"]), how, "%.2f" % (time.time() - t0)
