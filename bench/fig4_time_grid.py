@@ -91,6 +91,9 @@ def point(phi, z, mu, seed, state, tmp, only=None):
     t0 = time.time()
     r = subprocess.run(cmd, capture_output=True, text=True)
     dem_s = time.time() - t0
+    if r.returncode < 0:  # killed (a signal), not refused: no row
+        sys.exit("fig4_time_grid: dem-friction killed by signal %d at phi %s zeta_n %s mu %s seed %s"
+                 % (-r.returncode, phi, z, mu, seed))
     if r.returncode != 0:
         # dem-friction refused the run (e.g. an energy balance it cannot hold at any halving of the
         # default step): a row per T saying so, its message on stderr.

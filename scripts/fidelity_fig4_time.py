@@ -165,7 +165,7 @@ for a, mu in enumerate(mus):
         for k, phi in enumerate(phis):
             for c, T in enumerate(times):
                 j, d, n = fraction(z, mu, phi, T, "verdict")
-                if not n:
+                if not d:  # not run, or refused by dem-friction
                     continue
                 grid[k][c] = j / d
                 js, ds, _ = fraction(z, mu, phi, T, "static_verdict")
