@@ -271,10 +271,10 @@ EOF
   run -0 --separate-stderr t dem-friction $opts --time 8 --dt "$dt" "$FIX/sheared045.h5" -o plain.h5
   run -0 --separate-stderr t dem-friction $opts --time 8 --dt "$dt" --snapshot-at 4,6.1 --snapshot 'snap{T}.h5' \
     "$FIX/sheared045.h5" -o long.h5
-  run -0 $PY - short.h5 snap4.h5 plain.h5 long.h5 snap6.1.h5 <<'PY'
+  run -0 $PY - short.h5 snap4.h5 plain.h5 long.h5 snap6.1.h5 "$dt" <<'PY'
 import h5py, json, sys
 import numpy as np
-short, snap, plain, long, snap61 = (h5py.File(p, "r") for p in sys.argv[1:])
+short, snap, plain, long, snap61 = (h5py.File(p, "r") for p in sys.argv[1:6])
 def same(a, b, what):
     for k in ("particles/trajectory/position/value", "particles/trajectory/velocity/value",
               "connectivity/contacts", "connectivity/contact_data/normal_force",
@@ -290,6 +290,8 @@ same(plain, long, "the run with snapshots against the run without")
 ws, wn = work(short), work(snap)
 assert ws["verdict"] == wn["verdict"] and ws["criterion"] == wn["criterion"], (ws, wn)
 assert wn["snapshot"]["asked"] == 4 and wn["snapshot"]["of_run"] == 8 and abs(wn["time"] - 4) < 1e-12, wn
+es = json.loads(snap["parameters/provenance"][()])[-1]["result"]["error"]
+assert es["default_step_halvings"] == 0 and abs(es["dt"] - float(sys.argv[6])) <= 1e-12 * es["dt"], es
 w61 = work(snap61)
 t = snap61["series/energy/time"][()]
 # 6.1 is between rows: the snapshot ends with a row at its own step, the run's rows do not keep it.

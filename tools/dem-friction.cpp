@@ -206,6 +206,8 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < snapshots.size(); ++i) {
       std::string path = pattern;
       if (const size_t at = path.find("{T}"); at != std::string::npos) path.replace(at, 3, snapshot_at[i]);
+      // The step that ran, as the run's own record says it.
+      snapshots[i].provenance.back()["result"]["error"]["default_step_halvings"] = traj.halvings;
       write_particles(path, snapshots[i], output_format(path, "auto"));
     }
     if (cli.has("series")) {
