@@ -26,7 +26,7 @@ if [[ $# -eq 0 ]]; then
 else
   phis=("$@")
 fi
-mkdir -p "$dest"
+mkdir -p "$dest" logs
 [[ -f "$dest/cost.tsv" ]] || printf 'phi\tseed\tseconds\tcommit\n' > "$dest/cost.tsv"
 for seed in ${SEEDS:-1 2 3}; do
   for phi in "${phis[@]}"; do
