@@ -202,10 +202,10 @@ class Writer {
     return g;
   }
 
-  // Every non-empty array is chunked with the Fletcher32 checksum filter, so a flipped bit in
-  // the data is a read error, not a different number. Chunks of at most ~1 MiB (whole frames
-  // when they fit). Scalars are compact: stored in their object header, which is checksummed.
-  // `extensible` (the step, time and value of a time-dependent element, whose first dimension
+  // Every non-empty array is chunked with the Fletcher32 checksum filter (the last filter, so it
+  // covers the stored bytes), so a flipped bit in the data is a read error, not a different
+  // number. Chunks of at most ~1 MiB (whole frames when they fit). Scalars are compact: stored in their object header,
+  // which is checksummed. `extensible` (the step, time and value of a time-dependent element, whose first dimension
   // counts frames or rows): that dimension has no maximum, so another writer (h5py's resize,
   // MDAnalysis's H5MDWriter style) may append frames; such a dataset is chunked even if empty.
   hid_t dataset(hid_t parent, const std::string& name, hid_t type, const std::vector<hsize_t>& dims, const void* buf,
@@ -229,6 +229,14 @@ class Writer {
         size = rest * chunk[k];
       }
       check(H5Pset_chunk(dcpl, (int)chunk.size(), chunk.data()), "set the chunk shape");
+      // Large float64 arrays (positions, velocities, per-contact data) are stored losslessly
+      // compressed, byte-shuffled then deflated: 14-16 % smaller for a jammed N = 2000 frame
+      // (positions' exponents and leading mantissa bytes repeat), the same numbers bit for bit.
+      // Both filters are built into every HDF5 (h5py, MDAnalysis, h5dump read them).
+      if (count >= 4096 && H5Tequal(type, H5T_NATIVE_DOUBLE) > 0) {
+        check(H5Pset_shuffle(dcpl), "enable the byte shuffle filter");
+        check(H5Pset_deflate(dcpl, 4), "enable deflate compression");
+      }
       check(H5Pset_fletcher32(dcpl), "enable the Fletcher32 checksum");
     }
     std::vector<hsize_t> maxdims = dims;

@@ -356,8 +356,21 @@ RESTORE = config["shear"].get("restore")
 
 def restored_state(wc):
     """The archive's file for this state; a path that does not exist when the archive lacks it,
-    so that Snakemake takes rule shear (or shear_continue) instead."""
-    return os.path.join(RESTORE["dir"], "phi~%s" % wc.phi, "seed~%s" % wc.seed, "dgamma~%s.h5md" % wc.dgamma)
+    so that Snakemake takes rule shear (or shear_continue) instead. Also when the archived file
+    keeps only some of the run's frames (an sj-convert --frame after its AQS): Fig. 4's extra
+    configurations (seeds above 5, scripts/pack-states.py) keep their last frame only, which
+    starts the DEM but is not the run's snapshots."""
+    path = os.path.join(RESTORE["dir"], "phi~%s" % wc.phi, "seed~%s" % wc.seed, "dgamma~%s.h5md" % wc.dgamma)
+    if not os.path.exists(path):
+        return path
+    import json
+    import h5py
+    with h5py.File(path, "r") as f:
+        prov = json.loads(f["parameters/provenance"][()])
+    aqs = max([k for k, r in enumerate(prov) if r.get("tool") == "aqs-shear"], default=-1)
+    selected = any(r.get("tool") == "sj-convert" and str(r.get("options", {}).get("frame", "all")) != "all"
+                   for r in prov[aqs + 1:])
+    return path + ".last-frame-only" if selected else path
 
 # --- Per-point analyses (rules/analysis.smk)
 

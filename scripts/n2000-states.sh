@@ -11,7 +11,8 @@
 # at 1e-5 for 0.2, the DEM's input (config/fig4-n2000.yaml; the same files as
 # config/reference.yaml's seeds). Kept: every snapshot of both runs (11 and 6 frames, contacts,
 # provenance) and every 400th row of their per-step series (sj-convert --series-every 400, rows at
-# the frames kept too: 1.0 MB a state instead of 20 MB; SI Fig. 1 plots them), as
+# the frames kept too: 0.9 MB a state instead of 20 MB; SI Fig. 1 plots them; seeds above 5 their
+# last frames only, 0.29 MB: scripts/pack-states.py), as
 #   DEST/phi~PHI/seed~S/dgamma~5e-5.h5md and DEST/phi~PHI/seed~S/dgamma~1e-5.h5md
 # with the job's wall time appended to DEST/cost.tsv. A state already in DEST is not rerun;
 # with REPACK=1 it is converted again from this run directory's full run if that exists (how
@@ -48,9 +49,13 @@ for seed in ${SEEDS:-1 2 3}; do
     if /usr/bin/snakemake -c1 --configfile "$config" --rerun-triggers mtime --rerun-incomplete \
         -- "$(printf "$state" 1e-5)" > "logs/n2000-states-phi$phi-seed$seed.log" 2>&1; then
       mkdir -p "$out"
+      # Seeds above FULL_SEEDS (5) are Fig. 4's extra configurations: each file keeps its last
+      # frame (the DEM's input, fig3c's start), as scripts/pack-states.py leaves them.
+      frame=()
+      (( seed > ${FULL_SEEDS:-5} )) && frame=(--frame -1)
       for dg in 5e-5 1e-5; do
         # shellcheck disable=SC2059
-        sj-convert --series-every 400 "$(printf "$state" "$dg")" -o "$out/dgamma~$dg.h5md" 2>/dev/null
+        sj-convert --series-every 400 "${frame[@]}" "$(printf "$state" "$dg")" -o "$out/dgamma~$dg.h5md" 2>/dev/null
       done
       printf '%s\t%s\t%s\t%s\n' "$phi" "$seed" "$(( $(date +%s) - start ))" "$(git rev-parse --short=12 HEAD)" >> "$dest/cost.tsv"
       echo "n2000-states: phi $phi seed $seed done in $(( $(date +%s) - start )) s" >&2

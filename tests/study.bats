@@ -329,6 +329,15 @@ refused() {
   run /usr/bin/snakemake -c1 -q --configfile config/test.yaml restore.yaml -- $state/seed~2.h5md
   [[ $status -ne 0 && ! -e $state/seed~2.h5md ]]
   grep -q "archive/phi~0.50/seed~2/dgamma~1e-3.h5md: made with aqs-shear --strain 0.15, the config asks 0.2" logs/restore/n~64/phi~0.50/dgamma~1e-3/mu~0/damping~0/seed~2.log
+  # An archived file that keeps only the run's last frame (scripts/pack-states.py, Fig. 4's
+  # extra seeds) is not the run: its AQS runs instead (3 snapshots asked, 1 held).
+  mkdir -p archive/phi~0.50/seed~3
+  gen-hs -n 64 --phi 0.50 --seed 3 --equil-sweeps 300 --sweeps 1000 2>/dev/null \
+    | aqs-shear --dgamma 1e-3 --strain 0.2 --ftol 1e-10 --snapshot-every 0.05 --snapshot-from 0.1 - 2>/dev/null \
+    | sj-convert --frame -1 --format h5md - -o archive/phi~0.50/seed~3/dgamma~1e-3.h5md 2>/dev/null
+  run -0 /usr/bin/snakemake -n --quiet rules --configfile config/test.yaml restore.yaml -- $state/seed~3.h5md
+  assert_jobs shear 1
+  [[ $output != *restore_state* ]]
 }
 
 @test "every report caption exists" {
