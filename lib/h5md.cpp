@@ -202,12 +202,13 @@ class Writer {
     return g;
   }
 
-  // Every non-empty array is chunked with the Fletcher32 checksum filter (the last filter, so it
-  // covers the stored bytes), so a flipped bit in the data is a read error, not a different
-  // number. Chunks of at most ~1 MiB (whole frames when they fit). Scalars are compact: stored in their object header,
-  // which is checksummed. `extensible` (the step, time and value of a time-dependent element, whose first dimension
-  // counts frames or rows): that dimension has no maximum, so another writer (h5py's resize,
-  // MDAnalysis's H5MDWriter style) may append frames; such a dataset is chunked even if empty.
+  // Every non-empty array is chunked with the Fletcher32 checksum filter (the last filter, so
+  // it covers the stored bytes), so a flipped bit in the data is a read error, not a different
+  // number. Chunks of at most ~1 MiB (whole frames when they fit). Scalars are compact: stored
+  // in their object header, which is checksummed. `extensible` (the step, time and value of a
+  // time-dependent element, whose first dimension counts frames or rows): that dimension has no
+  // maximum, so another writer (h5py's resize, MDAnalysis's H5MDWriter style) may append
+  // frames; such a dataset is chunked even if empty.
   hid_t dataset(hid_t parent, const std::string& name, hid_t type, const std::vector<hsize_t>& dims, const void* buf,
                 bool extensible = false) {
     Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
@@ -230,7 +231,7 @@ class Writer {
       }
       check(H5Pset_chunk(dcpl, (int)chunk.size(), chunk.data()), "set the chunk shape");
       // Large float64 arrays (positions, velocities, per-contact data) are stored losslessly
-      // compressed, byte-shuffled then deflated: 14-16 % smaller for a jammed N = 2000 frame
+      // compressed, byte-shuffled then deflated: positions of N = 2000 states 13 % smaller
       // (positions' exponents and leading mantissa bytes repeat), the same numbers bit for bit.
       // Both filters are built into every HDF5 (h5py, MDAnalysis, h5dump read them).
       if (count >= 4096 && H5Tequal(type, H5T_NATIVE_DOUBLE) > 0) {
