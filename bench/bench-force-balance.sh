@@ -13,7 +13,8 @@
 # harmonic packing run by dem-friction (mu = 1, zeta_n = 3, T = 50), tested at its own mu from
 # its own forces (rounds of alternating projections, seconds) and by the LP alone (--guess none).
 # Usage: bench/bench-force-balance.sh [SIZES] [RUNS]    e.g. bench/bench-force-balance.sh "256 2000" 3
-# CASES (default "polygon jammed dem"): which rows to run.
+# CASES (default "polygon jammed dem"; also "mu-search": --find-mu by the LP against
+# --mu-search witness at 300 / 1000 / 3000 rounds, the bracket columns then the true cone's): which rows to run.
 # Markdown on stdout. STATES=DIR keeps the generated states there (a second run reuses them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -54,9 +55,14 @@ r = [json.loads(l) for l in sys.stdin if l.startswith('{')]
 fr = json.load(open('$dir/out.json'))['frames'][0]
 g = lambda x: '-' if x is None else '%.4g' % x
 w = fr.get('witness')
+ex = fr.get('exact') or {}
+lo = ex['lo'] if ex.get('lo') is not None else fr['circumscribed']['lo']  # the true cone's bracket (--mu-search witness)
+hi = ex['hi'] if ex.get('hi') is not None else fr['inscribed']['hi']
 print('| $label | %d | %d | %s | %s | %s | %s | %d | %d | %s | %.2f |' % (fr['n'], fr['lp_contacts'], fr['verdict'],
-      g(fr['circumscribed']['lo']), g(fr['inscribed']['hi']), g(fr['mu_min_relative_gap']), fr['lp_solves'],
-      fr['iterations'], '-' if not w else ('%d rounds, %.1e' % (w['rounds'], fr['residual_force']) if w['found'] else 'not found'),
+      g(lo), g(hi), g(fr['mu_min_relative_gap']), fr['lp_solves'],
+      fr['iterations'], ('%d tests: %d found, %d certified' % (fr['mu_search']['tests'], fr['mu_search']['found'],
+      fr['mu_search']['certified'])) if fr.get('mu_search') else '-' if not w else
+      ('%d rounds, %.1e' % (w['rounds'], fr['residual_force']) if w['found'] else 'not found'),
       statistics.median(x['wall_s'] for x in r)))"
 }
 
@@ -83,5 +89,13 @@ for n in $SIZES; do
   if [[ " $CASES " == *" dem "* ]]; then
     row "DEM final, mu = 1, LP K = 16" "$runs" --mu 1 --guess none "$(dem_final "$n")"
     row "DEM final, mu = 1, from its forces" "$runs" --mu 1 --guess file "$(dem_final "$n")"
+  fi
+  # --find-mu on the frictional packing's own contacts and forces: the LP search (K = 16) against
+  # the witness search (the true cone's bracket) at R rounds of each Douglas-Rachford search.
+  if [[ " $CASES " == *" mu-search "* ]]; then
+    (( n <= FIND_MAX )) && row "find-mu, LP K = 16, file contacts" "$runs" --find-mu --guess none "$s"
+    for r in 300 1000 3000; do
+      row "find-mu, witness, $r rounds" "$runs" --find-mu --mu-search witness --witness-rounds "$r" --dual-rounds "$r" "$s"
+    done
   fi
 done

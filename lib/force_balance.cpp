@@ -503,61 +503,106 @@ ForceBalanceLp::Backbone ForceBalanceLp::backbone(double mu, ConePolygon polygon
 
 // ---------------------------------------------------------------- mu_min
 
-MuBracket find_mu_min(ForceBalanceLp* frictionless_lp, ForceBalanceLp& lp, const MuSearchSettings& s) {
+MuBracket bracket_mu_min(const std::function<MuTest(double)>& test, const MuSearchSettings& s) {
   MuBracket out;
-  const long solves0 = lp.work().solves + (frictionless_lp ? frictionless_lp->work().solves : 0);
-  auto count = [&]() {
-    out.solves = lp.work().solves + (frictionless_lp ? frictionless_lp->work().solves : 0) - solves0;
-  };
-  if (frictionless_lp && frictionless_lp->solve(0, s.polygon)) {
-    out.frictionless = true;
-    out.forces = frictionless_lp->forces();
-    count();
-    return out;
-  }
   // lo = 0 means "not yet shown infeasible anywhere above 0".
   double lo = 0, hi = std::numeric_limits<double>::infinity();
-  ContactForces last;  // of the last feasible solve: they fit the polygon at hi
+  std::vector<double> undecided;  // where a test moved neither end
   auto feasible_at = [&](double mu) {
-    if (lp.solve(mu, s.polygon)) {
-      hi = std::max(std::min(mu, lp.forces_mu_bound()), lo);
-      last = lp.forces();
-      return true;
+    MuTest t = test(mu);
+    ++out.tests;
+    bool moved = false;
+    if (t.feasible_at < hi) {
+      hi = std::max(t.feasible_at, lo), moved = true;
+      out.forces = std::move(t.forces);  // they fit at hi
     }
-    lo = mu;
-    return false;
+    if (t.infeasible_to > lo) lo = std::min(t.infeasible_to, hi), moved = true;
+    if (!moved) undecided.push_back(mu);
+    return hi <= mu;
   };
   // Bracket by decades from mu = 1 (physical mu_min are O(0.01 - 1): a decade step costs
-  // fewer solves than bisecting [floor, ceiling], and keeps away from extreme mu), then bisect.
-  if (feasible_at(std::clamp(1.0, s.mu_floor, s.mu_ceiling))) {
-    while (lo == 0) {
+  // fewer tests than bisecting [floor, ceiling], and keeps away from extreme mu), then bisect.
+  const bool above = feasible_at(std::clamp(1.0, s.mu_floor, s.mu_ceiling));
+  out.stalled = !undecided.empty();
+  if (above) {
+    while (lo == 0 && !out.stalled) {
       if (hi <= s.mu_floor) {
         out.below_floor = true;
         break;
       }
       const double mu = std::max(hi / 10, s.mu_floor);
       if (feasible_at(mu) && mu == s.mu_floor) out.below_floor = true;
+      out.stalled = !undecided.empty();
       if (out.below_floor) break;
     }
   } else {
-    while (std::isinf(hi)) {
+    while (std::isinf(hi) && !out.stalled) {
       if (lo >= s.mu_ceiling) {
         out.unbounded = true;
         out.lo = s.mu_ceiling, out.hi = hi;
-        out.forces = lp.forces();  // zero
-        count();
         return out;
       }
       feasible_at(std::min(lo * 10, s.mu_ceiling));
+      out.stalled = !undecided.empty();
     }
   }
-  if (!out.below_floor)
-    while (hi > lo * (1 + s.rtol)) feasible_at(std::sqrt(lo * hi));
-  // The returned network: `choice` at hi. Should CLP's tolerances call hi infeasible after
-  // all, the last feasible solve's forces (which fit at hi) stand.
-  out.forces = s.choice == NetworkChoice::least_friction && lp.solve(hi, s.polygon, s.choice) ? lp.forces() : last;
+  // Bisection. Where tests were undecided (a witness that neither finds a network nor certifies
+  // there is none: near mu_min), the band they span is left alone and each side of it bisected,
+  // upper side first, until neither side is wider than rtol; the bracket then holds the band.
+  while (!out.below_floor && !out.stalled && hi > lo * (1 + s.rtol)) {
+    std::vector<double> inside;
+    for (double u : undecided)
+      if (u > lo && u < hi) inside.push_back(u);
+    undecided = inside;
+    if (undecided.empty()) {
+      feasible_at(std::sqrt(lo * hi));
+      continue;
+    }
+    const double ulo = *std::min_element(undecided.begin(), undecided.end());
+    const double uhi = *std::max_element(undecided.begin(), undecided.end());
+    if (hi > uhi * (1 + s.rtol))
+      feasible_at(std::sqrt(uhi * hi));
+    else if (ulo > lo * (1 + s.rtol))
+      feasible_at(std::sqrt(lo * ulo));
+    else
+      out.stalled = true;
+  }
   out.lo = out.below_floor ? 0.0 : lo, out.hi = hi;
-  count();
+  return out;
+}
+
+MuBracket find_mu_min(ForceBalanceLp* frictionless_lp, ForceBalanceLp& lp, const MuSearchSettings& s) {
+  const long solves0 = lp.work().solves + (frictionless_lp ? frictionless_lp->work().solves : 0);
+  auto solves = [&]() { return lp.work().solves + (frictionless_lp ? frictionless_lp->work().solves : 0) - solves0; };
+  if (frictionless_lp && frictionless_lp->solve(0, s.polygon)) {
+    MuBracket out;
+    out.frictionless = true;
+    out.forces = frictionless_lp->forces();
+    out.solves = solves(), out.tests = 1;
+    return out;
+  }
+  // An LP at mu: feasible lowers hi to the mu its forces need (forces_mu_bound), infeasible
+  // raises lo to mu.
+  MuBracket out = bracket_mu_min(
+      [&](double mu) {
+        MuTest t;
+        if (lp.solve(mu, s.polygon)) {
+          t.feasible_at = std::min(mu, lp.forces_mu_bound()), t.forces = lp.forces();
+        } else {
+          t.infeasible_to = mu;
+        }
+        return t;
+      },
+      s);
+  if (frictionless_lp) out.tests += 1;
+  if (out.unbounded) {
+    out.forces = lp.forces();  // zero
+  } else if (s.choice == NetworkChoice::least_friction && lp.solve(out.hi, s.polygon, s.choice)) {
+    // The returned network: `choice` at hi. Should CLP's tolerances call hi infeasible after
+    // all, the last feasible solve's forces (which fit at hi) stand.
+    out.forces = lp.forces();
+  }
+  out.solves = solves();
   return out;
 }
 

@@ -30,6 +30,8 @@
 // between them.
 #pragma once
 #include <array>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -236,13 +238,28 @@ struct MuSearchSettings {
   NetworkChoice choice = NetworkChoice::vertex;
 };
 struct MuBracket {
-  double lo = 0, hi = 0;      // infeasible at lo (but see below_floor), feasible at hi
+  double lo = 0, hi = 0;      // infeasible at every mu <= lo (but see below_floor), feasible at hi
   bool frictionless = false;  // feasible at mu = 0: lo = hi = 0, forces from the frictionless LP
   bool below_floor = false;   // feasible at mu_floor, not at 0: lo = 0, hi <= mu_floor
   bool unbounded = false;     // infeasible at mu_ceiling: lo = mu_ceiling, hi = infinity, no forces
-  ContactForces forces;       // the network at hi (zero when unbounded)
-  long solves = 0;            // of this search
+  bool stalled = false;       // a test decided nothing new: the bracket [lo, hi] is left wider than rtol
+  ContactForces forces;       // the network at hi (zero when unbounded, or no test was feasible)
+  long solves = 0;            // LP solves of this search
+  long tests = 0;             // feasibility tests (an LP solve, or a witness search and its fallback)
 };
 MuBracket find_mu_min(ForceBalanceLp* frictionless_lp, ForceBalanceLp& frictional_lp, const MuSearchSettings& s);
+
+// One test of a search over mu, at mu: what it shows about the least mu. No network exists at
+// any mu' <= `infeasible_to` (an LP infeasible at mu: mu; a certificate that holds beyond mu:
+// more), and one exists at `feasible_at` (an LP feasible at mu: the least mu its forces need,
+// <= mu), with its forces. A test may show both (polygons on either side of the cone) or neither.
+struct MuTest {
+  double infeasible_to = 0, feasible_at = std::numeric_limits<double>::infinity();
+  ContactForces forces;  // the network at feasible_at
+};
+// The bracketing and bisection of find_mu_min (mu = 1, decades, then log bisection to rtol) over
+// any test; no frictionless step (the caller's). A test that moves neither end stops the search
+// (stalled).
+MuBracket bracket_mu_min(const std::function<MuTest(double)>& test, const MuSearchSettings& s);
 
 }  // namespace sj

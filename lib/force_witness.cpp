@@ -14,6 +14,8 @@ namespace sj {
 
 namespace {
 
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
 using SparseMatrix = Eigen::SparseMatrix<double>;
 using Vector = Eigen::VectorXd;
 
@@ -78,29 +80,101 @@ void project_on_cone(double* f, const Vec3& n, double rho) {
 
 }  // namespace
 
+// ---------------------------------------------------------------- WitnessSearch
+
+struct WitnessSearch::Problem {
+  const ContactNetwork& net;
+  bool frictionless;
+  std::vector<int> contacts;  // the network's contacts in the LP (not a rattler's)
+  int blocks = 0;
+  SparseMatrix a;
+  Eigen::SimplicialLDLT<SparseMatrix> chol;
+  bool factorised = false;
+  Vector c_load, u_load;  // the load row (contact normals) and its balanced part P_S(c)
+  double uu = 0;
+  Problem(const ContactNetwork& n, bool f) : net(n), frictionless(f) {}
+  // P_S(x): x minus its unbalanced part, repeated from its own residual (the shift below).
+  void balance(Vector& x) const {
+    for (int pass = 0; pass < 3; ++pass) {
+      const Vector r = a * x;
+      x -= a.transpose() * chol.solve(r);
+    }
+  }
+};
+
+WitnessSearch::WitnessSearch(const ContactNetwork& net, const GeometricRattlers& rattlers, bool frictionless)
+    : p_(new Problem(net, frictionless)) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Problem& p = *p_;
+  std::vector<int> block((size_t)net.spheres, -1);
+  for (int i = 0; i < net.spheres; ++i)
+    if (!rattlers.removed[(size_t)i]) block[(size_t)i] = p.blocks++;
+  for (size_t c = 0; c < net.contacts.size(); ++c)
+    if (rattlers.contact_kept[c]) p.contacts.push_back((int)c);
+  if (!p.contacts.empty()) {
+    p.a = equilibrium_matrix(net, p.contacts, block, p.blocks, frictionless);
+    // A A^T is singular (the sum of all force rows vanishes identically: 3 global translations,
+    // and a sphere with two contacts adds more): a shift of 1e-12 of its diagonal makes it
+    // definite, and each projection is repeated from its own residual (iterative refinement),
+    // which removes the shift's error on the range of A, where every A f lies.
+    SparseMatrix m = p.a * SparseMatrix(p.a.transpose());
+    double diag = 0;
+    for (int r = 0; r < m.rows(); ++r) diag = std::max(diag, m.coeff(r, r));
+    for (int r = 0; r < m.rows(); ++r) m.coeffRef(r, r) += 1e-12 * diag;
+    p.chol.compute(m);
+    p.factorised = p.chol.info() == Eigen::Success;
+    const int per = frictionless ? 1 : 3;
+    p.c_load.resize((Eigen::Index)(p.contacts.size() * (size_t)per));
+    for (size_t k = 0; k < p.contacts.size(); ++k) {
+      const Vec3& n = net.contacts[(size_t)p.contacts[k]].n;
+      if (frictionless)
+        p.c_load[(Eigen::Index)k] = 1;
+      else
+        for (int d = 0; d < 3; ++d) p.c_load[(Eigen::Index)(3 * k + (size_t)d)] = n[d];
+    }
+    if (p.factorised) {
+      p.u_load = p.c_load;
+      p.balance(p.u_load);
+      p.uu = p.u_load.squaredNorm();
+    }
+  }
+  setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+WitnessSearch::~WitnessSearch() = default;
+
 Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers& rattlers, const ContactForces& guess,
                               double rho, const WitnessSettings& s) {
+  const WitnessSearch search(net, rattlers, rho == 0);
+  Witness w = search.near(guess, rho, s);
+  w.seconds += search.setup_seconds();
+  return w;
+}
+
+Witness WitnessSearch::near(const ContactForces& guess, double rho, const WitnessSettings& s) const {
   const auto t0 = std::chrono::steady_clock::now();
+  const Problem& pr = *p_;
+  const ContactNetwork& net = pr.net;
   if (guess.normal.size() != net.contacts.size() || guess.tangential.size() != net.contacts.size())
     throw InternalError("force witness: the guess must have a force per contact of the network");
   if (!(rho >= 0 && std::isfinite(rho))) throw InternalError("force witness: the cone radius must be finite, >= 0");
-  const bool frictionless = rho == 0;
+  if ((rho == 0) != pr.frictionless)
+    throw InternalError("force witness: rho = 0 needs the frictionless search, and only it");
+  const bool frictionless = pr.frictionless;
+  const std::vector<int>& contacts = pr.contacts;
+  const int blocks = pr.blocks;
+  const SparseMatrix& a = pr.a;
   Witness w;
   w.forces.normal.assign(net.contacts.size(), 0.0);
   w.forces.tangential.assign(net.contacts.size(), Vec3::Zero());
-  std::vector<int> block((size_t)net.spheres, -1), contacts;
-  int blocks = 0;
-  for (int i = 0; i < net.spheres; ++i)
-    if (!rattlers.removed[(size_t)i]) block[(size_t)i] = blocks++;
-  for (size_t c = 0; c < net.contacts.size(); ++c)
-    if (rattlers.contact_kept[c]) contacts.push_back((int)c);
   w.spheres = blocks, w.contacts = (long)contacts.size();
   auto done = [&]() {
     w.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return w;
   };
   if (contacts.empty()) {  // every sphere a rattler: nothing can carry a load (the LP's verdict too)
-    if (s.certificate_every > 0) w.infeasible = true, w.stopped = "infeasible: no contacts in the LP";
+    if (s.certificate_every > 0)
+      w.infeasible = true, w.certified_mu = kInfinity, w.stopped = "infeasible: no contacts in the LP";
     return done();
   }
 
@@ -115,13 +189,12 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
       f[(Eigen::Index)k] = guess.normal[c];
     } else {
       const Vec3 v = guess.normal[c] * n + guess.tangential[c];
-      for (int a = 0; a < 3; ++a) f[(Eigen::Index)(3 * k + (size_t)a)] = v[a];
+      for (int d = 0; d < 3; ++d) f[(Eigen::Index)(3 * k + (size_t)d)] = v[d];
     }
   }
   guess_mean /= (double)contacts.size();
   if (!(guess_mean > 0) || !f.allFinite()) return done();
 
-  const SparseMatrix a = equilibrium_matrix(net, contacts, block, blocks, frictionless);
   {
     const Vector r = a * f;
     for (int b = 0; b < blocks; ++b) {
@@ -131,64 +204,53 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
             std::max(w.guess_residual_torque, r.segment(3 * blocks + 3 * b, 3).norm() / guess_mean);
     }
   }
-  // A A^T is singular (the sum of all force rows vanishes identically: 3 global translations,
-  // and a sphere with two contacts adds more): a shift of 1e-12 of its diagonal makes it
-  // definite, and each projection is repeated from its own residual (iterative refinement),
-  // which removes the shift's error on the range of A, where every A f lies.
-  SparseMatrix m = a * SparseMatrix(a.transpose());
-  double diag = 0;
-  for (int r = 0; r < m.rows(); ++r) diag = std::max(diag, m.coeff(r, r));
-  for (int r = 0; r < m.rows(); ++r) m.coeffRef(r, r) += 1e-12 * diag;
-  Eigen::SimplicialLDLT<SparseMatrix> chol(m);
-  if (chol.info() != Eigen::Success) {
+  if (!pr.factorised) {
     w.stopped = "the factorisation of A A^T failed";
     return done();
   }
-  auto balance = [&](Vector& x) {
-    for (int pass = 0; pass < 3; ++pass) {
-      const Vector r = a * x;
-      x -= a.transpose() * chol.solve(r);
-    }
-  };
+  const auto& chol = pr.chol;
+  auto balance = [&](Vector& x) { pr.balance(x); };
   // The infeasibility certificate (the header) along e: y from A A^T y = A e with two refinement
-  // passes, g = A^T y recomputed from y, both signs of g tried. True (and recorded) when it holds.
+  // passes, g = A^T y recomputed from y, both signs of g tried. True (and recorded) when it holds,
+  // with the largest radius at which the same motion still holds (certified_mu >= rho).
   auto certify = [&](const Vector& e) {
     ++w.certificate_tries;
     const Vector rhs = a * e;
     Vector y = chol.solve(rhs);
     for (int pass = 0; pass < 2; ++pass) y += chol.solve(rhs - a * (a.transpose() * y));
     const Vector g = a.transpose() * y;
-    double scale = 0, plus = std::numeric_limits<double>::infinity(), minus = plus;
+    double scale = 0, plus = kInfinity, minus = plus;
     for (size_t k = 0; k < contacts.size(); ++k) {
-      const NormalTangential p = split(g, k, net.contacts[(size_t)contacts[k]].n, frictionless);
-      scale = std::max(scale, std::hypot(p.normal, p.tangential));
-      plus = std::min(plus, p.normal - rho * p.tangential), minus = std::min(minus, -p.normal - rho * p.tangential);
+      const NormalTangential nt = split(g, k, net.contacts[(size_t)contacts[k]].n, frictionless);
+      scale = std::max(scale, std::hypot(nt.normal, nt.tangential));
+      plus = std::min(plus, nt.normal - rho * nt.tangential), minus = std::min(minus, -nt.normal - rho * nt.tangential);
     }
     if (!(scale > 0)) return false;
     w.certificate_margin = std::max(w.certificate_margin, std::max(plus, minus) / scale);
     if (!(w.certificate_margin > s.certificate_margin)) return false;
+    // The same motion certifies every radius r with sign g_n - r |g_t| > margin max |g| at every
+    // contact: r up to min over slipping contacts of (sign g_n - margin max |g|) / |g_t|.
+    const double sign = plus >= minus ? 1.0 : -1.0;
+    double reach = kInfinity;
+    for (size_t k = 0; k < contacts.size(); ++k) {
+      const NormalTangential nt = split(g, k, net.contacts[(size_t)contacts[k]].n, frictionless);
+      if (nt.tangential > 0) reach = std::min(reach, (sign * nt.normal - s.certificate_margin * scale) / nt.tangential);
+    }
     w.infeasible = true;
+    w.certified_mu = frictionless ? 0.0 : std::max(reach, rho);
     w.stopped = "infeasible: a virtual motion opens every contact by more than mu |slip|";
     return true;
   };
+  const Vector& c_load = pr.c_load;
+  const Vector& u_load = pr.u_load;
+  const double uu = pr.uu;
   // The load: S itself contains the zero network, and Douglas-Rachford can drift there (on a
   // jammed N = 2000 DEM state, 0.58 seed 2 at zeta_n = 30, the balanced part of the guess
   // vanished after 40 rounds). So the search is on S' = S with the total normal force fixed to
   // the guess's, c . f = C (c: the contact normals, a single dense row). The cones are scale
   // invariant, so S' meets K exactly when a network that carries load exists. Projection onto
   // S': y = P_S(x) + (C - c . P_S(x)) u / |u|^2 with u = P_S(c), one extra solve in all.
-  Vector c_load((Eigen::Index)(contacts.size() * (size_t)per));
-  for (size_t k = 0; k < contacts.size(); ++k) {
-    const Vec3& n = net.contacts[(size_t)contacts[k]].n;
-    if (frictionless)
-      c_load[(Eigen::Index)k] = 1;
-    else
-      for (int d = 0; d < 3; ++d) c_load[(Eigen::Index)(3 * k + (size_t)d)] = n[d];
-  }
   const double load = guess_mean * (double)contacts.size();
-  Vector u_load = c_load;
-  balance(u_load);
-  const double uu = u_load.squaredNorm();
   if (!(uu > 1e-20 * c_load.squaredNorm())) {  // every balanced network has sum f_n = 0: only zero
     w.stopped = "no balanced network carries a load";
     // Then c = A^T y: the motion y opens every contact by 1 without slip, the certificate with
@@ -223,11 +285,74 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
     }
   };
 
+  Vector step = Vector::Zero(f.size());  // the primal's last Douglas-Rachford step
+  // The search for the opposite certificate itself (s.dual_rounds > 0), where the primal one
+  // ended undecided: Douglas-Rachford on the dual problem, a point of
+  //   R': motions g = A^T y (the range of A^T, P_R(x) = x - P_S(x), the same factorisation) with
+  //       mean opening 1 over the contacts, c . g = C, and
+  //   K*: per contact the cone g_n >= rho |g_t| (radius 1 / rho about the normal; g_n >= 0
+  //       without friction), shrunk by the margin and with its apex raised to g_n = 1e-4, so that
+  //       a point of both opens every contact strictly,
+  // which exist exactly when no network exists (the theorem of the alternative for these cones,
+  // apart from the boundary case where both fail). Each round costs a primal round. A point
+  // found is checked by `certify` in double, as the primal's steps are.
+  auto search_motion = [&]() {
+    const Vector u_range = c_load - u_load;  // P_R(c)
+    const double rr = u_range.squaredNorm();
+    if (!(rr > 1e-20 * c_load.squaredNorm())) return false;
+    const double count = (double)contacts.size(), apex = 1e-4;
+    const double radius = frictionless ? 0.0 : (1 - s.margin) / rho;  // |g_t| <= radius (g_n - apex)
+    auto project_range = [&](Vector& x) {
+      Vector b = x;
+      balance(b);
+      x -= b;
+      x += ((count - c_load.dot(x)) / rr) * u_range;
+    };
+    auto project_dual_cones = [&](Vector& x) {
+      for (size_t k = 0; k < contacts.size(); ++k) {
+        if (frictionless) {
+          x[(Eigen::Index)k] = std::max(x[(Eigen::Index)k], apex);
+          continue;
+        }
+        const Vec3& n = net.contacts[(size_t)contacts[k]].n;
+        double* v = x.data() + 3 * k;
+        for (int d = 0; d < 3; ++d) v[d] -= apex * n[d];
+        // the cone |g_t| <= radius g_n: project_on_cone's rho is its |t| / f_n
+        project_on_cone(v, n, radius);
+        for (int d = 0; d < 3; ++d) v[d] += apex * n[d];
+      }
+    };
+    Vector zd = c_load;
+    for (int round = 1; round <= s.dual_rounds; ++round) {
+      ++w.dual_rounds;
+      Vector g = zd;
+      project_range(g);
+      bool inside = true;
+      for (size_t k = 0; k < contacts.size() && inside; ++k) {
+        const NormalTangential nt = split(g, k, net.contacts[(size_t)contacts[k]].n, frictionless);
+        inside = nt.normal > 0 && nt.normal - rho * nt.tangential > 0;
+      }
+      if (inside && certify(g)) {
+        w.stopped = "infeasible: a virtual motion (searched for) opens every contact by more than mu |slip|";
+        return true;
+      }
+      Vector x = 2 * g - zd;
+      project_dual_cones(x);
+      zd += x - g;
+    }
+    return false;
+  };
+  auto undecided = [&](const std::string& why) {
+    w.stopped = why;
+    if (s.certificate_every > 0 && !try_certificate(step) && s.dual_rounds > 0) search_motion();
+    return done();
+  };
+
   // Douglas-Rachford splitting for a point of S (balance) and K (the cones): y = P_S(z), then
   // z += P_K(2 y - z) - y. On these problems it needs 2-10x fewer rounds than alternating
   // projections (z <- P_K(P_S(z))): on a jammed N = 2000 DEM state 2 against 3 (margin as
   // here) or 17 (no apex shift); where S and K do not meet, y stalls at a finite violation.
-  Vector z = f, step = Vector::Zero(f.size());
+  Vector z = f;
   for (w.rounds = 1; w.rounds <= s.max_rounds; ++w.rounds) {
     if (s.certificate_every > 0 && w.rounds > 1 && (w.rounds - 1) % s.certificate_every == 0 && try_certificate(step))
       return done();
@@ -255,18 +380,14 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
     // violation. (Rules on the best so far stopped jammed N = 2000 DEM states found later: 50
     // rounds and 10 % at round 500 and 8e-9, found at 526; 100 rounds and 50 % at round 200 and
     // 0.04, found at 2,250, the violation falling 1-20 % per 100 rounds: docs/force-balance.md.)
-    if (w.cone_violation > 1e-10 && history.size() >= 400 && history.size() % 100 == 0) {
+    if (s.stop_without_progress && w.cone_violation > 1e-10 && history.size() >= 400 && history.size() % 100 == 0) {
       auto median = [](std::vector<double> v) {
         std::nth_element(v.begin(), v.begin() + (long)v.size() / 2, v.end());
         return v[v.size() / 2];
       };
       const double recent = median(std::vector<double>(history.end() - 100, history.end()));
       const double before = median(std::vector<double>(history.end() - 200, history.end() - 100));
-      if (recent > 0.995 * before) {
-        w.stopped = "no progress";
-        if (s.certificate_every > 0) try_certificate(step);
-        return done();
-      }
+      if (recent > 0.995 * before) return undecided("no progress");
     }
     if (w.cone_violation <= 1e-10) {
       for (size_t k = 0; k < contacts.size(); ++k) {
@@ -299,9 +420,102 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
     z += step;
   }
   w.rounds = std::min(w.rounds, s.max_rounds);
-  w.stopped = "--witness-rounds reached";
-  if (s.certificate_every > 0) try_certificate(step);
-  return done();
+  return undecided("--witness-rounds reached");
+}
+
+// ---------------------------------------------------------------- mu_min from witnesses
+
+GuessedMuSearch find_mu_min_from_guess(const ContactNetwork& net, const GeometricRattlers& frictionless_rattlers,
+                                       const GeometricRattlers& rattlers,
+                                       const std::function<ForceBalanceLp&()>& frictionless_lp,
+                                       const std::function<ForceBalanceLp&()>& lp, int facets,
+                                       const ContactForces& guess, const MuSearchSettings& s, const WitnessSettings& w,
+                                       bool lp_fallback, const std::function<void(const std::string&)>& log) {
+  GuessedMuSearch out;
+  long solves = 0;                                                  // LP solves
+  const double shrink = std::cos(3.14159265358979323846 / facets);  // the inscribed polygon holds the disc mu shrink
+  auto count = [&](const Witness& x) {
+    ++out.witness_tests, out.rounds += x.rounds, out.witness_seconds += x.seconds;
+    out.found += x.found, out.certified += x.infeasible;
+  };
+  auto say = [&](const std::string& what) {
+    if (log) log(what);
+  };
+  {
+    const WitnessSearch search0(net, frictionless_rattlers, true);
+    out.witness_seconds += search0.setup_seconds();
+    const Witness x = search0.near(guess, 0, w);
+    count(x);
+    bool frictionless = x.found;
+    ContactForces forces = x.forces;
+    if (!x.found && !x.infeasible) {
+      ++out.lp_tests;
+      ForceBalanceLp& l = frictionless_lp();
+      const long before = l.work().solves;
+      frictionless = l.solve(0, ConePolygon::inscribed);
+      if (frictionless) forces = l.forces();
+      solves += l.work().solves - before;
+    }
+    if (frictionless) {
+      out.bracket.frictionless = true, out.bracket.forces = forces, out.bracket.tests = 1;
+      out.bracket.solves = solves;
+      return out;
+    }
+  }
+  const WitnessSearch search(net, rattlers, false);
+  out.witness_seconds += search.setup_seconds();
+  ContactForces start = guess;  // the guess, then the last network found
+  out.bracket = bracket_mu_min(
+      [&](double mu) {
+        MuTest t;
+        const Witness x = search.near(start, mu, w);
+        count(x);
+        say("mu " + num(mu) + ": witness " + x.stopped + " after " + std::to_string(x.rounds) + " rounds, " +
+            num(x.seconds) + " s" + (x.found ? ", needs " + num(x.residual.friction_ratio) : "") +
+            (x.infeasible ? ", certified to " + num(x.certified_mu) : ""));
+        if (x.found) {
+          t.feasible_at = std::min(x.residual.friction_ratio, mu), t.forces = x.forces;
+          start = x.forces;
+          return t;
+        }
+        if (x.infeasible) {
+          t.infeasible_to = x.certified_mu;
+          return t;
+        }
+        if (!lp_fallback) return t;  // undecided
+        ++out.lp_tests;
+        ForceBalanceLp& l = lp();
+        const long before = l.work().solves;
+        auto network_at = [&](double polygon_mu) {  // the LP's network: in the cone at its own ratio
+          t.forces = l.forces();
+          t.feasible_at = std::min(balance_residual(net, t.forces).friction_ratio, polygon_mu);
+          start = t.forces;
+        };
+        if (l.solve(mu, ConePolygon::inscribed)) {
+          network_at(mu);
+        } else {
+          // None in the disc of radius mu cos(pi / K) (inside the inscribed polygon). The
+          // circumscribed polygon holds the cone at mu and lies in the disc of radius
+          // mu / cos(pi / K): infeasible, none at mu; feasible, a network in that disc.
+          t.infeasible_to = mu * shrink;
+          if (l.solve(mu, ConePolygon::circumscribed))
+            network_at(mu / shrink);
+          else
+            t.infeasible_to = mu;
+        }
+        say("mu " + num(mu) + ": LP " + std::to_string(l.work().solves - before) + " solves, infeasible to " +
+            num(t.infeasible_to) + ", feasible at " + num(t.feasible_at));
+        solves += l.work().solves - before;
+        return t;
+      },
+      s);
+  out.bracket.tests += 1;  // the frictionless one
+  out.bracket.solves = solves;
+  if (out.bracket.forces.normal.empty()) {
+    out.bracket.forces.normal.assign(net.contacts.size(), 0.0);
+    out.bracket.forces.tangential.assign(net.contacts.size(), Vec3::Zero());
+  }
+  return out;
 }
 
 }  // namespace sj

@@ -30,6 +30,8 @@
 // ("infeasible"), not a search result, and the LP is not needed. It is tried every
 // `certificate_every` rounds and where the search stops without a network.
 #pragma once
+#include <functional>
+#include <memory>
 #include <string>
 
 #include "force_balance.hpp"
@@ -37,20 +39,24 @@
 namespace sj {
 
 struct WitnessSettings {
-  int max_rounds = 3000;             // Douglas-Rachford rounds (~30 ms each at N = 2000)
-  double margin = 1e-3;              // K: radius rho (1 - margin)
-  double accept = 1e-9;              // largest net force and torque / radius accepted, over the mean normal force
-  int certificate_every = 25;        // rounds between tries of the infeasibility certificate (0: never)
+  int max_rounds = 3000;              // Douglas-Rachford rounds (~30 ms each at N = 2000)
+  double margin = 1e-3;               // K: radius rho (1 - margin)
+  double accept = 1e-9;               // largest net force and torque / radius accepted, over the mean normal force
+  int certificate_every = 25;         // rounds between tries of the infeasibility certificate (0: never)
+  bool stop_without_progress = true;  // stop when the cone violation no longer falls (below), not at max_rounds
+  int dual_rounds = 0;  // then, undecided: rounds of the search for the opposite certificate itself (0: none)
   double certificate_margin = 1e-9;  // min_c (g_n - rho |g_t|) required, over max_c |g_c|
 };
 
 struct Witness {
   bool found = false;
   bool infeasible = false;         // a virtual motion opening every contact by more than rho |slip|: no network
+  double certified_mu = 0;         // infeasible: the same motion holds for every radius up to this (>= rho)
   double certificate_margin = -1;  // the best certificate tried: min_c (g_n - rho |g_t|) / max_c |g_c|
   int certificate_tries = 0;
   ContactForces forces;  // per contact of the network (zero outside the LP), mean f_n 1; zero unless found
   int rounds = 0;        // Douglas-Rachford rounds (projections onto S) made
+  int dual_rounds = 0;   // of the search for a certificate (WitnessSettings::dual_rounds)
   double guess_residual_force = 0, guess_residual_torque = 0;  // of the guess on the LP's spheres, over its mean f_n
   double cone_violation = 0;  // last balanced iterate: max over contacts of (|f_t| - rho f_n)+ over the mean f_n
   BalanceResidual residual;   // of the returned network (found) or the last balanced iterate
@@ -59,11 +65,53 @@ struct Witness {
   std::string stopped = "no contacts in the LP";  // why the search ended ("found", or "infeasible ..." when certified)
 };
 
+// The parts of the search that do not depend on the guess or on rho: the contacts in the LP,
+// the equilibrium matrix A and the factorisation of A A^T (2.7 s at N = 2000), made once and
+// used by every search on the network (a search over mu, `find-mu`, tries many rho).
+class WitnessSearch {
+ public:
+  WitnessSearch(const ContactNetwork& net, const GeometricRattlers& rattlers, bool frictionless);
+  ~WitnessSearch();
+  WitnessSearch(const WitnessSearch&) = delete;
+  WitnessSearch& operator=(const WitnessSearch&) = delete;
+  // As balanced_network_near, on this network; rho = 0 exactly when the search is frictionless.
+  Witness near(const ContactForces& guess, double rho, const WitnessSettings& s = WitnessSettings()) const;
+  double setup_seconds() const { return setup_seconds_; }
+
+ private:
+  struct Problem;
+  std::unique_ptr<Problem> p_;
+  double setup_seconds_ = 0;
+};
+
 // rho = 0: the frictionless problem (normal forces only, force rows only); otherwise the cone
 // |f_t| <= rho f_n (the true Coulomb cone at rho = mu, the disc inside the inscribed K-gon at
 // rho = mu cos(pi/K)). `rattlers` as for the LP (find_geometric_rattlers): their contacts
 // are left out and their spheres carry no balance rows.
 Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers& rattlers, const ContactForces& guess,
                               double rho, const WitnessSettings& s = WitnessSettings());
+
+// mu_min from witnesses (force-balance --find-mu with the file's forces): find_mu_min's
+// search (bracket_mu_min) with every test made first by a witness search in the true cone at mu,
+// from the guess or the last network found: found, hi falls to that network's own largest
+// |f_t| / f_n; certified infeasible, lo rises to the largest radius its motion certifies. Where
+// neither is reached (near mu_min, where Douglas-Rachford creeps) the test is undecided and the
+// bisection works around it (bracket_mu_min), unless `lp_fallback`: then the LP tests mu, on the
+// inscribed polygon (feasible: its network,
+// which is in the cone) and then on the circumscribed one (infeasible: none in the cone at mu;
+// feasible: none in the cone of radius mu cos(pi / K), the polygons' resolution). mu = 0 first,
+// the same way (frictionless witness, then the frictionless LP). The bracket is the true cone's:
+// no network at any mu <= lo, one at hi; one factorisation per network serves every test.
+struct GuessedMuSearch {
+  MuBracket bracket;
+  long witness_tests = 0, found = 0, certified = 0, lp_tests = 0, rounds = 0;
+  double witness_seconds = 0;  // the searches and the factorisations
+};
+GuessedMuSearch find_mu_min_from_guess(const ContactNetwork& net, const GeometricRattlers& frictionless_rattlers,
+                                       const GeometricRattlers& rattlers,
+                                       const std::function<ForceBalanceLp&()>& frictionless_lp,
+                                       const std::function<ForceBalanceLp&()>& lp, int facets,
+                                       const ContactForces& guess, const MuSearchSettings& s, const WitnessSettings& w,
+                                       bool lp_fallback, const std::function<void(const std::string&)>& log = nullptr);
 
 }  // namespace sj

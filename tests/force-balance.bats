@@ -245,3 +245,45 @@ PY
   check --json off.json "js['frames'][0]['verdict'] == 'infeasible'" "not js['frames'][0]['witness']['infeasible']" \
     "js['frames'][0]['lp_solves'] >= 1" "js['frames'][0]['witness']['certificate_tries'] == 0"
 }
+
+@test "--mu-search witness: the true cone's bracket from the DEM's own forces holds the LP's, with no LP; --lp-fallback narrows it" {
+  # A frictional packing (dem-compress, mu = 1): mu_min is a number between 0.05 and 1 (the
+  # witness test above). Each witness test either finds a network (hi = its own |f_t| / f_n) or
+  # certifies none (lo = the motion's reach), in the true cone; the LP search brackets the same
+  # mu_min between its polygons. Both hold it, so the intervals must overlap.
+  t dem-compress --mu 1 --zeta-n 3 "$D/fluid045.h5" -o compressed.h5 2>/dev/null
+  run -0 --separate-stderr t force-balance --find-mu --format json compressed.h5 -o lp.json
+  run -0 --separate-stderr t force-balance --find-mu --mu-search witness --format json compressed.h5 -o w.json
+  check --json w.json --summary "$stderr" "js['frames'][0]['verdict'] == 'feasible'" \
+    "js['frames'][0]['lp_solves'] == 0" "js['frames'][0]['mu_search']['found'] >= 1" \
+    "js['frames'][0]['mu_search']['certified'] >= 2" "js['frames'][0]['residual_force'] < 1e-9" \
+    "js['frames'][0]['friction_ratio_max'] <= js['frames'][0]['exact']['hi'] * (1 + 1e-12)" \
+    "js['frames'][0]['inscribed']['hi'] is None" "summary['error']['mu_min_relative_gap'] > 0"
+  run -0 $PY -c "
+import json
+lp, w = (json.load(open(f))['frames'][0] for f in ('lp.json', 'w.json'))
+lo, hi = w['exact']['lo'], w['exact']['hi']
+assert 0.05 < lo < hi < 1, w['exact']
+assert lo <= lp['inscribed']['hi'] and lp['circumscribed']['lo'] <= hi, (w['exact'], lp['inscribed'], lp['circumscribed'])
+print('ok')"
+  assert_output ok
+  # The LP deciding the tests the witness leaves open: a bracket at the polygons' resolution.
+  run -0 --separate-stderr t force-balance --find-mu --mu-search witness --lp-fallback --format json compressed.h5 -o f.json
+  run -0 $PY -c "
+import json, math
+lp, w, f = (json.load(open(x))['frames'][0] for x in ('lp.json', 'w.json', 'f.json'))
+assert f['mu_search']['lp_tests'] >= 1 and f['lp_solves'] >= 1, f['mu_search']
+assert w['exact']['lo'] <= f['exact']['lo'] <= f['exact']['hi'] <= w['exact']['hi'], (w['exact'], f['exact'])
+assert f['mu_min_relative_gap'] < 2 * (1 - math.cos(math.pi / 16)) + 0.02, f['mu_min_relative_gap']
+assert f['exact']['lo'] <= lp['inscribed']['hi'] and lp['circumscribed']['lo'] <= f['exact']['hi']
+print('ok')"
+  assert_output ok
+  # Refusals: not a --mu option, needs the file's forces.
+  run -2 --separate-stderr force-balance --mu 1 --mu-search witness compressed.h5 -o x.json
+  assert_one_line_error force-balance "--mu-search witness"
+  run -2 --separate-stderr force-balance --find-mu --lp-fallback compressed.h5 -o x.json
+  assert_one_line_error force-balance "--lp-fallback"
+  run -65 --separate-stderr force-balance --find-mu --mu-search witness --contacts-from geometric --tol 1e-3 "$D/dilute.h5" -o x.json
+  assert_one_line_error force-balance "dilute.h5: --mu-search witness"
+  [[ ! -e x.json ]]
+}

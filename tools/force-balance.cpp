@@ -32,6 +32,8 @@ struct Request {
   LpStrategy strategy;
   std::string guess = "auto";  // --guess: file, none or auto
   WitnessSettings witness;
+  bool witness_search = false;  // --mu-search witness: --find-mu's tests by witness searches
+  bool lp_fallback = false;     // --lp-fallback: the LP decides a witness test left open
 };
 
 // One frame's answer.
@@ -55,6 +57,10 @@ struct FrameResult {
   std::vector<char> rattler;   // geometric rattler, or (with --backbone) outside the backbone
   std::string guess = "none";  // the file's forces tried as a witness first (--guess), or none
   Witness witness;
+  // --find-mu from the file's forces (find_mu_min_from_guess): the true cone's bracket.
+  bool guessed_search = false;
+  GuessedMuSearch search;
+  double exact_lo = kNaN, exact_hi = kNaN;
 };
 
 // The file's own contact forces as the witness's guess (--guess): dem-friction's
@@ -117,6 +123,10 @@ FrameResult analyse_frame(const ParticleData& data, size_t k, const Request& q, 
   if (q.guess != "none" && r.contact_source == "file") guess = file_guess(data, net.contacts.size(), r.guess);
   if (q.guess == "file" && guess.normal.empty())
     throw DataError(where, "--guess file: the file's contact list has no forces (normal_force or force)");
+  if (q.witness_search && guess.normal.empty())
+    throw DataError(where,
+                    "--mu-search witness: the file's contact list has no forces (normal_force or force) "
+                    "to start from");
 
   const double shrink = std::cos(kPi / q.facets);  // circumscribed(mu) = inscribed(mu / shrink)
 
@@ -203,6 +213,33 @@ FrameResult analyse_frame(const ParticleData& data, size_t k, const Request& q, 
         r.forces = f.forces();
       }
     }
+  } else if (q.witness_search) {
+    // --find-mu from the file's forces: every test a witness search in the true cone first
+    // (its network lowers hi, its certificate raises lo), the LP only where neither is reached.
+    // The bracket is the true cone's, so the polygon brackets are not computed.
+    frictionless_lp(), frictional_lp();  // (their rattler rules; no LP is solved unless needed)
+    r.search = find_mu_min_from_guess(
+        net, *rattlers0, *rattlers, frictionless_lp, frictional_lp, q.facets, guess, q.search, q.witness, q.lp_fallback,
+        [&](const std::string& what) { run.progress("frame " + std::to_string(k) + ": " + what); });
+    r.guessed_search = true;
+    const MuBracket& b = r.search.bracket;
+    r.exact_lo = b.lo, r.exact_hi = b.hi;
+    if (b.frictionless) {
+      r.verdict = "feasible", r.mu = 0, r.solution_cone = "exact", r.gap = 0;
+      r.inscribed_lo = r.inscribed_hi = r.circumscribed_lo = r.circumscribed_hi = 0;
+      chosen = lp0.get();
+    } else if (b.unbounded) {
+      r.verdict = "infeasible";
+      chosen = lp.get();
+    } else if (std::isinf(b.hi)) {
+      r.verdict = "undecided";  // a test decided nothing before any network was found
+      chosen = lp.get();
+    } else {
+      r.verdict = "feasible", r.mu = b.hi, r.solution_cone = "exact";
+      r.gap = (b.hi - b.lo) / b.hi;
+      chosen = lp.get();
+    }
+    r.forces = b.forces;
   } else {
     // One bisection: on the inscribed polygon unless only the circumscribed one is asked for.
     // The other bracket follows exactly (circumscribed at mu = inscribed at mu / cos(pi/K)).
@@ -265,7 +302,17 @@ json frame_json(const FrameResult& r) {
               {"circumscribed_feasible", flag(r.circumscribed_feasible)},
               {"inscribed", {{"lo", value(r.inscribed_lo)}, {"hi", value(r.inscribed_hi)}}},
               {"circumscribed", {{"lo", value(r.circumscribed_lo)}, {"hi", value(r.circumscribed_hi)}}},
+              {"exact", {{"lo", value(r.exact_lo)}, {"hi", value(r.exact_hi)}}},
               {"mu_min_relative_gap", value(r.gap)},
+              {"mu_search", !r.guessed_search ? json(nullptr)
+                                              : json{{"tests", r.search.bracket.tests},
+                                                     {"witness_tests", r.search.witness_tests},
+                                                     {"found", r.search.found},
+                                                     {"certified", r.search.certified},
+                                                     {"lp_tests", r.search.lp_tests},
+                                                     {"rounds", r.search.rounds},
+                                                     {"witness_seconds", r.search.witness_seconds},
+                                                     {"stalled", r.search.bracket.stalled}}},
               {"backbone", r.backbone < 0 ? json(nullptr) : json(r.backbone)},
               {"backbone_fraction", r.backbone < 0 ? json(nullptr) : json((double)r.backbone / (double)r.spheres)},
               {"backbone_wrap_rank", r.backbone_wrap_rank < 0 ? json(nullptr) : json(r.backbone_wrap_rank)},
@@ -382,6 +429,18 @@ int main(int argc, char** argv) {
               "--guess: the most Douglas-Rachford rounds tried before the LP (~30 ms each at N = 2000)")
       .option("certificate-every", "R", "25",
               "--guess: rounds between tries of the infeasibility certificate (one round's cost each); 0: never")
+      .option("mu-search", "S", "lp",
+              "--find-mu's tests: lp (the polygon LPs) or witness (Douglas-Rachford from the file's forces: a "
+              "network found lowers hi, a certificate raises lo, in the true cone; undecided near mu_min)")
+      .flag("witness-full-rounds",
+            "--guess: run each witness search to --witness-rounds, not stopping where its cone violation stalls "
+            "(slower; near mu_min it may still find the network)")
+      .option("dual-rounds", "R", "3000",
+              "--mu-search witness: where a witness search ends undecided, the most rounds of the search for a "
+              "motion that certifies no network exists (0: none)")
+      .flag("lp-fallback",
+            "--mu-search witness: the LP decides each test the witness leaves open (a tighter bracket near "
+            "mu_min; minutes per test at N = 2000)")
       .option("lp-method", "M", "dual", "CLP simplex: dual or primal (performance only)")
       .flag("presolve", "use CLP's presolve on cold starts (performance only)")
       .flag("no-warm-start", "start every LP solve from scratch (performance only)")
@@ -423,6 +482,12 @@ int main(int argc, char** argv) {
     if (!(q.strategy.time_limit >= 0) || !std::isfinite(q.strategy.time_limit))
       throw UsageError("--time-limit must be a non-negative number of seconds, not '" + cli.str("time-limit") + "'");
     q.guess = cli.str("guess");
+    q.lp_fallback = cli.on("lp-fallback");
+    q.witness.stop_without_progress = !cli.on("witness-full-rounds");
+    const long long dual = cli.integer("dual-rounds");
+    if (dual < 0 || dual > 100000)
+      throw UsageError("--dual-rounds must be in [0, 100000], not " + cli.str("dual-rounds"));
+    if (q.find_mu) q.witness.dual_rounds = (int)dual;
     const long long rounds = cli.integer("witness-rounds");
     if (rounds < 1 || rounds > 100000)
       throw UsageError("--witness-rounds must be in [1, 100000], not " + cli.str("witness-rounds"));
@@ -434,6 +499,15 @@ int main(int argc, char** argv) {
     if (q.guess != "auto" && q.guess != "file" && q.guess != "none")
       throw UsageError("--guess must be file, none or auto, not '" + q.guess + "'");
     q.search.choice = parse_network_choice(cli.str("network"));
+    const std::string mu_search = cli.str("mu-search");
+    if (mu_search != "lp" && mu_search != "witness")
+      throw UsageError("--mu-search must be lp or witness, not '" + mu_search + "'");
+    q.witness_search = mu_search == "witness";
+    if (q.witness_search && (!q.find_mu || q.guess == "none" || q.search.choice != NetworkChoice::vertex))
+      throw UsageError(
+          "--mu-search witness is a --find-mu search from the file's forces (not with --mu, --guess "
+          "none or --network least-friction)");
+    if (q.lp_fallback && !q.witness_search) throw UsageError("--lp-fallback belongs to --mu-search witness");
     q.balance_tol = cli.real("balance-tol");
     if (!(q.balance_tol >= 0 && q.balance_tol < 1)) throw UsageError("--balance-tol must be in [0, 1)");
     if (q.balance_tol > 0) q.witness.certificate_every = 0;  // the certificate is for exact balance only
@@ -483,6 +557,8 @@ int main(int argc, char** argv) {
                  "inscribed_hi",
                  "circumscribed_lo",
                  "circumscribed_hi",
+                 "exact_lo",
+                 "exact_hi",
                  "mu_min_relative_gap",
                  "backbone",
                  "backbone_fraction",
@@ -496,13 +572,16 @@ int main(int argc, char** argv) {
                  "witness",
                  "witness_seconds"});
     table.comment(cli.command_line());
-    table.comment("facets " + std::to_string(q.facets) + ", cone " + cone + (q.find_mu ? "" : ", mu " + num(q.mu)) +
-                  "; forces in units of the mean normal force; verdict for the true Coulomb cone; mu: of the " +
-                  "returned network; true mu_min in [circumscribed_lo, inscribed_hi]");
+    table.comment(
+        "facets " + std::to_string(q.facets) + ", cone " + cone + (q.find_mu ? "" : ", mu " + num(q.mu)) +
+        "; forces in units of the mean normal force; verdict for the true Coulomb cone; mu: of the " +
+        "returned network; true mu_min in [circumscribed_lo, inscribed_hi], or (--find-mu from the file's forces) " +
+        "in [exact_lo, exact_hi]");
     for (const FrameResult& r : results) {
       work += r.work;
-      witnesses_found += r.witness.found, witness_seconds += r.witness.seconds;
-      infeasibility_certificates += r.witness.infeasible;
+      witnesses_found += r.witness.found + r.search.found;
+      witness_seconds += r.witness.seconds + r.search.witness_seconds;
+      infeasibility_certificates += r.witness.infeasible + r.search.certified;
       if (!std::isnan(r.gap)) gap = std::isnan(gap) ? r.gap : std::max(gap, r.gap);
       residual_force = std::max(residual_force, r.residual.force);
       residual_torque = std::max(residual_torque, r.residual.torque);
@@ -521,6 +600,8 @@ int main(int argc, char** argv) {
                  r.inscribed_hi,
                  r.circumscribed_lo,
                  r.circumscribed_hi,
+                 r.exact_lo,
+                 r.exact_hi,
                  r.gap,
                  r.backbone,
                  r.backbone < 0 ? kNaN : (double)r.backbone / (double)r.spheres,
@@ -531,11 +612,13 @@ int main(int argc, char** argv) {
                  r.residual.force,
                  r.residual.torque,
                  r.residual.friction_ratio,
-                 r.guess == "none"      ? std::string("none")
+                 r.guess == "none"  ? std::string("none")
+                 : r.guessed_search ? std::to_string(r.search.found) + " found, " + std::to_string(r.search.certified) +
+                                          " certified, " + std::to_string(r.search.lp_tests) + " to the LP"
                  : r.witness.found      ? std::string("found")
                  : r.witness.infeasible ? std::string("certified infeasible")
                                         : std::string("not found"),
-                 r.witness.seconds});
+                 r.guessed_search ? r.search.witness_seconds : r.witness.seconds});
     }
     const json work_json{{"frames", results.size()},
                          {"n", in.size()},
@@ -551,7 +634,8 @@ int main(int argc, char** argv) {
                          {"verdict", results.back().verdict},
                          {"mu", std::isnan(results.back().mu) ? json(nullptr) : json(results.back().mu)}};
     const json error_json{{"measure",
-                           "mu_min_relative_gap: (inscribed hi - circumscribed lo) / inscribed hi, the "
+                           "mu_min_relative_gap: (inscribed hi - circumscribed lo) / inscribed hi, or (--find-mu "
+                           "from the file's forces) (exact hi - exact lo) / exact hi, the "
                            "relative width of the interval holding the true mu_min; residual_force, "
                            "residual_torque: the returned network's largest net force and torque/radius on "
                            "a sphere over the mean normal force"},

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <random>
+#include <stdexcept>
 
 #include "errors.hpp"
 #include "force_balance.hpp"
@@ -359,6 +361,9 @@ TEST(ForceWitness, ZigZagIsFoundJustAboveTanBetaAndNeverBelow) {
         const Witness w = witness(net, perturbed(guess, 0.3, seed), below * std::tan(beta));
         EXPECT_FALSE(w.found);
         EXPECT_TRUE(w.infeasible) << beta << " " << below << ": " << w.stopped << ", margin " << w.certificate_margin;
+        // The motion certifies every radius up to certified_mu: never past mu_min = tan(beta).
+        EXPECT_GE(w.certified_mu, below * std::tan(beta));
+        EXPECT_LE(w.certified_mu, std::tan(beta) * (1 + 1e-9)) << beta << " " << below;
       }
     }
     EXPECT_FALSE(above.infeasible);
@@ -408,5 +413,73 @@ TEST(ForceWitness, AFiniteClusterHasNoWitnessAtAnyFriction) {
     EXPECT_TRUE(w.infeasible) << rho;
     EXPECT_GT(w.certificate_margin, 0.5) << rho;
     EXPECT_LT(w.rounds, 2) << rho;
+  }
+}
+
+// ---------------------------------------------------------------- mu_min from witnesses
+
+TEST(MuSearch, BisectionAroundAnUndecidedBandHoldsTheBandAndStops) {
+  // A synthetic test with mu_min = 0.3 that cannot decide within 5 % of it (as a witness near
+  // mu_min): the bracket must hold mu_min, come to the band's edges within rtol, and say stalled.
+  const double exact = 0.3, band = 0.05;
+  MuSearchSettings s;
+  s.rtol = 1e-2;
+  int calls = 0;
+  auto test = [&](double mu, bool undecided_band) {
+    ++calls;
+    MuTest t;
+    if (undecided_band && std::abs(std::log(mu / exact)) < band) return t;
+    if (mu >= exact)
+      t.feasible_at = std::max(exact, mu * 0.999);  // a network needing a little less than mu
+    else
+      t.infeasible_to = mu;
+    t.forces.normal.assign(1, mu);
+    return t;
+  };
+  const MuBracket b = bracket_mu_min([&](double mu) { return test(mu, true); }, s);
+  EXPECT_TRUE(b.stalled);
+  EXPECT_LE(b.lo, exact);
+  EXPECT_GE(b.hi, exact);
+  EXPECT_GE(b.lo, exact * std::exp(-band) / (1 + s.rtol));
+  EXPECT_LE(b.hi, exact * std::exp(band) * (1 + s.rtol));
+  EXPECT_EQ(b.tests, calls);
+  ASSERT_EQ(b.forces.normal.size(), 1u);
+  // Every test decided: to rtol, not stalled (find_mu_min's LP search is this case).
+  calls = 0;
+  const MuBracket d = bracket_mu_min([&](double mu) { return test(mu, false); }, s);
+  EXPECT_FALSE(d.stalled);
+  EXPECT_LE(d.lo, exact);
+  EXPECT_GE(d.hi, exact);
+  EXPECT_LE(d.hi / d.lo, 1 + s.rtol);
+  EXPECT_LT(calls, 20);
+}
+
+TEST(MuSearch, WitnessesBracketTheZigZagsTanBetaWithoutTheLp) {
+  // Found just above tan(beta), certified just below, each test's bound its own: hi the
+  // network's |f_t| / f_n (= tan(beta) exactly, a two-force member), lo the motion's reach.
+  // No LP is built (lp_fallback off; the frictionless step is certified: every sphere a rattler).
+  for (double beta : {0.25, 0.4}) {
+    const ContactNetwork net = zigzag(beta, 0.7, 1.0, 0.8).network();
+    const GeometricRattlers r0 = find_geometric_rattlers(net, true), r = find_geometric_rattlers(net, false);
+    const std::function<ForceBalanceLp&()> no_lp = []() -> ForceBalanceLp& {
+      throw std::logic_error("the LP was asked for");
+    };
+    MuSearchSettings s;
+    s.rtol = 1e-3;
+    WitnessSettings w;
+    w.dual_rounds = 100;
+    const GuessedMuSearch g =
+        find_mu_min_from_guess(net, r0, r, no_lp, no_lp, 16, perturbed(zigzag_forces(net), 0.1, 3), s, w, false);
+    const MuBracket& b = g.bracket;
+    ASSERT_FALSE(b.frictionless || b.unbounded || b.below_floor) << beta;
+    EXPECT_LE(b.lo, std::tan(beta) * (1 + 1e-9)) << beta;
+    EXPECT_GE(b.hi, std::tan(beta) * (1 - 1e-9)) << beta;
+    EXPECT_LE(b.hi / b.lo, 1 + s.rtol + 1e-12) << beta;
+    EXPECT_EQ(g.lp_tests, 0);
+    EXPECT_EQ(b.solves, 0);
+    EXPECT_GE(g.found, 1);
+    EXPECT_GE(g.certified, 2);  // the frictionless step and at least one below tan(beta)
+    EXPECT_LE(b.tests, 8) << beta;
+    EXPECT_NEAR(balance_residual(net, b.forces).friction_ratio, std::tan(beta), 1e-9);
   }
 }
