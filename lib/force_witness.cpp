@@ -435,7 +435,7 @@ GuessedMuSearch find_mu_min_from_guess(const ContactNetwork& net, const Geometri
   long solves = 0;                                                  // LP solves
   const double shrink = std::cos(3.14159265358979323846 / facets);  // the inscribed polygon holds the disc mu shrink
   auto count = [&](const Witness& x) {
-    ++out.witness_tests, out.rounds += x.rounds, out.witness_seconds += x.seconds;
+    ++out.witness_tests, out.rounds += x.rounds, out.dual_rounds += x.dual_rounds, out.witness_seconds += x.seconds;
     out.found += x.found, out.certified += x.infeasible;
   };
   auto say = [&](const std::string& what) {

@@ -104,7 +104,7 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
 // no network at any mu <= lo, one at hi; one factorisation per network serves every test.
 struct GuessedMuSearch {
   MuBracket bracket;
-  long witness_tests = 0, found = 0, certified = 0, lp_tests = 0, rounds = 0;
+  long witness_tests = 0, found = 0, certified = 0, lp_tests = 0, rounds = 0, dual_rounds = 0;
   double witness_seconds = 0;  // the searches and the factorisations
 };
 GuessedMuSearch find_mu_min_from_guess(const ContactNetwork& net, const GeometricRattlers& frictionless_rattlers,

@@ -311,6 +311,7 @@ json frame_json(const FrameResult& r) {
                                                      {"certified", r.search.certified},
                                                      {"lp_tests", r.search.lp_tests},
                                                      {"rounds", r.search.rounds},
+                                                     {"dual_rounds", r.search.dual_rounds},
                                                      {"witness_seconds", r.search.witness_seconds},
                                                      {"stalled", r.search.bracket.stalled}}},
               {"backbone", r.backbone < 0 ? json(nullptr) : json(r.backbone)},
