@@ -370,7 +370,7 @@ def restored_state(wc):
     aqs = max([k for k, r in enumerate(prov) if r.get("tool") == "aqs-shear"], default=-1)
     selected = any(r.get("tool") == "sj-convert" and str(r.get("options", {}).get("frame", "all")) != "all"
                    for r in prov[aqs + 1:])
-    return path + ".last-frame-only" if selected else path
+    return f"{path}.last-frame-only" if selected else path
 
 # --- Per-point analyses (rules/analysis.smk)
 
