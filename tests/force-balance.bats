@@ -246,6 +246,31 @@ PY
     "js['frames'][0]['lp_solves'] >= 1" "js['frames'][0]['witness']['certificate_tries'] == 0"
 }
 
+@test "--mu --dual-rounds: below mu_min, where the witness stalls, a searched motion certifies that no network exists, as the LP says" {
+  # The frictional packing's mu_min is about 0.5 (the test below). At 0.45 the primal witness
+  # search stalls undecided (neither a network nor a certificate from its steps) and, by
+  # default, the LP decides: infeasible. With --dual-rounds the search for the motion itself
+  # (lib/force_witness.hpp) finds one that opens every contact by more than mu |slip|, checked
+  # in double: the same verdict with no LP solve.
+  t dem-compress --mu 1 --zeta-n 3 "$D/fluid045.h5" -o compressed.h5 2>/dev/null
+  force-balance --mu 0.45 --facets 16 --format json compressed.h5 -o lp.json 2>/dev/null
+  force-balance --mu 0.45 --dual-rounds 3000 --facets 16 --format json compressed.h5 -o dual.json 2>/dev/null
+  check --json lp.json "js['frames'][0]['verdict'] == 'infeasible'" "js['frames'][0]['lp_solves'] >= 1" \
+    "not js['frames'][0]['witness']['found'] and not js['frames'][0]['witness']['infeasible']" \
+    "js['frames'][0]['witness']['dual_rounds'] == 0"
+  # The dual search starts where the primal one stopped: the same primal rounds in both runs.
+  rounds=$(/usr/bin/python3 -c "import json; print(json.load(open('lp.json'))['frames'][0]['witness']['rounds'])")
+  check --json dual.json "js['frames'][0]['verdict'] == 'infeasible'" "js['frames'][0]['lp_solves'] == 0" \
+    "js['frames'][0]['witness']['infeasible']" "0 < js['frames'][0]['witness']['dual_rounds'] <= 3000" \
+    "js['frames'][0]['witness']['certificate_margin'] > 1e-9" "js['frames'][0]['witness']['rounds'] == $rounds"
+  # Above mu_min the dual search never runs (the network is found first) and cannot certify.
+  force-balance --mu 1 --dual-rounds 3000 --format json compressed.h5 -o own.json 2>/dev/null
+  check --json own.json "js['frames'][0]['verdict'] == 'feasible'" "js['frames'][0]['witness']['dual_rounds'] == 0"
+  run -2 --separate-stderr force-balance --mu 0.45 --dual-rounds -1 compressed.h5 -o x.json
+  assert_one_line_error force-balance "--dual-rounds"
+  [[ ! -e x.json ]]
+}
+
 @test "--mu-search witness: the true cone's bracket from the DEM's own forces holds the LP's, with no LP; --lp-fallback narrows it" {
   # A frictional packing (dem-compress, mu = 1): mu_min is a number between 0.05 and 1 (the
   # witness test above). Each witness test either finds a network (hi = its own |f_t| / f_n) or

@@ -323,6 +323,7 @@ json frame_json(const FrameResult& r) {
                                             : json{{"found", r.witness.found},
                                                    {"stopped", r.witness.stopped},
                                                    {"rounds", r.witness.rounds},
+                                                   {"dual_rounds", r.witness.dual_rounds},
                                                    {"seconds", r.witness.seconds},
                                                    {"guess_residual_force", r.witness.guess_residual_force},
                                                    {"guess_residual_torque", r.witness.guess_residual_torque},
@@ -437,8 +438,9 @@ int main(int argc, char** argv) {
             "--guess: run each witness search to --witness-rounds, not stopping where its cone violation stalls "
             "(slower; near mu_min it may still find the network)")
       .option("dual-rounds", "R", "3000",
-              "--mu-search witness: where a witness search ends undecided, the most rounds of the search for a "
-              "motion that certifies no network exists (0: none)")
+              "where a witness search ends undecided, the most rounds of the search for a motion that certifies "
+              "no network exists (0: none); --mu-search witness, and --mu --guess when given (there the default "
+              "is 0: the LP decides)")
       .flag("lp-fallback",
             "--mu-search witness: the LP decides each test the witness leaves open (a tighter bracket near "
             "mu_min; minutes per test at N = 2000)")
@@ -488,7 +490,9 @@ int main(int argc, char** argv) {
     const long long dual = cli.integer("dual-rounds");
     if (dual < 0 || dual > 100000)
       throw UsageError("--dual-rounds must be in [0, 100000], not " + cli.str("dual-rounds"));
-    if (q.find_mu) q.witness.dual_rounds = (int)dual;
+    // --find-mu --mu-search witness searches for the certificate by default; --mu only when asked
+    // (its undecided witness goes to the LP, which at N = 256 decides in about a second).
+    if (q.find_mu || cli.has("dual-rounds")) q.witness.dual_rounds = (int)dual;
     const long long rounds = cli.integer("witness-rounds");
     if (rounds < 1 || rounds > 100000)
       throw UsageError("--witness-rounds must be in [1, 100000], not " + cli.str("witness-rounds"));
