@@ -20,7 +20,8 @@ the compression and the strain step) and the mean final Z of the jammed runs, th
 fraction of the jammed runs; and, per (phi, zeta_n) of the refined grid, the threshold mu where
 the fraction jammed first reaches 1/2 (interpolated in log mu between the grid points), by the
 clock (threshold_mu) and, where two grid points have static verdicts, by the static test
-(threshold_mu_static). Prints a
+(threshold_mu_static); and fig4_static_by_z.csv: per (clock verdict, static verdict) the runs and
+the ranges of their final Z and stress ratio. Prints a
 summary. Run from the repository root: /usr/bin/python3 scripts/fidelity_fig4_variants.py"""
 import csv
 import math
@@ -138,6 +139,25 @@ with open(os.path.join(D, "fig4_variants.csv"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(rows[0]))
     w.writeheader()
     w.writerows(rows)
+# What separates the clock's jammed runs that a frictional network holds from those it does not:
+# per (clock verdict, static verdict) over every run with a final Z (the start-variant and
+# refined-grid rows), the count and the ranges of the final Z (all spheres) and of the stress
+# ratio over the last tenth. fig4_static_by_z.csv.
+by_z = defaultdict(list)
+for r in runs.values():
+    if r.get("z_final") and r.get("static_verdict") in ("feasible", "infeasible", "timeout"):
+        by_z[(r["verdict"], r["static_verdict"])].append((float(r["z_final"]), float(r["stress_ratio"])))
+with open(os.path.join(D, "fig4_static_by_z.csv"), "w", newline="") as f:
+    w = csv.writer(f)
+    w.writerow(["clock_verdict", "static_verdict", "runs", "z_final_min", "z_final_median", "z_final_max",
+                "stress_ratio_min", "stress_ratio_max"])
+    for (cv, sv), xs in sorted(by_z.items()):
+        zs, ss = sorted(x[0] for x in xs), sorted(x[1] for x in xs)
+        w.writerow([cv, sv, len(xs), "%.3f" % zs[0], "%.3f" % zs[len(zs) // 2], "%.3f" % zs[-1],
+                    "%.4f" % ss[0], "%.4f" % ss[-1]])
+        print("clock %-8s static %-10s %3d runs  Z final %.3f-%.3f (median %.3f)  stress ratio %.4f-%.4f"
+              % (cv, sv, len(xs), zs[0], zs[-1], zs[len(zs) // 2], ss[0], ss[-1]))
+
 for r in rows:
     if r["variant"] != "caption" or r["mu"] == "10":
         print("%-10s phi %-5s zeta_n %-2s mu %-4s clock %2d/%-2d static %s  Z0 %s  Z final (jammed) %s  surviving %s"
