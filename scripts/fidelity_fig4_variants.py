@@ -124,11 +124,13 @@ def threshold(phi, z, rule):
         if f0 < 0.5 <= f1:
             thr = math.exp(math.log(m0) + (math.log(m1) - math.log(m0)) * (0.5 - f0) / (f1 - f0))
             r1[col] = "%.3g in (%g, %g]" % (thr, m0, m1)
+            thresholds[(phi, z, rule)] = (thr, m0, m1, max(r["seeds"] for _, _, r in pts))
             break
     print("threshold mu (%s), phi %s, zeta_n %s: %s   (%s)" % (rule, phi, z, "%.3g" % thr if thr else "none on the grid",
                                                              counts))
 
 
+thresholds = {}   # (phi, zeta_n, rule) -> (threshold, grid point below, grid point at or above, seeds)
 refined_static = {(r["phi"], r["zeta_n"]) for r in read("fig4_mu_refine_static.tsv")}
 for phi, z in sorted(refined, key=lambda t: (float(t[0]), float(t[1]))):
     threshold(phi, z, "clock")
@@ -201,3 +203,38 @@ if pairs:
     ax.legend(frameon=False, fontsize=6, ncol=4, loc="upper left")
     fig.tight_layout()
     fig.savefig(os.path.join(D, "figures", "fig4_start_variants.png"), dpi=150)
+
+# Fig. 4 (a) on the refined grid: the threshold mu against phi per damping, by the clock (filled)
+# and by the static test (open), the bar the grid interval (m0, m1] that holds it; beside it the
+# isotropic frictional jamming line phi_J(mu) (ISO, dem-compress, fig4_iso.csv). Densities where
+# no seed jams up to mu = 100 are marked at the top.
+fig, ax = plt.subplots(figsize=(4.6, 3.6))
+COLORS = {"0": "C0", "3": "C1", "30": "C2"}
+for z, color in COLORS.items():
+    for rule, face, dx in (("clock", color, -0.0012), ("static", "white", 0.0012)):
+        pts = sorted((float(phi), t) for (phi, zz, rr), t in thresholds.items() if zz == z and rr == rule)
+        if not pts:
+            continue
+        xs = [p + dx for p, _ in pts]
+        ys = [t[0] for _, t in pts]
+        ax.errorbar(xs, ys, yerr=[[t[0] - t[1] for _, t in pts], [t[2] - t[0] for _, t in pts]], fmt="o",
+                    mfc=face, mec=color, ecolor=color, ms=5, capsize=2, lw=0.8,
+                    label=r"$\zeta_n$ = %s, %s" % (z, rule))
+        ax.plot(xs, ys, color=color, lw=0.6, ls="-" if rule == "clock" else "--")
+    # No threshold up to mu = 100: every seed unjammed at the largest mu (caption rows at mu = 100).
+    none = [float(r["phi"]) for r in rows if r["variant"] == "caption" and r["zeta_n"] == z and r["mu"] == "100"
+            and r["jammed"] == 0]
+    shift = {"0": -0.0015, "3": 0.0, "30": 0.0015}[z]
+    ax.plot([p + shift for p in none], [150] * len(none), "v", color=color, ms=4)
+iso = [r for r in csv.DictReader(l for l in open(os.path.join(D, "fig4_iso.csv")) if not l.startswith("#"))]
+if iso:
+    ax.plot([float(r["phi_j"]) for r in iso], [float(r["mu"]) for r in iso], "k:", marker="x", ms=4, lw=0.8,
+            label=r"ISO $\phi_J(\mu)$")
+ax.set_yscale("log")
+ax.set_ylim(0.01, 300)
+ax.set_xlabel(r"$\phi$")
+ax.set_ylabel(r"threshold $\mu$ (fraction jammed crosses 1/2)")
+ax.set_title("Fig. 4 (a) at N = 2000, refined grid, T = 200 (\u25bc: none up to 100)", fontsize=7)
+ax.legend(frameon=False, fontsize=5.5, loc="lower left")
+fig.tight_layout()
+fig.savefig(os.path.join(D, "figures", "fig4a_refined.png"), dpi=150)
