@@ -217,7 +217,11 @@ for z, color in COLORS.items():
             continue
         xs = [p + dx for p, _ in pts]
         ys = [t[0] for _, t in pts]
-        ax.errorbar(xs, ys, yerr=[[t[0] - t[1] for _, t in pts], [t[2] - t[0] for _, t in pts]], fmt="o",
+        # The bar is the grid interval (m0, m1]; a threshold at m1 itself (exactly 1/2 there) has
+        # none above, to rounding.
+        below = [max(t[0] - t[1], 0) for _, t in pts]
+        above = [max(t[2] - t[0], 0) for _, t in pts]
+        ax.errorbar(xs, ys, yerr=[below, above], fmt="o",
                     mfc=face, mec=color, ecolor=color, ms=5, capsize=2, lw=0.8,
                     label=r"$\zeta_n$ = %s, %s" % (z, rule))
         ax.plot(xs, ys, color=color, lw=0.6, ls="-" if rule == "clock" else "--")
@@ -226,7 +230,9 @@ for z, color in COLORS.items():
             and r["jammed"] == 0]
     shift = {"0": -0.0015, "3": 0.0, "30": 0.0015}[z]
     ax.plot([p + shift for p in none], [150] * len(none), "v", color=color, ms=4)
-iso = [r for r in csv.DictReader(l for l in open(os.path.join(D, "fig4_iso.csv")) if not l.startswith("#"))]
+iso_path = os.path.join(D, "fig4_iso.csv")
+iso = ([r for r in csv.DictReader(l for l in open(iso_path) if not l.startswith("#"))]
+       if os.path.exists(iso_path) else [])
 if iso:
     ax.plot([float(r["phi_j"]) for r in iso], [float(r["mu"]) for r in iso], "k:", marker="x", ms=4, lw=0.8,
             label=r"ISO $\phi_J(\mu)$")

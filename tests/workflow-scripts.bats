@@ -641,3 +641,47 @@ assert float(r['coherent']) < 0.5 * want, (r, want)
 print('ok')" <<<"$output"
   assert_output "ok"
 }
+
+@test "fidelity_fig4_variants: the threshold where the fraction jammed crosses 1/2, by each verdict, and the final-Z table" {
+  # Four seeds at one (phi, zeta_n) on mu = 1 and 10: the clock jams 0/4 then 4/4 (threshold
+  # sqrt(10), the log midpoint), the static test balances 0/4 then 2/4 (exactly 1/2 at 10), and
+  # one run's static test timed out (left out of the static fraction, counted in the Z table).
+  mkdir -p v/validation/n2000/figures
+  {
+    printf 'variant\tphi\tseed\tmu\tzeta_n\tstate_dgamma\tdgamma\tcompress\tverdict\tz_initial\tz_final\tstress_ratio\tsurviving_fraction\tmsd_final\tseconds\tstatic_verdict\n'
+    for s in 1 2 3 4; do
+      printf 'caption\t0.58\t%d\t1\t30\t1e-5\t5e-05\t1e-05\tunjammed\t4.0\t1.0%d\t0.001\t0.1\t1e-6\t1\tinfeasible\n' "$s" "$s"
+    done
+    printf 'caption\t0.58\t1\t10\t30\t1e-5\t5e-05\t1e-05\tjammed\t4.0\t4.10\t0.50\t0.8\t1e-7\t1\tfeasible\n'
+    printf 'caption\t0.58\t2\t10\t30\t1e-5\t5e-05\t1e-05\tjammed\t4.0\t4.30\t0.40\t0.8\t1e-7\t1\tfeasible\n'
+    printf 'caption\t0.58\t3\t10\t30\t1e-5\t5e-05\t1e-05\tjammed\t4.0\t3.50\t0.15\t0.6\t1e-7\t1\tinfeasible\n'
+    printf 'caption\t0.58\t4\t10\t30\t1e-5\t5e-05\t1e-05\tjammed\t4.0\t3.60\t0.20\t0.6\t1e-7\t1\tinfeasible\n'
+  } > v/validation/n2000/fig4_mu_refine_static.tsv
+  cut -f1-15 v/validation/n2000/fig4_mu_refine_static.tsv > v/validation/n2000/fig4_mu_refine.tsv
+  # One more seed at mu = 10 whose static test timed out: jammed by the clock, undecided.
+  printf 'caption\t0.58\t5\t10\t30\t1e-5\t5e-05\t1e-05\tjammed\t4.0\t3.90\t0.30\t0.7\t1e-7\t1\ttimeout\n' \
+    >> v/validation/n2000/fig4_mu_refine_static.tsv
+  cd v
+  run -0 $PY "$REPO/scripts/fidelity_fig4_variants.py"
+  assert_line --partial "threshold mu (clock), phi 0.58, zeta_n 30: 3.16"
+  assert_line --partial "threshold mu (static), phi 0.58, zeta_n 30: 10 "
+  run -0 $PY - <<'PY'
+import csv
+rows = {(r["variant"], r["mu"]): r for r in csv.DictReader(open("validation/n2000/fig4_variants.csv"))}
+r = rows[("caption", "10")]
+assert (r["seeds"], r["jammed"], r["static_decided"], r["static_jammed"]) == ("5", "5", "4", "2"), r
+# The 95 % Wilson interval of 2 of 4: (p + z^2/2n -+ z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n).
+z, n, p = 1.96, 4, 0.5
+c = (p + z * z / (2 * n)) / (1 + z * z / n)
+h = z * (p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5 / (1 + z * z / n)
+assert abs(float(r["static_lo"]) - (c - h)) < 1e-3 and abs(float(r["static_hi"]) - (c + h)) < 1e-3, r
+by = {(r["clock_verdict"], r["static_verdict"]): r for r in csv.DictReader(open("validation/n2000/fig4_static_by_z.csv"))}
+assert set(by) == {("unjammed", "infeasible"), ("jammed", "feasible"), ("jammed", "infeasible"), ("jammed", "timeout")}, by
+assert (by[("jammed", "feasible")]["runs"], by[("jammed", "feasible")]["z_final_min"], by[("jammed", "feasible")]["z_final_max"]) == ("2", "4.100", "4.300")
+assert (by[("jammed", "infeasible")]["runs"], by[("jammed", "infeasible")]["z_final_max"]) == ("2", "3.600")
+assert by[("unjammed", "infeasible")]["runs"] == "4" and by[("jammed", "timeout")]["runs"] == "1"
+print("ok")
+PY
+  assert_output "ok"
+  [[ -s validation/n2000/figures/fig4a_refined.png ]]
+}
