@@ -124,13 +124,13 @@ def threshold(phi, z, rule):
         if f0 < 0.5 <= f1:
             thr = math.exp(math.log(m0) + (math.log(m1) - math.log(m0)) * (0.5 - f0) / (f1 - f0))
             r1[col] = "%.3g in (%g, %g]" % (thr, m0, m1)
-            thresholds[(phi, z, rule)] = (thr, m0, m1, max(r["seeds"] for _, _, r in pts))
+            thresholds[(phi, z, rule)] = (thr, m0, m1)
             break
     print("threshold mu (%s), phi %s, zeta_n %s: %s   (%s)" % (rule, phi, z, "%.3g" % thr if thr else "none on the grid",
                                                              counts))
 
 
-thresholds = {}   # (phi, zeta_n, rule) -> (threshold, grid point below, grid point at or above, seeds)
+thresholds = {}   # (phi, zeta_n, rule) -> (threshold, grid point below, grid point at or above)
 refined_static = {(r["phi"], r["zeta_n"]) for r in read("fig4_mu_refine_static.tsv")}
 for phi, z in sorted(refined, key=lambda t: (float(t[0]), float(t[1]))):
     threshold(phi, z, "clock")
