@@ -646,6 +646,7 @@ print('ok')" <<<"$output"
   # Four seeds at one (phi, zeta_n) on mu = 1 and 10: the clock jams 0/4 then 4/4 (threshold
   # sqrt(10), the log midpoint), the static test balances 0/4 then 2/4 (exactly 1/2 at 10), and
   # one run's static test timed out (left out of the static fraction, counted in the Z table).
+  cd "$BATS_TEST_TMPDIR"
   mkdir -p v/validation/n2000/figures
   {
     printf 'variant\tphi\tseed\tmu\tzeta_n\tstate_dgamma\tdgamma\tcompress\tverdict\tz_initial\tz_final\tstress_ratio\tsurviving_fraction\tmsd_final\tseconds\tstatic_verdict\n'
