@@ -149,16 +149,21 @@ by_z = defaultdict(list)
 for r in runs.values():
     if r.get("z_final") and r.get("static_verdict") in ("feasible", "infeasible", "timeout"):
         by_z[(r["verdict"], r["static_verdict"])].append((float(r["z_final"]), float(r["stress_ratio"])))
+# The smallest final Z of a balanced run: how many runs of each group end at or above it (the
+# undecided ones above it are the candidates for a network).
+z_balanced = min((z for z, _ in by_z.get(("jammed", "feasible"), [])), default=float("nan"))
 with open(os.path.join(D, "fig4_static_by_z.csv"), "w", newline="") as f:
     w = csv.writer(f)
     w.writerow(["clock_verdict", "static_verdict", "runs", "z_final_min", "z_final_median", "z_final_max",
-                "stress_ratio_min", "stress_ratio_max"])
+                "stress_ratio_min", "stress_ratio_max", "runs_at_or_above_least_balanced_z"])
     for (cv, sv), xs in sorted(by_z.items()):
         zs, ss = sorted(x[0] for x in xs), sorted(x[1] for x in xs)
+        above = sum(z >= z_balanced for z in zs)
         w.writerow([cv, sv, len(xs), "%.3f" % zs[0], "%.3f" % zs[len(zs) // 2], "%.3f" % zs[-1],
-                    "%.4f" % ss[0], "%.4f" % ss[-1]])
+                    "%.4f" % ss[0], "%.4f" % ss[-1], above])
         print("clock %-8s static %-10s %3d runs  Z final %.3f-%.3f (median %.3f)  stress ratio %.4f-%.4f"
-              % (cv, sv, len(xs), zs[0], zs[-1], zs[len(zs) // 2], ss[0], ss[-1]))
+              "  %d at Z >= %.3f" % (cv, sv, len(xs), zs[0], zs[-1], zs[len(zs) // 2], ss[0], ss[-1], above,
+                                     z_balanced))
 
 for r in rows:
     if r["variant"] != "caption" or r["mu"] == "10":

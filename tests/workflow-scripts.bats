@@ -681,6 +681,8 @@ assert set(by) == {("unjammed", "infeasible"), ("jammed", "feasible"), ("jammed"
 assert (by[("jammed", "feasible")]["runs"], by[("jammed", "feasible")]["z_final_min"], by[("jammed", "feasible")]["z_final_max"]) == ("2", "4.100", "4.300")
 assert (by[("jammed", "infeasible")]["runs"], by[("jammed", "infeasible")]["z_final_max"]) == ("2", "3.600")
 assert by[("unjammed", "infeasible")]["runs"] == "4" and by[("jammed", "timeout")]["runs"] == "1"
+# Runs at or above the least Z of a balanced run (4.10): both balanced, neither unbalanced, the undecided 3.90 not.
+assert [by[k]["runs_at_or_above_least_balanced_z"] for k in (("jammed", "feasible"), ("jammed", "infeasible"), ("jammed", "timeout"))] == ["2", "0", "0"]
 print("ok")
 PY
   assert_output "ok"
