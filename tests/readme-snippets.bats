@@ -173,6 +173,42 @@ PY
   [[ $(head -1 fluid.xyz) == 2000 ]]
 }
 
+@test "README force-balance: the first result's last snapshot cannot balance without friction, balances at mu = 10, and that network is balanced" {
+  cd "$BATS_TEST_TMPDIR"
+  [ -s "$F/steady.h5md" ] || { echo "the first result did not run"; false; }
+  cp "$F/steady.h5md" .
+  snippet force-balance > fb.sh
+  [ "$(grep -c '^force-balance' fb.sh)" -eq 2 ]
+  run -0 --separate-stderr bash -euo pipefail fb.sh
+  # stdout: the --mu 0 CSV (a row per frame, the verdict column), then h5ls's lines.
+  run -0 $PY - "$output" net.h5md <<'PY'
+import sys, csv, io, h5py, numpy as np
+lines = [l for l in sys.argv[1].splitlines() if not l.startswith("#")]
+rows = list(csv.DictReader(io.StringIO("\n".join(l for l in lines if not l.startswith("/")))))
+assert len(rows) == 1 and rows[0]["verdict"] == "infeasible", rows
+assert sum("balance_normal_force" in l for l in lines) == 1, lines
+# The network at mu = 10, recomputed here: every non-rattler sphere's net force and torque vanish,
+# f_n >= 0 on every contact and > 0 on a system-spanning share of them, |f_t| <= 10 f_n.
+f = h5py.File(sys.argv[2])
+x = f["particles/trajectory/position/value"][-1]; H = f["particles/trajectory/box/edges/value"][-1].T
+pairs = f["connectivity/contacts"][:]; cd = f["connectivity/contact_data"]
+fn = cd["balance_normal_force"][:]; ft = np.stack([cd["balance_tangential_force_" + a][:] for a in "xyz"], axis=1)
+d = x[pairs[:, 1]] - x[pairs[:, 0]]
+s = d @ np.linalg.inv(H).T; s -= np.round(s); d = s @ H.T
+n = d / np.linalg.norm(d, axis=1)[:, None]
+on_j = fn[:, None] * n + ft
+force = np.zeros_like(x); torque = np.zeros_like(x)
+np.add.at(force, pairs[:, 1], on_j); np.add.at(force, pairs[:, 0], -on_j)
+np.add.at(torque, pairs[:, 1], -np.cross(n, ft)); np.add.at(torque, pairs[:, 0], -np.cross(n, ft))
+assert fn.min() >= 0 and (fn > 0).sum() > 0.3 * len(x), ((fn > 0).sum(), len(x))
+assert np.abs(np.einsum("ij,ij->i", n, ft)).max() < 1e-9   # f_t is tangential
+assert (np.linalg.norm(ft, axis=1) <= 10 * fn * (1 + 1e-9) + 1e-12).all()
+assert np.linalg.norm(force, axis=1).max() < 1e-8 and np.linalg.norm(torque, axis=1).max() < 1e-8
+print("ok")
+PY
+  assert_output ok
+}
+
 @test "README h5py snippet" {
   [[ $(snippet h5py | wc -l) -gt 3 ]]
   run -0 $PY -c "$(snippet h5py)"
