@@ -1,6 +1,7 @@
 // Physics tests of static force balance with friction (lib/force_balance, behind
 // force-balance), on configurations whose answer is known in closed form: straight chains
 // (balanced without friction), zig-zag chains (mu_min = tan(beta), a two-force member),
+// buckled layers of 3 and 4 contacts per sphere (mu_min = tan(alpha)),
 // crystals at contact, a finite cluster (never balanced: it does not wrap the box), the
 // polygon bracket and its 1/K^2 gap, the rattler rules and the backbone.
 #include <gtest/gtest.h>
@@ -57,6 +58,36 @@ Config zigzag(double beta, double phi, double d_a = 1, double d_b = 1, int n = 4
     c.pos.push_back(Vec3(k * s, 2, 2) + (k % 2 ? h : -h) * w);
     c.diameter.push_back(k % 2 ? d_b : d_a);
   }
+  return c;
+}
+
+// A buckled layer of unit spheres in the x-y plane, wrapping the box in x and y: a honeycomb
+// (coordination 3; 2 x 1 rectangular cells of 4) or a square lattice (coordination 4; 2 x 2
+// cells of 4), its two sublattices at heights +-sin(alpha)/2 about z = 2, so that every contact
+// normal makes the angle alpha with the plane, pointing down from the upper sublattice and up
+// from the lower. A sphere's contact normals then all lie on one side of the plane: their normal
+// forces push it one way along z, and only the tangential forces can cancel that. Summing the z
+// components, sum_c f_n sin(alpha) <= sum_c |f_t| cos(alpha) <= mu cos(alpha) sum_c f_n, so
+// mu >= tan(alpha) whatever the network; the symmetric one (every contact force horizontal, along
+// the projected bond, equal on every contact: its net force and torque vanish by the lattice's
+// 3- or 4-fold symmetry) has |f_t| / f_n = tan(alpha) on every contact. mu_min = tan(alpha).
+Config buckled_layer(int coordination, double alpha) {
+  Config c;
+  const double a = std::cos(alpha), h = 0.5 * std::sin(alpha);  // projected bond, half the rise
+  auto add = [&](double x, double y, bool upper) { c.pos.push_back(Vec3(x, y, 2 + (upper ? h : -h))); };
+  if (coordination == 3) {
+    const double cx = std::sqrt(3.0) * a;  // the rectangular cell: sqrt(3) a x 3 a, 4 spheres
+    c.box = Box(2 * cx, 3 * a, 4);
+    for (int k = 0; k < 2; ++k) {
+      add(k * cx, 0, true), add(k * cx, a, false);
+      add(k * cx + 0.5 * cx, 1.5 * a, true), add(k * cx + 0.5 * cx, 2.5 * a, false);
+    }
+  } else {
+    c.box = Box(4 * a, 4 * a, 4);
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) add(i * a, j * a, (i + j) % 2 == 0);
+  }
+  c.diameter.assign(c.pos.size(), 1.0);
   return c;
 }
 
@@ -160,6 +191,47 @@ TEST(ForceBalance, ZigZagChainNeedsTanBetaInsideThePolygonBracket) {
     EXPECT_LT(res.force, 1e-9);
     EXPECT_NEAR(res.friction_ratio, exact, 1e-9);
   }
+}
+
+TEST(ForceBalance, BuckledLayersOfThreeAndFourContactsNeedTanAlpha) {
+  const int facets = 16;
+  const double shrink = std::cos(kPi / facets);
+  for (int coordination : {3, 4})
+    for (double alpha : {0.3, 0.6}) {
+      SCOPED_TRACE("coordination " + std::to_string(coordination) + ", alpha " + std::to_string(alpha));
+      const Config layer = buckled_layer(coordination, alpha);
+      const ContactNetwork net = layer.network();
+      ASSERT_EQ(net.contacts.size(), layer.pos.size() * (size_t)coordination / 2);
+      const double exact = std::tan(alpha);
+      // Without friction nothing cancels the normal forces' push along z.
+      EXPECT_FALSE(balances(net, 0));
+      // The polygons' bracket of tan(alpha), as for the zig-zag chain.
+      EXPECT_FALSE(balances(net, exact * (1 - 1e-6)));
+      ContactForces f;
+      ASSERT_TRUE(balances(net, exact / shrink * (1 + 1e-6), ConePolygon::inscribed, facets, &f));
+      // In the honeycomb a sphere cannot balance on 2 of its 3 contacts at this mu (their chord
+      // makes more than 60 degrees with each normal), so every network loads the whole layer;
+      // the square layer holds straight rows, each a zig-zag chain with the same tan(alpha), and
+      // a vertex network may be one row.
+      if (coordination == 3)
+        EXPECT_EQ(loaded_wrap_rank(net, f), 2) << "the network spans the layer";
+      else
+        EXPECT_GE(loaded_wrap_rank(net, f), 1);
+      EXPECT_TRUE(balances(net, exact * (1 + 1e-6), ConePolygon::circumscribed));
+      EXPECT_FALSE(balances(net, exact * shrink * (1 - 1e-6), ConePolygon::circumscribed));
+      const double rtol = 1e-4;
+      const MuBracket b = mu_min(net, facets, ConePolygon::inscribed, rtol);
+      ASSERT_FALSE(b.frictionless || b.unbounded || b.below_floor);
+      EXPECT_LE(b.lo * shrink, exact * (1 + 1e-9));
+      EXPECT_GE(b.hi, exact * (1 - 1e-9));
+      EXPECT_LE(b.hi / b.lo, 1 + rtol + 1e-12);
+      // The network at hi: every loaded contact leans on friction, none by more than hi.
+      const BalanceResidual res = balance_residual(net, b.forces);
+      EXPECT_LT(res.force, 1e-9);
+      EXPECT_LT(res.torque, 1e-9);
+      EXPECT_GE(res.friction_ratio, exact * (1 - 1e-9));
+      EXPECT_LE(res.friction_ratio, b.hi * (1 + 1e-9));
+    }
 }
 
 TEST(ForceBalance, PolygonGapShrinksAsOneOverKSquaredAndTheCircumscribedBracketIsTheScaledOne) {
