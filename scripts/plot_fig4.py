@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Fig. 4 (a-c): frictional DEM of the sheared steady states (dem-friction, rules/dem.smk).
 (a) threshold friction coefficient mu_c against phi, one curve per normal damping zeta_n:
-    the smallest mu of dem.mu at which at least half of the seeds are jammed (the tool's
-    verdict: the contact shear stress and Z stay finite over the last tenth of the run);
+    the smallest mu of dem.mu at which at least half of the seeds are jammed (by dem.verdict:
+    static, or the clock, dem-friction's: over the last tenth of the run the mean contact shear
+    stress keeps >= 0.1 of its initial value, with its sign, and the mean Z >= 0.5 Z0);
     a density jammed at no mu of the list is drawn as an open triangle above the largest mu.
 (b) fraction of the initial contacts that survive against time, zeta_n = the first damping,
     at mu_c (or the largest mu where there is none, as the paper's mu = 10 at 0.55, 0.58).
@@ -40,7 +41,8 @@ P = snakemake.params
 
 
 # The verdict that counts a run as jammed (dem.verdict, named in every panel title and table):
-#   clock:  dem-friction's own, the shear stress and Z stay finite over the last tenth of the run
+#   clock:  dem-friction's own: over the last tenth of the run the mean contact shear stress keeps
+#           >= 0.1 of its initial value (with its sign) and the mean Z >= 0.5 Z0 (lib/dem.hpp, Verdict)
 #           (how long the run is watched enters: docs/fidelity.md, "The verdict against
 #           observation time");
 #   static: the final state's contacts carry a balanced network with |f_t| <= mu f_n at the run's
@@ -48,7 +50,7 @@ P = snakemake.params
 #           (between the inscribed and the circumscribed cone) counts as not jammed and is
 #           tallied. A run without a balance file (the solvent runs) keeps the clock verdict.
 RULE = getattr(P, "verdict", "clock")
-RULE_TEXT = {"clock": "jammed: stress and Z finite over the last tenth of the run (dem-friction)",
+RULE_TEXT = {"clock": "jammed: over the last tenth, stress $\\geq 0.1\\,\\sigma_0$ and $Z \\geq 0.5\\,Z_0$ (dem-friction)",
              "static": "jammed: the final contacts balance with $|f_t| \\leq \\mu f_n$ (force-balance)"}
 static_of = {}
 for path in getattr(snakemake.input, "balance_dem", []):
