@@ -136,6 +136,29 @@ MuBracket mu_min(const ContactNetwork& net, int facets, ConePolygon polygon, dou
   return find_mu_min(&lp0, lp, s);
 }
 
+// The checks of a network whose mu_min is known in closed form, `exact`. The inscribed polygon
+// lies in the disc of radius mu and holds the one of radius mu cos(pi/K): infeasible below
+// exact, feasible above exact / cos(pi/K). The circumscribed one holds the disc of radius mu and
+// lies in the one of radius mu / cos: feasible above exact, infeasible below exact cos(pi/K).
+// The bisection brackets it, circumscribed lo <= mu_min <= inscribed hi, to rtol, and its
+// network balances. Returns the bisection's bracket.
+MuBracket expect_polygon_bracket(const ContactNetwork& net, double exact, int facets, double rtol) {
+  const double shrink = std::cos(kPi / facets);
+  EXPECT_FALSE(balances(net, exact * (1 - 1e-6), ConePolygon::inscribed, facets));
+  EXPECT_TRUE(balances(net, exact / shrink * (1 + 1e-6), ConePolygon::inscribed, facets));
+  EXPECT_TRUE(balances(net, exact * (1 + 1e-6), ConePolygon::circumscribed, facets));
+  EXPECT_FALSE(balances(net, exact * shrink * (1 - 1e-6), ConePolygon::circumscribed, facets));
+  const MuBracket b = mu_min(net, facets, ConePolygon::inscribed, rtol);
+  EXPECT_FALSE(b.frictionless || b.unbounded || b.below_floor);
+  EXPECT_LE(b.lo * shrink, exact * (1 + 1e-9));
+  EXPECT_GE(b.hi, exact * (1 - 1e-9));
+  EXPECT_LE(b.hi / b.lo, 1 + rtol + 1e-12);
+  const BalanceResidual res = balance_residual(net, b.forces);
+  EXPECT_LT(res.force, 1e-9);
+  EXPECT_LT(res.torque, 1e-9);
+  return b;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- closed forms
@@ -169,27 +192,13 @@ TEST(ForceBalance, ZigZagChainNeedsTanBetaInsideThePolygonBracket) {
     // Without friction a bent sphere with two contacts cannot balance: all rattlers.
     EXPECT_EQ(find_geometric_rattlers(net, true).count, 4);
     EXPECT_FALSE(balances(net, 0));
-    // The inscribed polygon lies in the disc of radius mu and holds the one of radius
-    // mu cos(pi/K): infeasible below tan(beta), feasible above tan(beta) / cos(pi/K). The
-    // circumscribed one holds the disc of radius mu and lies in the one of radius mu / cos:
-    // feasible above tan(beta), infeasible below tan(beta) cos(pi/K).
-    EXPECT_FALSE(balances(net, exact * (1 - 1e-6)));
-    EXPECT_TRUE(balances(net, exact / shrink * (1 + 1e-6)));
-    EXPECT_TRUE(balances(net, exact * (1 + 1e-6), ConePolygon::circumscribed));
-    EXPECT_FALSE(balances(net, exact * shrink * (1 - 1e-6), ConePolygon::circumscribed));
-    // The bisection brackets tan(beta): circumscribed lo <= mu_min <= inscribed hi.
+    // The polygons and the bisection bracket tan(beta).
     const double rtol = 1e-4;
-    const MuBracket b = mu_min(net, facets, ConePolygon::inscribed, rtol);
-    ASSERT_FALSE(b.frictionless || b.unbounded || b.below_floor);
-    EXPECT_LE(b.lo * shrink, exact * (1 + 1e-9));
-    EXPECT_GE(b.hi, exact * (1 - 1e-9));
-    EXPECT_LE(b.hi / b.lo, 1 + rtol + 1e-12);
+    const MuBracket b = expect_polygon_bracket(net, exact, facets, rtol);
     EXPECT_LE(b.hi, exact / shrink * (1 + 2 * rtol));
     EXPECT_GT(b.solves, 3);
     // The returned network fits at hi, and is the two-force member: |f_t| / f_n = tan(beta).
-    const BalanceResidual res = balance_residual(net, b.forces);
-    EXPECT_LT(res.force, 1e-9);
-    EXPECT_NEAR(res.friction_ratio, exact, 1e-9);
+    EXPECT_NEAR(balance_residual(net, b.forces).friction_ratio, exact, 1e-9);
   }
 }
 
@@ -205,8 +214,12 @@ TEST(ForceBalance, BuckledLayersOfThreeAndFourContactsNeedTanAlpha) {
       const double exact = std::tan(alpha);
       // Without friction nothing cancels the normal forces' push along z.
       EXPECT_FALSE(balances(net, 0));
-      // The polygons' bracket of tan(alpha), as for the zig-zag chain.
-      EXPECT_FALSE(balances(net, exact * (1 - 1e-6)));
+      // The polygons and the bisection bracket tan(alpha), as for the zig-zag chain.
+      const MuBracket b = expect_polygon_bracket(net, exact, facets, 1e-4);
+      // The network at hi: its most leaning contact needs at least tan(alpha), none more than hi.
+      const BalanceResidual res = balance_residual(net, b.forces);
+      EXPECT_GE(res.friction_ratio, exact * (1 - 1e-9));
+      EXPECT_LE(res.friction_ratio, b.hi * (1 + 1e-9));
       ContactForces f;
       ASSERT_TRUE(balances(net, exact / shrink * (1 + 1e-6), ConePolygon::inscribed, facets, &f));
       // In the honeycomb a sphere cannot balance on 2 of its 3 contacts at this mu (their chord
@@ -217,20 +230,6 @@ TEST(ForceBalance, BuckledLayersOfThreeAndFourContactsNeedTanAlpha) {
         EXPECT_EQ(loaded_wrap_rank(net, f), 2) << "the network spans the layer";
       else
         EXPECT_GE(loaded_wrap_rank(net, f), 1);
-      EXPECT_TRUE(balances(net, exact * (1 + 1e-6), ConePolygon::circumscribed));
-      EXPECT_FALSE(balances(net, exact * shrink * (1 - 1e-6), ConePolygon::circumscribed));
-      const double rtol = 1e-4;
-      const MuBracket b = mu_min(net, facets, ConePolygon::inscribed, rtol);
-      ASSERT_FALSE(b.frictionless || b.unbounded || b.below_floor);
-      EXPECT_LE(b.lo * shrink, exact * (1 + 1e-9));
-      EXPECT_GE(b.hi, exact * (1 - 1e-9));
-      EXPECT_LE(b.hi / b.lo, 1 + rtol + 1e-12);
-      // The network at hi: every loaded contact leans on friction, none by more than hi.
-      const BalanceResidual res = balance_residual(net, b.forces);
-      EXPECT_LT(res.force, 1e-9);
-      EXPECT_LT(res.torque, 1e-9);
-      EXPECT_GE(res.friction_ratio, exact * (1 - 1e-9));
-      EXPECT_LE(res.friction_ratio, b.hi * (1 + 1e-9));
     }
 }
 
