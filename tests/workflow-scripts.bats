@@ -688,3 +688,44 @@ PY
   assert_output "ok"
   [[ -s validation/n2000/figures/fig4a_refined.png ]]
 }
+
+@test "fidelity_fig4_seeds: fraction jammed per point by both verdicts, a later row replacing an earlier one, undecided runs left out of the static fraction" {
+  # 0.58: seed 1 jammed by the clock with its static test timed out, then decided again
+  # (fig4_redecided.tsv, read last) as infeasible: a disagreement; seed 2 unjammed and
+  # infeasible; seed 3 unjammed, undecided. 0.59: 3 of 3 jammed and feasible (a T = 100 row of
+  # seed 1, unjammed, is not the T = 200 verdict and is ignored).
+  cd "$BATS_TEST_TMPDIR"
+  mkdir -p v/validation/n2000/figures
+  h='n\tphi\tseed\tzeta_n\tmu\ttime\tdem_verdict\tstatic_verdict\n'
+  {
+    printf "$h"
+    printf '2000\t0.58\t1\t3\t10\t200\tjammed\ttimeout\n'
+    printf '2000\t0.58\t2\t3\t10\t200\tunjammed\tinfeasible\n'
+    printf '2000\t0.58\t3\t3\t10\t200\tunjammed\ttimeout\n'
+    printf '2000\t0.59\t1\t3\t10\t100\tunjammed\tinfeasible\n'
+    for s in 1 2 3; do printf '2000\t0.59\t%d\t3\t10\t200\tjammed\tfeasible\n' "$s"; done
+  } > v/validation/n2000/fig4_seeds.tsv
+  { printf "$h"; printf '2000\t0.58\t1\t3\t10\t200\tjammed\tinfeasible\n'; } > v/validation/n2000/fig4_redecided.tsv
+  cd v
+  run -0 env PYTHONPATH="$REPO/scripts" $PY "$REPO/scripts/fidelity_fig4_seeds.py"
+  assert_line "disagreements among decided runs: 1 of 5"
+  assert_line --partial "mu 10 zeta_n 3 clock: lowest density jammed by at least half the seeds: 0.59 (paper 0.58); seeds per phi: 0.58:1/3, 0.59:3/3"
+  assert_line --partial "mu 10 zeta_n 3 static: lowest density jammed by at least half the seeds: 0.59 (paper 0.58); seeds per phi: 0.58:0/2, 0.59:3/3"
+  assert_line "| 0.58 | 1/3 (0/2 +1 u) |"
+  assert_line "| 0.59 | 3/3 (3/3) |"
+  run -0 $PY - <<'PY'
+import csv
+rows = {r["phi"]: r for r in csv.DictReader(open("validation/n2000/fig4_seeds.csv"))}
+r = rows["0.58"]
+assert (r["seeds"], r["jammed_clock"], r["static_decided"], r["jammed_static"], r["undecided"], r["disagree"]) == ("3", "1", "2", "0", "1", "1"), r
+# The 95 % Wilson interval of 1 of 3 by the clock, from the formula.
+z, n, p = 1.96, 3, 1 / 3
+c = (p + z * z / (2 * n)) / (1 + z * z / n)
+h = z * (p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5 / (1 + z * z / n)
+assert abs(float(r["clock_lo"]) - (c - h)) < 1e-3 and abs(float(r["clock_hi"]) - (c + h)) < 1e-3, r
+assert rows["0.59"]["clock_fraction"] == "1.000" and rows["0.59"]["seeds_list"] == "1 2 3"
+print("ok")
+PY
+  assert_output "ok"
+  [[ -s validation/n2000/figures/fig4_seeds.png ]]
+}
