@@ -11,8 +11,11 @@ every T). Writes
       jammed by at least half of its seeds with every decided density above it too ('?': a
       density at or just below it was not decided, '?' alone: none decided is jammed, some density is
       undecided; 'none': the densest is not jammed);
-  validation/n2000/figures/fig4_time.png: the fraction jammed against T per (phi, zeta_n), one
-      row per mu, the clock rule solid, the static test dashed;
+  validation/n2000/figures/fig4_time.png: per (zeta_n, mu) a map of phi against T coloured by
+      the fraction jammed by the clock rule, the static test's jammed / decided seeds in each cell;
+  validation/n2000/figures/fig4_time_curves.png: the same as curves, the fraction jammed against
+      T per (phi, zeta_n), one row of panels per mu, the clock rule solid, the static test dashed
+      (over its decided seeds; a T where none is decided is left out);
 and prints the counts that docs/fidelity.md quotes: series whose verdict changes with T, the
 agreement of each T's verdicts with the clock's at T = 1000, the limits.
 Run from the repository root: /usr/bin/python3 scripts/fidelity_fig4_time.py [GRID.tsv]"""
@@ -188,3 +191,30 @@ fig.suptitle("N = 2000, Fig. 4's verdict against observation time (one run per p
              "colour: dem-friction's clock rule; text: the static test, jammed / decided seeds" % (
                  t_end, n_seeds, "s" if n_seeds > 1 else ""), fontsize=9)
 fig.savefig("validation/n2000/figures/fig4_time.png", dpi=100)
+
+# 5. The same as curves: the fraction jammed against T, a line per phi, per (zeta_n, mu).
+fig, axes = plt.subplots(len(mus), len(dampings), figsize=(3.6 * len(dampings), 2.4 * len(mus)), squeeze=False,
+                         sharex=True, sharey=True)
+colours = plt.cm.plasma([k / max(1, len(phis) - 1) * 0.85 for k in range(len(phis))])
+for a, mu in enumerate(mus):
+    for b, z in enumerate(dampings):
+        ax = axes[a][b]
+        for k, phi in enumerate(phis):
+            for col, style in (("verdict", "-"), ("static_verdict", "--")):
+                pts = [(f(T), j / d) for T in times for j, d, n in [fraction(z, mu, phi, T, col)] if d]
+                if pts:
+                    ax.plot(*zip(*pts), style, marker="o" if col == "verdict" else "x", ms=3, lw=1, color=colours[k],
+                            label=phi if (col == "verdict" and a == 0 and b == 0) else None)
+        ax.set_xscale("log")
+        ax.set_ylim(-0.05, 1.05)
+        if a == 0:
+            ax.set_title(r"$\zeta_n$ = %s" % z, fontsize=9)
+        if b == 0:
+            ax.set_ylabel(r"$\mu$ = %s: fraction jammed" % mu, fontsize=8)
+        if a == len(mus) - 1:
+            ax.set_xlabel(r"observation time $T$ ($\tau$)", fontsize=8)
+axes[0][0].legend(title=r"$\phi$", fontsize=6, title_fontsize=7, frameon=False, loc="center left")
+fig.suptitle("N = 2000, Fig. 4's fraction jammed against observation time (up to %d seed%s per point):\n"
+             "solid: dem-friction's clock rule; dashed: the static test (force-balance), over its decided seeds" % (
+                 n_seeds, "s" if n_seeds > 1 else ""), fontsize=9)
+fig.savefig("validation/n2000/figures/fig4_time_curves.png", dpi=100)

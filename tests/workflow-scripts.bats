@@ -729,3 +729,42 @@ PY
   assert_output "ok"
   [[ -s validation/n2000/figures/fig4_seeds.png ]]
 }
+
+@test "fidelity_fig4_time: verdict changes with T, agreement with the clock at the longest T, the lower limit per T, REDECIDE rows read last" {
+  # zeta_n 3, mu 10, T = 10, 200, 1000, two seeds per density. 0.59: jammed and feasible at
+  # every T. 0.58 seed 1: jammed and feasible at T = 10, unjammed and infeasible later (both
+  # verdicts change). 0.58 seed 2: jammed by the clock at T = 10 with its static test timed out,
+  # re-decided (a later row) as infeasible; unjammed and infeasible later (only the clock changes).
+  cd "$BATS_TEST_TMPDIR"
+  mkdir -p v/validation/n2000/figures
+  row() { printf '%s\t3\t10\t%s\t%s\t0.5\t0.9\t0.8\t1e-12\t%s\t%s\t4000\t%s\t1.0\t10\n' "$@"; }
+  {
+    printf 'phi\tzeta_n\tmu\tseed\tT\tstress_ratio\tz_ratio\tsurviving_fraction\tkinetic_per_sphere\tverdict\tstatic_verdict\tstatic_contacts\twitness\tstatic_s\tdem_s\n'
+    for s in 1 2; do for T in 10 200 1000; do row 0.59 $s $T jammed feasible found; done; done
+    row 0.58 1 10 jammed feasible found
+    row 0.58 2 10 jammed timeout none
+    for s in 1 2; do for T in 200 1000; do row 0.58 $s $T unjammed infeasible certified; done; done
+    row 0.58 2 10 jammed infeasible certified
+  } > v/validation/n2000/fig4_time_grid.tsv
+  cd v
+  run -0 $PY "$REPO/scripts/fidelity_fig4_time.py"
+  assert_line "fig4_time: 4 runs (points), 12 rows, T = 10, 200, 1000"
+  assert_line --partial "clock: the verdict changes with T in 2 of 4 series (0 of them after T = 200); 0 of 12 rows undecided"
+  assert_line --partial "static: the verdict changes with T in 1 of 4 series (0 of them after T = 200); 0 of 12 rows undecided"
+  assert_line --partial "T =    10: clock 2/4, static 3/4"
+  assert_line --partial "T =  1000: clock 4/4, static 4/4"
+  assert_line "  limit zeta_n 3 mu 10 (T = 10, 200, 1000): clock 0.58 / 0.59 / 0.59; static 0.58 / 0.59 / 0.59"
+  assert_line "| 3, 10 | 0.58 | 0.59 | 0.59 |"
+  run -0 $PY - <<'PY'
+import csv
+rows = list(csv.DictReader(open("validation/n2000/fig4_time.csv")))
+assert list(rows[0])[:10] == ["phi", "zeta_n", "mu", "seed", "T", "stress_ratio", "z_ratio", "surviving_fraction",
+                              "kinetic_per_sphere", "verdict"], list(rows[0])
+assert len(rows) == 12
+r = [r for r in rows if (r["phi"], r["seed"], r["T"]) == ("0.58", "2", "10")]
+assert len(r) == 1 and r[0]["static_verdict"] == "infeasible", r
+print("ok")
+PY
+  assert_output "ok"
+  [[ -s validation/n2000/figures/fig4_time.png && -s validation/n2000/figures/fig4_time_curves.png ]]
+}
