@@ -156,6 +156,17 @@ for z in dampings:
             cells.append(c if c == st else "%s / %s" % (c, st))
         print("| %s, %s | %s |" % (z, mu, " | ".join(cells)))
 
+def label_panel(ax, a, b, z, ylabel):
+    """Panel (row a: a mu, column b: a damping) of a grid of panels: the damping over the top
+    row, the row's label on the left column, the time axis under the bottom row."""
+    if a == 0:
+        ax.set_title(r"$\zeta_n$ = %s" % z, fontsize=9)
+    if b == 0:
+        ax.set_ylabel(ylabel, fontsize=8)
+    if a == len(mus) - 1:
+        ax.set_xlabel(r"observation time $T$ ($\tau$)", fontsize=8)
+
+
 # 4. The figure: per (zeta_n, mu) a map of phi against T, coloured by the fraction jammed by
 # the clock rule, with the static test's count written in each cell (j/d: jammed / decided
 # seeds; "?": none decided).
@@ -179,12 +190,7 @@ for a, mu in enumerate(mus):
         ax.set_xticklabels(times, fontsize=7)
         ax.set_yticks(range(len(phis)))
         ax.set_yticklabels(phis, fontsize=7)
-        if a == 0:
-            ax.set_title(r"$\zeta_n$ = %s" % z, fontsize=9)
-        if b == 0:
-            ax.set_ylabel(r"$\mu$ = %s: $\phi$" % mu, fontsize=8)
-        if a == len(mus) - 1:
-            ax.set_xlabel(r"observation time $T$ ($\tau$)", fontsize=8)
+        label_panel(ax, a, b, z, r"$\mu$ = %s: $\phi$" % mu)
 n_seeds = len({k[3] for k in series})
 fig.colorbar(im, ax=axes, shrink=0.5, label="fraction jammed (clock rule)")
 fig.suptitle("N = 2000, Fig. 4's verdict against observation time (one run per point to T = %s, up to %d seed%s):\n"
@@ -207,12 +213,7 @@ for a, mu in enumerate(mus):
                             label=phi if (col == "verdict" and a == 0 and b == 0) else None)
         ax.set_xscale("log")
         ax.set_ylim(-0.05, 1.05)
-        if a == 0:
-            ax.set_title(r"$\zeta_n$ = %s" % z, fontsize=9)
-        if b == 0:
-            ax.set_ylabel(r"$\mu$ = %s: fraction jammed" % mu, fontsize=8)
-        if a == len(mus) - 1:
-            ax.set_xlabel(r"observation time $T$ ($\tau$)", fontsize=8)
+        label_panel(ax, a, b, z, r"$\mu$ = %s: fraction jammed" % mu)
 axes[0][0].legend(title=r"$\phi$", fontsize=6, title_fontsize=7, frameon=False, loc="center left")
 fig.suptitle("N = 2000, Fig. 4's fraction jammed against observation time (up to %d seed%s per point):\n"
              "solid: dem-friction's clock rule; dashed: the static test (force-balance), over its decided seeds" % (
