@@ -3,8 +3,9 @@
 # path (scripts/sjio.py: select), so the order of a rule's inputs cannot mislabel a figure; the
 # reference collection (scripts/collect_reference.py) computes its thresholds correctly.
 load helpers
-# The rules' scripts import sjio from scripts/, which the Snakefile puts on PYTHONPATH.
-setup() { export PYTHONPATH="$REPO/scripts"; }
+# The rules' scripts import sjio from scripts/, which the Snakefile puts on PYTHONPATH; tests/ holds
+# the tests' own formulas (wilson.py).
+setup() { export PYTHONPATH="$REPO/scripts:$REPO/tests"; }
 
 @test "figure scripts select by the grid point of each path: the order of a rule's inputs does not matter" {
   run -0 $PY - <<'PY'
@@ -671,11 +672,10 @@ import csv
 rows = {(r["variant"], r["mu"]): r for r in csv.DictReader(open("validation/n2000/fig4_variants.csv"))}
 r = rows[("caption", "10")]
 assert (r["seeds"], r["jammed"], r["static_decided"], r["static_jammed"]) == ("5", "5", "4", "2"), r
-# The 95 % Wilson interval of 2 of 4: (p + z^2/2n -+ z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n).
-z, n, p = 1.96, 4, 0.5
-c = (p + z * z / (2 * n)) / (1 + z * z / n)
-h = z * (p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5 / (1 + z * z / n)
-assert abs(float(r["static_lo"]) - (c - h)) < 1e-3 and abs(float(r["static_hi"]) - (c + h)) < 1e-3, r
+# The 95 % Wilson interval of 2 of 4, from the formula (tests/wilson.py).
+from wilson import wilson95
+lo, hi = wilson95(2, 4)
+assert abs(float(r["static_lo"]) - lo) < 1e-3 and abs(float(r["static_hi"]) - hi) < 1e-3, r
 by = {(r["clock_verdict"], r["static_verdict"]): r for r in csv.DictReader(open("validation/n2000/fig4_static_by_z.csv"))}
 assert set(by) == {("unjammed", "infeasible"), ("jammed", "feasible"), ("jammed", "infeasible"), ("jammed", "timeout")}, by
 assert (by[("jammed", "feasible")]["runs"], by[("jammed", "feasible")]["z_final_min"], by[("jammed", "feasible")]["z_final_max"]) == ("2", "4.100", "4.300")
@@ -707,7 +707,7 @@ PY
   } > v/validation/n2000/fig4_seeds.tsv
   { printf "$h"; printf '2000\t0.58\t1\t3\t10\t200\tjammed\tinfeasible\n'; } > v/validation/n2000/fig4_redecided.tsv
   cd v
-  run -0 env PYTHONPATH="$REPO/scripts" $PY "$REPO/scripts/fidelity_fig4_seeds.py"
+  run -0 $PY "$REPO/scripts/fidelity_fig4_seeds.py"
   assert_line "disagreements among decided runs: 1 of 5"
   assert_line --partial "mu 10 zeta_n 3 clock: lowest density jammed by at least half the seeds: 0.59 (paper 0.58); seeds per phi: 0.58:1/3, 0.59:3/3"
   assert_line --partial "mu 10 zeta_n 3 static: lowest density jammed by at least half the seeds: 0.59 (paper 0.58); seeds per phi: 0.58:0/2, 0.59:3/3"
@@ -718,11 +718,10 @@ import csv
 rows = {r["phi"]: r for r in csv.DictReader(open("validation/n2000/fig4_seeds.csv"))}
 r = rows["0.58"]
 assert (r["seeds"], r["jammed_clock"], r["static_decided"], r["jammed_static"], r["undecided"], r["disagree"]) == ("3", "1", "2", "0", "1", "1"), r
-# The 95 % Wilson interval of 1 of 3 by the clock, from the formula.
-z, n, p = 1.96, 3, 1 / 3
-c = (p + z * z / (2 * n)) / (1 + z * z / n)
-h = z * (p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5 / (1 + z * z / n)
-assert abs(float(r["clock_lo"]) - (c - h)) < 1e-3 and abs(float(r["clock_hi"]) - (c + h)) < 1e-3, r
+# The 95 % Wilson interval of 1 of 3 by the clock, from the formula (tests/wilson.py).
+from wilson import wilson95
+lo, hi = wilson95(1, 3)
+assert abs(float(r["clock_lo"]) - lo) < 1e-3 and abs(float(r["clock_hi"]) - hi) < 1e-3, r
 assert rows["0.59"]["clock_fraction"] == "1.000" and rows["0.59"]["seeds_list"] == "1 2 3"
 print("ok")
 PY
