@@ -271,6 +271,49 @@ PY
   [[ ! -e x.json ]]
 }
 
+@test "--guess uniform: a state without forces (geometric contacts) gets the witness from geometry alone, and it agrees with the LP" {
+  # The frictional packing's geometric contacts (r < sigma + 1e-4) carry no forces, so the
+  # file cannot seed the witness; --guess uniform starts Douglas-Rachford from the same normal
+  # force on every contact. Above mu_min (about 0.5: the LP's bracket below) it finds a network
+  # that balances, checked in double, inside the true cone at mu; well below, its steps certify
+  # that none exists; no LP either way. The LP says the same.
+  t dem-compress --mu 1 --zeta-n 3 "$D/fluid045.h5" -o compressed.h5 2>/dev/null
+  G=(--contacts-from geometric --tol 1e-4)
+  force-balance --find-mu "${G[@]}" --format json compressed.h5 -o lp.json 2>/dev/null
+  for mu in 1 0.25; do
+    force-balance --mu $mu --guess uniform "${G[@]}" --format json compressed.h5 -o u$mu.json 2>/dev/null
+    force-balance --mu $mu "${G[@]}" --format json compressed.h5 -o l$mu.json 2>/dev/null
+  done
+  run -0 $PY - <<'PY'
+import json
+lp = json.load(open("lp.json"))["frames"][0]
+lo, hi = lp["circumscribed"]["lo"], lp["inscribed"]["hi"]
+assert 0.25 < lo < hi < 1, (lo, hi)
+u1, l1, u2, l2 = (json.load(open(f))["frames"][0] for f in ("u1.json", "l1.json", "u0.25.json", "l0.25.json"))
+assert u1["guess"] == "uniform normal forces" and u1["witness"]["found"], u1["witness"]
+assert u1["verdict"] == l1["verdict"] == "feasible" and u1["lp_solves"] == 0, (u1, l1)
+assert u1["residual_force"] < 1e-9 and u1["residual_torque"] < 1e-9 and u1["friction_ratio_max"] <= 1 + 1e-12, u1
+assert u2["witness"]["infeasible"] and u2["witness"]["certificate_margin"] > 1e-9, u2["witness"]
+assert u2["verdict"] == l2["verdict"] == "infeasible" and u2["lp_solves"] == 0, (u2, l2)
+print("ok")
+PY
+  assert_output ok
+  # --find-mu from the uniform guess: the true cone's bracket, no LP, overlapping the LP's.
+  run -0 --separate-stderr t force-balance --find-mu --mu-search witness --guess uniform "${G[@]}" --format json \
+    compressed.h5 -o w.json
+  run -0 $PY -c "
+import json
+lp, w = (json.load(open(f))['frames'][0] for f in ('lp.json', 'w.json'))
+lo, hi = w['exact']['lo'], w['exact']['hi']
+assert w['lp_solves'] == 0 and w['mu_search']['found'] >= 1 and w['mu_search']['certified'] >= 1, w['mu_search']
+assert 0.25 < lo < hi < 1 and lo <= lp['inscribed']['hi'] and lp['circumscribed']['lo'] <= hi, (w['exact'], lp)
+print('ok')"
+  assert_output ok
+  run -2 --separate-stderr force-balance --mu 1 --guess everything "${G[@]}" compressed.h5 -o x.json
+  assert_one_line_error force-balance "--guess"
+  [[ ! -e x.json ]]
+}
+
 @test "--mu-search witness: the true cone's bracket from the DEM's own forces holds the LP's, with no LP; --lp-fallback narrows it" {
   # A frictional packing (dem-compress, mu = 1): mu_min is a number between 0.05 and 1 (the
   # witness test above). Each witness test either finds a network (hi = its own |f_t| / f_n) or

@@ -89,6 +89,16 @@ ContactForces file_guess(const ParticleData& data, size_t contacts, std::string&
   return g;
 }
 
+// A guess from geometry alone (--guess uniform), for states without forces (an AQS steady state
+// below jamming, geometric contacts): the same normal force on every contact, no tangential
+// force. Douglas-Rachford's first step projects it onto the balanced networks, so the search
+// starts from the balanced network nearest a uniform load (least squares).
+ContactForces uniform_guess(size_t contacts) {
+  ContactForces g;
+  g.normal.assign(contacts, 1.0), g.tangential.assign(contacts, Vec3::Zero());
+  return g;
+}
+
 // The contact network of a frame: the file's list (last frame only) or geometric.
 ContactNetwork network_of(const ParticleData& data, size_t k, const std::string& which, double tol,
                           const std::string& where, std::string& source) {
@@ -120,13 +130,18 @@ FrameResult analyse_frame(const ParticleData& data, size_t k, const Request& q, 
   const ContactNetwork& net = r.network;
   r.spheres = net.spheres, r.contacts = (long)net.contacts.size();
   ContactForces guess;
-  if (q.guess != "none" && r.contact_source == "file") guess = file_guess(data, net.contacts.size(), r.guess);
+  if (q.guess == "uniform") {
+    guess = uniform_guess(net.contacts.size());
+    r.guess = "uniform normal forces";
+  } else if (q.guess != "none" && r.contact_source == "file") {
+    guess = file_guess(data, net.contacts.size(), r.guess);
+  }
   if (q.guess == "file" && guess.normal.empty())
     throw DataError(where, "--guess file: the file's contact list has no forces (normal_force or force)");
   if (q.witness_search && guess.normal.empty())
     throw DataError(where,
                     "--mu-search witness: the file's contact list has no forces (normal_force or force) "
-                    "to start from");
+                    "to start from (--guess uniform starts from geometry alone)");
 
   const double shrink = std::cos(kPi / q.facets);  // circumscribed(mu) = inscribed(mu / shrink)
 
@@ -397,7 +412,9 @@ int main(int argc, char** argv) {
       "true cone (Douglas-Rachford splitting between the balance equations and the cones): found, it is the answer\n"
       "(a certificate: feasible) and no LP runs. Where none exists its steps give the opposite certificate,\n"
       "a virtual motion opening every contact by more than mu |slip| (Farkas): infeasible, no LP either.\n"
-      "Neither, the LP decides.\n"
+      "Neither, the LP decides. Without forces (geometric contacts), --guess uniform starts the same search\n"
+      "from the same normal force on every contact (at N = 2000 several times faster than the LP far\n"
+      "from mu_min).\n"
       "Output: csv or json, a row per frame (verdict, brackets, rattlers, backbone, LP solves, time,\n"
       "residuals), or h5md / xyz: the frame with per-contact balance_normal_force, balance_tangential_force\n"
       "(and _x _y _z; H5MD only) and per-sphere balance_load, balance_rattler. Forces in units of the mean\n"
@@ -425,15 +442,16 @@ int main(int argc, char** argv) {
               "one) or least-friction (min total |f_t|: more LPs, no witness)")
       .option("guess", "G", "auto",
               "--mu: before the LP, look for a balanced network near the file's contact forces (dem-friction's, "
-              "aqs-shear's); found, it is the answer: file, none, or auto (file when the contacts are the file's "
-              "and carry forces)")
+              "aqs-shear's); found, it is the answer: file, uniform (the same normal force on every contact, for "
+              "states without forces), none, or auto (file when the contacts are the file's and carry forces)")
       .option("witness-rounds", "R", "3000",
               "--guess: the most Douglas-Rachford rounds tried before the LP (~30 ms each at N = 2000)")
       .option("certificate-every", "R", "25",
               "--guess: rounds between tries of the infeasibility certificate (one round's cost each); 0: never")
       .option("mu-search", "S", "lp",
-              "--find-mu's tests: lp (the polygon LPs) or witness (Douglas-Rachford from the file's forces: a "
-              "network found lowers hi, a certificate raises lo, in the true cone; undecided near mu_min)")
+              "--find-mu's tests: lp (the polygon LPs) or witness (Douglas-Rachford from --guess, the file's forces "
+              "or uniform: a network found lowers hi, a certificate raises lo, in the true cone; undecided near "
+              "mu_min)")
       .flag("witness-full-rounds",
             "--guess: run each witness search to --witness-rounds, not stopping where its cone violation stalls "
             "(slower; near mu_min it may still find the network)")
@@ -501,8 +519,8 @@ int main(int argc, char** argv) {
     if (every < 0 || every > 100000)
       throw UsageError("--certificate-every must be in [0, 100000], not " + cli.str("certificate-every"));
     q.witness.certificate_every = (int)every;
-    if (q.guess != "auto" && q.guess != "file" && q.guess != "none")
-      throw UsageError("--guess must be file, none or auto, not '" + q.guess + "'");
+    if (q.guess != "auto" && q.guess != "file" && q.guess != "none" && q.guess != "uniform")
+      throw UsageError("--guess must be file, uniform, none or auto, not '" + q.guess + "'");
     q.search.choice = parse_network_choice(cli.str("network"));
     const std::string mu_search = cli.str("mu-search");
     if (mu_search != "lp" && mu_search != "witness")
