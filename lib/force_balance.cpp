@@ -521,31 +521,30 @@ MuBracket bracket_mu_min(const std::function<MuTest(double)>& test, const MuSear
     return hi <= mu;
   };
   // Bracket by decades from mu = 1 (physical mu_min are O(0.01 - 1): a decade step costs
-  // fewer tests than bisecting [floor, ceiling], and keeps away from extreme mu), then bisect.
-  const bool above = feasible_at(std::clamp(1.0, s.mu_floor, s.mu_ceiling));
-  out.stalled = !undecided.empty();
-  if (above) {
-    while (lo == 0 && !out.stalled) {
-      if (hi <= s.mu_floor) {
-        out.below_floor = true;
-        break;
-      }
-      const double mu = std::max(hi / 10, s.mu_floor);
-      if (feasible_at(mu) && mu == s.mu_floor) out.below_floor = true;
-      out.stalled = !undecided.empty();
-      if (out.below_floor) break;
-    }
-  } else {
-    while (std::isinf(hi) && !out.stalled) {
-      if (lo >= s.mu_ceiling) {
-        out.unbounded = true;
-        out.lo = s.mu_ceiling, out.hi = hi;
-        return out;
-      }
-      feasible_at(std::min(lo * 10, s.mu_ceiling));
-      out.stalled = !undecided.empty();
-    }
+  // fewer tests than bisecting [floor, ceiling], and keeps away from extreme mu): a decade up at a
+  // time until a network is found (infeasible at the ceiling: unbounded), then a decade down
+  // from the lower of 1 and hi until a test shows that none exists (feasible at the floor: below
+  // it). A test that decides nothing (a witness near mu_min) does not stop either walk: a
+  // network is easier to find at a larger mu and a certificate at a smaller one, and the band
+  // of undecided tests is left to the bisection's rule below. Undecided all the way up or down:
+  // stalled.
+  const double first = std::clamp(1.0, s.mu_floor, s.mu_ceiling);
+  feasible_at(first);
+  for (double mu = first; std::isinf(hi) && mu < s.mu_ceiling;) {
+    mu = std::min(std::max(mu, lo) * 10, s.mu_ceiling);
+    feasible_at(mu);
   }
+  if (lo >= s.mu_ceiling) {
+    out.unbounded = true;
+    out.lo = s.mu_ceiling, out.hi = hi;
+    return out;
+  }
+  for (double mu = std::min(first, hi); std::isfinite(hi) && lo == 0 && mu > s.mu_floor;) {
+    mu = std::max(std::min(mu, hi) / 10, s.mu_floor);
+    feasible_at(mu);
+  }
+  out.below_floor = std::isfinite(hi) && lo == 0 && hi <= s.mu_floor;
+  out.stalled = std::isinf(hi) || (lo == 0 && !out.below_floor);
   // Bisection. Where tests were undecided (a witness that neither finds a network nor certifies
   // there is none: near mu_min), the band they span is left alone and each side of it bisected,
   // upper side first, until neither side is wider than rtol; the bracket then holds the band.

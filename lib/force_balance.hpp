@@ -258,8 +258,11 @@ struct MuTest {
   ContactForces forces;  // the network at feasible_at
 };
 // The bracketing and bisection of find_mu_min (mu = 1, decades, then log bisection to rtol) over
-// any test; no frictionless step (the caller's). A test that moves neither end stops the search
-// (stalled).
+// any test; no frictionless step (the caller's). A test that moves neither end (undecided) is
+// worked around: undecided at mu = 1, decades up until a network is found and down until a
+// certificate holds; in the bisection, each side of the undecided band is bisected. Stalled:
+// the bracket is left wider than rtol (undecided up to the ceiling or down to the floor, or the
+// band itself wider than rtol).
 MuBracket bracket_mu_min(const std::function<MuTest(double)>& test, const MuSearchSettings& s);
 
 }  // namespace sj

@@ -525,6 +525,55 @@ TEST(MuSearch, BisectionAroundAnUndecidedBandHoldsTheBandAndStops) {
   EXPECT_LT(calls, 20);
 }
 
+TEST(MuSearch, AnUndecidedFirstTestSendsTheDecadeWalksOnBothSides) {
+  // mu_min = 0.8 with the tests undecided within a factor 1.35 of it, so the first test (mu = 1)
+  // decides nothing, as a witness on an N = 2000 steady state at 0.57 did (session 24). The
+  // search must walk up a decade (found at 10) and down one (certified at 0.1), then bisect both
+  // sides of the band to rtol: the bracket holds mu_min and the band, and says stalled.
+  const double exact = 0.8, band = 0.3;
+  MuSearchSettings s;
+  s.rtol = 0.05;
+  std::vector<double> tried;
+  auto test = [&](double mu) {
+    tried.push_back(mu);
+    MuTest t;
+    if (std::abs(std::log(mu / exact)) < band) return t;
+    if (mu >= exact)
+      t.feasible_at = mu;
+    else
+      t.infeasible_to = mu;
+    t.forces.normal.assign(1, mu);
+    return t;
+  };
+  const MuBracket b = bracket_mu_min(test, s);
+  ASSERT_GE(tried.size(), 3u);
+  EXPECT_EQ(tried[0], 1.0);
+  EXPECT_EQ(tried[1], 10.0);
+  EXPECT_DOUBLE_EQ(tried[2], 0.1);
+  EXPECT_TRUE(b.stalled);
+  EXPECT_FALSE(b.unbounded);
+  EXPECT_LE(b.lo, exact * std::exp(-band));
+  EXPECT_GE(b.hi, exact * std::exp(band));
+  EXPECT_GE(b.lo, exact * std::exp(-band) / (1 + s.rtol));
+  EXPECT_LE(b.hi, exact * std::exp(band) * (1 + s.rtol));
+  EXPECT_LT(tried.size(), 20u);
+  // Undecided from mu_min up to the ceiling (no network is ever found): the walk up stops at the
+  // ceiling without calling it unbounded (nothing certified there), hi stays infinite.
+  tried.clear();
+  const MuBracket u = bracket_mu_min(
+      [&](double mu) {
+        tried.push_back(mu);
+        MuTest t;
+        if (mu < exact) t.infeasible_to = mu;
+        return t;
+      },
+      s);
+  EXPECT_TRUE(u.stalled);
+  EXPECT_FALSE(u.unbounded);
+  EXPECT_TRUE(std::isinf(u.hi));
+  EXPECT_EQ(tried.back(), s.mu_ceiling);
+}
+
 TEST(MuSearch, WitnessesBracketTheZigZagsTanBetaWithoutTheLp) {
   // Found just above tan(beta), certified just below, each test's bound its own: hi the
   // network's |f_t| / f_n (= tan(beta) exactly, a two-force member), lo the motion's reach.
