@@ -8,6 +8,8 @@ bench/fig4_start_variants.sh and bench/dem_msd.sh (clock verdict, T = 200):
   fig4_mu_refine.tsv       the caption start on a finer mu grid between the bracketing decades
   fig4_mu_refine_static.tsv  the same runs again with the static verdict too (session 19: 0.627)
   dem_msd.tsv              mean squared displacements of the DEM (and of ISO jamming)
+  fig4_mu_min.csv          mu_min from geometry of the steady states (bench/n2000_mu_min.py), drawn
+                           beside the thresholds in fig4a_refined.png when present
 
 The caption variant's rows at mu = 10 and 100, T = 200, also come from fig4_time.tsv,
 fig4_time_seeds23.tsv and fig4_seeds.tsv (the same runs by bench/fig4-static-verdict.sh, with
@@ -213,7 +215,7 @@ if pairs:
 # and by the static test (open), the bar the grid interval (m0, m1] that holds it; beside it the
 # isotropic frictional jamming line phi_J(mu) (ISO, dem-compress, fig4_iso.csv). Densities where
 # no seed jams up to mu = 100 are marked at the top.
-fig, ax = plt.subplots(figsize=(4.6, 3.6))
+fig, ax = plt.subplots(figsize=(6.4, 3.6))
 COLORS = {"0": "C0", "3": "C1", "30": "C2"}
 for z, color in COLORS.items():
     for rule, face, dx in (("clock", color, -0.0012), ("static", "white", 0.0012)):
@@ -235,17 +237,46 @@ for z, color in COLORS.items():
             and r["jammed"] == 0]
     shift = {"0": -0.0015, "3": 0.0, "30": 0.0015}[z]
     ax.plot([p + shift for p in none], [150] * len(none), "v", color=color, ms=4)
+mu_min_path = os.path.join(D, "fig4_mu_min.csv")
+mu_min = ([r for r in csv.DictReader(l for l in open(mu_min_path) if not l.startswith("#"))]
+          if os.path.exists(mu_min_path) else [])
+# One row per state: the witness search's where both exist (the true cone's bracket), else the LP's.
+best = {}
+for r in mu_min:
+    k = (r["phi"], r["seed"])
+    if k not in best or (best[k]["search"] != "witness" and r["search"] == "witness"):
+        best[k] = r
+mu_min = [best[k] for k in sorted(best, key=lambda k: (float(k[0]), int(k[1])))]
+mu_min_first = next((r for r in mu_min if r["verdict"] == "feasible" and r["mu_lo"] and r["mu_hi"]), None)
+for r in mu_min:
+    print("mu_min from geometry, phi %s seed %s (%s): %s" % (
+        r["phi"], r["seed"], r["search"],
+        "[%.3g, %.3g]" % (float(r["mu_lo"]), float(r["mu_hi"])) if r["verdict"] == "feasible" else
+        "none up to 100" if r["verdict"] == "infeasible" else r["verdict"]))
 iso_path = os.path.join(D, "fig4_iso.csv")
 iso = ([r for r in csv.DictReader(l for l in open(iso_path) if not l.startswith("#"))]
        if os.path.exists(iso_path) else [])
 if iso:
     ax.plot([float(r["phi_j"]) for r in iso], [float(r["mu"]) for r in iso], "k:", marker="x", ms=4, lw=0.8,
             label=r"ISO $\phi_J(\mu)$")
+# mu_min from geometry (force-balance, bench/n2000_mu_min.py): the least mu at which the steady
+# state's contacts (r < sigma + 1e-5, what the DEM starts from) carry a balanced network, as the
+# bracket [mu_lo, mu_hi] holding it; one grey bar per state (the seeds side by side), an open
+# triangle at the top where none balances up to mu = 100.
+for r in mu_min:
+    x = float(r["phi"]) + 0.0008 * (int(r["seed"]) - 2)
+    if r["verdict"] == "infeasible":
+        ax.plot([x], [150], "^", mfc="white", mec="0.4", ms=4)
+    elif r["verdict"] == "feasible" and r["mu_lo"] and r["mu_hi"]:
+        ax.plot([x, x], [max(float(r["mu_lo"]), 0.011), float(r["mu_hi"])], color="0.5", lw=3, alpha=0.7,
+                solid_capstyle="butt", label="geometry: steady state balances ($\\mu_{min}$ bracket)"
+                if r is mu_min_first else None)
 ax.set_yscale("log")
 ax.set_ylim(0.01, 300)
 ax.set_xlabel(r"$\phi$")
 ax.set_ylabel(r"threshold $\mu$ (fraction jammed crosses 1/2)")
-ax.set_title("Fig. 4 (a) at N = 2000, refined grid, T = 200 (\u25bc: none up to 100)", fontsize=7)
-ax.legend(frameon=False, fontsize=5.5, loc="lower left")
+ax.set_title("Fig. 4 (a) at N = 2000, refined grid, T = 200 (\u25bc: none up to 100); grey: $\\mu_{min}$ of the\n"
+             "steady state's contacts from geometry (force-balance; \u25b3: none up to 100)", fontsize=6.5)
+ax.legend(frameon=False, fontsize=5.5, loc="center left", bbox_to_anchor=(1.01, 0.5))
 fig.tight_layout()
 fig.savefig(os.path.join(D, "figures", "fig4a_refined.png"), dpi=150)

@@ -6,7 +6,7 @@
 bats_require_minimum_version 1.5.0
 setup() { load helpers; cd "$REPO"; }
 
-@test "docs/fidelity.md quotes the counts of fig4_seeds, fig4_time, fig4_static_by_z and dem_msd as the tables have them" {
+@test "docs/fidelity.md quotes the counts of fig4_seeds, fig4_time, fig4_static_by_z and dem_msd, and the brackets of fig4_mu_min, as the tables have them" {
   run -0 $PY - <<'PY'
 import csv, re
 from collections import defaultdict
@@ -61,6 +61,12 @@ quoted("Of the %d clock-jammed runs left undecided, %d end at or above" % (jt, a
 # dem_msd.tsv: the DEM runs that jam.
 msd = [r for r in table("dem_msd.tsv", "\t") if r["run"] == "dem"]
 quoted("in the %d runs that jam" % sum(r["verdict"] == "jammed" for r in msd), "dem_msd.tsv")
+
+# fig4_mu_min.csv: every state's bracket of mu_min from geometry, as the section's table gives it.
+for r in table("fig4_mu_min.csv"):
+    b = ("none up to 100" if r["verdict"] == "infeasible" else
+         "[%.3g, %.3g]" % (float(r["mu_lo"]), float(r["mu_hi"])) if r["verdict"] == "feasible" else r["verdict"])
+    quoted("| %s | %s | %.2f | %s | %s |" % (r["phi"], r["seed"], float(r["z"]), r["lp_spheres"], b), "fig4_mu_min.csv")
 
 print("\n".join(missing) if missing else "ok")
 PY

@@ -663,10 +663,22 @@ print('ok')" <<<"$output"
   # One more seed at mu = 10 whose static test timed out: jammed by the clock, undecided.
   printf 'caption\t0.58\t5\t10\t30\t1e-5\t5e-05\t1e-05\tjammed\t4.0\t3.90\t0.30\t0.7\t1e-7\t1\ttimeout\n' \
     >> v/validation/n2000/fig4_mu_refine_static.tsv
+  # mu_min from geometry (bench/n2000_mu_min.py): 0.58 seed 1 by both searches (the witness's,
+  # the true cone's bracket, is the one drawn and printed), 0.55 seed 1 balancing at no mu.
+  {
+    echo '# made up'
+    echo 'phi,seed,search,facets,mu_rtol,verdict,mu_lo,mu_hi'
+    echo '0.58,1,lp,8,1,feasible,0.45,0.8'
+    echo '0.58,1,witness,8,1,feasible,0.37,1'
+    echo '0.55,1,witness,8,1,infeasible,100,'
+  } > v/validation/n2000/fig4_mu_min.csv
   cd v
   run -0 $PY "$REPO/scripts/fidelity_fig4_variants.py"
   assert_line --partial "threshold mu (clock), phi 0.58, zeta_n 30: 3.16"
   assert_line --partial "threshold mu (static), phi 0.58, zeta_n 30: 10 "
+  assert_line "mu_min from geometry, phi 0.55 seed 1 (witness): none up to 100"
+  assert_line "mu_min from geometry, phi 0.58 seed 1 (witness): [0.37, 1]"
+  refute_line --partial "(lp)"
   run -0 $PY - <<'PY'
 import csv
 rows = {(r["variant"], r["mu"]): r for r in csv.DictReader(open("validation/n2000/fig4_variants.csv"))}
