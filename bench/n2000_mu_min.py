@@ -84,7 +84,7 @@ for phi in phis:
                 f.write("%.1f\n" % (time.time() - t0))
             if p.returncode == 0:
                 os.replace(js + ".tmp", js)
-            elif p.returncode == 1 and "time limit" in p.stderr:
+            elif p.returncode == 1 and "--time-limit" in p.stderr:  # force-balance: "no verdict within --time-limit"
                 timeout = True
             else:
                 sys.exit("n2000_mu_min: %s: force-balance failed (%d): %s" % (state, p.returncode,
@@ -99,7 +99,7 @@ for phi in phis:
             lo = fr["exact" if exact else "circumscribed"]["lo"]
             hi = fr["exact" if exact else "inscribed"]["hi"]
             ms = fr["mu_search"] or {}
-            wall = os.path.join(js + ".wall")
+            wall = js + ".wall"
             row = dict(phi=phi, seed=seed, search=SEARCH, facets=FACETS, mu_rtol=RTOL,
                        rounds=ROUNDS if SEARCH == "witness" else "", verdict=fr["verdict"], mu_lo=lo, mu_hi=hi,
                        relative_gap=fr["mu_min_relative_gap"], contacts=fr["contacts"],
