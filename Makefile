@@ -36,6 +36,10 @@ LDLIBS   := $(HDF5_LIBS) -pthread
 # that call it (bin/force-balance, bin/unit-tests).
 CLP_CFLAGS ?= $(or $(shell $(PKG_CONFIG) --cflags clp 2>/dev/null),-I/usr/include/coin)
 CLP_LIBS   ?= $(or $(shell $(PKG_CONFIG) --libs clp 2>/dev/null),-lClp -lCoinUtils)
+# CHOLMOD (SuiteSparse), the sparse Cholesky factorisation of force-balance's witness search:
+# the same rule, its headers only for lib/sparse_cholesky.cpp.
+CHOLMOD_CFLAGS ?= -I/usr/include/suitesparse
+CHOLMOD_LIBS   ?= -lcholmod
 # Tools and benchmarks are built without assertions; the unit tests and the library objects
 # they link are a separate object set (build/check/) with assertions on (Eigen's included).
 RELEASE  := -DNDEBUG
@@ -70,7 +74,8 @@ FORCE:
 build/lib/version.o build/check/lib/version.o: build/gitrev.h
 
 build/lib/force_balance.o build/check/lib/force_balance.o: CPPFLAGS += $(patsubst -I%,-isystem %,$(CLP_CFLAGS))
-bin/force-balance: LDLIBS += $(CLP_LIBS)
+bin/force-balance: LDLIBS += $(CLP_LIBS) $(CHOLMOD_LIBS)
+build/lib/sparse_cholesky.o build/check/lib/sparse_cholesky.o: CPPFLAGS += $(patsubst -I%,-isystem %,$(CHOLMOD_CFLAGS))
 
 build/lib/%.o: lib/%.cpp
 	@mkdir -p $(dir $@)
@@ -130,7 +135,7 @@ build/check/libshearjam.a: $(CHECK_LIB_OBJ)
 
 bin/unit-tests: $(UNIT_OBJ) build/check/libshearjam.a
 	@mkdir -p bin
-	$(CXX) $(CXXFLAGS) $(UNIT_OBJ) build/check/libshearjam.a $(LDLIBS) $(CLP_LIBS) -lgtest -lgtest_main -pthread -o $@
+	$(CXX) $(CXXFLAGS) $(UNIT_OBJ) build/check/libshearjam.a $(LDLIBS) $(CLP_LIBS) $(CHOLMOD_LIBS) -lgtest -lgtest_main -pthread -o $@
 
 deps:
 	@bash scripts/install-deps.sh

@@ -19,7 +19,8 @@ Usage (from the repository root):
 REDECIDE=1: instead, every point OUT holds with a static verdict "timeout" is run again (the DEM
 is deterministic: the same states) and force-balance given LIMIT seconds on those T only; their
 rows are appended to OUT again (scripts/fidelity_fig4_time.py keeps the last row per key), the
-series not.
+series not. TIMES bounds the rerun: the DEM runs to its largest, and only the open T among them
+are decided (e.g. "10 20 50": the early transients, at a twentieth of a T = 1000 run's cost).
 scripts/fidelity_fig4_time.py reads OUT and SERIES."""
 import csv
 import json
@@ -149,8 +150,8 @@ for mu in mus:
         for phi in phis:
             for seed in seeds:
                 key = (phi, z, mu, seed)
-                if REDECIDE != (key in done) or (REDECIDE and key not in open_times):
-                    continue
+                if REDECIDE != (key in done) or (REDECIDE and not open_times.get(key, set()) & set(times)):
+                    continue  # (REDECIDE: a point whose open T are all outside TIMES is left)
                 state = "%s/phi~%s/seed~%s/dgamma~1e-5.h5md" % (STATES, phi, seed)
                 if not os.path.exists(state):
                     print("fig4_time_grid: no %s, skipped" % state, file=sys.stderr)

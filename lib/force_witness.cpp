@@ -1,6 +1,5 @@
 #include "force_witness.hpp"
 
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
@@ -8,6 +7,7 @@
 #include <limits>
 
 #include "errors.hpp"
+#include "sparse_cholesky.hpp"
 #include "stats.hpp"
 
 namespace sj {
@@ -88,15 +88,22 @@ struct WitnessSearch::Problem {
   std::vector<int> contacts;  // the network's contacts in the LP (not a rattler's)
   int blocks = 0;
   SparseMatrix a;
-  Eigen::SimplicialLDLT<SparseMatrix> chol;
+  SparseCholesky chol;  // of A A^T (shifted)
   bool factorised = false;
   Vector c_load, u_load;  // the load row (contact normals) and its balanced part P_S(c)
   double uu = 0;
   Problem(const ContactNetwork& n, bool f) : net(n), frictionless(f) {}
-  // P_S(x): x minus its unbalanced part, repeated from its own residual (the shift below).
-  void balance(Vector& x) const {
-    for (int pass = 0; pass < 3; ++pass) {
+  // P_S(x): x minus its unbalanced part, repeated from its own residual (the shift below):
+  // iterative refinement, `passes` solves, or (tol > 0) fewer once |A x| <= tol |x|. Verdicts
+  // (a certificate, the load row's balanced part) take three; the Douglas-Rachford rounds stop at
+  // 1e-12, which on the N = 2000 steady states is two (one leaves |A x| / |x| at 6e-12 on 0.61
+  // and 7e-10 on 0.58, two 1.5e-16 and 1e-13, three 1.4e-16 on both). With one, DR on 0.58 at
+  // mu = 1 stalls where it finds the network with two or three (round 1,626): the creep near a
+  // solution is sensitive to the projection's error. A solve costs ~5 ms at N = 2000.
+  void balance(Vector& x, int passes = 3, double tol = 0) const {
+    for (int pass = 0; pass < passes; ++pass) {
       const Vector r = a * x;
+      if (tol > 0 && pass > 0 && r.norm() <= tol * x.norm()) return;
       x -= a.transpose() * chol.solve(r);
     }
   }
@@ -121,8 +128,7 @@ WitnessSearch::WitnessSearch(const ContactNetwork& net, const GeometricRattlers&
     double diag = 0;
     for (int r = 0; r < m.rows(); ++r) diag = std::max(diag, m.coeff(r, r));
     for (int r = 0; r < m.rows(); ++r) m.coeffRef(r, r) += 1e-12 * diag;
-    p.chol.compute(m);
-    p.factorised = p.chol.info() == Eigen::Success;
+    p.factorised = p.chol.compute(m);
     const int per = frictionless ? 1 : 3;
     p.c_load.resize((Eigen::Index)(p.contacts.size() * (size_t)per));
     for (size_t k = 0; k < p.contacts.size(); ++k) {
@@ -258,8 +264,8 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
     if (s.certificate_every > 0 && certify(c_load)) w.stopped = "infeasible: no balanced network carries a load";
     return done();
   }
-  auto balance_loaded = [&](Vector& x) {
-    balance(x);
+  auto balance_loaded = [&](Vector& x, int passes, double tol) {
+    pr.balance(x, passes, tol);
     x += ((load - c_load.dot(x)) / uu) * u_load;
   };
   // The certificate from a Douglas-Rachford step d: along e = d - t c, t = u . P_S(d) / |u|^2
@@ -304,7 +310,7 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
     const double radius = frictionless ? 0.0 : (1 - s.margin) / rho;  // |g_t| <= radius (g_n - apex)
     auto project_range = [&](Vector& x) {
       Vector b = x;
-      balance(b);
+      pr.balance(b, 3, 1e-12);  // a point found is checked by certify, which refines
       x -= b;
       x += ((count - c_load.dot(x)) / rr) * u_range;
     };
@@ -357,16 +363,24 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
     if (s.certificate_every > 0 && w.rounds > 1 && (w.rounds - 1) % s.certificate_every == 0 && try_certificate(step))
       return done();
     f = z;
-    balance_loaded(f);
+    balance_loaded(f, 3, 1e-12);
     // In the cone? (f_n >= 0 and |f_t| <= rho f_n, to 1e-10 of the mean normal force; the network
     // returned is then clipped into the cone, and its balance checked in double against `accept`.)
     double mean = 0, violation = 0;
-    for (size_t k = 0; k < contacts.size(); ++k) {
-      const NormalTangential p = split(f, k, net.contacts[(size_t)contacts[k]].n, frictionless);
-      mean += std::max(p.normal, 0.0);
-      violation = std::max({violation, -p.normal, p.tangential - rho * p.normal});
+    auto measure = [&]() {
+      mean = 0, violation = 0;
+      for (size_t k = 0; k < contacts.size(); ++k) {
+        const NormalTangential p = split(f, k, net.contacts[(size_t)contacts[k]].n, frictionless);
+        mean += std::max(p.normal, 0.0);
+        violation = std::max({violation, -p.normal, p.tangential - rho * p.normal});
+      }
+      mean /= (double)contacts.size();
+    };
+    measure();
+    if (violation <= 1e-10 * mean) {  // a candidate: balanced as a verdict needs, then judged again
+      balance_loaded(f, 3, 0);
+      measure();
     }
-    mean /= (double)contacts.size();
     if (!(mean > 1e-6 * guess_mean)) {  // the balanced part of the guess is (nearly) the zero network
       w.stopped = "the balanced part of the guess vanishes";
       return done();

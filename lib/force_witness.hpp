@@ -8,7 +8,8 @@
 // sliding contacts exactly on the Coulomb cone. Sought: a point of
 //   S: networks with zero net force and torque / radius on every sphere (3 force components
 //      per contact in the LP); P_S(f) = f - A^T (A A^T)^-1 A f, the nearest such network, by one
-//      sparse Cholesky factorisation of A A^T (A the 6 B x 3 C equilibrium matrix), and
+//      sparse Cholesky factorisation of A A^T (A the 6 B x 3 C equilibrium matrix; CHOLMOD,
+//      lib/sparse_cholesky), and
 //   K: per contact the cone |f_t| <= rho (1 - margin) f_n: inside the true cone in |f_t|,
 // by Douglas-Rachford splitting from z = guess: y = P_S(z), z += P_K(2 y - z) - y, stopping at
 // the first balanced y inside the cone |f_t| <= rho f_n, f_n >= 0 to 1e-10 of the mean normal
@@ -39,7 +40,7 @@
 namespace sj {
 
 struct WitnessSettings {
-  int max_rounds = 3000;              // Douglas-Rachford rounds (~30 ms each at N = 2000)
+  int max_rounds = 3000;              // Douglas-Rachford rounds (~6 ms each at N = 2000)
   double margin = 1e-3;               // K: radius rho (1 - margin)
   double accept = 1e-9;               // largest net force and torque / radius accepted, over the mean normal force
   int certificate_every = 25;         // rounds between tries of the infeasibility certificate (0: never)
@@ -66,7 +67,7 @@ struct Witness {
 };
 
 // The parts of the search that do not depend on the guess or on rho: the contacts in the LP,
-// the equilibrium matrix A and the factorisation of A A^T (2.7 s at N = 2000), made once and
+// the equilibrium matrix A and the factorisation of A A^T (~1 s at N = 2000), made once and
 // used by every search on the network (a search over mu, `find-mu`, tries many rho).
 class WitnessSearch {
  public:

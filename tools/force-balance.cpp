@@ -445,7 +445,7 @@ int main(int argc, char** argv) {
               "aqs-shear's); found, it is the answer: file, uniform (the same normal force on every contact, for "
               "states without forces), none, or auto (file when the contacts are the file's and carry forces)")
       .option("witness-rounds", "R", "3000",
-              "--guess: the most Douglas-Rachford rounds tried before the LP (~30 ms each at N = 2000)")
+              "--guess: the most Douglas-Rachford rounds tried before the LP (~6 ms each at N = 2000)")
       .option("certificate-every", "R", "25",
               "--guess: rounds between tries of the infeasibility certificate (one round's cost each); 0: never")
       .option("mu-search", "S", "lp",
