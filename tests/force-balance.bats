@@ -159,6 +159,12 @@ print(len(np.unique(p[f['connectivity/contact_data/force'][:] > 0])))")
   run -2 --separate-stderr t force-balance --frames all "$D/jammed.h5" -o out.h5
   assert_one_line_error force-balance "--frames all"
   assert_no_output out.h5
+  # a guess nothing would use: the LP search over mu, an LP's least-friction network
+  run -2 --separate-stderr t force-balance --find-mu --guess uniform --tol 1e-6 "$D/jammed.h5" -o out.csv
+  assert_one_line_error force-balance "--guess uniform seeds a witness search"
+  assert_no_output out.csv
+  run -2 --separate-stderr t force-balance --mu 1 --guess file --network least-friction "$D/jammed.h5"
+  assert_one_line_error force-balance "--guess file cannot give --network least-friction"
   # Geometric contacts need a tolerance, as fabric's and percolate's do (no default: issue 29.3).
   run -2 --separate-stderr t force-balance --mu 1 "$D/dilute.h5" -o out.csv
   assert_one_line_error force-balance "--tol is required for geometric contacts"

@@ -531,6 +531,13 @@ int main(int argc, char** argv) {
           "--mu-search witness is a --find-mu search from the file's forces (not with --mu, --guess "
           "none or --network least-friction)");
     if (q.lp_fallback && !q.witness_search) throw UsageError("--lp-fallback belongs to --mu-search witness");
+    // An explicit guess that nothing would use is refused, not ignored: the LP search over mu
+    // starts from its own bases, and --network least-friction is an LP's answer.
+    if ((q.guess == "file" || q.guess == "uniform") && q.find_mu && !q.witness_search)
+      throw UsageError("--guess " + q.guess + " seeds a witness search: with --find-mu add --mu-search witness "
+                       "(the LP search uses no guess)");
+    if ((q.guess == "file" || q.guess == "uniform") && q.search.choice != NetworkChoice::vertex)
+      throw UsageError("--guess " + q.guess + " cannot give --network least-friction (an LP's network): drop one");
     q.balance_tol = cli.real("balance-tol");
     if (!(q.balance_tol >= 0 && q.balance_tol < 1)) throw UsageError("--balance-tol must be in [0, 1)");
     if (q.balance_tol > 0) q.witness.certificate_every = 0;  // the certificate is for exact balance only
