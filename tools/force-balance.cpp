@@ -534,7 +534,8 @@ int main(int argc, char** argv) {
     // An explicit guess that nothing would use is refused, not ignored: the LP search over mu
     // starts from its own bases, and --network least-friction is an LP's answer.
     if ((q.guess == "file" || q.guess == "uniform") && q.find_mu && !q.witness_search)
-      throw UsageError("--guess " + q.guess + " seeds a witness search: with --find-mu add --mu-search witness "
+      throw UsageError("--guess " + q.guess +
+                       " seeds a witness search: with --find-mu add --mu-search witness "
                        "(the LP search uses no guess)");
     if ((q.guess == "file" || q.guess == "uniform") && q.search.choice != NetworkChoice::vertex)
       throw UsageError("--guess " + q.guess + " cannot give --network least-friction (an LP's network): drop one");
