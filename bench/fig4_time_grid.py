@@ -8,7 +8,8 @@ state and the contacts at T, dem-friction's verdict over the last tenth of those
 verdicts at every T:
   clock:  dem-friction's (stress over the last tenth >= 0.1 of the initial, Z >= 0.5 Z0);
   static: force-balance --mu MU on the snapshot's own contacts (witness from the DEM forces,
-          infeasibility certificate, then the LP; LIMIT seconds, default 30, else "timeout").
+          infeasibility certificate, DUAL rounds of the search for one (default 3000), then the
+          LP; LIMIT seconds, default 30, else "timeout").
 One TSV row per (phi, zeta_n, mu, seed, T), appended to OUT as each point finishes; a rerun skips
 the points OUT holds. The run's rows, thinned to about 60 log-spaced times, go to SERIES (CSV,
 appended): the series of every run kept.
@@ -39,6 +40,11 @@ times = (sys.argv[7] if len(sys.argv) > 7 else "10 20 50 100 200 500 1000").spli
 times.sort(key=float)
 STATES = os.environ.get("STATES", "validation/n2000/states")
 LIMIT = float(os.environ.get("LIMIT", "30"))
+# Where the witness ends undecided, the rounds of the search for the motion that certifies no
+# network exists before the LP (force-balance --dual-rounds; 0 before session 25, when 164 of
+# 2198 rows were left undecided in 30 s; a T = 10 transient at 0.59, zeta_n 30, mu 0.01 is then
+# certified in 18 dual rounds, 8.8 s in all).
+DUAL = os.environ.get("DUAL", "3000")
 BIN = os.path.abspath("bin")
 COLS = ["phi", "zeta_n", "mu", "seed", "T", "stress_ratio", "z_ratio", "surviving_fraction", "kinetic_per_sphere",
         "verdict", "static_verdict", "static_contacts", "witness", "static_s", "dem_s", "dem_steps", "energy_balance"]
@@ -69,8 +75,9 @@ def static(path, mu):
     t0 = time.time()
     js = path + ".json"
     try:
-        subprocess.run([BIN + "/force-balance", "--mu", mu, "--contacts-from", "file", "--guess", "auto", "--format",
-                        "json", path, "-o", js], check=True, capture_output=True, timeout=LIMIT)
+        subprocess.run([BIN + "/force-balance", "--mu", mu, "--contacts-from", "file", "--guess", "auto",
+                        "--dual-rounds", DUAL, "--format", "json", path, "-o", js], check=True, capture_output=True,
+                       timeout=LIMIT)
         b = json.load(open(js))["frames"][0]
     except subprocess.TimeoutExpired:
         return "timeout", "-1", "none", "%.1f" % (time.time() - t0)
