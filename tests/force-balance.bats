@@ -320,6 +320,32 @@ print('ok')"
   [[ ! -e x.json ]]
 }
 
+@test "at N = 2000, a Fig. 4 steady state (0.61, the committed state) balances from geometry alone at mu = 1, recomputed from the file, and is certified unbalanceable at mu = 0.05, in seconds and with no LP" {
+  # The paper's test at its own size: the frictionless steady state's geometric contacts (r <
+  # sigma + 1e-5, 5,218 of them, 5,203 once the geometric rattlers go; mean f_n 1 over those) carry a network in the true cone at mu = 1 (mu_min is bracketed
+  # in [0.10, 1] in validation/n2000/fig4_mu_min.csv), and at mu = 0.05 a virtual motion opens
+  # every contact by more than mu |slip|. --time-limit 1 keeps the LP out: were the witness to
+  # fail, the LP could not decide in 1 s and the tool would exit 1. (~2.5 s and ~8 s.)
+  S="$REPO/validation/n2000/states/phi~0.61/seed~1/dgamma~1e-5.h5md"
+  G=(--guess uniform --contacts-from geometric --tol 1e-5 --time-limit 1)
+  run -0 --separate-stderr t force-balance --mu 1 "${G[@]}" "$S" -o forces.h5
+  read -r fres tres < <(balance_py forces.h5 balance_normal_force balance_tangential_force)
+  $PY -c "assert $fres < 1e-9 and $tres < 1e-9, ($fres, $tres)"
+  check --h5 forces.h5 "len(h5['connectivity/contacts']) == 5218" \
+    "abs(h5['connectivity/contact_data/balance_normal_force'][:].sum() / 5203 - 1) < 1e-9" \
+    "(h5['connectivity/contact_data/balance_normal_force'][:] >= 0).all()" \
+    "(h5['connectivity/contact_data/balance_tangential_force'][:] <= 1.0 * h5['connectivity/contact_data/balance_normal_force'][:] + 1e-9).all()" \
+    "h5['connectivity/contact_data/balance_tangential_force'][:].max() > 0.1"
+  run -0 --separate-stderr t force-balance --mu 0.05 "${G[@]}" --format json "$S" -o low.json
+  run -0 $PY -c "
+import json
+b = json.load(open('low.json'))['frames'][0]
+assert b['verdict'] == 'infeasible' and b['lp_solves'] == 0 and b['witness']['infeasible'], b
+assert b['witness']['certificate_margin'] > 1e-9, b['witness']
+print('ok')"
+  assert_output ok
+}
+
 @test "--mu-search witness: the true cone's bracket from the DEM's own forces holds the LP's, with no LP; --lp-fallback narrows it" {
   # A frictional packing (dem-compress, mu = 1): mu_min is a number between 0.05 and 1 (the
   # witness test above). Each witness test either finds a network (hi = its own |f_t| / f_n) or
