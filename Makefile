@@ -38,8 +38,9 @@ CLP_CFLAGS ?= $(or $(shell $(PKG_CONFIG) --cflags clp 2>/dev/null),-I/usr/includ
 CLP_LIBS   ?= $(or $(shell $(PKG_CONFIG) --libs clp 2>/dev/null),-lClp -lCoinUtils)
 # CHOLMOD (SuiteSparse), the sparse Cholesky factorisation of force-balance's witness search:
 # the same rule, its headers only for lib/sparse_cholesky.cpp.
-CHOLMOD_CFLAGS ?= -I/usr/include/suitesparse
-CHOLMOD_LIBS   ?= -lcholmod
+# (Debian 12's SuiteSparse 5 has no .pc file; SuiteSparse 7, e.g. conda-forge's, has CHOLMOD.pc.)
+CHOLMOD_CFLAGS ?= $(or $(shell $(PKG_CONFIG) --cflags CHOLMOD 2>/dev/null),-I/usr/include/suitesparse)
+CHOLMOD_LIBS   ?= $(or $(shell $(PKG_CONFIG) --libs CHOLMOD 2>/dev/null),-lcholmod)
 # Tools and benchmarks are built without assertions; the unit tests and the library objects
 # they link are a separate object set (build/check/) with assertions on (Eigen's included).
 RELEASE  := -DNDEBUG
