@@ -359,11 +359,12 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
   // projections (z <- P_K(P_S(z))): on a jammed N = 2000 DEM state 2 against 3 (margin as
   // here) or 17 (no apex shift); where S and K do not meet, y stalls at a finite violation.
   Vector z = f;
+  bool endgame = false;  // the rounds' projections exact (three solves): see below
   for (w.rounds = 1; w.rounds <= s.max_rounds; ++w.rounds) {
     if (s.certificate_every > 0 && w.rounds > 1 && (w.rounds - 1) % s.certificate_every == 0 && try_certificate(step))
       return done();
     f = z;
-    balance_loaded(f, 3, 1e-12);
+    balance_loaded(f, 3, endgame ? 0 : 1e-12);
     // In the cone? (f_n >= 0 and |f_t| <= rho f_n, to 1e-10 of the mean normal force; the network
     // returned is then clipped into the cone, and its balance checked in double against `accept`.)
     double mean = 0, violation = 0;
@@ -377,7 +378,13 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
       mean /= (double)contacts.size();
     };
     measure();
-    if (violation <= 1e-10 * mean) {  // a candidate: balanced as a verdict needs, then judged again
+    // Near acceptance the projection must be exact: |A x| <= 1e-12 |x| leaves ~1e-12 sqrt(3 C)
+    // of the mean force per contact, 1.3e-10 at C = 5,663 (0.627 seed 5 at mu = 1 then plateaued
+    // at a violation of 1.30e-10 for 400 rounds and stopped, where three solves find the network
+    // at round 89). From a violation of 1e-8 on every round takes three solves (the endgame),
+    // and the candidate at hand is refined before it is judged.
+    if (!endgame && violation <= 1e-8 * mean) {
+      endgame = true;
       balance_loaded(f, 3, 0);
       measure();
     }

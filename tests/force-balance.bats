@@ -336,6 +336,17 @@ print('ok')"
     "(h5['connectivity/contact_data/balance_normal_force'][:] >= 0).all()" \
     "(h5['connectivity/contact_data/balance_tangential_force'][:] <= 1.0 * h5['connectivity/contact_data/balance_normal_force'][:] + 1e-9).all()" \
     "h5['connectivity/contact_data/balance_tangential_force'][:].max() > 0.1"
+  # 0.627 seed 5 at mu = 1: found at round 89 only if the projections near acceptance are exact
+  # (with |A x| <= 1e-12 |x| they plateau at a violation of 1.3e-10, just above the 1e-10 accepted)
+  run -0 --separate-stderr t force-balance --mu 1 "${G[@]}" --format json \
+    "$REPO/validation/n2000/states/phi~0.627/seed~5/dgamma~1e-5.h5md" -o dense.json
+  run -0 $PY -c "
+import json
+b = json.load(open('dense.json'))['frames'][0]
+assert b['verdict'] == 'feasible' and b['lp_solves'] == 0 and b['witness']['found'], b['witness']
+assert b['residual_force'] < 1e-9 and b['friction_ratio_max'] <= 1 + 1e-12, b
+print('ok')"
+  assert_output ok
   run -0 --separate-stderr t force-balance --mu 0.05 "${G[@]}" --format json "$S" -o low.json
   run -0 $PY -c "
 import json
