@@ -20,8 +20,10 @@ Usage (from the repository root):
 REDECIDE=1: instead, every point OUT holds with a static verdict "timeout" is run again (the DEM
 is deterministic: the same states) and force-balance given LIMIT seconds on those T only; their
 rows are appended to OUT again (scripts/fidelity_fig4_time.py keeps the last row per key), the
-series not. TIMES bounds the rerun: the DEM runs to its largest, and only the open T among them
-are decided (e.g. "10 20 50": the early transients, at a twentieth of a T = 1000 run's cost).
+series not. TIMES picks the open T decided (e.g. "10 20 50"); the DEM still runs to the T the
+point was first run to (1000): dt is that T over a whole number of steps, so a run to 50 has
+another dt and, the dynamics being chaotic, other states (session 25 tried it: 11 of the 290
+T = 10 rows then disagreed with the clock at T = 1000, against 2 of 244; discarded).
 scripts/fidelity_fig4_time.py reads OUT and SERIES."""
 import csv
 import json
@@ -52,11 +54,14 @@ SERIES_COLS = ["phi", "zeta_n", "mu", "seed", "time", "stress_ratio", "z_ratio",
                "kinetic_per_sphere", "sliding_fraction"]
 
 REDECIDE = os.environ.get("REDECIDE") == "1"
-done, last = set(), {}
+done, last, run_length = set(), {}, {}
 if os.path.exists(out):
     for r in csv.DictReader(open(out), delimiter="\t"):
         done.add((r["phi"], r["zeta_n"], r["mu"], r["seed"]))
         last[(r["phi"], r["zeta_n"], r["mu"], r["seed"], r["T"])] = r["static_verdict"]
+        k = (r["phi"], r["zeta_n"], r["mu"], r["seed"])
+        if k not in run_length or float(r["T"]) > float(run_length[k]):
+            run_length[k] = r["T"]  # the longest T held: the --time the point was run to
 # REDECIDE: the T still undecided per point.
 open_times = {}
 for (phi, z, mu, seed, T), v in last.items():
@@ -89,11 +94,14 @@ def static(path, mu):
     return b["verdict"], str(b["contacts"]), how, "%.2f" % (time.time() - t0)
 
 
-def point(phi, z, mu, seed, state, tmp, only=None):
-    snaps = [t for t in times[:-1]]
+def point(phi, z, mu, seed, state, tmp, only=None, run_to=None):
+    # run_to: the --time of the run (REDECIDE: the one the point was run to, whatever TIMES says:
+    # dt = T / steps depends on it, so a shorter run is another trajectory).
+    run_to = run_to or times[-1]
+    snaps = [t for t in times if float(t) < float(run_to) and (only is None or t in only)]
     cmd = [BIN + "/dem-friction", "--mu", mu, "--zeta-n", z, "--compress", "1e-05", "--dgamma", "5e-05", "--time",
-           times[-1], "--record-every", "0.5", "--normal-force", "linear", "--sliding", "lammps", state,
-           "-o", tmp + "/T" + times[-1] + ".h5md"]
+           run_to, "--record-every", "0.5", "--normal-force", "linear", "--sliding", "lammps", state,
+           "-o", tmp + "/T" + run_to + ".h5md"]
     if snaps:
         cmd += ["--snapshot-at", ",".join(snaps), "--snapshot", tmp + "/T{T}.h5md"]
     t0 = time.time()
@@ -164,7 +172,8 @@ for mu in mus:
                     print("fig4_time_grid: no %s, skipped" % state, file=sys.stderr)
                     continue
                 with tempfile.TemporaryDirectory() as tmp:
-                    rows = point(phi, z, mu, seed, state, tmp, open_times.get(key) if REDECIDE else None)
+                    rows = point(phi, z, mu, seed, state, tmp, open_times.get(key) if REDECIDE else None,
+                                 run_length.get(key) if REDECIDE else None)
                 with open(out, "a") as f:
                     for r in rows:
                         f.write("\t".join(r) + "\n")

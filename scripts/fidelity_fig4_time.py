@@ -97,12 +97,16 @@ for col, name in (("verdict", "clock"), ("static_verdict", "static")):
     undecided = sum(1 for r in rows if r[col] not in JAM)
     print("  %s: the verdict changes with T in %d of %d series (%d of them after T = 200); %d of %d rows undecided"
           % (name, changes, n_ser, late, undecided, len(rows)))
-    # Changes that are not a single jammed -> unjammed step (reentrant verdicts).
-    multi = [k for k, s in series.items()
-             if sum(1 for a, b in zip(times, times[1:]) if a in s and b in s and s[a][col] in JAM and s[b][col] in JAM
-                    and JAM[s[a][col]] != JAM[s[b][col]]) > 1 or any(
-                        a in s and b in s and s[a][col] in JAM and s[b][col] in JAM
-                        and not JAM[s[a][col]] and JAM[s[b][col]] for a, b in zip(times, times[1:]))]
+    # Changes that are not a single jammed -> unjammed step (reentrant verdicts), over the decided
+    # verdicts in order of T (an undecided T between two decided ones does not hide a change).
+    def decided_sequence(s):
+        return [JAM[s[T][col]] for T in times if T in s and s[T][col] in JAM]
+
+    def reentrant(seq):
+        steps = [(a, b) for a, b in zip(seq, seq[1:]) if a != b]
+        return len(steps) > 1 or any(not a and b for a, b in steps)
+
+    multi = [k for k, s in series.items() if reentrant(decided_sequence(s))]
     print("    unjammed -> jammed at a later T (or more than one change): %d series%s" % (
         len(multi), (": " + "; ".join("phi %s zeta_n %s mu %s seed %s" % (k[2], k[0], k[1], k[3]) for k in multi[:8]))
         if multi else ""))
