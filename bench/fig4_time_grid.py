@@ -3,7 +3,8 @@
 zeta_n, mu, seed) whose committed N = 2000 state exists (STATES/phi~PHI/seed~S/dgamma~1e-5.h5md,
 the DEM input of config/reference.yaml), dem-friction as the study runs it (diameters x (1 +
 1e-5), strain step 5e-5, from rest, rows every 0.5) for the longest T, with --snapshot-at the
-shorter ones: each snapshot is the file a run of --time T ends with (the same rows up to T, the
+shorter ones: each snapshot is what a run of --time T ends with (bit for bit only at the same dt:
+the default step is T over a whole number of steps; the same rows up to T, the
 state and the contacts at T, dem-friction's verdict over the last tenth of those rows). Then both
 verdicts at every T:
   clock:  dem-friction's (stress over the last tenth >= 0.1 of the initial, Z >= 0.5 Z0);
