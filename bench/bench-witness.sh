@@ -6,9 +6,11 @@
 # returned network's balance residual (accepted below 1e-9 of the mean normal force).
 # Per state: verdict, rounds, residual, median wall time of RUNS runs (default 3). With OLD=path
 # to another force-balance binary, both are run alternately on the same state (A/B in one run:
-# the ratio is the measure on a noisy machine).
+# the ratio is the measure on a noisy machine). ANDERSON="0 3 5 10" sweeps the new binary's
+# --anderson memory (the knob: rounds and time against it; default: the tool's default only).
 # Usage: bench/bench-witness.sh [RUNS] [PHIS] [MU]   Markdown on stdout.
 #   e.g. OLD=/tmp/old/force-balance bench/bench-witness.sh 3 "0.61 0.58" 1
+#        ANDERSON="0 5" bench/bench-witness.sh 3 0.58
 set -euo pipefail
 cd "$(dirname "$0")/.."
 RUNS=${1:-3} PHIS=${2:-"0.61 0.58"} MU=${3:-1}
@@ -16,12 +18,17 @@ ARCHIVE=validation/n2000/states
 PY=/usr/bin/python3
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-bins=("$PWD/bin/force-balance")
-[[ -n ${OLD:-} ]] && bins+=("$OLD")
+# Variants: "binary|memory" (memory empty: the binary's default).
+bins=()
+for m in ${ANDERSON:-""}; do bins+=("$PWD/bin/force-balance|$m"); done
+[[ ${#bins[@]} -eq 0 ]] && bins=("$PWD/bin/force-balance|")
+[[ -n ${OLD:-} ]] && bins+=("$OLD|")
 
-run() {  # BIN STATE -> "verdict decided-by rounds residual seconds"
-  "$1" --mu "$MU" --guess uniform --contacts-from geometric --tol 1e-5 --format json "$2" -o "$tmp/out.json" \
-    2>"$tmp/err" || { echo "bench-witness: $1 failed on $2: $(tail -1 "$tmp/err")" >&2; exit 1; }
+run() {  # VARIANT STATE -> "verdict decided-by rounds residual seconds"
+  local bin=${1%|*} memory=${1#*|} extra=()
+  [[ -n $memory ]] && extra=(--anderson "$memory")
+  "$bin" "${extra[@]}" --mu "$MU" --guess uniform --contacts-from geometric --tol 1e-5 --format json "$2" -o "$tmp/out.json" \
+    2>"$tmp/err" || { echo "bench-witness: $bin failed on $2: $(tail -1 "$tmp/err")" >&2; exit 1; }
   $PY - "$tmp/out.json" "$tmp/err" <<'P'
 import json, sys
 summary = json.loads(open(sys.argv[2]).read().strip().splitlines()[-1])
@@ -47,7 +54,8 @@ for phi in $PHIS; do
   done
   for b in "${bins[@]}"; do
     med=$(echo "${times[$b]}" | tr ' ' '\n' | grep . | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
-    name=new; [[ $b == "${OLD:-}" ]] && name=old
+    name=new; [[ ${b%|*} == "${OLD:-}" ]] && name=old
+    [[ -n ${b#*|} ]] && name+=", --anderson ${b#*|}"
     echo "| $phi, mu = $MU | $name | ${last[$b]} | $med |"
   done
   unset times last

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "anderson_acceleration.hpp"
 #include "errors.hpp"
 #include "sparse_cholesky.hpp"
 #include "stats.hpp"
@@ -359,6 +360,7 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
   // projections (z <- P_K(P_S(z))): on a jammed N = 2000 DEM state 2 against 3 (margin as
   // here) or 17 (no apex shift); where S and K do not meet, y stalls at a finite violation.
   Vector z = f;
+  AndersonAcceleration anderson(s.anderson_memory);
   bool endgame = false;  // the rounds' projections exact (three solves): see below
   for (w.rounds = 1; w.rounds <= s.max_rounds; ++w.rounds) {
     if (s.certificate_every > 0 && w.rounds > 1 && (w.rounds - 1) % s.certificate_every == 0 && try_certificate(step))
@@ -438,7 +440,7 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
     Vector x = 2 * f - z;
     project_cones(x);
     step = x - f;
-    z += step;
+    anderson.next(z, step, w.rejected);
   }
   w.rounds = std::min(w.rounds, s.max_rounds);
   return undecided("--witness-rounds reached");

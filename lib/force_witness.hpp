@@ -47,6 +47,7 @@ struct WitnessSettings {
   bool stop_without_progress = true;  // stop when the cone violation no longer falls (below), not at max_rounds
   int dual_rounds = 0;  // then, undecided: rounds of the search for the opposite certificate itself (0: none)
   double certificate_margin = 1e-9;  // min_c (g_n - rho |g_t|) required, over max_c |g_c|
+  int anderson_memory = 5;  // Anderson acceleration of the rounds from this many past steps (0: plain rounds)
 };
 
 struct Witness {
@@ -57,6 +58,7 @@ struct Witness {
   int certificate_tries = 0;
   ContactForces forces;  // per contact of the network (zero outside the LP), mean f_n 1; zero unless found
   int rounds = 0;        // Douglas-Rachford rounds (projections onto S) made
+  int rejected = 0;      // Anderson steps rejected (their round's residual rose; the plain step taken)
   int dual_rounds = 0;   // of the search for a certificate (WitnessSettings::dual_rounds)
   double guess_residual_force = 0, guess_residual_torque = 0;  // of the guess on the LP's spheres, over its mean f_n
   double cone_violation = 0;  // last balanced iterate: max over contacts of (|f_t| - rho f_n)+ over the mean f_n

@@ -325,7 +325,7 @@ print('ok')"
   # sigma + 1e-5, 5,218 of them, 5,203 once the geometric rattlers go; mean f_n 1 over those) carry a network in the true cone at mu = 1 (mu_min is bracketed
   # in [0.10, 1] in validation/n2000/fig4_mu_min.csv), and at mu = 0.05 a virtual motion opens
   # every contact by more than mu |slip|. --time-limit 1 keeps the LP out: were the witness to
-  # fail, the LP could not decide in 1 s and the tool would exit 1. (~2.5 s and ~8 s.)
+  # fail, the LP could not decide in 1 s and the tool would exit 1. (~2 s each, ~6 s at mu = 0.05.)
   S="$REPO/validation/n2000/states/phi~0.61/seed~1/dgamma~1e-5.h5md"
   G=(--guess uniform --contacts-from geometric --tol 1e-5 --time-limit 1)
   run -0 --separate-stderr t force-balance --mu 1 "${G[@]}" "$S" -o forces.h5
@@ -336,8 +336,23 @@ print('ok')"
     "(h5['connectivity/contact_data/balance_normal_force'][:] >= 0).all()" \
     "(h5['connectivity/contact_data/balance_tangential_force'][:] <= 1.0 * h5['connectivity/contact_data/balance_normal_force'][:] + 1e-9).all()" \
     "h5['connectivity/contact_data/balance_tangential_force'][:].max() > 0.1"
-  # 0.627 seed 5 at mu = 1: found at round 89 only if the projections near acceptance are exact
-  # (with |A x| <= 1e-12 |x| they plateau at a violation of 1.3e-10, just above the 1e-10 accepted)
+  # Anderson acceleration (the default, --anderson 5) against the plain Douglas-Rachford rounds:
+  # the same verdict from fewer rounds (79 against 157), each network checked the same way.
+  for m in 0 5; do
+    run -0 --separate-stderr t force-balance --mu 1 "${G[@]}" --anderson $m --format json "$S" -o aa$m.json
+  done
+  run -0 $PY -c "
+import json
+plain, fast = (json.load(open(f))['frames'][0] for f in ('aa0.json', 'aa5.json'))
+for b in plain, fast:
+    assert b['verdict'] == 'feasible' and b['witness']['found'] and b['residual_force'] < 1e-9, b['witness']
+assert plain['witness']['anderson_rejected'] == 0
+assert fast['witness']['rounds'] < 0.6 * plain['witness']['rounds'], (fast['witness'], plain['witness'])
+print('ok')"
+  assert_output ok
+  # 0.627 seed 5 at mu = 1: found (plain rounds: at round 89) only if the projections near
+  # acceptance are exact (with |A x| <= 1e-12 |x| they plateau at a violation of 1.3e-10, just
+  # above the 1e-10 accepted)
   run -0 --separate-stderr t force-balance --mu 1 "${G[@]}" --format json \
     "$REPO/validation/n2000/states/phi~0.627/seed~5/dgamma~1e-5.h5md" -o dense.json
   run -0 $PY -c "

@@ -338,6 +338,7 @@ json frame_json(const FrameResult& r) {
                                             : json{{"found", r.witness.found},
                                                    {"stopped", r.witness.stopped},
                                                    {"rounds", r.witness.rounds},
+                                                   {"anderson_rejected", r.witness.rejected},
                                                    {"dual_rounds", r.witness.dual_rounds},
                                                    {"seconds", r.witness.seconds},
                                                    {"guess_residual_force", r.witness.guess_residual_force},
@@ -446,6 +447,9 @@ int main(int argc, char** argv) {
               "states without forces), none, or auto (file when the contacts are the file's and carry forces)")
       .option("witness-rounds", "R", "3000",
               "--guess: the most Douglas-Rachford rounds tried before the LP (~6 ms each at N = 2000)")
+      .option("anderson", "M", "5",
+              "--guess: Anderson acceleration of the Douglas-Rachford rounds from the last M steps (0: plain "
+              "rounds)")
       .option("certificate-every", "R", "25",
               "--guess: rounds between tries of the infeasibility certificate (one round's cost each); 0: never")
       .option("mu-search", "S", "lp",
@@ -515,6 +519,9 @@ int main(int argc, char** argv) {
     if (rounds < 1 || rounds > 100000)
       throw UsageError("--witness-rounds must be in [1, 100000], not " + cli.str("witness-rounds"));
     q.witness.max_rounds = (int)rounds;
+    const long long memory = cli.integer("anderson");
+    if (memory < 0 || memory > 50) throw UsageError("--anderson must be in [0, 50], not " + cli.str("anderson"));
+    q.witness.anderson_memory = (int)memory;
     const long long every = cli.integer("certificate-every");
     if (every < 0 || every > 100000)
       throw UsageError("--certificate-every must be in [0, 100000], not " + cli.str("certificate-every"));
