@@ -6,7 +6,7 @@
 set -euo pipefail
 
 build_pkgs=(g++ make pkg-config libeigen3-dev libhdf5-dev nlohmann-json3-dev libgtest-dev coinor-libclp-dev libsuitesparse-dev)
-test_pkgs=(bats bats-support bats-assert clang-format python3-numpy python3-h5py python3-ase python3-mdanalysis hdf5-tools bsdutils slurm-wlm munge)
+test_pkgs=(bats bats-support bats-assert clang-format python3-numpy python3-h5py python3-ase python3-mdanalysis python3-cvxopt hdf5-tools bsdutils slurm-wlm munge)
 study_pkgs=(snakemake python3-pandas python3-matplotlib python3-jsonschema python3-yaml)
 oracle_pkgs=(lammps voro++-dev)
 

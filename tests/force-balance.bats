@@ -413,3 +413,29 @@ print('ok')"
   assert_one_line_error force-balance "dilute.h5: --mu-search witness"
   [[ ! -e x.json ]]
 }
+
+@test "an independent interior-point solver in the exact Coulomb cone (cvxopt's SOCP) finds the same mu_min: tan(beta) on the zig-zag chain, and inside the polygon bracket on a frictional packing" {
+  # tests/socp_oracle.py: the balance equations and the true cone |f_t| <= mu f_n written from
+  # their definition (null space of the equilibrium matrix by SVD, every contact kept), solved
+  # by cvxopt's conelp, its network checked in the cone; mu_min by bisection of its verdicts.
+  # The zig-zag chain: mu_min = tan(0.4) = 0.42279 exactly.
+  run -0 --separate-stderr t force-balance --tol 1e-5 --mu 1 "$D/zigzag.xyz" -o zigzag.h5
+  run -0 $PY "$REPO/tests/socp_oracle.py" zigzag.h5 0.4225 0.4231 0
+  assert_output $'0.4225 infeasible\n0.4231 feasible\n0 infeasible'
+  # The frictional packing (dem-compress, mu = 1; 443 contacts): the LP's bracket from the
+  # circumscribed 16-gon's lo to the inscribed one's hi holds mu_min (0.4996-0.5140); the SOCP's
+  # own bisection to 0.2 % must overlap it (measured: [0.50295, 0.50352], K = 64's bracket
+  # [0.50307, 0.50396]).
+  t dem-compress --mu 1 --zeta-n 3 "$D/fluid045.h5" -o compressed.h5 2>/dev/null
+  run -0 --separate-stderr t force-balance --find-mu --facets 16 --format json compressed.h5 -o lp.json
+  run -0 --separate-stderr t force-balance --mu 1 compressed.h5 -o contacts.h5
+  read -r lo hi < <($PY "$REPO/tests/socp_oracle.py" contacts.h5 --bisect 0.2 0.9 2e-3)
+  run -0 $PY -c "
+import json
+lp = json.load(open('lp.json'))['frames'][0]
+c_lo, i_hi = lp['circumscribed']['lo'], lp['inscribed']['hi']
+assert $lo <= i_hi and c_lo <= $hi, ($lo, $hi, c_lo, i_hi)
+assert $hi / $lo < 1.003 and 0.3 < $lo < 0.8, ($lo, $hi)
+print('ok')"
+  assert_output ok
+}
