@@ -134,6 +134,35 @@ print(len(np.unique(p[f['connectivity/contact_data/force'][:] > 0])))")
   check --csv u.csv "csv['verdict'] == 'undecided'" "csv['solution_cone'] == 'circumscribed'"
 }
 
+@test "a bent chain wrapping the box (an arch's shape, chords that turn) balances at no mu, where the zig-zag needs only tan(beta): the torque rows make each sphere a two-force member" {
+  # Centres at heights 0, h, h, 0 per period (bonds at 30 deg, flat, -30 deg, flat): each
+  # sphere's two contact forces must lie along its chord (zero force and torque), and the chords
+  # of neighbours are not parallel, so only the zero network balances, at any mu; force balance
+  # alone (no torque rows) would allow it from mu = tan(30 deg) (one force along the chain axis,
+  # checked with the oracle's torque rows removed). No external load, no supports:
+  # docs/force-balance.md, "Why no frictional arch".
+  $PY - bent.xyz <<'PY'
+import math, sys
+h = 0.5
+a = math.sqrt(1 - h * h)
+with open(sys.argv[1], "w") as f:
+    f.write('4\nLattice="%r 0 0 0 4 0 0 0 4" Properties=species:S:1:pos:R:3:diameter:R:1 pbc="T T T"\n' % (2 * a + 2))
+    for x, y in zip((0, a, a + 1, 2 * a + 1), (0, h, h, 0)):
+        f.write("X %r %r 2 1\n" % (x, 2 + y))
+PY
+  for mu in 1 1000; do
+    run -0 --separate-stderr t force-balance --tol 1e-5 --mu $mu --format json bent.xyz -o b$mu.json
+    check --json b$mu.json "js['frames'][0]['verdict'] == 'infeasible'" "js['frames'][0]['lp_contacts'] == 4" \
+      "js['frames'][0]['geometric_rattlers'] == 0"
+  done
+  run -0 --separate-stderr t force-balance --tol 1e-5 --find-mu --format json bent.xyz -o bf.json
+  check --json bf.json "js['frames'][0]['verdict'] == 'infeasible'"
+  # The conic oracle agrees (tests/socp_oracle.py, the exact cone, its own balance equations).
+  run -0 --separate-stderr t force-balance --tol 1e-5 --mu 1 bent.xyz -o bent.h5
+  run -0 $PY "$REPO/tests/socp_oracle.py" bent.h5 1 1000
+  assert_output $'1 infeasible\n1000 infeasible'
+}
+
 @test "reads a pipe, writes CSV to stdout, ends with a JSON summary with work and error parts" {
   run -0 --separate-stderr bash -c "cat '$D/jammed.h5' | force-balance --mu 0 --guess none -"
   [[ ${lines[0]} == "# force-balance --mu 0 --guess none -" ]]
