@@ -330,6 +330,7 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
       }
     };
     Vector zd = c_load;
+    AndersonAcceleration dual_anderson(s.anderson_memory);
     for (int round = 1; round <= s.dual_rounds; ++round) {
       ++w.dual_rounds;
       Vector g = zd;
@@ -345,7 +346,7 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
       }
       Vector x = 2 * g - zd;
       project_dual_cones(x);
-      zd += x - g;
+      dual_anderson.next(zd, x - g, w.rejected);
     }
     return false;
   };

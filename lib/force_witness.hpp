@@ -47,7 +47,7 @@ struct WitnessSettings {
   bool stop_without_progress = true;  // stop when the cone violation no longer falls (below), not at max_rounds
   int dual_rounds = 0;  // then, undecided: rounds of the search for the opposite certificate itself (0: none)
   double certificate_margin = 1e-9;  // min_c (g_n - rho |g_t|) required, over max_c |g_c|
-  int anderson_memory = 5;  // Anderson acceleration of the rounds from this many past steps (0: plain rounds)
+  int anderson_memory = 5;  // Anderson acceleration of both searches' rounds from this many past steps (0: plain)
 };
 
 struct Witness {

@@ -448,8 +448,8 @@ int main(int argc, char** argv) {
       .option("witness-rounds", "R", "3000",
               "--guess: the most Douglas-Rachford rounds tried before the LP (~6 ms each at N = 2000)")
       .option("anderson", "M", "5",
-              "--guess: Anderson acceleration of the Douglas-Rachford rounds from the last M steps (0: plain "
-              "rounds)")
+              "--guess: Anderson acceleration of the Douglas-Rachford rounds (the network's search and the "
+              "certificate's) from the last M steps (0: plain rounds)")
       .option("certificate-every", "R", "25",
               "--guess: rounds between tries of the infeasibility certificate (one round's cost each); 0: never")
       .option("mu-search", "S", "lp",
