@@ -252,7 +252,9 @@ for r in mu_min:
     print("mu_min from geometry, phi %s seed %s (%s): %s" % (
         r["phi"], r["seed"], r["search"],
         "[%.3g, %.3g]" % (float(r["mu_lo"]), float(r["mu_hi"])) if r["verdict"] == "feasible" else
-        "none up to 100" if r["verdict"] == "infeasible" else r["verdict"]))
+        "none up to 100" if r["verdict"] == "infeasible" else
+        "above %.3g, none found up to 100" % float(r["mu_lo"]) if r["verdict"] == "undecided" and r["mu_lo"] else
+        r["verdict"]))
 iso_path = os.path.join(D, "fig4_iso.csv")
 iso = ([r for r in csv.DictReader(l for l in open(iso_path) if not l.startswith("#"))]
        if os.path.exists(iso_path) else [])
@@ -262,11 +264,14 @@ if iso:
 # mu_min from geometry (force-balance, bench/n2000_mu_min.py): the least mu at which the steady
 # state's contacts (r < sigma + 1e-5, what the DEM starts from) carry a balanced network, as the
 # bracket [mu_lo, mu_hi] holding it; one grey bar per state (the seeds side by side), an open
-# triangle at the top where none balances up to mu = 100.
+# triangle at the top where none balances up to mu = 100, a dotted line from mu_lo up where the
+# search certified none below mu_lo and found no network up to 100 (undecided).
 for r in mu_min:
-    x = float(r["phi"]) + 0.0008 * (int(r["seed"]) - 2)
+    x = float(r["phi"]) + 0.0007 * (int(r["seed"]) - 5.5)  # seeds 1-10 within +-0.0032 of phi
     if r["verdict"] == "infeasible":
         ax.plot([x], [150], "^", mfc="white", mec="0.4", ms=4)
+    elif r["verdict"] == "undecided" and r["mu_lo"]:  # none below mu_lo, no network found up to 100
+        ax.plot([x, x], [float(r["mu_lo"]), 100], color="0.5", lw=1, ls=":")
     elif r["verdict"] == "feasible" and r["mu_lo"] and r["mu_hi"]:
         ax.plot([x, x], [max(float(r["mu_lo"]), 0.011), float(r["mu_hi"])], color="0.5", lw=3, alpha=0.7,
                 solid_capstyle="butt", label="geometry: steady state balances ($\\mu_{min}$ bracket)"

@@ -65,7 +65,9 @@ quoted("in the %d runs that jam" % sum(r["verdict"] == "jammed" for r in msd), "
 # fig4_mu_min.csv: every state's bracket of mu_min from geometry, as the section's table gives it.
 for r in table("fig4_mu_min.csv"):
     b = ("none up to 100" if r["verdict"] == "infeasible" else
-         "[%.3g, %.3g]" % (float(r["mu_lo"]), float(r["mu_hi"])) if r["verdict"] == "feasible" else r["verdict"])
+         "[%.3g, %.3g]" % (float(r["mu_lo"]), float(r["mu_hi"])) if r["verdict"] == "feasible" else
+         "above %.3g, none found up to 100" % float(r["mu_lo"]) if r["verdict"] == "undecided" and r["mu_lo"] else
+         r["verdict"])
     quoted("| %s | %s | %.2f | %s | %s |" % (r["phi"], r["seed"], float(r["z"]), r["lp_spheres"], b), "fig4_mu_min.csv")
 
 print("\n".join(missing) if missing else "ok")

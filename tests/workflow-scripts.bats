@@ -664,13 +664,15 @@ print('ok')" <<<"$output"
   printf 'caption\t0.58\t5\t10\t30\t1e-5\t5e-05\t1e-05\tjammed\t4.0\t3.90\t0.30\t0.7\t1e-7\t1\ttimeout\n' \
     >> v/validation/n2000/fig4_mu_refine_static.tsv
   # mu_min from geometry (bench/n2000_mu_min.py): 0.58 seed 1 by both searches (the witness's,
-  # the true cone's bracket, is the one drawn and printed), 0.55 seed 1 balancing at no mu.
+  # the true cone's bracket, is the one drawn and printed), 0.55 seed 1 balancing at no mu, 0.57
+  # seed 7 left undecided above a certified lower end.
   {
     echo '# made up'
     echo 'phi,seed,search,facets,mu_rtol,verdict,mu_lo,mu_hi'
     echo '0.58,1,lp,8,1,feasible,0.45,0.8'
     echo '0.58,1,witness,8,1,feasible,0.37,1'
     echo '0.55,1,witness,8,1,infeasible,100,'
+    echo '0.57,7,witness,8,1,undecided,1.00124,'
   } > v/validation/n2000/fig4_mu_min.csv
   cd v
   run -0 $PY "$REPO/scripts/fidelity_fig4_variants.py"
@@ -678,6 +680,8 @@ print('ok')" <<<"$output"
   assert_line --partial "threshold mu (static), phi 0.58, zeta_n 30: 10 "
   assert_line "mu_min from geometry, phi 0.55 seed 1 (witness): none up to 100"
   assert_line "mu_min from geometry, phi 0.58 seed 1 (witness): [0.37, 1]"
+  # certified infeasible below 1.00124, no network found up to the ceiling: undecided above it
+  assert_line "mu_min from geometry, phi 0.57 seed 7 (witness): above 1, none found up to 100"
   refute_line --partial "(lp)"
   run -0 $PY - <<'PY'
 import csv
