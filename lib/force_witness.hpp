@@ -11,7 +11,8 @@
 //      sparse Cholesky factorisation of A A^T (A the 6 B x 3 C equilibrium matrix; CHOLMOD,
 //      lib/sparse_cholesky), and
 //   K: per contact the cone |f_t| <= rho (1 - margin) f_n: inside the true cone in |f_t|,
-// by Douglas-Rachford splitting from z = guess: y = P_S(z), z += P_K(2 y - z) - y, stopping at
+// by Douglas-Rachford splitting from z = guess: y = P_S(z), z += P_K(2 y - z) - y (the sequence of
+// z Anderson-accelerated, lib/anderson_acceleration.hpp; WitnessSettings::anderson_memory), stopping at
 // the first balanced y inside the cone |f_t| <= rho f_n, f_n >= 0 to 1e-10 of the mean normal
 // force (then clipped into it and checked for balance to `accept`). It is a certificate, not a
 // verdict: found means "feasible", checked in double (balance_residual); not found means
