@@ -183,6 +183,10 @@ PY
   assert_one_line_error force-balance "--cone"
   run -2 --separate-stderr t force-balance --certificate-every -1 "$D/jammed.h5"
   assert_one_line_error force-balance "--certificate-every"
+  run -2 --separate-stderr t force-balance --anderson -1 "$D/jammed.h5"
+  assert_one_line_error force-balance "--anderson must be in [0, 50]"
+  run -2 --separate-stderr t force-balance --anderson 51 "$D/jammed.h5"
+  assert_one_line_error force-balance "--anderson must be in [0, 50]"
   run -2 --separate-stderr t force-balance --backbone --balance-tol 1e-3 "$D/jammed.h5"
   assert_one_line_error force-balance "--balance-tol"
   run -2 --separate-stderr t force-balance --frames all "$D/jammed.h5" -o out.h5
