@@ -97,16 +97,21 @@ struct WitnessSearch::Problem {
   // P_S(x): x minus its unbalanced part, repeated from its own residual (the shift below):
   // iterative refinement, `passes` solves, or (tol > 0) fewer once |A x| <= tol |x|. Verdicts
   // (a certificate, the load row's balanced part) take three; the Douglas-Rachford rounds stop at
-  // 1e-12, which on the N = 2000 steady states is two (one leaves |A x| / |x| at 6e-12 on 0.61
-  // and 7e-10 on 0.58, two 1.5e-16 and 1e-13, three 1.4e-16 on both). With one, DR on 0.58 at
+  // 1e-12, which on the N = 2000 steady states is two from x itself (one leaves |A x| / |x| at
+  // 6e-12 on 0.61 and 7e-10 on 0.58, two 1.5e-16 and 1e-13, three 1.4e-16 on both), and one from
+  // the last round's projection (below). Stopping after one solve from x instead, DR on 0.58 at
   // mu = 1 stalls where it finds the network with two or three (round 1,626): the creep near a
-  // solution is sensitive to the projection's error. A solve costs ~5 ms at N = 2000.
-  void balance(Vector& x, int passes = 3, double tol = 0) const {
+  // solution is sensitive to the projection's error. A solve costs ~5 ms at N = 2000. The error
+  // left lies in the range of A^T (it is A^T of the shifted solve's error), which P_S removes: so
+  // P_S(x) = P_S(x_last + (x - x_last)) from any x_last balanced to that error, and the rounds
+  // refine from the change of x, not from x (below). Returns the solves made.
+  int balance(Vector& x, int passes = 3, double tol = 0) const {
     for (int pass = 0; pass < passes; ++pass) {
       const Vector r = a * x;
-      if (tol > 0 && pass > 0 && r.norm() <= tol * x.norm()) return;
+      if (tol > 0 && pass > 0 && r.norm() <= tol * x.norm()) return pass;
       x -= a.transpose() * chol.solve(r);
     }
+    return passes;
   }
 };
 
@@ -216,7 +221,6 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
     return done();
   }
   const auto& chol = pr.chol;
-  auto balance = [&](Vector& x) { pr.balance(x); };
   // The infeasibility certificate (the header) along e: y from A A^T y = A e with two refinement
   // passes, g = A^T y recomputed from y, both signs of g tried. True (and recorded) when it holds,
   // with the largest radius at which the same motion still holds (certified_mu >= rho).
@@ -225,6 +229,7 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
     const Vector rhs = a * e;
     Vector y = chol.solve(rhs);
     for (int pass = 0; pass < 2; ++pass) y += chol.solve(rhs - a * (a.transpose() * y));
+    w.solves += 3;
     const Vector g = a.transpose() * y;
     double scale = 0, plus = kInfinity, minus = plus;
     for (size_t k = 0; k < contacts.size(); ++k) {
@@ -266,15 +271,28 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
     return done();
   }
   auto balance_loaded = [&](Vector& x, int passes, double tol) {
-    pr.balance(x, passes, tol);
+    w.solves += pr.balance(x, passes, tol);
     x += ((load - c_load.dot(x)) / uu) * u_load;
   };
   // The certificate from a Douglas-Rachford step d: along e = d - t c, t = u . P_S(d) / |u|^2
   // (d's component along the load row after balance; v = A^T y0 + t c for the gap vector v).
+  // P_S is an orthogonal projection (symmetric), so u . P_S(d) = P_S(u) . d = u . d: no solve.
+  // Where DR has converged to the gap, e is already in the range of A^T (certify's g = e), so
+  // its own margin, min_c (e_n - rho |e_t|) / max_c |e_c| with no solve, is g's; the three solves
+  // of certify are skipped where that margin is below -0.05 (on the N = 2000 steady states a
+  // certificate held only where it was within 1e-3 of certify's: 0.58 at mu = 0.3, 3.6e-3 against
+  // 3.6e-3, 0.61 at mu = 0.05, 2.6e-3 against 1.7e-3; before, both were negative; on 0.58 at mu = 1,
+  // feasible, -0.14 to -0.99 against -1e-3 to -1).
   auto try_certificate = [&](const Vector& d) {
-    Vector ps = d;
-    balance(ps);
-    return certify(d - (u_load.dot(ps) / uu) * c_load);
+    const Vector e = d - (u_load.dot(d) / uu) * c_load;
+    double scale = 0, plus = kInfinity, minus = plus;
+    for (size_t k = 0; k < contacts.size(); ++k) {
+      const NormalTangential nt = split(e, k, net.contacts[(size_t)contacts[k]].n, frictionless);
+      scale = std::max(scale, std::hypot(nt.normal, nt.tangential));
+      plus = std::min(plus, nt.normal - rho * nt.tangential), minus = std::min(minus, -nt.normal - rho * nt.tangential);
+    }
+    if (!(scale > 0) || std::max(plus, minus) < -0.05 * scale) return false;
+    return certify(e);
   };
   const double shrunk = rho * (1 - s.margin);
   std::vector<double> history;  // cone violation per round
@@ -309,10 +327,18 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
     if (!(rr > 1e-20 * c_load.squaredNorm())) return false;
     const double count = (double)contacts.size(), apex = 1e-4;
     const double radius = frictionless ? 0.0 : (1 - s.margin) / rho;  // |g_t| <= radius (g_n - apex)
+    // P_R(x) = x - P_S(x), P_S(x) refined from the last round's (Problem::balance): one solve a
+    // round where three from x itself were two.
+    Vector balanced, x_last;
     auto project_range = [&](Vector& x) {
-      Vector b = x;
-      pr.balance(b, 3, 1e-12);  // a point found is checked by certify, which refines
-      x -= b;
+      if (x_last.size() == 0) {
+        balanced = x;
+      } else {
+        balanced += x - x_last;
+      }
+      x_last = x;
+      w.solves += pr.balance(balanced, 3, 1e-12);  // a point found is checked by certify, which refines
+      x -= balanced;
       x += ((count - c_load.dot(x)) / rr) * u_range;
     };
     auto project_dual_cones = [&](Vector& x) {
@@ -363,10 +389,21 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
   Vector z = f;
   AndersonAcceleration anderson(s.anderson_memory);
   bool endgame = false;  // the rounds' projections exact (three solves): see below
+  Vector z_last;         // the last round's z, whose projection f is
   for (w.rounds = 1; w.rounds <= s.max_rounds; ++w.rounds) {
     if (s.certificate_every > 0 && w.rounds > 1 && (w.rounds - 1) % s.certificate_every == 0 && try_certificate(step))
       return done();
-    f = z;
+    // y = P_S'(z) from the last round's: P_S' is affine and its error lies in the range of A^T
+    // (Problem::balance), so P_S'(f_last + (z - z_last)) = P_S'(z), and the first solve leaves the
+    // residual of one round's change of z, not of z (~1e-3 of it on 0.58): one solve a round where
+    // refining from z took two (0.58 at mu = 1: 1,345 solves in 1,069 rounds, against 2,174 in
+    // 1,008; 0.59 1,091 in 901 against 1,970 in 904).
+    if (w.rounds > 1) {
+      f += z - z_last;
+    } else {
+      f = z;
+    }
+    z_last = z;
     balance_loaded(f, 3, endgame ? 0 : 1e-12);
     // In the cone? (f_n >= 0 and |f_t| <= rho f_n, to 1e-10 of the mean normal force; the network
     // returned is then clipped into the cone, and its balance checked in double against `accept`.)
@@ -460,6 +497,7 @@ GuessedMuSearch find_mu_min_from_guess(const ContactNetwork& net, const Geometri
   const double shrink = std::cos(3.14159265358979323846 / facets);  // the inscribed polygon holds the disc mu shrink
   auto count = [&](const Witness& x) {
     ++out.witness_tests, out.rounds += x.rounds, out.dual_rounds += x.dual_rounds, out.witness_seconds += x.seconds;
+    out.solves += x.solves, out.rejected += x.rejected;
     out.found += x.found, out.certified += x.infeasible;
   };
   auto say = [&](const std::string& what) {

@@ -30,7 +30,11 @@
 // positive unless f = 0: no network exists. The test is made on g = A^T y computed from y, in
 // double, with a margin of 1e-9 of max |g_c| (rounding is ~1e-16 of it); it is a verdict
 // ("infeasible"), not a search result, and the LP is not needed. It is tried every
-// `certificate_every` rounds and where the search stops without a network.
+// `certificate_every` rounds and where the search stops without a network (skipped, with no
+// solve, where the step's own margin is below -0.05: it is certify's once DR has converged).
+// Each round's projection onto S' is refined from the last round's (P_S is linear, and what a
+// solve leaves lies in the range of A^T, which the next projection removes): about one solve a
+// round.
 #pragma once
 #include <functional>
 #include <memory>
@@ -56,11 +60,12 @@ struct Witness {
   bool infeasible = false;         // a virtual motion opening every contact by more than rho |slip|: no network
   double certified_mu = 0;         // infeasible: the same motion holds for every radius up to this (>= rho)
   double certificate_margin = -1;  // the best certificate tried: min_c (g_n - rho |g_t|) / max_c |g_c|
-  int certificate_tries = 0;
-  ContactForces forces;  // per contact of the network (zero outside the LP), mean f_n 1; zero unless found
-  int rounds = 0;        // Douglas-Rachford rounds (projections onto S) made
-  int rejected = 0;      // Anderson steps rejected (their round's residual rose; the plain step taken)
-  int dual_rounds = 0;   // of the search for a certificate (WitnessSettings::dual_rounds)
+  int certificate_tries = 0;       // certifications computed (three solves each)
+  ContactForces forces;            // per contact of the network (zero outside the LP), mean f_n 1; zero unless found
+  int rounds = 0;                  // Douglas-Rachford rounds (projections onto S) made
+  int rejected = 0;                // Anderson steps rejected (their round's residual rose; the plain step taken)
+  int dual_rounds = 0;             // of the search for a certificate (WitnessSettings::dual_rounds)
+  long solves = 0;                 // sparse triangular solve pairs (A A^T y = r) of both searches and the certificates
   double guess_residual_force = 0, guess_residual_torque = 0;  // of the guess on the LP's spheres, over its mean f_n
   double cone_violation = 0;  // last balanced iterate: max over contacts of (|f_t| - rho f_n)+ over the mean f_n
   BalanceResidual residual;   // of the returned network (found) or the last balanced iterate
@@ -109,7 +114,8 @@ Witness balanced_network_near(const ContactNetwork& net, const GeometricRattlers
 struct GuessedMuSearch {
   MuBracket bracket;
   long witness_tests = 0, found = 0, certified = 0, lp_tests = 0, rounds = 0, dual_rounds = 0;
-  double witness_seconds = 0;  // the searches and the factorisations
+  long solves = 0, rejected = 0;  // the witnesses' solves (Witness::solves) and rejected Anderson steps
+  double witness_seconds = 0;     // the searches and the factorisations
 };
 GuessedMuSearch find_mu_min_from_guess(const ContactNetwork& net, const GeometricRattlers& frictionless_rattlers,
                                        const GeometricRattlers& rattlers,

@@ -405,6 +405,27 @@ print('ok')"
   assert_output ok
 }
 
+@test "at N = 2000, the slowest steady state (0.58) balances from geometry at mu = 1 with about one solve per Douglas-Rachford round: each projection refined from the last" {
+  # Each round projects z onto the balanced networks by solves with the factor of A A^T;
+  # refined from the last round's projection (P_S is linear, and what a solve leaves lies in
+  # the range of A^T, which the next projection removes), the first solve leaves the residual of
+  # one round's change of z, so one solve a round suffices where refining from z took two
+  # (measured: 1,216 solves in 1,069 rounds, against 2,174 in 1,008). --time-limit 1 keeps the LP
+  # out. (~8 s.)
+  S="$REPO/validation/n2000/states/phi~0.58/seed~1/dgamma~1e-5.h5md"
+  run -0 --separate-stderr t force-balance --mu 1 --guess uniform --contacts-from geometric --tol 1e-5 --time-limit 1 \
+    --format json "$S" -o hard.json
+  run -0 $PY -c "
+import json
+b = json.load(open('hard.json'))['frames'][0]
+w = b['witness']
+assert b['verdict'] == 'feasible' and b['lp_solves'] == 0 and w['found'], w
+assert b['residual_force'] < 1e-9 and b['residual_torque'] < 1e-9 and b['friction_ratio_max'] <= 1 + 1e-12, b
+assert 500 < w['rounds'] < 2000 and w['solves'] < 1.3 * w['rounds'], w
+print('ok')"
+  assert_output ok
+}
+
 @test "--mu-search witness: the true cone's bracket from the DEM's own forces holds the LP's, with no LP; --lp-fallback narrows it" {
   # A frictional packing (dem-compress, mu = 1): mu_min is a number between 0.05 and 1 (the
   # witness test above). Each witness test either finds a network (hi = its own |f_t| / f_n) or
