@@ -10,6 +10,8 @@ bench/fig4_start_variants.sh and bench/dem_msd.sh (clock verdict, T = 200):
   dem_msd.tsv              mean squared displacements of the DEM (and of ISO jamming)
   fig4_mu_min.csv          mu_min from geometry of the steady states (bench/n2000_mu_min.py), drawn
                            beside the thresholds in fig4a_refined.png when present
+  fig4_mu_min_fine.csv     the same searched again on some states (--mu-rtol 0.1, more rounds): a
+                           state's brackets are intersected (each end is certified on its own)
 
 The caption variant's rows at mu = 10 and 100, T = 200, also come from fig4_time.tsv,
 fig4_time_seeds23.tsv and fig4_seeds.tsv (the same runs by bench/fig4-static-verdict.sh, with
@@ -237,20 +239,36 @@ for z, color in COLORS.items():
             and r["jammed"] == 0]
     shift = {"0": -0.0015, "3": 0.0, "30": 0.0015}[z]
     ax.plot([p + shift for p in none], [150] * len(none), "v", color=color, ms=4)
-mu_min_path = os.path.join(D, "fig4_mu_min.csv")
-mu_min = ([r for r in csv.DictReader(l for l in open(mu_min_path) if not l.startswith("#"))]
-          if os.path.exists(mu_min_path) else [])
-# One row per state: the witness search's where both exist (the true cone's bracket), else the LP's.
+def read_rows(name):
+    path = os.path.join(D, name)
+    return ([r for r in csv.DictReader(l for l in open(path) if not l.startswith("#"))]
+            if os.path.exists(path) else [])
+
+
+# fig4_mu_min.csv (every state, --mu-rtol 1) and fig4_mu_min_fine.csv (some states searched again,
+# --mu-rtol 0.1 and more rounds). One row per state: the witness searches' where any exist (the
+# true cone's), else the LP's. Each end of a witness bracket is certified on its own (mu_lo by a
+# virtual motion excluding every network below it, mu_hi by a network checked in double), so
+# several searches of one state give the intersection: the largest mu_lo, the smallest mu_hi.
 best = {}
-for r in mu_min:
+for r in read_rows("fig4_mu_min.csv") + read_rows("fig4_mu_min_fine.csv"):
     k = (r["phi"], r["seed"])
     if k not in best or (best[k]["search"] != "witness" and r["search"] == "witness"):
-        best[k] = r
+        best[k] = dict(r, searches=1)
+        continue
+    if r["search"] != "witness" or best[k]["search"] != "witness":
+        continue
+    b = best[k]
+    b["searches"] += 1
+    if r["mu_lo"] and (not b["mu_lo"] or float(r["mu_lo"]) > float(b["mu_lo"])):
+        b["mu_lo"] = r["mu_lo"]
+    if r["verdict"] == "feasible" and (b["verdict"] != "feasible" or float(r["mu_hi"]) < float(b["mu_hi"])):
+        b["mu_hi"], b["verdict"] = r["mu_hi"], "feasible"
 mu_min = [best[k] for k in sorted(best, key=lambda k: (float(k[0]), int(k[1])))]
 mu_min_first = next((r for r in mu_min if r["verdict"] == "feasible" and r["mu_lo"] and r["mu_hi"]), None)
 for r in mu_min:
-    print("mu_min from geometry, phi %s seed %s (%s): %s" % (
-        r["phi"], r["seed"], r["search"],
+    print("mu_min from geometry, phi %s seed %s (%s%s): %s" % (
+        r["phi"], r["seed"], r["search"], ", %d searches intersected" % r["searches"] if r["searches"] > 1 else "",
         "[%.3g, %.3g]" % (float(r["mu_lo"]), float(r["mu_hi"])) if r["verdict"] == "feasible" else
         "none up to 100" if r["verdict"] == "infeasible" else
         "above %.3g, none found up to 100" % float(r["mu_lo"]) if r["verdict"] == "undecided" and r["mu_lo"] else

@@ -62,8 +62,9 @@ quoted("Of the %d clock-jammed runs left undecided, %d end at or above" % (jt, a
 msd = [r for r in table("dem_msd.tsv", "\t") if r["run"] == "dem"]
 quoted("in the %d runs that jam" % sum(r["verdict"] == "jammed" for r in msd), "dem_msd.tsv")
 
-# fig4_mu_min.csv: every state's bracket of mu_min from geometry, as the section's table gives it.
-for r in table("fig4_mu_min.csv"):
+# fig4_mu_min.csv: every state's bracket of mu_min from geometry, as the section's table gives it;
+# fig4_mu_min_fine.csv: the states searched again, as the second table gives them.
+for r in table("fig4_mu_min.csv") + table("fig4_mu_min_fine.csv"):
     b = ("none up to 100" if r["verdict"] == "infeasible" else
          "[%.3g, %.3g]" % (float(r["mu_lo"]), float(r["mu_hi"])) if r["verdict"] == "feasible" else
          "above %.3g, none found up to 100" % float(r["mu_lo"]) if r["verdict"] == "undecided" and r["mu_lo"] else

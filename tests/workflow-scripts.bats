@@ -674,14 +674,22 @@ print('ok')" <<<"$output"
     echo '0.55,1,witness,8,1,infeasible,100,'
     echo '0.57,7,witness,8,1,undecided,1.00124,'
   } > v/validation/n2000/fig4_mu_min.csv
+  # 0.58 seed 1 searched again (fig4_mu_min_fine.csv): each end certified on its own, so the
+  # brackets intersect: [max lo, min hi]; 0.57 seed 7's undecided lower end rises too.
+  {
+    echo 'phi,seed,search,facets,mu_rtol,verdict,mu_lo,mu_hi'
+    echo '0.58,1,witness,8,0.1,feasible,0.33,0.6'
+    echo '0.57,7,witness,8,0.1,undecided,1.5,'
+  } > v/validation/n2000/fig4_mu_min_fine.csv
   cd v
   run -0 $PY "$REPO/scripts/fidelity_fig4_variants.py"
   assert_line --partial "threshold mu (clock), phi 0.58, zeta_n 30: 3.16"
   assert_line --partial "threshold mu (static), phi 0.58, zeta_n 30: 10 "
   assert_line "mu_min from geometry, phi 0.55 seed 1 (witness): none up to 100"
-  assert_line "mu_min from geometry, phi 0.58 seed 1 (witness): [0.37, 1]"
-  # certified infeasible below 1.00124, no network found up to the ceiling: undecided above it
-  assert_line "mu_min from geometry, phi 0.57 seed 7 (witness): above 1, none found up to 100"
+  assert_line "mu_min from geometry, phi 0.58 seed 1 (witness, 2 searches intersected): [0.37, 0.6]"
+  # certified infeasible below 1.00124 and (again) below 1.5, no network found up to the ceiling:
+  # undecided above the larger
+  assert_line "mu_min from geometry, phi 0.57 seed 7 (witness, 2 searches intersected): above 1.5, none found up to 100"
   refute_line --partial "(lp)"
   run -0 $PY - <<'PY'
 import csv
