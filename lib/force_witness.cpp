@@ -224,6 +224,20 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
   // The infeasibility certificate (the header) along e: y from A A^T y = A e with two refinement
   // passes, g = A^T y recomputed from y, both signs of g tried. True (and recorded) when it holds,
   // with the largest radius at which the same motion still holds (certified_mu >= rho).
+  // A motion's openings against its slips: max_c |g_c|, and min_c (g_n - rho |g_t|) for g and for -g.
+  struct Openings {
+    double scale = 0, plus = kInfinity, minus = kInfinity;
+  };
+  auto openings = [&](const Vector& g) {
+    Openings o;
+    for (size_t k = 0; k < contacts.size(); ++k) {
+      const NormalTangential nt = split(g, k, net.contacts[(size_t)contacts[k]].n, frictionless);
+      o.scale = std::max(o.scale, std::hypot(nt.normal, nt.tangential));
+      o.plus = std::min(o.plus, nt.normal - rho * nt.tangential);
+      o.minus = std::min(o.minus, -nt.normal - rho * nt.tangential);
+    }
+    return o;
+  };
   auto certify = [&](const Vector& e) {
     ++w.certificate_tries;
     const Vector rhs = a * e;
@@ -231,12 +245,7 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
     for (int pass = 0; pass < 2; ++pass) y += chol.solve(rhs - a * (a.transpose() * y));
     w.solves += 3;
     const Vector g = a.transpose() * y;
-    double scale = 0, plus = kInfinity, minus = plus;
-    for (size_t k = 0; k < contacts.size(); ++k) {
-      const NormalTangential nt = split(g, k, net.contacts[(size_t)contacts[k]].n, frictionless);
-      scale = std::max(scale, std::hypot(nt.normal, nt.tangential));
-      plus = std::min(plus, nt.normal - rho * nt.tangential), minus = std::min(minus, -nt.normal - rho * nt.tangential);
-    }
+    const auto [scale, plus, minus] = openings(g);
     if (!(scale > 0)) return false;
     w.certificate_margin = std::max(w.certificate_margin, std::max(plus, minus) / scale);
     if (!(w.certificate_margin > s.certificate_margin)) return false;
@@ -285,13 +294,8 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
   // feasible, -0.14 to -0.99 against -1e-3 to -1).
   auto try_certificate = [&](const Vector& d) {
     const Vector e = d - (u_load.dot(d) / uu) * c_load;
-    double scale = 0, plus = kInfinity, minus = plus;
-    for (size_t k = 0; k < contacts.size(); ++k) {
-      const NormalTangential nt = split(e, k, net.contacts[(size_t)contacts[k]].n, frictionless);
-      scale = std::max(scale, std::hypot(nt.normal, nt.tangential));
-      plus = std::min(plus, nt.normal - rho * nt.tangential), minus = std::min(minus, -nt.normal - rho * nt.tangential);
-    }
-    if (!(scale > 0) || std::max(plus, minus) < -0.05 * scale) return false;
+    const Openings o = openings(e);
+    if (!(o.scale > 0) || std::max(o.plus, o.minus) < -0.05 * o.scale) return false;
     return certify(e);
   };
   const double shrunk = rho * (1 - s.margin);
@@ -328,7 +332,7 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
     const double count = (double)contacts.size(), apex = 1e-4;
     const double radius = frictionless ? 0.0 : (1 - s.margin) / rho;  // |g_t| <= radius (g_n - apex)
     // P_R(x) = x - P_S(x), P_S(x) refined from the last round's (Problem::balance): one solve a
-    // round where three from x itself were two.
+    // round where refining from x itself took two.
     Vector balanced, x_last;
     auto project_range = [&](Vector& x) {
       if (x_last.size() == 0) {
@@ -396,8 +400,8 @@ Witness WitnessSearch::near(const ContactForces& guess, double rho, const Witnes
     // y = P_S'(z) from the last round's: P_S' is affine and its error lies in the range of A^T
     // (Problem::balance), so P_S'(f_last + (z - z_last)) = P_S'(z), and the first solve leaves the
     // residual of one round's change of z, not of z (~1e-3 of it on 0.58): one solve a round where
-    // refining from z took two (0.58 at mu = 1: 1,345 solves in 1,069 rounds, against 2,174 in
-    // 1,008; 0.59 1,091 in 901 against 1,970 in 904).
+    // refining from z took two (0.58 at mu = 1: 1,216 solves in 1,069 rounds with the certificates,
+    // against 2,174 in 1,008; 0.59 986 in 901 against 1,970 in 904).
     if (w.rounds > 1) {
       f += z - z_last;
     } else {
